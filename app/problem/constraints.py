@@ -1,0 +1,316 @@
+"""The constraint vocabulary: one class per kind, each owning its schema, its check and its sentence.
+
+Adding a kind is adding one class here and naming it in `Constraint`; the verifier, the API schema and
+the prompts pick it up from the union. Checks read a SolutionView and return Violations in words.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from app.problem.view import SolutionView, Violation
+
+EPS = 1e-9
+
+
+def _exceeds(value: float, limit: float) -> bool:
+    """True when value is over limit by more than rounding noise."""
+    return value > limit + EPS * max(1.0, abs(limit))
+
+
+def _num(value: float) -> str:
+    """A number as people read it: no trailing zeros, at most 3 decimals."""
+    text = f"{value:.3f}".rstrip("0").rstrip(".")
+    return text if text not in ("-0", "") else "0"
+
+
+class _Kind(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    def labels(self) -> list[str]:
+        """Location labels this constraint names (checked to exist by the spec)."""
+        return []
+
+
+class MaxRouteLength(_Kind):
+    """No route (legs from and to its depots included) longer than `limit`."""
+
+    kind: Literal["max_route_length"] = "max_route_length"
+    limit: float = Field(gt=0, allow_inf_nan=False)
+
+    def sentence(self) -> str:
+        return f"No route may be longer than {_num(self.limit)}."
+
+    def check(self, view: SolutionView) -> list[Violation]:
+        return [
+            Violation(
+                self.kind,
+                f"Route {r.number} is {_num(r.length)} long, {_num(r.length - self.limit)} over the "
+                f"limit of {_num(self.limit)}.",
+                route=r.number,
+                amount=r.length - self.limit,
+            )
+            for r in view.routes
+            if _exceeds(r.length, self.limit)
+        ]
+
+
+class MaxStopsPerRoute(_Kind):
+    """At most `limit` stops on any route (depots not counted)."""
+
+    kind: Literal["max_stops_per_route"] = "max_stops_per_route"
+    limit: int = Field(ge=1)
+
+    def sentence(self) -> str:
+        return f"No route may visit more than {self.limit} stops."
+
+    def check(self, view: SolutionView) -> list[Violation]:
+        return [
+            Violation(
+                self.kind,
+                f"Route {r.number} visits {len(r.stops)} stops, {len(r.stops) - self.limit} more than "
+                f"the limit of {self.limit}.",
+                route=r.number,
+                amount=float(len(r.stops) - self.limit),
+            )
+            for r in view.routes
+            if len(r.stops) > self.limit
+        ]
+
+
+class Capacity(_Kind):
+    """The demands on one route add up to at most `capacity` (orders are never split)."""
+
+    kind: Literal["capacity"] = "capacity"
+    capacity: float = Field(gt=0, allow_inf_nan=False)
+
+    def sentence(self) -> str:
+        return f"Each vehicle carries at most {_num(self.capacity)}; the demands on a route must fit."
+
+    def check(self, view: SolutionView) -> list[Violation]:
+        found = []
+        for r in view.routes:
+            load = float(sum(view.demand[view.index_of[s]] for s in r.stops))
+            if _exceeds(load, self.capacity):
+                found.append(
+                    Violation(
+                        self.kind,
+                        f"Route {r.number} carries {_num(load)}, {_num(load - self.capacity)} over the "
+                        f"capacity of {_num(self.capacity)}.",
+                        route=r.number,
+                        amount=load - self.capacity,
+                    )
+                )
+        return found
+
+
+class TimeWindows(_Kind):
+    """Service at each stop starts inside its window; early arrivals wait.
+
+    Travel time is distance / `speed`; every route leaves its start at `start_time`; `end_by` is the
+    latest arrival back at the end depot. Windows and service times live on the locations.
+    """
+
+    kind: Literal["time_windows"] = "time_windows"
+    speed: float = Field(default=1.0, gt=0, allow_inf_nan=False)
+    start_time: float = Field(default=0.0, allow_inf_nan=False)
+    end_by: float | None = Field(default=None, allow_inf_nan=False)
+
+    def sentence(self) -> str:
+        text = (
+            f"Each stop's service must start within its time window; travel at speed {_num(self.speed)}, "
+            f"leaving at {_num(self.start_time)}"
+        )
+        if self.end_by is not None:
+            text += f", back at the depot by {_num(self.end_by)}"
+        return text + "."
+
+    def schedule(self, view: SolutionView, number: int) -> list[tuple[str, float, float]]:
+        """(label, arrival, service start) for each stop and the end depot of route `number`."""
+        route = view.routes[number - 1]
+        clock = self.start_time
+        out: list[tuple[str, float, float]] = []
+        labels = route.stops + ([route.end] if route.end is not None else [])
+        for leg, label in zip(route.legs, labels, strict=True):
+            arrival = clock + float(leg) / self.speed
+            idx = view.index_of[label]
+            window = view.windows[idx]
+            begin = max(arrival, window[0]) if window is not None else arrival
+            out.append((label, arrival, begin))
+            clock = begin + float(view.service_time[idx])
+        return out
+
+    def check(self, view: SolutionView) -> list[Violation]:
+        found = []
+        for r in view.routes:
+            if r.is_empty:
+                continue
+            for position, (label, arrival, begin) in enumerate(self.schedule(view, r.number)):
+                is_end = r.end is not None and position == len(r.stops)
+                window = view.windows[view.index_of[label]]
+                if is_end:
+                    if self.end_by is not None and _exceeds(arrival, self.end_by):
+                        found.append(
+                            Violation(
+                                self.kind,
+                                f"Route {r.number} is back at {label} at {_num(arrival)}, "
+                                f"{_num(arrival - self.end_by)} after it closes at {_num(self.end_by)}.",
+                                route=r.number,
+                                stop=label,
+                                amount=arrival - self.end_by,
+                            )
+                        )
+                    continue
+                if window is not None and _exceeds(begin, window[1]):
+                    found.append(
+                        Violation(
+                            self.kind,
+                            f"Route {r.number} reaches {label} at {_num(arrival)}, {_num(begin - window[1])} "
+                            f"after its window [{_num(window[0])}, {_num(window[1])}] closes.",
+                            route=r.number,
+                            stop=label,
+                            amount=begin - window[1],
+                        )
+                    )
+        return found
+
+
+class Precedence(_Kind):
+    """`before` is visited before `after`: earlier on the same route, or on an earlier route (day)."""
+
+    kind: Literal["precedence"] = "precedence"
+    before: str
+    after: str
+    same_route: bool = False
+
+    def labels(self) -> list[str]:
+        return [self.before, self.after]
+
+    def sentence(self) -> str:
+        where = " on the same route" if self.same_route else " (on an earlier day, or earlier the same day)"
+        return f"{self.before} must be visited before {self.after}{where}."
+
+    def check(self, view: SolutionView) -> list[Violation]:
+        if not (view.visited(self.before) and view.visited(self.after)):
+            return []
+        (rb, ib), (ra, ia) = view.position[self.before], view.position[self.after]
+        if self.same_route and rb != ra:
+            return [
+                Violation(
+                    self.kind,
+                    f"{self.before} is on route {rb} and {self.after} on route {ra}; they must share a route.",
+                    route=ra,
+                    stop=self.after,
+                )
+            ]
+        if (rb, ib) < (ra, ia):
+            return []
+        return [
+            Violation(
+                self.kind,
+                f"{self.after} (route {ra}, stop {ia + 1}) comes before {self.before} (route {rb}, stop "
+                f"{ib + 1}), but {self.before} must come first.",
+                route=ra,
+                stop=self.after,
+            )
+        ]
+
+
+class Assignment(_Kind):
+    """`stop` is visited on route (day) number `route`, counted from 1."""
+
+    kind: Literal["assignment"] = "assignment"
+    stop: str
+    route: int = Field(ge=1)
+
+    def labels(self) -> list[str]:
+        return [self.stop]
+
+    def sentence(self) -> str:
+        return f"{self.stop} must be visited on route (day) {self.route}."
+
+    def check(self, view: SolutionView) -> list[Violation]:
+        if not view.visited(self.stop):
+            return []  # a missed stop is reported by the coverage check
+        actual = view.position[self.stop][0]
+        if actual == self.route:
+            return []
+        return [
+            Violation(
+                self.kind,
+                f"{self.stop} is on route {actual}, but it must be on route {self.route}.",
+                route=actual,
+                stop=self.stop,
+            )
+        ]
+
+
+class VisitExactly(_Kind):
+    """Exactly `k` of the stops are visited (the others are left out); which ones is for the solver."""
+
+    kind: Literal["visit_exactly"] = "visit_exactly"
+    k: int = Field(ge=0)
+
+    def sentence(self) -> str:
+        return f"Exactly {self.k} of the stops must be visited."
+
+    def check(self, view: SolutionView) -> list[Violation]:
+        visited = sum(len(r.stops) for r in view.routes)
+        if visited == self.k:
+            return []
+        return [
+            Violation(
+                self.kind,
+                f"{visited} stops are visited, but exactly {self.k} must be.",
+                amount=float(visited - self.k),
+            )
+        ]
+
+
+class OnePerGroup(_Kind):
+    """Exactly one stop of each group is visited; group members are otherwise optional."""
+
+    kind: Literal["one_per_group"] = "one_per_group"
+    groups: list[list[str]] = Field(min_length=1)
+
+    def labels(self) -> list[str]:
+        return [label for group in self.groups for label in group]
+
+    def sentence(self) -> str:
+        shown = "; ".join("{" + ", ".join(g) + "}" for g in self.groups)
+        return f"Exactly one stop from each group must be visited: {shown}."
+
+    def check(self, view: SolutionView) -> list[Violation]:
+        found = []
+        for number, group in enumerate(self.groups, start=1):
+            hits = [label for label in group if view.visited(label)]
+            if len(hits) != 1:
+                picked = ", ".join(hits) if hits else "none"
+                found.append(
+                    Violation(
+                        self.kind,
+                        f"Group {number} ({', '.join(group)}) has {len(hits)} stops visited ({picked}); "
+                        "exactly one must be.",
+                        amount=float(len(hits) - 1),
+                    )
+                )
+        return found
+
+
+Constraint = Annotated[
+    MaxRouteLength | MaxStopsPerRoute | Capacity | TimeWindows | Precedence | Assignment | VisitExactly | OnePerGroup,
+    Field(discriminator="kind"),
+]
+
+CONSTRAINT_KINDS: tuple[type[_Kind], ...] = (
+    MaxRouteLength,
+    MaxStopsPerRoute,
+    Capacity,
+    TimeWindows,
+    Precedence,
+    Assignment,
+    VisitExactly,
+    OnePerGroup,
+)

@@ -1,0 +1,38 @@
+"""Distance matrices as numpy arrays, one function per metric convention."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from app.problem.spec import Metric, ProblemSpec
+
+EARTH_RADIUS_KM = 6371.0
+
+
+def _euclidean(xy: np.ndarray) -> np.ndarray:
+    diff = xy[:, None, :] - xy[None, :, :]
+    return np.sqrt((diff**2).sum(axis=2))
+
+
+def _haversine(latlon: np.ndarray) -> np.ndarray:
+    lat = np.radians(latlon[:, 0])[:, None]
+    lon = np.radians(latlon[:, 1])[:, None]
+    dlat = lat - lat.T
+    dlon = lon - lon.T
+    a = np.sin(dlat / 2) ** 2 + np.cos(lat) * np.cos(lat.T) * np.sin(dlon / 2) ** 2
+    return 2 * EARTH_RADIUS_KM * np.arcsin(np.sqrt(np.clip(a, 0.0, 1.0)))
+
+
+def distance_matrix(spec: ProblemSpec) -> np.ndarray:
+    """The n x n matrix of the spec's metric, rows and columns in location order."""
+    if spec.metric is Metric.matrix:
+        assert spec.matrix is not None
+        return np.asarray(spec.matrix, dtype=float)
+    if spec.metric is Metric.haversine_km:
+        return _haversine(np.array([[loc.lat, loc.lon] for loc in spec.locations], dtype=float))
+    raw = _euclidean(np.array([[loc.x, loc.y] for loc in spec.locations], dtype=float))
+    if spec.metric is Metric.euc_2d:
+        return np.floor(raw + 0.5)
+    if spec.metric is Metric.euclidean_trunc1:
+        return np.floor(10.0 * raw + 1e-9) / 10.0
+    return raw

@@ -1,0 +1,190 @@
+"""The one verifier: from (spec, routes) to a Verdict. It alone decides feasibility and cost.
+
+Routes are lists of stop labels per route, in route (day) order, depots left out: the spec says where
+each route starts and ends. Structural rules (known labels, each stop once, depots only at the ends, the
+number of routes, empty routes) are checked here; side constraints check themselves.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from app.problem.constraints import OnePerGroup, VisitExactly
+from app.problem.metrics import distance_matrix
+from app.problem.spec import Objective, ProblemSpec
+from app.problem.view import RouteView, SolutionView, Violation
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """Feasible or not, the objective value, each route's length and every violation in words."""
+
+    feasible: bool
+    cost: float
+    route_costs: list[float]
+    violations: list[Violation]
+    unassigned: list[str] = field(default_factory=list)
+
+    def messages(self) -> list[str]:
+        return [v.message for v in self.violations]
+
+
+@dataclass(frozen=True)
+class Compiled:
+    """What verification needs from a spec, computed once and reused for every candidate."""
+
+    spec: ProblemSpec
+    matrix: np.ndarray
+    index_of: dict[str, int]
+    depots: frozenset[str]
+    stops: list[str]
+    optional: frozenset[str]
+    demand: np.ndarray
+    service_time: np.ndarray
+    windows: list[tuple[float, float] | None]
+
+
+def compile_spec(spec: ProblemSpec, matrix: np.ndarray | None = None) -> Compiled:
+    """Index the spec; pass `matrix` when the caller already has the distance matrix."""
+    stops = spec.stop_labels()
+    optional = {loc.label for loc in spec.locations if loc.prize is not None}
+    for constraint in spec.constraints:
+        if isinstance(constraint, VisitExactly):
+            optional.update(stops)
+        elif isinstance(constraint, OnePerGroup):
+            optional.update(constraint.labels())
+    return Compiled(
+        spec=spec,
+        matrix=distance_matrix(spec) if matrix is None else matrix,
+        index_of={loc.label: i for i, loc in enumerate(spec.locations)},
+        depots=frozenset(spec.depot_labels()),
+        stops=stops,
+        optional=frozenset(optional) - set(spec.depot_labels()),
+        demand=np.array([loc.demand for loc in spec.locations], dtype=float),
+        service_time=np.array([loc.service_time for loc in spec.locations], dtype=float),
+        windows=[loc.window for loc in spec.locations],
+    )
+
+
+def verify(spec: ProblemSpec | Compiled, routes: Sequence[Sequence[str]]) -> Verdict:
+    """Judge one candidate: every violation named, and the objective computed from the matrix."""
+    problem = spec if isinstance(spec, Compiled) else compile_spec(spec)
+    violations: list[Violation] = []
+    views = _route_views(problem, routes, violations)
+    position = _positions(views, violations)
+    violations += _coverage(problem, position)
+    violations += _route_count(problem, views)
+    view = SolutionView(
+        routes=views,
+        matrix=problem.matrix,
+        index_of=problem.index_of,
+        demand=problem.demand,
+        service_time=problem.service_time,
+        windows=problem.windows,
+        position=position,
+    )
+    for constraint in problem.spec.constraints:
+        violations += constraint.check(view)
+    route_costs = [r.length for r in views]
+    unassigned = [s for s in problem.stops if s not in position]
+    return Verdict(
+        feasible=not violations,
+        cost=objective_value(problem, views, unassigned),
+        route_costs=route_costs,
+        violations=violations,
+        unassigned=unassigned,
+    )
+
+
+def objective_value(problem: Compiled, views: list[RouteView], unassigned: list[str]) -> float:
+    """The spec's objective for these routes; skipped optional stops add their prize to total distance."""
+    objective = problem.spec.objective
+    if objective is Objective.longest_route:
+        return max((r.length for r in views), default=0.0)
+    if objective is Objective.longest_leg:
+        return max((float(r.legs.max()) for r in views if r.legs.size), default=0.0)
+    prizes = sum(problem.spec.locations[problem.index_of[s]].prize or 0.0 for s in unassigned)
+    return float(sum(r.length for r in views) + prizes)
+
+
+def _route_views(problem: Compiled, routes: Sequence[Sequence[str]], out: list[Violation]) -> list[RouteView]:
+    """Lay each route over the matrix; unknown labels and depots inside a route are reported and dropped."""
+    spec = problem.spec
+    upper = spec.routes.upper_count
+    views = []
+    for i, stops in enumerate(routes):
+        number = i + 1
+        if upper is not None and i >= upper:
+            out.append(
+                Violation(
+                    "route_count",
+                    f"Route {number} is one too many: at most {upper} routes are allowed.",
+                    route=number,
+                )
+            )
+            continue
+        ends = spec.routes.ends(min(i, spec.route_slots() - 1))
+        kept = []
+        for label in stops:
+            if label not in problem.index_of:
+                out.append(Violation("unknown_stop", f"Route {number} visits {label!r}, which is not a location.",
+                                     route=number, stop=label))
+            elif label in problem.depots:
+                out.append(Violation("depot_inside_route", f"Route {number} passes through depot {label} "
+                                     "between its ends; depots belong only at a route's start and end.",
+                                     route=number, stop=label))
+            else:
+                kept.append(label)
+        nodes = [problem.index_of[ends.start]] + [problem.index_of[s] for s in kept]
+        if ends.end is not None:
+            nodes.append(problem.index_of[ends.end])
+        legs = problem.matrix[nodes[:-1], nodes[1:]] if len(nodes) > 1 else np.zeros(0)
+        views.append(RouteView(number=number, start=ends.start, end=ends.end, stops=kept, nodes=nodes, legs=legs))
+    return views
+
+
+def _positions(views: list[RouteView], out: list[Violation]) -> dict[str, tuple[int, int]]:
+    """Where each stop is first visited; a second visit is a violation."""
+    position: dict[str, tuple[int, int]] = {}
+    for r in views:
+        for index, label in enumerate(r.stops):
+            if label in position:
+                first = position[label][0]
+                out.append(Violation("visit_once", f"{label} is visited twice (routes {first} and {r.number}); "
+                                     "each stop is visited exactly once.", route=r.number, stop=label))
+            else:
+                position[label] = (r.number, index)
+    return position
+
+
+def _coverage(problem: Compiled, position: dict[str, tuple[int, int]]) -> list[Violation]:
+    """Every stop that is not optional must be visited."""
+    return [
+        Violation("visit_once", f"{label} is never visited; every stop must be visited once.", stop=label)
+        for label in problem.stops
+        if label not in position and label not in problem.optional
+    ]
+
+
+def _route_count(problem: Compiled, views: list[RouteView]) -> list[Violation]:
+    """Fixed counts need every route (non-empty unless allowed); free counts need min_count non-empty."""
+    routes = problem.spec.routes
+    found = []
+    used = sum(1 for r in views if not r.is_empty)
+    if routes.count is not None:
+        if not routes.empty_allowed:
+            for r in views:
+                if r.is_empty:
+                    found.append(Violation("empty_route", f"Route {r.number} visits no stop, but every one of "
+                                           f"the {routes.count} routes must visit at least one.", route=r.number))
+            missing = routes.count - len(views)
+            if missing > 0:
+                found.append(Violation("route_count", f"{len(views)} routes are given, but exactly "
+                                       f"{routes.count} are required.", amount=float(missing)))
+    elif used < routes.min_count:
+        found.append(Violation("route_count", f"{used} routes visit stops, but at least {routes.min_count} "
+                               "must.", amount=float(routes.min_count - used)))
+    return found
