@@ -1,0 +1,123 @@
+"""interpret -> solve -> refine -> result, as plain functions of values.
+
+The worker (or the CLI) calls `execute` with the run's input and callbacks that store what happens; nothing
+here imports the store, the API or the worker.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, Literal, Self
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from app.problem.spec import ProblemSpec
+from app.solve.portfolio import SolveResult, solve
+from app.solve.types import SolveCallbacks
+from app.verify import compile_spec
+
+MAX_INSTANCE_CHARS = 2_000_000
+
+
+class InstanceText(BaseModel):
+    """A benchmark file's text and its format."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    format: Literal["tsplib", "vrplib", "solomon"]
+    text: str = Field(min_length=1, max_length=MAX_INSTANCE_CHARS)
+
+
+class RunOptions(BaseModel):
+    """How long to search, and (later) which generators to use."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    time_limit_s: float = Field(default=10.0, gt=0, le=3600, allow_inf_nan=False)
+    generators: list[str] | None = None
+
+
+class RunInput(BaseModel):
+    """What a client submits: exactly one of a ProblemSpec, an instance file's text or a message."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    problem: ProblemSpec | None = None
+    instance: InstanceText | None = None
+    message: str | None = Field(default=None, max_length=200_000)
+    conversation_id: str | None = None
+    options: RunOptions = Field(default_factory=RunOptions)
+
+    @model_validator(mode="after")
+    def _exactly_one(self) -> Self:
+        given = [name for name in ("problem", "instance", "message") if getattr(self, name) is not None]
+        if len(given) != 1:
+            raise ValueError(
+                "give exactly one of 'problem', 'instance' or 'message'"
+                + (f" (got {', '.join(given)})" if given else "")
+            )
+        return self
+
+
+@dataclass
+class RunOutcome:
+    """How a run ended: the status and everything the result document shows."""
+
+    status: Literal["succeeded", "failed", "needs_input", "cancelled"]
+    problem: ProblemSpec | None = None
+    template: str | None = None
+    pathway: str | None = None
+    best: dict[str, Any] | None = None
+    question: str | None = None
+    error: str | None = None
+    cost_history: list[dict[str, float]] = field(default_factory=list)
+
+
+def result_document(problem: ProblemSpec, result: SolveResult) -> dict[str, Any] | None:
+    """The 'best' block of the API's run document, built from the verifier's verdict."""
+    best = result.best
+    if best is None:
+        return None
+    routes = []
+    for number, stops in enumerate(best.routes, start=1):
+        ends = problem.routes.ends(min(number - 1, problem.route_slots() - 1))
+        full = [ends.start, *stops] + ([ends.end] if ends.end is not None else [])
+        routes.append({"stops": full, "cost": best.verdict.route_costs[number - 1]})
+    return {
+        "routes": routes,
+        "total_cost": best.verdict.cost,
+        "feasible": best.verdict.feasible,
+        "violations": [v.as_dict() for v in best.verdict.violations],
+        "optimal": result.optimal,
+        "lower_bound": result.lower_bound,
+        "unassigned": [{"stop": s, "reason": result.unassigned_reason(s)} for s in best.verdict.unassigned],
+        "generator": best.generator,
+    }
+
+
+def solve_problem(
+    problem: ProblemSpec,
+    time_limit_s: float,
+    callbacks: SolveCallbacks | None = None,
+    should_stop: Callable[[], bool] = lambda: False,
+) -> RunOutcome:
+    """Solve a ready ProblemSpec and describe the outcome."""
+    result = solve(compile_spec(problem), time_limit_s, callbacks or SolveCallbacks(), should_stop)
+    best = result_document(problem, result)
+    if result.cancelled:
+        status: Literal["succeeded", "failed", "cancelled"] = "cancelled"
+        error = None
+    elif best is not None and best["feasible"]:
+        status, error = "succeeded", None
+    else:
+        status = "failed"
+        error = result.infeasible_reason or "No feasible answer was found within the time limit."
+    return RunOutcome(
+        status=status,
+        problem=problem,
+        best=best,
+        error=error,
+        cost_history=result.cost_history,
+    )
+

@@ -1,0 +1,74 @@
+"""The shapes every generator shares: what it proposes, the budget it gets, and what observers hear."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
+from typing import Protocol
+
+from app.verify import Compiled, Verdict
+
+
+@dataclass(frozen=True)
+class Proposal:
+    """Routes a generator proposes (stop labels per route, depots left out). Claims are not trusted:
+    `proven_optimal` counts only for an exact generator whose proposal the verifier finds feasible, and
+    `lower_bound` is a bound on the objective the generator proved."""
+
+    routes: list[list[str]]
+    generator: str
+    iteration: int = 0
+    proven_optimal: bool = False
+    lower_bound: float | None = None
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """A proposal with the verifier's verdict and when it was found (seconds since the solve began)."""
+
+    routes: list[list[str]]
+    generator: str
+    iteration: int
+    elapsed_s: float
+    verdict: Verdict
+    proven_optimal: bool = False
+    lower_bound: float | None = None
+
+
+@dataclass
+class Budget:
+    """A wall-clock budget with a cooperative stop flag (a cancelled run sets it)."""
+
+    time_limit_s: float
+    started: float = field(default_factory=time.monotonic)
+    should_stop: Callable[[], bool] = lambda: False
+
+    def elapsed(self) -> float:
+        return time.monotonic() - self.started
+
+    def remaining(self) -> float:
+        return max(0.0, self.time_limit_s - self.elapsed())
+
+    def expired(self) -> bool:
+        return self.remaining() <= 0.0 or self.should_stop()
+
+
+class Generator(Protocol):
+    """A plug-in that proposes candidate routes for the specs it supports."""
+
+    name: str
+
+    def supports(self, problem: Compiled) -> bool: ...
+
+    def generate(self, problem: Compiled, budget: Budget, incumbents: Sequence[Candidate]) -> Iterator[Proposal]: ...
+
+
+@dataclass
+class SolveCallbacks:
+    """Observers of a solve, as PyVRP's callbacks: the worker stores what they report; solvers never
+    touch the store."""
+
+    on_candidate: Callable[[Candidate], None] = lambda c: None
+    on_best: Callable[[Candidate], None] = lambda c: None
+    on_progress: Callable[[int, float | None, float], None] = lambda count, best, elapsed: None
