@@ -6,6 +6,7 @@ here imports the store, the API or the worker.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, Literal, Self
@@ -38,7 +39,7 @@ class RunOptions(BaseModel):
     generators: list[str] | None = None
 
 
-class RunInput(BaseModel):
+class RunRequest(BaseModel):
     """What a client submits: exactly one of a ProblemSpec, an instance file's text or a message."""
 
     model_config = ConfigDict(extra="forbid")
@@ -60,6 +61,14 @@ class RunInput(BaseModel):
         return self
 
 
+class RunInput(RunRequest):
+    """A run as the worker sees it: the request plus the conversation it continues, snapshotted by the
+    API when the run was created so the pipeline never reads the store."""
+
+    history: list[str] = Field(default_factory=list, description="earlier user messages, oldest first")
+    previous_problem: ProblemSpec | None = None
+
+
 @dataclass
 class RunOutcome:
     """How a run ended: the status and everything the result document shows."""
@@ -71,6 +80,10 @@ class RunOutcome:
     best: dict[str, Any] | None = None
     question: str | None = None
     error: str | None = None
+    interpreter: str | None = None
+    reply: str | None = None
+    candidates: int = 0
+    elapsed_s: float = 0.0
     cost_history: list[dict[str, float]] = field(default_factory=list)
 
 
@@ -103,6 +116,7 @@ def solve_problem(
     should_stop: Callable[[], bool] = lambda: False,
 ) -> RunOutcome:
     """Solve a ready ProblemSpec and describe the outcome."""
+    started = time.monotonic()
     result = solve(compile_spec(problem), time_limit_s, callbacks or SolveCallbacks(), should_stop)
     best = result_document(problem, result)
     if result.cancelled:
@@ -119,5 +133,65 @@ def solve_problem(
         best=best,
         error=error,
         cost_history=result.cost_history,
+        candidates=result.candidates,
+        elapsed_s=time.monotonic() - started,
     )
 
+
+def execute(
+    run_input: RunInput,
+    problem: ProblemSpec | None,
+    callbacks: SolveCallbacks,
+    should_stop: Callable[[], bool],
+) -> RunOutcome:
+    """Run one request end to end: interpret a message if there is one, then solve."""
+    time_limit = run_input.options.time_limit_s
+    if problem is None and run_input.problem is not None:
+        problem = run_input.problem
+    if problem is None and run_input.instance is not None:
+        from app.problem.instances import parse_instance
+
+        problem = parse_instance(run_input.instance.format, run_input.instance.text)
+    if problem is not None:
+        outcome = solve_problem(problem, time_limit, callbacks, should_stop)
+        outcome.reply = describe(outcome)
+        return outcome
+    return _interpret_and_solve(run_input, callbacks, should_stop)
+
+
+def _interpret_and_solve(run_input: RunInput, callbacks: SolveCallbacks, should_stop: Callable[[], bool]) -> RunOutcome:
+    from app.interpret.builtin import interpret
+
+    assert run_input.message is not None
+    reading = interpret([*run_input.history, run_input.message], run_input.previous_problem)
+    common = {"template": reading.template, "pathway": reading.pathway, "interpreter": reading.interpreter}
+    if reading.error:
+        return RunOutcome(status="failed", problem=reading.spec, error=reading.error, reply=reading.error, **common)
+    if reading.question or reading.spec is None:
+        question = reading.question or "Which places should the route visit, and where does it start?"
+        return RunOutcome(status="needs_input", problem=reading.spec, question=question, reply=question, **common)
+    outcome = solve_problem(reading.spec, run_input.options.time_limit_s, callbacks, should_stop)
+    outcome.template, outcome.pathway, outcome.interpreter = reading.template, reading.pathway, reading.interpreter
+    outcome.reply = describe(outcome, notes=[*reading.changes, *reading.notes])
+    return outcome
+
+
+def describe(outcome: RunOutcome, notes: list[str] | None = None) -> str:
+    """The assistant's reply in words: routes, costs, proof or gap, and what was assumed or changed."""
+    lines = list(notes or [])
+    best = outcome.best
+    if outcome.status == "failed" and outcome.error:
+        lines.append(outcome.error)
+    if best is not None:
+        for number, route in enumerate(best["routes"], start=1):
+            lines.append(f"Route {number}: {' -> '.join(route['stops'])} ({route['cost']:.6g})")
+        proof = (
+            "proven optimal"
+            if best["optimal"]
+            else (
+                f"lower bound {best['lower_bound']:.6g}" if best["lower_bound"] is not None else "no optimality proof"
+            )
+        )
+        verdict = "verified feasible" if best["feasible"] else f"{len(best['violations'])} constraints violated"
+        lines.append(f"Total {best['total_cost']:.6g}; {verdict}; {proof}.")
+    return "\n".join(lines)

@@ -130,12 +130,24 @@ def _route_views(problem: Compiled, routes: Sequence[Sequence[str]], out: list[V
         kept = []
         for label in stops:
             if label not in problem.index_of:
-                out.append(Violation("unknown_stop", f"Route {number} visits {label!r}, which is not a location.",
-                                     route=number, stop=label))
+                out.append(
+                    Violation(
+                        "unknown_stop",
+                        f"Route {number} visits {label!r}, which is not a location.",
+                        route=number,
+                        stop=label,
+                    )
+                )
             elif label in problem.depots:
-                out.append(Violation("depot_inside_route", f"Route {number} passes through depot {label} "
-                                     "between its ends; depots belong only at a route's start and end.",
-                                     route=number, stop=label))
+                out.append(
+                    Violation(
+                        "depot_inside_route",
+                        f"Route {number} passes through depot {label} "
+                        "between its ends; depots belong only at a route's start and end.",
+                        route=number,
+                        stop=label,
+                    )
+                )
             else:
                 kept.append(label)
         nodes = [problem.index_of[ends.start]] + [problem.index_of[s] for s in kept]
@@ -153,8 +165,14 @@ def _positions(views: list[RouteView], out: list[Violation]) -> dict[str, tuple[
         for index, label in enumerate(r.stops):
             if label in position:
                 first = position[label][0]
-                out.append(Violation("visit_once", f"{label} is visited twice (routes {first} and {r.number}); "
-                                     "each stop is visited exactly once.", route=r.number, stop=label))
+                out.append(
+                    Violation(
+                        "visit_once",
+                        f"{label} is visited twice (routes {first} and {r.number}); each stop is visited exactly once.",
+                        route=r.number,
+                        stop=label,
+                    )
+                )
             else:
                 position[label] = (r.number, index)
     return position
@@ -178,13 +196,29 @@ def _route_count(problem: Compiled, views: list[RouteView]) -> list[Violation]:
         if not routes.empty_allowed:
             for r in views:
                 if r.is_empty:
-                    found.append(Violation("empty_route", f"Route {r.number} visits no stop, but every one of "
-                                           f"the {routes.count} routes must visit at least one.", route=r.number))
+                    found.append(
+                        Violation(
+                            "empty_route",
+                            f"Route {r.number} visits no stop, but every one of "
+                            f"the {routes.count} routes must visit at least one.",
+                            route=r.number,
+                        )
+                    )
             missing = routes.count - len(views)
             if missing > 0:
-                found.append(Violation("route_count", f"{len(views)} routes are given, but exactly "
-                                       f"{routes.count} are required.", amount=float(missing)))
+                found.append(
+                    Violation(
+                        "route_count",
+                        f"{len(views)} routes are given, but exactly {routes.count} are required.",
+                        amount=float(missing),
+                    )
+                )
     elif used < routes.min_count:
-        found.append(Violation("route_count", f"{used} routes visit stops, but at least {routes.min_count} "
-                               "must.", amount=float(routes.min_count - used)))
+        found.append(
+            Violation(
+                "route_count",
+                f"{used} routes visit stops, but at least {routes.min_count} must.",
+                amount=float(routes.min_count - used),
+            )
+        )
     return found

@@ -1,0 +1,233 @@
+"""The runs API (v1): create, read, page, stream, cancel and solve synchronously."""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import time
+from collections.abc import AsyncIterator
+from typing import Annotated, Any
+
+from fastapi import APIRouter, Header, Query, Request
+from fastapi.responses import JSONResponse, StreamingResponse
+from starlette.concurrency import run_in_threadpool
+
+from app.api.deps import Sessions, sessions_of
+from app.api.errors import ApiProblem
+from app.api.schemas import CandidatePage, RunDocument, RunPage
+from app.api.serialize import candidate_item, document_of
+from app.pipeline import RunInput, RunRequest
+from app.store import repository as repo
+from app.store.db import read_session, write_session
+
+router = APIRouter(prefix="/api/v1", tags=["runs"])
+
+TERMINAL = {"succeeded", "failed", "cancelled", "needs_input"}
+MAX_PAGE = 200
+Limit = Annotated[int, Query(ge=1, le=MAX_PAGE, description="items per page")]
+
+
+def _prepare(body: RunRequest) -> dict[str, Any] | None:
+    """Parse an instance file now, so unreadable text is a 4xx naming the line, not a failed run."""
+    if body.problem is not None:
+        return body.problem.model_dump(mode="json")
+    if body.instance is None:
+        return None
+    from app.problem.instances import InstanceError, parse_instance
+
+    try:
+        spec = parse_instance(body.instance.format, body.instance.text)
+    except InstanceError as exc:
+        raise ApiProblem(
+            422, "Unreadable instance", f"instance.text: {exc}", field="instance.text", line=exc.line
+        ) from exc
+    return spec.model_dump(mode="json")
+
+
+def _conversation_context(session: Any, body: RunRequest) -> tuple[str | None, list[str], dict[str, Any] | None]:
+    """The conversation a message continues (created if new), its earlier user turns and last solved spec."""
+    if body.message is None:
+        return None, [], None
+    if body.conversation_id is None:
+        conversation = repo.create_conversation(session, title=body.message.strip()[:80])
+        return conversation.id, [], None
+    if repo.get_conversation(session, body.conversation_id) is None:
+        raise ApiProblem(
+            404, "Not found", f"conversation_id: no conversation {body.conversation_id!r}", field="conversation_id"
+        )
+    history = [m.text for m in repo.list_messages(session, body.conversation_id) if m.role == "user"]
+    previous = repo.last_solved_problem(session, body.conversation_id)
+    return body.conversation_id, history, previous
+
+
+def _check_message(body: RunRequest) -> None:
+    if body.message is None:
+        return
+    if not body.message.strip():
+        raise ApiProblem(422, "Empty message", "message: write what you want routed", field="message")
+    try:
+        import app.interpret.builtin  # noqa: F401
+    except ImportError as exc:
+        raise ApiProblem(
+            422,
+            "Plain language not available",
+            "message: this build has no interpreter for plain language yet; send 'problem' or 'instance'",
+            field="message",
+        ) from exc
+
+
+def create_run_record(sessions: Sessions, body: RunRequest) -> dict[str, Any]:
+    """Validate, snapshot the conversation, store the run queued; the worker does the rest."""
+    _check_message(body)
+    problem = _prepare(body)
+    with write_session(sessions) as session:
+        conversation_id, history, previous = _conversation_context(session, body)
+        run_input = RunInput(
+            **body.model_dump(exclude={"conversation_id"}),
+            conversation_id=conversation_id,
+            history=history,
+            previous_problem=previous,
+        )
+        run = repo.create_run(
+            session,
+            input=run_input.model_dump(mode="json", exclude_none=True),
+            problem=problem,
+            conversation_id=conversation_id,
+            request_text=_request_text(body),
+        )
+        if conversation_id is not None and body.message is not None:
+            repo.add_message(session, conversation_id, "user", body.message, run.id)
+        return document_of(run)
+
+
+def _request_text(body: RunRequest) -> str:
+    if body.message is not None:
+        return body.message[:2000]
+    if body.instance is not None:
+        return body.instance.text[:200]
+    assert body.problem is not None
+    return body.problem.name or f"{len(body.problem.locations)} locations"
+
+
+@router.post("/runs", status_code=202, response_model=RunDocument, summary="Queue a run")
+def create_run(body: RunRequest, request: Request) -> JSONResponse:
+    """Queue a ProblemSpec, an instance file or a message; answers at once with the queued run."""
+    document = create_run_record(sessions_of(request), body)
+    return JSONResponse(document, status_code=202, headers={"Location": f"/api/v1/runs/{document['id']}"})
+
+
+@router.get("/runs", response_model=RunPage, summary="Page through runs, newest first")
+def list_runs(
+    request: Request,
+    cursor: str | None = None,
+    limit: Limit = 50,
+    status: str | None = None,
+    q: str | None = Query(default=None, max_length=200, description="search in the request text"),
+) -> dict[str, Any]:
+    with read_session(sessions_of(request)) as session:
+        try:
+            runs, next_cursor = repo.list_runs(session, cursor=cursor, limit=limit, status=status, search=q)
+        except ValueError as exc:
+            raise ApiProblem(422, "Invalid cursor", f"cursor: {exc}", field="cursor") from exc
+        return {"items": [document_of(r, brief=True) for r in runs], "next": next_cursor}
+
+
+def _load(sessions: Sessions, run_id: str) -> Any:
+    with read_session(sessions) as session:
+        run = repo.get_run(session, run_id)
+    if run is None:
+        raise ApiProblem(404, "Not found", f"no run {run_id!r}", field="id")
+    return run
+
+
+@router.get("/runs/{run_id}", response_model=RunDocument, summary="One run with its best answer")
+def get_run(run_id: str, request: Request) -> dict[str, Any]:
+    return document_of(_load(sessions_of(request), run_id))
+
+
+@router.get("/runs/{run_id}/candidates", response_model=CandidatePage, summary="Every candidate of a run")
+def list_candidates(run_id: str, request: Request, cursor: str | None = None, limit: Limit = 100) -> dict[str, Any]:
+    sessions = sessions_of(request)
+    _load(sessions, run_id)
+    with read_session(sessions) as session:
+        try:
+            items, next_cursor = repo.list_candidates(session, run_id, cursor=cursor, limit=limit)
+        except ValueError as exc:
+            raise ApiProblem(422, "Invalid cursor", f"cursor: {exc}", field="cursor") from exc
+        return {"items": [candidate_item(c) for c in items], "next": next_cursor}
+
+
+@router.delete("/runs/{run_id}", response_model=RunDocument, summary="Stop a run, keeping its best so far")
+def cancel_run(run_id: str, request: Request) -> dict[str, Any]:
+    sessions = sessions_of(request)
+    _load(sessions, run_id)
+    with write_session(sessions) as session:
+        repo.request_cancel(session, run_id)
+    return document_of(_load(sessions, run_id))
+
+
+@router.get("/runs/{run_id}/events", summary="Server-sent events: progress, candidate, best, status, done")
+async def run_events(
+    run_id: str,
+    request: Request,
+    last_event_id: Annotated[str | None, Header()] = None,
+    after: int | None = Query(default=None, ge=-1, description="resume after this sequence id"),
+) -> StreamingResponse:
+    sessions = sessions_of(request)
+    await run_in_threadpool(_load, sessions, run_id)
+    start = after if after is not None else _parse_last_id(last_event_id)
+    return StreamingResponse(
+        _event_stream(request, sessions, run_id, start),
+        media_type="text/event-stream",
+        headers={"Cache-Control": "no-store", "X-Accel-Buffering": "no"},
+    )
+
+
+def _parse_last_id(value: str | None) -> int:
+    try:
+        return int(value) if value is not None else -1
+    except ValueError:
+        return -1
+
+
+def _events_after(sessions: Sessions, run_id: str, seq: int) -> tuple[list[Any], str]:
+    with read_session(sessions) as session:
+        events = repo.events_after(session, run_id, seq, 500)
+        run = repo.get_run(session, run_id)
+        return events, run.status if run is not None else "failed"
+
+
+async def _event_stream(request: Request, sessions: Sessions, run_id: str, seq: int) -> AsyncIterator[str]:
+    """Replay stored events after `seq`, then follow new ones until the run ends."""
+    yield "retry: 1000\n\n"
+    idle_since = time.monotonic()
+    while not await request.is_disconnected():
+        events, status = await run_in_threadpool(_events_after, sessions, run_id, seq)
+        for event in events:
+            seq = event.seq
+            yield f"id: {event.seq}\nevent: {event.type}\ndata: {json.dumps(event.data)}\n\n"
+            if event.type == "done":
+                return
+        if events:
+            idle_since = time.monotonic()
+        elif status in TERMINAL and time.monotonic() - idle_since > 2.0:
+            yield f"event: done\ndata: {json.dumps({'status': status})}\n\n"
+            return
+        elif time.monotonic() - idle_since > 15.0:
+            yield ": keep-alive\n\n"
+            idle_since = time.monotonic()
+        await asyncio.sleep(0.25)
+
+
+@router.post("/solve", response_model=RunDocument, summary="Queue a run and wait for its answer")
+async def solve_now(body: RunRequest, request: Request) -> JSONResponse:
+    """For services that want one call: waits up to the time limit (plus a grace period) for the worker."""
+    sessions = sessions_of(request)
+    document = await run_in_threadpool(create_run_record, sessions, body)
+    deadline = time.monotonic() + body.options.time_limit_s + 30.0
+    while time.monotonic() < deadline:
+        document = document_of(await run_in_threadpool(_load, sessions, document["id"]))
+        if document["status"] in TERMINAL:
+            return JSONResponse(document, status_code=200)
+        await asyncio.sleep(0.1)
+    return JSONResponse(document, status_code=202, headers={"Location": f"/api/v1/runs/{document['id']}"})

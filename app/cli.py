@@ -1,0 +1,132 @@
+"""`python -m app ...`: serve, worker, migrate, solve, eval and bench."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+log = logging.getLogger("app")
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m app", description="Routewright: routes from plain language.")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    serve = sub.add_parser("serve", help="migrate, then serve the API and pages with in-process workers")
+    serve.add_argument("--host", default="127.0.0.1")
+    serve.add_argument("--port", type=int, default=8000)
+    serve.add_argument("--workers", type=int, default=1, help="in-process workers (0 = the API alone)")
+
+    sub.add_parser("worker", help="run one worker process (the database must be migrated)")
+    sub.add_parser("migrate", help="apply pending database migrations")
+
+    solve = sub.add_parser("solve", help="solve an instance file in-process and print the result as JSON")
+    solve.add_argument("file", type=Path)
+    solve.add_argument("--format", choices=["tsplib", "vrplib", "solomon"], default=None)
+    solve.add_argument("--time-limit", type=float, default=10.0)
+    solve.add_argument("--json", action="store_true", help="print the result document (the default)")
+
+    evaluate = sub.add_parser("eval", help="answer natural-language cases from a JSONL file")
+    evaluate.add_argument("rest", nargs=argparse.REMAINDER)
+
+    bench = sub.add_parser("bench", help="benchmarks against the peers")
+    bench.add_argument("rest", nargs=argparse.REMAINDER)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+    args = _parser().parse_args(argv)
+    handler = {
+        "serve": _serve,
+        "worker": _worker,
+        "migrate": _migrate,
+        "solve": _solve,
+        "eval": _eval,
+        "bench": _bench,
+    }[args.command]
+    return handler(args)
+
+
+def _migrate(args: argparse.Namespace) -> int:
+    from app.config import get_settings
+    from app.store.db import migrate
+
+    url = get_settings().database_url
+    migrate(url)
+    log.info("database at %s is migrated", _redacted(url))
+    return 0
+
+
+def _serve(args: argparse.Namespace) -> int:
+    import uvicorn
+
+    from app.main import create_app
+
+    _migrate(args)
+    uvicorn.run(create_app(workers=args.workers), host=args.host, port=args.port, log_level="info")
+    return 0
+
+
+def _worker(args: argparse.Namespace) -> int:
+    from app.config import get_settings
+    from app.worker import run_worker_process
+
+    run_worker_process(get_settings())
+    return 0
+
+
+def _solve(args: argparse.Namespace) -> int:
+    from app.documents import run_document
+    from app.pipeline import solve_problem
+    from app.problem.instances import InstanceError, parse_instance_file
+
+    try:
+        problem = parse_instance_file(args.file, args.format)
+    except (InstanceError, OSError) as exc:
+        print(f"error: {args.file}: {exc}", file=sys.stderr)
+        return 2
+    log.info("solving %s (%d locations) for up to %.1f s", args.file, len(problem.locations), args.time_limit)
+    outcome = solve_problem(problem, args.time_limit)
+    best = outcome.best or {}
+    document = run_document(
+        id=None,
+        status=outcome.status,
+        problem=problem.model_dump(mode="json"),
+        best=outcome.best,
+        best_cost=best.get("total_cost"),
+        candidates=outcome.candidates,
+        elapsed_s=outcome.elapsed_s,
+        time_limit_s=args.time_limit,
+        cost_history=outcome.cost_history,
+        error=outcome.error,
+    )
+    json.dump(document, sys.stdout)
+    sys.stdout.write("\n")
+    return 0
+
+
+def _eval(args: argparse.Namespace) -> int:
+    from app.eval.harness import main as eval_main
+
+    return eval_main(list(args.rest))
+
+
+def _bench(args: argparse.Namespace) -> int:
+    from app.bench.cli import main as bench_main
+
+    return bench_main(list(args.rest))
+
+
+def _redacted(url: str) -> str:
+    """A database URL without its password, for logs."""
+    if "@" in url and "://" in url:
+        scheme, rest = url.split("://", 1)
+        credentials, host = rest.rsplit("@", 1)
+        user = credentials.split(":", 1)[0]
+        return f"{scheme}://{user}@{host}"
+    return url

@@ -1,0 +1,51 @@
+"""The FastAPI app factory: JSON API, pages, error handlers and in-process workers."""
+
+from __future__ import annotations
+
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+from typing import Any
+
+from fastapi import FastAPI
+
+from app.api import meta, runs
+from app.api.errors import install_error_handlers
+from app.config import Settings, get_settings
+from app.store.db import make_engine, session_factory
+
+DESCRIPTION = """Routewright plans verified routes. POST a ProblemSpec, a TSPLIB/VRPLIB/Solomon file's text
+or a plain-language message to `/api/v1/runs`; a worker solves it, and `/api/v1/runs/{id}` shows progress
+and the verified best answer. Errors are RFC 9457 problem+json naming the field or line at fault."""
+
+
+def create_app(settings: Settings | None = None, workers: int = 0) -> FastAPI:
+    """Build the app; `workers` in-process workers start with it and stop with it."""
+    settings = settings or get_settings()
+    engine = make_engine(settings.database_url)
+    sessions = session_factory(engine)
+    handle: dict[str, Any] = {"workers": None}
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        if workers > 0:
+            from app.worker import start_in_process_workers
+
+            handle["workers"] = start_in_process_workers(workers, sessions, settings)
+        try:
+            yield
+        finally:
+            if handle["workers"] is not None:
+                handle["workers"].stop()
+            engine.dispose()
+
+    app = FastAPI(title="Routewright", version="0.1.0", description=DESCRIPTION, lifespan=lifespan)
+    app.state.settings = settings
+    app.state.sessions = sessions
+    app.state.worker_status = lambda: {
+        "in_process": workers,
+        "alive": handle["workers"].alive() if handle["workers"] is not None else 0,
+    }
+    install_error_handlers(app)
+    app.include_router(meta.router)
+    app.include_router(runs.router)
+    return app
