@@ -58,7 +58,10 @@ def test_invalid_bodies_name_the_field(client: TestClient, body: dict, mentions:
 
 
 def test_unreadable_instance_names_the_line(client: TestClient) -> None:
-    text = "NAME : bad\nTYPE : TSP\nDIMENSION : 3\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 abc 1\n3 4 4\nEOF\n"
+    text = (
+        "NAME : bad\nTYPE : TSP\nDIMENSION : 3\nEDGE_WEIGHT_TYPE : EUC_2D\n"
+        "NODE_COORD_SECTION\n1 0 0\n2 abc 1\n3 4 4\nEOF\n"
+    )
     body = _assert_problem(
         client.post("/api/v1/runs", json={"instance": {"format": "tsplib", "text": text}}), 422, "line 7"
     )

@@ -1,0 +1,39 @@
+"""Settings from the environment (prefix ROUTEWRIGHT_), read once per process.
+
+Everything tunable lives here so the API, the worker and the CLI agree on one set of values; tests build a
+`Settings(...)` directly instead of patching the environment.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+from pydantic import Field
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+
+class Settings(BaseSettings):
+    """Every setting, with the default that suits a laptop; override with ROUTEWRIGHT_<NAME>."""
+
+    model_config = SettingsConfigDict(env_prefix="ROUTEWRIGHT_", extra="ignore")
+
+    database_url: str = Field(
+        default="sqlite:///./data/routewright.db",
+        description="SQLAlchemy URL; plain postgresql:// means psycopg 3. A SQLite file's folder is created.",
+    )
+    lease_s: float = Field(default=30.0, gt=0, description="how long a claimed run stays ours without a heartbeat")
+    heartbeat_s: float = Field(default=5.0, gt=0, description="how often a worker extends its lease")
+    sweep_interval_s: float = Field(default=10.0, gt=0, description="how often a worker requeues expired leases")
+    max_attempts: int = Field(default=3, ge=1, description="claims per run before an abandoned run fails")
+    default_time_limit_s: float = Field(default=10.0, gt=0)
+    api_key: str | None = Field(default=None, repr=False, description="when set, the API requires it")
+    llm_base_url: str | None = None
+    llm_model: str | None = None
+    llm_api_key: str | None = Field(default=None, repr=False)
+    llm_budget_s: float = Field(default=20.0, gt=0)
+
+
+@lru_cache(maxsize=1)
+def get_settings() -> Settings:
+    """The process's settings, parsed once (call `get_settings.cache_clear()` after changing the env)."""
+    return Settings()

@@ -1,0 +1,429 @@
+"""The worker: claims queued runs, runs the pipeline and stores what its callbacks report.
+
+A claimed run is leased. While the pipeline runs, a tender thread flushes buffered candidates (with progress
+and events) every `flush_every_s`, extends the lease every `heartbeat_s` and checks for a cancel request; if
+the lease is lost (another worker now owns the run) or a cancel is requested, `should_stop` turns True and
+the pipeline winds down. Every write is fenced by the lease token, so a worker that lost its lease can never
+overwrite the new owner's result. On shutdown (SIGTERM, or the API server stopping) a run cut short is handed
+back to the queue; nothing is left `running`. Runs whose worker died are requeued by the sweeper every worker
+loop runs.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import signal
+import socket
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from types import FrameType
+from typing import Any
+
+from app.config import Settings, get_settings
+from app.solve.types import Candidate, SolveCallbacks
+from app.store import repository as repo
+from app.store.db import SessionFactory, make_engine, session_factory
+from app.store.repository import Claim, NewCandidate, NewEvent, Progress
+
+log = logging.getLogger("app.worker")  # also when run as python -m app.worker
+
+Execute = Callable[[Any, Any, SolveCallbacks, Callable[[], bool]], Any]
+TERMINAL = ("succeeded", "failed", "needs_input", "cancelled")
+MAX_ERROR_CHARS = 500
+
+
+def _pipeline_execute(run_input: Any, problem: Any, callbacks: SolveCallbacks, should_stop: Callable[[], bool]) -> Any:
+    """app.pipeline.execute, imported when first used so the store and its tests do not need the solvers."""
+    from app.pipeline import execute
+
+    return execute(run_input, problem, callbacks, should_stop)
+
+
+def _parse(claim: Claim) -> tuple[Any, Any]:
+    """The stored input as a RunInput and the stored problem as a ProblemSpec (None for a message run)."""
+    from app.pipeline import RunInput
+    from app.problem.spec import ProblemSpec
+
+    problem = ProblemSpec.model_validate(claim.problem) if claim.problem is not None else None
+    return RunInput.model_validate(claim.input), problem
+
+
+def _short_error(exc: BaseException) -> str:
+    text = f"{type(exc).__name__}: {exc}".strip().rstrip(":")
+    return text if len(text) <= MAX_ERROR_CHARS else text[: MAX_ERROR_CHARS - 1] + "…"
+
+
+def _new_candidate(seq: int, candidate: Candidate) -> NewCandidate:
+    verdict = candidate.verdict
+    return NewCandidate(
+        seq=seq,
+        routes=[list(route) for route in candidate.routes],
+        cost=verdict.cost,
+        feasible=verdict.feasible,
+        violations=[v.as_dict() for v in verdict.violations],
+        generator=candidate.generator,
+        iteration=candidate.iteration,
+        elapsed_s=candidate.elapsed_s,
+    )
+
+
+def _best_event(candidate: Candidate) -> NewEvent:
+    data = {
+        "cost": candidate.verdict.cost,
+        "feasible": candidate.verdict.feasible,
+        "generator": candidate.generator,
+        "iteration": candidate.iteration,
+        "elapsed_s": candidate.elapsed_s,
+        "routes": candidate.routes,
+    }
+    return NewEvent("best", data)
+
+
+def _candidate_event(batch: list[NewCandidate]) -> NewEvent:
+    """One event per flushed batch (not per candidate, which could be thousands a second), without routes."""
+    items = [
+        {"seq": c.seq, "cost": c.cost, "feasible": c.feasible, "generator": c.generator, "elapsed_s": c.elapsed_s}
+        for c in batch
+    ]
+    return NewEvent("candidate", {"count": len(batch), "items": items})
+
+
+@dataclass
+class _RunState:
+    """One claimed run in progress: the candidate buffer, progress so far and why it should stop.
+
+    The pipeline thread calls the callbacks; the tender thread flushes and heartbeats. A lock keeps seqs in
+    order and a batch from being written twice at once."""
+
+    factory: SessionFactory
+    claim: Claim
+    settings: Settings
+    stopping: threading.Event
+    flush_max: int
+    lock: threading.Lock = field(default_factory=threading.Lock)
+    buffer: list[NewCandidate] = field(default_factory=list)
+    events: list[NewEvent] = field(default_factory=list)
+    best_cost: float | None = None
+    elapsed_s: float = 0.0
+    started: float = field(default_factory=time.monotonic)
+    last_beat: float = field(default_factory=time.monotonic)
+    lost: threading.Event = field(default_factory=threading.Event)
+    cancelled: threading.Event = field(default_factory=threading.Event)
+    interrupted: bool = False
+    next_seq: int = 0  # the seq the next candidate gets
+    stored: int = 0  # candidates known stored (this attempt's flushed ones and earlier attempts')
+
+    def __post_init__(self) -> None:
+        self.next_seq = self.stored = self.claim.next_seq
+
+    # --- callbacks (pipeline thread) ---
+
+    def callbacks(self) -> SolveCallbacks:
+        return SolveCallbacks(on_candidate=self.on_candidate, on_best=self.on_best, on_progress=self.on_progress)
+
+    def on_candidate(self, candidate: Candidate) -> None:
+        with self.lock:
+            self.buffer.append(_new_candidate(self.next_seq, candidate))
+            self.next_seq += 1
+            self.elapsed_s = max(self.elapsed_s, candidate.elapsed_s)
+            if len(self.buffer) >= self.flush_max:
+                self._flush_locked()
+
+    def on_best(self, candidate: Candidate) -> None:
+        with self.lock:
+            if candidate.verdict.feasible:
+                self.best_cost = candidate.verdict.cost
+            self.events.append(_best_event(candidate))
+
+    def on_progress(self, count: int, best: float | None, elapsed: float) -> None:
+        with self.lock:
+            self.elapsed_s = max(self.elapsed_s, elapsed)
+            if best is not None:
+                self.best_cost = best
+
+    def should_stop(self) -> bool:
+        if self.stopping.is_set():
+            self.interrupted = True  # the result is cut short: hand the run back rather than finish it
+            return True
+        return self.lost.is_set() or self.cancelled.is_set()
+
+    # --- storing (both threads) ---
+
+    def progress(self, candidates: int | None = None) -> Progress:
+        elapsed = max(self.elapsed_s, time.monotonic() - self.started)
+        count = self.stored if candidates is None else candidates
+        return Progress(candidates=count, best_cost=self.best_cost, elapsed_s=elapsed)
+
+    def flush(self) -> None:
+        with self.lock:
+            self._flush_locked()
+
+    def _flush_locked(self) -> None:
+        """Write the buffer, progress and events in one fenced transaction. On a database error keep them for
+        the next try: seqs make a retried batch harmless."""
+        if self.lost.is_set() or not (self.buffer or self.events):
+            return
+        progress = self.progress(candidates=self.next_seq)
+        events = [*self.events, _candidate_event(self.buffer)] if self.buffer else list(self.events)
+        events.append(NewEvent("progress", vars(progress)))
+        try:
+            ok = repo.add_candidates(
+                self.factory, self.claim.run_id, self.claim.lease_token, self.buffer, progress, events
+            )
+        except Exception:  # noqa: BLE001 - the database may be briefly away; the tender retries
+            log.warning("run %s: storing %d candidates failed; will retry", self.claim.run_id, len(self.buffer))
+            return
+        self.buffer, self.events = [], []
+        self.stored = progress.candidates
+        if not ok:
+            self._lose("candidates were refused")
+
+    def beat(self) -> None:
+        """Extend the lease; losing it (or the database for longer than the lease) stops the run."""
+        try:
+            ok = repo.heartbeat(
+                self.factory, self.claim.run_id, self.claim.lease_token, self.settings.lease_s, self.progress()
+            )
+        except Exception:  # noqa: BLE001 - retried on the next beat until the lease would have expired
+            log.warning("run %s: heartbeat failed", self.claim.run_id, exc_info=True)
+            if time.monotonic() - self.last_beat > self.settings.lease_s:
+                self._lose("no heartbeat within the lease")
+            return
+        self.last_beat = time.monotonic()
+        if not ok:
+            self._lose("the heartbeat was refused")
+
+    def check_cancel(self) -> None:
+        try:
+            if repo.cancel_requested(self.factory, self.claim.run_id):
+                self.cancelled.set()
+        except Exception:  # noqa: BLE001 - checked again on the next tick
+            log.debug("run %s: cancel check failed", self.claim.run_id, exc_info=True)
+
+    def _lose(self, why: str) -> None:
+        if not self.lost.is_set():
+            log.warning("run %s: lease lost (%s); stopping without writing more", self.claim.run_id, why)
+        self.lost.set()
+
+
+class Worker:
+    """Claims runs one at a time and processes them; `run_forever` also sweeps expired leases."""
+
+    def __init__(
+        self,
+        session_factory: SessionFactory,
+        settings: Settings,
+        worker_id: str | None = None,
+        *,
+        execute: Execute | None = None,
+        flush_every_s: float = 0.5,
+        flush_max: int = 200,
+        idle_s: float = 0.5,
+    ) -> None:
+        self.factory = session_factory
+        self.settings = settings
+        self.worker_id = worker_id or f"{socket.gethostname()}:{os.getpid()}:{threading.get_ident()}"
+        self.execute = execute or _pipeline_execute
+        self.flush_every_s = flush_every_s
+        self.flush_max = flush_max
+        self.idle_s = idle_s
+        self.stopping = threading.Event()
+        self.current: _RunState | None = None
+
+    def run_once(self) -> bool:
+        """Claim one queued run and see it to the end; False when the queue was empty."""
+        claim = repo.claim_next_run(self.factory, self.worker_id, self.settings.lease_s)
+        if claim is None:
+            return False
+        log.info("run %s: claimed by %s (attempt %d)", claim.run_id, self.worker_id, claim.attempts)
+        self._process(claim)
+        return True
+
+    def sweep(self) -> dict[str, str]:
+        """Requeue (or fail, after max_attempts) runs whose worker stopped heartbeating."""
+        changed = repo.requeue_expired(self.factory, max_attempts=self.settings.max_attempts)
+        for run_id, status in changed.items():
+            log.warning("run %s: lease expired; now %s", run_id, status)
+        return changed
+
+    def hand_back(self) -> None:
+        """Give the run in hand back to the queue now (a pipeline that ignored should_stop at shutdown);
+        the thread still running it can write nothing more."""
+        state = self.current
+        if state is None or state.lost.is_set():
+            return
+        state.lost.set()
+        if _retry(lambda: repo.release_run(self.factory, state.claim.run_id, state.claim.lease_token)):
+            log.warning("run %s: handed back while its pipeline was still running", state.claim.run_id)
+
+    def run_forever(self, stop: threading.Event) -> None:
+        """Sweep and claim until `stop` is set; a run in hand when it is set is handed back or finished."""
+        self.stopping = stop
+        next_sweep = 0.0
+        while not stop.is_set():
+            worked = False
+            try:
+                if time.monotonic() >= next_sweep:
+                    self.sweep()
+                    next_sweep = time.monotonic() + self.settings.sweep_interval_s
+                worked = self.run_once()
+            except Exception:  # noqa: BLE001 - a worker outlives database hiccups
+                log.exception("worker %s: loop error", self.worker_id)
+            if not worked:
+                stop.wait(self.idle_s)
+
+    # --- one run ---
+
+    def _process(self, claim: Claim) -> None:
+        state = _RunState(self.factory, claim, self.settings, self.stopping, self.flush_max)
+        self.current = state
+        try:
+            outcome, error = self._run_pipeline(claim, state)
+            state.flush()
+            self._conclude(state, outcome, error)
+        finally:
+            self.current = None
+
+    def _run_pipeline(self, claim: Claim, state: _RunState) -> tuple[Any, str | None]:
+        """The pipeline's outcome, or None and a short error; the tender runs alongside it."""
+        done = threading.Event()
+        tender = threading.Thread(target=self._tend, args=(state, done), name=f"tend-{claim.run_id[:8]}", daemon=True)
+        tender.start()
+        try:
+            return self._execute(claim, state), None
+        except Exception as exc:  # noqa: BLE001 - any pipeline failure fails the run, never loses it
+            log.exception("run %s: the pipeline raised", claim.run_id)
+            return None, _short_error(exc)
+        finally:
+            done.set()
+            tender.join()
+
+    def _execute(self, claim: Claim, state: _RunState) -> Any:
+        run_input, problem = _parse(claim)
+        return self.execute(run_input, problem, state.callbacks(), state.should_stop)
+
+    def _tend(self, state: _RunState, done: threading.Event) -> None:
+        tick = min(self.flush_every_s, self.settings.heartbeat_s)
+        while not done.wait(tick) and not state.lost.is_set():
+            state.flush()
+            if time.monotonic() - state.last_beat >= self.settings.heartbeat_s:
+                state.beat()
+            state.check_cancel()
+
+    def _conclude(self, state: _RunState, outcome: Any, error: str | None) -> None:
+        """Finish the run with its outcome, or hand it back if shutdown cut it short."""
+        run_id, token = state.claim.run_id, state.claim.lease_token
+        if state.lost.is_set():
+            return
+        if state.interrupted and not state.cancelled.is_set():
+            if _retry(lambda: repo.release_run(self.factory, run_id, token)):
+                log.info("run %s: handed back to the queue (worker stopping)", run_id)
+            return
+        fields = _finish_fields(outcome, error, state.progress().elapsed_s)
+        if not _retry(lambda: repo.finish_run(self.factory, run_id, token, **fields)):
+            log.warning("run %s: finished, but the lease was no longer ours; result discarded", run_id)
+            return
+        log.info("run %s: %s", run_id, fields["status"])
+
+
+def _finish_fields(outcome: Any, error: str | None, elapsed_s: float) -> dict[str, Any]:
+    """finish_run's arguments from a RunOutcome (or from the error that stopped the pipeline)."""
+    if outcome is None or getattr(outcome, "status", None) not in TERMINAL:
+        reason = error or f"The pipeline returned no valid outcome ({type(outcome).__name__})."
+        return {"status": "failed", "error": reason, "reply": reason, "elapsed_s": elapsed_s}
+    problem = outcome.problem
+    if hasattr(problem, "model_dump"):
+        problem = problem.model_dump(mode="json")
+    return {
+        "status": outcome.status,
+        "problem": problem,
+        "template": outcome.template,
+        "pathway": outcome.pathway,
+        "interpreter": getattr(outcome, "interpreter", None),
+        "best": outcome.best,
+        "cost_history": outcome.cost_history,
+        "question": outcome.question,
+        "error": outcome.error,
+        "reply": getattr(outcome, "reply", None),
+        "elapsed_s": getattr(outcome, "elapsed_s", 0.0) or elapsed_s,
+    }
+
+
+def _retry(write: Callable[[], bool], attempts: int = 3, delay_s: float = 0.5) -> bool:
+    """A final write, retried through brief database errors; if all fail the lease expires and the sweeper
+    requeues the run, so it is never lost."""
+    for attempt in range(1, attempts + 1):
+        try:
+            return write()
+        except Exception:  # noqa: BLE001 - logged; the last failure leaves recovery to the sweeper
+            log.warning("final write failed (attempt %d of %d)", attempt, attempts, exc_info=True)
+            time.sleep(delay_s * attempt)
+    return False
+
+
+# --- running workers ----------------------------------------------------------------------------------------
+
+
+class WorkerPool:
+    """In-process worker threads (the API server's); `stop()` hands back or finishes what they hold."""
+
+    def __init__(self, workers: list[Worker]) -> None:
+        self.workers = workers
+        self.stop_event = threading.Event()
+        self.threads = [
+            threading.Thread(target=w.run_forever, args=(self.stop_event,), name=f"worker-{i}", daemon=True)
+            for i, w in enumerate(workers)
+        ]
+        for thread in self.threads:
+            thread.start()
+
+    def alive(self) -> int:
+        return sum(thread.is_alive() for thread in self.threads)
+
+    def stop(self, timeout_s: float = 30.0) -> None:
+        """Ask every worker to stop, wait up to `timeout_s`, then hand back any run still in hand."""
+        self.stop_event.set()
+        deadline = time.monotonic() + timeout_s
+        for thread in self.threads:
+            thread.join(max(0.0, deadline - time.monotonic()))
+        for worker, thread in zip(self.workers, self.threads, strict=True):
+            if thread.is_alive():
+                worker.hand_back()
+
+
+def start_in_process_workers(
+    n: int, session_factory: SessionFactory, settings: Settings, *, execute: Execute | None = None
+) -> WorkerPool:
+    """Start `n` worker threads sharing the app's session factory (`execute` defaults to the pipeline's)."""
+    base = f"{socket.gethostname()}:{os.getpid()}"
+    return WorkerPool([Worker(session_factory, settings, f"{base}:t{i}", execute=execute) for i in range(n)])
+
+
+def run_worker_process(settings: Settings) -> None:
+    """One worker in this process until SIGTERM or SIGINT; the database must already be migrated."""
+    engine = make_engine(settings.database_url)
+    stop = threading.Event()
+
+    def _on_signal(signum: int, _frame: FrameType | None) -> None:
+        log.info("signal %d: stopping after the run in hand", signum)
+        stop.set()
+
+    previous = {sig: signal.signal(sig, _on_signal) for sig in (signal.SIGTERM, signal.SIGINT)}
+    try:
+        Worker(session_factory(engine), settings).run_forever(stop)
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+        engine.dispose()
+
+
+def main() -> None:
+    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+    run_worker_process(get_settings())
+
+
+if __name__ == "__main__":
+    main()
