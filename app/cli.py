@@ -11,6 +11,8 @@ from pathlib import Path
 
 log = logging.getLogger("app")
 
+LOOPBACK_HOSTS = {"127.0.0.1", "localhost", "::1"}
+
 
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="python -m app", description="Routewright: routes from plain language.")
@@ -65,8 +67,12 @@ def _migrate(args: argparse.Namespace) -> int:
 def _serve(args: argparse.Namespace) -> int:
     import uvicorn
 
+    from app.config import get_settings
     from app.main import create_app
 
+    if args.host not in LOOPBACK_HOSTS and not get_settings().api_key:
+        log.error("serving on %s exposes the API beyond this machine: set ROUTEWRIGHT_API_KEY first", args.host)
+        return 2
     _migrate(args)
     uvicorn.run(create_app(workers=args.workers), host=args.host, port=args.port, log_level="info")
     return 0
@@ -76,8 +82,30 @@ def _worker(args: argparse.Namespace) -> int:
     from app.config import get_settings
     from app.worker import run_worker_process
 
-    run_worker_process(get_settings())
+    settings = get_settings()
+    if not _wait_for_migrations(settings.database_url, timeout_s=120.0):
+        log.error("the database is not migrated; run `python -m app migrate` (or start the API) first")
+        return 1
+    run_worker_process(settings)
     return 0
+
+
+def _wait_for_migrations(url: str, timeout_s: float) -> bool:
+    """A worker started beside the API waits for the API's migration instead of racing it."""
+    import time
+
+    from app.store.db import make_engine, migrations_current
+
+    engine = make_engine(url)
+    try:
+        deadline = time.monotonic() + timeout_s
+        while not migrations_current(engine):
+            if time.monotonic() > deadline:
+                return False
+            time.sleep(1.0)
+        return True
+    finally:
+        engine.dispose()
 
 
 def _solve(args: argparse.Namespace) -> int:

@@ -10,8 +10,10 @@ from fastapi import FastAPI
 
 from app.api import meta, runs
 from app.api.errors import install_error_handlers
+from app.api.guards import ApiKey, BodyLimit, RateLimit
 from app.config import Settings, get_settings
 from app.store.db import make_engine, session_factory
+from app.web import install_web
 
 DESCRIPTION = """Routewright plans verified routes. POST a ProblemSpec, a TSPLIB/VRPLIB/Solomon file's text
 or a plain-language message to `/api/v1/runs`; a worker solves it, and `/api/v1/runs/{id}` shows progress
@@ -48,4 +50,14 @@ def create_app(settings: Settings | None = None, workers: int = 0) -> FastAPI:
     install_error_handlers(app)
     app.include_router(meta.router)
     app.include_router(runs.router)
+    install_web(app)
+    install_guards(app, settings)
     return app
+
+
+def install_guards(app: FastAPI, settings: Settings) -> None:
+    """Outermost first: the body cap, then the rate limit, then the API key."""
+    if settings.api_key:
+        app.add_middleware(ApiKey, key=settings.api_key)
+    app.add_middleware(RateLimit, burst=settings.rate_burst, rate=settings.rate_per_s)
+    app.add_middleware(BodyLimit, max_bytes=settings.max_body_bytes)

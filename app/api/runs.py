@@ -76,8 +76,35 @@ def _check_message(body: RunRequest) -> None:
         ) from exc
 
 
-def create_run_record(sessions: Sessions, body: RunRequest) -> dict[str, Any]:
+def _fingerprint(request: dict[str, Any]) -> str:
+    """What makes two POSTs the same request, from a request body or a stored run input."""
+    keys = ("problem", "instance", "message", "options", "conversation_id")
+    return json.dumps({k: request.get(k) for k in keys}, sort_keys=True, default=str)
+
+
+def _replay(sessions: Sessions, body: RunRequest, key: str) -> dict[str, Any] | None:
+    """The run an earlier POST with this Idempotency-Key created, if the body is the same; 422 if not."""
+    with read_session(sessions) as session:
+        earlier = repo.run_by_idempotency_key(session, key)
+    if earlier is None:
+        return None
+    stored = dict(earlier.input)
+    if body.conversation_id is None:
+        stored.pop("conversation_id", None)
+    if _fingerprint(stored) != _fingerprint(body.model_dump(mode="json", exclude_none=True)):
+        raise ApiProblem(
+            422,
+            "Idempotency key reused",
+            "Idempotency-Key: this key was used for a different request body",
+            field="Idempotency-Key",
+        )
+    return document_of(earlier)
+
+
+def create_run_record(sessions: Sessions, body: RunRequest, idempotency_key: str | None = None) -> dict[str, Any]:
     """Validate, snapshot the conversation, store the run queued; the worker does the rest."""
+    if idempotency_key is not None and (replayed := _replay(sessions, body, idempotency_key)) is not None:
+        return replayed
     _check_message(body)
     problem = _prepare(body)
     with write_session(sessions) as session:
@@ -94,6 +121,7 @@ def create_run_record(sessions: Sessions, body: RunRequest) -> dict[str, Any]:
             problem=problem,
             conversation_id=conversation_id,
             request_text=_request_text(body),
+            idempotency_key=idempotency_key,
         )
         if conversation_id is not None and body.message is not None:
             repo.add_message(session, conversation_id, "user", body.message, run.id)
@@ -110,9 +138,14 @@ def _request_text(body: RunRequest) -> str:
 
 
 @router.post("/runs", status_code=202, response_model=RunDocument, summary="Queue a run")
-def create_run(body: RunRequest, request: Request) -> JSONResponse:
-    """Queue a ProblemSpec, an instance file or a message; answers at once with the queued run."""
-    document = create_run_record(sessions_of(request), body)
+def create_run(
+    body: RunRequest,
+    request: Request,
+    idempotency_key: Annotated[str | None, Header(max_length=200)] = None,
+) -> JSONResponse:
+    """Queue a ProblemSpec, an instance file or a message; answers at once with the queued run.
+    The same Idempotency-Key with the same body returns the same run."""
+    document = create_run_record(sessions_of(request), body, idempotency_key)
     return JSONResponse(document, status_code=202, headers={"Location": f"/api/v1/runs/{document['id']}"})
 
 

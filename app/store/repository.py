@@ -367,6 +367,13 @@ def _insert_once(session: Session, row: RunRow, key: str) -> RunRow | None:
     return None
 
 
+def run_by_idempotency_key(db: Db, key: str) -> RunRecord | None:
+    """The run created earlier with this Idempotency-Key, if any."""
+    with _reading(db) as session:
+        row = session.scalars(select(RunRow).where(RunRow.idempotency_key == key)).first()
+        return _run_record(row) if row is not None else None
+
+
 def get_run(db: Db, run_id: str) -> RunRecord | None:
     with _reading(db) as session:
         row = session.get(RunRow, run_id)
