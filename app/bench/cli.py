@@ -1,0 +1,187 @@
+"""`python -m app bench solvers ...`: Routewright and the peers side by side, written to docs/benchmarks.md.
+
+Runs go instance by instance, and within an instance limit by limit, seed by seed, system by system,
+so a change in the machine's load hits every system alike. The report is rewritten after each instance,
+so a stopped run still leaves its numbers (marked partial).
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+import tempfile
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from app.bench.catalog import NAMED_SETS, CatalogError, Instance, default_data_dir, discover, select
+from app.bench.convention import Prepared, prepare
+from app.bench.environment import capture
+from app.bench.harness import REPO_ROOT, RunRecord, run_system
+from app.bench.peers.base import SYSTEMS
+from app.bench.report import render
+from app.problem.spec import ProblemSpec
+
+log = logging.getLogger("app.bench")
+
+Loader = Callable[[Instance], ProblemSpec]
+
+
+@dataclass(frozen=True)
+class Options:
+    limits: list[float]
+    instances: str
+    seeds: list[int]
+    out: Path
+    systems: list[str]
+    data: Path
+    slack: float
+    plan: bool
+
+
+def load_spec(instance: Instance) -> ProblemSpec:
+    """The app's own reader, so Routewright and the peers read the file exactly as users' uploads are read."""
+    from app.problem.instances import parse_instance_file
+
+    return parse_instance_file(instance.path, instance.fmt)
+
+
+def main(argv: list[str], loader: Loader = load_spec) -> int:
+    """Entry point; argv is what follows `python -m app bench`."""
+    if not logging.getLogger().handlers:
+        logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="%(asctime)s %(message)s")
+    try:
+        options = _parse(argv)
+        instances = select(discover(options.data), options.instances)
+    except (CatalogError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    jobs = planned_jobs(instances, options)
+    estimate = estimated_seconds(jobs)
+    log.info("%d instances, %d runs, about %.0f min", len(instances), len(jobs), estimate / 60)
+    if options.plan:
+        for inst, system, limit, seed in jobs:
+            print(f"{inst.name}\t{system}\t{limit:g}\t{seed}")
+        print(f"{len(jobs)} runs, about {estimate / 60:.1f} min", file=sys.stderr)
+        return 0
+    run_benchmark(options, instances, ["bench", *argv], loader)
+    return 0
+
+
+def planned_jobs(instances: Sequence[Instance], options: Options) -> list[tuple[Instance, str, float, int]]:
+    """Every (instance, system, limit, seed) to run: seedless systems only for the first seed, and each
+    system only on the families it solves."""
+    jobs = []
+    for inst in instances:
+        for limit in options.limits:
+            for position, seed in enumerate(options.seeds):
+                for name in options.systems:
+                    system = SYSTEMS[name]
+                    if inst.family in system.families and (system.seeded or position == 0):
+                        jobs.append((inst, name, limit, seed))
+    return jobs
+
+
+def estimated_seconds(jobs: Sequence[tuple[Instance, str, float, int]]) -> float:
+    """The limit plus what a run costs around it on this kind of machine: ~0.8 s to start the process
+    and import, and ~2 s per 1,000 stops of model building (measured on the 2-core machine)."""
+    return sum(limit + 0.8 + 2.0 * inst.size / 1000 for inst, _, limit, _ in jobs)
+
+
+def run_benchmark(options: Options, instances: Sequence[Instance], argv: list[str], loader: Loader) -> list[RunRecord]:
+    """Run everything and write the report; returns the records (the tests read them)."""
+    env = capture(argv[1:] if argv[:1] == ["bench"] else argv, REPO_ROOT)
+    records: list[RunRecord] = []
+    notes: list[str] = []
+    unseeded = [s for s in options.systems if not SYSTEMS[s].seeded and len(options.seeds) > 1]
+    jobs = planned_jobs(instances, options)
+
+    def write(complete: bool) -> None:
+        text = render(
+            env, instances, options.systems, options.limits, options.seeds, records, notes, unseeded, complete
+        )
+        options.out.parent.mkdir(parents=True, exist_ok=True)
+        options.out.write_text(text)
+
+    with tempfile.TemporaryDirectory(prefix="rw-bench-specs-") as tmp:
+        for inst in instances:
+            prepared = _prepare(inst, loader, notes)
+            if prepared is None:
+                continue
+            spec_path = Path(tmp) / f"{inst.name}.json"
+            spec_path.write_text(prepared.spec.model_dump_json())
+            for _, system, limit, seed in (job for job in jobs if job[0] is inst):
+                record = run_system(prepared, spec_path, system, limit, seed, options.slack)
+                records.append(record)
+                _log(record)
+            write(complete=False)
+    write(complete=True)
+    log.info("wrote %s", options.out)
+    return records
+
+
+def _prepare(inst: Instance, loader: Loader, notes: list[str]) -> Prepared | None:
+    """Parse and check one instance; a failure skips it with a note instead of stopping the run."""
+    try:
+        prepared = prepare(inst, loader(inst))
+    except Exception as exc:  # noqa: BLE001 - the parser's or the convention's complaint, reported per instance
+        notes.append(f"{inst.name}: skipped, {type(exc).__name__}: {exc}")
+        log.error("%s skipped: %s", inst.name, exc)
+        return None
+    notes.extend(prepared.notes)
+    return prepared
+
+
+def _log(r: RunRecord) -> None:
+    gap = f"gap {r.gap:.2f}%" if r.gap is not None else r.message[:120]
+    log.info("%s %gs %s seed %d: %s %s (process %.1f s)", r.instance, r.limit, r.system, r.seed, r.status, gap,
+             r.process_s or 0.0)
+
+
+def _parse(argv: Sequence[str]) -> Options:
+    parser = argparse.ArgumentParser(prog="python -m app bench", description="Benchmarks against the peers.")
+    sub = parser.add_subparsers(dest="command", required=True)
+    solvers = sub.add_parser("solvers", help="Routewright, PyVRP, OR-Tools, VROOM and LKH on the shared benchmarks")
+    solvers.add_argument("--limits", default="1,5", help="time limits in seconds, comma-separated (default 1,5)")
+    solvers.add_argument(
+        "--instances",
+        default="all",
+        help=f"'all', a named set ({', '.join(NAMED_SETS)}) or comma-separated names (default: all)",
+    )
+    solvers.add_argument(
+        "--seeds", default="3", help="N for seeds 1..N, or a comma-separated list (default 3: medians of three)"
+    )
+    solvers.add_argument("--out", type=Path, default=REPO_ROOT / "docs" / "benchmarks.md", help="the report")
+    solvers.add_argument("--systems", default=",".join(SYSTEMS), help=f"comma-separated, from {', '.join(SYSTEMS)}")
+    solvers.add_argument("--data", type=Path, default=default_data_dir(), help="the benchmarks directory")
+    solvers.add_argument("--slack", type=float, default=30.0, help="seconds past the limit before a run is killed")
+    solvers.add_argument("--plan", action="store_true", help="list the runs and the estimated time, run nothing")
+    args = parser.parse_args(list(argv))
+    systems = [s.strip() for s in args.systems.split(",") if s.strip()]
+    unknown = [s for s in systems if s not in SYSTEMS]
+    if unknown or not systems:
+        raise ValueError(f"unknown systems: {', '.join(unknown) or '(none given)'} (known: {', '.join(SYSTEMS)})")
+    limits = [float(x) for x in args.limits.split(",") if x.strip()]
+    if not limits or any(x <= 0 for x in limits):
+        raise ValueError("--limits must be positive seconds")
+    return Options(
+        limits=limits,
+        instances=args.instances,
+        seeds=_seeds(args.seeds),
+        out=args.out,
+        systems=systems,
+        data=args.data,
+        slack=args.slack,
+        plan=args.plan,
+    )
+
+
+def _seeds(text: str) -> list[int]:
+    parts = [p.strip() for p in text.split(",") if p.strip()]
+    if len(parts) == 1:
+        count = int(parts[0])
+        if count < 1:
+            raise ValueError("--seeds must be at least 1")
+        return list(range(1, count + 1))
+    return [int(p) for p in parts]

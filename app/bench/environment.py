@@ -1,0 +1,102 @@
+"""Where and with what the numbers were measured: machine, load, versions, licences, the command.
+
+A benchmark table without its machine and versions cannot be compared with anything, so the report
+header is built from here.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import os
+import platform
+import shlex
+import subprocess
+from dataclasses import dataclass
+from importlib import metadata
+from pathlib import Path
+
+PACKAGES = ("routewright", "pyvrp", "ortools", "pyvroom", "elkai", "numpy", "highspy")
+
+
+@dataclass(frozen=True)
+class Environment:
+    date: str
+    nproc: int
+    cpu: str
+    load: str
+    python: str
+    platform: str
+    git: str
+    versions: dict[str, str]
+    licences: dict[str, str]
+    command: str
+
+
+def capture(argv: list[str], repo: Path) -> Environment:
+    """Read the machine and package facts now (load average at the start of the run)."""
+    return Environment(
+        date=dt.datetime.now(dt.UTC).strftime("%Y-%m-%d %H:%M UTC"),
+        nproc=os.cpu_count() or 0,
+        cpu=_cpu_model(),
+        load=" / ".join(f"{v:.2f}" for v in os.getloadavg()),
+        python=platform.python_version(),
+        platform=platform.platform(),
+        git=_git(repo),
+        versions={p: _version(p) for p in PACKAGES},
+        licences={p: licence(p) for p in PACKAGES},
+        command="python -m app bench " + shlex.join(argv),
+    )
+
+
+def licence(package: str) -> str:
+    """The licence a distribution declares (License-Expression, License, or its classifier)."""
+    try:
+        md = metadata.metadata(package)
+    except metadata.PackageNotFoundError:
+        return "not installed"
+    declared = "unstated"
+    for key in ("License-Expression", "License"):
+        value = md.get(key)
+        if value and len(value) < 80:
+            declared = value.strip()
+            break
+    else:
+        for classifier in md.get_all("Classifier") or []:
+            if classifier.startswith("License ::"):
+                declared = classifier.split("::")[-1].strip()
+                break
+    description = md.get_payload() or ""  # type: ignore[attr-defined]
+    if "non-commercial" in description.lower():
+        declared += " (its description: non-commercial use only)"
+    return declared
+
+
+def _version(package: str) -> str:
+    try:
+        return metadata.version(package)
+    except metadata.PackageNotFoundError:
+        return "not installed"
+
+
+def _cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.lower().startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def _git(repo: Path) -> str:
+    """HEAD and whether the tree has uncommitted changes (the numbers are for what was on disk)."""
+    try:
+        head = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"], cwd=repo, capture_output=True, text=True, check=True, timeout=10
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain"], cwd=repo, capture_output=True, text=True, check=True, timeout=10
+        ).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return head + (" (uncommitted changes)" if dirty else "")
