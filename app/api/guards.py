@@ -12,6 +12,7 @@ import math
 import threading
 import time
 from collections.abc import Awaitable, Callable, MutableMapping
+from http.cookies import CookieError, SimpleCookie
 from typing import Any
 
 Scope = MutableMapping[str, Any]
@@ -119,18 +120,34 @@ class RateLimit:
 
 
 class ApiKey:
-    """With a key configured, every /api/ request must send `Authorization: Bearer <key>` (constant-time)."""
+    """With a key configured, every /api/ request must send `Authorization: Bearer <key>` (constant-time),
+    or the login cookie the pages set (the browser's EventSource cannot send a header)."""
 
     def __init__(self, app: ASGIApp, key: str) -> None:
         self.app = app
+        self.key = key
         self.expected = f"Bearer {key}".encode()
+
+    def _cookie_ok(self, raw: bytes | None) -> bool:
+        from app.web.auth import COOKIE, cookie_matches
+
+        if not raw:
+            return False
+        jar = SimpleCookie()
+        try:
+            jar.load(raw.decode("latin-1"))
+        except CookieError:
+            return False
+        morsel = jar.get(COOKIE)
+        return cookie_matches(morsel.value if morsel is not None else None, self.key)
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http" or not scope.get("path", "").startswith("/api/"):
             await self.app(scope, receive, send)
             return
-        given = dict(scope.get("headers") or []).get(b"authorization", b"")
-        if not hmac.compare_digest(given, self.expected):
+        headers = dict(scope.get("headers") or [])
+        given = headers.get(b"authorization", b"")
+        if not (hmac.compare_digest(given, self.expected) or self._cookie_ok(headers.get(b"cookie"))):
             detail = "send the API key as 'Authorization: Bearer <key>'"
             await send_problem(send, 401, "Unauthorized", detail, {"WWW-Authenticate": "Bearer"})
             return

@@ -1,0 +1,89 @@
+"""When ROUTEWRIGHT_API_KEY is set, the pages ask for it once and keep it in a cookie.
+
+Without a key nothing changes. With one, every page, download and page-support route needs the cookie that
+/login sets (HttpOnly, SameSite=Strict, so other sites can neither read it nor send it: no CSRF). The API
+guard (app.api.guards.ApiKey) must accept the same cookie for the chat's own /api/ calls, because the
+browser's EventSource cannot send an Authorization header; `cookie_matches` is the check it can share.
+"""
+
+from __future__ import annotations
+
+import hmac
+from urllib.parse import quote
+
+from fastapi import APIRouter, Form, Request
+from fastapi.responses import RedirectResponse, Response
+
+from app.api.errors import ApiProblem
+
+COOKIE = "routewright_key"
+
+router = APIRouter(include_in_schema=False)
+
+
+def configured_key(request: Request) -> str | None:
+    return getattr(request.app.state.settings, "api_key", None) or None
+
+
+def cookie_matches(cookie: str | None, key: str) -> bool:
+    """Constant-time comparison of the cookie with the configured key."""
+    return cookie is not None and hmac.compare_digest(cookie.encode(), key.encode())
+
+
+def require_key(request: Request) -> None:
+    """A route dependency: pass when no key is configured or the cookie holds it; else login (pages) or 401."""
+    key = configured_key(request)
+    if key is None or cookie_matches(request.cookies.get(COOKIE), key):
+        return
+    if request.method == "GET" and "text/html" in request.headers.get("accept", ""):
+        raise LoginRequired(request.url.path + (f"?{request.url.query}" if request.url.query else ""))
+    raise ApiProblem(401, "Unauthorized", "sign in at /login with the API key", field="cookie")
+
+
+class LoginRequired(Exception):
+    """Raised by require_key for a page; the app answers with a redirect to /login."""
+
+    def __init__(self, target: str) -> None:
+        super().__init__(target)
+        self.target = target
+
+
+async def on_login_required(request: Request, exc: Exception) -> Response:
+    assert isinstance(exc, LoginRequired)
+    return RedirectResponse(f"/login?next={quote(exc.target, safe='')}", status_code=303)
+
+
+def _safe_next(target: str | None) -> str:
+    """Only a path on this site (never //host or a scheme), so the login cannot redirect elsewhere."""
+    if not target or not target.startswith("/") or target.startswith("//") or "\\" in target:
+        return "/"
+    return target
+
+
+@router.get("/login")
+def login_form(request: Request, next: str | None = None, failed: int = 0) -> Response:
+    from app.web.rendering import render
+
+    page = {"next": _safe_next(next), "failed": bool(failed), "needed": configured_key(request) is not None}
+    return render(request, "login.html", page, title="Sign in", status_code=401 if failed else 200)
+
+
+@router.post("/login")
+def login(request: Request, key: str = Form(max_length=500), next: str = Form(default="/")) -> Response:
+    expected = configured_key(request)
+    target = _safe_next(next)
+    if expected is None:
+        return RedirectResponse(target, status_code=303)
+    if not hmac.compare_digest(key.encode(), expected.encode()):
+        return RedirectResponse(f"/login?failed=1&next={quote(target, safe='')}", status_code=303)
+    response = RedirectResponse(target, status_code=303)
+    secure = request.url.scheme == "https"
+    response.set_cookie(COOKIE, key, httponly=True, samesite="strict", secure=secure, max_age=30 * 86400)
+    return response
+
+
+@router.post("/logout")
+def logout() -> Response:
+    response = RedirectResponse("/login", status_code=303)
+    response.delete_cookie(COOKIE)
+    return response

@@ -1,0 +1,83 @@
+"""The data behind a run's two figures and its answer card, as one JSON view the page's scripts draw.
+
+The server computes it (legs, arrivals and loads need the spec's metric and constraints); the browser only
+lays it out with Plotly, so the figures and the downloads cannot disagree.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from app.api.serialize import document_of
+from app.problem.spec import ProblemSpec
+from app.store.repository import CandidateRecord, RunRecord
+from app.web.geometry import coords_of, parse_spec, position, route_points
+from app.web.summary import summarise
+
+LARGE = 1_000  # from this many points on, the figures switch to WebGL and drop per-stop text
+
+
+def locations_layer(spec: ProblemSpec) -> list[dict[str, Any]]:
+    """Every location where it is drawn: the map before any answer exists, and the stops left out after."""
+    coords = coords_of(spec)
+    depots = set(spec.depot_labels())
+    out = []
+    for loc in spec.locations:
+        px, py = position(loc, coords)
+        out.append({"label": loc.label, "px": px, "py": py, "depot": loc.label in depots})
+    return out
+
+
+def routes_layer(spec: ProblemSpec, best: dict[str, Any] | None) -> list[dict[str, Any]]:
+    """The best answer's routes, stop by stop, with each route's cost."""
+    if not best:
+        return []
+    stops = [route["stops"] for route in best.get("routes", [])]
+    return [
+        {"number": n, "cost": route.get("cost"), "points": [p.as_dict() for p in points]}
+        for n, (route, points) in enumerate(zip(best["routes"], route_points(spec, stops), strict=True), start=1)
+    ]
+
+
+def history_layer(run: RunRecord, candidates: list[CandidateRecord]) -> dict[str, Any]:
+    """Best feasible cost over time, every candidate as a point, and the final answer."""
+    best = run.best or {}
+    final = None
+    if best.get("feasible") and best.get("total_cost") is not None:
+        times = [c.elapsed_s for c in candidates if c.feasible and abs(c.cost - best["total_cost"]) <= 1e-9]
+        final = {"t": min(times) if times else run.elapsed_s, "cost": best["total_cost"]}
+    return {
+        "best": [
+            {"t": p.get("t"), "iteration": p.get("iteration"), "cost": p.get("best_cost")} for p in run.cost_history
+        ],
+        "candidates": [
+            {
+                "seq": c.seq,
+                "t": c.elapsed_s,
+                "cost": c.cost,
+                "feasible": c.feasible,
+                "generator": c.generator,
+                "iteration": c.iteration,
+            }
+            for c in candidates
+        ],
+        "final": final,
+    }
+
+
+def run_view(run: RunRecord, candidates: list[CandidateRecord], reply: str | None) -> dict[str, Any]:
+    """Everything the chat's run card and the run page draw: the document, the spec in words, the figures."""
+    spec = parse_spec(run.problem)
+    document = document_of(run)
+    view: dict[str, Any] = {
+        "run": document,
+        "request": run.request_text,
+        "reply": reply,
+        "summary": summarise(spec) if spec is not None else None,
+        "coords": coords_of(spec) if spec is not None else "none",
+        "locations": locations_layer(spec) if spec is not None else [],
+        "routes": routes_layer(spec, run.best) if spec is not None else [],
+        "history": history_layer(run, candidates),
+    }
+    view["large"] = len(view["locations"]) >= LARGE
+    return view

@@ -1,0 +1,180 @@
+"""The page routes (chat, history, run detail) and `install_web`, which mounts them with their assets.
+
+Pages are server-rendered Jinja2 with one context object each; the scripts in static/js add the live parts
+(streaming progress, figures, sending messages) and never write user or model text as HTML.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from typing import Any
+from urllib.parse import urlencode
+
+from fastapi import APIRouter, Depends, FastAPI, Form, Request
+from fastapi.responses import HTMLResponse, JSONResponse, RedirectResponse, Response
+from fastapi.staticfiles import StaticFiles
+from starlette.concurrency import run_in_threadpool
+
+from app.api.deps import sessions_of
+from app.api.errors import ApiProblem
+from app.api.serialize import candidate_item, document_of
+from app.pipeline import RunOptions, RunRequest
+from app.problem.spec import ProblemSpec
+from app.store.models import RUN_STATUSES
+from app.web import assets, auth, chat_api, data, downloads
+from app.web.figures import run_view
+from app.web.geometry import parse_spec
+from app.web.history import HistoryQuery, HistoryRow, history_page
+from app.web.rendering import render
+from app.web.summary import location_rows, summarise
+
+router = APIRouter(include_in_schema=False)
+CANDIDATES_PER_PAGE = 100
+
+
+@dataclass(frozen=True)
+class Example:
+    """A template's example request, one click away on the chat page."""
+
+    id: str
+    title: str
+    request: str
+
+
+@dataclass(frozen=True)
+class ChatPage:
+    conversations: list[data.ConversationSummary]
+    examples: list[Example]
+    interpreter: bool
+    conversation_id: str | None
+    time_limit_s: float
+
+
+@dataclass(frozen=True)
+class HistoryPage:
+    rows: list[HistoryRow]
+    query: HistoryQuery
+    next_url: str | None
+    statuses: tuple[str, ...]
+    templates: list[tuple[str, str]]
+
+
+@dataclass(frozen=True)
+class RunPage:
+    run: dict[str, Any]
+    request_text: str | None
+    summary: dict[str, Any] | None
+    locations: list[dict[str, Any]]
+    more_locations: int
+    spec_json: str
+    messages: list[dict[str, Any]]
+    candidates: list[dict[str, Any]]
+    candidates_next_url: str | None
+    template_title: str | None
+    time_limit_s: float
+    can_rerun: bool
+    terminal: bool
+
+
+def _examples() -> list[Example]:
+    return [Example(t.id, t.title, t.example_request) for t in data.templates()]
+
+
+@router.get("/", response_class=HTMLResponse)
+def chat(request: Request, c: str | None = None) -> Response:
+    sessions = sessions_of(request)
+    page = ChatPage(
+        conversations=data.recent_conversations(sessions),
+        examples=_examples(),
+        interpreter=data.interpreter_available(),
+        conversation_id=c if c and data.conversation(sessions, c) is not None else None,
+        time_limit_s=request.app.state.settings.default_time_limit_s,
+    )
+    return render(request, "chat.html", page, title="Chat")
+
+
+@router.get("/runs", response_class=HTMLResponse)
+def runs(request: Request) -> Response:
+    query = HistoryQuery.from_params(dict(request.query_params))
+    rows, cursor = history_page(sessions_of(request), query)
+    next_url = "/runs?" + urlencode(query.params(cursor=cursor)) if cursor else None
+    page = HistoryPage(
+        rows=rows,
+        query=query,
+        next_url=next_url,
+        statuses=RUN_STATUSES,
+        templates=[(t.id, t.title) for t in data.templates()],
+    )
+    return render(request, "runs.html", page, title="History")
+
+
+@router.get("/runs/{run_id}", response_class=HTMLResponse)
+def run_detail(request: Request, run_id: str, candidates: str | None = None) -> Response:
+    sessions = sessions_of(request)
+    run = data.get_run(sessions, run_id)
+    if run is None:
+        return render(request, "not_found.html", {"what": f"run {run_id}"}, title="Not found", status_code=404)
+    spec = parse_spec(run.problem)
+    items, cursor = data.candidate_page(sessions, run.id, candidates, CANDIDATES_PER_PAGE)
+    messages = (
+        (data.conversation(sessions, run.conversation_id) or {}).get("messages", []) if run.conversation_id else []
+    )
+    titles = {t.id: t.title for t in data.templates()}
+    document = document_of(run)
+    page = RunPage(
+        run=document,
+        request_text=run.request_text,
+        summary=summarise(spec) if spec is not None else None,
+        locations=location_rows(spec) if spec is not None else [],
+        more_locations=max(0, len(spec.locations) - len(location_rows(spec))) if spec is not None else 0,
+        spec_json=json.dumps(run.problem, indent=2) if run.problem is not None else "",
+        messages=messages,
+        candidates=[candidate_item(c) for c in items],
+        candidates_next_url=f"/runs/{run.id}?{urlencode({'candidates': cursor})}#candidates" if cursor else None,
+        template_title=titles.get(run.template or ""),
+        time_limit_s=document["progress"]["time_limit_s"] or request.app.state.settings.default_time_limit_s,
+        can_rerun=spec is not None,
+        terminal=run.terminal,
+    )
+    return render(request, "run.html", page, title=f"Run {run.id[:8]}")
+
+
+@router.post("/runs/{run_id}/rerun")
+async def rerun(request: Request, run_id: str, time_limit_s: float = Form(gt=0, le=3600)) -> Response:
+    """Solve the same problem again with another time limit; answers with the new run's page."""
+    sessions = sessions_of(request)
+    run = await run_in_threadpool(data.get_run, sessions, run_id)
+    if run is None or run.problem is None:
+        raise ApiProblem(404, "Not found", f"no run {run_id!r} with a problem to solve again", field="id")
+    from app.api.runs import create_run_record
+
+    body = RunRequest(problem=ProblemSpec.model_validate(run.problem), options=RunOptions(time_limit_s=time_limit_s))
+    created = await run_in_threadpool(create_run_record, sessions, body)
+    return RedirectResponse(f"/runs/{created['id']}", status_code=303)
+
+
+@router.get("/runs/{run_id}/view.json")
+def view_json(request: Request, run_id: str) -> JSONResponse:
+    """What a run's card and figures draw (see app.web.figures); the page scripts poll it while a run is live."""
+    sessions = sessions_of(request)
+    run = data.get_run(sessions, run_id)
+    if run is None:
+        raise ApiProblem(404, "Not found", f"no run {run_id!r}", field="id")
+    view = run_view(run, data.all_candidates(sessions, run.id), data.reply_of(sessions, run))
+    return JSONResponse(view, headers={"Cache-Control": "no-store"})
+
+
+def install_web(app: FastAPI) -> None:
+    """Mount the pages, their JSON helpers, downloads, vendored assets and /static on `app`.
+
+    Everything that shows runs needs the API key's cookie when a key is configured (see app.web.auth);
+    the vendored assets and /static hold no data and stay open."""
+    signed_in = [Depends(auth.require_key)]
+    app.add_exception_handler(auth.LoginRequired, auth.on_login_required)
+    app.include_router(auth.router)
+    app.include_router(chat_api.router, dependencies=signed_in)
+    app.include_router(assets.router)
+    app.include_router(downloads.router, dependencies=signed_in)
+    app.include_router(router, dependencies=signed_in)
+    app.mount("/static", StaticFiles(directory=assets.STATIC_DIR), name="static")

@@ -1,0 +1,91 @@
+"""A ProblemSpec in words: what the chat shows under "how I read it" and the run page under "the problem"."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from app.problem.spec import Metric, Objective, ProblemSpec
+from app.web.geometry import coords_of
+
+METRICS = {
+    Metric.euclidean: "straight-line (euclidean) distance",
+    Metric.euc_2d: "euclidean distance rounded to the nearest integer (TSPLIB EUC_2D)",
+    Metric.euclidean_trunc1: "euclidean distance truncated to one decimal (Solomon/DIMACS)",
+    Metric.haversine_km: "great-circle distance in kilometres",
+    Metric.matrix: "the given distance matrix",
+}
+OBJECTIVES = {
+    Objective.total_distance: "as little total distance as possible",
+    Objective.longest_route: "the longest route as short as possible (balanced routes)",
+    Objective.longest_leg: "the longest single leg as short as possible",
+}
+LOCATION_ROWS = 500  # the readable table stops here; the JSON has every location
+
+
+def routes_in_words(spec: ProblemSpec) -> list[str]:
+    """How many routes and where each begins and ends, one sentence each."""
+    routes = spec.routes
+    if routes.each is not None:
+        return [
+            f"Route {n}: from {e.start} " + (f"to {e.end}." if e.end is not None else "ending at its last stop.")
+            for n, e in enumerate(routes.each, start=1)
+        ]
+    if routes.count is not None:
+        count = f"{routes.count} route" + ("s" if routes.count != 1 else "")
+    else:
+        upper = f"{routes.max_count}" if routes.max_count is not None else "any number of"
+        count = f"from {routes.min_count} to {upper} routes"
+    ends = spec.routes.ends(0)
+    where = f"from {ends.start} " + (f"back to {ends.end}" if ends.end == ends.start else f"to {ends.end}")
+    if ends.end is None:
+        where = f"from {ends.start}, each ending at its last stop"
+    empty = "; a route may stay empty" if routes.empty_allowed else ""
+    return [f"{count.capitalize()}, {where}{empty}."]
+
+
+def summarise(spec: ProblemSpec) -> dict[str, Any]:
+    """The readable parts of a spec; constraints keep their kind so the answer can tick each one."""
+    depots = spec.depot_labels()
+    optional = [loc.label for loc in spec.locations if loc.prize is not None]
+    rules = ["Every stop is visited exactly once." if not optional else "Every required stop is visited once."]
+    if optional:
+        rules.append(f"{len(optional)} optional stops may be left out, each at its prize.")
+    return {
+        "name": spec.name,
+        "locations": len(spec.locations),
+        "stops": len(spec.stop_labels()),
+        "depots": depots,
+        "coords": coords_of(spec),
+        "metric": METRICS[spec.metric],
+        "objective": OBJECTIVES[spec.objective],
+        "routes": routes_in_words(spec),
+        "rules": rules,
+        "constraints": [{"kind": c.kind, "sentence": c.sentence()} for c in spec.constraints],
+    }
+
+
+def location_rows(spec: ProblemSpec, limit: int = LOCATION_ROWS) -> list[dict[str, Any]]:
+    """The first `limit` locations as table rows, with only the columns that say something."""
+    depots = set(spec.depot_labels())
+    rows = []
+    for loc in spec.locations[:limit]:
+        rows.append(
+            {
+                "label": loc.label,
+                "role": "depot" if loc.label in depots else ("optional" if loc.prize is not None else "stop"),
+                "where": _where(loc.x, loc.y, loc.lat, loc.lon),
+                "demand": loc.demand or None,
+                "service_time": loc.service_time or None,
+                "window": loc.window,
+                "prize": loc.prize,
+            }
+        )
+    return rows
+
+
+def _where(x: float | None, y: float | None, lat: float | None, lon: float | None) -> str:
+    if lat is not None and lon is not None:
+        return f"{lat:.5g}, {lon:.5g} (lat, lon)"
+    if x is not None and y is not None:
+        return f"({x:g}, {y:g})"
+    return ""

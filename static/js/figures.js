@@ -1,0 +1,174 @@
+/* The two figures, drawn with Plotly from a run's view (GET /runs/{id}/view.json).
+   Labels reach Plotly escaped: Plotly reads a few HTML-like tags in text, so "<" is sent as "&lt;". */
+"use strict";
+window.RW = window.RW || {};
+
+(function (RW) {
+  var PALETTE = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2",
+                 "#7f7f7f", "#bcbd22"];
+  var HUGE = 3000; // past this many places, routes are drawn as lines only (one SVG path each)
+  var CONFIG = {responsive: true, displaylogo: false, showLink: false, showSendToCloud: false,
+                modeBarButtonsToRemove: ["select2d", "lasso2d"]};
+
+  function esc(text) {
+    return String(text).replace(/&/g, "&amp;").replace(/</g, "&lt;").replace(/>/g, "&gt;");
+  }
+  RW.plotText = esc;
+
+  function config() {
+    return Object.assign({topojsonURL: document.body.dataset.topojsonUrl}, CONFIG);
+  }
+
+  function geoMap(view) {
+    return view.coords === "geo" && document.body.dataset.topojson === "1";
+  }
+
+  function hover(p) {
+    var lines = [(p.depot ? "Depot " : "") + esc(p.label)];
+    if (p.order > 0 && !p.depot) lines.push("Stop " + p.order + " of route " + p.route);
+    else if (p.depot) lines.push(p.order === 0 ? "Start of route " + p.route : "End of route " + p.route);
+    if (p.leg !== null && p.leg !== undefined) lines.push("Leg " + RW.num(p.leg));
+    if (p.arrival !== null && p.arrival !== undefined) lines.push("Arrives " + RW.num(p.arrival));
+    if (p.load !== null && p.load !== undefined) lines.push("Load " + RW.num(p.load));
+    return lines.join("<br>");
+  }
+
+  /** WebGL (scattergl) draws many thousands of points smoothly, but Plotly's WebGL code compiles shaders with
+      eval, which our CSP forbids unless the server allows it (body data-webgl="1"); SVG is used otherwise. */
+  RW.webgl = function () { return document.body.dataset.webgl === "1"; };
+
+  function trace(view, xs, ys, extra) {
+    var base;
+    if (geoMap(view)) base = {type: "scattergeo", lon: xs, lat: ys};
+    else base = {type: view.large && RW.webgl() ? "scattergl" : "scatter", x: xs, y: ys};
+    return Object.assign(base, extra);
+  }
+
+  function routeTraces(view) {
+    var traces = [];
+    var visited = {};
+    view.routes.forEach(function (route, i) {
+      var pts = route.points.filter(function (p) { return p.px !== null && p.py !== null; });
+      pts.forEach(function (p) { visited[p.label] = true; });
+      var color = PALETTE[i % PALETTE.length];
+      traces.push(trace(view, pts.map(function (p) { return p.px; }), pts.map(function (p) { return p.py; }), {
+        name: "Route " + route.number + " · " + RW.num(route.cost),
+        mode: view.large ? (view.locations.length > HUGE ? "lines" : "lines+markers") : "lines+markers+text",
+        text: pts.map(function (p) {
+          if (p.depot) return "";
+          return view.locations.length <= 25 ? p.order + " " + esc(p.label) : String(p.order);
+        }),
+        textposition: "top center",
+        hovertext: pts.map(hover),
+        hoverinfo: "text",
+        line: {color: color, width: view.large ? 1 : 2},
+        marker: {color: color, size: view.large ? 4 : 8},
+        meta: {route: route.number}
+      }));
+    });
+    var others = view.locations.filter(function (l) { return !l.depot && !visited[l.label] && l.px !== null; });
+    if (others.length) {
+      traces.push(trace(view, others.map(function (l) { return l.px; }), others.map(function (l) { return l.py; }), {
+        name: view.routes.length ? "Not visited" : "Stops",
+        mode: view.large ? "markers" : "markers+text",
+        text: view.large ? undefined : others.map(function (l) { return esc(l.label); }),
+        textposition: "top center",
+        hovertext: others.map(function (l) { return esc(l.label); }),
+        hoverinfo: "text",
+        marker: {color: "#888", size: view.large ? 4 : 8, symbol: "circle-open"}
+      }));
+    }
+    var depots = view.locations.filter(function (l) { return l.depot && l.px !== null; });
+    if (depots.length) {
+      traces.push(trace(view, depots.map(function (l) { return l.px; }), depots.map(function (l) { return l.py; }), {
+        name: "Depot",
+        mode: "markers+text",
+        text: depots.map(function (l) { return esc(l.label); }),
+        textposition: "bottom center",
+        hovertext: depots.map(function (l) { return "Depot " + esc(l.label); }),
+        hoverinfo: "text",
+        marker: {color: "#111", size: 14, symbol: "square", line: {color: "#fff", width: 1.5}}
+      }));
+    }
+    return traces;
+  }
+
+  /** Map ranges around the places with a margin, so the route does not touch the frame. */
+  function bounds(locations) {
+    var lons = locations.map(function (l) { return l.px; }), lats = locations.map(function (l) { return l.py; });
+    var lo = [Math.min.apply(null, lons), Math.max.apply(null, lons)];
+    var la = [Math.min.apply(null, lats), Math.max.apply(null, lats)];
+    var pad = Math.max(0.5, 0.2 * Math.max(lo[1] - lo[0], la[1] - la[0]));
+    return {lonaxis: {range: [Math.max(-180, lo[0] - 2 * pad), Math.min(180, lo[1] + 2 * pad)]},
+            lataxis: {range: [Math.max(-85, la[0] - pad), Math.min(85, la[1] + pad)]}};
+  }
+
+  function baseLayout(height) {
+    return {margin: {l: 48, r: 16, t: 16, b: 40}, height: height, hovermode: "closest",
+            legend: {orientation: "h", y: -0.15}, font: {family: "system-ui, sans-serif", size: 12}};
+  }
+
+  /** Draws the routes (or, before an answer, the locations) into `node`; empty when nothing has a place. */
+  RW.drawRoutes = function (node, view) {
+    if (!window.Plotly || view.coords === "none" || !view.locations.length) { node.hidden = true; return null; }
+    node.hidden = false;
+    var layout = baseLayout(node.clientWidth < 500 ? 340 : 440);
+    if (geoMap(view)) {
+      layout.geo = Object.assign(bounds(view.locations), {resolution: 50, showland: true, landcolor: "#f3f1ea",
+                    showcountries: true, countrycolor: "#bbb", showsubunits: true, subunitcolor: "#ddd",
+                    showlakes: true, lakecolor: "#dbe9f6",
+                    showocean: true, oceancolor: "#e8f1fa", projection: {type: "mercator"},
+                    showframe: false});
+    } else {
+      layout.xaxis = {title: {text: view.coords === "geo" ? "longitude" : "x"}, zeroline: false};
+      layout.yaxis = {title: {text: view.coords === "geo" ? "latitude" : "y"}, zeroline: false,
+                      scaleanchor: "x", scaleratio: 1};
+    }
+    return Plotly.react(node, routeTraces(view), layout, config());
+  };
+
+  /** Best feasible cost over time, every candidate coloured by generator, infeasible ones crossed. */
+  RW.drawHistory = function (node, view) {
+    var h = view.history;
+    if (!window.Plotly || (!h.candidates.length && !h.best.length)) { node.hidden = true; return null; }
+    node.hidden = false;
+    var traces = [];
+    if (h.best.length) {
+      traces.push({type: "scatter", mode: h.best.length > 1 ? "lines" : "lines+markers",
+                   line: {shape: "hv", color: "#111", width: 2}, marker: {color: "#111", size: 6},
+                   name: "Best feasible", x: h.best.map(function (p) { return p.t; }),
+                   y: h.best.map(function (p) { return p.cost; })});
+    }
+    var generators = [];
+    h.candidates.forEach(function (c) { if (generators.indexOf(c.generator) < 0) generators.push(c.generator); });
+    var type = h.candidates.length > 2000 && RW.webgl() ? "scattergl" : "scatter";
+    generators.forEach(function (g, i) {
+      [true, false].forEach(function (feasible) {
+        var pts = h.candidates.filter(function (c) { return c.generator === g && c.feasible === feasible; });
+        if (!pts.length) return;
+        traces.push({type: type, mode: "markers", legendgroup: g,
+                     name: esc(g) + (feasible ? "" : " (infeasible)"),
+                     x: pts.map(function (c) { return c.t; }), y: pts.map(function (c) { return c.cost; }),
+                     hovertext: pts.map(function (c) {
+                       return "#" + c.seq + " " + esc(g) + " iteration " + c.iteration + "<br>cost " + RW.num(c.cost) +
+                              (c.feasible ? "" : "<br>infeasible");
+                     }),
+                     hoverinfo: "text",
+                     marker: {color: PALETTE[i % PALETTE.length], size: feasible ? 7 : 8,
+                              symbol: feasible ? "circle" : "x-thin-open", opacity: feasible ? 0.8 : 0.6,
+                              line: {width: 1.5, color: PALETTE[i % PALETTE.length]}}});
+      });
+    });
+    if (h.final) {
+      traces.push({type: "scatter", mode: "markers", name: "Answer · " + RW.num(h.final.cost),
+                   x: [h.final.t], y: [h.final.cost],
+                   marker: {color: "#f5b700", size: 18, symbol: "star", line: {color: "#111", width: 1}}});
+    }
+    var layout = baseLayout(node.clientWidth < 500 ? 300 : 320);
+    layout.legend = {orientation: "h", y: -0.32};
+    layout.margin.b = 56;
+    layout.xaxis = {title: {text: "seconds", standoff: 4}, rangemode: "tozero"};
+    layout.yaxis = {title: {text: "cost"}};
+    return Plotly.react(node, traces, layout, config());
+  };
+})(window.RW);
