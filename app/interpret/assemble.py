@@ -1,0 +1,149 @@
+"""Facts and places -> ProblemSpec: the defaults a dispatcher would assume, each one noted.
+
+Defaults: one closed route unless a count is stated; a free count when capacity or a length limit is given
+without one; every route visits at least one stop unless an empty route is allowed; total distance.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from app.interpret.facts import Facts
+from app.interpret.places import Place, PlaceBook
+from app.problem.constraints import (
+    Assignment,
+    Capacity,
+    Constraint,
+    MaxRouteLength,
+    OnePerGroup,
+    Precedence,
+    TimeWindows,
+    VisitExactly,
+)
+from app.problem.spec import Location, Metric, Objective, ProblemSpec, RouteEnds, RoutesSpec
+
+FAR_FUTURE = 100_000.0  # minutes; stands in for "no closing time" in a window written as "after 14:00"
+
+
+@dataclass
+class Assembly:
+    """The spec (or why there is none) and what was assumed on the way."""
+
+    spec: ProblemSpec | None = None
+    notes: list[str] = field(default_factory=list)
+    missing: str | None = None  # a fact the spec cannot do without, for the question stage
+
+
+def _location(place: Place, latlon: bool) -> Location:
+    window = None
+    if place.window is not None:
+        early, late = place.window
+        window = (early, late if late != float("inf") else FAR_FUTURE)
+    return Location(
+        label=place.label,
+        x=None if latlon else place.x,
+        y=None if latlon else place.y,
+        lat=place.lat if latlon else None,
+        lon=place.lon if latlon else None,
+        demand=place.demand or 0.0,
+        service_time=place.service or 0.0,
+        window=window,
+        prize=place.prize,
+    )
+
+
+def _routes(facts: Facts, depot: str | None, stops: int) -> RoutesSpec | str:
+    """The routes block, or a description of what is missing."""
+    if facts.per_route:
+        numbers = sorted(facts.per_route)
+        count = max(max(numbers), facts.count or 0)
+        each = []
+        for n in range(1, count + 1):
+            base = facts.per_route.get(n)
+            if base is None:
+                if depot is None:
+                    return f"which base route {n} starts from"
+                base = (depot, depot)
+            end = None if facts.per_route_open or facts.open_end else base[1]
+            each.append(RouteEnds(start=base[0], end=end))
+        return RoutesSpec(count=None, each=each, empty_allowed=bool(facts.empty_allowed))
+    if depot is None:
+        return "where the routes start"
+    end = facts.end
+    open_end = bool(facts.open_end) and end is None
+    count = facts.count
+    if count is None and facts.max_count is not None and facts.empty_allowed:
+        count = facts.max_count  # "up to 2 days, an empty day is allowed": 2 days, one may be empty
+    if count is not None:
+        return RoutesSpec(count=count, start=depot, end=end, open_end=open_end, empty_allowed=bool(facts.empty_allowed))
+    if facts.max_count is not None or facts.free_count or facts.capacity is not None or facts.max_length is not None:
+        return RoutesSpec(
+            count=None,
+            min_count=1,
+            max_count=facts.max_count,
+            start=depot,
+            end=end,
+            open_end=open_end,
+            empty_allowed=True,
+        )
+    return RoutesSpec(count=1, start=depot, end=end, open_end=open_end, empty_allowed=False)
+
+
+def _constraints(facts: Facts, book: PlaceBook, depots: set[str], notes: list[str]) -> list[Constraint]:
+    found: list[Constraint] = []
+    if facts.max_length is not None:
+        found.append(MaxRouteLength(limit=facts.max_length))
+    if facts.capacity is not None:
+        found.append(Capacity(capacity=facts.capacity))
+    timed = any(p.window is not None for p in book) or facts.end_by is not None
+    if timed:
+        start = facts.start_time if facts.start_time is not None else 0.0
+        if facts.start_time is None:
+            notes.append("No departure time was given; I assumed the routes leave at 0:00 (waiting is allowed).")
+        found.append(TimeWindows(speed=facts.speed or 1.0, start_time=start, end_by=facts.end_by))
+    for before, after, same in facts.precedence:
+        found.append(Precedence(before=before, after=after, same_route=same))
+    for stop, route in facts.assignments.items():
+        if stop not in depots:
+            found.append(Assignment(stop=stop, route=route))
+    if facts.visit_exactly is not None:
+        found.append(VisitExactly(k=facts.visit_exactly))
+    return found
+
+
+def assemble(book: PlaceBook, facts: Facts, latlon: bool, groups: list[list[str]] | None = None) -> Assembly:
+    """Build the ProblemSpec; `missing` says what a question must ask when one cannot be built."""
+    out = Assembly()
+    depot = facts.start
+    if facts.service is not None:
+        for place in book:
+            if place.service is None:
+                place.service = facts.service
+    routes = _routes(facts, depot, len(book))
+    if isinstance(routes, str):
+        out.missing = routes
+        return out
+    spec_depots = {routes.ends(i).start for i in range(len(routes.each or [None]))}
+    spec_depots |= {e for i in range(len(routes.each or [None])) if (e := routes.ends(i).end) is not None}
+    kept = []
+    for place in book:
+        if place.role == "depot" and place.label not in spec_depots:
+            out.notes.append(f"{place.label} is listed as a depot but no route uses it, so it is left out.")
+            continue
+        kept.append(place)
+    for place in kept:
+        if place.label in spec_depots:
+            place.service = None if place.service == facts.service else place.service
+            place.demand = None if not place.demand else place.demand
+    constraints = _constraints(facts, book, spec_depots, out.notes)
+    if facts.one_per_group and groups:
+        constraints.append(OnePerGroup(groups=groups))
+    objective = Objective(facts.objective) if facts.objective else Objective.total_distance
+    out.spec = ProblemSpec(
+        locations=[_location(p, latlon) for p in kept],
+        metric=Metric.haversine_km if latlon else Metric.euclidean,
+        routes=routes,
+        constraints=constraints,
+        objective=objective,
+    )
+    return out

@@ -1,0 +1,38 @@
+"""The built-in interpreter: rule-based, offline and deterministic.
+
+`interpret(messages, previous)` reads the user's turns of one conversation. With `previous` (the last
+solved problem) the newest message edits it; without, turns are read in order, each answering what the
+one before asked, and a turn that yields a problem becomes the base the next turn edits.
+"""
+
+from __future__ import annotations
+
+from app.interpret.followup import follow_up
+from app.interpret.fresh import read_message
+from app.interpret.refusals import EMPTY_QUESTION, is_empty
+from app.interpret.types import Interpretation
+from app.problem.spec import ProblemSpec
+
+__all__ = ["interpret", "read_message"]
+
+
+def interpret(messages: list[str], previous: ProblemSpec | None = None) -> Interpretation:
+    """Read a conversation (oldest message first) into a spec, a question or an error."""
+    turns = [m if isinstance(m, str) else "" for m in messages] or [""]
+    if previous is not None:
+        if len(turns) >= 2 and follow_up(previous, turns[-2]).question is not None:
+            # the last message answers what the one before asked: read them together
+            return follow_up(previous, turns[-2] + "\n" + turns[-1])
+        return follow_up(previous, turns[-1])
+    state: ProblemSpec | None = None
+    pending: list[str] = []
+    result = Interpretation(question=EMPTY_QUESTION)
+    for turn in turns:
+        if state is not None:
+            result = follow_up(state, turn)
+        else:
+            pending.append(turn)
+            result = read_message("\n\n".join(p for p in pending if not is_empty(p)) if len(pending) > 1 else turn)
+        if result.spec is not None:
+            state, pending = result.spec, []
+    return result

@@ -1,0 +1,293 @@
+"""What a table column means, from its header, and how one cell of it is read.
+
+Shared by every tabular layout (markdown tables, CSV, semicolon or tab separated, JSON/YAML records), so
+"pallets", "Demand" and "qty" mean the same thing wherever they appear.
+"""
+
+from __future__ import annotations
+
+import re
+
+from app.interpret.numbers import parse_number
+from app.interpret.places import Place
+from app.interpret.units import CLOCK, time_value
+
+ROLE_WORDS: dict[str, tuple[str, ...]] = {
+    "label": (
+        "name",
+        "label",
+        "id",
+        "node",
+        "stop",
+        "place",
+        "site",
+        "customer",
+        "client",
+        "city",
+        "location",
+        "job",
+        "retailer",
+        "shop",
+        "store",
+        "town",
+        "village",
+        "point",
+        "poi",
+        "address",
+        "destination",
+        "station",
+        "branch",
+        "venue",
+        "house",
+        "sight",
+        "attraction",
+        "task",
+        "order",
+        "cust no",
+        "no",
+        "nr",
+        "number",
+        "#",
+        "key",
+        "code",
+        "where",
+        "spot",
+        "target",
+        "waypoint",
+        "facility",
+        "patient",
+    ),
+    "x": ("x", "x coord", "xcoord", "x_coord", "coord x", "east", "easting", "x (km)", "xc"),
+    "y": ("y", "y coord", "ycoord", "y_coord", "coord y", "north", "northing", "y (km)", "yc"),
+    "lat": ("lat", "latitude", "breite"),
+    "lon": ("lon", "lng", "long", "longitude", "länge"),
+    "demand": (
+        "demand",
+        "demands",
+        "load",
+        "pallets",
+        "qty",
+        "quantity",
+        "weight",
+        "size",
+        "units",
+        "volume",
+        "boxes",
+        "parcels",
+        "packages",
+        "items",
+        "amount",
+        "cases",
+        "crates",
+        "kg",
+        "tons",
+        "pieces",
+        "bags",
+        "deliveries",
+        "delivery",
+        "need",
+        "needs",
+        "pickup",
+        "supply",
+    ),
+    "service": (
+        "service",
+        "service time",
+        "service_time",
+        "service min",
+        "service_min",
+        "service minutes",
+        "service_minutes",
+        "duration",
+        "dwell",
+        "stop time",
+        "handling",
+        "time on site",
+        "unload",
+        "service duration",
+        "minutes on site",
+        "st",
+        "visit time",
+        "visit duration",
+        "work time",
+    ),
+    "earliest": (
+        "earliest",
+        "ready",
+        "ready time",
+        "ready_time",
+        "open",
+        "opens",
+        "from",
+        "start",
+        "tw start",
+        "tw_start",
+        "window start",
+        "earliest start",
+        "a",
+        "e",
+        "begin",
+        "window open",
+        "open time",
+        "earliest_start",
+        "tw_open",
+        "ready time (min)",
+    ),
+    "latest": (
+        "latest",
+        "due",
+        "due date",
+        "due time",
+        "due_date",
+        "close",
+        "closes",
+        "to",
+        "end",
+        "tw end",
+        "tw_end",
+        "window end",
+        "latest start",
+        "deadline",
+        "b",
+        "l",
+        "until",
+        "window close",
+        "close time",
+        "latest_start",
+        "tw_close",
+    ),
+    "window": (
+        "window",
+        "time window",
+        "tw",
+        "hours",
+        "opening hours",
+        "slot",
+        "time slot",
+        "timewindow",
+        "time_window",
+        "delivery window",
+        "available",
+        "availability",
+        "when",
+    ),
+    "prize": ("prize", "penalty", "reward", "profit", "value", "skip penalty", "skip cost", "penalty if skipped"),
+    "role": ("type", "kind", "role", "category", "class"),
+    "coords": (
+        "coordinates",
+        "coords",
+        "coordinate",
+        "position",
+        "xy",
+        "(x, y)",
+        "x, y",
+        "x,y",
+        "x/y",
+        "point",
+        "location (x, y)",
+        "coordinates (x, y)",
+        "pos",
+    ),
+    "latlon": ("lat, lon", "lat/lon", "lat,lon", "latitude, longitude", "lat, lng", "lat/lng", "gps", "lat lon"),
+    "day": ("day", "date"),
+    "group": ("group", "cluster", "set", "zone"),
+}
+DEPOT_ROLE_WORDS = (
+    "depot",
+    "hotel",
+    "base",
+    "start",
+    "home",
+    "warehouse",
+    "hub",
+    "origin",
+    "hq",
+    "lodging",
+    "accommodation",
+    "inn",
+    "dc",
+    "start/end",
+    "garage",
+)
+_WINDOW = re.compile(
+    rf"\[?\s*({CLOCK}|-?\d+(?:\.\d+)?)\s*(?:-|–|—|to|until|till|and|,)\s*({CLOCK}|-?\d+(?:\.\d+)?)\s*\]?",
+    re.IGNORECASE,
+)
+
+
+def column_role(header: str) -> str | None:
+    """'Pallets' -> 'demand', 'Service (min)' -> 'service', 'Y' -> 'y'; None for an unknown header."""
+    low = re.sub(r"\s+", " ", header.strip().strip("*_`").lower())
+    bare = re.sub(r"\s*[(\[].*?[)\]]\s*", " ", low).strip().replace("-", " ")
+    for text in (low, bare, bare.replace("_", " ")):
+        for role, words in ROLE_WORDS.items():
+            if text in words:
+                return role
+    for role in ("service", "demand", "prize", "window", "earliest", "latest"):
+        if any(len(w) > 3 and w in bare for w in ROLE_WORDS[role]):
+            return role
+    if re.search(r"\blat", bare):
+        return "lat"
+    if re.search(r"\blo?ng", bare):
+        return "lon"
+    return None
+
+
+def parse_window(text: str) -> tuple[float, float] | None:
+    """'9:00-10:00' -> (540, 600), '[30, 60]' -> (30, 60), 'between 9am and 11am' -> (540, 660)."""
+    cleaned = re.sub(r"\b(?:between|from)\b", " ", text, flags=re.IGNORECASE).strip()
+    match = _WINDOW.search(cleaned)
+    if match is None:
+        return None
+    first, second = match.group(1).strip(), match.group(2).strip()
+    suffix = re.search(r"([ap])\.?m\.?$", second, re.IGNORECASE)
+    if suffix and re.fullmatch(r"\d{1,2}(?::\d\d)?", first):
+        first = f"{first} {suffix.group(1)}m"  # "9-11am": the suffix belongs to both
+    tail = cleaned[match.end() : match.end() + 6]
+    if re.fullmatch(r"\d{1,2}", first) and re.fullmatch(r"\d{1,2}", second) and re.match(r"\s*[ap]\.?m", tail, re.I):
+        meridian = re.match(r"\s*([ap])", tail, re.I).group(1)  # type: ignore[union-attr]
+        first, second = f"{first} {meridian}m", f"{second} {meridian}m"
+    early, late = time_value(first), time_value(second)
+    if early is None or late is None:
+        return None
+    return (early, late) if early <= late else None
+
+
+def fill_cell(place: Place, role: str, cell: str) -> None:
+    """Set what one cell says about a place; empty or '-' cells say nothing."""
+    text = cell.strip().strip("\"'`")
+    if not text or text in ("-", "–", "—", "n/a", "na", "none", "null"):
+        return
+    if role in ("x", "y", "lat", "lon", "demand", "prize"):
+        value = parse_number(text)
+        if value is not None:
+            setattr(place, role, value)
+    elif role == "service":
+        value = time_value(text)
+        if value is not None:
+            place.service = value
+    elif role == "window":
+        place.window = parse_window(text)
+    elif role in ("earliest", "latest"):
+        value = time_value(text)
+        if value is None:
+            return
+        early, late = place.window if place.window is not None else (None, None)
+        early, late = (value, late) if role == "earliest" else (early, value)
+        place.window = (early if early is not None else 0.0, late if late is not None else float("inf"))
+    elif role in ("coords", "latlon"):
+        numbers = re.findall(r"[-+]?\d+(?:\.\d+)?", text)
+        if len(numbers) == 2:
+            a, b = float(numbers[0]), float(numbers[1])
+            if role == "latlon":
+                place.lat, place.lon = a, b
+            else:
+                place.x, place.y = a, b
+    elif role == "role":
+        low = text.lower()
+        place.role = "depot" if any(w in low for w in DEPOT_ROLE_WORDS) else "stop"
+    elif role == "day":
+        value = parse_number(text)
+        place.day = int(value) if value is not None else None
+    elif role == "group":
+        place.group = text

@@ -1,0 +1,63 @@
+"""The last steps every reading shares: ask what is missing, build the spec, look for a provable conflict,
+and decide the pathway. Fresh requests and follow-ups both end here, so they behave alike.
+"""
+
+from __future__ import annotations
+
+from pydantic import ValidationError
+
+from app.interpret.assemble import assemble
+from app.interpret.conflicts import find_conflict
+from app.interpret.facts import Facts
+from app.interpret.gazetteer import City
+from app.interpret.matching import pathway
+from app.interpret.places import PlaceBook
+from app.interpret.questions import ask, ask_speed
+from app.interpret.types import Interpretation
+
+
+def conclude(
+    book: PlaceBook,
+    facts: Facts,
+    latlon: bool,
+    groups: list[list[str]],
+    text: str,
+    unlocated: list[str],
+    ambiguous: dict[str, list[City]],
+    notes: list[str],
+) -> Interpretation:
+    """An Interpretation with a spec, a question or an error."""
+    depots = (
+        len({facts.start, facts.end} - {None})
+        if facts.per_route is None
+        else len({v for pair in facts.per_route.values() for v in pair if v is not None})
+    )
+    missing = None if facts.start or facts.per_route else "where the routes start"
+    question = ask(facts, book, text, unlocated, ambiguous, depots, missing) or ask_speed(book, facts)
+    if question:
+        return Interpretation(question=question, notes=notes)
+    assembly = assemble(book, facts, latlon, groups)
+    notes = [*notes, *assembly.notes]
+    if assembly.missing:
+        return Interpretation(question=f"Please tell me {assembly.missing}.", notes=notes)
+    spec = assembly.spec
+    assert spec is not None
+    way, template = pathway(spec)
+    conflict = find_conflict(spec)
+    if conflict:
+        return Interpretation(
+            spec=spec, error=f"This cannot be done: {conflict}", notes=notes, pathway=way, template=template
+        )
+    return Interpretation(spec=spec, pathway=way, template=template, notes=notes)
+
+
+def safe_conclude(*args: object, **kwargs: object) -> Interpretation:
+    """conclude(), with a spec the model rejects turned into a question instead of a crash."""
+    try:
+        return conclude(*args, **kwargs)  # type: ignore[arg-type]
+    except ValidationError as exc:
+        first = exc.errors()[0].get("msg", str(exc)) if exc.errors() else str(exc)
+        return Interpretation(
+            question=f"I could not put the request together ({first}). Could you restate where "
+            "the routes start and which places they visit?"
+        )

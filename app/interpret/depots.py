@@ -1,0 +1,261 @@
+"""Where routes start and end: one depot ("leave from the Warehouse", "out of Camp", "based in Paris"), a
+different base per day or robot ("day 1 at hotel H1", "Robot 0 starts and ends at depot city 0"), an open
+end ("no need to come back", "fly out of Barcelona") and renames ("the depot is called Depot").
+
+Cues are read from the words right before (and after) each mention of a known place, so "from Depot and
+back to Depot" and "I leave H1 in the morning" both name the depot without a fixed sentence shape.
+"""
+
+from __future__ import annotations
+
+import re
+
+from app.interpret.facts import Facts
+from app.interpret.mentions import Mention, find_mentions
+from app.interpret.places import Place, PlaceBook
+
+_THE = r"\s*(?:the\s+|my\s+|our\s+|hotel\s+|depot\s+)?$"
+_START_AND_END = re.compile(
+    r"(?:\b(?:start|begin)\w*\s+and\s+(?:end|finish|return|come\s+back)\w*|\bround\s*trip\s+from|"
+    r"\b(?:a\s+)?loop\s+from|\bfrom\s+and\s+back\s+to)\s+(?:at|in|from|to)?" + _THE,
+    re.IGNORECASE,
+)
+_FLY_OUT = re.compile(r"\b(?:fly|flying|flight)\s+(?:out|home)\s+(?:of|from)" + _THE, re.IGNORECASE)
+_START = re.compile(
+    r"(?:\b(?:start(?:s|ing|ed)?|begin(?:s|ning)?|depart(?:s|ing)?|leav(?:e|es|ing)|set(?:s|ting)?\s+(?:off|out)|"
+    r"head(?:s|ing)?\s+out|fly\s+into|flying\s+into|arriv(?:e|ing)\s+in|land(?:ing)?\s+in)\s*(?:from|at|in|out\s+of)?|"
+    r"\bfrom|\bout\s+of|\b(?:based|stationed|located|living|live|lives|staying|sleeping|stay|sleep|reside|"
+    r"residing)\s+(?:at|in|out\s+of)|\bhome\s+is\s+(?:at|in)|"
+    r"\b(?:home\s+base|depot|base|hq|starting\s+point|start\s+point|origin|start)\s*(?:is|=|:)\s*(?:at|in)?|"
+    r"\b(?:my|our)\s+(?:base|depot|start)\s+(?:is\s+)?(?:at|in)?)" + _THE,
+    re.IGNORECASE,
+)
+_FINISH = re.compile(
+    r"\b(?:end(?:s|ing)?|finish(?:es|ing)?|terminat\w+|wrap(?:s|ping)?\s+up|stop(?:s|ping)?)\s+(?:at|in|up\s+(?:at|in))"
+    + _THE,
+    re.IGNORECASE,
+)
+_END = re.compile(
+    r"(?:\b(?:back|return(?:s|ing)?|come\s+back|comes\s+back|get\s+back|go\s+back|head\s+back|drive\s+back|"
+    r"coming\s+back|returns?\s+home)\s*(?:home\s+)?(?:to|at|in|into)?|\bthen\s+(?:back\s+)?to|\band\s+back\s+(?:to|at))"
+    + _THE,
+    re.IGNORECASE,
+)
+_NEGATION = re.compile(
+    r"(?:\bno\s+need\s+to|\bdon'?t|\bdo\s+not|\bdoes\s+not|\bdoesn'?t|\bwon'?t|\bnever|\bnot|"
+    r"\bneedn'?t|\bwithout)\s+(?:\w+\s+){0,3}$",
+    re.IGNORECASE,
+)
+_AFTER_DEPOT = re.compile(
+    r"^\s*(?:\)|\([^)]*\))?\s*(?:is|will\s+be|=|:|,)?\s*(?:the|my|our)\s+(?:depot|start(?:ing)?\s+point|base|"
+    r"home\s+base|home|hq|origin|warehouse|hub|start)\b",
+    re.IGNORECASE,
+)
+OPEN = re.compile(
+    r"\bno\s+need\s+to\s+(?:come\s+back|return|go\s+back|get\s+back)|"
+    r"\b(?:don'?t|do\s+not|does\s+not|doesn'?t|won'?t|will\s+not|never|not|needn'?t)\s+(?:need\s+to\s+|have\s+to\s+)?"
+    r"(?:return|come\s+back|go\s+back|get\s+back|head\s+back)|\bone[- ]way\b|\bopen[- ](?:path|route|tour|ended|end)|"
+    r"\b(?:end|finish|stop)s?\s+(?:anywhere|wherever|at\s+any)|\bany\s+(?:city|stop|place|location|node)\s+as\s+"
+    r"(?:their|its|the)\s+end|\bwithout\s+returning|\bno\s+return\b|\bnot\s+(?:required|necessary)\s+to\s+return",
+    re.IGNORECASE,
+)
+_REF = re.compile(
+    r"\b(?P<noun>day|night|robot|vehicle|van|truck|driver|route|trip|tour|technician|tech|salesman|courier|car)s?"
+    r"\s*#?\s*(?P<n>\d+)\b(?P<rest>(?:\s*(?:,|and|&|-|–|to|through)\s*\d+\b)*)(?!\s*[.,]\d)",
+    re.IGNORECASE,
+)
+
+
+def _ref_numbers(match: re.Match[str]) -> list[int]:
+    """'days 1-3' -> [1, 2, 3]; 'days 1, 2 and 4' -> [1, 2, 4]."""
+    numbers = [int(match.group("n"))]
+    for sep, value in re.findall(r"\s*(,|and|&|-|–|to|through)\s*(\d+)", match.group("rest") or ""):
+        if sep in ("-", "–", "to", "through") and int(value) > numbers[-1]:
+            numbers += list(range(numbers[-1] + 1, int(value) + 1))
+        else:
+            numbers.append(int(value))
+    return numbers
+
+
+_JOIN = re.compile(r"^\s*(?:,|and|&|\+|/|or)\s*(?:the\s+|on\s+(?:the\s+)?)?$", re.IGNORECASE)
+_ASSIGNED = re.compile(
+    r"\s*(?:\([^)]*\))?\s*(?:(?:must|should|has\s+to|have\s+to|needs?\s+to|will|is|are|goes|go|gets?|belongs?|"
+    r"only|always)\s+)*(?:be\s+)?(?:visited|served|done|seen|scheduled|planned|included|handled)?\s*"
+    r"(?:on|in|during|for|to)\s*(?:the\s+)?",
+    re.IGNORECASE,
+)
+_RENAME = re.compile(
+    r"\b(?:the\s+)?(?P<old>[\w' -]{1,30}?)\s+is\s+(?:called|named|labell?ed|known\s+as)\s+[\"'“]?"
+    r"(?P<new>[\w' -]{1,30}?)[\"'”]?(?=[.,;!\n]|$)",
+    re.IGNORECASE,
+)
+_SENTENCE_END = re.compile(r"(?<!\bSt)(?<!\bMt)[.!?](?=\s)|\n|;")
+_DESIGNATED = re.compile(r"\b(?:designated|respective|assigned|own|its)\s+(?:depot|base|start)", re.IGNORECASE)
+DEPOT_WORDS = re.compile(
+    r"\b(?:depot|home|base|hq|headquarters|warehouse|office|dc|camp|plant|hub|garage|yard|start|origin|hotel|"
+    r"lodge|inn|hostel|distribution\s+cent(?:er|re)|shop)\b",
+    re.IGNORECASE,
+)
+_CUE_NAME = re.compile(r"^\s*([A-Za-z][\w'.-]*(?:\s+[A-Z][\w'.-]*){0,2})")
+
+
+def _clause_before(text: str, mention: Mention, limit: int = 60) -> str:
+    """The words before a mention, back to the start of its sentence (at most `limit` characters)."""
+    window = text[max(0, mention.start - limit) : mention.start]
+    cut = list(_SENTENCE_END.finditer(window))
+    return window[cut[-1].end() :] if cut else window
+
+
+def _role_of(text: str, mention: Mention) -> str | None:
+    """'start', 'end', 'both' (start and end), 'not_end' (a negated return), or None for this mention."""
+    before = _clause_before(text, mention)
+    if _START_AND_END.search(before):
+        return "both"
+    if _FLY_OUT.search(before) or _FINISH.search(before):
+        return "finish" if not _NEGATION.search(before) else None
+    end = _END.search(before)
+    if end:
+        return "not_end" if _NEGATION.search(before[: end.start()]) else "end"
+    if _START.search(before):
+        return "start"
+    if _AFTER_DEPOT.match(text[mention.end : mention.end + 40]):
+        return "start"
+    return None
+
+
+def _route_groups(text: str) -> list[tuple[list[int], int, int, int, str]]:
+    """Groups of route references ('Day 1 and day 3'): (numbers, first ref, clause start, clause end, noun)."""
+    refs = list(_REF.finditer(text))
+    groups: list[tuple[list[int], int, int, int, str]] = []
+    i = 0
+    while i < len(refs):
+        numbers = _ref_numbers(refs[i])
+        j = i
+        while j + 1 < len(refs) and _JOIN.match(text[refs[j].end() : refs[j + 1].start()]):
+            j += 1
+            numbers += _ref_numbers(refs[j])
+        start = refs[j].end()
+        stop = refs[j + 1].start() if j + 1 < len(refs) else len(text)
+        end_match = _SENTENCE_END.search(text, start)
+        if end_match and end_match.start() < stop:
+            stop = end_match.start()
+        groups.append((numbers, refs[i].start(), start, stop, refs[i].group("noun").lower()))
+        i = j + 1
+    return groups
+
+
+def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts) -> None:
+    """Bases named per day / robot: 'day 1 based at Hotel Roma', 'Robot 0 starts and ends at depot city 0'."""
+    zero_based = {m.group("noun").lower() for m in _REF.finditer(text) if m.group("n") == "0"}
+    found: dict[int, tuple[str, str | None]] = {}
+    for numbers, ref_start, start, stop, noun in _route_groups(text):
+        inside = [m for m in mentions if start <= m.start < stop and not _DAY_AFTER.match(text[m.end : m.end + 40])]
+        if not inside:
+            continue
+        if any(m.end <= ref_start and _ASSIGNED.fullmatch(text[m.end : ref_start]) for m in mentions):
+            continue
+        clause = text[start : inside[0].start]
+        if re.search(r"\b(?:visit|see|must|before|after|include|cover)\b", clause, re.IGNORECASE):
+            continue
+        base = inside[0].place.label
+        end: str | None = base
+        for later in inside[1:]:
+            if _role_of(text, later) in ("end", "finish") and later.place.label != base:
+                end = later.place.label
+        for n in numbers:
+            found[n + 1 if noun in zero_based else n] = (base, end)
+    found.update(_bases_named_before_day(text, mentions))
+    if found:
+        facts.per_route = found
+
+
+_STAY_BEFORE = re.compile(
+    r"\b(?:(?:stay\w*|sleep\w*|based|lodg\w*|overnight|be)\s+(?:in|at)|hotel|nights?\s+(?:at|in)|at|in)\s+(?:the\s+)?$",
+    re.IGNORECASE,
+)
+_DAY_AFTER = re.compile(r"^\s*(?:\([^)]*\))?\s*(?:on|for|during)\s+(?:the\s+)?(?=days?\s*\d)", re.IGNORECASE)
+
+
+def _bases_named_before_day(text: str, mentions: list[Mention]) -> dict[int, tuple[str, str | None]]:
+    """'staying at the Grand Hotel on day 1 and at the Beach Hotel on day 2' (weekdays became days)."""
+    found: dict[int, tuple[str, str | None]] = {}
+    for m in mentions:
+        after = _DAY_AFTER.match(text[m.end : m.end + 40])
+        ref = _REF.match(text, m.end + after.end()) if after else None
+        if ref and _STAY_BEFORE.search(_clause_before(text, m, 30)):
+            for n in _ref_numbers(ref):
+                found[n] = (m.place.label, m.place.label)
+    return found
+
+
+def _cue_without_mention(text: str, book: PlaceBook, facts: Facts) -> None:
+    """'start at the station' when two places are stations; 'start from Denver' when Denver is unknown."""
+    for match in re.finditer(r"\b(?:start|begin|leave|depart)\w*\s+(?:from|at|in)\s+(?:the\s+)?", text, re.IGNORECASE):
+        name = _CUE_NAME.match(text[match.end() :])
+        if name is None:
+            continue
+        word = name.group(1).strip().rstrip(".,")
+        if book.find(word) is not None:
+            continue
+        pattern = re.compile(rf"\b{re.escape(word)}\b", re.IGNORECASE)
+        hits = [p.label for p in book if pattern.search(p.label)]
+        if len(hits) >= 2:
+            facts.ambiguous_depot = hits
+        elif len(hits) == 1:
+            facts.start = facts.start or hits[0]
+        elif word[:1].isupper() and word.lower() not in ("the", "a", "my", "our", "each", "every", "there"):
+            facts.unknown_depot = word
+
+
+def depot_fallback(book: PlaceBook) -> Place | None:
+    """The one place with a depot role or a depot-like name ('Depot', 'Home', 'HQ'), if exactly one."""
+    roles = [p for p in book if p.role == "depot"]
+    if len(roles) == 1:
+        return roles[0]
+    if roles:
+        return None
+    named = [p for p in book if DEPOT_WORDS.search(p.label)]
+    return named[0] if len(named) == 1 else None
+
+
+def read_depots(text: str, book: PlaceBook, facts: Facts) -> None:
+    """Fill start, end, open_end, per_route, renamed and the depot questions from the text."""
+    for match in _RENAME.finditer(text):
+        old, new = match.group("old").strip(), match.group("new").strip()
+        known = book.find(old)
+        if known is not None and (book.find(new) is None or book.find(new) is known) and known.label != new:
+            facts.renamed[book.find(old).label] = new  # type: ignore[union-attr]
+    mentions = find_mentions(text, book)
+    if OPEN.search(text):
+        facts.open_end = True
+    starts: list[str] = []
+    ends: list[str] = []
+    finishes: list[str] = []
+    for mention in mentions:
+        role = _role_of(text, mention)
+        if role in ("start", "both"):
+            starts.append(mention.place.label)
+        if role in ("end", "both"):
+            ends.append(mention.place.label)
+        if role == "finish":
+            finishes.append(mention.place.label)
+    if starts:
+        facts.start = starts[0]
+    if ends and facts.start is None:
+        facts.start = ends[0]
+    different = [e for e in finishes if e != facts.start]
+    if different:
+        facts.end = different[-1]
+        facts.open_end = None
+    _per_route(text, book, mentions, facts)
+    if facts.start is None and facts.per_route is None:
+        _cue_without_mention(text, book, facts)
+    roles = [p for p in book if p.role == "depot"]
+    if facts.per_route is None and len(roles) >= 2 and (_DESIGNATED.search(text) or facts.start is None):
+        facts.per_route = {i: (p.label, p.label) for i, p in enumerate(roles, start=1)}
+        facts.per_route_open = bool(facts.open_end)
+    contiguous = facts.per_route is not None and set(facts.per_route) == set(range(1, len(facts.per_route) + 1))
+    if facts.per_route is not None and contiguous and len(set(facts.per_route.values())) == 1:
+        only = next(iter(facts.per_route.values()))
+        facts.start = facts.start or only[0]
+        facts.per_route = None

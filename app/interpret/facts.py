@@ -1,0 +1,49 @@
+"""Facts: what the constraint readers found in one message, before defaults are applied.
+
+None means "the message does not say"; that distinction lets a follow-up override only what it states
+and lets the question stage tell a missing fact from a default.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields
+
+
+@dataclass
+class Facts:
+    """Everything a message states about the routes, each field None when not stated."""
+
+    count: int | None = None  # a fixed number of routes
+    max_count: int | None = None  # "at most 4 vans"
+    free_count: bool | None = None  # "as many vehicles as needed"
+    count_conflict: tuple[int, int] | None = None  # two different counts stated
+    empty_allowed: bool | None = None
+    start: str | None = None  # depot label every route starts at
+    end: str | None = None  # end label when it differs from the start
+    open_end: bool | None = None  # routes end at their last stop
+    per_route: dict[int, tuple[str, str | None]] | None = None  # route number (1-based) -> (start, end)
+    per_route_open: bool = False
+    max_length: float | None = None
+    remove_max_length: bool = False
+    capacity: float | None = None
+    capacity_conflict: tuple[float, float] | None = None
+    speed: float | None = None  # distance units per minute
+    start_time: float | None = None  # minutes
+    end_by: float | None = None
+    service: float | None = None  # minutes at every stop
+    relative_times: bool = False  # times are minutes after departure
+    precedence: list[tuple[str, str, bool]] = field(default_factory=list)  # (before, after, same_route)
+    assignments: dict[str, int] = field(default_factory=dict)
+    visit_exactly: int | None = None
+    one_per_group: bool = False
+    objective: str | None = None  # "total_distance" | "longest_route" | "longest_leg"
+    removed: list[str] = field(default_factory=list)  # follow-up: "drop F"
+    renamed: dict[str, str] = field(default_factory=dict)  # "the depot is called Depot"
+    ambiguous_depot: list[str] | None = None  # "the station" matches two places
+    unknown_depot: str | None = None  # a start named but not located
+    notes: list[str] = field(default_factory=list)
+
+    def stated(self) -> list[str]:
+        """Names of the fields this message states (for follow-ups: what it changes)."""
+        empty = Facts()
+        return [f.name for f in fields(self) if getattr(self, f.name) != getattr(empty, f.name)]

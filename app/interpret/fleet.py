@@ -1,0 +1,108 @@
+"""How many routes (days, vehicles, robots, technicians, trips) and whether one may stay empty.
+
+Reads "2 days", "3-day itinerary", "exactly 2 trucks", "at most 4 vans", "up to 2 days", "as many vehicles
+as needed", "Number of robots: 8", "a single technician"; the text has already had number words turned into
+digits. Two different fixed counts ("3 days" ... "over the 2 days") are reported, not settled silently.
+"""
+
+from __future__ import annotations
+
+import re
+
+from app.interpret.facts import Facts
+
+NOUN = (
+    r"(?:days?|nights?|routes?|tours?|trips?|loops?|vehicles?|vans?|trucks?|lorries|lorry|cars?|robots?|drones?|"
+    r"drivers?|couriers?|riders?|bikes?|technicians?|techs?|engineers?|salesm[ae]n|salespeople|salespersons?|"
+    r"shifts?|agents?|teams?|crews?|nurses?|workers?|buses|bus|boats?|ships?|planes?|tours?|circuits?|"
+    r"employees?|inspectors?|runs?|días?|dias?|jours?|tage?n?|giorni|giorno|vehículos?|véhicules?|fahrzeuge?|"
+    r"camiones|camions?|lkws?|robots?)"
+)
+_FIXED = re.compile(
+    rf"(?<![\w.:,/-])(?P<n>\d+)(?![.,:]\d)[\s-]*(?:(?:separate|different|identical|delivery|service|whole|full|"
+    rf"working|work|more|other|of\s+(?:the\s+|my\s+|our\s+)?|available\s+|)\s*)?(?P<noun>{NOUN})\b",
+    re.IGNORECASE,
+)
+_KEYED = re.compile(rf"\b(?:number\s+of\s+)?(?P<noun>{NOUN})\s*(?:count|number)?\s*[:=]\s*(?P<n>\d+)\b", re.IGNORECASE)
+_UPPER = re.compile(
+    rf"\b(?:up\s+to|at\s+most|no\s+more\s+than|not\s+more\s+than|a\s+maximum\s+of|maximum\s+of|max(?:imum)?\.?|"
+    rf"as\s+many\s+as|within|over\s+up\s+to|fewer\s+than|less\s+than|<=|≤)\s*(?P<n>\d+)\s*(?P<noun>{NOUN})\b",
+    re.IGNORECASE,
+)
+_FREE = re.compile(
+    rf"\bas\s+many\s+(?:{NOUN}\s+)?as\s+(?:you\s+|we\s+|I\s+)?(?:need(?:ed)?|necessary|required|needed|"
+    rf"want(?:ed)?|like|it\s+takes|possible)|\b(?:any|unlimited|an\s+unlimited)\s+(?:number\s+of\s+)?{NOUN}\b|"
+    rf"\b(?:unlimited|plenty\s+of)\s+{NOUN}|\bfleet\s+size\s+is\s+free|\bhowever\s+many\s+{NOUN}",
+    re.IGNORECASE,
+)
+_ONE = re.compile(
+    r"\b(?:(?:a|an)\s+(?:single\s+)?(?:delivery\s+|service\s+)?(?P<vehicle>vehicle|van|truck|car|robot|drone|driver|"
+    r"courier|rider|technician|tech|salesman|bike)|(?:one|single|1|only\s+one|just\s+one|there\s+is\s+one)\s+"
+    r"(?:single\s+)?(?:delivery\s+|service\s+)?(?P<noun>vehicles?|van|truck|car|robot|drone|driver|courier|rider|"
+    r"technician|tech|salesman|day|route|tour|trip|loop|bike))\b(?!\s+(?:from|of|per|can|may|must|should|is|has))",
+    re.IGNORECASE,
+)
+_EMPTY_OK = re.compile(
+    r"\bempty\s+(?:day|route|trip|van|truck|vehicle)s?\s+(?:is|are)?\s*(?:allowed|fine|ok|okay|acceptable|permitted)|"
+    r"\b(?:may|can|could|is\s+allowed\s+to|are\s+allowed\s+to)\s+(?:be\s+|stay\s+|remain\s+)?(?:empty|unused|idle)|"
+    r"\b(?:don'?t|do\s+not|doesn'?t|does\s+not|needn'?t)\s+(?:have|need)\s+to\s+(?:use|be\s+used|visit)|"
+    r"\bnot\s+(?:every|all|each)\s+\w+\s+(?:has|have|needs?|must)\s+to\s+be\s+used|"
+    r"\bif\s+(?:it\s+is\s+)?(?:shorter|better|cheaper)\s+to\s+do\s+everything\s+in\s+(?:1|one)|"
+    r"\bunused\s+\w+\s+(?:is|are)\s+(?:fine|ok|allowed)|\b(?:leave|keep)\s+\w+\s+(?:unused|idle|empty)\b|"
+    r"\ban?\s+empty\s+(?:day|route)\s+is\s+allowed",
+    re.IGNORECASE,
+)
+_EMPTY_NOT_OK = re.compile(
+    r"\bat\s+least\s+(?:1|one)\s+(?:stop|city|place|customer|visit|call|site|village|town|sight|job|"
+    r"delivery|location|node)|\b(?:no|none\s+of\s+the)\s+(?:day|route|van|truck|vehicle|robot)s?\s+(?:may|can|should|"
+    r"must)\s+(?:be|stay)\s+empty|\b(?:all|every|each|2|both)\s+(?:of\s+the\s+)?\w+\s+(?:must|should|have\s+to|has\s+to|"
+    r"need\s+to|get|are)\s+(?:be\s+)?used|\bmust\s+(?:each\s+)?(?:do|visit|serve)\s+at\s+least",
+    re.IGNORECASE,
+)
+
+
+_NEGATED = re.compile(r"(?:\bno\b|\bnot\b|n't\b|\bnever\b|\bnone\b)[^.;\n]{0,25}$", re.IGNORECASE)
+
+
+def read_fleet(text: str, facts: Facts) -> None:
+    """Fill count, max_count, free_count, empty_allowed and count_conflict from the text."""
+    fixed: list[int] = []
+    upper_spans: list[tuple[int, int]] = []
+    for match in _UPPER.finditer(text):
+        facts.max_count = int(match.group("n"))
+        upper_spans.append(match.span())
+    if _FREE.search(text):
+        facts.free_count = True
+    for pattern in (_FIXED, _KEYED):
+        for match in pattern.finditer(text):
+            if any(s <= match.start() < e for s, e in upper_spans):
+                continue
+            before = text[max(0, match.start() - 12) : match.start()].lower()
+            if re.search(r"(?:every|each|per|all)\s*$", before) or re.search(r"\bday\s*$|\bdays?\s+of\s*$", before):
+                continue
+            value = int(match.group("n"))
+            singular = not match.group("noun").lower().endswith("s")
+            if value == 1 and singular and re.search(r"\b(?:by|in|per|on|a|within|exactly|only)\s*$", before):
+                continue
+            if 1 <= value <= 500:
+                fixed.append(value)
+    if not fixed and facts.max_count is None and not facts.free_count:
+        one = _ONE.search(text)
+        if one:
+            fixed.append(1)
+    distinct = list(dict.fromkeys(fixed))
+    if len(distinct) > 1 or facts.max_count is not None:
+        distinct = [v for v in distinct if v != 1] if any(v > 1 for v in distinct) else distinct
+        if facts.max_count is not None:
+            distinct = [v for v in distinct if v >= facts.max_count]
+    if distinct:
+        facts.count = distinct[0]
+        if len(distinct) > 1:
+            facts.count_conflict = (distinct[0], distinct[1])
+    if facts.max_count is not None and facts.count is not None and facts.count == facts.max_count:
+        facts.count = None
+    allowed = [m for m in _EMPTY_OK.finditer(text) if not _NEGATED.search(text[max(0, m.start() - 30) : m.start()])]
+    if allowed:
+        facts.empty_allowed = True
+    elif _EMPTY_NOT_OK.search(text) or _EMPTY_OK.search(text):
+        facts.empty_allowed = False

@@ -1,0 +1,130 @@
+"""Follow-ups: "now make it 4 days", "actually start from Denver", "drop F", "add G at (3, 4)", "allow 300 km
+per day". The previous spec is read back as Facts; what the new message states replaces the old value,
+everything else stays, and the reply lists what changed.
+"""
+
+from __future__ import annotations
+
+from app.interpret.conclude import safe_conclude
+from app.interpret.facts import Facts
+from app.interpret.fresh import read_message, resolve_groups
+from app.interpret.gazetteer import resolve
+from app.interpret.locations import read_locations
+from app.interpret.places import Place
+from app.interpret.reading import read_facts, read_removals
+from app.interpret.refusals import EMPTY_QUESTION, INJECTION_NOTE, is_empty, strip_injection
+from app.interpret.specfacts import book_from_spec, describe_changes, facts_from_spec, is_latlon
+from app.interpret.types import Interpretation
+from app.problem.spec import ProblemSpec
+
+_DEPOT_FIELDS = ("start", "end", "open_end", "per_route", "per_route_open")
+_COUNT_FIELDS = ("count", "max_count", "free_count")
+_SCALARS = (
+    "empty_allowed",
+    "capacity",
+    "speed",
+    "start_time",
+    "end_by",
+    "service",
+    "visit_exactly",
+    "objective",
+    "count_conflict",
+    "capacity_conflict",
+    "ambiguous_depot",
+    "unknown_depot",
+)
+
+
+def _is_new_problem(previous: ProblemSpec, located: list[Place]) -> bool:
+    """A message listing several places the previous problem never had is a new request, not an edit."""
+    known = {loc.label.casefold() for loc in previous.locations}
+    fresh = [p for p in located if p.label.casefold() not in known]
+    return len(located) >= 3 and len(fresh) * 2 > len(located)
+
+
+def merge(old: Facts, new: Facts) -> Facts:
+    """Old facts with every fact the new message states put in their place."""
+    merged = Facts(**{k: v for k, v in vars(old).items()})
+    merged.precedence = list(old.precedence)
+    merged.assignments = dict(old.assignments)
+    stated = set(new.stated())
+    adds_days = new.per_route and (new.start is None or new.start in {s for s, _ in new.per_route.values()})
+    if "per_route" in stated and old.per_route and adds_days:
+        merged.per_route = {**old.per_route, **(new.per_route or {})}
+    elif "start" in stated or "per_route" in stated:
+        for name in _DEPOT_FIELDS:
+            setattr(merged, name, getattr(new, name))
+        if "start" in stated and "end" not in stated and old.end is not None and old.end != new.start:
+            merged.end = old.end
+        if "open_end" not in stated and new.start is not None:
+            merged.open_end = old.open_end
+    elif "open_end" in stated or "end" in stated:
+        merged.open_end, merged.end = new.open_end, new.end if new.end is not None else old.end
+        if new.open_end:
+            merged.end = new.end
+    if stated & set(_COUNT_FIELDS):
+        for name in _COUNT_FIELDS:
+            setattr(merged, name, getattr(new, name))
+        resized = new.count is not None and merged.per_route and new.count != len(merged.per_route)
+        if merged.per_route and resized and "per_route" not in stated:
+            bases = {s for s, _ in merged.per_route.values()}
+            if len(bases) == 1:
+                merged.start, merged.per_route = bases.pop(), None
+    for name in _SCALARS:
+        if name in stated:
+            setattr(merged, name, getattr(new, name))
+    if new.max_length is not None:
+        merged.max_length = new.max_length
+    elif new.remove_max_length:
+        merged.max_length = None
+    for rule in new.precedence:
+        if rule not in merged.precedence:
+            merged.precedence.append(rule)
+    merged.assignments.update(new.assignments)
+    merged.one_per_group = old.one_per_group or new.one_per_group
+    return merged
+
+
+def follow_up(previous: ProblemSpec, text: str) -> Interpretation:
+    """The previous problem with the message's changes applied."""
+    if is_empty(text):
+        return Interpretation(question=EMPTY_QUESTION)
+    text, injected = strip_injection(text)
+    notes = [INJECTION_NOTE] if injected else []
+    reading = read_locations(text)
+    located = [p for p in reading.book if p.located]
+    if _is_new_problem(previous, located):
+        return read_message(text)
+    latlon = is_latlon(previous)
+    book = book_from_spec(previous)
+    for place in reading.book:
+        same_kind = place.lat is not None if latlon else place.x is not None
+        if same_kind or (book.find(place.label) is not None and not place.located):
+            book.add(place)
+    old, old_groups = facts_from_spec(previous)
+    new = read_facts(text, book, latlon)
+    removed = read_removals(text, book)
+    if new.unknown_depot and latlon:
+        resolution = resolve([(new.unknown_depot, None)])
+        city = resolution.chosen.get(new.unknown_depot)
+        if city is not None and new.unknown_depot not in resolution.ambiguous:
+            book.add(Place(label=new.unknown_depot, lat=city.lat, lon=city.lon))
+            new.start, new.unknown_depot = new.unknown_depot, None
+            notes += resolution.notes
+    facts = merge(old, new)
+    depots = {facts.start, facts.end} | {v for pair in (facts.per_route or {}).values() for v in pair}
+    for label in removed:
+        if label not in depots:
+            book.remove(label)
+    labels = {p.label for p in book}
+    facts.precedence = [r for r in facts.precedence if r[0] in labels and r[1] in labels]
+    facts.assignments = {k: v for k, v in facts.assignments.items() if k in labels}
+    groups = resolve_groups(book, old_groups)
+    unlocated = [n for n in reading.unlocated if book.find(n) is None]
+    unplaced = [p.label for p in book if not p.located]
+    result = safe_conclude(
+        book, facts, latlon, groups, text, [*unlocated, *unplaced], reading.ambiguous, [*notes, *reading.notes]
+    )
+    if result.spec is not None:
+        result = result.model_copy(update={"changes": describe_changes(previous, result.spec)})
+    return result

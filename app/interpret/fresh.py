@@ -1,0 +1,134 @@
+"""A self-contained request read from scratch: refusals first, then places, facts, defaults and the checks
+every reading shares. Follow-ups that turn out to be new requests come here too.
+"""
+
+from __future__ import annotations
+
+import re
+
+from app.interpret.conclude import safe_conclude
+from app.interpret.depots import DEPOT_WORDS, depot_fallback
+from app.interpret.facts import Facts
+from app.interpret.locations import LocationReading, read_locations
+from app.interpret.matching import pathway
+from app.interpret.places import PlaceBook
+from app.interpret.reading import read_facts, read_only, read_removals
+from app.interpret.refusals import (
+    EMPTY_QUESTION,
+    GIBBERISH_ERROR,
+    INJECTION_ERROR,
+    INJECTION_NOTE,
+    is_empty,
+    looks_like_routing,
+    strip_injection,
+)
+from app.interpret.types import Interpretation
+
+NAME = "builtin"
+
+
+def _apply_renames(book: PlaceBook, facts: Facts) -> None:
+    for old, new in facts.renamed.items():
+        place = book.find(old)
+        if place is None:
+            continue
+        place.aliases.add(place.label)
+        place.label = new
+        for name in ("start", "end"):
+            if getattr(facts, name) == old:
+                setattr(facts, name, new)
+        if facts.per_route:
+            facts.per_route = {
+                k: (new if s == old else s, new if e == old else e) for k, (s, e) in facts.per_route.items()
+            }
+
+
+def _drop_unwanted(text: str, book: PlaceBook, facts: Facts, notes: list[str]) -> None:
+    """Places the request excludes ('all except D') or does not include ('only visit A and C')."""
+    depots = {facts.start, facts.end} | {v for pair in (facts.per_route or {}).values() for v in pair}
+    keep = set(read_only(text, book))
+    dropped = [p.label for p in book if keep and p.label not in keep and p.label not in depots]
+    dropped += [label for label in read_removals(text, book) if label not in depots and label not in dropped]
+    for label in dropped:
+        book.remove(label)
+    if dropped:
+        notes.append(f"Left out {', '.join(dropped)}, as asked.")
+
+
+def _apply_day_column(book: PlaceBook, facts: Facts) -> None:
+    """A 'Day' column: a hotel's day makes it that day's base, a stop's day fixes the stop to that day."""
+    for place in book:
+        if place.day is None or place.day < 1:
+            continue
+        if place.role == "depot" or DEPOT_WORDS.search(place.label):
+            facts.per_route = {**(facts.per_route or {}), place.day: (place.label, place.label)}
+        else:
+            facts.assignments.setdefault(place.label, place.day)
+
+
+def resolve_groups(book: PlaceBook, raw: list[list[str]]) -> list[list[str]]:
+    """Group members as labels ('City 3' and '3' both find the place labelled '3')."""
+    groups = []
+    for group in raw:
+        labels = [p.label for name in group if (p := book.find(name)) is not None]
+        if labels:
+            groups.append(labels)
+    return groups
+
+
+def _spec_from_instance(reading: LocationReading) -> Interpretation:
+    assert reading.instance is not None
+    way, template = pathway(reading.instance)
+    return Interpretation(
+        spec=reading.instance, pathway=way, template=template, notes=["Read the pasted instance file as it is."]
+    )
+
+
+def read_message(text: str) -> Interpretation:
+    """One self-contained request."""
+    if is_empty(text):
+        return Interpretation(question=EMPTY_QUESTION)
+    text, injected = strip_injection(text)
+    notes = [INJECTION_NOTE] if injected else []
+    if is_empty(text):
+        return Interpretation(error=INJECTION_ERROR)
+    reading = read_locations(text)
+    if reading.instance_error:
+        return Interpretation(error=reading.instance_error)
+    if reading.instance is not None:
+        return _spec_from_instance(reading)
+    if not len(reading.book):
+        if injected and not looks_like_routing(text):
+            return Interpretation(error=INJECTION_ERROR)
+        if reading.unlocated or looks_like_routing(text):
+            return Interpretation(
+                question=(
+                    "Which places should the route visit? Give each a name and coordinates, e.g. 'A (3, 4)', a table, "
+                    "or real city names, and say where the route starts."
+                ),
+                notes=notes,
+            )
+        return Interpretation(error=GIBBERISH_ERROR)
+    from_gazetteer = all(p.note and p.note.startswith("geonameid") for p in reading.book)
+    if from_gazetteer and (len(reading.book) < 2 or not looks_like_routing(text)):
+        return Interpretation(error=GIBBERISH_ERROR if not injected else INJECTION_ERROR)
+    latlon = reading.coordinates == "latlon"
+    prose = "\n".join([text, *reading.extra_prose])
+    facts = read_facts(prose, reading.book, latlon)
+    _apply_renames(reading.book, facts)
+    _apply_day_column(reading.book, facts)
+    if facts.start is None and facts.per_route is None:
+        fallback = depot_fallback(reading.book)
+        if fallback is not None:
+            facts.start = fallback.label
+            notes.append(f"I took {fallback.label} as the depot (start and end).")
+    _drop_unwanted(text, reading.book, facts, notes)
+    if facts.one_per_group and not reading.groups:
+        facts.one_per_group = False
+    groups = resolve_groups(reading.book, reading.groups)
+    if groups and not facts.one_per_group and re.search(r"\bgroups?\b", text, re.IGNORECASE):
+        facts.one_per_group = True
+    result = safe_conclude(
+        reading.book, facts, latlon, groups, prose, reading.unlocated, reading.ambiguous, [*notes, *reading.notes]
+    )
+    return result.model_copy(update={"interpreter": NAME})

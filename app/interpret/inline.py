@@ -1,0 +1,218 @@
+"""Coordinates written in prose or in lists: "D (18, 6)", "Lodge: x=4, y=6", "Alpha sits at 93,98",
+"Camp=(2,1), P1=(26,15)", "1. (7.9, 9.5)", "A (21, 33) window 8:00-9:20", "A: 40, 22, 4".
+
+Each coordinate's label is cut from the words before it (labels.py); what follows it up to the next place
+(demand, service time, window, penalty) belongs to it. Names listed between located places but without
+coordinates of their own are reported, so the interpreter can ask for them instead of dropping them.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+from app.interpret.columns import parse_window
+from app.interpret.labels import clean, label_before
+from app.interpret.numbers import parse_number
+from app.interpret.places import Place
+from app.interpret.tables import hint_roles
+from app.interpret.units import CLOCK, DURATION, duration_minutes
+
+V = r"[-+]?\d+(?:\.\d+)?"
+_PAREN = (
+    rf"\(\s*(?P<p1>{V})\s*[,;]\s*(?P<p2>{V})(?P<pmore>(?:\s*[,;]\s*{V})*)\s*\)"
+    rf"|\[\s*(?P<q1>{V})\s*[,;]\s*(?P<q2>{V})\s*\]"
+)
+_XY = rf"\b[xX]\s*[=:]?\s*(?P<x1>{V})\s*[,;]?\s*(?:and\s+)?\b[yY]\s*[=:]?\s*(?P<x2>{V})"
+_LATLON = (
+    rf"\blat(?:itude)?\s*[=:]?\s*(?P<l1>{V})\s*°?\s*[NS]?\s*[,;/]?\s*(?:and\s+)?"
+    rf"\b(?:lon|lng|long|longitude)\s*[=:]?\s*(?P<l2>{V})"
+)
+_BARE = (
+    rf"(?<![\w.:/+-])(?P<b1>{V})\s*(?:,\s*|\s+)(?P<b2>{V})(?P<bmore>(?:\s*,\s*{V})*)"
+    rf"(?!\.\d|[\w:/]|\s*(?:am|pm|%)\b)"
+)
+COORD = re.compile(f"{_PAREN}|{_XY}|{_LATLON}|{_BARE}", re.IGNORECASE)
+
+_DEMAND = re.compile(
+    rf"\b(?:demand|load|needs?|wants?|orders?|qty|quantity|weight|size|requires?)\b\s*(?:of|=|:|is)?\s*(?P<v>{V})"
+    rf"|(?P<w>{V})\s*(?:units?|pallets?|boxes|parcels?|packages?|items?|kg|crates?|cases?|bags?|tons?|pcs)\b",
+    re.IGNORECASE,
+)
+_SERVICE = re.compile(
+    rf"\b(?:service|servicing|takes|dwell|stay(?:ing)?|spend(?:ing)?|unload(?:ing)?|handling)\b[^\d]{{0,20}}?"
+    rf"(?P<v>{DURATION})|(?P<w>{DURATION})\s*(?:of\s+)?(?:service|on\s+site|there|stop)\b",
+    re.IGNORECASE,
+)
+_WINDOW = re.compile(
+    rf"(?P<v>(?:between\s+|from\s+)?(?:{CLOCK}|\d+)\s*(?:-|–|—|to|until|till|and)\s*(?:{CLOCK}|\d+))",
+    re.IGNORECASE,
+)
+_WINDOW_WORD = re.compile(r"\b(?:window|tw|open|available|between|slot|hours)\b", re.IGNORECASE)
+_PRIZE = re.compile(
+    rf"\b(?:penalty|prize|reward|profit|skip(?:ping)?(?:\s+it)?(?:\s+costs?)?)\b\s*(?:of|=|:|is)?\s*(?P<v>{V})",
+    re.IGNORECASE,
+)
+_NUMBERED = re.compile(r"^\s*(?:[-*•]\s*)?\(?(?P<n>\d{1,3})(?:[.)]|\))?\s*$")
+_BULLET_ONLY = re.compile(r"^\s*[-*•]\s*$")
+_RENAME = re.compile(
+    r"\b(?:label|call|name)\w*\s+(?:them|these|the\s+\w+)\s+(?:as\s+)?[\"'“]?"
+    r"(?P<prefix>[A-Za-z][A-Za-z ]*?)(?P<sep>\s?)1\b",
+    re.IGNORECASE,
+)
+_LISTED_NAME = re.compile(r"^(?:[A-Z][\w'’.-]*(?:\s+[A-Z0-9][\w'’.-]*){0,2}|[A-Za-z]\d{0,3})$")
+_NOT_PLACES = re.compile(
+    r"^(?:group|cluster|set|tour|route|robot|vehicle|truck|van|day|path|trip|output|example|answer|result|"
+    r"solution|window|demand|capacity|total|cost)\b",
+    re.IGNORECASE,
+)
+_NOT_LISTED = {"And", "Then", "Or", "Also", "The", "Please", "I", "We", "Back", "Home", "Return", "Finally", "Plus"}
+
+
+@dataclass
+class InlineReading:
+    """Located places from prose and lists, names listed without coordinates, and the coordinate kind."""
+
+    places: list[Place] = field(default_factory=list)
+    unlocated: list[str] = field(default_factory=list)
+    coordinates: str | None = None
+
+
+def _pair(match: re.Match[str]) -> tuple[str, float, float, list[float]]:
+    """(kind, first, second, extra numbers) of one coordinate match."""
+    for kind, a, b, more in (
+        ("paren", "p1", "p2", "pmore"),
+        ("paren", "q1", "q2", None),
+        ("xy", "x1", "x2", None),
+        ("latlon", "l1", "l2", None),
+        ("bare", "b1", "b2", "bmore"),
+    ):
+        if match.group(a) is not None:
+            extra = [float(v) for v in re.findall(V, match.group(more) or "")] if more else []
+            return kind, float(match.group(a)), float(match.group(b)), extra
+    raise AssertionError("no coordinate group matched")
+
+
+def _bare_allowed(segment: str, at_start: bool) -> bool:
+    """A bare '3,4' or '3 4' counts only right after a label and a connector ('A: 3,4', 'A sits at 3,4')."""
+    stripped = segment.rstrip()
+    if re.search(r"(?:[:=@—–-]|\b(?:at|is|sits|located|coordinates|coords|position))$", stripped, re.IGNORECASE):
+        return True
+    local = re.split(r"[;:\n]", segment)[-1]
+    return (
+        (at_start or local != segment)
+        and bool(re.fullmatch(r"\s*(?:[-*•]\s+)?[A-Z][\w'.-]*(?:\s[A-Za-z0-9][\w'.-]*){0,3}\s*|\s*[a-z]\d*\s*", local))
+        or (
+            at_start
+            and bool(re.fullmatch(r"\s*(?:[-*•]\s+)?[A-Za-z][\w' .-]{0,40}", segment))
+            and not re.search(r"\d", segment)
+        )
+    )
+
+
+def attributes(place: Place, text: str, extra: list[float], roles: list[str] | None) -> None:
+    """Demand, service time, window and penalty written after a place's coordinates."""
+    wanted = [r for r in (roles or []) if r not in ("label", "x", "y", "lat", "lon")]
+    for role, value in zip(wanted, extra, strict=False):
+        if role in ("demand", "prize"):
+            setattr(place, role, value)
+        elif role == "service":
+            place.service = value
+    if place.demand is None and (m := _DEMAND.search(text)):
+        place.demand = float(m.group("v") or m.group("w"))
+    if place.service is None and (m := _SERVICE.search(text)):
+        place.service = duration_minutes(m.group("v") or m.group("w"))
+    if place.window is None:
+        for m in _WINDOW.finditer(text):
+            window = parse_window(m.group("v"))
+            clockish = re.search(r"\d[:h.]\d\d|[ap]\.?m\b|noon", m.group("v"), re.IGNORECASE)
+            if window is not None and (clockish or _WINDOW_WORD.search(text[: m.start()])):
+                place.window = window
+                break
+    if place.prize is None and (m := _PRIZE.search(text)):
+        place.prize = parse_number(m.group("v"))
+
+
+def _listed_names(gap: str) -> list[str]:
+    """Names in an enumeration gap such as ', C, and ' (between two located places)."""
+    gap = re.split(r"(?<!\bSt)(?<!\bMt)(?<!\bDr)[.!?](?:\s|$)|[;:]", gap)[0]
+    names = []
+    for part in re.split(r"\s*,\s*|\s+\band\b\s+|\s+\bor\b\s+", gap):
+        name = clean(re.sub(r"^(?:and|or|then|also|plus)\s+", "", part.strip(), flags=re.IGNORECASE))
+        if name and _LISTED_NAME.match(name) and name not in _NOT_LISTED:
+            names.append(name)
+    return names
+
+
+def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = False) -> InlineReading:
+    """Every coordinate mention outside the lines the table readers used."""
+    out = InlineReading()
+    lines = text.splitlines()
+    heading = "stop"
+    rename = _RENAME.search(text)
+    for number, line in enumerate(lines):
+        if number in skip_lines:
+            continue
+        roles = hint_roles("\n".join(lines[max(0, number - 3) : number + 1]))
+        if roles is None and capacity_mentioned:
+            roles = ["x", "y", "demand"]
+        matches = list(COORD.finditer(line))
+        previous_end = 0
+        found_here: list[tuple[int, int]] = []
+        for m in matches:
+            kind, first, second, extra = _pair(m)
+            segment = line[previous_end : m.start()]
+            at_start = previous_end == 0
+            if kind == "bare" and not _bare_allowed(segment, at_start):
+                continue
+            if out.places and found_here and not segment.strip(" ,;") and first <= second:
+                # "A (10, 0) [10, 30]": a second pair right after a place is its time window
+                if out.places[-1].window is None and kind == "paren":
+                    out.places[-1].window = (first, second)
+                previous_end = m.end()
+                continue
+            numbered = _NUMBERED.match(segment) if at_start else None
+            label = None if numbered else label_before(segment, at_start)
+            if label is None:
+                if numbered is None and not (at_start and _BULLET_ONLY.match(segment or "-")):
+                    if kind == "bare":
+                        continue
+                index = int(numbered.group("n")) if numbered else sum(1 for p in out.places if p.note == "unnamed") + 1
+                if rename:
+                    label = f"{rename.group('prefix').strip()}{rename.group('sep') or ''}{index}"
+                else:
+                    label = f"{heading} {index}"
+                place = Place(label=label, note="unnamed")
+            elif _NOT_PLACES.match(label):
+                previous_end = m.end()
+                continue
+            else:
+                place = Place(label=label)
+            if kind == "latlon":
+                place.lat, place.lon = first, second
+                out.coordinates = "latlon"
+            else:
+                place.x, place.y = first, second
+            next_start = len(line)
+            for later in matches:
+                if later.start() >= m.end():
+                    next_start = later.start()
+                    break
+            attributes(place, line[m.end() : next_start], extra, roles)
+            gap = line[previous_end : m.start()]
+            if found_here:
+                out.unlocated += [n for n in _listed_names(gap) if n != label]
+            found_here.append((m.start(), m.end()))
+            out.places.append(place)
+            previous_end = m.end()
+        if found_here:
+            tail = line[previous_end:]
+            if re.match(r"\s*(?:,|\band\b)", tail):
+                out.unlocated += _listed_names(tail)
+        stripped = line.strip()
+        if stripped.endswith(":"):
+            words = re.findall(r"[A-Za-z]+", stripped.rsplit(".", 1)[-1])
+            if words:
+                noun = words[-1].lower()
+                heading = noun[:-1] if noun.endswith("s") and len(noun) > 3 else noun
+    return out

@@ -1,0 +1,109 @@
+"""The name a place is given, cut out of the words written just before its coordinates.
+
+"City A sits at 3,4" -> "City A"; "On day 1 I sleep at North Inn (4, 30)" -> "North Inn"; "Our office (I
+call it "the office") is at 2,25" -> "the office"; "Frankfurt (am Main): 50.1, 8.7" -> "Frankfurt";
+"- Depot: (4, 20)" -> "Depot". A label is what the user calls the place, so case and inner words stay.
+"""
+
+from __future__ import annotations
+
+import re
+
+_BULLET = re.compile(r"^\s*(?:[-*•·+>▪◦‣]+|\(?\d{1,3}[.):]|\(?[a-zA-Z][.)]|#\d*)\s+")
+_QUOTED_NAME = re.compile(
+    r"(?:call(?:ed)?\s+(?:it\s+)?|named\s+|known\s+as\s+|label(?:led|ed)?\s+(?:it\s+)?(?:as\s+)?|name\s+it\s+)"
+    r"[\"“'‘]([^\"”'’]{1,60})[\"”'’]",
+    re.IGNORECASE,
+)
+_CALLED = re.compile(r"\b(?:called|named|known\s+as)\s+([A-Z][\w'-]*(?:\s+[A-Z0-9][\w'-]*){0,3})")
+_TRAILING = re.compile(
+    r"(?:\s*(?:[:=@\-–—,]|\b(?:is|are|was|sits?|sitting|located|situated|lies|lying|stands?|standing|placed|"
+    r"positioned|found|based|at|in|on|near|coordinates?|coords?|location|position|point|pos|with|of|"
+    r"x\s*/\s*y|xy|lat\s*/\s*lon|latitude|longitude)\b))+\s*$",
+    re.IGNORECASE,
+)
+_INTRODUCER = re.compile(
+    r"\b(?:at|from|to|through|thru|via|visit|visiting|and|then|plus|also|including|is|are|in|towards?|add|adding|"
+    r"include|insert|new|put|"
+    r"sleeping|staying|stay|sleep|start|starting|starts|leave|leaving|leaves|based|begin|beginning|end|ending|"
+    r"finish|finishing|return|returning|back|stops?|customers?|clients?|cities|places|sites?|points?|"
+    r"locations?|nodes?|jobs?|towns?|villages?|shops?|calls?|retailers?|targets?|destinations?|"
+    r"deliveries|delivery|pickups?|then|next|with|between|for|of)\b",
+    re.IGNORECASE,
+)
+_NOUN = re.compile(
+    r"(?:stops?|customers?|clients?|city|cities|places?|sites?|points?|locations?|nodes?|jobs?|towns?|"
+    r"villages?|shops?|calls?|retailers?|targets?|destinations?|delivery|pickups?|back|start|end|base)",
+    re.IGNORECASE,
+)
+_VERBISH = re.compile(
+    r"\b(?:i|i'm|we|we're|my\s+\w+\s+is|start|leave|visit|sleep|stay|begin|return|go|drive|fly|need|want|"
+    r"must|should|please|there|here)\b",
+    re.IGNORECASE,
+)
+_SENTENCE = re.compile(r"(?<!\bSt)(?<!\bMt)(?<!\bFt)(?<!\bDr)(?<!\bNo)(?<!\b[A-Z])[.!?]\s+|[;\n]")
+MAX_WORDS = 6
+
+
+def clean(text: str) -> str:
+    """Markup, quotes and stray punctuation removed; inner spaces collapsed."""
+    text = re.sub(r"[*_`|]{1,3}", "", text)
+    text = text.strip().strip("\"“”'‘’").strip()
+    text = re.sub(r"[\s,;:.=@\-–—]+$", "", text)
+    text = re.sub(r"^[\s,;:=@\-–—]+", "", text)
+    return " ".join(text.split())
+
+
+def _strip_qualifiers(text: str) -> str:
+    """'Frankfurt (am Main)' -> 'Frankfurt'; a parenthetical qualifies, it is not part of the name."""
+    return re.sub(r"\s*\([^()]*\)", "", text).strip()
+
+
+def label_before(segment: str, at_line_start: bool) -> str | None:
+    """The label that `segment` (the text before a coordinate) ends with, or None for an unnamed place."""
+    quoted = list(_QUOTED_NAME.finditer(segment))
+    if quoted:
+        return clean(quoted[-1].group(1))
+    called = list(_CALLED.finditer(segment))
+    if called:
+        return clean(called[-1].group(1))
+    segment = _strip_qualifiers(segment)
+    pieces = [p for p in _SENTENCE.split(segment) if p and p.strip()]
+    segment = pieces[-1] if pieces else segment
+    segment = _TRAILING.sub("", segment)
+    if ":" in segment:
+        head, tail = segment.rsplit(":", 1)
+        segment = tail if clean(tail) else head
+        at_line_start = at_line_start and not clean(tail)
+    if "," in segment:
+        segment = segment.rsplit(",", 1)[1]
+        at_line_start = False
+    segment = _BULLET.sub("", segment)
+    segment = _TRAILING.sub("", segment)
+    text = clean(segment)
+    if not text:
+        return None
+    whole = (
+        at_line_start
+        and not _VERBISH.search(text)
+        and len(text.split()) <= 4
+        and not any(m.group(0).lower() != "and" for m in _INTRODUCER.finditer(text))
+    )
+    if not whole:
+        introducers = list(_INTRODUCER.finditer(text))
+        last = introducers[-1] if introducers else None
+        if last is not None:
+            tail = clean(text[last.end() :])
+            if tail:
+                text = tail
+            elif last.start() == 0 and not _NOUN.fullmatch(text):
+                return None
+    text = clean(re.sub(r"^(?:the|an?)\s+(?=\w)", "", text, flags=re.IGNORECASE))
+    if not text or len(text.split()) > MAX_WORDS or not re.search(r"[\w]", text):
+        return None
+    if re.match(r"(?:i|we|you)\s+\w", text, re.IGNORECASE) or text.lower() in _NOT_NAMES:
+        return None
+    return text
+
+
+_NOT_NAMES = {"and", "or", "the", "it", "them", "at", "is", "here", "there", "this", "that", "coordinates"}

@@ -1,0 +1,177 @@
+"""Length limits and vehicle capacity: "no day longer than 250 km", "each vehicle can drive at most 75",
+"I can't do more than 40 (distance) in one day", "allow 300 km per day", "capacity 20 each",
+"each holds 15 pallets", "The capacity of each robot: 35".
+
+A limit is a route-length limit only when its sentence is about distance (drive, long, km, route, day),
+not load, time or stop counts; units are converted to kilometres when the metric is great-circle.
+"""
+
+from __future__ import annotations
+
+import re
+
+from app.interpret.facts import Facts
+from app.interpret.units import DISTANCE_UNIT, km_factor
+
+N = r"(?P<n>\d+(?:\.\d+)?)"
+U = rf"\s*(?P<unit>{DISTANCE_UNIT})?"
+SUBJECT = (
+    r"(?:day|route|trip|tour|vehicle|van|truck|robot|loop|driver|car|drone|technician|tech|courier|bike|"
+    r"journey|circuit|shift|one)s?"
+)
+_LENGTH = [
+    re.compile(
+        rf"\b(?:no|not\s+a)\s+(?:single\s+|1\s+)?{SUBJECT}\s+(?:may|can|should|must|is\s+allowed\s+to|"
+        rf"allowed\s+to|is\s+to|will)?\s*(?:be\s+|go\s+|run\s+|exceed\s+)?(?:longer|more|further|farther|"
+        rf"over)\s*(?:than)?\s*{N}{U}",
+        re.IGNORECASE,
+    ),
+    re.compile(
+        rf"\b{SUBJECT}\s+(?:may|can|should|must|is\s+allowed\s+to|are\s+allowed\s+to|ca|wo)?\s*(?:not|n't|'t|never)\s+"
+        rf"(?:be\s+)?(?:longer|more|further|exceed)\s*(?:than)?\s*{N}{U}",
+        re.IGNORECASE,
+    ),
+    re.compile(
+        rf"\b(?:(?:can|may|could|should|must)\s+(?:only\s+)?(?:drive|travel|go|walk|ride|cover|do|fly|run)|"
+        rf"(?:can'?t|cannot|can\s+not|won'?t|shouldn'?t|mustn'?t)\s+(?:drive|travel|go|walk|ride|cover|do|fly|"
+        rf"run))\s+(?:a\s+total\s+of\s+)?(?:at\s+most|up\s+to|no\s+more\s+than|more\s+than|over|beyond|"
+        rf"a\s+maximum\s+of)?\s*{N}{U}",
+        re.IGNORECASE,
+    ),
+    re.compile(
+        rf"\b(?:at\s+most|up\s+to|no\s+more\s+than|not\s+more\s+than|a\s+maximum\s+of|max(?:imum)?|"
+        rf"limit(?:ed)?\s+(?:of|to)|capped\s+at|<=|≤)\s*{N}{U}\s*(?:\(?distance\)?\s*|distance\s+units?\s*|"
+        rf"units?\s*(?:of\s+distance)?\s*)?(?:long|in\s+(?:total|length|distance)|per\s+(?:day|route|trip|"
+        rf"vehicle|van|truck|robot|tour|loop)|each\s+day|a\s+day|in\s+(?:1|a|one)\s+day|per\s+\w+|/\s*(?:day|route|trip|"
+        rf"vehicle|van|truck|tour))",
+        re.IGNORECASE,
+    ),
+    re.compile(
+        rf"\b(?:max(?:imum)?|limit|max\.)\s*(?:route|day|daily|trip|tour)?\s*(?:length|distance|range)\s*"
+        rf"(?:per\s+\w+\s*)?(?:of|is|=|:)?\s*{N}{U}",
+        re.IGNORECASE,
+    ),
+    re.compile(rf"\b(?:range|battery(?:\s+range)?|autonomy)\s+(?:of|is|=|:)?\s*(?:only\s+)?{N}{U}", re.IGNORECASE),
+    re.compile(
+        rf"\b(?:allow(?:ing)?|permit(?:ting)?|raise\s+(?:the\s+limit\s+)?to|increase\s+(?:it\s+|the\s+limit\s+)?"
+        rf"to|make\s+it|limit\s+(?:is\s+)?(?:now\s+)?)\s*(?:up\s+to\s+)?{N}{U}\s*(?:per|a|each|every|/)\s*"
+        rf"(?:day|route|trip|vehicle|tour|loop)",
+        re.IGNORECASE,
+    ),
+    re.compile(
+        rf"\b{SUBJECT}\s+(?:can|may|must|should)\s+(?:be\s+)?(?:at\s+most|up\s+to|no\s+more\s+than|"
+        rf"a\s+maximum\s+of)\s*{N}{U}\s*(?:long|in\s+length)?",
+        re.IGNORECASE,
+    ),
+    re.compile(
+        rf"\b(?:each|every|any)\s+{SUBJECT}\s+(?:at\s+most|up\s+to|no\s+more\s+than|max(?:imum)?)\s*{N}{U}",
+        re.IGNORECASE,
+    ),
+]
+_LENGTH.append(
+    re.compile(
+        rf"\b{SUBJECT}\s+(?:are|is)\s+(?:limited|capped|restricted)\s+to\s+(?:at\s+most\s+)?{N}{U}", re.IGNORECASE
+    )
+)
+_LENGTH.append(
+    re.compile(
+        rf"\b(?:daily|per[- ]day|route|trip|tour|driving|travel)\s+(?:distance\s+|length\s+)?"
+        rf"(?:limit|cap|maximum|max|budget)\s*(?:is|of|=|:)?\s*{N}{U}",
+        re.IGNORECASE,
+    )
+)
+_LENGTH.append(
+    re.compile(
+        rf"\b(?:at\s+most|up\s+to|no\s+more\s+than|not\s+more\s+than|a\s+maximum\s+of|max(?:imum)?|under|below|"
+        rf"within)\s*{N}\s*(?P<unit>km|kilomet(?:er|re)s?|kms|miles?|mi)\b",
+        re.IGNORECASE,
+    )
+)
+_NOT_DISTANCE = re.compile(
+    r"\b(?:capacit\w*|carr(?:y|ies)|holds?|load|pallets?|boxes|parcels|packages|items|stops?|customers?|cities|"
+    r"visits?|calls?|jobs?|minutes?|mins?|hours?|hrs?|kg|tons?|units\s+of\s+(?:goods|load)|demand|weight|"
+    r"o'?clock|orders?|deliveries)\b",
+    re.IGNORECASE,
+)
+_DISTANCE_WORDS = re.compile(
+    r"\b(?:drive|driving|travel\w*|distance|long|length|km|kilomet\w+|miles?|metres?|meters?|range|route|day|"
+    r"trip|tour|walk\w*|ride|cover|far|further|farther|loop|units?)\b",
+    re.IGNORECASE,
+)
+_REMOVE_LIMIT = re.compile(
+    r"\b(?:no|without\s+(?:a|the|any))\s+(?:length\s+|distance\s+|daily\s+)?limit\b|\b(?:remove|drop|lift|forget|"
+    r"ignore)\s+(?:the\s+)?(?:length\s+|distance\s+|daily\s+|km\s+)?(?:limit|cap|restriction|maximum)",
+    re.IGNORECASE,
+)
+_CAPACITY = [
+    re.compile(
+        rf"\bcapacit(?:y|ies)\s*(?:of\s+(?:each|every|a|the|one)\s+\w+\s*)?(?:is|are|=|:|of|equals|at)?\s*"
+        rf"(?:only\s+|up\s+to\s+|of\s+)?{N}",
+        re.IGNORECASE,
+    ),
+    re.compile(
+        rf"\b(?:holds?|carr(?:y|ies)|fits?|takes?|load(?:s)?\s+(?:of|up\s+to)|can\s+(?:carry|hold|take|load|fit)|"
+        rf"could\s+(?:carry|hold|take)|room\s+for|space\s+for)\s+(?:up\s+to\s+|at\s+most\s+|a\s+maximum\s+of\s+|"
+        rf"max(?:imum)?\s+|only\s+|no\s+more\s+than\s+)?{N}\s*(?:units?|pallets?|boxes|parcels?|packages?|"
+        rf"items?|crates?|cases?|bags?|kg|tons?|pieces|orders?|m3|litres?|liters?|seats?|passengers?|people|"
+        rf"each|per|in\s+total|of\s+(?:goods|load|cargo|demand))?",
+        re.IGNORECASE,
+    ),
+    re.compile(
+        rf"{N}[\s-]*(?:units?|pallets?|boxes|parcels?|packages?|items?|crates?|cases?|bags?|kg|tons?)?\s*"
+        rf"(?:of\s+)?capacity\b",
+        re.IGNORECASE,
+    ),
+    re.compile(rf"\b(?:Q\s*[=:]|cap\s*[=:]|max(?:imum)?\s+load\s*(?:of|is|[=:])?)\s*{N}", re.IGNORECASE),
+]
+_CAPACITY_CONTEXT = re.compile(r"\b(?:minutes?|hours?|km|miles?|long|distance|drive|per\s+hour|speed)\b", re.IGNORECASE)
+
+
+def _sentence(text: str, start: int, end: int) -> str:
+    left = max(text.rfind(".", 0, start), text.rfind("\n", 0, start), text.rfind(";", 0, start)) + 1
+    stops = [i for i in (text.find(".", end), text.find("\n", end), text.find(";", end)) if i >= 0]
+    return text[left : min(stops) if stops else len(text)]
+
+
+def read_limits(text: str, facts: Facts, metric_km: bool) -> None:
+    """Fill max_length (and remove_max_length) and capacity from the text."""
+    for pattern in _LENGTH:
+        for match in pattern.finditer(text):
+            value = float(match.group("n"))
+            local = text[max(0, match.start() - 5) : match.end() + 25]
+            unit = match.group("unit")
+            following = re.match(r"\s*\(?([A-Za-z']+)", text[match.end() : match.end() + 20])
+            if unit is None and following and _NOT_DISTANCE.fullmatch(following.group(1)):
+                continue
+            if unit is None and _NOT_DISTANCE.search(local) and not _DISTANCE_WORDS.search(local):
+                continue
+            factor = km_factor(unit) if metric_km else None
+            facts.max_length = value * (factor or 1.0)
+            break
+        if facts.max_length is not None:
+            break
+    if facts.max_length is None and _REMOVE_LIMIT.search(text):
+        facts.remove_max_length = True
+    found: list[float] = []
+    for pattern in _CAPACITY:
+        for match in pattern.finditer(text):
+            after = text[match.end() : match.end() + 14]
+            if _CAPACITY_CONTEXT.match(after.strip()) or re.match(r"\s*(?:minutes?|hours?|km|miles?|min)\b", after):
+                continue
+            if (
+                pattern is not _CAPACITY[0]
+                and pattern is not _CAPACITY[3]
+                and not re.search(
+                    r"\b(?:vehicles?|vans?|trucks?|lorry|lorries|robots?|cars?|trailers?|each|every|couriers?|drones?|"
+                    r"bikes?|capacit\w*)\b",
+                    _sentence(text, match.start(), match.end()),
+                    re.IGNORECASE,
+                )
+            ):
+                continue
+            found.append(float(match.group("n")))
+    distinct = list(dict.fromkeys(found))
+    if distinct:
+        facts.capacity = distinct[0]
+        if len(distinct) > 1:
+            facts.capacity_conflict = (distinct[0], distinct[1])

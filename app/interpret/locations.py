@@ -1,0 +1,218 @@
+"""All the places a message names, whatever the layout: pasted instances, JSON/YAML, tables, prose, value
+lists, and real place names from the gazetteer when no coordinates are given.
+
+The readers run from the most structured to the least; a later reader only adds what the earlier ones did
+not find, so a table row and a sentence about the same place merge into one Place.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+from app.interpret.columns import fill_cell
+from app.interpret.gazetteer import City, resolve
+from app.interpret.inline import read_inline
+from app.interpret.lists import read_groups, read_value_lists
+from app.interpret.places import Place, PlaceBook
+from app.interpret.realplaces import find_places
+from app.interpret.structured import read_structured
+from app.interpret.tables import hint_roles, read_tables
+from app.problem.spec import ProblemSpec
+
+_INSTANCE = re.compile(
+    r"NODE_COORD_SECTION|EDGE_WEIGHT_SECTION|^\s*CUST(?:OMER)?\s+NO\.|^\s*VEHICLE\s*$", re.MULTILINE | re.IGNORECASE
+)
+_INDEXED = re.compile(
+    r"^(?P<depot>depot\s+)?(?:city|node|point|location|customer|vertex|place)\s*#?\s*(?P<n>\d+)$", re.IGNORECASE
+)
+_LATLON_WORDS = re.compile(r"\blat(?:itude)?s?\b|\blon(?:gitude)?\b|\bgps\b|°", re.IGNORECASE)
+_EXAMPLE_SECTION = re.compile(
+    r"^.*\b(?:format\s+requirements?|output\s+format|expected\s+output)\b.*$", re.IGNORECASE | re.MULTILINE
+)
+
+
+@dataclass
+class LocationReading:
+    """What the location readers found."""
+
+    book: PlaceBook = field(default_factory=PlaceBook)
+    coordinates: str | None = None  # "xy" or "latlon"
+    unlocated: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+    ambiguous: dict[str, list[City]] = field(default_factory=dict)
+    groups: list[list[str]] = field(default_factory=list)
+    extra_prose: list[str] = field(default_factory=list)
+    instance: ProblemSpec | None = None
+    instance_error: str | None = None
+
+
+def without_examples(text: str) -> str:
+    """The text before an output-format section, whose sample answers are not places to visit."""
+    match = _EXAMPLE_SECTION.search(text)
+    return text[: match.start()] if match else text
+
+
+def _read_instance(text: str, out: LocationReading) -> bool:
+    """A pasted TSPLIB / VRPLIB / Solomon file, read by the instance parser."""
+    if not _INSTANCE.search(text):
+        return False
+    fmt = (
+        "solomon"
+        if re.search(r"CUST(?:OMER)?\s+NO\.", text, re.IGNORECASE)
+        else ("vrplib" if re.search(r"DEMAND_SECTION|CAPACITY\s*:", text) else "tsplib")
+    )
+    try:
+        from app.problem.instances import parse_instance
+    except ImportError:
+        out.instance_error = "I recognised a pasted instance file, but the instance reader is not installed."
+        return True
+    start = re.search(r"^\s*(?:NAME|[A-Z0-9]+\s*$)", text, re.MULTILINE)
+    body = text[start.start() :] if start else text
+    try:
+        out.instance = parse_instance(fmt, body)
+    except Exception as exc:  # the parser's own error, shown to the user  # noqa: BLE001
+        out.instance_error = f"The pasted {fmt.upper()} text could not be read: {exc}"
+    return True
+
+
+def _apply_lists(text: str, out: LocationReading) -> None:
+    for item in read_value_lists(text):
+        place = out.book.find(item.name)
+        if place is not None:
+            fill_cell(place, item.role, item.value)
+
+
+def _relabel_indexed(text: str, out: LocationReading) -> None:
+    """'Depot city 0', 'City 1', ... become '0', '1', ... when the text asks for city indices."""
+    places = list(out.book)
+    matches = [_INDEXED.match(p.label) for p in places]
+    if len(places) < 2 or not all(matches) or not re.search(r"\bind(?:ex|ices)\b|\bids?\b", text, re.IGNORECASE):
+        return
+    numbers = [m.group("n") for m in matches if m]
+    if len(set(numbers)) != len(numbers):
+        return
+    fresh = PlaceBook()
+    for place, match in zip(places, matches, strict=True):
+        assert match is not None
+        old = place.label
+        place.label = match.group("n")
+        place.aliases |= {old, f"city {place.label}", f"node {place.label}"}
+        if match.group("depot"):
+            place.role = "depot"
+            place.aliases.add(f"depot {place.label}")
+        fresh.add(place)
+    out.book = fresh
+
+
+def _alias_numbers(out: LocationReading) -> None:
+    """A place labelled '3' is also 'city 3', 'node 3', 'stop 3', ... when prose names it."""
+    for place in list(out.book):
+        if place.label.isdigit():
+            for noun in ("city", "node", "point", "stop", "location", "customer", "vertex", "site", "place"):
+                out.book.alias(place, f"{noun} {place.label}")
+
+
+def _merge_same_place(out: LocationReading) -> None:
+    """'Depot W (0,0)' in prose and 'W' in the table at (0,0) are one place, W, the depot."""
+    by_point: dict[tuple[object, ...], list[Place]] = {}
+    for place in out.book:
+        if place.located:
+            by_point.setdefault((place.x, place.y, place.lat, place.lon), []).append(place)
+    for group in by_point.values():
+        for long in sorted(group, key=lambda p: -len(p.label)):
+            short = next(
+                (
+                    p
+                    for p in group
+                    if p is not long
+                    and len(p.label) < len(long.label)
+                    and long.label.lower().endswith(" " + p.label.lower())
+                ),
+                None,
+            )
+            if short is None or out.book.find(long.label) is not long:
+                continue
+            short.absorb(long)
+            if re.search(r"\b(?:depot|base|home|hq|start|warehouse)\b", long.label, re.IGNORECASE):
+                short.role = short.role or "depot"
+            out.book.remove(long.label)
+            out.book.alias(short, long.label)
+
+
+def _orient(text: str, out: LocationReading, inline_places: list[Place]) -> None:
+    """Pairs written as latitude, longitude (the text says so) are stored as lat/lon."""
+    roles = hint_roles(text)
+    declared = roles is not None and "lat" in roles
+    if not inline_places or not (declared or _LATLON_WORDS.search(text)):
+        return
+    lon_first = roles is not None and "lon" in roles and roles.index("lon") < roles.index("lat")
+    for place in inline_places:
+        if place.x is None or place.y is None:
+            continue
+        lat, lon = (place.y, place.x) if lon_first else (place.x, place.y)
+        if -90 <= lat <= 90 and -180 <= lon <= 180:
+            place.lat, place.lon, place.x, place.y = lat, lon, None, None
+    out.coordinates = "latlon"
+
+
+def _gazetteer(text: str, out: LocationReading, names: list[str] | None = None) -> None:
+    """Real places for the names in the text (or the given names) that have no coordinates."""
+    mentions = find_places(text)
+    wanted = [(m.name, m.qualifier) for m in mentions if names is None or m.name in names]
+    seen: dict[str, str | None] = {}
+    for name, qualifier in wanted:
+        if name not in seen or (qualifier and not seen[name]):
+            seen[name] = qualifier
+    if not seen:
+        return
+    resolution = resolve(list(seen.items()))
+    for name in seen:
+        city = resolution.chosen.get(name)
+        if city is None:
+            continue
+        if name in resolution.ambiguous:
+            out.ambiguous[name] = resolution.ambiguous[name]
+        place = Place(label=name, lat=city.lat, lon=city.lon, note=f"geonameid {city.geonameid}")
+        out.book.add(place)
+    out.notes += resolution.notes
+    out.coordinates = "latlon"
+
+
+def read_locations(text: str) -> LocationReading:
+    """Every place in the message, with the coordinate kind and what could not be located."""
+    out = LocationReading()
+    if _read_instance(text, out):
+        return out
+    body = without_examples(text)
+    structured = read_structured(body)
+    if structured is not None:
+        for place in structured.places:
+            out.book.add(place)
+        out.extra_prose = structured.prose
+        out.coordinates = structured.coordinates
+        body = structured.remaining_text
+    tables = read_tables(body)
+    for place in tables.places:
+        out.book.add(place)
+    out.coordinates = out.coordinates or tables.coordinates
+    inline = read_inline(body, tables.used_lines, bool(re.search(r"capacity|demand", text, re.IGNORECASE)))
+    _orient(body, out, inline.places)
+    for place in inline.places:
+        out.book.add(place)
+    if inline.coordinates == "latlon":
+        out.coordinates = "latlon"
+    out.coordinates = out.coordinates or ("xy" if len(out.book) else None)
+    _apply_lists(body, out)
+    _relabel_indexed(text, out)
+    _alias_numbers(out)
+    _merge_same_place(out)
+    out.groups = read_groups(body)
+    located = [p for p in out.book if p.located]
+    if len(located) < 2:
+        _gazetteer(body, out)
+    out.unlocated = [n for n in dict.fromkeys(inline.unlocated) if out.book.find(n) is None]
+    if out.unlocated and out.coordinates == "latlon":
+        _gazetteer(body, out, out.unlocated)
+        out.unlocated = [n for n in out.unlocated if out.book.find(n) is None]
+    return out

@@ -1,0 +1,86 @@
+"""Where known places are named in prose, longest name first and never overlapping.
+
+One-letter and two-letter labels ("A", "P1") match case-sensitively, so the article "a" or the word "I"
+is not taken for a place called "A" or "I"; longer names match regardless of case.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from app.interpret.places import Place, PlaceBook, key
+
+_ARTICLE_LIKE = {"A", "I"}
+
+
+@dataclass(frozen=True)
+class Mention:
+    """One place named at text[start:end]."""
+
+    place: Place
+    start: int
+    end: int
+
+
+def _alternation(names: list[str], flags: int) -> re.Pattern[str] | None:
+    """One regex for many names, longest first so 'Hotel Roma' wins over 'Roma'."""
+    if not names:
+        return None
+    bodies = [r"\s+".join(re.escape(part) for part in name.split()) for name in sorted(names, key=len, reverse=True)]
+    return re.compile(rf"(?<![\w'’-])(?:{'|'.join(bodies)})(?![\w'’]|-\w)", flags)
+
+
+def find_mentions(text: str, book: PlaceBook) -> list[Mention]:
+    """Every mention of a known place, in text order."""
+    places: dict[str, Place] = {}
+    short: list[str] = []
+    long: list[str] = []
+    for name, place in book.names():
+        if name.isdigit() or not name.strip():  # '2' in '2 vans' is a number; numbered places are 'city 2'
+            continue
+        places.setdefault(key(name), place)
+        (short if len(name) <= 2 else long).append(name)
+    candidates: list[tuple[int, int]] = []
+    for pattern in (_alternation(long, re.IGNORECASE), _alternation(short, 0)):
+        if pattern is not None:
+            candidates += [m.span() for m in pattern.finditer(text)]
+    covered = bytearray(len(text))
+    found: list[Mention] = []
+    for start, end in sorted(candidates, key=lambda span: (span[0] - span[1], span[0])):
+        if any(covered[start:end]):
+            continue
+        name = text[start:end]
+        if name in _ARTICLE_LIKE and _reads_as_word(text, start, end):
+            continue
+        place = places.get(key(name))
+        if place is None:
+            continue
+        covered[start:end] = b"\x01" * (end - start)
+        found.append(Mention(place, start, end))
+    return sorted(found, key=lambda m: m.start)
+
+
+def _reads_as_word(text: str, start: int, end: int) -> bool:
+    """'A driver leaves', 'I start at' read as an article or a pronoun, not as the place."""
+    after = text[end : end + 12]
+    before = text[max(0, start - 3) : start]
+    sentence_start = (
+        start == 0 or before.strip() in ("", ".", "!", "?", "-", "*") or before.endswith("\n") or before.endswith(". ")
+    )
+    if name_followed_by_lower_word(after) and (sentence_start or text[start:end] == "I"):
+        return True
+    return bool(after[:1] == "'" or after.startswith("’"))
+
+
+def name_followed_by_lower_word(after: str) -> bool:
+    stripped = after.lstrip(" ")
+    return len(after) > len(stripped) and stripped[:1].islower() and stripped.split(" ")[0].rstrip(".,;:") not in _VERBS
+
+
+_VERBS = set(
+    """and or to before after then must has have is are was should needs need on in at first last only can may will
+    comes goes sits lies requires wants gets takes opens closes always also too next later earlier precedes follows
+    ahead prior once twice cannot can't shall window windows open demand service accepts between from by until
+    needs""".split()
+)

@@ -1,0 +1,53 @@
+"""What to minimise: total distance (the default), the longest route ("balance the days", "make the longest
+day as short as possible", "makespan") or the longest single leg ("bottleneck", "the longest distance
+between two consecutive cities").
+"""
+
+from __future__ import annotations
+
+import re
+
+_LEG = re.compile(
+    r"\b(?:longest|maximum|max|largest|biggest)\s+(?:single\s+)?(?:leg|edge|hop|jump|step|arc|link|stretch|"
+    r"distance\s+between\s+(?:any\s+)?(?:2\s+|two\s+)?(?:consecutive|successive|adjacent))|\bbottleneck\b|"
+    r"\b(?:min-?max|minimax)\s+(?:leg|edge)",
+    re.IGNORECASE,
+)
+_ROUTE = re.compile(
+    r"\bbalanc\w*|\bmakespan\b|\bmin[- ]?max\b|\bminimax\b|\b(?:longest|longer|maximum|max|largest|biggest|"
+    r"worst|busiest|heaviest)\s+"
+    r"(?:of\s+the\s+\d+\s+)?(?:single\s+)?(?:[a-zA-Z]+\s+)?(?:day|route|tour|trip|loop|shift|van\s+route|vehicle\s+route|"
+    r"robot|vehicle|driver|technician|salesman|one)s?\b(?!\s+(?:may|can|must|should)\s+be\s+(?:at\s+most|no))|"
+    r"\bmaximum\s+(?:distance|travel\s+cost|length|cost|time)\s+(?:(?:traveled|travelled|driven|covered|walked|"
+    r"done)\s+)?(?:of|among|by|for)?\s*(?:any|all|each|a|one)\b|\b(?:even|fair|equal)\w*\s+(?:split|spread|workload|distribution|days|routes)|"
+    r"\bspread\s+(?:the\s+)?(?:work|load|stops)\s+evenly",
+    re.IGNORECASE,
+)
+_TOTAL = re.compile(r"\b(?:total|overall|combined|sum|shortest)\b", re.IGNORECASE)
+_MINIMISE = re.compile(
+    r"\b(?:minimi[sz]e|as\s+short\s+as\s+possible|shortest|smallest|reduce|keep|make|balance|"
+    r"lowest|least|goal|objective|want|fair|even|primary)\w*",
+    re.IGNORECASE,
+)
+
+
+def read_objective(text: str) -> str | None:
+    """'longest_leg', 'longest_route', 'total_distance', or None when the text does not say."""
+    for pattern, name in ((_LEG, "longest_leg"), (_ROUTE, "longest_route")):
+        for match in pattern.finditer(text):
+            window = text[max(0, match.start() - 80) : match.end() + 60]
+            if re.search(
+                r"\b(?:no|not|never)\s+(?:\w+\s+){0,3}$",
+                text[max(0, match.start() - 30) : match.start()],
+                re.IGNORECASE,
+            ):
+                continue
+            if _MINIMISE.search(window) or name == "longest_leg":
+                return name
+    if re.search(
+        r"\b(?:minimi[sz]e|shortest|smallest|least|lowest)\b[^.\n]{0,40}\b(?:total|overall|combined|sum)",
+        text,
+        re.IGNORECASE,
+    ):
+        return "total_distance"
+    return None

@@ -1,0 +1,133 @@
+"""Order and choice among stops: "C has to be visited before E", "Y only after X", "Z must be on day 2",
+"day 3 must include Q", "visit exactly 4 cities (including the depot)", "one city from each group".
+
+Every rule names known places, found with the same mention finder as the depots, so the sentence may say
+"visit X before Y" or "X must come before Y" or "do Y only after X".
+"""
+
+from __future__ import annotations
+
+import re
+
+from app.interpret.facts import Facts
+from app.interpret.mentions import Mention, find_mentions
+from app.interpret.places import PlaceBook
+
+_FILLER = (
+    r"(?:\s*\([^)]*\))?\s*(?:(?:has|have|needs?|must|should|is|are|to|be|been|being|gets?|got|visited|served|"
+    r"done|seen|reached|handled|picked\s+up|come|comes|go|goes|always|only|strictly|first|also|the|stop)\s+)*"
+)
+_BEFORE = re.compile(
+    rf"^{_FILLER}(?:before|ahead\s+of|prior\s+to|earlier\s+than|precede[sd]?)\s+(?:(?:visiting|"
+    r"serving|going\s+to|reaching|we\s+visit|you\s+visit|i\s+visit|the\s+visit\s+to|stop)\s+)?$",
+    re.IGNORECASE,
+)
+_AFTER = re.compile(
+    rf"^{_FILLER}(?:after|later\s+than|following)\s+(?:(?:visiting|serving|going\s+to|reaching|"
+    r"we\s+visit|you\s+visit|i\s+visit|the\s+visit\s+to|stop)\s+)?$",
+    re.IGNORECASE,
+)
+_THEN = re.compile(r"^\s*(?:first\s*)?,?\s*(?:and\s+)?then\s+(?:visit\s+|go\s+to\s+)?$", re.IGNORECASE)
+_SAME_ROUTE = re.compile(r"\b(?:same\s+(?:day|route|trip|tour|vehicle|van|truck)|on\s+one\s+route)\b", re.IGNORECASE)
+_ON_ROUTE = re.compile(
+    rf"^{_FILLER}(?:on|in|during|for|into|onto|to|with)\s+(?:the\s+)?(?P<noun>day|route|trip|tour|vehicle|van|"
+    r"truck|robot|driver|shift|car)\s*#?\s*(?P<n>\d+)\b",
+    re.IGNORECASE,
+)
+_ROUTE_HAS = re.compile(
+    r"(?P<noun>day|route|trip|tour|vehicle|van|truck|robot|driver)\s*#?\s*(?P<n>\d+)\s+(?:must|should|has\s+to|needs\s+to|"
+    r"will)?\s*(?:include|includes|contain|contains|cover|covers|visit|visits|serve|serves|do|does|handle|handles|"
+    r"is\s+for|is\s+reserved\s+for|gets?)\s*:?\s*(?:the\s+)?$",
+    re.IGNORECASE,
+)
+_EXACTLY = re.compile(
+    r"\b(?:visit(?:s|ing)?|see|choose|pick|select|serve|cover)\s+(?:only\s+|just\s+)?(?:exactly|precisely|any|only|"
+    r"just)\s+(?P<k>\d+)\s*(?:of\s+(?:the|them|these|those)\s*)?(?P<noun>cities|stops|places|customers|locations|"
+    r"sites|nodes|towns|points|of\s+them)?(?P<incl>\s*,?\s*\(?(?:including|incl\.?|counting|with)\s+the\s+"
+    r"(?:depot|start|home)(?:\s+city)?)?",
+    re.IGNORECASE,
+)
+_GROUPS = re.compile(
+    r"\b(?:1|one|exactly\s+one|a\s+single)\s+(?:city|stop|place|location|node|customer|site)?\s*"
+    r"(?:from|of|in|per)\s+(?:each|every)\s+(?:group|cluster|set|zone)",
+    re.IGNORECASE,
+)
+
+
+_NEGATED_BEFORE = re.compile(
+    r"\b(?:don'?t|do\s+not|never|not|no)\s+(?:visit|go\s+to|serve|do|stop\s+at)?\s*(?:the\s+)?$", re.IGNORECASE
+)
+_NOT_IN_BETWEEN = re.compile(
+    r"\b(?:can'?t|cannot|can\s+not|must\s+not|mustn'?t|should\s+not|shouldn'?t|may\s+not|"
+    r"is\s+not|isn'?t)\b",
+    re.IGNORECASE,
+)
+
+
+def _zero_based(text: str, noun: str) -> bool:
+    return bool(re.search(rf"\b{noun}\s*#?\s*0\b|\b{noun}\s+ids?\s+starts?\s+(?:from|at)\s+0", text, re.IGNORECASE))
+
+
+def _pairs(text: str, mentions: list[Mention]) -> list[tuple[Mention, Mention, str]]:
+    """Consecutive mentions within a sentence, with the words between them."""
+    out = []
+    for a, b in zip(mentions, mentions[1:], strict=False):
+        between = text[a.end : b.start]
+        if re.search(r"[.;!?\n]", between) or len(between) > 80:
+            continue
+        out.append((a, b, between))
+    return out
+
+
+def read_ordering(text: str, book: PlaceBook, facts: Facts) -> None:
+    """Fill precedence, assignments, visit_exactly and one_per_group from the text."""
+    mentions = find_mentions(text, book)
+    for a, b, between in _pairs(text, mentions):
+        sentence = _sentence_of(text, a.start)
+        same = bool(_SAME_ROUTE.search(sentence))
+        negated = bool(_NEGATED_BEFORE.search(text[max(0, a.start - 25) : a.start])) or bool(
+            _NOT_IN_BETWEEN.search(between)
+        )
+        if negated and (
+            _BEFORE.match(_NOT_IN_BETWEEN.sub(" ", between)) or re.search(r"\b(?:before|until)\s*$", between, re.I)
+        ):
+            facts.precedence.append((b.place.label, a.place.label, same))
+        elif _BEFORE.match(between):
+            facts.precedence.append((a.place.label, b.place.label, same))
+        elif _AFTER.match(between):
+            facts.precedence.append((b.place.label, a.place.label, same))
+        elif _THEN.match(between) and re.search(r"\bfirst\b", text[max(0, a.start - 20) : b.start], re.I):
+            facts.precedence.append((a.place.label, b.place.label, same))
+    for m in mentions:
+        on = _ON_ROUTE.match(text[m.end : m.end + 60])
+        if on:
+            number = int(on.group("n")) + (1 if _zero_based(text, on.group("noun")) else 0)
+            facts.assignments[m.place.label] = number
+            continue
+        has = _ROUTE_HAS.search(text[max(0, m.start - 60) : m.start])
+        if has:
+            number = int(has.group("n")) + (1 if _zero_based(text, has.group("noun")) else 0)
+            facts.assignments[m.place.label] = number
+    exactly = next(
+        (
+            m
+            for m in _EXACTLY.finditer(text)
+            if not re.match(
+                r"\s*(?:city|stop|place|location|node|customer|site)?\s*(?:from|of|in|per)\s+(?:each|every)\b",
+                text[m.end() : m.end() + 30],
+                re.IGNORECASE,
+            )
+        ),
+        None,
+    )
+    if exactly:
+        k = int(exactly.group("k"))
+        facts.visit_exactly = k - 1 if exactly.group("incl") else k
+    if _GROUPS.search(text):
+        facts.one_per_group = True
+
+
+def _sentence_of(text: str, position: int) -> str:
+    left = max(text.rfind(".", 0, position), text.rfind("\n", 0, position)) + 1
+    right = [i for i in (text.find(".", position), text.find("\n", position)) if i >= 0]
+    return text[left : min(right) if right else len(text)]

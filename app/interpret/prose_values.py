@@ -1,0 +1,74 @@
+"""Per-place values written in sentences about a place named elsewhere: "A needs 3 pallets", "B takes 20
+minutes", "C is open 9:00-10:00", "deliver to D by 10:30", "E can't be visited before 14:00".
+
+They fill only what a table or list did not already say.
+"""
+
+from __future__ import annotations
+
+import re
+
+from app.interpret.columns import parse_window
+from app.interpret.mentions import find_mentions
+from app.interpret.places import PlaceBook
+from app.interpret.units import CLOCK, DURATION, clock_minutes, duration_minutes
+
+_DEMAND = re.compile(
+    r"^\s*(?:\([^)]*\)\s*)?(?:needs|wants|requires|orders|ordered|gets|receives|takes\s+delivery\s+of|has\s+a\s+demand"
+    r"\s+of|has\s+demand|demands?|demand\s+(?:is|of|=|:))\s*(?P<n>\d+(?:\.\d+)?)\s*(?!\s*(?:min|minutes|hours?|h)\b)",
+    re.IGNORECASE,
+)
+_SERVICE = re.compile(
+    rf"^\s*(?:\([^)]*\)\s*)?(?:takes|needs|requires|has\s+a\s+service\s+time\s+of|service\s+(?:is|"
+    rf"of|=|:|takes))\s*(?P<d>{DURATION})",
+    re.IGNORECASE,
+)
+_OPEN = re.compile(
+    rf"^\s*(?:\([^)]*\)\s*)?(?:is\s+)?(?:only\s+)?(?:open|available|accepts\s+deliveries|receives|"
+    rf"can\s+be\s+visited|must\s+be\s+visited|has\s+a\s+window|window)\s*(?:from|between|:)?\s*"
+    rf"(?P<w>(?:{CLOCK})\s*(?:-|–|—|to|until|and)\s*(?:{CLOCK}))",
+    re.IGNORECASE,
+)
+_BY = re.compile(r"\b(?:deliver(?:y|ed)?\s+to|reach|visit|be\s+at|arrive\s+at|get\s+to|serve)\s+$", re.IGNORECASE)
+_BY_AFTER = re.compile(
+    rf"^\s*(?:\([^)]*\)\s*)?(?:must\s+be\s+(?:visited|served|reached)\s+|only\s+)?"
+    rf"(?:by|before|no\s+later\s+than)\s+(?P<t>{CLOCK})",
+    re.IGNORECASE,
+)
+_NOT_BEFORE = re.compile(
+    rf"^\s*(?:\([^)]*\)\s*)?(?:can'?t|cannot|can\s+not|must\s+not|mustn'?t|shouldn'?t)\s+be\s+"
+    rf"(?:visited|served|reached)\s+(?:before|until)\s+(?P<t>{CLOCK})|^\s*(?:only\s+)?"
+    rf"(?:after|not\s+before|from)\s+(?P<u>{CLOCK})\b(?!\s*(?:-|–|to|until))",
+    re.IGNORECASE,
+)
+_ANY_WINDOW = re.compile(
+    rf"^\s*(?:\([^)]*\)\s*)?(?:[:=\-–]\s*|(?:'s)?\s*(?:time\s+)?window\s*(?:is|:|=)?\s*|is\s+(?:only\s+)?open\s+|"
+    rf"open\s+|available\s+)?(?P<w>(?:from\s+|between\s+)?(?:{CLOCK}|\d{{1,2}})\s*(?:-|–|—|to|until|and)\s*"
+    rf"(?:{CLOCK}|\d{{1,2}}(?:\s*[ap]\.?m\.?)?))",
+    re.IGNORECASE,
+)
+FAR = float("inf")
+
+
+def read_prose_values(text: str, book: PlaceBook) -> None:
+    """Fill demand, service and window of places from sentences about them."""
+    for m in find_mentions(text, book):
+        place = m.place
+        after = text[m.end : m.end + 80]
+        if place.demand is None and (d := _DEMAND.match(after)):
+            place.demand = float(d.group("n"))
+        if place.service is None and (s := _SERVICE.match(after)):
+            place.service = duration_minutes(s.group("d"))
+        if place.window is None and (w := _OPEN.match(after) or _ANY_WINDOW.match(after)):
+            window = parse_window(w.group("w"))
+            clockish = re.search(r"\d[:h.]\d\d|[ap]\.?m|noon", w.group("w"), re.IGNORECASE)
+            if window is not None and (clockish or re.search(r"window|open|available", w.group(0), re.I)):
+                place.window = window
+        if place.window is None and (b := _BY_AFTER.match(after)):
+            late = clock_minutes(b.group("t"))
+            if late is not None and (_BY.search(text[max(0, m.start - 30) : m.start]) or b.group(0).strip()):
+                place.window = (0.0, late)
+        if place.window is None and (n := _NOT_BEFORE.match(after)):
+            early = clock_minutes(n.group("t") or n.group("u"))
+            if early is not None:
+                place.window = (early, FAR)

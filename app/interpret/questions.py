@@ -1,0 +1,135 @@
+"""Questions for facts that are missing or stated two ways: a place without coordinates, a name that could
+be two places, no depot, two different route counts or capacities, windows without a speed.
+
+Each question is specific, so the user's reply (a new message in the same conversation) can be read on its
+own and merged with what was already understood.
+"""
+
+from __future__ import annotations
+
+import re
+import string
+
+from app.interpret.facts import Facts
+from app.interpret.gazetteer import City, index
+from app.interpret.locations import without_examples
+from app.interpret.numbers import digitize
+from app.interpret.places import PlaceBook
+
+_LETTER_RANGE = re.compile(r"(?<![\w-])([A-Z])\s*(?:-|–|—|to|through|thru|\.\.\.?|…)\s*([A-Z])(?![\w-])")
+_LOWER_RANGE = re.compile(r"(?<![\w-])([a-z])\s*(?:\.\.\.?|…|–)\s*([a-z])(?![\w-])")
+_NUMBERED_RANGE = re.compile(
+    r"(?<![\w-])([A-Za-z]+ ?)(\d+)\s*(?:-|–|—|to|through|thru|\.\.\.?|…)\s*(?:\1)?(\d+)(?![\w.])"
+)
+_STOP_COUNT = re.compile(
+    r"(?<![\w.,:/-])(?P<n>\d+)[ \t]+(?:of[ \t]+(?:my|our|the)[ \t]+)?(?:(?!consecutive|adjacent|successive|"
+    r"neighbou?ring|nearby|closest|nearest|other|different|given|such|separate|more|extra|additional)[a-z]+[ \t]+)?"
+    r"(?P<noun>customers|clients|stops|cities|"
+    r"towns|villages|sites|places|locations|shops|jobs|calls|retailers|deliveries|points|nodes|sights|inspections|"
+    r"addresses|houses|homes|buildings|stores|restaurants|schools|farms|clinics|branches|spots|targets|waypoints|"
+    r"destinations|attractions|patients|offices|parcels\s+drops|drops)\b",
+    re.IGNORECASE,
+)
+
+
+def _join(names: list[str]) -> str:
+    if len(names) <= 1:
+        return "".join(names)
+    return ", ".join(names[:-1]) + " and " + names[-1]
+
+
+def range_gaps(text: str, book: PlaceBook) -> list[str]:
+    """Names a range such as 'A-G' or 'P1..P7' promises but the places do not include."""
+    missing: list[str] = []
+    for match in _LETTER_RANGE.finditer(text):
+        a, b = match.group(1), match.group(2)
+        if re.search(r"\bfrom\s*$", text[max(0, match.start() - 6) : match.start()], re.IGNORECASE):
+            continue
+        if a < b and ord(b) - ord(a) <= 25:
+            missing += [c for c in string.ascii_uppercase[ord(a) - 65 : ord(b) - 64] if book.find(c) is None]
+    for match in _LOWER_RANGE.finditer(text):
+        a, b = match.group(1), match.group(2)
+        if a < b:
+            missing += [c for c in string.ascii_lowercase[ord(a) - 97 : ord(b) - 96] if book.find(c) is None]
+    for match in _NUMBERED_RANGE.finditer(text):
+        prefix, lo, hi = match.group(1), int(match.group(2)), int(match.group(3))
+        if prefix.strip().lower() in ("day", "days", "vehicle", "route", "robot", "van", "truck", "at", "between"):
+            continue
+        if lo < hi <= lo + 200 and (book.find(f"{prefix}{lo}") or book.find(f"{prefix}{hi}")):
+            missing += [f"{prefix}{i}" for i in range(lo, hi + 1) if book.find(f"{prefix}{i}") is None]
+    return list(dict.fromkeys(missing))
+
+
+def stop_count_mismatch(text: str, book: PlaceBook, depots: int) -> tuple[int, int] | None:
+    """(stated, found) when the text says 'all 12 customers' but a different number of stops is listed."""
+    found = len(book) - depots
+    text = digitize(without_examples(text))
+    for match in _STOP_COUNT.finditer(text):
+        stated = int(match.group("n"))
+        before = text[max(0, match.start() - 25) : match.start()].lower()
+        if re.search(
+            r"exactly|only|any|at least|at most|up to|more than|less than|fewer than|\b(?:of|per|each|than|"
+            r"every|first|next|last|other|remaining|between|any|among|within)\s+(?:the\s+|my\s+|our\s+|any\s+)?$",
+            before,
+        ):
+            continue
+        total_noun = match.group("noun").lower() in ("cities", "nodes", "locations", "points", "places")
+        if stated >= 2 and stated != found and not (total_noun and stated == len(book)):
+            return stated, found
+    return None
+
+
+def ambiguous_place(name: str, options: list[City]) -> str:
+    idx = index()
+    shown = [c.describe(idx.country_names, idx.state_names) for c in options[:3]]
+    return f"Which {name} do you mean: {' or '.join(shown)}? You can add the state or country, e.g. '{name}, ...'."
+
+
+def ask(
+    facts: Facts,
+    book: PlaceBook,
+    text: str,
+    unlocated: list[str],
+    ambiguous: dict[str, list[City]],
+    depots: int,
+    missing: str | None,
+) -> str | None:
+    """The one question to ask first, or None when nothing is missing."""
+    if ambiguous:
+        name, options = next(iter(ambiguous.items()))
+        return ambiguous_place(name, options)
+    gaps = list(dict.fromkeys([*unlocated, *range_gaps(text, book)]))
+    if gaps:
+        return (
+            f"I don't have coordinates for {_join(gaps)}. Where {'is' if len(gaps) == 1 else 'are'} "
+            f"{'it' if len(gaps) == 1 else 'they'}? Give x, y (or latitude, longitude) for each, e.g. "
+            f"'{gaps[0]} (3, 4)'."
+        )
+    if facts.count_conflict:
+        a, b = facts.count_conflict
+        return f"You mention both {a} and {b} routes/days. How many should there be?"
+    if facts.capacity_conflict:
+        a, b = facts.capacity_conflict
+        return f"The capacity is given as both {a:g} and {b:g}. Which is right?"
+    mismatch = stop_count_mismatch(text, book, depots)
+    if mismatch:
+        stated, found = mismatch
+        return f"You mention {stated} stops, but I found {found} with coordinates. Which ones are missing or extra?"
+    if facts.ambiguous_depot:
+        return f"Which place do the routes start from: {' or '.join(facts.ambiguous_depot)}?"
+    if facts.unknown_depot:
+        return f"Where is {facts.unknown_depot}? I need its coordinates to start the routes there."
+    if missing:
+        return f"Where should the routes start? Tell me {missing} (for example 'start and end at Depot')."
+    return None
+
+
+def ask_speed(book: PlaceBook, facts: Facts) -> str | None:
+    """Time windows need a travel speed; ask rather than assume one."""
+    timed = any(p.window is not None for p in book) or facts.end_by is not None
+    if timed and facts.speed is None:
+        return (
+            "How fast do the vehicles travel (for example '30 units per hour' or '1 unit per minute')? I need it "
+            "to check the time windows."
+        )
+    return None

@@ -1,0 +1,101 @@
+"""All constraint readers over one message: number words to digits, then fleet, depots, limits, timing,
+ordering and objective, each filling its part of one Facts value.
+"""
+
+from __future__ import annotations
+
+import re
+
+from app.interpret.depots import read_depots
+from app.interpret.facts import Facts
+from app.interpret.fleet import read_fleet
+from app.interpret.limits import read_limits
+from app.interpret.locations import without_examples
+from app.interpret.mentions import find_mentions
+from app.interpret.numbers import digitize
+from app.interpret.objective import read_objective
+from app.interpret.ordering import read_ordering
+from app.interpret.places import PlaceBook
+from app.interpret.prose_values import read_prose_values
+from app.interpret.timing import read_timing
+from app.interpret.translate import to_english
+
+_REMOVE = re.compile(
+    r"\b(?:drop|remove|skip|delete|exclude|forget(?:\s+about)?|leave\s+out|cancel|take\s+out|no\s+longer\s+(?:visit|"
+    r"need\s+to\s+visit|go\s+to)|don'?t\s+(?:visit|go\s+to|need\s+to\s+visit)|without|except(?:\s+for)?|excluding|"
+    r"apart\s+from|but\s+not|other\s+than|no\s+need\s+to\s+(?:visit|go\s+to|see|stop\s+at))\s+(?P<names>[^.;\n]+)",
+    re.IGNORECASE,
+)
+_ONLY = re.compile(
+    r"\b(?:only\s+(?:visit|need\s+to\s+visit|go\s+to|see|serve|deliver\s+to)|(?:visit|see|serve)\s+only)\s+"
+    r"(?P<names>[^.;\n]+)",
+    re.IGNORECASE,
+)
+_NOT_A_LIST = re.compile(
+    r"\b(?:before|after|until|unless|if|on\s+day|because|since|then|first|when|once)\b", re.IGNORECASE
+)
+
+
+_WEEKDAYS = ("monday", "tuesday", "wednesday", "thursday", "friday", "saturday", "sunday")
+_WEEKDAY = re.compile(r"\b(" + "|".join(_WEEKDAYS) + r")s?\b", re.IGNORECASE)
+
+
+def _weekdays_as_days(text: str) -> str:
+    """'Monday' ... 'Friday' become 'day 1' ... in week order of the days the text names."""
+    named = sorted({m.group(1).lower() for m in _WEEKDAY.finditer(text)}, key=_WEEKDAYS.index)
+    if len(named) < 2:
+        return text
+    return _WEEKDAY.sub(lambda m: f"day {named.index(m.group(1).lower()) + 1}", text)
+
+
+def prepare(text: str, book: PlaceBook | None = None) -> str:
+    """The text the constraint readers see: translated common words, digits for number words, no examples."""
+    keep = {name for name, _ in book.names()} if book is not None else set()
+    text = to_english(without_examples(text), keep)
+    protected: dict[str, str] = {}
+    for name in sorted(keep, key=len, reverse=True):
+        if digitize(name) != name:
+            token = f"\x00{len(protected)}\x00"
+            text, count = re.subn(rf"(?<!\w){re.escape(name)}(?!\w)", token, text, flags=re.IGNORECASE)
+            if count:
+                protected[token] = name
+    text = _weekdays_as_days(digitize(text))
+    for token, name in protected.items():
+        text = text.replace(token, name)
+    return text
+
+
+def read_facts(text: str, book: PlaceBook, metric_km: bool) -> Facts:
+    """Everything the message states about routes, limits, times, order and the objective."""
+    prose = prepare(text, book)
+    facts = Facts()
+    read_fleet(prose, facts)
+    read_depots(prose, book, facts)
+    read_limits(prose, facts, metric_km)
+    read_timing(prose, facts, metric_km)
+    read_ordering(prose, book, facts)
+    read_prose_values(prose, book)
+    facts.objective = read_objective(prose)
+    return facts
+
+
+def read_removals(text: str, book: PlaceBook) -> list[str]:
+    """Labels a follow-up drops: 'drop F', 'remove B and C', 'skip the Bakery'."""
+    found: list[str] = []
+    for match in _REMOVE.finditer(prepare(text, book)):
+        names = match.group("names")
+        if _NOT_A_LIST.search(names):
+            continue
+        for mention in find_mentions(names, book):
+            found.append(mention.place.label)
+    return list(dict.fromkeys(found))
+
+
+def read_only(text: str, book: PlaceBook) -> list[str]:
+    """Labels a request limits the visit to: 'only visit A, C and E' (empty when it does not)."""
+    for match in _ONLY.finditer(prepare(text, book)):
+        names = _NOT_A_LIST.split(match.group("names"))[0]
+        labels = [m.place.label for m in find_mentions(names, book)]
+        if labels:
+            return labels
+    return []

@@ -1,0 +1,127 @@
+"""Finding real place names in prose ("from Chicago through Milwaukee, Columbus (Ohio) and St. Louis").
+
+Runs of capitalised words are looked up in the gazetteer, longest first; a country or state written just
+after a name ("Columbus (Ohio)", "Paris, France") is its qualifier, not another stop. Words that start a
+sentence and are ordinary English ("Planning", "Fly", "Both") are not taken for towns.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from app.interpret.gazetteer import candidates, fold, index, is_region
+
+COMMON = set(
+    """a about above after again all also am an and any are as at back base be before best between both but by
+    can city cities could day days depot do does each either end every few first fly for from get go going great
+    have he her here home hotel how i if in into is it its just last leave let like make many may me minimize
+    more most must my need next no not now of on once one only or order other our out over per plan planning
+    please plus return road round route routes same she should shortest so some start stay still stop stops such
+    take than thanks that the their them then there these they this those through to today tomorrow tour trip
+    trips two up us use via visit want was way we week well what when where which while who why will with would
+    yes you your monday tuesday wednesday thursday friday saturday sunday january february march april june july
+    august september october november december drive driving flight fly flying straight line great circle
+    distance distances total kilometers km miles crow flies between both separate each minimise minimize
+    note next finally afterwards then first second third also actually ok okay hi hello dear team morning evening
+    night weekend north south east west central new old big little add remove drop make now also thanks sorry
+    actually instead lets what how why can could use keep change move swap put include allow set allowed give
+    show find tell help need want""".split()
+)
+_TOKEN = re.compile(r"[A-ZÀ-Þ][\w'’.-]*|[a-zß-ÿ][\w'’.-]*|\S")
+_CONNECTORS = {
+    "de",
+    "la",
+    "le",
+    "del",
+    "der",
+    "am",
+    "upon",
+    "on",
+    "sur",
+    "di",
+    "da",
+    "do",
+    "dos",
+    "das",
+    "of",
+    "en",
+    "im",
+    "an",
+    "y",
+    "les",
+    "los",
+    "el",
+}
+
+
+@dataclass(frozen=True)
+class Mention:
+    """A place name as written, its qualifier (country/state) if any, and where it is in the text."""
+
+    name: str
+    qualifier: str | None
+    start: int
+    end: int
+
+
+def _qualifier_after(text: str, end: int) -> tuple[str | None, int]:
+    """'(Ohio)' or ', France' right after a name, when it names a country or state (or says 'the city')."""
+    paren = re.match(r"\s*\(([^()]{1,40})\)", text[end:])
+    if paren:
+        inner = paren.group(1).strip()
+        if is_region(inner) or re.search(r"\bcity\b", inner, re.IGNORECASE):
+            return inner, end + paren.end()
+        return None, end + paren.end()
+    comma = re.match(r",\s*([A-Z][\w.]*(?:\s+[A-Z][\w.]*)?)", text[end:])
+    if comma and is_region(comma.group(1)):
+        return comma.group(1), end + comma.end()
+    return None, end
+
+
+def _sentence_start(text: str, position: int) -> bool:
+    before = text[:position].rstrip(" \t\"'“(*-")
+    return not before or before[-1] in ".!?:\n"
+
+
+def find_places(text: str, exclude: set[str] | None = None) -> list[Mention]:
+    """Every gazetteer place named in the text, in order (a repeated name is returned each time)."""
+    index()
+    exclude = {fold(e) for e in (exclude or set())}
+    tokens = [(m.group(0), m.start(), m.end()) for m in _TOKEN.finditer(text)]
+    found: list[Mention] = []
+    i = 0
+    while i < len(tokens):
+        word, start, _ = tokens[i]
+        if not word[0].isupper():
+            i += 1
+            continue
+        best = None
+        for length in range(min(5, len(tokens) - i), 0, -1):
+            span = tokens[i : i + length]
+            if not span[-1][0][0].isupper() or any(
+                not (w[0].isupper() or w.lower() in _CONNECTORS or w == "-") for w, _, _ in span
+            ):
+                continue
+            name = text[span[0][1] : span[-1][2]].rstrip(".,;:")
+            if name.endswith("'s"):
+                continue
+            if length == 1 and (name.lower() in COMMON or len(name) < 3 or (name.isupper() and len(name) <= 3)):
+                if _sentence_start(text, start) or name.lower() in COMMON or name.isupper():
+                    continue
+            if fold(name) in exclude or re.match(r"(?:I|We|You|They|It|Let)['’]", name):
+                continue
+            if is_region(name) and not any(p for _, p in candidates(name)):
+                continue
+            if candidates(name):
+                best = (name, span[-1][2] - (len(text[span[0][1] : span[-1][2]]) - len(name)))
+                break
+        if best is None:
+            i += 1
+            continue
+        name, end = best
+        qualifier, after = _qualifier_after(text, end)
+        found.append(Mention(name=name, qualifier=qualifier, start=start, end=end))
+        while i < len(tokens) and tokens[i][1] < after:
+            i += 1
+    return found

@@ -1,0 +1,228 @@
+"""Tabular layouts: markdown tables, CSV / semicolon / tab separated rows, and aligned "name x y" columns.
+
+Each reader finds blocks of lines, decides what each column means (from a header row, a hint such as
+"(columns are name, x, y)", or position), and turns each row into a Place. The line numbers a block used
+are returned so the prose readers do not read the same numbers again.
+"""
+
+from __future__ import annotations
+
+import csv
+import re
+from dataclasses import dataclass, field
+
+from app.interpret.columns import column_role, fill_cell
+from app.interpret.labels import clean
+from app.interpret.places import Place
+from app.interpret.units import CLOCK
+
+NUMERIC = re.compile(r"^\s*[-+]?(?:\d+(?:\.\d+)?|\.\d+)\s*$")
+TIMEISH = re.compile(rf"^\s*(?:{CLOCK})(?:\s*[-–]\s*(?:{CLOCK}))?\s*$", re.IGNORECASE)
+_HINT = re.compile(r"\(([^()]{3,80})\)|columns?\s*(?:are|:|=)\s*([^.\n]{3,80})", re.IGNORECASE)
+
+
+@dataclass
+class TableReading:
+    """Places read from tables, and the line numbers the tables occupied."""
+
+    places: list[Place] = field(default_factory=list)
+    used_lines: set[int] = field(default_factory=set)
+    coordinates: str | None = None  # "xy" or "latlon" when a header said so
+
+
+def hint_roles(text: str) -> list[str] | None:
+    """Column meanings from a hint like '(x, y, demand)' or 'columns are name, x, y'."""
+    for match in _HINT.finditer(text):
+        body = match.group(1) or match.group(2)
+        parts = [p for p in re.split(r"\s*(?:,|/|;|\band\b)\s*", body.strip()) if p]
+        roles = [column_role(p) for p in parts]
+        if all(roles) and ({"x", "y"} <= set(roles) or {"lat", "lon"} <= set(roles)):
+            return [r for r in roles if r is not None]
+    return None
+
+
+def _is_number(cell: str) -> bool:
+    return bool(NUMERIC.match(cell))
+
+
+def _header_roles(cells: list[str]) -> list[str | None] | None:
+    """Roles when `cells` is a header row (mostly words, at least a coordinate pair recognised)."""
+    if any(_is_number(c) for c in cells):
+        return None
+    roles = [column_role(c) for c in cells]
+    found = set(roles)
+    if {"x", "y"} <= found or {"lat", "lon"} <= found or found & {"coords", "latlon"}:
+        if "label" not in found and roles and roles[0] is None:
+            roles[0] = "label"
+        return roles
+    return None
+
+
+def _positional_roles(rows: list[list[str]], hint: list[str] | None) -> list[str | None]:
+    """Roles for a table without a header: label column, then x, y, then what the hint says."""
+    width = len(rows[0])
+    label_col = next((i for i in range(width) if not all(_is_number(r[i]) for r in rows)), None)
+    numeric = [i for i in range(width) if i != label_col]
+    if label_col is None and width >= 3:
+        label_col, numeric = 0, list(range(1, width))
+    roles: list[str | None] = [None] * width
+    if label_col is not None:
+        roles[label_col] = "label"
+    wanted = [r for r in (hint or ["x", "y", "demand", "service"]) if r != "label"]
+    for col, role in zip(numeric, wanted, strict=False):
+        roles[col] = role
+    return roles
+
+
+def rows_to_places(rows: list[list[str]], roles: list[str | None], start_number: int = 1) -> list[Place]:
+    """One Place per row; a row without a label column is named by its position ('1', '2', ...)."""
+    places = []
+    for number, row in enumerate(rows, start=start_number):
+        label_cells = [c for c, r in zip(row, roles, strict=False) if r == "label"]
+        label = clean(label_cells[0]) if label_cells and clean(label_cells[0]) else str(number)
+        place = Place(label=label)
+        for cell, role in zip(row, roles, strict=False):
+            if role is not None and role != "label":
+                fill_cell(place, role, cell)
+        if place.located:
+            places.append(place)
+    return places
+
+
+def _coordinates(roles: list[str | None]) -> str:
+    return "latlon" if "lat" in roles or "latlon" in roles else "xy"
+
+
+def read_markdown(lines: list[str], out: TableReading) -> None:
+    """Pipe tables: a header row, an optional |---| rule, then data rows."""
+    i = 0
+    while i < len(lines):
+        if lines[i].count("|") < 2 or i in out.used_lines:
+            i += 1
+            continue
+        block = []
+        j = i
+        while j < len(lines) and lines[j].count("|") >= 2:
+            block.append(j)
+            j += 1
+        rows = [[c.strip() for c in lines[k].strip().strip("|").split("|")] for k in block]
+        rows = [r for r in rows if not all(re.fullmatch(r":?-{2,}:?|", c) for c in r)]
+        if len(rows) >= 2:
+            roles = _header_roles(rows[0])
+            data = rows[1:] if roles is not None else rows
+            if roles is None:
+                roles = _positional_roles(data, hint_roles(_around(lines, i, j)))
+            width = len(roles)
+            data = [r + [""] * (width - len(r)) for r in data]
+            places = rows_to_places(data, roles)
+            if places:
+                out.places += places
+                out.used_lines.update(block)
+                out.coordinates = out.coordinates or _coordinates(roles)
+        i = j
+
+
+def _around(lines: list[str], start: int, end: int) -> str:
+    """The lines just before and after a block, where people write what the columns mean."""
+    return "\n".join(lines[max(0, start - 2) : start] + lines[end : end + 2])
+
+
+def _split(line: str, delimiter: str) -> list[str]:
+    return [c.strip() for c in next(csv.reader([line], delimiter=delimiter, skipinitialspace=True))]
+
+
+def _delimiter(line: str) -> str | None:
+    """The separator of a CSV-like line: tab, semicolon or comma, with at least three fields."""
+    for delimiter in ("\t", ";", ","):
+        if line.count(delimiter) >= 2:
+            return delimiter
+    return None
+
+
+def _clean_row(cells: list[str]) -> bool:
+    """A data row: at least two numbers, and no cell that looks like prose or an inline coordinate."""
+    numbers = sum(1 for c in cells if _is_number(c))
+    bad = any(re.search(r"[:=()\[\]]", c) and not TIMEISH.match(c) for c in cells)
+    return numbers >= 2 and not bad and all(len(c) <= 60 for c in cells)
+
+
+def read_delimited(lines: list[str], out: TableReading) -> None:
+    """CSV-like blocks (comma, semicolon or tab) with or without a header row."""
+    i = 0
+    while i < len(lines):
+        delimiter = _delimiter(lines[i]) if i not in out.used_lines else None
+        if delimiter is None:
+            i += 1
+            continue
+        width = len(_split(lines[i], delimiter))
+        j = i
+        while (
+            j < len(lines)
+            and j not in out.used_lines
+            and lines[j].strip()
+            and _delimiter(lines[j]) == delimiter
+            and len(_split(lines[j], delimiter)) == width
+        ):
+            j += 1
+        rows = [_split(lines[k], delimiter) for k in range(i, j)]
+        roles = _header_roles(rows[0]) if rows else None
+        data = rows[1:] if roles is not None else rows
+        if data and all(_clean_row(r) for r in data) and (len(data) >= 2 or roles is not None):
+            if roles is None:
+                roles = _positional_roles(data, hint_roles(_around(lines, i, j)))
+            places = rows_to_places(data, roles)
+            if places:
+                out.places += places
+                out.used_lines.update(range(i, j))
+                out.coordinates = out.coordinates or _coordinates(roles)
+                i = j
+                continue
+        i += 1
+
+
+_ALIGNED = re.compile(
+    r"^\s*(?:[-*•]\s+)?(?P<label>[^\s\d(\[|,;:=\-][^()\[\]|,;:=]*?)\s+"
+    r"(?P<values>[-+]?\d+(?:\.\d+)?(?:\s+(?:[-+]?\d+(?:\.\d+)?|\d{1,2}:\d{2}))+)\s*$"
+)
+
+
+def read_aligned(lines: list[str], out: TableReading) -> None:
+    """'Adams 12 68' rows: a name then numbers separated by spaces, two or more such rows in a block."""
+    i = 0
+    while i < len(lines):
+        if i in out.used_lines or not _ALIGNED.match(lines[i]):
+            i += 1
+            continue
+        j = i
+        while j < len(lines) and j not in out.used_lines and _ALIGNED.match(lines[j]):
+            j += 1
+        if j - i >= 2:
+            header = lines[i - 1].split() if i > 0 else []
+            header_roles = [column_role(h) for h in header]
+            hint = hint_roles(_around(lines, i, j))
+            named = set(header_roles)
+            if header and all(header_roles) and ({"x", "y"} <= named or {"lat", "lon"} <= named):
+                hint = [r for r in header_roles if r is not None]
+                out.used_lines.add(i - 1)
+            wanted = [r for r in (hint or ["x", "y", "demand", "service"]) if r != "label"]
+            for k in range(i, j):
+                match = _ALIGNED.match(lines[k])
+                assert match is not None
+                place = Place(label=clean(match.group("label")))
+                for role, cell in zip(wanted, match.group("values").split(), strict=False):
+                    fill_cell(place, role, cell)
+                if place.located and place.label:
+                    out.places.append(place)
+                    out.used_lines.add(k)
+            out.coordinates = out.coordinates or ("latlon" if "lat" in wanted else "xy")
+        i = j
+
+
+def read_tables(text: str) -> TableReading:
+    """Every tabular block in the text."""
+    lines = text.splitlines()
+    out = TableReading()
+    read_markdown(lines, out)
+    read_delimited(lines, out)
+    read_aligned(lines, out)
+    return out

@@ -1,0 +1,112 @@
+"""Times: departure ("leaves the Depot at 8:00", "departs Base 8:00"), the deadline ("must be back by
+18:00", "the depot closes at 17:00"), speed ("30 units per hour", "40 km/h", "1 unit per minute") and
+service time ("every stop takes 10 minutes", "service time 15 min at every customer").
+
+All times are minutes; windows written as minutes after departure ("t=0", "minutes after I leave") set the
+departure to 0 so both readings agree.
+"""
+
+from __future__ import annotations
+
+import re
+
+from app.interpret.facts import Facts
+from app.interpret.units import CLOCK, DURATION, clock_minutes, duration_minutes, km_factor
+
+N = r"(?P<n>\d+(?:\.\d+)?)"
+_DEPART = re.compile(
+    rf"\b(?:leav(?:e|es|ing)|depart(?:s|ing|ure)?|start(?:s|ing)?|set(?:s|ting)?\s+off|set(?:s|ting)?\s+out|"
+    rf"begin(?:s|ning)?|out|goes\s+out|head(?:s|ing)?\s+out|on\s+the\s+road|shift\s+starts?)\b[^.\n;]{{0,40}}?"
+    rf"(?:\bat\s+|\bfrom\s+|\s)(?P<t>{CLOCK})",
+    re.IGNORECASE,
+)
+_DEPART_KEYED = re.compile(rf"\b(?:departure|start)\s*(?:time)?\s*(?:is|=|:)\s*(?P<t>{CLOCK})", re.IGNORECASE)
+_BACK_BY = re.compile(
+    rf"\b(?:back|return(?:s|ed|ing)?|home|finish(?:ed)?|done|arriv\w+|close[sd]?|closing|shift\s+ends?|end)\b"
+    rf"[^.\n;]{{0,40}}?\b(?:by|before|until|no\s+later\s+than|at|latest)\s+(?P<t>{CLOCK}|\d+\s*(?:min(?:utes)?)?)",
+    re.IGNORECASE,
+)
+_DEADLINE_KEYED = re.compile(
+    rf"\b(?:deadline|depot\s+close[sd]?|closing\s+time|return\s+by|latest\s+return(?:\s+time)?|"
+    rf"return\s+deadline|end\s+of\s+(?:the\s+)?(?:day|shift))\s*(?:is|=|:|at)?\s*"
+    rf"(?P<t>{CLOCK})",
+    re.IGNORECASE,
+)
+_SPEED_UNIT = r"(?:distance\s+)?units?|km|kilomet(?:er|re)s?|miles?|mi|m|metres?|meters?"
+_SPEED = re.compile(
+    rf"(?:(?:\bspeed\s*(?:of|is|=|:)?\s*|\b(?:drives?|driving|travels?|travell?ing|moves?|goes|rides?|walks?|flies|"
+    rf"average|averages|at)\s+(?:at\s+)?(?:a\s+(?:constant\s+)?(?:speed\s+of\s+)?)?){N}\s*(?P<unit>{_SPEED_UNIT})?|"
+    rf"(?P<n2>\d+(?:\.\d+)?)\s*(?P<unit2>{_SPEED_UNIT}))\s*(?:/|per|an|a|each)\s*(?P<per>hour|hr|h|minute|min)\b",
+    re.IGNORECASE,
+)
+_SPEED_BARE = re.compile(rf"{N}\s*(?P<unit>km|mph|kmh|kph|m/s)\b(?:/h)?", re.IGNORECASE)
+_MINUTES_PER_UNIT = re.compile(
+    rf"{N}\s*min(?:ute)?s?\s*(?:per|for\s+each|for\s+every|a|/)\s*(?:distance\s+)?"
+    rf"(?:unit|km|kilomet\w+|mile)",
+    re.IGNORECASE,
+)
+_UNIT_MINUTE = re.compile(
+    r"\b(?:travel\s+)?time\s+(?:equals|=|is)\s+(?:the\s+)?distance\b(?!\s*/)|"
+    r"\b1\s+(?:distance\s+)?unit\s+(?:takes|=|is)\s+1\s+min",
+    re.IGNORECASE,
+)
+_SERVICE = [
+    re.compile(
+        rf"\b(?:every|each|all|per|at\s+each|at\s+every)\s+(?:\w+\s+)?(?:stop|customer|visit|job|call|site|"
+        rf"location|delivery|client|place|house|shop|node|city|patient|store)s?\s*(?:takes?|needs?|requires?|"
+        rf"has|lasts?|is|gets|:|=)?\s+(?:a\s+)?(?:service\s+(?:time\s+)?(?:of\s+)?)?(?P<d>{DURATION})",
+        re.IGNORECASE,
+    ),
+    re.compile(rf"\bservice\s*(?:time|duration)?\s*(?:of|is|=|:|takes|lasts)?\s*(?P<d>{DURATION})", re.IGNORECASE),
+    re.compile(
+        rf"(?P<d>{DURATION})\s*(?:of\s+)?(?:service|on\s+site|at\s+(?:each|every)|per\s+(?:stop|visit|"
+        rf"customer|job))",
+        re.IGNORECASE,
+    ),
+    re.compile(rf"\b(?:spend|spends|stay|stays|wait)\s+(?P<d>{DURATION})\s+(?:at|in)\s+(?:each|every)", re.IGNORECASE),
+]
+_RELATIVE = re.compile(
+    r"\bt\s*=\s*0\b|\bminutes?\s+(?:after|since|from)\s+(?:departure|(?:i|we|you|they|the\s+\w+)\s+"
+    r"(?:leave|start|depart)|leaving|starting|the\s+start)",
+    re.IGNORECASE,
+)
+
+
+def read_timing(text: str, facts: Facts, metric_km: bool) -> None:
+    """Fill start_time, end_by, speed, service and relative_times from the text."""
+    if _RELATIVE.search(text):
+        facts.relative_times = True
+        facts.start_time = 0.0
+    for pattern in (_DEPART_KEYED, _DEPART):
+        match = pattern.search(text)
+        if match and facts.start_time is None:
+            facts.start_time = clock_minutes(match.group("t"))
+    for pattern in (_DEADLINE_KEYED, _BACK_BY):
+        match = pattern.search(text)
+        if match and facts.end_by is None:
+            raw = match.group("t")
+            facts.end_by = (
+                clock_minutes(raw)
+                if re.search(r"[:h.]\d\d|[ap]\.?m|noon|midnight", raw, re.I)
+                else duration_minutes(raw)
+            )
+    match = _SPEED.search(text)
+    if match:
+        value = float(match.group("n") or match.group("n2"))
+        unit = match.group("unit") or match.group("unit2")
+        factor = km_factor(unit) if metric_km and unit else None
+        per_hour = not match.group("per").lower().startswith("min")
+        facts.speed = value * (factor or 1.0) / (60.0 if per_hour else 1.0)
+    elif (bare := _SPEED_BARE.search(text)) and re.search(r"/h|mph|kmh|kph", bare.group(0), re.I):
+        unit = bare.group("unit").lower()
+        value = float(bare.group("n")) * (1.609344 if unit == "mph" else 1.0)
+        facts.speed = value / 60.0
+    elif (minutes := _MINUTES_PER_UNIT.search(text)) and float(minutes.group("n")) > 0:
+        facts.speed = 1.0 / float(minutes.group("n"))
+    elif _UNIT_MINUTE.search(text):
+        facts.speed = 1.0
+    for pattern in _SERVICE:
+        match = pattern.search(text)
+        if match:
+            facts.service = duration_minutes(match.group("d"))
+            break
