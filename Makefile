@@ -44,8 +44,10 @@ test: install-test vendor browser lint
 bench: install-test
 	$(PY) -m app bench solvers
 
+# docs/evaluation.md: pass rates per category on dev.jsonl and LLM_Routing's 85 tasks.
 eval: install-test
-	$(PY) -m app eval ../shared/nl-cases/dev.jsonl --out data/dev-answers.jsonl --time-limit 2
+	$(PY) -m app.eval.report --cases ../shared/nl-cases/dev.jsonl --llm-routing ../shared/peer-data/LLM_Routing \
+		--out docs/evaluation.md --time-limit 2
 
 screenshots: install-test vendor browser
 	$(PY) -m tests.web.screenshots docs/screenshots
