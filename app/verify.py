@@ -151,7 +151,7 @@ def _route_views(problem: Compiled, routes: Sequence[Sequence[str]], out: list[V
             else:
                 kept.append(label)
         nodes = [problem.index_of[ends.start]] + [problem.index_of[s] for s in kept]
-        if ends.end is not None:
+        if ends.end is not None and kept:  # an empty route is unused: it travels nothing
             nodes.append(problem.index_of[ends.end])
         legs = problem.matrix[nodes[:-1], nodes[1:]] if len(nodes) > 1 else np.zeros(0)
         views.append(RouteView(number=number, start=ends.start, end=ends.end, stops=kept, nodes=nodes, legs=legs))

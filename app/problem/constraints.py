@@ -6,9 +6,9 @@ the prompts pick it up from the union. Checks read a SolutionView and return Vio
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Literal, Self
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from app.problem.view import SolutionView, Violation
 
@@ -184,6 +184,12 @@ class Precedence(_Kind):
     before: str
     after: str
     same_route: bool = False
+
+    @model_validator(mode="after")
+    def _distinct(self) -> Self:
+        if self.before == self.after:
+            raise ValueError(f"precedence: {self.before!r} cannot come before itself")
+        return self
 
     def labels(self) -> list[str]:
         return [self.before, self.after]

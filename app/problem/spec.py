@@ -102,7 +102,11 @@ class RoutesSpec(BaseModel):
 
     @model_validator(mode="after")
     def _check_shape(self) -> Self:
+        if self.open_end and self.end is not None:
+            raise ValueError(f"routes: open_end means routes end at their last stop, but end {self.end!r} is given")
         if self.each is not None:
+            if "count" not in self.model_fields_set:
+                self.count = len(self.each)
             if self.count is not None and self.count != len(self.each):
                 raise ValueError(f"routes.count is {self.count} but routes.each lists {len(self.each)} routes")
             if not self.each:

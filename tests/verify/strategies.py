@@ -106,7 +106,10 @@ def _constraint(draw: st.DrawFn, labels: list[str], scale: float, n: int) -> dic
             "end_by": end_by,
         }
     if kind == "precedence":
-        return {"kind": kind, "before": draw(label), "after": draw(label), "same_route": draw(st.booleans())}
+        before, after = draw(label), draw(label)
+        if before == after:  # "A before A" is refused by the spec; ask for a day instead
+            return {"kind": "assignment", "stop": before, "route": draw(st.integers(1, 4))}
+        return {"kind": kind, "before": before, "after": after, "same_route": draw(st.booleans())}
     if kind == "assignment":
         return {"kind": kind, "stop": draw(label), "route": draw(st.integers(1, 4))}
     if kind == "visit_exactly":
@@ -227,13 +230,14 @@ def tight_constraint(
         ]
         end_by = max(back) * draw(near) if back and max(back) > 0 else None
         return {"kind": kind, "speed": speed, "end_by": draw(st.none() | st.just(end_by))}
-    if kind == "precedence":
-        pair = draw(st.permutations(visited))[:2] if len(visited) > 1 else visited * 2
+    if kind == "precedence" and len(visited) > 1:
+        pair = draw(st.permutations(visited))[:2]
         busy = [r.stops for r in laid if r.stops]
         if len(busy) > 1 and draw(st.booleans()):  # on two routes, in order: same_route alone decides
             pair = [draw(st.sampled_from(busy[0])), draw(st.sampled_from(busy[-1]))]
         return {"kind": kind, "before": pair[0], "after": pair[1], "same_route": draw(st.booleans())}
-    if kind == "assignment":
+    if kind in ("assignment", "precedence"):  # a precedence needs two visited stops; else ask for a day
+        kind = "assignment"
         stop = draw(st.sampled_from(visited))
         at = reference.where(laid, stop)
         route = at[0] if at is not None and draw(st.booleans()) else draw(st.integers(1, 3))

@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import pytest
-from hypothesis import assume, event, given, settings
+from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
-from app.problem.spec import ProblemSpec
 from app.verify import verify
 from tests.verify import reference
 from tests.verify.strategies import (
@@ -22,20 +21,12 @@ from tests.verify.strategies import (
 AGREEMENT = settings(max_examples=300, derandomize=True, deadline=None, database=None)
 
 
-def _unused_route_with_a_leg(spec: ProblemSpec, routes: list[list[str]]) -> bool:
-    """An explicit empty route whose start-to-end leg is not zero: the verifier's known inconsistency
-    (see test_known_bugs.py), left out here so the property pins everything else."""
-    laid, _ = reference.lay_out(spec, routes)
-    return any(not r.stops and r.end is not None and reference.distance(spec, r.start, r.end) != 0 for r in laid)
-
-
 @AGREEMENT
 @given(data=st.data())
 def test_verifier_agrees_with_reference(data: st.DataObject) -> None:
     """Feasibility agrees exactly and cost within 1e-6, for plausible and garbage answers alike."""
     spec = data.draw(specs(), label="spec")
     routes = data.draw(candidates(spec), label="routes")
-    assume(not _unused_route_with_a_leg(spec, routes))
     verdict = verify(spec, routes)
     feasible, cost = reference.reference_check(spec, routes)
     event("feasible" if feasible else "infeasible")
@@ -74,7 +65,6 @@ def test_verifier_agrees_on_tight_constraints(kind: str, data: st.DataObject) ->
     tight = [data.draw(tight_constraint(base, routes, kind), label="constraint")]
     tight += data.draw(st.lists(tight_constraint(base, routes), max_size=1), label="another")
     spec = with_constraints(base, tight)
-    assume(not _unused_route_with_a_leg(spec, routes))
     verdict = verify(spec, routes)
     feasible, cost = reference.reference_check(spec, routes)
     event("feasible" if feasible else "infeasible")
@@ -92,7 +82,6 @@ def test_verifier_agrees_on_tight_windows(data: st.DataObject) -> None:
     base = data.draw(specs(fewest=4), label="base spec")
     routes = data.draw(clean_candidates(base), label="routes")
     spec = data.draw(tight_windows(base, routes), label="spec")
-    assume(not _unused_route_with_a_leg(spec, routes))
     verdict = verify(spec, routes)
     feasible, cost = reference.reference_check(spec, routes)
     event("feasible" if feasible else "infeasible")
