@@ -279,7 +279,7 @@ class OnePerGroup(_Kind):
     """Exactly one stop of each group is visited; group members are otherwise optional."""
 
     kind: Literal["one_per_group"] = "one_per_group"
-    groups: list[list[str]] = Field(min_length=1)
+    groups: list[Annotated[list[str], Field(min_length=1)]] = Field(min_length=1)
 
     def labels(self) -> list[str]:
         return [label for group in self.groups for label in group]

@@ -173,10 +173,16 @@ class ProblemSpec(BaseModel):
                 if label is not None and label not in seen:
                     raise ValueError(f"routes: route {index + 1} {which} {label!r} is not a location")
         self._check_metric()
+        depots = set(self.depot_labels())
         for constraint in self.constraints:
             for label in constraint.labels():
                 if label not in seen:
                     raise ValueError(f"constraints: {constraint.kind} names {label!r}, which is not a location")
+                if label in depots:
+                    raise ValueError(
+                        f"constraints: {constraint.kind} names depot {label!r}; constraints name stops, "
+                        "and a depot is only a route's start or end"
+                    )
         return self
 
     def _check_metric(self) -> None:

@@ -23,10 +23,8 @@ Rules, as the docstrings of spec.py, constraints.py and verify.py state them:
   stops visited; `one_per_group` visits exactly one stop of each group.
 - Objective: total distance plus the prizes of the stops left out; or the longest route; or the longest
   single leg.
-- An empty route is a vehicle (day) left unused: it has no legs, length 0, and is not on the clock. This
-  is the one rule chosen here rather than read: the verifier today measures an empty route's leg from
-  start to end (cost, max length) but skips it for time windows, and a route left out costs nothing;
-  see test_known_bugs.py, which pins the inconsistency.
+- An empty route is a vehicle (day) left unused: it has no legs, length 0, and is not on the clock, so
+  writing it as [] and leaving it out are the same answer (see test_known_bugs.py for why this is said).
 """
 
 from __future__ import annotations

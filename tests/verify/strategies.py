@@ -71,7 +71,8 @@ def _routes(draw: st.DrawFn, labels: list[str]) -> dict[str, Any]:
     if shape == "each":
         k = draw(st.integers(1, 3))
         routes["each"] = [{"start": draw(label), "end": draw(st.none() | label)} for _ in range(k)]
-        routes["count"] = k
+        if draw(st.booleans()):  # `each` fixes the count; saying it again is allowed
+            routes["count"] = k
         return routes
     routes["start"] = draw(label)
     routes["end"] = draw(st.none() | label)
@@ -86,10 +87,16 @@ def _routes(draw: st.DrawFn, labels: list[str]) -> dict[str, Any]:
 
 
 @st.composite
-def _constraint(draw: st.DrawFn, labels: list[str], scale: float, n: int) -> dict[str, Any]:
-    label = st.sampled_from(labels)
+def _constraint(draw: st.DrawFn, spec: ProblemSpec, scale: float) -> dict[str, Any]:
+    """Any kind, with random parameters; labels are stops (constraints are about stops, not depots) and
+    an assignment names a route that exists."""
+    stops = reference.stops(spec)
+    label = st.sampled_from(stops or ["unused"])
     fraction = st.floats(0.05, 4.0, allow_nan=False)
     kind = draw(st.sampled_from(KINDS))
+    if kind in ("precedence", "assignment", "one_per_group") and not stops:
+        kind = "visit_exactly"
+    day = st.integers(1, reference.most_routes(spec) or 4)
     if kind == "max_route_length":
         return {"kind": kind, "limit": scale * draw(fraction)}
     if kind == "max_stops_per_route":
@@ -108,12 +115,12 @@ def _constraint(draw: st.DrawFn, labels: list[str], scale: float, n: int) -> dic
     if kind == "precedence":
         before, after = draw(label), draw(label)
         if before == after:  # "A before A" is refused by the spec; ask for a day instead
-            return {"kind": "assignment", "stop": before, "route": draw(st.integers(1, 4))}
+            return {"kind": "assignment", "stop": before, "route": draw(day)}
         return {"kind": kind, "before": before, "after": after, "same_route": draw(st.booleans())}
     if kind == "assignment":
-        return {"kind": kind, "stop": draw(label), "route": draw(st.integers(1, 4))}
+        return {"kind": kind, "stop": draw(label), "route": draw(day)}
     if kind == "visit_exactly":
-        return {"kind": kind, "k": draw(st.integers(0, n))}
+        return {"kind": kind, "k": draw(st.integers(0, len(spec.locations)))}
     groups = draw(st.lists(st.lists(label, min_size=1, max_size=3), min_size=1, max_size=2))
     return {"kind": kind, "groups": groups}
 
@@ -132,12 +139,13 @@ def specs(draw: st.DrawFn, fewest: int = 2) -> ProblemSpec:
     }
     if metric is Metric.matrix:
         data["matrix"] = _matrix(draw, n)
-    scale = _scale(ProblemSpec.model_validate(data))
+    bare = ProblemSpec.model_validate(data)
+    scale = _scale(bare)
     for loc in data["locations"]:
         if draw(st.integers(0, 2)) == 0:
             early = scale * draw(st.floats(0, 3, allow_nan=False))
             loc["window"] = [early, early + scale * draw(st.floats(0, 3, allow_nan=False))]
-    data["constraints"] = draw(st.lists(_constraint(labels, scale, n), max_size=3 if draw(st.booleans()) else 1))
+    data["constraints"] = draw(st.lists(_constraint(bare, scale), max_size=3 if draw(st.booleans()) else 1))
     return ProblemSpec.model_validate(data)
 
 
@@ -208,9 +216,12 @@ def tight_constraint(
     """A constraint (of `kind`, or any) whose parameter sits on, just inside or just outside what `routes`
     reach, or that names the stops `routes` visit."""
     laid = _laid(spec, routes)
-    visited = [s for r in laid for s in r.stops] or reference.stops(spec) or [spec.locations[0].label]
+    stops = reference.stops(spec)
+    visited = [s for r in laid for s in r.stops] or stops
     near = NEAR
     kind = kind or draw(st.sampled_from(KINDS))
+    if kind in ("precedence", "assignment", "one_per_group") and not visited:
+        kind = "visit_exactly"  # no stop to name
     if kind == "max_route_length":
         longest = max([reference.length(spec, r) for r in laid], default=0.0)
         return {"kind": kind, "limit": longest * draw(near) if longest > 0 else 0.5}
@@ -240,13 +251,14 @@ def tight_constraint(
         kind = "assignment"
         stop = draw(st.sampled_from(visited))
         at = reference.where(laid, stop)
-        route = at[0] if at is not None and draw(st.booleans()) else draw(st.integers(1, 3))
+        other = st.integers(1, reference.most_routes(spec) or 3)
+        route = at[0] if at is not None and draw(st.booleans()) else draw(other)
         return {"kind": kind, "stop": stop, "route": route}
     if kind == "visit_exactly":
         count = sum(len(r.stops) for r in laid)
         return {"kind": kind, "k": max(0, count + draw(st.sampled_from([-1, 0, 0, 1])))}
-    label = st.sampled_from([loc.label for loc in spec.locations])
-    left_out = [s for s in reference.stops(spec) if reference.where(laid, s) is None]
+    label = st.sampled_from(stops)
+    left_out = [s for s in stops if reference.where(laid, s) is None]
     one_hit = st.tuples(st.sampled_from(visited), st.lists(st.sampled_from(left_out or visited), max_size=1))
     two_hits = st.permutations(visited).map(lambda order: order[:2])  # both visited: one too many
     group = one_hit.map(lambda pair: [pair[0], *pair[1]]) | two_hits | st.lists(label, min_size=1, max_size=2)

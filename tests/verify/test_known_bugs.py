@@ -1,4 +1,5 @@
-"""Verifier and spec bugs found while proving the verifier, now fixed; each test guards its fix."""
+"""Verifier and spec bugs found while proving the verifier: the fixed ones guard their fix; the open ones
+were strict xfails until fixed."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ import pytest
 from pydantic import ValidationError
 
 from app.problem.spec import ProblemSpec, RoutesSpec
+from app.pipeline import solve_problem
 from app.verify import verify
 from tests.verify import reference
 
@@ -68,3 +70,36 @@ def test_precedence_of_a_stop_on_itself_is_refused() -> None:
     when the spec is built."""
     with pytest.raises(ValidationError, match="precedence"):
         _spec({"start": "S"}, [{"kind": "precedence", "before": "A", "after": "A"}])
+
+
+# --- found later, fixed the same way -----------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "constraint",
+    [
+        {"kind": "precedence", "before": "S", "after": "A"},
+        {"kind": "assignment", "stop": "S", "route": 1},
+        {"kind": "one_per_group", "groups": [["S"], ["A"]]},
+    ],
+    ids=["precedence", "assignment", "one_per_group"],
+)
+def test_constraint_naming_a_depot_is_refused(constraint: dict[str, Any]) -> None:
+    """A depot is never a stop, so "S before A" and "S on day 1" are silently always kept, and a group
+    {S} can never be kept. The spec should refuse them, naming the depot."""
+    with pytest.raises(ValidationError, match="'S'"):
+        _spec({"start": "S", "count": 2}, [constraint])
+
+
+def test_assignment_past_the_last_route_fails_naming_it() -> None:
+    """With exactly two routes, "A on route 5" can never hold. It is a well-formed request that cannot be
+    satisfied, so the run fails before any search, naming the constraint (not a schema error)."""
+    outcome = solve_problem(_spec({"start": "S", "count": 2}, [{"kind": "assignment", "stop": "A", "route": 5}]), 1.0)
+    assert outcome.status == "failed"
+    assert outcome.error is not None and "route 5" in outcome.error and outcome.best is None
+
+
+def test_empty_group_is_refused() -> None:
+    """An empty group can never have exactly one stop visited; it should be refused, not always broken."""
+    with pytest.raises(ValidationError, match="groups"):
+        _spec({"start": "S"}, [{"kind": "one_per_group", "groups": [[], ["A"]]}])
