@@ -16,7 +16,9 @@ from app.library.match import match_template
 
 
 @pytest.fixture(autouse=True)
-def _fresh_cache() -> Iterator[None]:
+def _fresh_cache(monkeypatch: pytest.MonkeyPatch) -> Iterator[None]:
+    """Built-in templates only, read afresh, unless a test sets the directory itself."""
+    monkeypatch.delenv("ROUTEWRIGHT_TEMPLATE_DIR", raising=False)
     loader.clear_cache()
     yield
     loader.clear_cache()

@@ -48,6 +48,7 @@ ANSWERS: dict[str, tuple[list[list[str]], float]] = {
 }
 
 FILES = sorted(BUILTIN_DIR.glob("*.json"))
+BUILTIN = [load_template_file(path) for path in FILES]  # not load_templates(): collection ignores the env
 NUMBER = re.compile(r"-?\d+(?:\.\d+)?")
 
 
@@ -72,7 +73,7 @@ def test_file_loads(path: Path) -> None:
     assert template.title.strip() and len(template.description) > 60 and "Route" in template.output_format
 
 
-@pytest.mark.parametrize("template", load_templates(), ids=lambda t: t.id)
+@pytest.mark.parametrize("template", BUILTIN, ids=lambda t: t.id)
 def test_example_is_matched_to_its_template(template: Template) -> None:
     """The paper's matched pathway: a template's own example is matched back to that very template."""
     assert match_template(template.example_spec) == template
@@ -84,7 +85,7 @@ def test_no_two_templates_share_a_signature() -> None:
     assert len(set(signatures.values())) == len(signatures), signatures
 
 
-@pytest.mark.parametrize("template", load_templates(), ids=lambda t: t.id)
+@pytest.mark.parametrize("template", BUILTIN, ids=lambda t: t.id)
 def test_example_has_a_feasible_answer(template: Template) -> None:
     """The example is solvable: a known answer is feasible and costs what enumeration found."""
     assert template.id in ANSWERS, f"add a feasible answer for {template.id!r} to ANSWERS"
@@ -94,7 +95,7 @@ def test_example_has_a_feasible_answer(template: Template) -> None:
     assert verdict.cost == pytest.approx(cost, abs=1e-6)
 
 
-@pytest.mark.parametrize("template", load_templates(), ids=lambda t: t.id)
+@pytest.mark.parametrize("template", BUILTIN, ids=lambda t: t.id)
 def test_request_carries_the_example_data(template: Template) -> None:
     """Every label and coordinate of the example is written in the request, so the request alone is
     enough to rebuild the spec (as an interpreter must)."""

@@ -8,8 +8,8 @@ from typing import Any
 import pytest
 from pydantic import ValidationError
 
-from app.problem.spec import ProblemSpec, RoutesSpec
 from app.pipeline import solve_problem
+from app.problem.spec import ProblemSpec, RoutesSpec
 from app.verify import verify
 from tests.verify import reference
 
