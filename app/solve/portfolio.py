@@ -1,0 +1,212 @@
+"""The portfolio: prove infeasibility or pick generators, share the time, judge every proposal.
+
+Generators only propose; every proposal goes through the verifier, and the verdict alone decides what
+is best. Exact generators run first on small problems: a verified proof ends the solve at once.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from app.problem.constraints import OnePerGroup, VisitExactly, _num
+from app.problem.spec import Objective
+from app.solve.exact import ExactGenerator
+from app.solve.feasibility import infeasibility_reasons
+from app.solve.local_search import LocalSearchGenerator
+from app.solve.types import Budget, Candidate, Generator, Proposal, SolveCallbacks
+from app.verify import Compiled, verify
+
+PROGRESS_EVERY_S = 0.25
+
+
+@dataclass
+class SolveResult:
+    """What a solve found: the best candidate (feasible if any was), whether it is proven optimal, and
+    how the best feasible cost fell over time."""
+
+    best: Candidate | None = None
+    candidates: int = 0
+    optimal: bool = False
+    lower_bound: float | None = None
+    cost_history: list[dict[str, Any]] = field(default_factory=list)
+    cancelled: bool = False
+    infeasible_reason: str | None = None
+    problem: Compiled | None = field(default=None, repr=False)
+
+    def unassigned_reason(self, stop: str) -> str:
+        """Why a stop was left out of the best answer, in words."""
+        problem = self.problem
+        if problem is None or stop not in problem.index_of:
+            return f"{stop} was not visited."
+        visited = set()
+        if self.best is not None:
+            visited = {s for route in self.best.routes for s in route}
+        spec = problem.spec
+        why = []
+        prize = spec.locations[problem.index_of[stop]].prize
+        if prize is not None:
+            if spec.objective is Objective.total_distance:
+                why.append(
+                    f"{stop} is optional; leaving it out costs its prize of {_num(prize)}, less than visiting "
+                    "it would add."
+                )
+            else:
+                why.append(f"{stop} is optional, and the objective ({spec.objective.value}) does not count prizes.")
+        for c in spec.constraints:
+            if isinstance(c, VisitExactly):
+                why.append(
+                    f"Exactly {c.k} of the {len(problem.stops)} stops are to be visited, and {stop} is not among "
+                    "the chosen ones."
+                )
+            elif isinstance(c, OnePerGroup):
+                for group in c.groups:
+                    if stop in group:
+                        chosen = [s for s in group if s in visited]
+                        if chosen:
+                            why.append(
+                                f"{stop} shares a group with {', '.join(chosen)}, which is visited instead; "
+                                "exactly one stop per group is."
+                            )
+                        else:
+                            why.append(f"{stop} is in a group of which exactly one stop is to be visited.")
+        if not why:
+            if self.best is not None and not self.best.verdict.feasible:
+                return f"{stop} is not visited in the best answer found, which breaks rules (see violations)."
+            return f"{stop} was not visited."
+        return " ".join(why)
+
+
+def default_generators(problem: Compiled, seed: int = 0) -> list[Generator]:
+    """Generators by capability: the exact DP when it applies (it runs first: a proof ends the solve),
+    then the local search with the rest of the time."""
+    gens: list[Generator] = []
+    exact = ExactGenerator()
+    if exact.supports(problem):
+        gens.append(exact)
+    gens.append(LocalSearchGenerator(seed=seed))
+    return gens
+
+
+def solve(
+    problem: Compiled,
+    time_limit_s: float,
+    callbacks: SolveCallbacks,
+    should_stop: Callable[[], bool],
+    generators: list[Generator] | None = None,
+    seed: int = 0,
+) -> SolveResult:
+    """Run the portfolio within `time_limit_s`; stop early on a verified proof or when asked to.
+
+    `generators` replaces the default choice (tests, benchmarks); `seed` makes the searches repeatable
+    up to how far they get in the time."""
+    chosen = generators if generators is not None else default_generators(problem, seed)
+    return _Run(problem, time_limit_s, callbacks, should_stop).go(chosen)
+
+
+class _Run:
+    def __init__(self, problem: Compiled, limit: float, callbacks: SolveCallbacks, should_stop: Callable[[], bool]):
+        self.problem = problem
+        self.limit = limit
+        self.callbacks = callbacks
+        self.should_stop = should_stop
+        self.started = time.monotonic()
+        self.result = SolveResult(problem=problem)
+        self.best_feasible: Candidate | None = None
+        self.incumbents: list[Candidate] = []
+        self.last_progress = 0.0
+
+    def elapsed(self) -> float:
+        return time.monotonic() - self.started
+
+    def go(self, generators: list[Generator]) -> SolveResult:
+        result = self.result
+        reasons = infeasibility_reasons(self.problem)
+        if reasons:
+            result.infeasible_reason = " ".join(reasons)
+            self._progress(final=True)
+            return result
+        for gen in generators:
+            if self.should_stop():
+                result.cancelled = True
+                break
+            remaining = self.limit - self.elapsed()
+            if remaining <= 0:
+                break
+            if not gen.supports(self.problem):
+                continue
+            budget = Budget(time_limit_s=remaining, should_stop=self.should_stop)
+            done = False
+            for proposal in gen.generate(self.problem, budget, list(self.incumbents)):
+                done = self._take(proposal)
+                if self.should_stop():
+                    result.cancelled = True
+                    done = True
+                if done:
+                    break
+            if done:
+                break
+        if not result.cancelled and self.should_stop():
+            result.cancelled = True
+        self._progress(final=True)
+        return result
+
+    def _take(self, proposal: Proposal) -> bool:
+        """Verify one proposal, tell the observers; True when a verified proof ends the solve."""
+        result = self.result
+        verdict = verify(self.problem, proposal.routes)
+        proven = proposal.proven_optimal and verdict.feasible
+        candidate = Candidate(
+            routes=[list(r) for r in proposal.routes],
+            generator=proposal.generator,
+            iteration=proposal.iteration,
+            elapsed_s=self.elapsed(),
+            verdict=verdict,
+            proven_optimal=proven,
+            lower_bound=proposal.lower_bound if proven else None,
+        )
+        result.candidates += 1
+        self.callbacks.on_candidate(candidate)
+        improved = False
+        if verdict.feasible:
+            self.incumbents.append(candidate)
+            if self.best_feasible is None or verdict.cost < self.best_feasible.verdict.cost - _tol(verdict.cost):
+                self.best_feasible = candidate
+                result.best = candidate
+                improved = True
+                result.cost_history.append(
+                    {"t": round(candidate.elapsed_s, 6), "iteration": result.candidates, "best_cost": verdict.cost}
+                )
+                self.callbacks.on_best(candidate)
+        elif self.best_feasible is None and _less_broken(candidate, result.best):
+            result.best = candidate
+        if proven and self.best_feasible is not None:
+            result.lower_bound = max(result.lower_bound or -math.inf, verdict.cost)
+            if math.isclose(verdict.cost, self.best_feasible.verdict.cost, rel_tol=1e-9, abs_tol=1e-9):
+                result.optimal = True
+                if not improved:
+                    result.best = self.best_feasible
+        self._progress()
+        return result.optimal
+
+    def _progress(self, final: bool = False) -> None:
+        now = self.elapsed()
+        if not final and now - self.last_progress < PROGRESS_EVERY_S:
+            return
+        self.last_progress = now
+        best = self.best_feasible.verdict.cost if self.best_feasible is not None else None
+        self.callbacks.on_progress(self.result.candidates, best, now)
+
+
+def _tol(cost: float) -> float:
+    return 1e-9 * max(1.0, abs(cost))
+
+
+def _less_broken(candidate: Candidate, incumbent: Candidate | None) -> bool:
+    if incumbent is None:
+        return True
+    a, b = candidate.verdict, incumbent.verdict
+    return (len(a.violations), a.cost) < (len(b.violations), b.cost)

@@ -1,0 +1,482 @@
+"""PyVRP's iterated local search behind the Generator shape, for the specs it represents faithfully.
+
+Covered: total distance (plus the prizes of skipped optional stops); capacity, max stops per route (a second
+load dimension, one unit per stop), max route length (VehicleType.max_distance), time windows (durations =
+distance / speed), one stop per group (mutually exclusive ClientGroups); one depot or a depot per route, open
+ends (a dummy end depot every stop reaches at distance 0); a free route count, or a fixed one when empty routes
+are allowed (or there is one route, which a required stop keeps non-empty). Everything else is declined:
+PyVRP cannot force routes to be non-empty, order stops across routes, pin a stop to a route or pick exactly k.
+
+PyVRP works on integers, so distances, times and loads share one scale: the smallest power of ten that makes
+them whole (1 for TSPLIB/CVRPLIB, 10 for Solomon's one-decimal convention); data that is not whole at 1000 is
+rounded up (limits down) at a resolution of about 1e-6 of the longest distance, so the integer model is never
+looser than the verifier. One scale for all, because PyVRP's penalty per unit of excess load or time warp is
+capped (at 1e5): loads left at 1 beside distances scaled by 1e4 were overloaded rather than penalised.
+The ILS loop is PyVRP's own, driven here so that every new best is yielded as it is found, the budget's stop
+flag is honoured between iterations, and a feasible incumbent can seed the search.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import warnings
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pyvrp
+from pyvrp import PenaltyManager, RandomNumberGenerator, Solution, SolveParams
+from pyvrp.exceptions import PenaltyBoundWarning
+from pyvrp.RingBuffer import RingBuffer
+from pyvrp.search import LocalSearch, PerturbationManager, compute_neighbours
+
+from app.problem.constraints import Capacity, MaxRouteLength, MaxStopsPerRoute, OnePerGroup, TimeWindows
+from app.problem.spec import Objective
+from app.solve.rules import Rules, fleet_of, rules_of
+from app.solve.types import Budget, Candidate, Proposal
+from app.verify import Compiled
+
+MAX_LOCATIONS = 3000  # two int64 matrices of 3000^2 are 144 MB; larger pure tours go to the TSP engine
+YIELD_GAP_S = 0.1  # at most this often an improving proposal; the final best always
+EXACT_SCALES = (1, 10, 100, 1000)
+RESOLUTION = 1e6  # inexact data: the largest value becomes about this many integer units
+TOL = 1e-6
+BIG = int(np.iinfo(np.int64).max)
+SUPPORTED_KINDS = frozenset({Capacity, MaxRouteLength, MaxStopsPerRoute, TimeWindows, OnePerGroup})
+
+
+# --- integer scaling (shared with the OR-Tools engine) -------------------------------------------------
+
+
+def power_scale(*arrays: np.ndarray, basis: np.ndarray | None = None) -> int:
+    """The smallest power of ten (up to 1000) making every finite value whole; else about RESOLUTION units
+    on the largest value of `basis` (default: of all), so rounding moves a route by a relative 1e-6 at most."""
+    finite = [a[np.isfinite(a)] for a in (np.asarray(x, dtype=float).ravel() for x in arrays)]
+    finite = [a for a in finite if a.size]
+    if not finite:
+        return 1
+    for scale in EXACT_SCALES:
+        if all(np.allclose(a * scale, np.rint(a * scale), rtol=0, atol=TOL) for a in finite):
+            return scale
+    pool = finite if basis is None else [np.asarray(basis, dtype=float).ravel()]
+    top = max(float(np.abs(a[np.isfinite(a)]).max(initial=0.0)) for a in pool)
+    return int(10 ** min(9, max(3, math.ceil(math.log10(RESOLUTION / max(top, 1e-9))))))
+
+
+def up(values: np.ndarray | float, scale: int) -> np.ndarray:
+    """Scaled and rounded up (exact values stay exact): costs and times are never under-estimated."""
+    return np.ceil(np.asarray(values, dtype=float) * scale - TOL).astype(np.int64)
+
+
+def down(value: float, scale: int) -> int:
+    """A limit scaled and rounded down: the integer model is never looser than the verifier."""
+    return int(math.floor(value * scale + TOL))
+
+
+@dataclass(frozen=True)
+class IntTimes:
+    """Time windows as integers from the common start time: travel times, service, windows, end_by."""
+
+    scale: int
+    travel: np.ndarray  # (n, n) int64
+    service: np.ndarray  # (n,) int64
+    early: np.ndarray  # (n,) int64, 0 without a window
+    late: np.ndarray  # (n,) int64, `horizon` without a window
+    end_by: int | None  # latest return to a (closed) end depot
+    horizon: int  # beyond any schedule the data allows
+
+
+def _time_data(problem: Compiled, tw: TimeWindows) -> tuple[np.ndarray, list[tuple[float, float] | None], float | None]:
+    """Travel times, windows and end_by relative to the common start time, in the spec's units."""
+    wins = [(w[0] - tw.start_time, w[1] - tw.start_time) if w is not None else None for w in problem.windows]
+    end_f = tw.end_by - tw.start_time if tw.end_by is not None else None
+    return problem.matrix / tw.speed, wins, end_f
+
+
+def time_values(problem: Compiled, tw: TimeWindows) -> list[np.ndarray]:
+    """Every number of a time-window rule, for choosing a scale."""
+    travel_f, wins, end_f = _time_data(problem, tw)
+    finite = np.array([v for w in wins if w is not None for v in w] + ([end_f] if end_f is not None else []))
+    return [travel_f, problem.service_time, finite]
+
+
+def int_times(problem: Compiled, tw: TimeWindows, scale: int | None = None) -> IntTimes:
+    """Scale a time-window rule's data; starts are 0 = tw.start_time, windows before it are clipped."""
+    travel_f, wins, end_f = _time_data(problem, tw)
+    if scale is None:
+        scale = power_scale(*time_values(problem, tw))
+    travel = up(travel_f, scale)
+    service = up(problem.service_time, scale)
+    span = int(travel.max(initial=0)) * (len(travel) + 1) + int(service.sum()) + 1
+    latest = max([down(w[1], scale) for w in wins if w is not None] + [0])
+    horizon = max(span + latest, down(end_f, scale) if end_f is not None else 0) + 1
+    early = np.zeros(len(wins), dtype=np.int64)
+    late = np.full(len(wins), horizon, dtype=np.int64)
+    for i, w in enumerate(wins):
+        if w is not None:
+            early[i] = max(0, int(up(w[0], scale)))
+            late[i] = max(int(early[i]), down(w[1], scale))
+    end_by = max(0, down(end_f, scale)) if end_f is not None else None
+    return IntTimes(scale, travel, service, early, late, end_by, horizon)
+
+
+def single_window(rules: Rules) -> TimeWindows | None | bool:
+    """The one time-window rule (None without any); False when several differing rules are given."""
+    if not rules.windows:
+        return None
+    first = rules.windows[0]
+    return first if all(w == first for w in rules.windows[1:]) else False
+
+
+def disjoint_groups(problem: Compiled, rules: Rules) -> bool:
+    """Groups a solver can model: stops only, no label twice in or across groups."""
+    seen: set[str] = set()
+    for group in rules.groups:
+        for label in group:
+            if label in seen or label in problem.depots:
+                return False
+            seen.add(label)
+    return True
+
+
+def has_required_visit(problem: Compiled, rules: Rules) -> bool:
+    """A stop or a group must be visited, so a lone route or a free count's first route cannot be empty."""
+    return bool(rules.groups) or any(s not in problem.optional for s in problem.stops)
+
+
+def route_count_reason(problem: Compiled, rules: Rules) -> str | None:
+    """Why the route count is out of reach of a solver that cannot force a route to be used, or None."""
+    routes = problem.spec.routes
+    required = has_required_visit(problem, rules)
+    if routes.count is not None:
+        if routes.empty_allowed:
+            return None
+        if routes.count == 1 and required:
+            return None
+        return "a fixed number of routes with none empty"
+    if routes.min_count >= 2:
+        return "at least two non-empty routes"
+    if routes.min_count == 1 and not required:
+        return "a non-empty route with every stop optional"
+    return None
+
+
+# --- the PyVRP model -----------------------------------------------------------------------------------
+
+
+def why_not(problem: Compiled) -> str | None:
+    """What PyVRP cannot represent in this spec, or None when it can."""
+    spec = problem.spec
+    if spec.objective is not Objective.total_distance:
+        return f"objective {spec.objective.value}"
+    other = sorted({c.kind for c in spec.constraints if type(c) not in SUPPORTED_KINDS})
+    if other:
+        return "constraints " + ", ".join(other)
+    if len(spec.locations) + 1 > MAX_LOCATIONS:
+        return f"more than {MAX_LOCATIONS - 1} locations"
+    if not problem.stops:
+        return "no stops"
+    rules = rules_of(problem)
+    if single_window(rules) is False:
+        return "several different time-window rules"
+    if not disjoint_groups(problem, rules):
+        return "overlapping groups"
+    return route_count_reason(problem, rules)
+
+
+@dataclass
+class PyVRPModel:
+    """The ProblemData and how its clients and vehicle types map back to stop labels and route slots."""
+
+    data: pyvrp.ProblemData
+    client_labels: list[str]  # pyvrp client index -> stop label
+    client_of: dict[str, int]
+    type_slots: list[list[int]]  # vehicle type -> route slots it fills, in order ([] for shared ends)
+    slot_type: list[int]  # route slot -> vehicle type (shared ends: one entry)
+    slots: int  # route slots to list (0: list the non-empty routes only)
+
+    def routes(self, solution: Solution) -> list[list[str]]:
+        """Stop labels per route: slot order for per-route ends (trailing empties dropped), else used routes."""
+        found: list[tuple[int, list[str]]] = []
+        for route in solution.routes():
+            labels = [self.client_labels[a.idx] for a in route.schedule() if a.is_client()]
+            if labels:
+                found.append((route.vehicle_type(), labels))
+        if not self.slots:
+            return [labels for _, labels in found]
+        out: list[list[str]] = [[] for _ in range(self.slots)]
+        free = [list(s) for s in self.type_slots]
+        for vtype, labels in found:
+            out[free[vtype].pop(0)] = labels
+        while out and not out[-1]:
+            out.pop()
+        return out
+
+    def solution(self, routes: Sequence[Sequence[str]]) -> Solution | None:
+        """A PyVRP solution for label routes (an incumbent), or None when they do not fit the model."""
+        if any(s not in self.client_of for r in routes for s in r):
+            return None
+        if self.slots and len(routes) > self.slots:
+            return None
+        made = []
+        for i, stops in enumerate(routes):
+            if stops:
+                vtype = self.slot_type[i] if self.slots else 0
+                made.append(pyvrp.Route(self.data, [self.client_of[s] for s in stops], vtype))
+        try:
+            return Solution(self.data, made)
+        except (ValueError, IndexError, RuntimeError):
+            return None
+
+
+def build_model(problem: Compiled) -> PyVRPModel:
+    """ProblemData for a supported spec: every spec location, plus a dummy end depot when a route is open."""
+    spec, rules, fleet = problem.spec, rules_of(problem), fleet_of(problem)
+    n = len(spec.locations)
+    slots = spec.route_slots() if spec.routes.each is not None else 1
+    ends = [(fleet.start(r), fleet.end(r)) for r in range(slots)]
+    open_end = any(e is None for _, e in ends)
+    size = n + 1 if open_end else n
+    tw = single_window(rules)
+    scale = common_scale(problem, rules, tw if isinstance(tw, TimeWindows) else None)
+    dist = _pad(up(problem.matrix, scale), size)
+    times = int_times(problem, tw, scale) if isinstance(tw, TimeWindows) else None
+    dur = _pad(times.travel, size) if times is not None else np.zeros((size, size), dtype=np.int64)
+
+    depot_labels = spec.depot_labels()
+    depot_no = {label: i for i, label in enumerate(depot_labels)}
+    depots = [pyvrp.Depot(location=problem.index_of[d]) for d in depot_labels]
+    if open_end:
+        depots.append(pyvrp.Depot(location=n))
+    clients, labels = _clients(problem, rules, scale, times)
+    groups = _groups(problem, rules, labels)
+    caps = _capacities(problem, rules, scale)
+    types, type_slots, slot_type = _vehicle_types(problem, ends, depot_no, len(depots) - 1, caps, rules, scale, times)
+    locations = [pyvrp.Location(x=loc.x or 0.0, y=loc.y or 0.0) for loc in spec.locations]
+    if open_end:
+        locations.append(pyvrp.Location(x=0.0, y=0.0))
+    data = pyvrp.ProblemData(
+        locations=locations,
+        clients=clients,
+        depots=depots,
+        vehicle_types=types,
+        distance_matrices=[dist],
+        duration_matrices=[dur],
+        groups=groups,
+    )
+    return PyVRPModel(
+        data=data,
+        client_labels=labels,
+        client_of={s: i for i, s in enumerate(labels)},
+        type_slots=type_slots,
+        slot_type=slot_type,
+        slots=slots if spec.routes.each is not None else 0,
+    )
+
+
+def distance_values(problem: Compiled, rules: Rules) -> list[np.ndarray]:
+    """Distances, prizes and the length limit, for choosing a scale."""
+    prizes = np.array([loc.prize for loc in problem.spec.locations if loc.prize is not None])
+    return [problem.matrix, prizes, np.array([rules.max_length] if rules.max_length is not None else [])]
+
+
+def common_scale(problem: Compiled, rules: Rules, tw: TimeWindows | None) -> int:
+    """One scale for distances, times and loads: PyVRP's penalties per unit of excess load or time warp are
+    bounded (0.1 to 1e5), so every dimension must grow with the distances for the penalties to bite."""
+    arrays = distance_values(problem, rules) + load_values(problem, rules)
+    return power_scale(*arrays, *(time_values(problem, tw) if tw is not None else []), basis=problem.matrix)
+
+
+def _pad(matrix: np.ndarray, size: int) -> np.ndarray:
+    """The matrix with a dummy end location (row/column of zeros) when `size` asks for one; zero diagonal."""
+    n = len(matrix)
+    out = np.zeros((size, size), dtype=np.int64)
+    out[:n, :n] = matrix
+    np.fill_diagonal(out, 0)
+    return out
+
+
+def load_values(problem: Compiled, rules: Rules) -> list[np.ndarray]:
+    """Demands and the capacity, for choosing a scale."""
+    return [problem.demand, np.array([rules.capacity])] if rules.capacity is not None else []
+
+
+def loads(problem: Compiled, rules: Rules, scale: int | None = None) -> tuple[np.ndarray | None, int | None]:
+    """Integer demands per location and the integer capacity (None without a capacity rule)."""
+    if rules.capacity is None:
+        return None, None
+    if scale is None:
+        scale = power_scale(*load_values(problem, rules))
+    return up(problem.demand, scale), down(rules.capacity, scale)
+
+
+def _capacities(problem: Compiled, rules: Rules, scale: int) -> list[int]:
+    _, cap = loads(problem, rules, scale)
+    out = [cap] if cap is not None else []
+    if rules.max_stops is not None:
+        out.append(rules.max_stops * scale)  # each stop delivers `scale`: a unit as heavy as the distances
+    return out
+
+
+def _clients(
+    problem: Compiled, rules: Rules, scale: int, times: IntTimes | None
+) -> tuple[list[pyvrp.Client], list[str]]:
+    demand, _ = loads(problem, rules, scale)
+    group_of = {label: g for g, group in enumerate(rules.groups) for label in group}
+    clients = []
+    for label in problem.stops:
+        i = problem.index_of[label]
+        delivery = ([int(demand[i])] if demand is not None else []) + ([scale] if rules.max_stops is not None else [])
+        prize = problem.spec.locations[i].prize
+        optional = label in problem.optional
+        window = {}
+        if times is not None:
+            window = {
+                "service_duration": int(times.service[i]),
+                "tw_early": int(times.early[i]),
+                "tw_late": int(times.late[i]),
+            }
+        clients.append(
+            pyvrp.Client(
+                location=i,
+                delivery=delivery,
+                prize=int(up(prize, scale)) if prize is not None and optional else 0,
+                required=not optional,
+                group=group_of.get(label),
+                **window,
+            )
+        )
+    return clients, list(problem.stops)
+
+
+def _groups(problem: Compiled, rules: Rules, labels: list[str]) -> list[pyvrp.ClientGroup]:
+    index = {s: i for i, s in enumerate(labels)}
+    return [pyvrp.ClientGroup([index[s] for s in group], required=True) for group in rules.groups]
+
+
+def _vehicle_types(
+    problem: Compiled,
+    ends: list[tuple[str, str | None]],
+    depot_no: dict[str, int],
+    dummy: int,
+    caps: list[int],
+    rules: Rules,
+    scale: int,
+    times: IntTimes | None,
+) -> tuple[list[pyvrp.VehicleType], list[list[int]], list[int]]:
+    """One vehicle type per distinct (start, end) of the route slots, with as many vehicles as slots."""
+    routes = problem.spec.routes
+    by_ends: dict[tuple[str, str | None], list[int]] = {}
+    for slot, pair in enumerate(ends):
+        by_ends.setdefault(pair, []).append(slot)
+    if routes.each is None:
+        upper = routes.upper_count
+        count = upper if upper is not None else len(problem.stops)
+        by_ends = {ends[0]: list(range(max(1, min(count, len(problem.stops)))))}
+    types, type_slots, slot_type = [], [], [0] * len(ends)
+    for t, ((start, end), slots) in enumerate(by_ends.items()):
+        extra: dict[str, int] = {}
+        if rules.max_length is not None:
+            extra["max_distance"] = down(rules.max_length, scale)
+        if times is not None and times.end_by is not None and end is not None:
+            extra["tw_late"] = times.end_by
+        types.append(
+            pyvrp.VehicleType(
+                num_available=len(slots),
+                capacity=caps,
+                start_depot=depot_no[start],
+                end_depot=depot_no[end] if end is not None else dummy,
+                **extra,
+            )
+        )
+        type_slots.append(slots)
+        for s in slots:
+            if s < len(slot_type):
+                slot_type[s] = t
+    return types, type_slots, slot_type
+
+
+# --- the search ----------------------------------------------------------------------------------------
+
+
+def iterated_local_search(
+    data: pyvrp.ProblemData, budget: Budget, seed: int, initial: Solution | None = None
+) -> Iterator[tuple[int, Solution]]:
+    """PyVRP's ILS (pyvrp.solve with default parameters), yielding (iteration, best) on each feasible best."""
+    params = SolveParams()
+    rng = RandomNumberGenerator(seed=seed)
+    neighbours = compute_neighbours(data, params.neighbourhood)
+    ls = LocalSearch(data, rng, neighbours, PerturbationManager(params.perturbation))
+    for op in params.operators:
+        if op.supports(data):
+            ls.add_operator(op(data))
+    pm = PenaltyManager(params.penalty.midpoint_penalties(data), params.penalty)
+    ils = params.ils
+    init = initial if initial is not None else ls(Solution.make_random(data, rng), pm.max_cost_evaluator(), True)
+    best = curr = init
+    if best.is_feasible():
+        yield 0, best
+    history: RingBuffer[Solution] = RingBuffer(ils.history_length)
+    iters = since_best = 0
+    while not budget.expired():
+        iters += 1
+        if since_best == ils.num_iters_no_improvement:
+            history.clear()
+            curr, since_best = best, 0
+        cost_eval = pm.cost_evaluator()
+        cand = ls(curr, cost_eval, exhaustive=False)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", PenaltyBoundWarning)  # infeasible specs: the verifier says so
+            pm.register(cand)
+        since_best += 1
+        if cost_eval.cost(cand) < cost_eval.cost(best):
+            best, since_best = cand, 0
+            if ils.exhaustive_on_best:
+                cand = ls(cand, cost_eval, exhaustive=True)
+                if cand.is_feasible():
+                    best = cand
+            if best.is_feasible():
+                yield iters, best
+        cand_cost, curr_cost = cost_eval.penalised_cost(cand), cost_eval.penalised_cost(curr)
+        late = history.peek()
+        late_cost = cost_eval.penalised_cost(late if late is not None else init)
+        if cand_cost < late_cost or cand_cost < curr_cost:
+            curr, curr_cost = cand, cand_cost
+        if curr_cost < late_cost or late is None:
+            history.append(curr)
+        else:
+            history.skip()
+
+
+def best_incumbent(incumbents: Sequence[Candidate]) -> Candidate | None:
+    good = [c for c in incumbents if c.verdict.feasible]
+    return min(good, key=lambda c: c.verdict.cost) if good else None
+
+
+class PyVRPGenerator:
+    """PyVRP's iterated local search (the state of the art for CVRP/VRPTW) on the specs it models faithfully."""
+
+    name = "pyvrp"
+
+    def __init__(self, seed: int = 0):
+        self.seed = seed
+
+    def supports(self, problem: Compiled) -> bool:
+        return why_not(problem) is None
+
+    def generate(self, problem: Compiled, budget: Budget, incumbents: Sequence[Candidate]) -> Iterator[Proposal]:
+        model = build_model(problem)
+        start = best_incumbent(incumbents)
+        initial = model.solution(start.routes) if start is not None else None
+        pending: Proposal | None = None
+        last = 0.0
+        for iteration, best in iterated_local_search(model.data, budget, self.seed, initial):
+            pending = Proposal(routes=model.routes(best), generator=self.name, iteration=iteration)
+            now = time.monotonic()
+            if last == 0.0 or now - last >= YIELD_GAP_S:
+                last = now
+                yield pending
+                pending = None
+        if pending is not None:
+            yield pending

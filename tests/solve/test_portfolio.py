@@ -1,0 +1,137 @@
+"""The portfolio's contract: every proposal verified and reported, the best improving over time, proofs
+ending the solve, cancellation keeping the best so far, and big problems solved within their limit."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from app.pipeline import solve_problem
+from app.problem.spec import ProblemSpec
+from app.verify import verify
+from tests.solve.problems import feasible, run, scatter, tour_bound
+
+
+def test_callbacks_hear_every_candidate_and_every_improvement() -> None:
+    solved = run(scatter(60, 1, demand=9, routes={"start": "D", "count": None},
+                         constraints=[{"kind": "capacity", "capacity": 40}]), limit=1.5)
+    feasible(solved)
+    result, seen = solved.result, solved.seen
+    assert result.candidates == len(seen.candidates) >= 1
+    for candidate in seen.candidates:
+        assert candidate.verdict == verify(solved.problem, candidate.routes)
+    costs = [c.verdict.cost for c in seen.bests]
+    assert costs == sorted(costs, reverse=True) and len(set(costs)) == len(costs)
+    assert [h["best_cost"] for h in result.cost_history] == costs
+    assert all(set(h) == {"t", "iteration", "best_cost"} for h in result.cost_history)
+    assert result.best is seen.bests[-1]
+    assert seen.progress and seen.progress[-1][0] == result.candidates
+    assert seen.progress[-1][1] == pytest.approx(result.best.verdict.cost)
+
+
+def test_a_proof_ends_the_solve_at_once() -> None:
+    """A small problem with a long limit: the DP's verified proof returns without using the limit."""
+    solved = run(scatter(9, 2, routes={"start": "D", "count": 2}), limit=30.0)
+    feasible(solved)
+    assert solved.result.optimal and solved.result.best is not None and solved.result.best.proven_optimal
+    assert solved.elapsed < 10.0
+
+
+def test_no_proof_means_not_optimal() -> None:
+    solved = run(scatter(40, 3), limit=0.5)
+    feasible(solved)
+    assert not solved.result.optimal and solved.result.lower_bound is None
+
+
+def test_cancel_keeps_the_best_so_far() -> None:
+    seen_any: list[bool] = []
+
+    def stop() -> bool:
+        return bool(seen_any)
+
+    spec = scatter(300, 4)
+    from app.solve.portfolio import solve
+    from app.solve.types import SolveCallbacks
+    from app.verify import compile_spec
+
+    problem = compile_spec(spec)
+    result = solve(problem, 60.0, SolveCallbacks(on_candidate=lambda c: seen_any.append(True)), stop)
+    assert result.cancelled
+    assert result.best is not None and result.best.verdict.feasible
+    assert result.candidates >= 1
+    assert result.best.elapsed_s < 30.0
+
+
+def test_stopped_before_it_starts() -> None:
+    solved = run(scatter(30, 5), limit=5.0, should_stop=lambda: True)
+    assert solved.result.cancelled and solved.result.candidates == 0
+
+
+def test_thousand_stop_tsp_within_its_limit() -> None:
+    """A random 1,000-stop tour: the first answer comes early and the last is near the BHH estimate."""
+    spec = scatter(1000, 6)
+    limit = 4.0
+    solved = run(spec, limit)
+    routes = feasible(solved)
+    assert sorted(routes[0]) == sorted(solved.problem.stops)
+    points = np.array([[loc.x, loc.y] for loc in spec.locations])
+    best = solved.result.best
+    assert best is not None
+    print(f"1000-stop tour {best.verdict.cost:.1f} vs BHH {tour_bound(points):.1f}, first at "
+          f"{solved.seen.bests[0].elapsed_s:.2f} s, done in {solved.elapsed:.2f} s")
+    assert solved.seen.bests[0].elapsed_s < limit
+    assert solved.elapsed < limit + 2.0
+    assert best.verdict.cost < 1.15 * tour_bound(points)
+
+
+def test_two_hundred_stop_cvrp_within_its_limit() -> None:
+    spec = scatter(200, 7, demand=10, routes={"start": "D", "count": None},
+                   constraints=[{"kind": "capacity", "capacity": 60}])
+    limit = 3.0
+    solved = run(spec, limit)
+    routes = feasible(solved)
+    demand = {loc.label: loc.demand for loc in spec.locations}
+    assert all(sum(demand[s] for s in r) <= 60 for r in routes)
+    print(f"200-stop CVRP: {len(routes)} routes, {solved.result.best.verdict.cost:.1f}, first at "
+          f"{solved.seen.bests[0].elapsed_s:.2f} s")
+    assert solved.elapsed < limit + 2.0
+
+
+def test_infeasible_but_not_provably_so_reports_the_least_broken_answer() -> None:
+    """Three loads of 6 with room for 10 on each of two vehicles pass the cheap checks but cannot fit."""
+    spec = ProblemSpec.model_validate({
+        "locations": [{"label": "D", "x": 0, "y": 0}] + [
+            {"label": s, "x": x, "y": 0, "demand": 6} for s, x in (("A", 1), ("B", 2), ("C", 3))],
+        "routes": {"start": "D", "count": None, "max_count": 2},
+        "constraints": [{"kind": "capacity", "capacity": 10}],
+    })
+    solved = run(spec, limit=0.5)
+    best = solved.result.best
+    assert best is not None and not best.verdict.feasible
+    assert any(v.kind == "capacity" for v in best.verdict.violations)
+    assert not solved.result.optimal
+    outcome = solve_problem(spec, 0.5)
+    assert outcome.status == "failed"
+
+
+def test_unassigned_reasons_name_the_rule() -> None:
+    solved = run(scatter(20, 8, constraints=[{"kind": "visit_exactly", "k": 5}]), limit=0.5)
+    feasible(solved)
+    best = solved.result.best
+    assert best is not None and len(best.verdict.unassigned) == 15
+    assert "Exactly 5 of the 20 stops" in solved.result.unassigned_reason(best.verdict.unassigned[0])
+    groups = [["S1", "S2", "S3"]]
+    solved = run(scatter(20, 9, constraints=[{"kind": "one_per_group", "groups": groups}]), limit=0.5)
+    feasible(solved)
+    best = solved.result.best
+    assert best is not None and len(best.verdict.unassigned) == 2
+    chosen = next(s for s in groups[0] if s not in best.verdict.unassigned)
+    reason = solved.result.unassigned_reason(best.verdict.unassigned[0])
+    assert chosen in reason and "exactly one stop per group" in reason
+
+
+def test_pipeline_runs_the_portfolio() -> None:
+    outcome = solve_problem(scatter(25, 10, routes={"start": "D", "count": 2}), 1.0)
+    assert outcome.status == "succeeded"
+    assert outcome.best is not None and outcome.best["feasible"] and len(outcome.best["routes"]) == 2
+    assert outcome.cost_history

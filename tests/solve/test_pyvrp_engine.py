@@ -1,0 +1,211 @@
+"""PyVRPGenerator: every kind it claims is solved feasibly (by the verifier and by direct checks), what it
+cannot model is declined, and known instances come out near their best-known cost within a couple of seconds."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from app.problem.instances import parse_instance_file
+from app.problem.spec import ProblemSpec
+from app.solve.pyvrp_engine import PyVRPGenerator, power_scale, why_not
+from app.solve.types import Budget, Candidate
+from app.verify import Verdict, compile_spec, verify
+
+DATA = Path(__file__).resolve().parents[1] / "data"
+
+
+def points(n: int, seed: int = 1, depots: tuple[str, ...] = ("D",), **extra: Any) -> ProblemSpec:
+    """Depots and stops S1..Sn at seeded integer points in a 100 x 100 square, plus `extra` spec fields."""
+    rng = np.random.default_rng(seed)
+    xy = rng.integers(0, 100, size=(len(depots) + n, 2))
+    labels = list(depots) + [f"S{i}" for i in range(1, n + 1)]
+    locs = [{"label": label, "x": float(x), "y": float(y)} for label, (x, y) in zip(labels, xy, strict=True)]
+    for loc in locs:
+        loc.update(extra.pop("loc_" + loc["label"], {}))
+    data: dict[str, Any] = {"locations": locs, "routes": {"count": 1, "start": depots[0]}}
+    data.update(extra)
+    return ProblemSpec.model_validate(data)
+
+
+def run(spec: ProblemSpec, seconds: float = 0.3, incumbents: list[Candidate] | None = None) -> tuple[Verdict, list]:
+    """The best verified answer the generator yields within `seconds`; every proposal must be feasible."""
+    problem = compile_spec(spec)
+    gen = PyVRPGenerator(seed=1)
+    assert gen.supports(problem), why_not(problem)
+    best: tuple[Verdict, list] | None = None
+    for proposal in gen.generate(problem, Budget(time_limit_s=seconds), incumbents or []):
+        verdict = verify(problem, proposal.routes)
+        assert verdict.feasible, verdict.messages()
+        if best is None or verdict.cost <= best[0].cost:
+            best = (verdict, proposal.routes)
+    assert best is not None
+    return best
+
+
+def test_tsp_visits_every_stop_once() -> None:
+    verdict, routes = run(points(15))
+    assert len(routes) == 1 and sorted(routes[0]) == sorted(f"S{i}" for i in range(1, 16))
+
+
+def test_capacity_free_count() -> None:
+    demands = {f"loc_S{i}": {"demand": float(1 + i % 4)} for i in range(1, 21)}
+    spec = points(20, routes={"count": None, "max_count": 8, "start": "D"},
+                  constraints=[{"kind": "capacity", "capacity": 12}], **demands)
+    verdict, routes = run(spec)
+    demand = {loc.label: loc.demand for loc in spec.locations}
+    assert all(sum(demand[s] for s in r) <= 12 for r in routes)
+    assert len(routes) >= 5  # total demand 50
+
+
+def test_fractional_capacity_is_never_exceeded() -> None:
+    demands = {f"loc_S{i}": {"demand": 0.35 + 0.1 * (i % 3)} for i in range(1, 13)}
+    spec = points(12, routes={"count": None, "start": "D"}, constraints=[{"kind": "capacity", "capacity": 1.3}],
+                  **demands)
+    run(spec)
+
+
+def test_time_windows_with_service_and_speed() -> None:
+    windows = {f"loc_S{i}": {"window": (10.0 * i, 10.0 * i + 60), "service_time": 3.0} for i in range(1, 11)}
+    tw = {"kind": "time_windows", "speed": 2.0, "start_time": 5.0, "end_by": 400.0}
+    spec = points(10, routes={"count": None, "start": "D"}, constraints=[tw], **windows)
+    verdict, routes = run(spec)
+    assert_on_time(spec, routes)
+
+
+def assert_on_time(spec: ProblemSpec, routes: list[list[str]]) -> None:
+    """Replay each route's clock independently of the verifier: service starts inside every window."""
+    problem = compile_spec(spec)
+    tw = spec.constraints[0]
+    for r, stops in enumerate(routes):
+        ends = spec.routes.ends(min(r, spec.route_slots() - 1))
+        clock, here = tw.start_time, ends.start
+        for label in stops:
+            loc = spec.location(label)
+            clock += problem.matrix[problem.index_of[here], problem.index_of[label]] / tw.speed
+            if loc.window is not None:
+                clock = max(clock, loc.window[0])
+                assert clock <= loc.window[1] + 1e-9, (label, clock, loc.window)
+            clock += loc.service_time
+            here = label
+        if ends.end is not None and tw.end_by is not None:
+            assert clock + problem.matrix[problem.index_of[here], problem.index_of[ends.end]] / tw.speed <= tw.end_by
+
+
+def test_max_route_length_on_euclidean_floats() -> None:
+    spec = points(16, routes={"count": None, "start": "D"}, constraints=[{"kind": "max_route_length", "limit": 150.5}])
+    verdict, routes = run(spec)
+    assert max(verdict.route_costs) <= 150.5
+    assert len(routes) >= 2
+
+
+def test_max_stops_per_route_as_a_load_dimension() -> None:
+    spec = points(14, routes={"count": None, "start": "D"},
+                  constraints=[{"kind": "max_stops_per_route", "limit": 4}, {"kind": "capacity", "capacity": 100}],
+                  **{f"loc_S{i}": {"demand": 10.0} for i in range(1, 15)})
+    verdict, routes = run(spec)
+    assert all(len(r) <= 4 for r in routes) and len(routes) >= 4
+
+
+def test_optional_stops_by_prize() -> None:
+    extras = {"loc_S1": {"prize": 1000.0}, "loc_S2": {"prize": 0.001}, "loc_S3": {"prize": 0.001}}
+    verdict, routes = run(points(8, **extras))
+    visited = {s for r in routes for s in r}
+    assert "S1" in visited and not {"S2", "S3"} & visited
+    assert set(verdict.unassigned) == {"S2", "S3"}
+
+
+def test_one_per_group() -> None:
+    groups = [["S1", "S2", "S3"], ["S4", "S5"]]
+    verdict, routes = run(points(9, constraints=[{"kind": "one_per_group", "groups": groups}]))
+    visited = {s for r in routes for s in r}
+    assert [len(visited & set(g)) for g in groups] == [1, 1]
+    assert {"S6", "S7", "S8", "S9"} <= visited
+
+
+def test_depot_per_route_and_different_end() -> None:
+    each = [{"start": "H1", "end": "H1"}, {"start": "H2", "end": "H3"}]
+    spec = points(12, depots=("H1", "H2", "H3"), routes={"count": 2, "each": each, "empty_allowed": True})
+    verdict, routes = run(spec)
+    assert sum(len(r) for r in routes) == 12
+
+
+def test_open_end_path() -> None:
+    spec = points(12, routes={"count": 1, "start": "D", "open_end": True})
+    verdict, routes = run(spec)
+    problem = compile_spec(spec)
+    m, idx = problem.matrix, problem.index_of
+    nodes = ["D", *routes[0]]
+    assert verdict.cost == pytest.approx(sum(m[idx[a], idx[b]] for a, b in zip(nodes, nodes[1:], strict=False)))
+
+
+def test_open_end_per_route() -> None:
+    each = [{"start": "H1", "end": None}, {"start": "H2", "end": "H2"}]
+    spec = points(10, depots=("H1", "H2"), routes={"count": 2, "each": each, "empty_allowed": True})
+    run(spec)
+
+
+def test_fixed_count_with_empty_routes_allowed() -> None:
+    demands = {f"loc_S{i}": {"demand": 1.0} for i in range(1, 11)}
+    spec = points(10, routes={"count": 3, "start": "D", "empty_allowed": True},
+                  constraints=[{"kind": "capacity", "capacity": 4}], **demands)
+    verdict, routes = run(spec)
+    assert len(routes) == 3
+
+
+def test_warm_start_from_an_incumbent_is_no_worse() -> None:
+    spec = points(30, routes={"count": None, "start": "D"}, constraints=[{"kind": "capacity", "capacity": 8}],
+                  **{f"loc_S{i}": {"demand": 1.0} for i in range(1, 31)})
+    problem = compile_spec(spec)
+    first, routes = run(spec, 0.3)
+    incumbent = Candidate(routes=routes, generator="x", iteration=0, elapsed_s=0.0, verdict=first)
+    again, _ = run(spec, 0.05, [incumbent])
+    assert again.cost <= first.cost + 1e-9
+    assert verify(problem, routes).feasible
+
+
+def test_stop_flag_ends_the_search() -> None:
+    problem = compile_spec(points(40))
+    flag = {"stop": False}
+    budget = Budget(time_limit_s=30.0, should_stop=lambda: flag["stop"])
+    for _ in PyVRPGenerator().generate(problem, budget, []):
+        flag["stop"] = True
+    assert budget.elapsed() < 2.0
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [
+        {"constraints": [{"kind": "precedence", "before": "S1", "after": "S2"}]},
+        {"constraints": [{"kind": "assignment", "stop": "S1", "route": 1}]},
+        {"constraints": [{"kind": "visit_exactly", "k": 3}]},
+        {"objective": "longest_route"},
+        {"objective": "longest_leg"},
+        {"routes": {"count": 2, "start": "D"}},
+        {"routes": {"count": None, "min_count": 2, "start": "D"}},
+        {"constraints": [{"kind": "one_per_group", "groups": [["S1", "S2"], ["S2", "S3"]]}]},
+        {"constraints": [{"kind": "time_windows", "speed": 1}, {"kind": "time_windows", "speed": 2}]},
+    ],
+)
+def test_declines_what_it_cannot_model(changes: dict[str, Any]) -> None:
+    problem = compile_spec(points(6, **changes))
+    assert not PyVRPGenerator().supports(problem)
+    assert why_not(problem)
+
+
+def test_power_scale() -> None:
+    assert power_scale(np.array([1.0, 2.0])) == 1
+    assert power_scale(np.array([1.5, 2.3])) == 10
+    assert power_scale(np.array([np.sqrt(2) * 100])) >= 1000
+
+
+@pytest.mark.parametrize(
+    ("path", "best_known", "seconds", "gap"),
+    [("A-n32-k5.vrp", 784, 1.0, 0.01), ("C101.txt", 827.3, 1.5, 0.01), ("eil51.tsp", 426, 1.0, 0.01)],
+)
+def test_benchmarks_near_best_known(path: str, best_known: float, seconds: float, gap: float) -> None:
+    verdict, _ = run(parse_instance_file(DATA / path), seconds)
+    assert verdict.cost <= best_known * (1 + gap) + 1e-6
