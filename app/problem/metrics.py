@@ -9,9 +9,18 @@ from app.problem.spec import Metric, ProblemSpec
 EARTH_RADIUS_KM = 6371.0
 
 
+BLOCK_ROWS = 512
+
+
 def _euclidean(xy: np.ndarray) -> np.ndarray:
-    diff = xy[:, None, :] - xy[None, :, :]
-    return np.sqrt((diff**2).sum(axis=2))
+    """Exact per-pair hypot, filled in row blocks so memory stays near one n x n matrix."""
+    n = len(xy)
+    out = np.empty((n, n), dtype=float)
+    x, y = xy[:, 0], xy[:, 1]
+    for lo in range(0, n, BLOCK_ROWS):
+        hi = min(n, lo + BLOCK_ROWS)
+        np.hypot(x[lo:hi, None] - x[None, :], y[lo:hi, None] - y[None, :], out=out[lo:hi])
+    return out
 
 
 def _haversine(latlon: np.ndarray) -> np.ndarray:
@@ -32,7 +41,11 @@ def distance_matrix(spec: ProblemSpec) -> np.ndarray:
         return _haversine(np.array([[loc.lat, loc.lon] for loc in spec.locations], dtype=float))
     raw = _euclidean(np.array([[loc.x, loc.y] for loc in spec.locations], dtype=float))
     if spec.metric is Metric.euc_2d:
-        return np.floor(raw + 0.5)
+        raw += 0.5
+        return np.floor(raw, out=raw)
     if spec.metric is Metric.euclidean_trunc1:
-        return np.floor(10.0 * raw + 1e-9) / 10.0
+        raw *= 10.0
+        raw += 1e-9
+        np.floor(raw, out=raw)
+        raw /= 10.0
     return raw
