@@ -62,11 +62,7 @@ def plan(problem: Compiled) -> ExactPlan | None:
 
 def _ordered(rules: Rules, fleet: Fleet) -> bool:
     """Route numbers matter: routes differ in their ends, or rules name routes or order across them."""
-    return (
-        not fleet.shared_ends
-        or bool(rules.pins)
-        or any(not p.same_route for p in rules.precedences)
-    )
+    return not fleet.shared_ends or bool(rules.pins) or any(not p.same_route for p in rules.precedences)
 
 
 def _slot_count(rules: Rules, fleet: Fleet, n: int) -> int:
@@ -145,9 +141,7 @@ def solve_exact(
             continue
         values = np.where(final_ok, term[r] + prizes, INF)
         mask = int(np.argmin(values))
-        if values[mask] < best_value - 1e-12 * max(1.0, abs(best_value)) or (
-            best_r < 0 and np.isfinite(values[mask])
-        ):
+        if values[mask] < best_value - 1e-12 * max(1.0, abs(best_value)) or (best_r < 0 and np.isfinite(values[mask])):
             best_value, best_r, best_mask = float(values[mask]), r, mask
     if best_r < 0 or not np.isfinite(best_value):
         return None

@@ -92,9 +92,7 @@ def held_karp(st: Stops, start: int, bottleneck: bool) -> np.ndarray:
     return dp
 
 
-def route_table(
-    st: Stops, start: int, end: int | None, dp: np.ndarray, bottleneck: bool, empty: float
-) -> RouteTable:
+def route_table(st: Stops, start: int, end: int | None, dp: np.ndarray, bottleneck: bool, empty: float) -> RouteTable:
     """Close the paths of `dp` at `end` (None: the route ends at its last stop); `empty` is what the
     verifier charges a route without stops."""
     m = st.problem.matrix

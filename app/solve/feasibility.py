@@ -69,9 +69,7 @@ def _misfit(problem: Compiled, rules: Rules, fleet: Fleet, stop: str, reach: np.
     i = problem.index_of[stop]
     demand = float(problem.demand[i])
     if rules.capacity is not None and exceeds(demand, rules.capacity):
-        return (
-            f"{stop} needs {_num(demand)}, more than the capacity of {_num(rules.capacity)} a vehicle carries."
-        )
+        return f"{stop} needs {_num(demand)}, more than the capacity of {_num(rules.capacity)} a vehicle carries."
     if reach is None:
         return None
     why = [_route_misfit(problem, rules, fleet, stop, r, reach) for r in routes]
@@ -82,9 +80,7 @@ def _misfit(problem: Compiled, rules: Rules, fleet: Fleet, stop: str, reach: np.
     return None
 
 
-def _route_misfit(
-    problem: Compiled, rules: Rules, fleet: Fleet, stop: str, r: int, m: np.ndarray
-) -> str | None:
+def _route_misfit(problem: Compiled, rules: Rules, fleet: Fleet, stop: str, r: int, m: np.ndarray) -> str | None:
     """Why a stop cannot be on route slot r, even alone (`m`: distances no route can beat)."""
     i = problem.index_of[stop]
     start, end = fleet.start(r), fleet.end(r)

@@ -1,7 +1,8 @@
 """Where an unrouted stop can go, and the cheapest of those places by penalised cost.
 
-Candidates are the places next to the stop's routed neighbours (both sides), every place on small
-problems, a route's ends on big ones, its assigned route, and empty routes (one per kind of ends).
+Candidates are the places next to the stop's routed neighbours (both sides); every place when the
+problem is small or few neighbours are routed (only the routes' ends on big problems); places along its
+assigned route; and empty routes (one per kind of ends).
 """
 
 from __future__ import annotations
@@ -12,8 +13,7 @@ from app.solve.state import Change, Solution
 
 
 def insertion_changes(sol: Solution, w: int) -> list[list[Change]]:
-    """Candidate places for unrouted stop w: next to its routed neighbours, else anywhere small, plus
-    the first empty route."""
+    """Candidate places for unrouted stop w, each as the move that puts it there."""
     md = sol.md
     out: list[list[Change]] = []
     seen: set[tuple[int, int]] = set()
@@ -31,8 +31,8 @@ def insertion_changes(sol: Solution, w: int) -> list[list[Change]]:
             pv = sol.pos_of[v]
             at(rv, pv)
             at(rv, pv - 1)
-    if len(out) < 4:
-        total = sum(len(route) for route in sol.routes)
+    total = sum(len(route) for route in sol.routes)
+    if len(out) < 4 or total <= 60:
         for r, route in enumerate(sol.routes):
             if total <= 400:
                 for q in range(len(route) - 1):

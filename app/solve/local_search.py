@@ -75,7 +75,7 @@ class Engine:
         yield from self._record()
         current = sol.cost()
         self.history = [current] * HISTORY
-        stall_limit = max(300, 10 * md.m)
+        stall_limit = max(500, 20 * md.m)
         since_best = 0
         while md.m and not self.budget.expired():
             self.iteration += 1
@@ -174,8 +174,15 @@ class Engine:
         speed = md.rules.tw.speed if md.rules.tw is not None else 1.0
         missing = sum(1 for x in md.required if self.sol.route_of[x] < 0)
         return (
-            v["capacity"] / unit + v["length"] / md.scale + v["time"] * speed / md.scale + v["stops"]
-            + v["order"] + v["count"] + v["group"] + v["routes"] + 10 * missing
+            v["capacity"] / unit
+            + v["length"] / md.scale
+            + v["time"] * speed / md.scale
+            + v["stops"]
+            + v["order"]
+            + v["count"]
+            + v["group"]
+            + v["routes"]
+            + 10 * missing
         )
 
     # --- perturbation --------------------------------------------------------------------------------
@@ -186,7 +193,7 @@ class Engine:
         if not routed:
             self._recreate([])
             return
-        q_max = max(2, min(len(routed) // 3 + 1, 40))
+        q_max = len(routed) if len(routed) <= 10 else min(len(routed) // 3 + 1, 40)  # tiny: rebuild it all
         q = rng.randint(min(2, len(routed)), q_max)
         pick = rng.random()
         if pick < 0.45:
@@ -241,17 +248,20 @@ class Engine:
         return out
 
     def _reseed(self, removed: list[int]) -> None:
-        """Routes that must not be empty get the removed stop that fits them best, first."""
+        """Routes that must not be empty get the stop that fits them best, first: a removed one, or an
+        optional one left out."""
         sol, md = self.sol, self.md
         fleet = md.fleet
         if fleet.fixed and fleet.empty_allowed:
             return
+        out = [x for x in range(md.m) if md.optional[x] and sol.route_of[x] < 0 and x not in removed]
+        pool = removed + self.rng.sample(out, min(len(out), 8))
         for r in range(len(sol.routes)):
             if sol.nst[r] or (not fleet.fixed and sol.nonempty >= fleet.lo):
                 continue
             best: tuple[float, int] | None = None
             route = sol.routes[r]
-            for x in removed:
+            for x in pool:
                 if sol.route_of[x] >= 0 or not md.allowed(x, r):
                     continue
                 d = sol.delta([(r, [(r, 0, 0), (-1, x, x), (r, 1, len(route) - 1)])], inserted=(x,))

@@ -8,6 +8,8 @@ Roles keep a depot's time data apart: a start leaves at the start time, an end c
 
 from __future__ import annotations
 
+from array import array
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,6 +37,16 @@ class Weights:
 
     def scaled(self, factor: float) -> Weights:
         return Weights(*(getattr(self, f) * factor for f in self.__dataclass_fields__))
+
+
+LIST_ROWS_UP_TO = 1500  # beyond, rows are typed arrays: 8 bytes an entry instead of a Python float's 32
+
+
+def rows(matrix: np.ndarray) -> Sequence[Sequence[float]]:
+    """The matrix as rows that index to Python floats fast: `rows[i][j]` in the search's inner loops."""
+    if matrix.shape[0] <= LIST_ROWS_UP_TO:
+        return matrix.tolist()  # type: ignore[no-any-return]
+    return [array("d", row) for row in matrix]
 
 
 class SearchModel:
@@ -76,7 +88,7 @@ class SearchModel:
         self.symmetric = bool(np.allclose(dist[:m, :m], dist[:m, :m].T)) and bool(
             np.allclose(dist[m:, :m], dist[:m, m:].T)
         )
-        self.D: list[list[float]] = dist.tolist()
+        self.D = rows(dist)
         self.demand = [float(problem.demand[o]) if o >= 0 and i < m else 0.0 for i, o in enumerate(orig)]
         self.prize = [0.0] * self.size
         self.optional = [False] * self.size
@@ -116,14 +128,14 @@ class SearchModel:
             self.node_seg: list[tuple[float, float, float, float]] = []
             return
         m = self.m
-        self.T = (self.dist / tw.speed).tolist()
+        self.T = rows(self.dist / tw.speed)
         segs = []
         end_by = tw.end_by if tw.end_by is not None else BIG
         starts = set(self.start_nodes)
         for i, o in enumerate(orig):
             if i < m:
                 w = problem.windows[o]
-                early, late = (w if w is not None else (-BIG, BIG))
+                early, late = w if w is not None else (-BIG, BIG)
                 segs.append((float(problem.service_time[o]), 0.0, float(early), float(late)))
             elif i in starts:
                 segs.append((0.0, 0.0, tw.start_time, tw.start_time))

@@ -102,8 +102,9 @@ class Descent:
                 return 0
         return 2
 
-    def _commit(self, gate: int, changes: list[Change], inserted: tuple[int, ...] = (),
-                removed: tuple[int, ...] = ()) -> bool:
+    def _commit(
+        self, gate: int, changes: list[Change], inserted: tuple[int, ...] = (), removed: tuple[int, ...] = ()
+    ) -> bool:
         """Apply the move if it improves (priced fully unless the gate already knows)."""
         sol = self.sol
         if gate == 1 and not self._emptiness_changes(changes):
@@ -294,8 +295,10 @@ class Descent:
             for r2 in range(r1 + 1, R):
                 if not (sol.nst[r1] or sol.nst[r2]):
                     continue
-                if not (self._pinned_ok(r1, 1, len(sol.routes[r1]) - 2, r2)
-                        and self._pinned_ok(r2, 1, len(sol.routes[r2]) - 2, r1)):
+                if not (
+                    self._pinned_ok(r1, 1, len(sol.routes[r1]) - 2, r2)
+                    and self._pinned_ok(r2, 1, len(sol.routes[r2]) - 2, r1)
+                ):
                     continue
                 for flip1, flip2 in ((False, False), (True, False), (False, True), (True, True)):
                     changes = [(r1, self._whole(r1, r2, flip2)), (r2, self._whole(r2, r1, flip1))]

@@ -21,6 +21,7 @@ from app.solve.types import Budget, Candidate, Generator, Proposal, SolveCallbac
 from app.verify import Compiled, verify
 
 PROGRESS_EVERY_S = 0.25
+FIRST_SHARE = 0.6  # at most this part of the remaining time for a generator that is not the last
 
 
 @dataclass
@@ -129,7 +130,7 @@ class _Run:
             result.infeasible_reason = " ".join(reasons)
             self._progress(final=True)
             return result
-        for gen in generators:
+        for number, gen in enumerate(generators):
             if self.should_stop():
                 result.cancelled = True
                 break
@@ -138,7 +139,9 @@ class _Run:
                 break
             if not gen.supports(self.problem):
                 continue
-            budget = Budget(time_limit_s=remaining, should_stop=self.should_stop)
+            last = number == len(generators) - 1
+            share = 1.0 if last else FIRST_SHARE  # time an early generator leaves unused passes on
+            budget = Budget(time_limit_s=remaining * share, should_stop=self.should_stop)
             done = False
             for proposal in gen.generate(self.problem, budget, list(self.incumbents)):
                 done = self._take(proposal)

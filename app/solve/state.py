@@ -429,8 +429,9 @@ class Solution:
         for c in touched:
             b, a, same = md.orders[c]
             before += self._broken(self._at(b), self._at(a), same)
-            after += self._broken(where[b] if b in where else self._at(b), where[a] if a in where else self._at(a),
-                                  same)
+            after += self._broken(
+                where[b] if b in where else self._at(b), where[a] if a in where else self._at(a), same
+            )
         return after - before
 
     def _at(self, x: int) -> tuple[int, int] | None:
@@ -522,8 +523,16 @@ class Solution:
     def violations(self) -> dict[str, float]:
         """How much of each soft rule is broken now (0 everywhere means feasible to the model)."""
         md = self.md
-        out = {"capacity": 0.0, "length": 0.0, "time": 0.0, "stops": 0.0, "order": float(self.order_bad),
-               "count": 0.0, "group": 0.0, "routes": 0.0}
+        out = {
+            "capacity": 0.0,
+            "length": 0.0,
+            "time": 0.0,
+            "stops": 0.0,
+            "order": float(self.order_bad),
+            "count": 0.0,
+            "group": 0.0,
+            "routes": 0.0,
+        }
         for r in range(len(self.routes)):
             if md.capacity is not None and self.load[r] > md.capacity + TOL * max(1.0, md.capacity):
                 out["capacity"] += self.load[r] - md.capacity

@@ -108,8 +108,16 @@ def tour_bound(points: np.ndarray) -> float:
     return 0.7124 * float(np.sqrt(len(points) * span[0] * span[1]))
 
 
-KINDS = ("capacity", "max_route_length", "max_stops_per_route", "time_windows", "precedence", "assignment",
-         "visit_exactly", "one_per_group")
+KINDS = (
+    "capacity",
+    "max_route_length",
+    "max_stops_per_route",
+    "time_windows",
+    "precedence",
+    "assignment",
+    "visit_exactly",
+    "one_per_group",
+)
 
 
 def random_small(seed: int, most: int = 5) -> ProblemSpec:
@@ -119,8 +127,12 @@ def random_small(seed: int, most: int = 5) -> ProblemSpec:
     depots = ["D"] if rng.random() < 0.7 else ["D", "E"]
     locations: list[dict[str, Any]] = [{"label": d, "x": rng.uniform(0, 100), "y": rng.uniform(0, 100)} for d in depots]
     for i in range(n):
-        loc: dict[str, Any] = {"label": f"S{i}", "x": rng.uniform(0, 100), "y": rng.uniform(0, 100),
-                               "demand": rng.randint(1, 5)}
+        loc: dict[str, Any] = {
+            "label": f"S{i}",
+            "x": rng.uniform(0, 100),
+            "y": rng.uniform(0, 100),
+            "demand": rng.randint(1, 5),
+        }
         if rng.random() < 0.2:
             loc["prize"] = rng.uniform(10, 80)
         if rng.random() < 0.3:
@@ -133,8 +145,12 @@ def random_small(seed: int, most: int = 5) -> ProblemSpec:
         each = [{"start": rng.choice(depots), "end": rng.choice([*depots, None])} for _ in range(rng.randint(1, 3))]
         routes = {"each": each, "empty_allowed": rng.random() < 0.5}
     elif rng.random() < 0.5:
-        routes = {"start": "D", "count": rng.randint(1, 3), "empty_allowed": rng.random() < 0.5,
-                  "open_end": rng.random() < 0.3}
+        routes = {
+            "start": "D",
+            "count": rng.randint(1, 3),
+            "empty_allowed": rng.random() < 0.5,
+            "open_end": rng.random() < 0.3,
+        }
     else:
         routes = {"start": "D", "count": None, "min_count": rng.randint(0, 2), "max_count": rng.choice([None, 2, 3])}
     constraints: list[dict[str, Any]] = []

@@ -75,33 +75,62 @@ def test_too_big_is_declined() -> None:
 
 
 TINY = {
-    "capacity": {"demand": 5, "routes": {"start": "D", "count": None},
-                 "constraints": [{"kind": "capacity", "capacity": 8}]},
-    "max_route_length": {"routes": {"start": "D", "count": 3, "empty_allowed": True},
-                         "constraints": [{"kind": "max_route_length", "limit": 160}]},
-    "max_stops_per_route": {"routes": {"start": "D", "count": None, "max_count": 3},
-                            "constraints": [{"kind": "max_stops_per_route", "limit": 2}]},
-    "time_windows": {"windows": True, "service": 5.0, "routes": {"start": "D", "count": None},
-                     "constraints": [{"kind": "time_windows", "speed": 1.0, "end_by": 500.0}]},
-    "precedence_same_route": {"routes": {"start": "D", "count": 2}, "constraints": [
-        {"kind": "precedence", "before": "S3", "after": "S0", "same_route": True}]},
-    "precedence_across_days": {"routes": {"start": "D", "count": 2},
-                               "constraints": [{"kind": "precedence", "before": "S3", "after": "S0"},
-                                               {"kind": "precedence", "before": "S1", "after": "S2"}]},
-    "assignment": {"routes": {"start": "D", "count": 3, "empty_allowed": True},
-                   "constraints": [{"kind": "assignment", "stop": "S0", "route": 3},
-                                   {"kind": "assignment", "stop": "S1", "route": 3}]},
+    "capacity": {
+        "demand": 5,
+        "routes": {"start": "D", "count": None},
+        "constraints": [{"kind": "capacity", "capacity": 8}],
+    },
+    "max_route_length": {
+        "routes": {"start": "D", "count": 3, "empty_allowed": True},
+        "constraints": [{"kind": "max_route_length", "limit": 160}],
+    },
+    "max_stops_per_route": {
+        "routes": {"start": "D", "count": None, "max_count": 3},
+        "constraints": [{"kind": "max_stops_per_route", "limit": 2}],
+    },
+    "time_windows": {
+        "windows": True,
+        "service": 5.0,
+        "routes": {"start": "D", "count": None},
+        "constraints": [{"kind": "time_windows", "speed": 1.0, "end_by": 500.0}],
+    },
+    "precedence_same_route": {
+        "routes": {"start": "D", "count": 2},
+        "constraints": [{"kind": "precedence", "before": "S3", "after": "S0", "same_route": True}],
+    },
+    "precedence_across_days": {
+        "routes": {"start": "D", "count": 2},
+        "constraints": [
+            {"kind": "precedence", "before": "S3", "after": "S0"},
+            {"kind": "precedence", "before": "S1", "after": "S2"},
+        ],
+    },
+    "assignment": {
+        "routes": {"start": "D", "count": 3, "empty_allowed": True},
+        "constraints": [
+            {"kind": "assignment", "stop": "S0", "route": 3},
+            {"kind": "assignment", "stop": "S1", "route": 3},
+        ],
+    },
     "visit_exactly": {"routes": {"start": "D"}, "constraints": [{"kind": "visit_exactly", "k": 3}]},
-    "one_per_group": {"routes": {"start": "D"},
-                      "constraints": [{"kind": "one_per_group", "groups": [["S0", "S1"], ["S2", "S3", "S4"]]}]},
+    "one_per_group": {
+        "routes": {"start": "D"},
+        "constraints": [{"kind": "one_per_group", "groups": [["S0", "S1"], ["S2", "S3", "S4"]]}],
+    },
     "prizes": {"prize": 30.0, "routes": {"start": "D"}},
-    "each_day_its_depots": {"depots": ("D", "E"), "routes": {"count": None, "each": [
-        {"start": "D", "end": "E"}, {"start": "E", "end": None}]}},
+    "each_day_its_depots": {
+        "depots": ("D", "E"),
+        "routes": {"count": None, "each": [{"start": "D", "end": "E"}, {"start": "E", "end": None}]},
+    },
     "free_count_min": {"routes": {"start": "D", "count": None, "min_count": 2}},
     "longest_route": {"routes": {"start": "D", "count": 2}, "objective": "longest_route"},
     "longest_leg": {"routes": {"start": "D", "count": 2}, "objective": "longest_leg"},
-    "longest_route_capacity": {"demand": 5, "routes": {"start": "D", "count": 3, "empty_allowed": True},
-                               "constraints": [{"kind": "capacity", "capacity": 9}], "objective": "longest_route"},
+    "longest_route_capacity": {
+        "demand": 5,
+        "routes": {"start": "D", "count": 3, "empty_allowed": True},
+        "constraints": [{"kind": "capacity", "capacity": 9}],
+        "objective": "longest_route",
+    },
 }
 
 

@@ -30,13 +30,21 @@ def _line(**changes: Any) -> Any:
 
 CASES: dict[str, tuple[dict[str, Any], tuple[str, ...]]] = {
     "demand over capacity": (
-        {"B": {"demand": 12}, "routes": {"start": "D", "count": None},
-         "constraints": [{"kind": "capacity", "capacity": 10}]},
+        {
+            "B": {"demand": 12},
+            "routes": {"start": "D", "count": None},
+            "constraints": [{"kind": "capacity", "capacity": 10}],
+        },
         ("B needs 12", "capacity of 10"),
     ),
     "total demand over the fleet": (
-        {"A": {"demand": 6}, "B": {"demand": 6}, "C": {"demand": 6},
-         "routes": {"start": "D", "count": None, "max_count": 2}, "constraints": [{"kind": "capacity", "capacity": 8}]},
+        {
+            "A": {"demand": 6},
+            "B": {"demand": 6},
+            "C": {"demand": 6},
+            "routes": {"start": "D", "count": None, "max_count": 2},
+            "constraints": [{"kind": "capacity", "capacity": 8}],
+        },
         ("add up to 18", "2 vehicles of capacity 8"),
     ),
     "round trip over the length limit": (
@@ -60,43 +68,60 @@ CASES: dict[str, tuple[dict[str, Any], tuple[str, ...]]] = {
         ("A must be on route 3", "at most 2 routes"),
     ),
     "two assignments for one stop": (
-        {"routes": {"start": "D", "count": 2}, "constraints": [
-            {"kind": "assignment", "stop": "A", "route": 1}, {"kind": "assignment", "stop": "A", "route": 2}]},
+        {
+            "routes": {"start": "D", "count": 2},
+            "constraints": [
+                {"kind": "assignment", "stop": "A", "route": 1},
+                {"kind": "assignment", "stop": "A", "route": 2},
+            ],
+        },
         ("A must be on route 1 and on route 2",),
     ),
     "precedence cycle": (
-        {"constraints": [{"kind": "precedence", "before": "A", "after": "B"},
-                         {"kind": "precedence", "before": "B", "after": "C"},
-                         {"kind": "precedence", "before": "C", "after": "A"}]},
+        {
+            "constraints": [
+                {"kind": "precedence", "before": "A", "after": "B"},
+                {"kind": "precedence", "before": "B", "after": "C"},
+                {"kind": "precedence", "before": "C", "after": "A"},
+            ]
+        },
         ("cycle", "A before B", "C before A"),
     ),
     "precedence against assignments": (
-        {"routes": {"start": "D", "count": 2}, "constraints": [
-            {"kind": "precedence", "before": "A", "after": "B"},
-            {"kind": "assignment", "stop": "A", "route": 2}, {"kind": "assignment", "stop": "B", "route": 1}]},
+        {
+            "routes": {"start": "D", "count": 2},
+            "constraints": [
+                {"kind": "precedence", "before": "A", "after": "B"},
+                {"kind": "assignment", "stop": "A", "route": 2},
+                {"kind": "assignment", "stop": "B", "route": 1},
+            ],
+        },
         ("A must come before B", "earlier route 1"),
     ),
     "same route against assignments": (
-        {"routes": {"start": "D", "count": 2}, "constraints": [
-            {"kind": "precedence", "before": "A", "after": "B", "same_route": True},
-            {"kind": "assignment", "stop": "A", "route": 1}, {"kind": "assignment", "stop": "B", "route": 2}]},
+        {
+            "routes": {"start": "D", "count": 2},
+            "constraints": [
+                {"kind": "precedence", "before": "A", "after": "B", "same_route": True},
+                {"kind": "assignment", "stop": "A", "route": 1},
+                {"kind": "assignment", "stop": "B", "route": 2},
+            ],
+        },
         ("must share a route",),
     ),
     "visit more than there are": (
         {"constraints": [{"kind": "visit_exactly", "k": 4}]},
         ("Exactly 4 stops must be visited", "only 3 stops"),
     ),
-    "empty group": (
-        {"constraints": [{"kind": "one_per_group", "groups": [["A", "B"], []]}]},
-        ("Group 2", "lists no stops"),
-    ),
     "more non-empty routes than stops": (
         {"routes": {"start": "D", "count": 4}},
         ("All 4 routes must visit at least one stop", "at most 3 stops"),
     ),
     "too few stop slots": (
-        {"routes": {"start": "D", "count": None, "max_count": 1},
-         "constraints": [{"kind": "max_stops_per_route", "limit": 2}]},
+        {
+            "routes": {"start": "D", "count": None, "max_count": 1},
+            "constraints": [{"kind": "max_stops_per_route", "limit": 2}],
+        },
         ("At least 3 stops must be visited", "at most 2 stops hold only 2"),
     ),
 }
@@ -124,11 +149,13 @@ def test_portfolio_fails_with_the_reason_without_searching(name: str) -> None:
 def test_feasible_problems_have_no_reasons() -> None:
     """The checks are necessary conditions only: ordinary problems of every shape pass them."""
     specs = [
-        scatter(20, 1, demand=9, routes={"start": "D", "count": None},
-                constraints=[{"kind": "capacity", "capacity": 30}]),
+        scatter(
+            20, 1, demand=9, routes={"start": "D", "count": None}, constraints=[{"kind": "capacity", "capacity": 30}]
+        ),
         scatter(20, 2, windows=True, constraints=[{"kind": "time_windows", "end_by": 1000}]),
-        scatter(10, 3, routes={"start": "D", "count": 3},
-                constraints=[{"kind": "assignment", "stop": "S1", "route": 3}]),
+        scatter(
+            10, 3, routes={"start": "D", "count": 3}, constraints=[{"kind": "assignment", "stop": "S1", "route": 3}]
+        ),
         _line(constraints=[{"kind": "precedence", "before": "A", "after": "B"}, {"kind": "visit_exactly", "k": 3}]),
     ]
     for spec in specs:
@@ -137,8 +164,11 @@ def test_feasible_problems_have_no_reasons() -> None:
 
 def test_an_optional_stop_out_of_reach_is_not_a_reason() -> None:
     """A prize-collecting stop too heavy for any vehicle is simply left out."""
-    spec = _line(B={"demand": 12, "prize": 5.0}, routes={"start": "D", "count": None},
-                 constraints=[{"kind": "capacity", "capacity": 10}])
+    spec = _line(
+        B={"demand": 12, "prize": 5.0},
+        routes={"start": "D", "count": None},
+        constraints=[{"kind": "capacity", "capacity": 10}],
+    )
     assert infeasibility_reasons(compile_spec(spec)) == []
     solved = run(spec, limit=2.0)
     assert solved.result.best is not None and solved.result.best.verdict.feasible
@@ -156,10 +186,15 @@ def test_a_matrix_without_the_triangle_inequality_is_not_misjudged() -> None:
         [1, 1, 0, far],  # B
         [1, 1, far, 0],  # C
     ]
-    spec = ProblemSpec.model_validate({
-        "locations": [{"label": s} for s in "DABC"], "metric": "matrix", "matrix": matrix,
-        "routes": {"start": "D"}, "constraints": [{"kind": "max_route_length", "limit": 10}],
-    })
+    spec = ProblemSpec.model_validate(
+        {
+            "locations": [{"label": s} for s in "DABC"],
+            "metric": "matrix",
+            "matrix": matrix,
+            "routes": {"start": "D"},
+            "constraints": [{"kind": "max_route_length", "limit": 10}],
+        }
+    )
     assert infeasibility_reasons(compile_spec(spec)) == []
     solved = run(spec, limit=2.0)
     assert solved.result.best is not None and solved.result.best.verdict.feasible

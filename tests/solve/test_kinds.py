@@ -14,8 +14,9 @@ LIMIT = 0.6
 
 
 def test_capacity() -> None:
-    spec = scatter(N, 1, demand=9, routes={"start": "D", "count": None},
-                   constraints=[{"kind": "capacity", "capacity": 25}])
+    spec = scatter(
+        N, 1, demand=9, routes={"start": "D", "count": None}, constraints=[{"kind": "capacity", "capacity": 25}]
+    )
     solved = run(spec, LIMIT)
     routes = feasible(solved)
     demand = {loc.label: loc.demand for loc in spec.locations}
@@ -24,8 +25,9 @@ def test_capacity() -> None:
 
 
 def test_capacity_with_a_fixed_fleet() -> None:
-    spec = scatter(N, 2, demand=9, routes={"start": "D", "count": 7},
-                   constraints=[{"kind": "capacity", "capacity": 25}])
+    spec = scatter(
+        N, 2, demand=9, routes={"start": "D", "count": 7}, constraints=[{"kind": "capacity", "capacity": 25}]
+    )
     routes = feasible(run(spec, LIMIT))
     demand = {loc.label: loc.demand for loc in spec.locations}
     assert len(routes) == 7 and all(routes)
@@ -40,15 +42,22 @@ def test_max_route_length() -> None:
 
 
 def test_max_stops_per_route() -> None:
-    spec = scatter(N, 4, routes={"start": "D", "count": None},
-                   constraints=[{"kind": "max_stops_per_route", "limit": 4}])
+    spec = scatter(
+        N, 4, routes={"start": "D", "count": None}, constraints=[{"kind": "max_stops_per_route", "limit": 4}]
+    )
     routes = feasible(run(spec, LIMIT))
     assert all(len(r) <= 4 for r in routes) and len(routes) >= 7
 
 
 def test_time_windows() -> None:
-    spec = scatter(N, 5, windows=True, service=5.0, routes={"start": "D", "count": None},
-                   constraints=[{"kind": "time_windows", "speed": 2.0, "start_time": 10.0, "end_by": 600.0}])
+    spec = scatter(
+        N,
+        5,
+        windows=True,
+        service=5.0,
+        routes={"start": "D", "count": None},
+        constraints=[{"kind": "time_windows", "speed": 2.0, "start_time": 10.0, "end_by": 600.0}],
+    )
     solved = run(spec, LIMIT)
     routes = feasible(solved)
     tw = spec.constraints[0]
@@ -64,10 +73,15 @@ def test_time_windows() -> None:
 
 
 def test_precedence_on_the_same_route() -> None:
-    spec = scatter(N, 6, routes={"start": "D", "count": 3}, constraints=[
-        {"kind": "precedence", "before": "S1", "after": "S2", "same_route": True},
-        {"kind": "precedence", "before": "S7", "after": "S3", "same_route": True},
-    ])
+    spec = scatter(
+        N,
+        6,
+        routes={"start": "D", "count": 3},
+        constraints=[
+            {"kind": "precedence", "before": "S1", "after": "S2", "same_route": True},
+            {"kind": "precedence", "before": "S7", "after": "S3", "same_route": True},
+        ],
+    )
     routes = feasible(run(spec, LIMIT))
     where = {s: (i, r.index(s)) for i, r in enumerate(routes) for s in r}
     for before, after in (("S1", "S2"), ("S7", "S3")):
@@ -75,30 +89,41 @@ def test_precedence_on_the_same_route() -> None:
 
 
 def test_precedence_across_days() -> None:
-    spec = scatter(N, 7, routes={"start": "D", "count": 3}, constraints=[
-        {"kind": "precedence", "before": "S1", "after": "S2"},
-        {"kind": "precedence", "before": "S2", "after": "S3"},
-        {"kind": "precedence", "before": "S9", "after": "S4"},
-    ])
+    spec = scatter(
+        N,
+        7,
+        routes={"start": "D", "count": 3},
+        constraints=[
+            {"kind": "precedence", "before": "S1", "after": "S2"},
+            {"kind": "precedence", "before": "S2", "after": "S3"},
+            {"kind": "precedence", "before": "S9", "after": "S4"},
+        ],
+    )
     routes = feasible(run(spec, LIMIT))
     where = {s: (i, r.index(s)) for i, r in enumerate(routes) for s in r}
     assert where["S1"] < where["S2"] < where["S3"] and where["S9"] < where["S4"]
 
 
 def test_assignment() -> None:
-    spec = scatter(N, 8, routes={"start": "D", "count": 3}, constraints=[
-        {"kind": "assignment", "stop": "S1", "route": 3},
-        {"kind": "assignment", "stop": "S2", "route": 3},
-        {"kind": "assignment", "stop": "S3", "route": 1},
-    ])
+    spec = scatter(
+        N,
+        8,
+        routes={"start": "D", "count": 3},
+        constraints=[
+            {"kind": "assignment", "stop": "S1", "route": 3},
+            {"kind": "assignment", "stop": "S2", "route": 3},
+            {"kind": "assignment", "stop": "S3", "route": 1},
+        ],
+    )
     routes = feasible(run(spec, LIMIT))
     assert "S1" in routes[2] and "S2" in routes[2] and "S3" in routes[0]
 
 
 def test_assignment_with_a_free_count() -> None:
     """A stop pinned to route 4 makes the answer list at least four routes."""
-    spec = scatter(N, 9, routes={"start": "D", "count": None},
-                   constraints=[{"kind": "assignment", "stop": "S5", "route": 4}])
+    spec = scatter(
+        N, 9, routes={"start": "D", "count": None}, constraints=[{"kind": "assignment", "stop": "S5", "route": 4}]
+    )
     routes = feasible(run(spec, LIMIT))
     assert len(routes) >= 4 and "S5" in routes[3]
 
@@ -151,9 +176,16 @@ def test_open_routes() -> None:
 
 def test_each_route_its_own_ends() -> None:
     """Three days from three hotels, the last one ending wherever it ends, none over 250."""
-    spec = scatter(N, 15, depots=("H1", "H2", "H3"), routes={"count": None, "each": [
-        {"start": "H1", "end": "H2"}, {"start": "H2", "end": "H3"}, {"start": "H3", "end": None}]},
-        constraints=[{"kind": "max_route_length", "limit": 250}])
+    spec = scatter(
+        N,
+        15,
+        depots=("H1", "H2", "H3"),
+        routes={
+            "count": None,
+            "each": [{"start": "H1", "end": "H2"}, {"start": "H2", "end": "H3"}, {"start": "H3", "end": None}],
+        },
+        constraints=[{"kind": "max_route_length", "limit": 250}],
+    )
     solved = run(spec, LIMIT)
     routes = feasible(solved)
     ends = [("H1", "H2"), ("H2", "H3"), ("H3", None)]
@@ -204,11 +236,20 @@ def test_longest_leg() -> None:
 
 def test_everything_at_once() -> None:
     """Capacity, windows, an assignment, an order rule and prizes together, on a fixed fleet."""
-    spec = scatter(N, 20, demand=6, windows=True, service=2.0, routes={"start": "D", "count": 5},
-                   constraints=[{"kind": "capacity", "capacity": 40},
-                                {"kind": "time_windows", "end_by": 800},
-                                {"kind": "assignment", "stop": "S0", "route": 2},
-                                {"kind": "precedence", "before": "S3", "after": "S4"}])
+    spec = scatter(
+        N,
+        20,
+        demand=6,
+        windows=True,
+        service=2.0,
+        routes={"start": "D", "count": 5},
+        constraints=[
+            {"kind": "capacity", "capacity": 40},
+            {"kind": "time_windows", "end_by": 800},
+            {"kind": "assignment", "stop": "S0", "route": 2},
+            {"kind": "precedence", "before": "S3", "after": "S4"},
+        ],
+    )
     solved = run(spec, 1.0)
     routes = feasible(solved)
     assert "S0" in routes[1]

@@ -13,8 +13,12 @@ from tests.solve.problems import feasible, run, scatter, tour_bound
 
 
 def test_callbacks_hear_every_candidate_and_every_improvement() -> None:
-    solved = run(scatter(60, 1, demand=9, routes={"start": "D", "count": None},
-                         constraints=[{"kind": "capacity", "capacity": 40}]), limit=1.5)
+    solved = run(
+        scatter(
+            60, 1, demand=9, routes={"start": "D", "count": None}, constraints=[{"kind": "capacity", "capacity": 40}]
+        ),
+        limit=1.5,
+    )
     feasible(solved)
     result, seen = solved.result, solved.seen
     assert result.candidates == len(seen.candidates) >= 1
@@ -77,34 +81,41 @@ def test_thousand_stop_tsp_within_its_limit() -> None:
     points = np.array([[loc.x, loc.y] for loc in spec.locations])
     best = solved.result.best
     assert best is not None
-    print(f"1000-stop tour {best.verdict.cost:.1f} vs BHH {tour_bound(points):.1f}, first at "
-          f"{solved.seen.bests[0].elapsed_s:.2f} s, done in {solved.elapsed:.2f} s")
+    print(
+        f"1000-stop tour {best.verdict.cost:.1f} vs BHH {tour_bound(points):.1f}, first at "
+        f"{solved.seen.bests[0].elapsed_s:.2f} s, done in {solved.elapsed:.2f} s"
+    )
     assert solved.seen.bests[0].elapsed_s < limit
     assert solved.elapsed < limit + 2.0
     assert best.verdict.cost < 1.15 * tour_bound(points)
 
 
 def test_two_hundred_stop_cvrp_within_its_limit() -> None:
-    spec = scatter(200, 7, demand=10, routes={"start": "D", "count": None},
-                   constraints=[{"kind": "capacity", "capacity": 60}])
+    spec = scatter(
+        200, 7, demand=10, routes={"start": "D", "count": None}, constraints=[{"kind": "capacity", "capacity": 60}]
+    )
     limit = 3.0
     solved = run(spec, limit)
     routes = feasible(solved)
     demand = {loc.label: loc.demand for loc in spec.locations}
     assert all(sum(demand[s] for s in r) <= 60 for r in routes)
-    print(f"200-stop CVRP: {len(routes)} routes, {solved.result.best.verdict.cost:.1f}, first at "
-          f"{solved.seen.bests[0].elapsed_s:.2f} s")
+    print(
+        f"200-stop CVRP: {len(routes)} routes, {solved.result.best.verdict.cost:.1f}, first at "
+        f"{solved.seen.bests[0].elapsed_s:.2f} s"
+    )
     assert solved.elapsed < limit + 2.0
 
 
 def test_infeasible_but_not_provably_so_reports_the_least_broken_answer() -> None:
     """Three loads of 6 with room for 10 on each of two vehicles pass the cheap checks but cannot fit."""
-    spec = ProblemSpec.model_validate({
-        "locations": [{"label": "D", "x": 0, "y": 0}] + [
-            {"label": s, "x": x, "y": 0, "demand": 6} for s, x in (("A", 1), ("B", 2), ("C", 3))],
-        "routes": {"start": "D", "count": None, "max_count": 2},
-        "constraints": [{"kind": "capacity", "capacity": 10}],
-    })
+    spec = ProblemSpec.model_validate(
+        {
+            "locations": [{"label": "D", "x": 0, "y": 0}]
+            + [{"label": s, "x": x, "y": 0, "demand": 6} for s, x in (("A", 1), ("B", 2), ("C", 3))],
+            "routes": {"start": "D", "count": None, "max_count": 2},
+            "constraints": [{"kind": "capacity", "capacity": 10}],
+        }
+    )
     solved = run(spec, limit=0.5)
     best = solved.result.best
     assert best is not None and not best.verdict.feasible
