@@ -114,10 +114,11 @@ def solve_problem(
     time_limit_s: float,
     callbacks: SolveCallbacks | None = None,
     should_stop: Callable[[], bool] = lambda: False,
+    seed: int = 0,
 ) -> RunOutcome:
     """Solve a ready ProblemSpec and describe the outcome."""
     started = time.monotonic()
-    result = solve(compile_spec(problem), time_limit_s, callbacks or SolveCallbacks(), should_stop)
+    result = solve(compile_spec(problem), time_limit_s, callbacks or SolveCallbacks(), should_stop, seed=seed)
     best = result_document(problem, result)
     if result.cancelled:
         status: Literal["succeeded", "failed", "cancelled"] = "cancelled"

@@ -17,6 +17,9 @@ from app.problem.spec import Objective
 from app.solve.exact import ExactGenerator
 from app.solve.feasibility import infeasibility_reasons
 from app.solve.local_search import LocalSearchGenerator
+from app.solve.ortools_engine import ORToolsGenerator
+from app.solve.pyvrp_engine import PyVRPGenerator
+from app.solve.tsp_engine import TSPGenerator
 from app.solve.types import Budget, Candidate, Generator, Proposal, SolveCallbacks
 from app.verify import Compiled, verify
 
@@ -81,13 +84,25 @@ class SolveResult:
         return " ".join(why)
 
 
+# Measured (docs/benchmarks.md): the TSP engine and PyVRP beat our local search by far on what they take,
+# so they keep most of the time; OR-Tools is weaker than the local search on CVRP/VRPTW, so it gets half
+# and the local search improves on its best.
+ENGINE_SHARE = {"tsp": 0.9, "pyvrp": 0.9, "ortools": 0.5}
+
+
 def default_generators(problem: Compiled, seed: int = 0) -> list[Generator]:
     """Generators by capability: the exact DP when it applies (it runs first: a proof ends the solve),
-    then the local search with the rest of the time."""
+    then the strongest engine that supports the spec (a plain tour: the TSP engine; what PyVRP models:
+    PyVRP; else OR-Tools), then the local search, which takes every kind, with the rest of the time."""
     gens: list[Generator] = []
     exact = ExactGenerator()
     if exact.supports(problem):
         gens.append(exact)
+    engines: tuple[Generator, ...] = (TSPGenerator(seed=seed), PyVRPGenerator(seed=seed), ORToolsGenerator())
+    for engine in engines:
+        if engine.supports(problem):
+            gens.append(engine)
+            break
     gens.append(LocalSearchGenerator(seed=seed))
     return gens
 
@@ -140,7 +155,8 @@ class _Run:
             if not gen.supports(self.problem):
                 continue
             last = number == len(generators) - 1
-            share = 1.0 if last else FIRST_SHARE  # time an early generator leaves unused passes on
+            # time an early generator leaves unused passes on
+            share = 1.0 if last else ENGINE_SHARE.get(gen.name, FIRST_SHARE)
             budget = Budget(time_limit_s=remaining * share, should_stop=self.should_stop)
             done = False
             for proposal in gen.generate(self.problem, budget, list(self.incumbents)):
