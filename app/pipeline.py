@@ -171,6 +171,7 @@ def _interpret_and_solve(run_input: RunInput, callbacks: SolveCallbacks, should_
     if reading.question or reading.spec is None:
         question = reading.question or "Which places should the route visit, and where does it start?"
         return RunOutcome(status="needs_input", problem=reading.spec, question=question, reply=question, **common)
+    callbacks.on_interpreted({"problem": reading.spec.model_dump(mode="json"), **common})
     outcome = solve_problem(reading.spec, run_input.options.time_limit_s, callbacks, should_stop)
     outcome.template, outcome.pathway, outcome.interpreter = reading.template, reading.pathway, reading.interpreter
     outcome.reply = describe(outcome, notes=[*reading.changes, *reading.notes])

@@ -122,7 +122,20 @@ class _RunState:
     # --- callbacks (pipeline thread) ---
 
     def callbacks(self) -> SolveCallbacks:
-        return SolveCallbacks(on_candidate=self.on_candidate, on_best=self.on_best, on_progress=self.on_progress)
+        return SolveCallbacks(
+            on_candidate=self.on_candidate,
+            on_best=self.on_best,
+            on_progress=self.on_progress,
+            on_interpreted=self.on_interpreted,
+        )
+
+    def on_interpreted(self, reading: dict[str, Any]) -> None:
+        """Store the interpretation now, not at the end, so the page shows it while the search runs."""
+        with self.lock:
+            if not self.lost.is_set() and not repo.record_interpretation(
+                self.factory, self.claim.run_id, self.claim.lease_token, reading
+            ):
+                self.lost.set()
 
     def on_candidate(self, candidate: Candidate) -> None:
         with self.lock:

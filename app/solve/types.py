@@ -5,7 +5,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import Any, Protocol
 
 from app.verify import Compiled, Verdict
 
@@ -72,3 +72,6 @@ class SolveCallbacks:
     on_candidate: Callable[[Candidate], None] = lambda c: None
     on_best: Callable[[Candidate], None] = lambda c: None
     on_progress: Callable[[int, float | None, float], None] = lambda count, best, elapsed: None
+    # before solving a message run: {"problem", "template", "pathway", "interpreter"}, so the page can show
+    # how the request was understood while the search runs
+    on_interpreted: Callable[[dict[str, Any]], None] = lambda reading: None

@@ -480,6 +480,17 @@ def _progress_values(progress: Progress | None) -> dict[str, Any]:
     return {"candidates": progress.candidates, "best_cost": progress.best_cost, "elapsed_s": progress.elapsed_s}
 
 
+def record_interpretation(db: Db, run_id: str, token: str, reading: dict[str, Any]) -> bool:
+    """Store how a message was understood while its run is still solving (fenced like every write), and
+    tell event listeners with a status event."""
+    values = {k: reading.get(k) for k in ("problem", "template", "pathway", "interpreter")}
+    with _writing(db) as session:
+        if not _fence(session, run_id, token, **values):
+            return False
+        _append(session, run_id, [NewEvent("status", {"status": "running", "interpreted": True})])
+        return True
+
+
 def heartbeat(
     db: Db,
     run_id: str,

@@ -69,3 +69,31 @@ def test_refusal_and_unknown_conversation(live_server: LiveServer) -> None:
 
         empty = client.post("/api/v1/runs", json={"message": "   "})
         assert empty.status_code == 422 and "message" in empty.json()["detail"]
+
+
+def test_interpretation_is_stored_before_the_search_ends(live_server: LiveServer) -> None:
+    """While a message run is still solving, its document already shows the spec, template and pathway."""
+    import random
+    import time
+
+    rng = random.Random(11)
+    places = "\n".join(f"P{i} ({rng.randint(0, 99)}, {rng.randint(0, 99)})" for i in range(40))
+    text = f"Three days from the Depot, visit every place once.\nDepot (50, 50)\n{places}"
+    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+        run_id = client.post("/api/v1/runs", json={"message": text, "options": {"time_limit_s": 6}}).json()["id"]
+        seen_while_running = None
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline:
+            document = client.get(f"/api/v1/runs/{run_id}").json()
+            if document["status"] == "running" and document["problem"] is not None:
+                seen_while_running = document
+                break
+            if document["status"] not in ("queued", "running"):
+                break
+            time.sleep(0.05)
+        assert seen_while_running is not None, "the interpretation appeared only when the run ended"
+        assert seen_while_running["problem"]["routes"]["count"] == 3
+        assert seen_while_running["template"] == "multi_day_one_depot"
+        assert seen_while_running["pathway"] == "matched"
+        final = wait_for(client, run_id)
+        assert final["status"] == "succeeded" and len(final["best"]["routes"]) == 3
