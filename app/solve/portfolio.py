@@ -17,6 +17,7 @@ from app.problem.spec import Objective
 from app.solve.exact import ExactGenerator
 from app.solve.feasibility import infeasibility_reasons
 from app.solve.local_search import LocalSearchGenerator
+from app.solve.milp_tsp import MilpTSPGenerator
 from app.solve.ortools_engine import ORToolsGenerator
 from app.solve.pyvrp_engine import PyVRPGenerator
 from app.solve.tsp_engine import TSPGenerator
@@ -87,7 +88,9 @@ class SolveResult:
 # Measured (docs/benchmarks.md): the TSP engine and PyVRP beat our local search by far on what they take,
 # so they keep most of the time; OR-Tools is weaker than the local search on CVRP/VRPTW, so it gets half
 # and the local search improves on its best.
-ENGINE_SHARE = {"tsp": 0.9, "pyvrp": 0.9, "ortools": 0.5}
+ENGINE_SHARE = {"tsp": 0.9, "pyvrp": 0.9, "ortools": 0.5, "milp": 1.0}
+TSP_SHARE_BEFORE_PROOF = 0.3  # the TSP engine finds the optimum fast; the MILP needs the rest to prove it
+MILP_MAX_STOPS = 200  # beyond this a proof rarely finishes in seconds and the TSP engine needs the time
 
 
 def default_generators(problem: Compiled, seed: int = 0) -> list[Generator]:
@@ -103,6 +106,9 @@ def default_generators(problem: Compiled, seed: int = 0) -> list[Generator]:
         if engine.supports(problem):
             gens.append(engine)
             break
+    milp = MilpTSPGenerator(max_stops=MILP_MAX_STOPS)
+    if milp.supports(problem):  # a plain closed tour: prove the TSP engine's tour optimal
+        gens.append(milp)
     gens.append(LocalSearchGenerator(seed=seed))
     return gens
 
@@ -157,6 +163,8 @@ class _Run:
             last = number == len(generators) - 1
             # time an early generator leaves unused passes on
             share = 1.0 if last else ENGINE_SHARE.get(gen.name, FIRST_SHARE)
+            if gen.name == "tsp" and any(g.name == "milp" for g in generators[number + 1 :]):
+                share = TSP_SHARE_BEFORE_PROOF
             budget = Budget(time_limit_s=remaining * share, should_stop=self.should_stop)
             done = False
             for proposal in gen.generate(self.problem, budget, list(self.incumbents)):
@@ -185,7 +193,7 @@ class _Run:
             elapsed_s=self.elapsed(),
             verdict=verdict,
             proven_optimal=proven,
-            lower_bound=proposal.lower_bound if proven else None,
+            lower_bound=proposal.lower_bound if verdict.feasible else None,
         )
         result.candidates += 1
         self.callbacks.on_candidate(candidate)
@@ -202,6 +210,9 @@ class _Run:
                 self.callbacks.on_best(candidate)
         elif self.best_feasible is None and _less_broken(candidate, result.best):
             result.best = candidate
+        if verdict.feasible and proposal.lower_bound is not None and self.best_feasible is not None:
+            bound = min(proposal.lower_bound, self.best_feasible.verdict.cost)
+            result.lower_bound = max(result.lower_bound or -math.inf, bound)
         if proven and self.best_feasible is not None:
             result.lower_bound = max(result.lower_bound or -math.inf, verdict.cost)
             if math.isclose(verdict.cost, self.best_feasible.verdict.cost, rel_tol=1e-9, abs_tol=1e-9):

@@ -42,9 +42,18 @@ def test_a_proof_ends_the_solve_at_once() -> None:
 
 
 def test_no_proof_means_not_optimal() -> None:
-    solved = run(scatter(40, 3), limit=0.5)
+    """Three days over 40 stops: beyond the DP, and the MILP proves only single tours; so no claim."""
+    solved = run(scatter(40, 3, routes={"count": 3, "start": "D"}), limit=0.5)
     feasible(solved)
     assert not solved.result.optimal and solved.result.lower_bound is None
+
+
+def test_milp_proves_a_40_stop_tour_and_the_bound_is_its_cost() -> None:
+    """A plain 40-stop tour: the TSP engine finds it and the MILP proves it within the limit."""
+    solved = run(scatter(40, 3), limit=5.0)
+    feasible(solved)
+    assert solved.result.optimal
+    assert solved.result.lower_bound == pytest.approx(solved.result.best.verdict.cost)
 
 
 def test_cancel_keeps_the_best_so_far() -> None:
