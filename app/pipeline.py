@@ -161,10 +161,18 @@ def execute(
 
 
 def _interpret_and_solve(run_input: RunInput, callbacks: SolveCallbacks, should_stop: Callable[[], bool]) -> RunOutcome:
+    from app.config import get_settings
     from app.interpret.builtin import interpret
+    from app.interpret.llm import interpret_with_llm
+    from app.llm.client import make_client
 
     assert run_input.message is not None
-    reading = interpret([*run_input.history, run_input.message], run_input.previous_problem)
+    conversation = [*run_input.history, run_input.message]
+    reading = interpret(conversation, run_input.previous_problem)
+    client = make_client(get_settings(), logger=callbacks.on_llm_call)
+    if client is not None:  # a model is configured: match or formulate with it, the built-in reading as cross-check
+        with client:
+            reading = interpret_with_llm(conversation, run_input.previous_problem, client, reading)
     common = {"template": reading.template, "pathway": reading.pathway, "interpreter": reading.interpreter}
     if reading.error:
         return RunOutcome(status="failed", problem=reading.spec, error=reading.error, reply=reading.error, **common)

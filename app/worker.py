@@ -127,6 +127,32 @@ class _RunState:
             on_best=self.on_best,
             on_progress=self.on_progress,
             on_interpreted=self.on_interpreted,
+            on_llm_call=self.on_llm_call,
+        )
+
+    def on_llm_call(
+        self,
+        purpose: str,
+        model: str,
+        messages: Any,
+        response: str | None,
+        prompt_tokens: int | None,
+        completion_tokens: int | None,
+        latency_s: float,
+        error: str | None,
+    ) -> None:
+        """Every model call of the run is stored in llm_calls, successes and failures alike."""
+        repo.record_llm_call(
+            self.factory,
+            run_id=self.claim.run_id,
+            purpose=purpose,
+            model=model,
+            messages=messages,
+            response=response,
+            prompt_tokens=prompt_tokens,
+            completion_tokens=completion_tokens,
+            latency_s=latency_s,
+            error=error,
         )
 
     def on_interpreted(self, reading: dict[str, Any]) -> None:

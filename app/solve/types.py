@@ -75,3 +75,5 @@ class SolveCallbacks:
     # before solving a message run: {"problem", "template", "pathway", "interpreter"}, so the page can show
     # how the request was understood while the search runs
     on_interpreted: Callable[[dict[str, Any]], None] = lambda reading: None
+    # one model call: (purpose, model, messages, response, prompt_tokens, completion_tokens, latency_s, error)
+    on_llm_call: Callable[..., None] = lambda *args: None

@@ -27,6 +27,7 @@ class LiveServer:
 
     database_url: str
     workers: int = 1
+    env: dict[str, str] | None = None
     process: subprocess.Popen[bytes] | None = None
     port: int = 0
 
@@ -36,7 +37,7 @@ class LiveServer:
 
     def start(self) -> None:
         self.port = _free_port()
-        env = {**os.environ, "ROUTEWRIGHT_DATABASE_URL": self.database_url}
+        env = {**os.environ, "ROUTEWRIGHT_DATABASE_URL": self.database_url, **(self.env or {})}
         self.process = subprocess.Popen(
             [sys.executable, "-m", "app", "serve", "--port", str(self.port), "--workers", str(self.workers)],
             env=env,

@@ -1,0 +1,192 @@
+"""The LLM interpreter: match or formulate, as the method describes.
+
+Call 1 shows the model the template library and the conversation and asks for a template id or "none".
+On a match, call 2 fills that template's parameters (its example as the pattern); on none, call 2 formulates
+from the constraint vocabulary with one library example as the single-shot guide. The answer is data only:
+it is parsed as JSON and validated into ProblemSpec, and a validation error goes back to the model in words
+for a bounded number of repairs. The built-in reading is the cross-check: facts on which the two disagree
+are noted. Any failure gives the built-in reading back, saying why the model could not be used.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any, Protocol, TypeVar
+
+from pydantic import ValidationError
+
+from app.interpret.matching import pathway
+from app.interpret.types import Interpretation
+from app.library.loader import Template, get_template, load_templates
+from app.library.match import closest_template
+from app.llm import prompts
+from app.llm.client import ChatResult
+from app.llm.jsontext import first_json_object
+from app.problem.spec import ProblemSpec
+
+MAX_REPAIRS = 2
+T = TypeVar("T")
+
+
+class Chat(Protocol):
+    """What the interpreter needs of a client (ChatClient has it)."""
+
+    def complete(self, messages: list[dict[str, str]], schema: dict[str, Any] | None, purpose: str) -> ChatResult: ...
+
+
+class StillInvalid(Exception):
+    """The model's answers stayed invalid after every repair."""
+
+
+def interpret_with_llm(
+    messages: list[str], previous: ProblemSpec | None, client: Chat | None, builtin: Interpretation
+) -> Interpretation:
+    """The model's reading of the conversation, or the built-in reading with a note saying why not."""
+    if builtin.error is not None:
+        return builtin  # refusals and proven conflicts are the built-in interpreter's deterministic answers
+    if client is None:
+        return _fallback(builtin, "no model is configured")
+    try:
+        return _interpret(messages, previous, client, builtin)
+    except Exception as exc:  # noqa: BLE001  any failure of this path must leave the run with the built-in reading
+        return _fallback(builtin, str(exc) or type(exc).__name__)
+
+
+def _fallback(builtin: Interpretation, reason: str) -> Interpretation:
+    note = f"The model could not be used: {reason}; the built-in interpreter read the request."
+    return builtin.model_copy(update={"notes": [*builtin.notes, note], "interpreter": "builtin"})
+
+
+def _interpret(
+    messages: list[str], previous: ProblemSpec | None, client: Chat, builtin: Interpretation
+) -> Interpretation:
+    templates = load_templates()
+    choice = _choose(client, messages, previous, templates)
+    notes: list[str] = []
+    if choice is not None:
+        asked = prompts.fill_messages(messages, previous, choice)
+        purpose = "interpret.fill"
+    else:
+        example = _guide(builtin, templates)
+        asked = prompts.formulate_messages(messages, previous, example)
+        purpose = "interpret.formulate"
+    spec, unverified = _ask(client, asked, prompts.answer_schema(), purpose, _to_spec)
+    way, template_id = pathway(spec)
+    if choice is not None and template_id != choice.id:
+        notes.append(f"The model took this for the template {choice.id!r}, but its formulation is not exactly that.")
+    notes += [f"Not verified mathematically (the model was asked to respect it): {text}" for text in unverified]
+    notes += disagreements(spec, builtin.spec)
+    return Interpretation(spec=spec, template=template_id, pathway=way, notes=notes, interpreter="llm")
+
+
+def _choose(
+    client: Chat, messages: list[str], previous: ProblemSpec | None, templates: list[Template]
+) -> Template | None:
+    """Call 1: the template the model picks, None for "none"."""
+    ids = {t.id for t in templates}
+
+    def parse(data: dict[str, Any]) -> str:
+        value = data.get("template")
+        if not isinstance(value, str) or (value != prompts.NONE and value not in ids):
+            raise ValueError(f'"template" must be one of {", ".join(sorted(ids))} or "{prompts.NONE}", got {value!r}')
+        return value
+
+    asked = prompts.match_messages(messages, previous, templates)
+    picked = _ask(client, asked, prompts.match_schema(templates), "interpret.match", parse)
+    return None if picked == prompts.NONE else get_template(picked)
+
+
+def _guide(builtin: Interpretation, templates: list[Template]) -> Template:
+    """The single-shot example for formulating: the built-in reading's closest template, else tsp."""
+    if builtin.spec is not None:
+        closest = closest_template(builtin.spec, templates)
+        if closest is not None:
+            return closest
+    return next((t for t in templates if t.id == "tsp"), templates[0])
+
+
+def _to_spec(data: dict[str, Any]) -> tuple[ProblemSpec, list[str]]:
+    data = dict(data)
+    unverified = data.pop(prompts.UNVERIFIED, None) or []
+    if not isinstance(unverified, list) or not all(isinstance(u, str) for u in unverified):
+        raise ValueError(f'"{prompts.UNVERIFIED}" must be a list of strings')
+    return ProblemSpec.model_validate(data), [u.strip() for u in unverified if u.strip()]
+
+
+def _ask(
+    client: Chat,
+    messages: list[dict[str, str]],
+    schema: dict[str, Any],
+    purpose: str,
+    parse: Callable[[dict[str, Any]], T],
+) -> T:
+    """One question, then up to MAX_REPAIRS follow-ups that quote the validation error back to the model."""
+    conversation = list(messages)
+    for round_ in range(MAX_REPAIRS + 1):
+        result = client.complete(conversation, schema, purpose if round_ == 0 else f"{purpose}.repair")
+        try:
+            return parse(first_json_object(result.text))
+        except ValidationError as exc:
+            error = validation_text(exc)
+        except ValueError as exc:
+            error = str(exc)
+        conversation += [{"role": "assistant", "content": result.text}, prompts.repair_message(error)]
+    raise StillInvalid(f"its answer was still invalid after {MAX_REPAIRS} repairs ({error})")
+
+
+def validation_text(exc: ValidationError) -> str:
+    """Pydantic's errors as one line of 'where: what' parts, the words the model is asked to fix."""
+    parts = []
+    for error in exc.errors():
+        where = ".".join(str(part) for part in error["loc"]) or "(top level)"
+        parts.append(f"{where}: {error['msg']}")
+    return "; ".join(parts)
+
+
+# --- the cross-check with the built-in reading ----------------------------------------------------------
+
+
+def disagreements(model: ProblemSpec, builtin: ProblemSpec | None) -> list[str]:
+    """Notes on the facts where the model's spec and the built-in reading differ: counts, depots, coordinates."""
+    if builtin is None:
+        return []
+    notes = []
+
+    def differ(fact: str, ours: object, theirs: object) -> None:
+        if ours != theirs:
+            notes.append(
+                f"The model and the built-in reading disagree on {fact}: the model read {ours}, "
+                f"the built-in interpreter {theirs}."
+            )
+
+    differ("the number of locations", len(model.locations), len(builtin.locations))
+    differ("the number of routes", _route_count(model), _route_count(builtin))
+    differ("the depots", ", ".join(model.depot_labels()), ", ".join(builtin.depot_labels()))
+    theirs = {loc.label.casefold(): loc for loc in builtin.locations}
+    for loc in model.locations:
+        other = theirs.get(loc.label.casefold())
+        if other is not None and not _same_place(_coords(loc), _coords(other)):
+            differ(f"where {loc.label} is", _coords(loc), _coords(other))
+    return notes
+
+
+def _route_count(spec: ProblemSpec) -> str:
+    routes = spec.routes
+    if routes.count is not None:
+        return str(routes.count)
+    return f"{routes.min_count} to {routes.max_count if routes.max_count is not None else 'any number'}"
+
+
+def _coords(loc: Any) -> tuple[float, float] | None:
+    if loc.x is not None:
+        return (loc.x, loc.y)
+    if loc.lat is not None:
+        return (loc.lat, loc.lon)
+    return None
+
+
+def _same_place(a: tuple[float, float] | None, b: tuple[float, float] | None) -> bool:
+    if a is None or b is None:
+        return a is b
+    return all(math.isclose(p, q, rel_tol=1e-6, abs_tol=1e-6) for p, q in zip(a, b, strict=True))
