@@ -7,15 +7,16 @@ here imports the store, the API or the worker.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from contextlib import ExitStack
 from dataclasses import dataclass, field
 from typing import Any, Literal, Self
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from app.problem.spec import ProblemSpec
-from app.solve.portfolio import SolveResult, solve
-from app.solve.types import SolveCallbacks
+from app.solve.portfolio import SolveResult, default_generators, solve
+from app.solve.types import Generator, SolveCallbacks
 from app.verify import compile_spec
 
 MAX_INSTANCE_CHARS = 2_000_000
@@ -115,10 +116,13 @@ def solve_problem(
     callbacks: SolveCallbacks | None = None,
     should_stop: Callable[[], bool] = lambda: False,
     seed: int = 0,
+    lead: Sequence[Generator] = (),
 ) -> RunOutcome:
-    """Solve a ready ProblemSpec and describe the outcome."""
+    """Solve a ready ProblemSpec and describe the outcome; `lead` generators (the LLM's) run first."""
     started = time.monotonic()
-    result = solve(compile_spec(problem), time_limit_s, callbacks or SolveCallbacks(), should_stop, seed=seed)
+    compiled = compile_spec(problem)
+    generators = [*lead, *default_generators(compiled, seed)] if lead else None
+    result = solve(compiled, time_limit_s, callbacks or SolveCallbacks(), should_stop, generators=generators, seed=seed)
     best = result_document(problem, result)
     if result.cancelled:
         status: Literal["succeeded", "failed", "cancelled"] = "cancelled"
@@ -153,14 +157,32 @@ def execute(
         from app.problem.instances import parse_instance
 
         problem = parse_instance(run_input.instance.format, run_input.instance.text)
-    if problem is not None:
-        outcome = solve_problem(problem, time_limit, callbacks, should_stop)
-        outcome.reply = describe(outcome)
-        return outcome
-    return _interpret_and_solve(run_input, callbacks, should_stop)
+    with ExitStack() as stack:
+        lead = _llm_route_generators(run_input, callbacks, stack)
+        if problem is not None:
+            outcome = solve_problem(problem, time_limit, callbacks, should_stop, lead=lead)
+            outcome.reply = describe(outcome)
+            return outcome
+        return _interpret_and_solve(run_input, callbacks, should_stop, lead)
 
 
-def _interpret_and_solve(run_input: RunInput, callbacks: SolveCallbacks, should_stop: Callable[[], bool]) -> RunOutcome:
+def _llm_route_generators(run_input: RunInput, callbacks: SolveCallbacks, stack: ExitStack) -> list[Generator]:
+    """The paper's LLM route generator, only when asked for (options.generators) and a model is configured."""
+    if "llm" not in (run_input.options.generators or []):
+        return []
+    from app.config import get_settings
+    from app.llm.client import make_client
+    from app.llm.route_generator import LLMRouteGenerator
+
+    client = make_client(get_settings(), logger=callbacks.on_llm_call)
+    if client is None:
+        return []
+    return [LLMRouteGenerator(stack.enter_context(client))]
+
+
+def _interpret_and_solve(
+    run_input: RunInput, callbacks: SolveCallbacks, should_stop: Callable[[], bool], lead: Sequence[Generator] = ()
+) -> RunOutcome:
     from app.config import get_settings
     from app.interpret.builtin import interpret
     from app.interpret.llm import interpret_with_llm
@@ -180,7 +202,7 @@ def _interpret_and_solve(run_input: RunInput, callbacks: SolveCallbacks, should_
         question = reading.question or "Which places should the route visit, and where does it start?"
         return RunOutcome(status="needs_input", problem=reading.spec, question=question, reply=question, **common)
     callbacks.on_interpreted({"problem": reading.spec.model_dump(mode="json"), **common})
-    outcome = solve_problem(reading.spec, run_input.options.time_limit_s, callbacks, should_stop)
+    outcome = solve_problem(reading.spec, run_input.options.time_limit_s, callbacks, should_stop, lead=lead)
     outcome.template, outcome.pathway, outcome.interpreter = reading.template, reading.pathway, reading.interpreter
     outcome.reply = describe(outcome, notes=[*reading.changes, *reading.notes])
     return outcome

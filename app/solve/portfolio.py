@@ -88,7 +88,7 @@ class SolveResult:
 # Measured (docs/benchmarks.md): the TSP engine and PyVRP beat our local search by far on what they take,
 # so they keep most of the time; OR-Tools is weaker than the local search on CVRP/VRPTW, so it gets half
 # and the local search improves on its best.
-ENGINE_SHARE = {"tsp": 0.9, "pyvrp": 0.9, "ortools": 0.5, "milp": 1.0}
+ENGINE_SHARE = {"tsp": 0.9, "pyvrp": 0.9, "ortools": 0.5, "milp": 1.0, "llm": 0.5}
 TSP_SHARE_BEFORE_PROOF = 0.3  # the TSP engine finds the optimum fast; the MILP needs the rest to prove it
 MILP_MAX_STOPS = 200  # beyond this a proof rarely finishes in seconds and the TSP engine needs the time
 
