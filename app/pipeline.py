@@ -37,7 +37,10 @@ class RunOptions(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     time_limit_s: float = Field(default=10.0, gt=0, le=3600, allow_inf_nan=False)
-    generators: list[str] | None = None
+    generators: list[Literal["llm"]] | None = Field(
+        default=None,
+        description="generators to add to the portfolio: 'llm' is the paper's method (needs a configured model)",
+    )
 
 
 class RunRequest(BaseModel):
