@@ -15,6 +15,8 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from app.problem.constraints import Constraint
 
+MAX_LOCATIONS = 10_000  # the dense distance matrix is n x n float64: 10,000 locations are 800 MB
+
 
 class Metric(StrEnum):
     """How the distance between two locations is measured."""
@@ -150,7 +152,7 @@ class ProblemSpec(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     name: str | None = None
-    locations: list[Location] = Field(min_length=1, max_length=100_000)
+    locations: list[Location] = Field(min_length=1, max_length=MAX_LOCATIONS)
     metric: Metric = Metric.euclidean
     matrix: list[list[float]] | None = Field(
         default=None, description="with metric 'matrix': distances, rows and columns in location order"
