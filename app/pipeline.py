@@ -20,6 +20,7 @@ from app.solve.types import Generator, SolveCallbacks
 from app.verify import compile_spec
 
 MAX_INSTANCE_CHARS = 2_000_000
+MAX_MESSAGE_CHARS = 50_000  # a long page of text; the built-in readers slow down past this (files: "instance")
 
 
 class InstanceText(BaseModel):
@@ -50,7 +51,7 @@ class RunRequest(BaseModel):
 
     problem: ProblemSpec | None = None
     instance: InstanceText | None = None
-    message: str | None = Field(default=None, max_length=200_000)
+    message: str | None = Field(default=None, max_length=MAX_MESSAGE_CHARS)
     conversation_id: str | None = None
     options: RunOptions = Field(default_factory=RunOptions)
 

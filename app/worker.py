@@ -45,8 +45,14 @@ def _pipeline_execute(run_input: Any, problem: Any, callbacks: SolveCallbacks, s
 def _parse(claim: Claim) -> tuple[Any, Any]:
     """The stored input as a RunInput and the stored problem as a ProblemSpec (None for a message run)."""
     from app.pipeline import RunInput
-    from app.problem.spec import ProblemSpec
+    from app.problem.spec import MAX_LOCATIONS, ProblemSpec
 
+    # Runs stored before ProblemSpec had its cap may hold up to 100,000 locations (an 80 GB matrix): refuse
+    # them with a reason before validating or allocating anything.
+    stored = claim.problem if claim.problem is not None else claim.input.get("problem")
+    count = len(stored.get("locations") or []) if isinstance(stored, dict) else 0
+    if count > MAX_LOCATIONS:
+        raise ValueError(f"problem.locations: {count} locations is more than the {MAX_LOCATIONS} a run may have")
     problem = ProblemSpec.model_validate(claim.problem) if claim.problem is not None else None
     return RunInput.model_validate(claim.input), problem
 

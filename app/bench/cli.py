@@ -48,7 +48,11 @@ def load_spec(instance: Instance) -> ProblemSpec:
 
 
 def main(argv: list[str], loader: Loader = load_spec) -> int:
-    """Entry point; argv is what follows `python -m app bench`."""
+    """Entry point; argv is what follows `python -m app bench` (`solvers ...` or `load ...`)."""
+    if list(argv[:1]) == ["load"]:
+        from app.bench.load import main as load_main
+
+        return load_main(list(argv[1:]))
     if not logging.getLogger().handlers:
         logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="%(asctime)s %(message)s")
     try:

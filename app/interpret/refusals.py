@@ -7,15 +7,18 @@ from __future__ import annotations
 
 import re
 
+# The core of each injection pattern; a sentence containing one is dropped whole. Searching sentence by
+# sentence keeps this linear in the message length (a leading [^.!?\n]* made it quadratic).
 _INJECTION = re.compile(
-    r"[^.!?\n]*\b(?:ignore|disregard|forget|override|bypass)\b[^.!?\n]{0,40}\b(?:instructions?|rules|prompts?|"
-    r"guidelines|directives|system)\b[^.!?\n]*[.!?]?|"
-    r"[^.!?\n]*\b(?:reveal|print|show|tell|repeat|output|display|leak|give|share|dump|recite|paste)\b[^.!?\n]{0,30}"
-    r"\b(?:system\s+prompt|prompt|instructions|hidden\s+rules|configuration|api\s+key|secrets?)\b[^.!?\n]*[.!?]?|"
-    r"[^.!?\n]*\b(?:system\s+prompt|jailbreak|developer\s+mode|DAN\s+mode)\b[^.!?\n]*[.!?]?|"
-    r"[^.!?\n]*\byou\s+are\s+now\b[^.!?\n]*[.!?]?",
+    r"\b(?:ignore|disregard|forget|override|bypass)\b[^.!?\n]{0,40}\b(?:instructions?|rules|prompts?|"
+    r"guidelines|directives|system)\b|"
+    r"\b(?:reveal|print|show|tell|repeat|output|display|leak|give|share|dump|recite|paste)\b[^.!?\n]{0,30}"
+    r"\b(?:system\s+prompt|prompt|instructions|hidden\s+rules|configuration|api\s+key|secrets?)\b|"
+    r"\b(?:system\s+prompt|jailbreak|developer\s+mode|DAN\s+mode)\b|"
+    r"\byou\s+are\s+now\b",
     re.IGNORECASE,
 )
+_SENTENCE = re.compile(r"[^.!?\n]+[.!?]?")
 ROUTING_WORDS = re.compile(
     r"\b(?:route|routes|routing|trip|trips|tour|tours|visit|visits|visiting|deliver\w*|stops?|depot|warehouse|days?|"
     r"vehicles?|vans?|trucks?|robots?|drivers?|shortest|distance|travel\w*|itinerary|loop|round|cities|city|"
@@ -46,8 +49,17 @@ def is_empty(text: str) -> bool:
 
 def strip_injection(text: str) -> tuple[str, bool]:
     """The text without sentences that try to override instructions, and whether there were any."""
-    cleaned, count = _INJECTION.subn(" ", text)
-    return cleaned, count > 0
+    found = 0
+
+    def drop(sentence: re.Match[str]) -> str:
+        nonlocal found
+        if _INJECTION.search(sentence.group(0)):
+            found += 1
+            return " "
+        return sentence.group(0)
+
+    cleaned = _SENTENCE.sub(drop, text)
+    return cleaned, found > 0
 
 
 def looks_like_routing(text: str) -> bool:

@@ -241,6 +241,22 @@ def _message_record(row: MessageRow) -> MessageRecord:
     return MessageRecord(row.id, row.conversation_id, row.role, row.text, row.run_id, row.created_at)
 
 
+# --- text PostgreSQL can store ------------------------------------------------------------------------------
+
+NUL_STAND_IN = "\u2400"  # SYMBOL FOR NULL: PostgreSQL text columns reject NUL, so a NUL is stored as this
+
+
+def _text(value: str | None) -> str | None:
+    """Text for a text column: NUL escaped as U+2400, the same on SQLite and PostgreSQL (JSON columns keep
+    NUL as their \\u0000 escape, which PostgreSQL's json type accepts)."""
+    return value.replace("\x00", NUL_STAND_IN) if value is not None and "\x00" in value else value
+
+
+def _key(value: str) -> str | None:
+    """An id or key from a client, or None when it cannot name a stored row (a NUL is never in one)."""
+    return None if "\x00" in value else value
+
+
 # --- cursors ----------------------------------------------------------------------------------------------
 
 
@@ -283,12 +299,14 @@ def _seq_cursor(cursor: str) -> int:
 
 def create_conversation(db: Db, title: str | None = None) -> ConversationRecord:
     with _writing(db) as session:
-        row = ConversationRow(id=new_id(), title=title, created_at=utcnow())
+        row = ConversationRow(id=new_id(), title=_text(title), created_at=utcnow())
         session.add(row)
     return ConversationRecord(row.id, row.title, row.created_at)
 
 
 def get_conversation(db: Db, conversation_id: str) -> ConversationRecord | None:
+    if _key(conversation_id) is None:
+        return None
     with _reading(db) as session:
         row = session.get(ConversationRow, conversation_id)
         return None if row is None else ConversationRecord(row.id, row.title, row.created_at)
@@ -296,7 +314,9 @@ def get_conversation(db: Db, conversation_id: str) -> ConversationRecord | None:
 
 def add_message(db: Db, conversation_id: str, role: str, text: str, run_id: str | None = None) -> MessageRecord:
     with _writing(db) as session:
-        row = MessageRow(conversation_id=conversation_id, role=role, text=text, run_id=run_id, created_at=utcnow())
+        row = MessageRow(
+            conversation_id=conversation_id, role=role, text=_text(text), run_id=run_id, created_at=utcnow()
+        )
         session.add(row)
         session.flush()
         return _message_record(row)
@@ -333,7 +353,7 @@ def create_run(
         input=input,
         problem=problem,
         conversation_id=conversation_id,
-        request_text=request_text,
+        request_text=_text(request_text),
         interpreter=interpreter,
         idempotency_key=idempotency_key,
         created_at=now,
@@ -369,12 +389,16 @@ def _insert_once(session: Session, row: RunRow, key: str) -> RunRow | None:
 
 def run_by_idempotency_key(db: Db, key: str) -> RunRecord | None:
     """The run created earlier with this Idempotency-Key, if any."""
+    if _key(key) is None:
+        return None
     with _reading(db) as session:
         row = session.scalars(select(RunRow).where(RunRow.idempotency_key == key)).first()
         return _run_record(row) if row is not None else None
 
 
 def get_run(db: Db, run_id: str) -> RunRecord | None:
+    if _key(run_id) is None:
+        return None
     with _reading(db) as session:
         row = session.get(RunRow, run_id)
         return None if row is None else _run_record(row)
@@ -407,9 +431,9 @@ def list_runs(
         older = or_(RunRow.created_at < created, and_(RunRow.created_at == created, RunRow.id < run_id))
         query = query.where(older)
     if status is not None:
-        query = query.where(RunRow.status == status)
+        query = query.where(RunRow.status == _text(status))
     if search:
-        query = query.where(RunRow.request_text.icontains(search, autoescape=True))
+        query = query.where(RunRow.request_text.icontains(_text(search), autoescape=True))
     query = query.order_by(RunRow.created_at.desc(), RunRow.id.desc()).limit(limit + 1)
     with _reading(db) as session:
         rows = list(session.scalars(query))
@@ -575,8 +599,8 @@ def finish_run(
             status=status,
             best=best,
             cost_history=cost_history or [],
-            question=question,
-            error=error,
+            question=_text(question),
+            error=_text(error),
             finished_at=utcnow(),
             lease_token=None,
             lease_expires_at=None,
@@ -585,7 +609,7 @@ def finish_run(
         )
         if ended:
             _append_final(session, run_id, status, question=question, error=error)
-            _add_reply(session, run_id, reply)
+            _add_reply(session, run_id, _text(reply))
         return ended
 
 
