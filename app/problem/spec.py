@@ -16,6 +16,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from app.problem.constraints import Constraint
 
 MAX_LOCATIONS = 10_000  # the dense distance matrix is n x n float64: 10,000 locations are 800 MB
+MAX_COORDINATE = 1e12  # beyond this, squared differences overflow to infinity and distances mean nothing
 
 
 class Metric(StrEnum):
@@ -64,6 +65,8 @@ class Location(BaseModel):
             value = getattr(self, name)
             if value is not None and not math.isfinite(value):
                 raise ValueError(f"location {self.label!r}: {name} must be a finite number")
+            if value is not None and abs(value) > MAX_COORDINATE:
+                raise ValueError(f"location {self.label!r}: {name} must be within ±{MAX_COORDINATE:g}")
         if (self.x is None) != (self.y is None):
             raise ValueError(f"location {self.label!r}: give both x and y, or neither")
         if (self.lat is None) != (self.lon is None):
@@ -94,7 +97,7 @@ class RoutesSpec(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     count: int | None = Field(default=1, ge=1, le=10_000)
-    min_count: int = Field(default=1, ge=0)
+    min_count: int = Field(default=1, ge=0, le=10_000)
     max_count: int | None = Field(default=None, ge=1, le=10_000)
     empty_allowed: bool = False
     start: str | None = None
