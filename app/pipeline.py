@@ -10,11 +10,14 @@ import time
 from collections.abc import Callable, Sequence
 from contextlib import ExitStack
 from dataclasses import dataclass, field
-from typing import Any, Literal, Self
+from typing import TYPE_CHECKING, Any, Literal, Self
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from app.problem.spec import ProblemSpec
+
+if TYPE_CHECKING:
+    from app.llm.client import ChatClient
 from app.solve.portfolio import SolveResult, default_generators, solve
 from app.solve.types import Generator, SolveCallbacks
 from app.verify import compile_spec
@@ -162,43 +165,51 @@ def execute(
 
         problem = parse_instance(run_input.instance.format, run_input.instance.text)
     with ExitStack() as stack:
-        lead = _llm_route_generators(run_input, callbacks, stack)
+        client = _model_client(run_input, callbacks, stack)
+        lead = _llm_route_generators(run_input, client)
         if problem is not None:
             outcome = solve_problem(problem, time_limit, callbacks, should_stop, lead=lead)
             outcome.reply = describe(outcome)
             return outcome
-        return _interpret_and_solve(run_input, callbacks, should_stop, lead)
+        return _interpret_and_solve(run_input, callbacks, should_stop, client, lead)
 
 
-def _llm_route_generators(run_input: RunInput, callbacks: SolveCallbacks, stack: ExitStack) -> list[Generator]:
-    """The paper's LLM route generator, only when asked for (options.generators) and a model is configured."""
-    if "llm" not in (run_input.options.generators or []):
-        return []
+def _model_client(run_input: RunInput, callbacks: SolveCallbacks, stack: ExitStack) -> ChatClient | None:
+    """One client per run, when a model is configured and the run has use for it, so interpreting and
+    generating share one budget (ROUTEWRIGHT_LLM_BUDGET_S) and one log."""
+    if run_input.message is None and "llm" not in (run_input.options.generators or []):
+        return None
     from app.config import get_settings
     from app.llm.client import make_client
-    from app.llm.route_generator import LLMRouteGenerator
 
     client = make_client(get_settings(), logger=callbacks.on_llm_call)
-    if client is None:
+    return stack.enter_context(client) if client is not None else None
+
+
+def _llm_route_generators(run_input: RunInput, client: ChatClient | None) -> list[Generator]:
+    """The paper's LLM route generator, only when asked for (options.generators) and a model is configured."""
+    if client is None or "llm" not in (run_input.options.generators or []):
         return []
-    return [LLMRouteGenerator(stack.enter_context(client))]
+    from app.llm.route_generator import LLMRouteGenerator
+
+    return [LLMRouteGenerator(client)]
 
 
 def _interpret_and_solve(
-    run_input: RunInput, callbacks: SolveCallbacks, should_stop: Callable[[], bool], lead: Sequence[Generator] = ()
+    run_input: RunInput,
+    callbacks: SolveCallbacks,
+    should_stop: Callable[[], bool],
+    client: ChatClient | None,
+    lead: Sequence[Generator] = (),
 ) -> RunOutcome:
-    from app.config import get_settings
     from app.interpret.builtin import interpret
     from app.interpret.llm import interpret_with_llm
-    from app.llm.client import make_client
 
     assert run_input.message is not None
     conversation = [*run_input.history, run_input.message]
     reading = interpret(conversation, run_input.previous_problem)
-    client = make_client(get_settings(), logger=callbacks.on_llm_call)
     if client is not None:  # a model is configured: match or formulate with it, the built-in reading as cross-check
-        with client:
-            reading = interpret_with_llm(conversation, run_input.previous_problem, client, reading)
+        reading = interpret_with_llm(conversation, run_input.previous_problem, client, reading)
     common = {"template": reading.template, "pathway": reading.pathway, "interpreter": reading.interpreter}
     if reading.error:
         return RunOutcome(status="failed", problem=reading.spec, error=reading.error, reply=reading.error, **common)
