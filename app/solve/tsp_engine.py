@@ -25,6 +25,7 @@ from collections.abc import Iterator, Sequence
 import numpy as np
 
 from app.problem.spec import Objective
+from app.solve import tour_native
 from app.solve.types import Budget, Candidate, Proposal
 from app.verify import Compiled
 
@@ -403,6 +404,10 @@ def search(
         start = model.tour_of(min(good, key=lambda c: c.verdict.cost).routes, problem.index_of)
         if start is not None and model.length(start) < model.length(tour):
             tour = start
+    if tour_native.available() is not None:
+        for kicks, order, _ in tour_native.search(model.matrix, tour, model.neigh, budget, seed):
+            yield kicks, model.route(order)
+        return
     ts = TourSearch(model, tour, random.Random(seed))
     ts._push(*ts.tour)
     ts.descend()

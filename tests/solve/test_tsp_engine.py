@@ -14,11 +14,22 @@ import pytest
 
 from app.problem.instances import parse_instance_file
 from app.problem.spec import ProblemSpec
+from app.solve import tour_native
 from app.solve.tsp_engine import TourModel, TourSearch, TSPGenerator, greedy_tour, why_not
 from app.solve.types import Budget, Candidate
 from app.verify import Verdict, compile_spec, verify
 
 DATA = Path(__file__).resolve().parents[1] / "data"
+
+
+@pytest.fixture(autouse=True, params=["native", "python"])
+def engine(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
+    """Every test runs with the compiled inner loop and with the pure-Python fallback."""
+    if request.param == "python":
+        monkeypatch.setattr(tour_native, "native", None)
+    else:
+        assert tour_native.available() is not None, "the C extension app.solve._tourc was not built"
+    return request.param
 
 
 def points(n: int, seed: int = 3, depots: tuple[str, ...] = ("D",), **extra: Any) -> ProblemSpec:
@@ -94,8 +105,10 @@ def test_first_answer_is_fast_on_two_thousand_stops() -> None:
     assert verify(problem, first.routes).feasible
 
 
-@pytest.mark.parametrize("routes", [{"count": 1, "start": "D"}, {"count": 1, "start": "D", "open_end": True},
-                                    {"count": 1, "start": "D", "end": "E"}])
+@pytest.mark.parametrize(
+    "routes",
+    [{"count": 1, "start": "D"}, {"count": 1, "start": "D", "open_end": True}, {"count": 1, "start": "D", "end": "E"}],
+)
 def test_moves_keep_the_tour_whole_and_its_length_exact(routes: dict[str, Any]) -> None:
     spec = points(150, seed=7, depots=("D", "E"), routes=routes)
     model = TourModel(compile_spec(spec))
@@ -135,17 +148,20 @@ def test_warm_start_from_an_incumbent() -> None:
     ],
 )
 def test_declines_anything_but_one_plain_tour(changes: dict[str, Any]) -> None:
+    changes = dict(changes)  # the parameter is shared between the engine's two runs
     if changes.pop("few", False):
         spec = points(4)
     elif changes.pop("asymmetric", False):
         n = 10
         matrix = [[0.0 if i == j else float(1 + (i < j)) for j in range(n)] for i in range(n)]
-        spec = ProblemSpec.model_validate({
-            "locations": [{"label": f"L{i}"} for i in range(n)],
-            "metric": "matrix",
-            "matrix": matrix,
-            "routes": {"count": 1, "start": "L0"},
-        })
+        spec = ProblemSpec.model_validate(
+            {
+                "locations": [{"label": f"L{i}"} for i in range(n)],
+                "metric": "matrix",
+                "matrix": matrix,
+                "routes": {"count": 1, "start": "L0"},
+            }
+        )
     elif changes.pop("locations_prize", False):
         spec = points(10)
         locations = [loc.model_copy(update={"prize": 5.0}) if loc.label == "S1" else loc for loc in spec.locations]

@@ -1,0 +1,516 @@
+/* The TSP engine's inner loop in C: the same moves as app/solve/tsp_engine.py's TourSearch, about fifty
+ * times faster, so the iterated local search makes fifty times as many kicks in the same time.
+ *
+ * improve(matrix, size, tour, pos, neigh, k, k2, kick_segment, seed, seconds, descend_first)
+ *   matrix: float64[size*size], row-major; tour: int32[n] (in/out); pos: int32[size] (scratch);
+ *   neigh: int32[size*k], each node's k nearest tour nodes, nearest first (-1 pads short rows).
+ * Runs 2-opt / sequential 3-opt (LK's first two levels) / Or-opt descents from a queue of active nodes, then
+ * double-bridge kicks (two adjacent segments of up to kick_segment stops swapped), keeping a kicked tour when
+ * it is not longer, until `seconds` pass. The tour left in `tour` is the best found (only tours that are not
+ * longer are kept). Returns (length, kicks). The GIL is released while it runs.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <stdint.h>
+#include <string.h>
+#include <time.h>
+
+#define EPS 1e-9
+#define KICKS_PER_CHECK 20
+
+typedef struct {
+    const double *d;
+    Py_ssize_t size;
+    int n;
+    int *tour;
+    int *pos;
+    const int *neigh;
+    int k;
+    int k2;
+    char *active;
+    int *queue;
+    int qhead;
+    int qcount;
+    int qcap;
+    double length;
+    uint64_t rng;
+    int *scratch;
+    int *flips; /* (i, j) of each reversal since the move began, for undoing it */
+    int nflips;
+    int capflips;
+    int recording;
+    int depth;
+} Search;
+
+static inline double D(const Search *s, int a, int b) { return s->d[(Py_ssize_t)a * s->size + b]; }
+
+static inline int wrap(int i, int n) { return i >= n ? i - n : (i < 0 ? i + n : i); }
+
+static uint64_t next_random(Search *s) {
+    uint64_t x = s->rng;
+    x ^= x >> 12;
+    x ^= x << 25;
+    x ^= x >> 27;
+    s->rng = x;
+    return x * 0x2545F4914F6CDD1DULL;
+}
+
+static int random_between(Search *s, int lo, int hi) { /* inclusive */
+    return lo + (int)(next_random(s) % (uint64_t)(hi - lo + 1));
+}
+
+static double now_s(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static void push(Search *s, int v) {
+    if (s->active[v]) return;
+    s->active[v] = 1;
+    s->queue[(s->qhead + s->qcount) % s->qcap] = v;
+    s->qcount++;
+}
+
+static int pop(Search *s) {
+    int v = s->queue[s->qhead];
+    s->qhead = (s->qhead + 1) % s->qcap;
+    s->qcount--;
+    s->active[v] = 0;
+    return v;
+}
+
+/* Reverse tour positions i..j (cyclic), or the complement when that is shorter (the same cycle). */
+static void reverse(Search *s, int i, int j) {
+    int n = s->n;
+    if (s->recording && s->nflips < s->capflips) {
+        s->flips[2 * s->nflips] = i;
+        s->flips[2 * s->nflips + 1] = j;
+        s->nflips++;
+    }
+    int *tour = s->tour, *pos = s->pos;
+    int inner = wrap(j - i, n) + 1;
+    if (2 * inner > n) {
+        int ni = wrap(j + 1, n), nj = wrap(i - 1, n);
+        i = ni;
+        j = nj;
+        inner = n - inner;
+    }
+    for (int m = 0; m < inner / 2; m++) {
+        int a = tour[i], b = tour[j];
+        tour[i] = b;
+        pos[b] = i;
+        tour[j] = a;
+        pos[a] = j;
+        i = i + 1 < n ? i + 1 : 0;
+        j = j > 0 ? j - 1 : n - 1;
+    }
+}
+
+/* Replace edges {x1,x2}, {y1,y2} (x1->x2 and y1->y2 the same way round) by {x1,y1}, {x2,y2}. */
+static void two_opt(Search *s, int x1, int x2, int y1, int y2) {
+    if (s->tour[wrap(s->pos[x1] + 1, s->n)] == x2)
+        reverse(s, s->pos[x2], s->pos[y1]);
+    else
+        reverse(s, s->pos[x1], s->pos[y2]);
+}
+
+static int improve_3opt(Search *s, int t1) {
+    int n = s->n, k = s->k, k2 = s->k2;
+    const int *tour = s->tour, *pos = s->pos;
+    int p1 = pos[t1];
+    double best = -EPS;
+    int mv[6] = {-1, -1, -1, -1, -1, -1};
+    for (int si = 0; si < 2; si++) {
+        int step = si == 0 ? 1 : -1;
+        int t2 = tour[wrap(p1 + step, n)];
+        int p2 = pos[t2];
+        double g0 = D(s, t1, t2);
+        const int *row2 = s->neigh + (Py_ssize_t)t2 * k;
+        for (int a = 0; a < k; a++) {
+            int t3 = row2[a];
+            if (t3 < 0) break;
+            double g1 = g0 - D(s, t2, t3);
+            if (g1 <= EPS) break;
+            if (t3 == t1) continue;
+            int p3 = pos[t3];
+            int t4 = tour[wrap(p3 - step, n)];
+            if (t4 == t2) continue;
+            double d34 = D(s, t3, t4);
+            double delta = D(s, t4, t1) - g1 - d34;
+            if (delta < best) {
+                best = delta;
+                mv[0] = t1; mv[1] = t2; mv[2] = t3; mv[3] = t4; mv[4] = -1; mv[5] = -1;
+            }
+            double g2 = g1 + d34;
+            int span = ((pos[t4] - p2) * step % n + n) % n;
+            const int *row4 = s->neigh + (Py_ssize_t)t4 * k;
+            for (int b = 0; b < k2; b++) {
+                int t5 = row4[b];
+                if (t5 < 0) break;
+                double g2b = g2 - D(s, t4, t5);
+                if (g2b <= EPS) break;
+                if (t5 == t1 || t5 == t3) continue;
+                int p5 = pos[t5];
+                int t6;
+                if ((((p5 - p2) * step) % n + n) % n <= span) {
+                    t6 = tour[wrap(p5 + step, n)];
+                    if (t6 == t4) continue;
+                } else {
+                    t6 = tour[wrap(p5 - step, n)];
+                }
+                delta = D(s, t6, t1) - g2b - D(s, t5, t6);
+                if (delta < best) {
+                    best = delta;
+                    mv[0] = t1; mv[1] = t2; mv[2] = t3; mv[3] = t4; mv[4] = t5; mv[5] = t6;
+                }
+            }
+        }
+    }
+    if (mv[0] < 0) return 0;
+    two_opt(s, mv[0], mv[1], mv[3], mv[2]);
+    if (mv[4] >= 0) {
+        two_opt(s, mv[0], mv[3], mv[5], mv[4]);
+        push(s, mv[4]);
+        push(s, mv[5]);
+    }
+    s->length += best;
+    for (int q = 0; q < 4; q++) push(s, mv[q]);
+    return 1;
+}
+
+
+#define MAX_DEPTH 16
+static const int BREADTH[3] = {5, 3, 1};
+
+/* Undo reversals back to `mark` (reversing the same positions again restores them). */
+static void undo_to(Search *s, int mark) {
+    s->recording = 0;
+    while (s->nflips > mark) {
+        s->nflips--;
+        reverse(s, s->flips[2 * s->nflips], s->flips[2 * s->nflips + 1]);
+    }
+    s->recording = 1;
+}
+
+typedef struct {
+    int t3, t4;
+    double score;
+} Choice;
+
+/* The best `want` next steps from t2 (t1 fixed, g the gain so far): t3 near t2 with a positive partial gain,
+ * t4 its tour neighbour such that flipping closes a tour, ranked by g - d(t2,t3) + d(t3,t4). */
+static int choices(Search *s, int t1, int t2, double g, Choice *out, int want) {
+    int n = s->n, k = s->k, step = s->tour[wrap(s->pos[t1] + 1, n)] == t2 ? 1 : -1;
+    int m = 0;
+    const int *row = s->neigh + (Py_ssize_t)t2 * k;
+    for (int a = 0; a < k; a++) {
+        int t3 = row[a];
+        if (t3 < 0) break;
+        double g1 = g - D(s, t2, t3);
+        if (g1 <= EPS) break;
+        if (t3 == t1) continue;
+        int t4 = s->tour[wrap(s->pos[t3] - step, n)];
+        if (t4 == t2 || t3 == s->tour[wrap(s->pos[t2] + step, n)]) continue;
+        double score = g1 + D(s, t3, t4);
+        int q = m < want ? m++ : want;
+        if (q == want) {
+            if (score <= out[want - 1].score) continue;
+            q = want - 1;
+        }
+        while (q > 0 && out[q - 1].score < score) {
+            out[q] = out[q - 1];
+            q--;
+        }
+        out[q].t3 = t3;
+        out[q].t4 = t4;
+        out[q].score = score;
+    }
+    return m;
+}
+
+/* One Lin-Kernighan step and everything deeper: flip, note the best closing gain, go on from t4. Returns the
+ * best total gain found at or below this level (> EPS: the tour holds that improvement, else it is undone). */
+static double lk_step(Search *s, int t1, int t2, double g, int level) {
+    Choice opts[5];
+    int width = level < 3 ? BREADTH[level] : 1;
+    int m = choices(s, t1, t2, g, opts, width);
+    for (int c = 0; c < m; c++) {
+        int t3 = opts[c].t3, t4 = opts[c].t4;
+        int mark = s->nflips;
+        two_opt(s, t1, t2, t4, t3);
+        double g2 = opts[c].score; /* g - d(t2,t3) + d(t3,t4) */
+        double close = g2 - D(s, t4, t1);
+        double deeper = level + 1 < s->depth ? lk_step(s, t1, t4, g2, level + 1) : -1.0;
+        if (deeper > EPS && deeper >= close) return deeper;
+        if (close > EPS) {
+            undo_to(s, mark + 1); /* keep this flip only */
+            return close;
+        }
+        undo_to(s, mark);
+    }
+    return 0.0;
+}
+
+/* Lin-Kernighan from t1, both ways round; the first improving move is kept. */
+static int improve_lk(Search *s, int t1) {
+    for (int si = 0; si < 2; si++) {
+        int t2 = s->tour[wrap(s->pos[t1] + (si == 0 ? 1 : -1), s->n)];
+        s->nflips = 0;
+        s->recording = 1;
+        double gain = lk_step(s, t1, t2, D(s, t1, t2), 0);
+        s->recording = 0;
+        if (gain > EPS) {
+            s->length -= gain;
+            for (int f = 0; f < s->nflips; f++) {
+                int a = s->flips[2 * f], b = s->flips[2 * f + 1];
+                push(s, s->tour[a]);
+                push(s, s->tour[b]);
+                push(s, s->tour[wrap(a - 1, s->n)]);
+                push(s, s->tour[wrap(b + 1, s->n)]);
+            }
+            push(s, t1);
+            return 1;
+        }
+    }
+    return 0;
+}
+
+static const int SEG_LO[5] = {0, 0, -1, 0, -2};
+static const int SEG_HI[5] = {0, 1, 0, 2, 0};
+
+/* Move a segment of 1-3 stops that ends at `a` next to a neighbour of one of its ends. */
+static int improve_oropt(Search *s, int a) {
+    int n = s->n, k = s->k;
+    const int *tour = s->tour, *pos = s->pos;
+    int pa = pos[a];
+    double best = -EPS;
+    int mv[7] = {-1, -1, -1, -1, -1, -1, -1};
+    if (n < 8) return 0;
+    for (int q = 0; q < 5; q++) {
+        int length = SEG_HI[q] - SEG_LO[q] + 1;
+        int i = wrap(pa + SEG_LO[q], n), j = wrap(pa + SEG_HI[q], n);
+        int s1 = tour[i], s2 = tour[j];
+        int p = tour[wrap(i - 1, n)], nx = tour[wrap(j + 1, n)];
+        double gain = D(s, p, s1) + D(s, s2, nx) - D(s, p, nx);
+        if (gain <= EPS) continue;
+        for (int e = 0; e < (length > 1 ? 2 : 1); e++) {
+            int x = e == 0 ? s1 : s2, other = e == 0 ? s2 : s1;
+            const int *row = s->neigh + (Py_ssize_t)x * k;
+            for (int m = 0; m < k; m++) {
+                int c = row[m];
+                if (c < 0) break;
+                double d_xc = D(s, x, c);
+                if (d_xc >= gain) break;
+                int pc = pos[c];
+                if (wrap(pc - i, n) < length) continue;
+                int c_succ = tour[wrap(pc + 1, n)];
+                if (c != p && c != nx && c_succ != p) { /* c -> x ... other -> c_succ */
+                    double delta = d_xc + D(s, other, c_succ) - D(s, c, c_succ) - gain;
+                    if (delta < best) {
+                        best = delta;
+                        mv[0] = s1; mv[1] = s2; mv[2] = p; mv[3] = nx; mv[4] = c; mv[5] = c_succ; mv[6] = x;
+                    }
+                }
+                int c_pred = tour[wrap(pc - 1, n)];
+                if (c != nx && c != p && c_pred != nx) { /* c_pred -> other ... x -> c */
+                    double delta = d_xc + D(s, other, c_pred) - D(s, c_pred, c) - gain;
+                    if (delta < best) {
+                        best = delta;
+                        mv[0] = s1; mv[1] = s2; mv[2] = p; mv[3] = nx; mv[4] = c_pred; mv[5] = c; mv[6] = other;
+                    }
+                }
+            }
+        }
+    }
+    if (mv[0] < 0) return 0;
+    int s1 = mv[0], s2 = mv[1], p = mv[2], nx = mv[3], c = mv[4], d = mv[5], first = mv[6];
+    two_opt(s, p, s1, c, d);
+    two_opt(s, p, c, nx, s2);
+    if (first == s1 && s1 != s2) two_opt(s, c, s2, s1, d);
+    s->length += best;
+    push(s, s1); push(s, s2); push(s, p); push(s, nx); push(s, c); push(s, d);
+    return 1;
+}
+
+static void descend(Search *s) {
+    while (s->qcount > 0) {
+        int a = pop(s);
+        if ((s->depth > 0 ? improve_lk(s, a) : improve_3opt(s, a)) || improve_oropt(s, a)) push(s, a);
+    }
+}
+
+/* Three cut positions i < j < kk whose nodes are near each other in space: a random node and two more
+ * reached by short random walks over the neighbour lists (Applegate et al.'s "close" kicks), so the new
+ * edges are short and the descent repairs little. 0 when no three distinct positions were found. */
+static int close_cuts(Search *s, int *i, int *j, int *kk) {
+    int n = s->n, k = s->k < 5 ? s->k : 5;
+    int v[3];
+    v[0] = s->tour[random_between(s, 0, n - 1)];
+    for (int m = 1; m < 3; m++) {
+        int w = v[m - 1], tries = 0;
+        do {
+            int c = s->neigh[(Py_ssize_t)w * s->k + random_between(s, 0, k - 1)];
+            if (c >= 0) w = c;
+            tries++;
+        } while ((w == v[0] || (m == 2 && w == v[1])) && tries < 8);
+        if (w == v[0] || (m == 2 && w == v[1])) return 0;
+        v[m] = w;
+    }
+    int p[3] = {s->pos[v[0]], s->pos[v[1]], s->pos[v[2]]};
+    for (int a = 0; a < 2; a++)
+        for (int b = 0; b < 2 - a; b++)
+            if (p[b] > p[b + 1]) { int t = p[b]; p[b] = p[b + 1]; p[b + 1] = t; }
+    if (p[2] >= n - 1) return 0;
+    *i = p[0]; *j = p[1]; *kk = p[2];
+    return 1;
+}
+
+/* A double bridge: swap two adjacent segments; 0 when a cut would remove the fixed (negative) edge.
+ * segment > 0: segments of up to that many stops at a random place; segment <= 0: close cuts. */
+static int kick(Search *s, int segment) {
+    int n = s->n;
+    int *tour = s->tour, *pos = s->pos;
+    int i, j, kk;
+    if (segment > 0) {
+        int top = (n - 2) / 3;
+        if (top > segment) top = segment;
+        if (top < 1) top = 1;
+        int l1 = random_between(s, 1, top), l2 = random_between(s, 1, top);
+        if (n - l1 - l2 <= 0) return 0;
+        i = random_between(s, 0, n - l1 - l2 - 1);
+        j = i + l1;
+        kk = i + l1 + l2;
+    } else if (!close_cuts(s, &i, &j, &kk)) {
+        return 0;
+    }
+    int after = tour[wrap(kk + 1, n)];
+    int a = tour[i], b0 = tour[i + 1], b1 = tour[j], c0 = tour[j + 1], c1 = tour[kk];
+    double removed = D(s, a, b0) + D(s, b1, c0) + D(s, c1, after);
+    if (removed < 0) return 0;
+    int m = 0;
+    for (int q = j + 1; q <= kk; q++) s->scratch[m++] = tour[q];
+    for (int q = i + 1; q <= j; q++) s->scratch[m++] = tour[q];
+    for (int q = 0; q < m; q++) {
+        tour[i + 1 + q] = s->scratch[q];
+        pos[s->scratch[q]] = i + 1 + q;
+    }
+    s->length += D(s, a, c0) + D(s, c1, b0) + D(s, b1, after) - removed;
+    push(s, a); push(s, b0); push(s, b1); push(s, c0); push(s, c1); push(s, after);
+    return 1;
+}
+
+static double tour_length(const Search *s) {
+    double total = 0.0;
+    for (int i = 0; i < s->n; i++) total += D(s, s->tour[i], s->tour[wrap(i + 1, s->n)]);
+    return total;
+}
+
+static PyObject *improve(PyObject *self, PyObject *args) {
+    (void)self;
+    Py_buffer mbuf, tbuf, bbuf, pbuf, nbuf;
+    Py_ssize_t size;
+    int k, k2, segment, depth, descend_first;
+    unsigned long long seed;
+    double seconds, slack;
+    if (!PyArg_ParseTuple(args, "y*nw*w*w*y*iiiiKddp", &mbuf, &size, &tbuf, &bbuf, &pbuf, &nbuf, &k, &k2, &segment,
+                          &depth, &seed, &seconds, &slack, &descend_first))
+        return NULL;
+    PyObject *result = NULL;
+    int n = (int)(tbuf.len / (Py_ssize_t)sizeof(int));
+    int *saved_tour = NULL;
+    Search s;
+    memset(&s, 0, sizeof s);
+    if (mbuf.len != size * size * (Py_ssize_t)sizeof(double) || pbuf.len != size * (Py_ssize_t)sizeof(int) ||
+        bbuf.len != tbuf.len || nbuf.len != size * k * (Py_ssize_t)sizeof(int) || n < 4 || n > size || k < 1 ||
+        k2 < 0 || k2 > k || depth < 0 || depth > MAX_DEPTH) {
+        PyErr_SetString(PyExc_ValueError, "improve: buffer sizes or parameters do not match");
+        goto done;
+    }
+    s.d = (const double *)mbuf.buf;
+    s.size = size;
+    s.n = n;
+    s.tour = (int *)tbuf.buf;
+    s.pos = (int *)pbuf.buf;
+    s.neigh = (const int *)nbuf.buf;
+    s.k = k;
+    s.k2 = k2;
+    s.depth = depth;
+    s.qcap = (int)size;
+    s.capflips = 4 * MAX_DEPTH;
+    s.rng = seed * 0x9E3779B97F4A7C15ULL + 0x632BE59BD9B4E019ULL;
+    if (s.rng == 0) s.rng = 1;
+    s.active = PyMem_RawCalloc((size_t)size, 1);
+    s.queue = PyMem_RawMalloc(sizeof(int) * (size_t)size);
+    s.scratch = PyMem_RawMalloc(sizeof(int) * (size_t)n);
+    s.flips = PyMem_RawMalloc(sizeof(int) * 2 * (size_t)s.capflips);
+    saved_tour = PyMem_RawMalloc(sizeof(int) * (size_t)n);
+    if (!s.active || !s.queue || !s.scratch || !s.flips || !saved_tour) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    for (int i = 0; i < n; i++) {
+        int v = s.tour[i];
+        if (v < 0 || v >= size) {
+            PyErr_SetString(PyExc_ValueError, "improve: tour node out of range");
+            goto done;
+        }
+        s.pos[v] = i;
+    }
+    long long kicks = 0;
+    double best, current;
+    int *best_tour = (int *)bbuf.buf;
+    Py_BEGIN_ALLOW_THREADS
+    double deadline = now_s() + seconds;
+    s.length = tour_length(&s);
+    if (descend_first) {
+        for (int i = 0; i < n; i++) push(&s, s.tour[i]);
+        descend(&s);
+    }
+    memcpy(saved_tour, s.tour, sizeof(int) * (size_t)n);
+    memcpy(best_tour, s.tour, sizeof(int) * (size_t)n);
+    best = current = s.length;
+    while (now_s() < deadline) {
+        for (int r = 0; r < KICKS_PER_CHECK; r++) {
+            kicks++;
+            if (!kick(&s, segment)) continue;
+            descend(&s);
+            if (s.length <= current + EPS || s.length < best + slack * best) {
+                current = s.length;
+                memcpy(saved_tour, s.tour, sizeof(int) * (size_t)n);
+                if (current < best - EPS) {
+                    best = current;
+                    memcpy(best_tour, s.tour, sizeof(int) * (size_t)n);
+                }
+            } else {
+                memcpy(s.tour, saved_tour, sizeof(int) * (size_t)n);
+                for (int i = 0; i < n; i++) s.pos[s.tour[i]] = i;
+                s.length = current;
+            }
+        }
+    }
+    Py_END_ALLOW_THREADS
+    result = Py_BuildValue("ddL", best, current, kicks);
+done:
+    PyMem_RawFree(s.active);
+    PyMem_RawFree(s.queue);
+    PyMem_RawFree(s.scratch);
+    PyMem_RawFree(s.flips);
+    PyMem_RawFree(saved_tour);
+    PyBuffer_Release(&mbuf);
+    PyBuffer_Release(&tbuf);
+    PyBuffer_Release(&bbuf);
+    PyBuffer_Release(&pbuf);
+    PyBuffer_Release(&nbuf);
+    return result;
+}
+
+static PyMethodDef methods[] = {
+    {"improve", improve, METH_VARARGS, "Iterated 2-opt/3-opt/Or-opt local search on a tour, in place."},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_tourc", "The TSP engine's compiled inner loop.", -1,
+                                    methods};
+
+PyMODINIT_FUNC PyInit__tourc(void) { return PyModule_Create(&module); }

@@ -1,0 +1,108 @@
+"""The compiled inner loop of the TSP engine on its own: tours stay whole, lengths stay exact, fixed edges
+stay, bad buffers are refused, and the GIL is released while it searches."""
+
+from __future__ import annotations
+
+import threading
+
+import numpy as np
+import pytest
+
+from app.problem.spec import ProblemSpec
+from app.solve import tour_native
+from app.solve.tsp_engine import TourModel, greedy_tour
+from app.verify import compile_spec
+
+native = tour_native.available()
+pytestmark = pytest.mark.skipif(native is None, reason="app.solve._tourc not built")  # test_built fails then
+
+
+def test_built() -> None:
+    assert native is not None, "the C extension app.solve._tourc was not built (is gcc installed?)"
+
+
+def model_of(n: int, routes: dict, seed: int = 4) -> TourModel:
+    rng = np.random.default_rng(seed)
+    xy = rng.integers(0, 1000, size=(n + 2, 2))
+    labels = ["D", "E"] + [f"S{i}" for i in range(n)]
+    spec = ProblemSpec.model_validate(
+        {
+            "locations": [{"label": a, "x": float(x), "y": float(y)} for a, (x, y) in zip(labels, xy, strict=True)],
+            "metric": "euc_2d",
+            "routes": routes,
+        }
+    )
+    return TourModel(compile_spec(spec))
+
+
+def improve(model: TourModel, tour: np.ndarray, seconds: float, depth: int, seed: int = 1) -> tuple[np.ndarray, float]:
+    k = 8
+    neigh = tour_native.neighbour_array(model.neigh, model.size, set(tour.tolist()), k)
+    best = tour.copy()
+    pos = np.zeros(model.size, dtype=np.int32)
+    found, _, kicks = native.improve(
+        model.matrix, model.size, tour, best, pos, neigh, k, 5, 300, depth, seed, seconds, 0.0, True
+    )
+    assert kicks > 0 or seconds == 0.0
+    return best, found
+
+
+@pytest.mark.parametrize("depth", [0, 3])
+@pytest.mark.parametrize(
+    "routes",
+    [{"count": 1, "start": "D"}, {"count": 1, "start": "D", "open_end": True}, {"count": 1, "start": "D", "end": "E"}],
+)
+def test_tours_stay_whole_with_exact_lengths(routes: dict, depth: int) -> None:
+    model = model_of(300, routes)
+    tour = np.asarray(greedy_tour(model), dtype=np.int32)
+    start_length = model.length(tour.tolist())
+    best, found = improve(model, tour, 0.2, depth)
+    assert sorted(best.tolist()) == sorted(model.nodes)
+    assert found == pytest.approx(model.length(best.tolist()), abs=1e-6)
+    assert found < start_length
+    if model.fixed is not None:  # the -BIG edge that makes a path of the cycle is never cut
+        a, b = model.fixed
+        where = {v: i for i, v in enumerate(best.tolist())}
+        assert abs(where[a] - where[b]) in (1, len(best) - 1)
+
+
+def test_lin_kernighan_beats_two_level_moves_on_a_descent() -> None:
+    model = model_of(1000, {"count": 1, "start": "D"}, seed=8)
+    greedy = np.asarray(greedy_tour(model), dtype=np.int32)
+    _, shallow = improve(model, greedy.copy(), 0.0, 0)
+    _, deep = improve(model, greedy.copy(), 0.0, 3)
+    assert deep < shallow
+
+
+def test_bad_buffers_are_refused() -> None:
+    model = model_of(20, {"count": 1, "start": "D"})
+    tour = np.asarray(greedy_tour(model), dtype=np.int32)
+    neigh = tour_native.neighbour_array(model.neigh, model.size, set(tour.tolist()), 8)
+    pos = np.zeros(model.size, dtype=np.int32)
+    with pytest.raises(ValueError, match="do not match"):
+        native.improve(model.matrix, model.size + 1, tour, tour.copy(), pos, neigh, 8, 5, 300, 3, 1, 0.0, 0.0, True)
+    bad = tour.copy()
+    bad[0] = model.size + 5
+    with pytest.raises(ValueError, match="out of range"):
+        native.improve(model.matrix, model.size, bad, bad.copy(), pos, neigh, 8, 5, 300, 3, 1, 0.0, 0.0, True)
+
+
+def test_the_gil_is_released_while_it_searches() -> None:
+    model = model_of(500, {"count": 1, "start": "D"})
+    tour = np.asarray(greedy_tour(model), dtype=np.int32)
+    ticks = 0
+    done = threading.Event()
+
+    def count() -> None:
+        nonlocal ticks
+        while not done.is_set():
+            ticks += 1
+
+    other = threading.Thread(target=count)
+    other.start()
+    try:
+        improve(model, tour, 0.5, 3)
+    finally:
+        done.set()
+        other.join()
+    assert ticks > 10_000  # a Python thread kept running during the half second of C
