@@ -14,6 +14,7 @@ from typing import Any
 
 from app.problem.constraints import OnePerGroup, VisitExactly, _num
 from app.problem.spec import Objective
+from app.solve import parallel
 from app.solve.exact import ExactGenerator
 from app.solve.feasibility import infeasibility_reasons
 from app.solve.local_search import LocalSearchGenerator
@@ -120,18 +121,33 @@ def solve(
     should_stop: Callable[[], bool],
     generators: list[Generator] | None = None,
     seed: int = 0,
+    twins: bool | None = None,
 ) -> SolveResult:
     """Run the portfolio within `time_limit_s`; stop early on a verified proof or when asked to.
 
     `generators` replaces the default choice (tests, benchmarks); `seed` makes the searches repeatable
-    up to how far they get in the time."""
+    up to how far they get in the time. `twins`: run a second seed of PyVRP or the TSP engine on another
+    core (app/solve/parallel.py); by default when more than one search may run at once and the generators
+    are the default choice."""
     chosen = generators if generators is not None else default_generators(problem, seed)
-    return _Run(problem, time_limit_s, callbacks, should_stop).go(chosen)
+    if twins is None:
+        twins = generators is None and parallel.processes() >= 2
+    return _Run(problem, time_limit_s, callbacks, should_stop, seed=seed, twins=twins).go(chosen)
 
 
 class _Run:
-    def __init__(self, problem: Compiled, limit: float, callbacks: SolveCallbacks, should_stop: Callable[[], bool]):
+    def __init__(
+        self,
+        problem: Compiled,
+        limit: float,
+        callbacks: SolveCallbacks,
+        should_stop: Callable[[], bool],
+        seed: int = 0,
+        twins: bool = False,
+    ):
         self.problem = problem
+        self.seed = seed
+        self.twins = twins
         self.limit = limit
         self.callbacks = callbacks
         self.should_stop = should_stop
@@ -167,7 +183,10 @@ class _Run:
                 share = TSP_SHARE_BEFORE_PROOF
             budget = Budget(time_limit_s=remaining * share, should_stop=self.should_stop)
             done = False
-            for proposal in gen.generate(self.problem, budget, list(self.incumbents)):
+            proposals = gen.generate(self.problem, budget, list(self.incumbents))
+            if gen.name in parallel.TWINNED and self.twins:
+                proposals = parallel.with_twin(gen.name, proposals, self.problem.spec, budget, self.seed)
+            for proposal in proposals:
                 done = self._take(proposal)
                 if self.should_stop():
                     result.cancelled = True

@@ -1,0 +1,121 @@
+"""The twin search in a child process: its proposals arrive and verify, it stops when asked or when its
+time is up, a failure in it is logged and leaves the parent's search alone."""
+
+from __future__ import annotations
+
+import logging
+import threading
+import time
+from typing import Any
+
+import numpy as np
+import pytest
+
+from app.problem.spec import ProblemSpec
+from app.solve import parallel
+from app.solve.portfolio import solve
+from app.solve.types import Budget, Proposal, SolveCallbacks
+from app.verify import compile_spec, verify
+
+
+def tour_spec(n: int, seed: int = 5) -> ProblemSpec:
+    rng = np.random.default_rng(seed)
+    xy = rng.integers(0, 1000, size=(n + 1, 2))
+    labels = ["D"] + [f"S{i}" for i in range(n)]
+    return ProblemSpec.model_validate(
+        {
+            "locations": [{"label": a, "x": float(x), "y": float(y)} for a, (x, y) in zip(labels, xy, strict=True)],
+            "metric": "euc_2d",
+            "routes": {"count": 1, "start": "D"},
+        }
+    )
+
+
+def cvrp_spec(n: int, seed: int = 6) -> ProblemSpec:
+    spec = tour_spec(n, seed)
+    data: dict[str, Any] = spec.model_dump(mode="json")
+    for loc in data["locations"][1:]:
+        loc["demand"] = 10.0
+    data["routes"] = {"count": None, "start": "D"}
+    data["constraints"] = [{"kind": "capacity", "capacity": 50.0}]
+    return ProblemSpec.model_validate(data)
+
+
+def drain(twin: parallel.Twin, seconds: float) -> list[Proposal]:
+    twin.wait(time.monotonic() + seconds)
+    return twin.take()
+
+
+@pytest.mark.parametrize(("engine", "spec"), [("tsp", tour_spec(300)), ("pyvrp", cvrp_spec(60))])
+def test_the_twin_sends_proposals_that_verify(engine: str, spec: ProblemSpec) -> None:
+    budget = Budget(time_limit_s=2.0)
+    twin = parallel.Twin(engine, 11, spec, budget)
+    found = drain(twin, 6.0)
+    assert twin.finished.is_set()
+    assert found, "the child sent nothing"
+    problem = compile_spec(spec)
+    for proposal in found:
+        assert proposal.generator == engine
+        assert verify(problem, proposal.routes).feasible
+    assert twin._process is not None and twin._process.poll() is not None  # the child is gone
+
+
+def test_a_cancelled_twin_is_killed_at_once() -> None:
+    stop = threading.Event()
+    budget = Budget(time_limit_s=30.0, should_stop=stop.is_set)
+    twin = parallel.Twin("tsp", 3, tour_spec(2000), budget)
+    deadline = time.monotonic() + 10
+    while twin._process is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert twin._process is not None
+    stop.set()
+    twin.stop()
+    assert twin._process.poll() is not None
+    twin.wait(time.monotonic() + 5)
+    assert twin.finished.is_set()
+
+
+def test_a_failing_twin_is_logged_and_sends_nothing(caplog: pytest.LogCaptureFixture) -> None:
+    caplog.set_level(logging.WARNING, logger="app.solve")
+    twin = parallel.Twin("no-such-engine", 1, tour_spec(20), Budget(time_limit_s=2.0))
+    assert drain(twin, 10.0) == []
+    assert "no twin for engine 'no-such-engine'" in caplog.text
+
+
+def test_too_little_time_starts_no_child() -> None:
+    twin = parallel.Twin("tsp", 1, tour_spec(20), Budget(time_limit_s=parallel.MIN_SECONDS / 2))
+    assert drain(twin, 2.0) == []
+    assert twin._process is None
+
+
+def test_with_twin_yields_the_parents_then_the_twins() -> None:
+    spec = tour_spec(200)
+    own = Proposal(routes=[[f"S{i}" for i in range(200)]], generator="tsp", iteration=0)
+    merged = list(parallel.with_twin("tsp", iter([own]), spec, Budget(time_limit_s=1.5), seed=0))
+    assert merged[0] is own
+    assert len(merged) > 1 and all(p.generator == "tsp" for p in merged)
+
+
+def test_the_portfolio_takes_the_twins_answers() -> None:
+    spec = cvrp_spec(50)
+    seen: list[str] = []
+    result = solve(
+        compile_spec(spec),
+        2.0,
+        SolveCallbacks(on_candidate=lambda c: seen.append(c.generator)),
+        lambda: False,
+        twins=True,
+    )
+    assert result.best is not None and result.best.verdict.feasible
+    assert seen.count("pyvrp") >= 2
+
+
+@pytest.mark.parametrize(("raw", "expected"), [("1", 1), ("3", 3), ("0", 1), ("two", 1)])
+def test_processes_setting(monkeypatch: pytest.MonkeyPatch, raw: str, expected: int) -> None:
+    monkeypatch.setenv(parallel.ENV, raw)
+    assert parallel.processes() == expected
+
+
+def test_processes_default_is_the_usable_cores_at_most_two(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv(parallel.ENV, raising=False)
+    assert parallel.processes() == max(1, min(2, len(__import__("os").sched_getaffinity(0))))
