@@ -1,13 +1,14 @@
 /* The TSP engine's inner loop in C: the same moves as app/solve/tsp_engine.py's TourSearch, about fifty
  * times faster, so the iterated local search makes fifty times as many kicks in the same time.
  *
- * improve(matrix, size, tour, pos, neigh, k, k2, kick_segment, seed, seconds, descend_first)
- *   matrix: float64[size*size], row-major; tour: int32[n] (in/out); pos: int32[size] (scratch);
- *   neigh: int32[size*k], each node's k nearest tour nodes, nearest first (-1 pads short rows).
- * Runs 2-opt / sequential 3-opt (LK's first two levels) / Or-opt descents from a queue of active nodes, then
+ * improve(matrix, size, tour, best, pos, neigh, k, k2, kick_segment, depth, seed, seconds, slack, descend_first)
+ *   matrix: float64[size*size], row-major; tour: int32[n], the current tour (in/out); best: int32[n] (out);
+ *   pos: int32[size] (scratch); neigh: int32[size*k], each node's k nearest tour nodes, nearest first (-1 pads).
+ * Descends from a queue of active nodes with Lin-Kernighan moves `depth` flips deep (breadth 5, 3, 1; depth 0:
+ * 2-opt and sequential 3-opt with k2 second joins) and Or-opt (segments of 1-3 stops), then makes
  * double-bridge kicks (two adjacent segments of up to kick_segment stops swapped), keeping a kicked tour when
- * it is not longer, until `seconds` pass. The tour left in `tour` is the best found (only tours that are not
- * longer are kept). Returns (length, kicks). The GIL is released while it runs.
+ * it is not longer than the current one or within `slack` (a fraction) of the best, until `seconds` pass.
+ * Returns (best length, current length, kicks). The GIL is released while it runs.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -340,50 +341,18 @@ static void descend(Search *s) {
     }
 }
 
-/* Three cut positions i < j < kk whose nodes are near each other in space: a random node and two more
- * reached by short random walks over the neighbour lists (Applegate et al.'s "close" kicks), so the new
- * edges are short and the descent repairs little. 0 when no three distinct positions were found. */
-static int close_cuts(Search *s, int *i, int *j, int *kk) {
-    int n = s->n, k = s->k < 5 ? s->k : 5;
-    int v[3];
-    v[0] = s->tour[random_between(s, 0, n - 1)];
-    for (int m = 1; m < 3; m++) {
-        int w = v[m - 1], tries = 0;
-        do {
-            int c = s->neigh[(Py_ssize_t)w * s->k + random_between(s, 0, k - 1)];
-            if (c >= 0) w = c;
-            tries++;
-        } while ((w == v[0] || (m == 2 && w == v[1])) && tries < 8);
-        if (w == v[0] || (m == 2 && w == v[1])) return 0;
-        v[m] = w;
-    }
-    int p[3] = {s->pos[v[0]], s->pos[v[1]], s->pos[v[2]]};
-    for (int a = 0; a < 2; a++)
-        for (int b = 0; b < 2 - a; b++)
-            if (p[b] > p[b + 1]) { int t = p[b]; p[b] = p[b + 1]; p[b + 1] = t; }
-    if (p[2] >= n - 1) return 0;
-    *i = p[0]; *j = p[1]; *kk = p[2];
-    return 1;
-}
-
-/* A double bridge: swap two adjacent segments; 0 when a cut would remove the fixed (negative) edge.
- * segment > 0: segments of up to that many stops at a random place; segment <= 0: close cuts. */
+/* A double bridge: swap two adjacent segments of up to `segment` stops at a random place; 0 when a cut would
+ * remove the fixed (negative) edge. */
 static int kick(Search *s, int segment) {
     int n = s->n;
     int *tour = s->tour, *pos = s->pos;
-    int i, j, kk;
-    if (segment > 0) {
-        int top = (n - 2) / 3;
-        if (top > segment) top = segment;
-        if (top < 1) top = 1;
-        int l1 = random_between(s, 1, top), l2 = random_between(s, 1, top);
-        if (n - l1 - l2 <= 0) return 0;
-        i = random_between(s, 0, n - l1 - l2 - 1);
-        j = i + l1;
-        kk = i + l1 + l2;
-    } else if (!close_cuts(s, &i, &j, &kk)) {
-        return 0;
-    }
+    int top = (n - 2) / 3;
+    if (top > segment) top = segment;
+    if (top < 1) top = 1;
+    int l1 = random_between(s, 1, top), l2 = random_between(s, 1, top);
+    if (n - l1 - l2 <= 0) return 0;
+    int i = random_between(s, 0, n - l1 - l2 - 1);
+    int j = i + l1, kk = i + l1 + l2;
     int after = tour[wrap(kk + 1, n)];
     int a = tour[i], b0 = tour[i + 1], b1 = tour[j], c0 = tour[j + 1], c1 = tour[kk];
     double removed = D(s, a, b0) + D(s, b1, c0) + D(s, c1, after);
