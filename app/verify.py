@@ -13,8 +13,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from app.problem.constraints import OnePerGroup, VisitExactly
-from app.problem.metrics import distance_matrix
-from app.problem.spec import Objective, ProblemSpec
+from app.problem.metrics import distance_matrix, is_symmetric
+from app.problem.spec import Metric, Objective, ProblemSpec
 from app.problem.view import RouteView, SolutionView, Violation
 
 
@@ -45,6 +45,8 @@ class Compiled:
     demand: np.ndarray
     service_time: np.ndarray
     windows: list[tuple[float, float] | None]
+    symmetric: bool = True  # d(a, b) == d(b, a) for every pair: always so for coordinates
+
 
 
 def compile_spec(spec: ProblemSpec, matrix: np.ndarray | None = None) -> Compiled:
@@ -56,9 +58,11 @@ def compile_spec(spec: ProblemSpec, matrix: np.ndarray | None = None) -> Compile
             optional.update(stops)
         elif isinstance(constraint, OnePerGroup):
             optional.update(constraint.labels())
+    given = matrix is not None
+    matrix = distance_matrix(spec) if matrix is None else matrix
     return Compiled(
         spec=spec,
-        matrix=distance_matrix(spec) if matrix is None else matrix,
+        matrix=matrix,
         index_of={loc.label: i for i, loc in enumerate(spec.locations)},
         depots=frozenset(spec.depot_labels()),
         stops=stops,
@@ -66,6 +70,7 @@ def compile_spec(spec: ProblemSpec, matrix: np.ndarray | None = None) -> Compile
         demand=np.array([loc.demand for loc in spec.locations], dtype=float),
         service_time=np.array([loc.service_time for loc in spec.locations], dtype=float),
         windows=[loc.window for loc in spec.locations],
+        symmetric=is_symmetric(matrix) if given or spec.metric is Metric.matrix else True,
     )
 
 

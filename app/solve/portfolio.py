@@ -91,6 +91,7 @@ class SolveResult:
 # and the local search improves on its best.
 ENGINE_SHARE = {"tsp": 0.9, "pyvrp": 0.9, "ortools": 0.5, "milp": 1.0, "llm": 0.5}
 TSP_SHARE_BEFORE_PROOF = 0.3  # the TSP engine finds the optimum fast; the MILP needs the rest to prove it
+LOCAL_SEARCH_MAX_AFTER_ENGINE = 1500
 MILP_MAX_STOPS = 200  # beyond this a proof rarely finishes in seconds and the TSP engine needs the time
 
 
@@ -103,14 +104,17 @@ def default_generators(problem: Compiled, seed: int = 0) -> list[Generator]:
     if exact.supports(problem):
         gens.append(exact)
     engines: tuple[Generator, ...] = (TSPGenerator(seed=seed), PyVRPGenerator(seed=seed), ORToolsGenerator())
-    for engine in engines:
-        if engine.supports(problem):
-            gens.append(engine)
-            break
+    engine = next((e for e in engines if e.supports(problem)), None)
+    if engine is not None:
+        gens.append(engine)
     milp = MilpTSPGenerator(max_stops=MILP_MAX_STOPS)
     if milp.supports(problem):  # a plain closed tour: prove the TSP engine's tour optimal
         gens.append(milp)
-    gens.append(LocalSearchGenerator(seed=seed))
+    # The local search takes every kind, so it follows an engine to improve on its answer; after the TSP
+    # engine it has nothing to add (its moves are a subset), and past LOCAL_SEARCH_MAX_AFTER_ENGINE stops
+    # its set-up alone (Python rows of the matrix) costs seconds that the engine would use better.
+    if engine is None or (engine.name != "tsp" and len(problem.stops) <= LOCAL_SEARCH_MAX_AFTER_ENGINE):
+        gens.append(LocalSearchGenerator(seed=seed))
     return gens
 
 

@@ -60,8 +60,7 @@ def why_not(problem: Compiled) -> str | None:
     ends = routes.ends(0)
     if ends.end != ends.start and len(spec.locations) + 1 > MAX_PATH_NODES:
         return f"a path through more than {MAX_PATH_NODES - 1} locations"
-    m = problem.matrix
-    if not np.allclose(m, m.T, rtol=0, atol=1e-9):
+    if not problem.symmetric:
         return "an asymmetric matrix"
     return None
 
