@@ -32,7 +32,9 @@ def _parser() -> argparse.ArgumentParser:
     solve.add_argument("--time-limit", type=float, default=10.0)
     solve.add_argument("--json", action="store_true", help="print the result document (the default)")
 
-    evaluate = sub.add_parser("eval", help="answer natural-language cases from a JSONL file")
+    evaluate = sub.add_parser(
+        "eval", help="answer natural-language cases from a JSONL file (--ablation: the paper's ablation study)"
+    )
     evaluate.add_argument("rest", nargs=argparse.REMAINDER)
 
     bench = sub.add_parser("bench", help="benchmarks against the peers")
