@@ -18,9 +18,13 @@ from app.bench.environment import Environment
 from app.bench.harness import RunRecord
 
 OURS = "routewright"
+OURS_TOO = ("routewright-1p",)  # our own variants: shown, never counted as a peer
 TIE = 1e-6  # percent: gaps closer than this are equal (floating sums of one-decimal legs)
 SETTINGS = {
-    "routewright": "`app.pipeline.solve_problem(spec, time_limit_s=limit)`, the app's own entry point",
+    "routewright": "`app.pipeline.solve_problem(spec, time_limit_s=limit)`, the app's own entry point, as it "
+    "ships: two searches at once on a 2-core machine (PyVRP or the TSP engine, a second seed in a child process)",
+    "routewright-1p": "the same with `ROUTEWRIGHT_SOLVER_PROCESSES=1`: one search at a time, like the "
+    "single-threaded peers (not counted as a peer)",
     "pyvrp": "`pyvrp.solve(ProblemData, stop=MaxRuntime(limit), seed=seed)` on the integer matrices",
     "ortools": "routing, PATH_CHEAPEST_ARC (LOCAL_CHEAPEST_INSERTION with time windows, where "
     "PATH_CHEAPEST_ARC finds no first solution on R101/RC101) then GUIDED_LOCAL_SEARCH, `time_limit = limit`; "
@@ -184,7 +188,7 @@ def render(
 def _limit_table(
     table: dict[tuple[str, float, str], Cell], instances: Sequence[Instance], systems: Sequence[str], limit: float
 ) -> list[str]:
-    peers = [s for s in systems if s != OURS]
+    peers = [s for s in systems if s != OURS and s not in OURS_TOO]
     header = ["instance", "n", "BKS", *systems, "best peer", "RW gap / best peer's", "RW ≤ best?"]
     lines = [f"## Gap to best-known at {limit:g} s", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     wins = total = 0

@@ -56,6 +56,7 @@ SYSTEMS: dict[str, System] = {
     s.name: s
     for s in (
         System("routewright", "app.bench.peers.routewright", ALL_FAMILIES, True, ("routewright",)),
+        System("routewright-1p", "app.bench.peers.routewright:run_one_process", ALL_FAMILIES, True, ()),
         System("pyvrp", "app.bench.peers.pyvrp_peer", ALL_FAMILIES, True, ("pyvrp",)),
         System("ortools", "app.bench.peers.ortools_peer", ALL_FAMILIES, False, ("ortools",)),
         System("vroom", "app.bench.peers.vroom_peer", ALL_FAMILIES, False, ("pyvroom",)),

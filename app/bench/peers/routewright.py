@@ -10,12 +10,22 @@ from __future__ import annotations
 
 import inspect
 import math
+import os
 import time
 from typing import Any
 
 from app.bench.peers.base import Answer
 from app.problem.spec import ProblemSpec
 from app.verify import compile_spec
+
+
+def run_one_process(spec: ProblemSpec, limit: float, seed: int) -> Answer:
+    """Routewright with one search at a time (ROUTEWRIGHT_SOLVER_PROCESSES=1, no twin on the other core),
+    to show what the second core is worth and to compare like with like against single-threaded peers."""
+    from app.solve import parallel
+
+    os.environ[parallel.ENV] = "1"  # the harness runs each run in its own worker process
+    return run(spec, limit, seed)
 
 
 def run(spec: ProblemSpec, limit: float, seed: int) -> Answer:
