@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import json
 import logging
-import random
 import time
 from collections import defaultdict
 from collections.abc import Callable, Iterator
@@ -109,14 +108,9 @@ def portfolio_arm(
 
 def construction_arm(problem: Compiled) -> Arm:
     """The classical local search's first answer (app/solve/construct.py), before any descent or repair."""
-    from app.solve.construct import build_initial
-    from app.solve.model import SearchModel
-    from app.solve.state import Solution
+    from app.solve.construct import first_answer
 
-    model = SearchModel(problem)
-    solution = Solution(model, model.initial_weights().scaled(1.0))
-    build_initial(solution, random.Random(SEED))
-    routes = solution.labels()
+    routes = first_answer(problem, SEED)
     verdict = verify(problem, routes)
     return Arm(
         feasible=verdict.feasible,

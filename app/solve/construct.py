@@ -13,6 +13,18 @@ import numpy as np
 
 from app.solve.insertion import best_insertion
 from app.solve.state import Solution
+from app.verify import Compiled
+
+
+def first_answer(problem: Compiled, seed: int = 0) -> list[list[str]]:
+    """The construction's answer on its own, before any descent or repair (the ablation's "without
+    verification" arm for the classical portfolio): the same steps the local search takes first."""
+    from app.solve.model import SearchModel
+
+    model = SearchModel(problem)
+    solution = Solution(model, model.initial_weights().scaled(1.0))
+    build_initial(solution, random.Random(seed))
+    return solution.labels()
 
 
 def build_initial(sol: Solution, rng: random.Random) -> None:
