@@ -149,8 +149,11 @@ class Twin:
                 return out
 
     def wait(self, until: float) -> None:
-        """Wait for the child to finish, at most until the monotonic time `until`."""
-        self.finished.wait(max(0.0, until - time.monotonic()))
+        """Wait for the child to finish, at most until the monotonic time `until` or a cancellation."""
+        while not self.budget.should_stop():
+            left = until - time.monotonic()
+            if left <= 0 or self.finished.wait(min(left, 0.05)):
+                return
 
     def stop(self) -> None:
         with self._lock:

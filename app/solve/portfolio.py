@@ -197,6 +197,9 @@ class _Run:
                     done = True
                 if done:
                     break
+            close = getattr(proposals, "close", None)
+            if close is not None:  # a generator left early: its cleanup (a twin's child) runs now
+                close()
             if done:
                 break
         if not result.cancelled and self.should_stop():

@@ -6,6 +6,7 @@ from __future__ import annotations
 import logging
 import threading
 import time
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -71,8 +72,7 @@ def test_a_cancelled_twin_is_killed_at_once() -> None:
     stop.set()
     twin.stop()
     assert twin._process.poll() is not None
-    twin.wait(time.monotonic() + 5)
-    assert twin.finished.is_set()
+    assert twin.finished.wait(5.0)  # the reader saw the pipe close and ended
 
 
 def test_a_failing_twin_is_logged_and_sends_nothing(caplog: pytest.LogCaptureFixture) -> None:
@@ -119,3 +119,19 @@ def test_processes_setting(monkeypatch: pytest.MonkeyPatch, raw: str, expected: 
 def test_processes_default_is_the_usable_cores_at_most_two(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.delenv(parallel.ENV, raising=False)
     assert parallel.processes() == max(1, min(2, len(__import__("os").sched_getaffinity(0))))
+
+
+def test_a_cancelled_run_does_not_wait_for_its_twin() -> None:
+    stop = threading.Event()
+    budget = Budget(time_limit_s=20.0, should_stop=stop.is_set)
+    spec = tour_spec(1500)
+
+    def own() -> Iterator[Proposal]:
+        time.sleep(1.5)  # the twin is running by now
+        stop.set()
+        yield Proposal(routes=[[f"S{i}" for i in range(1500)]], generator="tsp", iteration=0)
+
+    started = time.monotonic()
+    merged = parallel.with_twin("tsp", own(), spec, budget, seed=0)
+    list(merged)
+    assert time.monotonic() - started < 5.0  # not the 20 s of the budget
