@@ -93,6 +93,7 @@ class RunOutcome:
     candidates: int = 0
     elapsed_s: float = 0.0
     cost_history: list[dict[str, float]] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)  # what was assumed, disagreed on or only claimed by the model
 
 
 def result_document(problem: ProblemSpec, result: SolveResult) -> dict[str, Any] | None:
@@ -203,13 +204,15 @@ def _interpret_and_solve(
     lead: Sequence[Generator] = (),
 ) -> RunOutcome:
     from app.interpret.builtin import interpret
-    from app.interpret.llm import interpret_with_llm
+    from app.interpret.llm import read_with_llm
 
     assert run_input.message is not None
     conversation = [*run_input.history, run_input.message]
     reading = interpret(conversation, run_input.previous_problem)
+    unverified: list[str] = []
     if client is not None:  # a model is configured: match or formulate with it, the built-in reading as cross-check
-        reading = interpret_with_llm(conversation, run_input.previous_problem, client, reading)
+        llm_reading = read_with_llm(conversation, run_input.previous_problem, client, reading)
+        reading, unverified = llm_reading.interpretation, llm_reading.unverified
     common = {"template": reading.template, "pathway": reading.pathway, "interpreter": reading.interpreter}
     if reading.error:
         return RunOutcome(status="failed", problem=reading.spec, error=reading.error, reply=reading.error, **common)
@@ -219,12 +222,28 @@ def _interpret_and_solve(
     callbacks.on_interpreted({"problem": reading.spec.model_dump(mode="json"), **common})
     outcome = solve_problem(reading.spec, run_input.options.time_limit_s, callbacks, should_stop, lead=lead)
     outcome.template, outcome.pathway, outcome.interpreter = reading.template, reading.pathway, reading.interpreter
-    outcome.reply = describe(outcome, notes=[*reading.changes, *reading.notes])
+    claims = _self_check(client, conversation, unverified, outcome)
+    outcome.notes = [*reading.changes, *reading.notes, *claims]
+    outcome.reply = describe(outcome, notes=[*reading.changes, *reading.notes], after=claims)
     return outcome
 
 
-def describe(outcome: RunOutcome, notes: list[str] | None = None) -> str:
-    """The assistant's reply in words: routes, costs, proof or gap, and what was assumed or changed."""
+def _self_check(
+    client: ChatClient | None, conversation: list[str], unverified: list[str], outcome: RunOutcome
+) -> list[str]:
+    """The model's own claims on the requirements no constraint kind expresses (one call, in the run's budget)."""
+    if not unverified:
+        return []
+    from app.llm.self_check import self_check
+
+    best = outcome.best
+    routes = [route["stops"] for route in best["routes"]] if outcome.status == "succeeded" and best else None
+    return self_check(client, conversation, unverified, routes)
+
+
+def describe(outcome: RunOutcome, notes: list[str] | None = None, after: list[str] | None = None) -> str:
+    """The assistant's reply in words: what was assumed or changed, routes, costs, proof or gap, then what is
+    only the model's claim about them (`after`)."""
     lines = list(notes or [])
     best = outcome.best
     if outcome.status == "failed" and outcome.error:
@@ -241,4 +260,4 @@ def describe(outcome: RunOutcome, notes: list[str] | None = None) -> str:
         )
         verdict = "verified feasible" if best["feasible"] else f"{len(best['violations'])} constraints violated"
         lines.append(f"Total {best['total_cost']:.6g}; {verdict}; {proof}.")
-    return "\n".join(lines)
+    return "\n".join([*lines, *(after or [])])

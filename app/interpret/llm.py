@@ -1,17 +1,20 @@
 """The LLM interpreter: match or formulate, as the method describes.
 
-Call 1 shows the model the template library and the conversation and asks for a template id or "none".
-On a match, call 2 fills that template's parameters (its example as the pattern); on none, call 2 formulates
-from the constraint vocabulary with one library example as the single-shot guide. The answer is data only:
-it is parsed as JSON and validated into ProblemSpec, and a validation error goes back to the model in words
-for a bounded number of repairs. The built-in reading is the cross-check: facts on which the two disagree
-are noted. Any failure gives the built-in reading back, saying why the model could not be used.
+Call 1 shows the model the template library and the conversation and asks for a template id or "none"
+(or the question to ask when a needed fact is missing). On a match, call 2 fills that template's parameters
+(its example as the pattern); on none, call 2 formulates from the constraint vocabulary with one library
+example as the single-shot guide. The answer is data only: it is parsed as JSON and validated into
+ProblemSpec, and a validation error goes back to the model in words for a bounded number of repairs. The
+built-in reading is the cross-check: facts on which the two disagree are noted. Requirements the vocabulary
+cannot express come back as `unverified` for the pipeline's self-check. Any failure gives the built-in
+reading back, saying why the model could not be used.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass, field
 from typing import Any, Protocol, TypeVar
 
 from pydantic import ValidationError
@@ -26,6 +29,11 @@ from app.llm.jsontext import first_json_object
 from app.problem.spec import ProblemSpec
 
 MAX_REPAIRS = 2
+MAX_QUESTION_CHARS = 500
+UNCHECKED_READING = (
+    "The built-in interpreter could not read this request on its own, so nothing cross-checks the model's reading "
+    "of it: check the places, depots and counts above."
+)
 T = TypeVar("T")
 
 
@@ -39,18 +47,34 @@ class StillInvalid(Exception):
     """The model's answers stayed invalid after every repair."""
 
 
+@dataclass(frozen=True)
+class LlmReading:
+    """The interpretation, plus the requirements the model kept that no field or constraint kind expresses
+    (the pipeline asks the model to self-check them once the routes exist)."""
+
+    interpretation: Interpretation
+    unverified: list[str] = field(default_factory=list)
+
+
 def interpret_with_llm(
     messages: list[str], previous: ProblemSpec | None, client: Chat | None, builtin: Interpretation
 ) -> Interpretation:
     """The model's reading of the conversation, or the built-in reading with a note saying why not."""
+    return read_with_llm(messages, previous, client, builtin).interpretation
+
+
+def read_with_llm(
+    messages: list[str], previous: ProblemSpec | None, client: Chat | None, builtin: Interpretation
+) -> LlmReading:
+    """interpret_with_llm with the unverified requirements kept apart for the self-check."""
     if builtin.error is not None:
-        return builtin  # refusals and proven conflicts are the built-in interpreter's deterministic answers
+        return LlmReading(builtin)  # refusals and proven conflicts are the built-in interpreter's deterministic answers
     if client is None:
-        return _fallback(builtin, "no model is configured")
+        return LlmReading(_fallback(builtin, "no model is configured"))
     try:
         return _interpret(messages, previous, client, builtin)
     except Exception as exc:  # noqa: BLE001  any failure of this path must leave the run with the built-in reading
-        return _fallback(builtin, str(exc) or type(exc).__name__)
+        return LlmReading(_fallback(builtin, str(exc) or type(exc).__name__))
 
 
 def _fallback(builtin: Interpretation, reason: str) -> Interpretation:
@@ -58,11 +82,11 @@ def _fallback(builtin: Interpretation, reason: str) -> Interpretation:
     return builtin.model_copy(update={"notes": [*builtin.notes, note], "interpreter": "builtin"})
 
 
-def _interpret(
-    messages: list[str], previous: ProblemSpec | None, client: Chat, builtin: Interpretation
-) -> Interpretation:
+def _interpret(messages: list[str], previous: ProblemSpec | None, client: Chat, builtin: Interpretation) -> LlmReading:
     templates = load_templates()
-    choice = _choose(client, messages, previous, templates)
+    choice, question = _choose(client, messages, previous, templates)
+    if question is not None:  # a needed fact is missing: ask, rather than solve a guess
+        return LlmReading(Interpretation(question=question, interpreter="llm"))
     notes: list[str] = []
     if choice is not None:
         asked = prompts.fill_messages(messages, previous, choice)
@@ -76,25 +100,30 @@ def _interpret(
     if choice is not None and template_id != choice.id:
         notes.append(f"The model took this for the template {choice.id!r}, but its formulation is not exactly that.")
     notes += [f"Not verified mathematically (the model was asked to respect it): {text}" for text in unverified]
-    notes += disagreements(spec, builtin.spec)
-    return Interpretation(spec=spec, template=template_id, pathway=way, notes=notes, interpreter="llm")
+    notes += disagreements(spec, builtin.spec) if builtin.spec is not None else [UNCHECKED_READING]
+    reading = Interpretation(spec=spec, template=template_id, pathway=way, notes=notes, interpreter="llm")
+    return LlmReading(reading, unverified)
 
 
 def _choose(
     client: Chat, messages: list[str], previous: ProblemSpec | None, templates: list[Template]
-) -> Template | None:
-    """Call 1: the template the model picks, None for "none"."""
+) -> tuple[Template | None, str | None]:
+    """Call 1: the template the model picks (None for "none"), and its question when a needed fact is missing."""
     ids = {t.id for t in templates}
 
-    def parse(data: dict[str, Any]) -> str:
+    def parse(data: dict[str, Any]) -> tuple[str, str | None]:
         value = data.get("template")
         if not isinstance(value, str) or (value != prompts.NONE and value not in ids):
             raise ValueError(f'"template" must be one of {", ".join(sorted(ids))} or "{prompts.NONE}", got {value!r}')
-        return value
+        question = data.get(prompts.QUESTION)
+        if question is not None and not isinstance(question, str):
+            raise ValueError(f'"{prompts.QUESTION}" must be text, got {question!r}')
+        question = " ".join((question or "").split())[:MAX_QUESTION_CHARS]
+        return value, question or None
 
     asked = prompts.match_messages(messages, previous, templates)
-    picked = _ask(client, asked, prompts.match_schema(templates), "interpret.match", parse)
-    return None if picked == prompts.NONE else get_template(picked)
+    picked, question = _ask(client, asked, prompts.match_schema(templates), "interpret.match", parse)
+    return (None if picked == prompts.NONE else get_template(picked)), question
 
 
 def _guide(builtin: Interpretation, templates: list[Template]) -> Template:
@@ -148,27 +177,48 @@ def validation_text(exc: ValidationError) -> str:
 
 
 def disagreements(model: ProblemSpec, builtin: ProblemSpec | None) -> list[str]:
-    """Notes on the facts where the model's spec and the built-in reading differ: counts, depots, coordinates."""
+    """Notes on the facts where the model's spec and the built-in reading differ: the places and their
+    coordinates, the route count, the depots, the kinds of constraint and the objective."""
     if builtin is None:
         return []
     notes = []
 
     def differ(fact: str, ours: object, theirs: object) -> None:
-        if ours != theirs:
+        if str(ours).casefold() != str(theirs).casefold():  # labels are matched ignoring case, as the user's are
             notes.append(
                 f"The model and the built-in reading disagree on {fact}: the model read {ours}, "
                 f"the built-in interpreter {theirs}."
             )
 
     differ("the number of locations", len(model.locations), len(builtin.locations))
+    places = _only_in(model, builtin)
+    if places:
+        notes.append(f"The model and the built-in reading disagree on the places: {places}.")
     differ("the number of routes", _route_count(model), _route_count(builtin))
     differ("the depots", ", ".join(model.depot_labels()), ", ".join(builtin.depot_labels()))
+    differ("the kinds of constraint", _kinds(model), _kinds(builtin))
+    differ("the objective", model.objective.value, builtin.objective.value)
     theirs = {loc.label.casefold(): loc for loc in builtin.locations}
     for loc in model.locations:
         other = theirs.get(loc.label.casefold())
         if other is not None and not _same_place(_coords(loc), _coords(other)):
             differ(f"where {loc.label} is", _coords(loc), _coords(other))
     return notes
+
+
+def _only_in(model: ProblemSpec, builtin: ProblemSpec) -> str:
+    """The places only one of the two readings has (labels compared ignoring case), in words; "" if none."""
+    ours = {loc.label.casefold(): loc.label for loc in model.locations}
+    theirs = {loc.label.casefold(): loc.label for loc in builtin.locations}
+    extra = [label for key, label in ours.items() if key not in theirs]
+    missing = [label for key, label in theirs.items() if key not in ours]
+    parts = [f"only the model's reading has {', '.join(extra)}"] if extra else []
+    parts += [f"only the built-in reading has {', '.join(missing)}"] if missing else []
+    return "; ".join(parts)
+
+
+def _kinds(spec: ProblemSpec) -> str:
+    return ", ".join(sorted({c.kind for c in spec.constraints})) or "none"
 
 
 def _route_count(spec: ProblemSpec) -> str:

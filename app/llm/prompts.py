@@ -14,6 +14,7 @@ from app.problem.spec import ProblemSpec
 
 NONE = "none"
 UNVERIFIED = "unverified_requirements"
+QUESTION = "question"
 
 SYSTEM = (
     "You are the interpreter of Routewright, a route-planning service. You turn a user's routing request into "
@@ -51,6 +52,10 @@ def match_schema(templates: list[Template]) -> dict[str, Any]:
         "properties": {
             "template": {"type": "string", "enum": [*(t.id for t in templates), NONE]},
             "reason": {"type": "string"},
+            QUESTION: {
+                "type": "string",
+                "description": "only when a fact needed to plan the routes is missing: what to ask the user",
+            },
         },
         "required": ["template"],
         "additionalProperties": False,
@@ -64,7 +69,9 @@ def match_messages(
         f"Template library:\n{catalogue(templates)}\n\n{conversation_block(messages, previous)}\n\n"
         'Which template is this request? Answer with a JSON object {"template": ID, "reason": TEXT}: the id of '
         "the template whose problem type the request is exactly (only the places, numbers and counts differ), "
-        f'or "{NONE}" when none fits (an extra constraint, a missing one, or another objective).'
+        f'or "{NONE}" when none fits (an extra constraint, a missing one, or another objective). If the request lacks '
+        "a fact needed to plan it (a place without coordinates or a known position, no places at all, no start), "
+        f'add "{QUESTION}": the one question to ask the user for it; never guess the missing fact.'
     )
     return [{"role": "system", "content": SYSTEM}, {"role": "user", "content": user}]
 

@@ -135,7 +135,13 @@ class ScriptedServer:
 
 
 def purpose_of(body: dict[str, Any]) -> str:
-    """Which of the interpreter's questions this is, read from the prompt as a real model would."""
+    """Which question this is, read from the prompt as a real model would: the interpreter's match, fill,
+    formulate or repair, the route generator's "routes", or the "self_check" of unverified requirements."""
+    system = body["messages"][0]["content"]
+    if system.startswith("You plan routes"):
+        return "routes"
+    if system.startswith("You review a route plan"):
+        return "self_check"
     text = "\n".join(m["content"] for m in body["messages"])
     if "Template library:" in text:
         return "match"

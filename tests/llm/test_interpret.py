@@ -3,17 +3,20 @@ repairs that quote the validation error, the cross-check with the built-in readi
 
 from __future__ import annotations
 
+import json
 import time
 
 import pytest
 
 from app.interpret.builtin import interpret
-from app.interpret.llm import interpret_with_llm
+from app.interpret.llm import UNCHECKED_READING, disagreements, interpret_with_llm
+from app.interpret.types import Interpretation
 from app.library.loader import Template, get_template, load_templates
-from app.library.match import match_template
+from app.library.match import closest_template, match_template
 from app.llm.breaker import breaker_for
 from app.llm.budget import LlmBudget
 from app.llm.client import ChatClient
+from app.problem.spec import Objective
 from tests.llm.conftest import CallLog
 from tests.llm.scripted import (
     Reply,
@@ -53,9 +56,31 @@ def test_recorded_conversation_per_template(template: Template, calls: CallLog) 
         assert entry.id in match.user_text and entry.title in match.user_text and entry.description in match.user_text
     assert template.example_request in match.user_text
     assert template.description in fill.user_text and '"properties"' in fill.user_text
+    assert repr(template.id) in fill.user_text and template.title in fill.user_text
+    assert json.dumps(template.example_spec.model_dump(mode="json"), separators=(",", ":")) in fill.user_text
     assert fill.user_text.count(template.example_request) == 2  # the pattern and the conversation
     assert [c["purpose"] for c in calls] == ["interpret.match", "interpret.fill"]
     assert all(c["error"] is None for c in calls)
+    assert [c["messages"] for c in calls] == [r.body["messages"] for r in server.requests]  # the recording
+
+
+@pytest.mark.parametrize("template", load_templates(), ids=lambda t: t.id)
+def test_recorded_formulation_per_template(template: Template, calls: CallLog) -> None:
+    """A model that says no template fits: the formulate prompt holds the vocabulary, the request, and one
+    library entry as the single-shot guide, the one closest to the built-in reading."""
+    reading, server = run(competent(match=False), template, calls)
+    formulate = server.requests[1].user_text
+    guide_part, conversation = formulate.split("<<<", 1)
+    assert "No template of the library fits" in formulate and formulate.count("Example request:") == 1
+    assert all(f"- {name}:" in formulate for name in ("capacity", "time_windows", "precedence", "assignment"))
+    assert template.example_request in conversation
+    [guide] = [t for t in load_templates() if t.example_request in guide_part]
+    builtin = interpret([template.example_request]).spec
+    assert builtin is not None and guide == closest_template(builtin)
+    assert repr(guide.id) in guide_part and guide.title in guide_part
+    assert json.dumps(guide.example_spec.model_dump(mode="json"), separators=(",", ":")) in guide_part
+    assert [c["purpose"] for c in calls] == ["interpret.match", "interpret.formulate"]
+    assert reading.interpreter == "llm" and reading.spec == template.example_spec
 
 
 def test_formulates_with_one_example_when_the_model_says_none(calls: CallLog) -> None:
@@ -165,3 +190,42 @@ def test_make_client_needs_a_base_url_and_a_model() -> None:
     made = make_client(Settings(llm_base_url="http://127.0.0.1:9/v1", llm_model="m", llm_budget_s=7))
     assert made is not None and made.budget.seconds == 7
     made.close()
+
+
+def test_a_model_that_finds_a_fact_missing_asks_instead_of_guessing(calls: CallLog) -> None:
+    """C has no coordinates: the model's "question" ends the reading with it; no spec is asked for."""
+    request = ["Shortest round trip from the depot (0, 0) through A (3, 8), B (10, 2), C, and D (7, 7)."]
+    question = "Where is C? Please give its coordinates."
+
+    def script(body: dict, n: int) -> Reply:
+        return Reply(json.dumps({"template": "none", "question": question}))
+
+    with ScriptedServer(script) as server, ChatClient(server.url, "m", logger=calls) as chat:
+        reading = interpret_with_llm(request, None, chat, interpret(request))
+    assert (reading.question, reading.spec, reading.interpreter) == (question, None, "llm")
+    assert len(server.requests) == 1 and '"question"' in server.requests[0].user_text
+    assert server.requests[0].body["response_format"]["json_schema"]["schema"]["properties"]["question"]
+
+
+def test_a_reading_the_builtin_could_not_cross_check_says_so(calls: CallLog) -> None:
+    """The built-in interpreter asked a question (no spec to compare): the model's reading carries a note that
+    nothing cross-checked it, instead of passing for a checked one."""
+    template = get_template("tsp")
+    request = [template.example_request]
+    unread = Interpretation(question="Which places?")
+    with ScriptedServer(competent()) as server, ChatClient(server.url, "m", logger=calls) as chat:
+        reading = interpret_with_llm(request, None, chat, unread)
+    assert reading.interpreter == "llm" and reading.spec == template.example_spec
+    assert UNCHECKED_READING in reading.notes
+
+
+def test_the_cross_check_names_dropped_constraints_and_another_objective() -> None:
+    model = get_template("balanced_days").example_spec
+    dropped = model.model_copy(update={"objective": Objective.total_distance})
+    assert any("disagree on the objective" in n for n in disagreements(model, dropped))
+    limited = get_template("max_route_length").example_spec
+    unlimited = limited.model_copy(update={"constraints": []})
+    [note] = [n for n in disagreements(limited, unlimited) if "kinds of constraint" in n]
+    assert "the model read max_route_length, the built-in interpreter none" in note
+    renamed = limited.model_copy(update={"routes": limited.routes.model_copy(update={"start": "CAMPSITE"})})
+    assert disagreements(limited, limited) == [] and not any("depots" in n for n in disagreements(limited, renamed))

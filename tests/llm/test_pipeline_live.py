@@ -2,14 +2,17 @@
 
 from __future__ import annotations
 
+import json
+import time
 from pathlib import Path
+from typing import Any
 
 import httpx
 from sqlalchemy import create_engine, text
 
 from app.library.loader import get_template
 from tests.api.conftest import LiveServer, wait_for
-from tests.llm.scripted import ScriptedServer, competent, status
+from tests.llm.scripted import Reply, ScriptedServer, competent, status
 
 
 def _llm_calls(db: Path) -> list[dict]:
@@ -22,8 +25,12 @@ def _llm_calls(db: Path) -> list[dict]:
         engine.dispose()
 
 
-def _server(tmp_path: Path, model_url: str) -> LiveServer:
-    env = {"ROUTEWRIGHT_LLM_BASE_URL": model_url, "ROUTEWRIGHT_LLM_MODEL": "scripted", "ROUTEWRIGHT_LLM_BUDGET_S": "5"}
+def _server(tmp_path: Path, model_url: str, budget_s: float = 5) -> LiveServer:
+    env = {
+        "ROUTEWRIGHT_LLM_BASE_URL": model_url,
+        "ROUTEWRIGHT_LLM_MODEL": "scripted",
+        "ROUTEWRIGHT_LLM_BUDGET_S": str(budget_s),
+    }
     server = LiveServer(database_url=f"sqlite:///{tmp_path / 'llm.db'}", env=env)
     server.start()
     return server
@@ -64,3 +71,42 @@ def test_a_model_that_is_down_falls_back_to_the_builtin_interpreter(tmp_path: Pa
     assert document["template"] == "tsp"
     calls = _llm_calls(tmp_path / "llm.db")
     assert calls and all(c["error"] for c in calls)
+
+
+SLOW = "Shortest round trip from Depot, please: Depot (0, 0), A (0, 4), B (4, 4), C (4, 0)."
+DRIP = "Shortest round trip from Depot, please: Depot (0, 0), A (0, 5), B (5, 5), C (5, 0)."
+
+
+def _slow_or_dripping(body: dict[str, Any], number: int) -> Reply:
+    """Answers the SLOW request after 20 s and drips the DRIP one a byte every 0.2 s (about a minute in all)."""
+    answer = json.dumps({"template": "tsp", "reason": "a plain tour, once this answer has arrived"})
+    if SLOW in json.dumps(body["messages"]):
+        return Reply(answer, delay_s=20.0)
+    return Reply(answer, drip_s=0.2)
+
+
+def test_a_slow_or_dripping_model_cannot_hold_a_run_past_its_budget(tmp_path: Path) -> None:
+    """With ROUTEWRIGHT_LLM_BUDGET_S=3, a run whose model is slow or drips its answer still ends within the
+    budget plus the solve time (and some slack) of its POST, through the real API, the built-in interpreter
+    answering; the route generator asked for gets no time beyond the same budget."""
+    budget_s, time_limit_s, slack_s = 3.0, 2.0, 5.0
+    with ScriptedServer(_slow_or_dripping) as model:
+        server = _server(tmp_path, model.url, budget_s=budget_s)
+        try:
+            with httpx.Client(base_url=server.url, timeout=30) as client:
+                documents = []
+                for message in (SLOW, DRIP):
+                    posted = time.monotonic()
+                    options = {"time_limit_s": time_limit_s, "generators": ["llm"]}
+                    run_id = client.post("/api/v1/runs", json={"message": message, "options": options}).json()["id"]
+                    documents.append((wait_for(client, run_id, timeout=60), time.monotonic() - posted))
+        finally:
+            server.stop()
+    for document, took in documents:
+        assert took < budget_s + time_limit_s + slack_s, took
+        assert document["status"] == "succeeded" and document["interpreter"] == "builtin", document
+        assert document["best"]["feasible"] is True and document["best"]["generator"] != "llm"
+    calls = _llm_calls(tmp_path / "llm.db")
+    assert [c["purpose"] for c in calls] == ["interpret.match", "interpret.match"]
+    assert all("deadline" in c["error"] for c in calls), calls
+    assert len({c["run_id"] for c in calls}) == 2 and len(model.requests) == 2
