@@ -118,6 +118,9 @@ def result_document(problem: ProblemSpec, result: SolveResult) -> dict[str, Any]
     }
 
 
+MIN_SEARCH_SHARE = 0.05  # of the time limit, for the search when compiling took the rest
+
+
 def solve_problem(
     problem: ProblemSpec,
     time_limit_s: float,
@@ -130,7 +133,9 @@ def solve_problem(
     started = time.monotonic()
     compiled = compile_spec(problem)
     generators = [*lead, *default_generators(compiled, seed)] if lead else None
-    result = solve(compiled, time_limit_s, callbacks or SolveCallbacks(), should_stop, generators=generators, seed=seed)
+    # the limit covers compiling too (a second for 5,000 locations), but the search always gets a little
+    left = max(time_limit_s - (time.monotonic() - started), MIN_SEARCH_SHARE * time_limit_s)
+    result = solve(compiled, left, callbacks or SolveCallbacks(), should_stop, generators=generators, seed=seed)
     best = result_document(problem, result)
     if result.cancelled:
         status: Literal["succeeded", "failed", "cancelled"] = "cancelled"
