@@ -149,6 +149,7 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
     out = InlineReading()
     lines = text.splitlines()
     heading = "stop"
+    unnamed = 0  # places given a made-up label so far (counted, not recounted per place: lists run long)
     rename = _RENAME.search(text)
     for number, line in enumerate(lines):
         if number in skip_lines:
@@ -159,7 +160,7 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
         matches = list(COORD.finditer(line))
         previous_end = 0
         found_here: list[tuple[int, int]] = []
-        for m in matches:
+        for i, m in enumerate(matches):
             kind, first, second, extra = _pair(m)
             segment = line[previous_end : m.start()]
             at_start = previous_end == 0
@@ -177,7 +178,8 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
                 if numbered is None and not (at_start and _BULLET_ONLY.match(segment or "-")):
                     if kind == "bare":
                         continue
-                index = int(numbered.group("n")) if numbered else sum(1 for p in out.places if p.note == "unnamed") + 1
+                unnamed += 1
+                index = int(numbered.group("n")) if numbered else unnamed
                 if rename:
                     label = f"{rename.group('prefix').strip()}{rename.group('sep') or ''}{index}"
                 else:
@@ -193,11 +195,7 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
                 out.coordinates = "latlon"
             else:
                 place.x, place.y = first, second
-            next_start = len(line)
-            for later in matches:
-                if later.start() >= m.end():
-                    next_start = later.start()
-                    break
+            next_start = matches[i + 1].start() if i + 1 < len(matches) else len(line)  # finditer: in order
             attributes(place, line[m.end() : next_start], extra, roles)
             gap = line[previous_end : m.start()]
             if found_here:

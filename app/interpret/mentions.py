@@ -24,11 +24,59 @@ class Mention:
 
 
 def _alternation(names: list[str], flags: int) -> re.Pattern[str] | None:
-    """One regex for many names, longest first so 'Hotel Roma' wins over 'Roma'."""
+    """One regex for many names that prefers the longest, so 'Hotel Roma' wins over 'Roma'.
+
+    The names are merged into a trie: a flat alternation is tried name by name at every position of the text,
+    which is quadratic for a message that lists thousands of places; the trie follows one branch per character.
+    """
     if not names:
         return None
-    bodies = [r"\s+".join(re.escape(part) for part in name.split()) for name in sorted(names, key=len, reverse=True)]
-    return re.compile(rf"(?<![\w'’-])(?:{'|'.join(bodies)})(?![\w'’]|-\w)", flags)
+    root = _Node()
+    for name in names:
+        root.add(name, ignore_case=bool(flags & re.IGNORECASE))
+    try:
+        body = root.render()
+        return re.compile(rf"(?<![\w'’-])(?:{body})(?![\w'’]|-\w)", flags)
+    except (RecursionError, re.error):  # names nested hundreds deep: the plain alternation still works
+        bodies = [r"\s+".join(re.escape(p) for p in name.split()) for name in sorted(names, key=len, reverse=True)]
+        return re.compile(rf"(?<![\w'’-])(?:{'|'.join(bodies)})(?![\w'’]|-\w)", flags)
+
+
+_SPACE = " "  # the token for the white space between the words of a name, matched as \s+
+
+
+class _Node:
+    """A character trie of names. The branches at each node are disjoint (a character, or white space, and
+    case folded when matching ignores case), so a greedy match along the one branch the text follows is the
+    longest name that also passes the word-boundary lookahead, as a longest-first alternation would find."""
+
+    def __init__(self, token: str = "") -> None:
+        self.token = token
+        self.children: dict[str, _Node] = {}
+        self.terminal = False
+
+    def add(self, name: str, ignore_case: bool) -> None:
+        node = self
+        for token in _SPACE.join(name.split()):
+            folded = token.lower() if ignore_case and len(token.lower()) == 1 else token
+            node = node.children.setdefault(folded, _Node(token))
+        node.terminal = True
+
+    def render(self) -> str:
+        """The regex for what may follow this node: single-child chains flat, branches as one group, and
+        optional (greedy, so the longer name is tried first) where a name may also end here."""
+        parts: list[str] = []
+        node = self
+        while len(node.children) == 1 and not node.terminal:
+            (node,) = node.children.values()
+            parts.append(node.literal())
+        if node.children:
+            group = "|".join(child.literal() + child.render() for child in node.children.values())
+            parts.append(f"(?:{group})?" if node.terminal else f"(?:{group})")
+        return "".join(parts)
+
+    def literal(self) -> str:
+        return r"\s+" if self.token == _SPACE else re.escape(self.token)
 
 
 def find_mentions(text: str, book: PlaceBook) -> list[Mention]:

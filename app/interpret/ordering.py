@@ -7,6 +7,8 @@ Every rule names known places, found with the same mention finder as the depots,
 
 from __future__ import annotations
 
+import bisect
+import functools
 import re
 
 from app.interpret.facts import Facts
@@ -82,9 +84,10 @@ def _pairs(text: str, mentions: list[Mention]) -> list[tuple[Mention, Mention, s
 def read_ordering(text: str, book: PlaceBook, facts: Facts) -> None:
     """Fill precedence, assignments, visit_exactly and one_per_group from the text."""
     mentions = find_mentions(text, book)
+    sentences = _Sentences(text)
+    zero_based = functools.cache(functools.partial(_zero_based, text))
     for a, b, between in _pairs(text, mentions):
-        sentence = _sentence_of(text, a.start)
-        same = bool(_SAME_ROUTE.search(sentence))
+        same = sentences.says_same_route(a.start)
         negated = bool(_NEGATED_BEFORE.search(text[max(0, a.start - 25) : a.start])) or bool(
             _NOT_IN_BETWEEN.search(between)
         )
@@ -101,12 +104,12 @@ def read_ordering(text: str, book: PlaceBook, facts: Facts) -> None:
     for m in mentions:
         on = _ON_ROUTE.match(text[m.end : m.end + 60])
         if on:
-            number = int(on.group("n")) + (1 if _zero_based(text, on.group("noun")) else 0)
+            number = int(on.group("n")) + (1 if zero_based(on.group("noun").lower()) else 0)
             facts.assignments[m.place.label] = number
             continue
         has = _ROUTE_HAS.search(text[max(0, m.start - 60) : m.start])
         if has:
-            number = int(has.group("n")) + (1 if _zero_based(text, has.group("noun")) else 0)
+            number = int(has.group("n")) + (1 if zero_based(has.group("noun").lower()) else 0)
             facts.assignments[m.place.label] = number
     exactly = next(
         (
@@ -127,7 +130,19 @@ def read_ordering(text: str, book: PlaceBook, facts: Facts) -> None:
         facts.one_per_group = True
 
 
-def _sentence_of(text: str, position: int) -> str:
-    left = max(text.rfind(".", 0, position), text.rfind("\n", 0, position)) + 1
-    right = [i for i in (text.find(".", position), text.find("\n", position)) if i >= 0]
-    return text[left : min(right) if right else len(text)]
+class _Sentences:
+    """Whether the sentence around a position says "same day/route", each sentence searched once: a message
+    that lists thousands of stops in one sentence would otherwise be rescanned for every pair of them."""
+
+    def __init__(self, text: str) -> None:
+        self.text = text
+        self.ends = [m.start() for m in re.finditer(r"[.\n]", text)]
+        self.same: dict[int, bool] = {}
+
+    def says_same_route(self, position: int) -> bool:
+        index = bisect.bisect_left(self.ends, position)  # the first '.' or newline at or after the position
+        if index not in self.same:
+            left = self.ends[index - 1] + 1 if index > 0 else 0
+            right = self.ends[index] if index < len(self.ends) else len(self.text)
+            self.same[index] = bool(_SAME_ROUTE.search(self.text, left, right))
+        return self.same[index]

@@ -35,10 +35,21 @@ def hint_roles(text: str) -> list[str] | None:
     for match in _HINT.finditer(text):
         body = match.group(1) or match.group(2)
         parts = [p for p in re.split(r"\s*(?:,|/|;|\band\b)\s*", body.strip()) if p]
-        roles = [column_role(p) for p in parts]
-        if all(roles) and ({"x", "y"} <= set(roles) or {"lat", "lon"} <= set(roles)):
-            return [r for r in roles if r is not None]
+        roles = _roles_of_all(parts)
+        if roles is not None and ({"x", "y"} <= set(roles) or {"lat", "lon"} <= set(roles)):
+            return roles
     return None
+
+
+def _roles_of_all(parts: list[str]) -> list[str] | None:
+    """Each part's role, or None at the first part that has none ('(3, 4)' is a coordinate, not a hint)."""
+    roles = []
+    for part in parts:
+        role = column_role(part)
+        if role is None:
+            return None
+        roles.append(role)
+    return roles
 
 
 def _is_number(cell: str) -> bool:
