@@ -23,9 +23,19 @@ class Settings(BaseSettings):
     )
     lease_s: float = Field(default=30.0, gt=0, description="how long a claimed run stays ours without a heartbeat")
     heartbeat_s: float = Field(default=5.0, gt=0, description="how often a worker extends its lease")
-    sweep_interval_s: float = Field(default=10.0, gt=0, description="how often a worker requeues expired leases")
+    sweep_interval_s: float = Field(
+        default=10.0, gt=0, description="how often each API and worker process requeues expired leases"
+    )
     max_attempts: int = Field(default=3, ge=1, description="claims per run before an abandoned run fails")
+    idempotency_takeover_s: float = Field(
+        default=30.0, gt=0, description="after this long, a POST's unfinished Idempotency-Key reservation is taken over"
+    )
     default_time_limit_s: float = Field(default=10.0, gt=0)
+    solve_wait_s: float | None = Field(
+        default=None,
+        gt=0,
+        description="most seconds POST /solve holds a request before answering 202 (default: time limit + 30 s)",
+    )
     api_key: str | None = Field(default=None, repr=False, description="when set, the API requires it")
     llm_base_url: str | None = None
     llm_model: str | None = None

@@ -1,4 +1,4 @@
-"""The FastAPI app factory: JSON API, pages, error handlers and in-process workers."""
+"""The FastAPI app factory: JSON API, pages, error handlers, the lease sweeper and in-process workers."""
 
 from __future__ import annotations
 
@@ -13,6 +13,7 @@ from app.api.errors import install_error_handlers
 from app.api.guards import ApiKey, BodyLimit, RateLimit
 from app.config import Settings, get_settings
 from app.store.db import make_engine, session_factory
+from app.store.sweeper import Sweeper
 from app.web import install_web
 
 DESCRIPTION = """Routewright plans verified routes. POST a ProblemSpec, a TSPLIB/VRPLIB/Solomon file's text
@@ -25,10 +26,13 @@ def create_app(settings: Settings | None = None, workers: int = 0) -> FastAPI:
     settings = settings or get_settings()
     engine = make_engine(settings.database_url)
     sessions = session_factory(engine)
-    handle: dict[str, Any] = {"workers": None}
+    handle: dict[str, Any] = {"workers": None, "sweeper": None}
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        # Every process sweeps on a timer, so a dead worker's run is requeued even with --workers 0 here
+        # and every worker elsewhere busy in a long solve.
+        sweeper = handle["sweeper"] = Sweeper(sessions, settings.sweep_interval_s, settings.max_attempts).start()
         if workers > 0:
             from app.worker import start_in_process_workers
 
@@ -38,6 +42,7 @@ def create_app(settings: Settings | None = None, workers: int = 0) -> FastAPI:
         finally:
             if handle["workers"] is not None:
                 handle["workers"].stop()
+            sweeper.stop()
             engine.dispose()
 
     app = FastAPI(title="Routewright", version="0.1.0", description=DESCRIPTION, lifespan=lifespan)
@@ -46,6 +51,7 @@ def create_app(settings: Settings | None = None, workers: int = 0) -> FastAPI:
     app.state.worker_status = lambda: {
         "in_process": workers,
         "alive": handle["workers"].alive() if handle["workers"] is not None else 0,
+        "sweeper": handle["sweeper"] is not None and handle["sweeper"].alive(),
     }
     install_error_handlers(app)
     app.include_router(meta.router)

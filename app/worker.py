@@ -5,8 +5,9 @@ and events) every `flush_every_s`, extends the lease every `heartbeat_s` and che
 the lease is lost (another worker now owns the run) or a cancel is requested, `should_stop` turns True and
 the pipeline winds down. Every write is fenced by the lease token, so a worker that lost its lease can never
 overwrite the new owner's result. On shutdown (SIGTERM, or the API server stopping) a run cut short is handed
-back to the queue; nothing is left `running`. Runs whose worker died are requeued by the sweeper every worker
-loop runs.
+back to the queue; nothing is left `running`. Runs whose worker died are requeued by the sweeper: an idle
+worker sweeps before each claim, and every worker process (and the API process) runs app.store.sweeper's
+timer thread, so a dead worker's run is requeued even while every live worker is busy in a long solve.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from app.solve.types import Candidate, SolveCallbacks
 from app.store import repository as repo
 from app.store.db import SessionFactory, make_engine, session_factory
 from app.store.repository import Claim, NewCandidate, NewEvent, Progress
+from app.store.sweeper import Sweeper, sweep
 
 log = logging.getLogger("app.worker")  # also when run as python -m app.worker
 
@@ -288,11 +290,9 @@ class Worker:
         return True
 
     def sweep(self) -> dict[str, str]:
-        """Requeue (or fail, after max_attempts) runs whose worker stopped heartbeating."""
-        changed = repo.requeue_expired(self.factory, max_attempts=self.settings.max_attempts)
-        for run_id, status in changed.items():
-            log.warning("run %s: lease expired; now %s", run_id, status)
-        return changed
+        """Requeue (or fail, after max_attempts) runs whose worker stopped heartbeating. An idle worker sweeps
+        before it claims; the process's Sweeper thread sweeps on a timer however long the run in hand takes."""
+        return sweep(self.factory, self.settings.max_attempts)
 
     def hand_back(self) -> None:
         """Give the run in hand back to the queue now (a pipeline that ignored should_stop at shutdown);
@@ -457,9 +457,12 @@ def run_worker_process(settings: Settings) -> None:
         stop.set()
 
     previous = {sig: signal.signal(sig, _on_signal) for sig in (signal.SIGTERM, signal.SIGINT)}
+    factory = session_factory(engine)
+    sweeper = Sweeper(factory, settings.sweep_interval_s, settings.max_attempts).start()
     try:
-        Worker(session_factory(engine), settings).run_forever(stop)
+        Worker(factory, settings).run_forever(stop)
     finally:
+        sweeper.stop()
         for sig, handler in previous.items():
             signal.signal(sig, handler)
         engine.dispose()

@@ -18,11 +18,14 @@ PROBLEM_JSON = "application/problem+json"
 class ApiProblem(Exception):
     """An error the API answers with a problem+json body; raise it from any route."""
 
-    def __init__(self, status: int, title: str, detail: str, **extra: Any) -> None:
+    def __init__(
+        self, status: int, title: str, detail: str, *, headers: dict[str, str] | None = None, **extra: Any
+    ) -> None:
         super().__init__(detail)
         self.status = status
         self.title = title
         self.detail = detail
+        self.headers = headers
         self.extra = extra
 
 
@@ -72,7 +75,7 @@ async def _on_validation(request: Request, exc: RequestValidationError) -> JSONR
 
 
 async def _on_api_problem(request: Request, exc: ApiProblem) -> JSONResponse:
-    return problem_response(exc.status, exc.title, exc.detail, request, **exc.extra)
+    return problem_response(exc.status, exc.title, exc.detail, request, headers=exc.headers, **exc.extra)
 
 
 async def _on_http(request: Request, exc: StarletteHTTPException) -> JSONResponse:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import asyncio
+import functools
 import json
 import time
 from collections.abc import AsyncIterator
@@ -14,8 +15,10 @@ from starlette.concurrency import run_in_threadpool
 
 from app.api.deps import Sessions, sessions_of
 from app.api.errors import ApiProblem
+from app.api.idempotency import Complete, create_once
 from app.api.schemas import CandidatePage, RunDocument, RunPage
 from app.api.serialize import candidate_item, document_of
+from app.config import Settings
 from app.pipeline import RunInput, RunRequest
 from app.store import repository as repo
 from app.store.db import read_session, write_session
@@ -24,6 +27,7 @@ router = APIRouter(prefix="/api/v1", tags=["runs"])
 
 TERMINAL = {"succeeded", "failed", "cancelled", "needs_input"}
 MAX_PAGE = 200
+DEFAULT_TAKEOVER_S = Settings.model_fields["idempotency_takeover_s"].default
 Limit = Annotated[int, Query(ge=1, le=MAX_PAGE, description="items per page")]
 
 
@@ -76,37 +80,30 @@ def _check_message(body: RunRequest) -> None:
         ) from exc
 
 
-def _fingerprint(request: dict[str, Any]) -> str:
-    """What makes two POSTs the same request, from a request body or a stored run input."""
-    keys = ("problem", "instance", "message", "options", "conversation_id")
-    return json.dumps({k: request.get(k) for k in keys}, sort_keys=True, default=str)
-
-
-def _replay(sessions: Sessions, body: RunRequest, key: str) -> dict[str, Any] | None:
-    """The run an earlier POST with this Idempotency-Key created, if the body is the same; 422 if not."""
-    with read_session(sessions) as session:
-        earlier = repo.run_by_idempotency_key(session, key)
-    if earlier is None:
-        return None
-    stored = dict(earlier.input)
-    if body.conversation_id is None:
-        stored.pop("conversation_id", None)
-    if _fingerprint(stored) != _fingerprint(body.model_dump(mode="json", exclude_none=True)):
-        raise ApiProblem(
-            422,
-            "Idempotency key reused",
-            "Idempotency-Key: this key was used for a different request body",
-            field="Idempotency-Key",
-        )
-    return document_of(earlier)
-
-
-def create_run_record(sessions: Sessions, body: RunRequest, idempotency_key: str | None = None) -> dict[str, Any]:
-    """Validate, snapshot the conversation, store the run queued; the worker does the rest."""
-    if idempotency_key is not None and (replayed := _replay(sessions, body, idempotency_key)) is not None:
-        return replayed
+def create_run_record(
+    sessions: Sessions,
+    body: RunRequest,
+    idempotency_key: str | None = None,
+    takeover_s: float = DEFAULT_TAKEOVER_S,
+) -> dict[str, Any]:
+    """Validate, snapshot the conversation, store the run queued; the worker does the rest. With an
+    Idempotency-Key, at most one run is ever made for the key (app/api/idempotency.py)."""
     _check_message(body)
     problem = _prepare(body)
+    store = functools.partial(_store, sessions, body, problem, idempotency_key)
+    if idempotency_key is None:
+        return store(None)
+    return create_once(sessions, body, idempotency_key, takeover_s, store)
+
+
+def _store(
+    sessions: Sessions,
+    body: RunRequest,
+    problem: dict[str, Any] | None,
+    idempotency_key: str | None,
+    complete: Complete | None,
+) -> dict[str, Any]:
+    """The run, its conversation and the user's message in one transaction (with the key's completion)."""
     with write_session(sessions) as session:
         conversation_id, history, previous = _conversation_context(session, body)
         run_input = RunInput(
@@ -123,6 +120,8 @@ def create_run_record(sessions: Sessions, body: RunRequest, idempotency_key: str
             request_text=_request_text(body),
             idempotency_key=idempotency_key,
         )
+        if complete is not None:
+            complete(session, run.id)
         if conversation_id is not None and body.message is not None:
             repo.add_message(session, conversation_id, "user", body.message, run.id)
         return document_of(run)
@@ -144,8 +143,10 @@ def create_run(
     idempotency_key: Annotated[str | None, Header(max_length=200)] = None,
 ) -> JSONResponse:
     """Queue a ProblemSpec, an instance file or a message; answers at once with the queued run.
-    The same Idempotency-Key with the same body returns the same run."""
-    document = create_run_record(sessions_of(request), body, idempotency_key)
+    The same Idempotency-Key with the same body returns the same run; another body with it is a 422, and
+    while the first request with the key is still creating its run, 409 with Retry-After."""
+    takeover_s = request.app.state.settings.idempotency_takeover_s
+    document = create_run_record(sessions_of(request), body, idempotency_key, takeover_s)
     return JSONResponse(document, status_code=202, headers={"Location": f"/api/v1/runs/{document['id']}"})
 
 
@@ -252,12 +253,24 @@ async def _event_stream(request: Request, sessions: Sessions, run_id: str, seq: 
         await asyncio.sleep(0.25)
 
 
-@router.post("/solve", response_model=RunDocument, summary="Queue a run and wait for its answer")
+SOLVE_GRACE_S = 30.0  # beyond the time limit: interpreting, queueing and storing the result
+
+
+@router.post(
+    "/solve",
+    response_model=RunDocument,
+    summary="Queue a run and wait for its answer",
+    responses={202: {"model": RunDocument, "description": "Not finished within the wait; poll the Location"}},
+)
 async def solve_now(body: RunRequest, request: Request) -> JSONResponse:
-    """For services that want one call: waits up to the time limit (plus a grace period) for the worker."""
+    """For services that want one call: waits up to the time limit plus 30 s (or ROUTEWRIGHT_SOLVE_WAIT_S,
+    if shorter) for a worker, then answers 200 with the finished run, or 202 with the run so far."""
     sessions = sessions_of(request)
     document = await run_in_threadpool(create_run_record, sessions, body)
-    deadline = time.monotonic() + body.options.time_limit_s + 30.0
+    wait_s = body.options.time_limit_s + SOLVE_GRACE_S
+    if (cap := request.app.state.settings.solve_wait_s) is not None:
+        wait_s = min(wait_s, cap)
+    deadline = time.monotonic() + wait_s
     while time.monotonic() < deadline:
         document = document_of(await run_in_threadpool(_load, sessions, document["id"]))
         if document["status"] in TERMINAL:

@@ -1,7 +1,7 @@
 """The tables, as SQLAlchemy 2 typed ORM classes. Only app.store.repository reads or writes them.
 
-The initial migration (migrations/versions/0001_initial.py) is written by hand to match this module; a test
-compares the two on SQLite and PostgreSQL so they cannot drift.
+The migrations (migrations/versions/) are written by hand to match this module; a test compares the migrated
+schema with it on SQLite and PostgreSQL so they cannot drift.
 """
 
 from __future__ import annotations
@@ -198,3 +198,18 @@ class LlmCallRow(Base):
     latency_s: Mapped[float | None] = mapped_column(Float)
     error: Mapped[str | None] = mapped_column(Text)
     created_at: Mapped[datetime] = mapped_column(default=utcnow)
+
+
+class IdempotencyKeyRow(Base):
+    """An Idempotency-Key of POST /api/v1/runs, reserved before its run is created and filled in with the
+    run in the same transaction that creates it. A key whose row has no run yet is still being created
+    (409 for a second POST); the reservation token fences a creator whose stale reservation was taken over."""
+
+    __tablename__ = "idempotency_keys"
+
+    key: Mapped[str] = mapped_column(String(200), primary_key=True)
+    fingerprint: Mapped[str] = mapped_column(String(64))
+    token: Mapped[str] = mapped_column(String(32))
+    reserved_at: Mapped[datetime] = mapped_column(default=utcnow)
+    run_id: Mapped[str | None] = mapped_column(ForeignKey("runs.id", ondelete="CASCADE"))
+    completed_at: Mapped[datetime | None]

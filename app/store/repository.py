@@ -665,6 +665,13 @@ def cancel_requested(db: Db, run_id: str) -> bool:
         return bool(session.scalar(select(RunRow.cancel_requested).where(RunRow.id == run_id)))
 
 
+def has_expired_leases(db: Db, now: datetime | None = None) -> bool:
+    """Whether any running run's lease has expired: a read, so an idle sweep takes no write lock."""
+    query = select(RunRow.id).where(RunRow.status == "running", RunRow.lease_expires_at < (now or utcnow())).limit(1)
+    with _reading(db) as session:
+        return session.scalar(query) is not None
+
+
 def requeue_expired(db: Db, now: datetime | None = None, max_attempts: int = 3) -> dict[str, str]:
     """Runs whose lease expired (their worker died) go back to the queue; after `max_attempts` claims they
     fail with the reason, and a run whose cancel was requested is cancelled. Returns run id -> new status."""

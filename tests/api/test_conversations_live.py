@@ -36,9 +36,7 @@ def test_question_then_answer_then_follow_up(live_server: LiveServer) -> None:
         assert sorted(route["stops"][1:-1]) == ["A", "B", "C"]
         assert abs(solved["best"]["total_cost"] - 20.0) < 1e-9  # the diamond's perimeter, 4 legs of 5
 
-        follow = client.post(
-            "/api/v1/runs", json={"message": "now make it 2 days", "conversation_id": conversation}
-        )
+        follow = client.post("/api/v1/runs", json={"message": "now make it 2 days", "conversation_id": conversation})
         edited = wait_for(client, follow.json()["id"])
         assert edited["status"] == "succeeded", edited
         assert len(edited["best"]["routes"]) == 2

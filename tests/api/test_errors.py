@@ -118,6 +118,7 @@ def test_health_and_readiness(client: TestClient) -> None:
     ready = client.get("/readyz")
     assert ready.status_code == 200 and ready.json()["database"] == "ok"
     assert "workers" in ready.json()
+    assert ready.json()["workers"]["sweeper"] is True  # expired leases are swept here even with no workers
 
 
 def test_readyz_is_503_before_migrations(tmp_path: Path) -> None:

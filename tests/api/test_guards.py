@@ -78,9 +78,7 @@ def test_same_idempotency_key_and_body_returns_the_same_run(client: TestClient) 
     assert first.status_code == second.status_code == 202
     assert first.json()["id"] == second.json()["id"]
     assert len(client.get("/api/v1/runs").json()["items"]) == 1
-    other = client.post(
-        "/api/v1/runs", json={"problem": PROBLEM, "options": {"time_limit_s": 3}}, headers=headers
-    )
+    other = client.post("/api/v1/runs", json={"problem": PROBLEM, "options": {"time_limit_s": 3}}, headers=headers)
     assert other.status_code == 422 and "Idempotency-Key" in other.json()["detail"]
     fresh = client.post("/api/v1/runs", json={"problem": PROBLEM}, headers={"Idempotency-Key": "order-9"})
     assert fresh.json()["id"] != first.json()["id"]

@@ -13,7 +13,7 @@ from sqlalchemy.orm import Session, sessionmaker
 from app.store.db import alembic_config, make_engine, migrate, migrations_current
 from app.store.models import Base
 
-TABLES = {"conversations", "runs", "messages", "candidates", "run_events", "llm_calls"}
+TABLES = {"conversations", "runs", "messages", "candidates", "run_events", "llm_calls", "idempotency_keys"}
 
 
 def _diffs(factory: sessionmaker[Session], metadata: MetaData) -> list[object]:
