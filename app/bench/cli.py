@@ -53,6 +53,10 @@ def main(argv: list[str], loader: Loader = load_spec) -> int:
         from app.bench.load import main as load_main
 
         return load_main(list(argv[1:]))
+    if list(argv[:1]) == ["exact"]:
+        from app.bench.exact import main as exact_main
+
+        return exact_main(list(argv[1:]))
     if not logging.getLogger().handlers:
         logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="%(asctime)s %(message)s")
     try:

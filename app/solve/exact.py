@@ -1,29 +1,35 @@
 """Exact solutions for small problems by dynamic programming over subsets of stops.
 
 Two levels: for each route's ends, the best single route through every subset of stops (Held-Karp,
-numpy-vectorised; with time windows, Pareto labels of (length, time)); then the best split of the visited
-stops into routes (a min-plus subset convolution per route slot). Side rules that live on one route
-(capacity, length, stop count, windows, order inside a route) filter the subsets; rules across routes
-(assignment, order across days) filter the splits; rules on the whole answer (prizes, exactly k, one per
-group, required stops) pick the visited set. Proof is claimed only when every rule of the spec is covered.
+numpy-vectorised; with time windows, or a length limit beside the longest-leg objective, Pareto labels);
+then the best split of the visited stops into routes (a min-plus subset convolution per route slot). Side
+rules that live on one route (capacity, length, stop count, windows, order inside a route) filter the
+subsets; rules across routes (assignment, order across days) filter the splits; rules on the whole answer
+(prizes, exactly k, one per group, required stops) pick the visited set. Each rule is modelled exactly,
+so every answer the DP returns is a proof: several time-window rules are one clock each in the labels
+(rules implied by another are dropped), the longest leg under a length limit keeps the length as a label,
+and a free count whose route numbers matter counts its non-empty routes and may leave routes empty before
+the last assigned one. The DP gives no answer (and claims nothing) when stopped, when the problem is too
+big for the caps below, or when Pareto fronts outgrow the label storage cap.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
 from app.problem.spec import Objective
-from app.solve.exact_routes import RouteTable, Stops, held_karp, route_table, window_table
+from app.solve.exact_routes import RouteTable, Stops, held_karp, label_table, needs_labels, route_table
 from app.solve.rules import Fleet, Rules, empty_lengths, fleet_of, rules_of
 from app.solve.types import Budget, Candidate, Proposal
 from app.verify import Compiled
 
 MAX_SINGLE = 17  # stops for one route: 2^17 x 17 states, about 0.4 s
 MAX_MULTI = 13  # stops when splitting among routes: 3^13 (mask, subset) pairs
-MAX_WINDOWS = 12  # stops for the pure-Python label DP with time windows (about 0.2 s)
+MAX_LABELS = 12  # stops when routes keep Pareto labels (time windows; length beside the longest leg)
 INF = np.inf
 
 
@@ -37,27 +43,16 @@ class ExactPlan:
 
 
 def plan(problem: Compiled) -> ExactPlan | None:
-    """The DP's plan for this problem, or None when it does not apply (too big or a rule it cannot model)."""
+    """The DP's plan for this problem, or None when it is too big."""
     rules, fleet = rules_of(problem), fleet_of(problem)
     n = len(problem.stops)
-    objective = problem.spec.objective
-    if len(rules.windows) > 1 or (rules.windows and objective is Objective.longest_leg):
-        return None
-    if rules.max_length is not None and objective is Objective.longest_leg:
-        return None
     slots = _slot_count(rules, fleet, n)
-    if slots == 0:
-        return None
     cap = MAX_SINGLE if slots == 1 else MAX_MULTI
-    if rules.windows:
-        cap = min(cap, MAX_WINDOWS)
+    if needs_labels(rules, problem.spec.objective is Objective.longest_leg):
+        cap = min(cap, MAX_LABELS)
     if n > cap:
         return None
-    proof = True
-    ordered = _ordered(rules, fleet)
-    if not fleet.fixed and ordered and fleet.lo >= 2:
-        proof = False
-    return ExactPlan(slots=slots, proof=proof)
+    return ExactPlan(slots=slots, proof=True)
 
 
 def _ordered(rules: Rules, fleet: Fleet) -> bool:
@@ -65,12 +60,18 @@ def _ordered(rules: Rules, fleet: Fleet) -> bool:
     return not fleet.shared_ends or bool(rules.pins) or any(not p.same_route for p in rules.precedences)
 
 
+def _last_pin(rules: Rules) -> int:
+    """The highest route number (1-based) a stop is assigned to; 0 without assignments."""
+    return max((r + 1 for r in rules.pins.values()), default=0)
+
+
 def _slot_count(rules: Rules, fleet: Fleet, n: int) -> int:
+    """Route slots the split needs. A free count where numbers matter may need empty routes before the last
+    assigned one, and after it (where empty routes can be dropped) at most one route per stop."""
     if fleet.fixed:
         return fleet.count
-    hi = fleet.hi if fleet.hi is not None else max(n, 1)
-    need = max([n, 1] + [r + 1 for r in rules.pins.values()])
-    return min(hi, need)
+    need = max(n, 1) + (_last_pin(rules) if _ordered(rules, fleet) else 0)
+    return need if fleet.hi is None else min(fleet.hi, need)
 
 
 class ExactGenerator:
@@ -97,8 +98,9 @@ class ExactGenerator:
 # --- splitting among routes ----------------------------------------------------------------------------
 
 
-def _pairs(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Every (mask, subset of mask), sorted by mask, with the start of each mask's group."""
+@lru_cache(maxsize=2)
+def _pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Every (mask, non-empty subset of mask), sorted by mask (cached: the same for every problem of n stops)."""
     mask = np.zeros(1, dtype=np.int64)
     sub = np.zeros(1, dtype=np.int64)
     for b in range(n):
@@ -107,8 +109,21 @@ def _pairs(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         sub = np.concatenate([sub, sub, sub | bit])
     order = np.argsort(mask, kind="stable")
     mask, sub = mask[order], sub[order]
-    starts = np.flatnonzero(np.r_[True, mask[1:] != mask[:-1]])
-    return mask, sub, starts
+    keep = sub != 0
+    mask, sub = mask[keep], sub[keep]
+    mask.flags.writeable = False
+    sub.flags.writeable = False
+    return mask, sub
+
+
+@dataclass(frozen=True)
+class _Shape:
+    """How the split runs: count classes (c = min(non-empty routes so far, classes - 1), the last class is
+    the one an answer must reach), which slots may stay empty, and which slots repeat the same step."""
+
+    classes: int
+    allow_empty: tuple[bool, ...]
+    keys: tuple[tuple[int, int], ...]  # per slot: (route table, stops it may not take); equal keys, equal steps
 
 
 def solve_exact(
@@ -119,6 +134,8 @@ def solve_exact(
     if p is None:
         return None
     rules, fleet = rules_of(problem), fleet_of(problem)
+    if not fleet.fixed and fleet.lo > p.slots:
+        return None  # more non-empty routes required than there are stops (or routes allowed)
     st = Stops(problem, rules)
     objective = problem.spec.objective
     bottleneck = objective is Objective.longest_leg
@@ -126,29 +143,34 @@ def solve_exact(
     tables = _tables(st, rules, fleet, p.slots, bottleneck, stop_flag)
     if tables is None:
         return None
-    slot_cost = [_slot_filter(st, rules, fleet, t, r, p.slots) for r, t in enumerate(tables)]
-    ordered = _ordered(rules, fleet)
-    layers = _layers(st, rules, fleet, p.slots, slot_cost, ordered, combine, stop_flag)
+    keyed = [_slot_filter(st, rules, t, r) for r, t in enumerate(tables)]
+    slot_cost = [cost for cost, _ in keyed]
+    shape = _shape(rules, fleet, p.slots, [(id(t), other) for t, (_, other) in zip(tables, keyed, strict=True)])
+    layers = _layers(st, rules, slot_cost, shape, combine, stop_flag)
     if layers is None:
         return None
-    cont, term, terminal_ok, zero_ok, use_empty = layers
     final_ok, prizes = _final_filter(st, rules, objective)
-    best_value, best_r, best_mask = INF, -1, -1
-    if zero_ok and final_ok[0]:
-        best_value, best_r, best_mask = float(prizes[0]), 0, 0
-    for r in range(1, p.slots + 1):
-        if not terminal_ok(r):
-            continue
-        values = np.where(final_ok, term[r] + prizes, INF)
-        mask = int(np.argmin(values))
-        if values[mask] < best_value - 1e-12 * max(1.0, abs(best_value)) or (best_r < 0 and np.isfinite(values[mask])):
-            best_value, best_r, best_mask = float(values[mask]), r, mask
-    if best_r < 0 or not np.isfinite(best_value):
+    values = np.where(final_ok, layers[-1][-1] + prizes, INF)
+    mask = int(np.argmin(values))
+    best = float(values[mask])
+    if not np.isfinite(best):
         return None
-    routes = _rebuild(st, rules, tables, slot_cost, cont, term, best_r, best_mask, combine, use_empty)
-    if not fleet.fixed and not ordered:
+    routes = _rebuild(st, rules, tables, slot_cost, layers, shape, mask, combine)
+    if not fleet.fixed and not _ordered(rules, fleet):
         routes = [route for route in routes if route]  # identical routes: order and empties do not matter
-    return routes, best_value, p.proof
+    elif not fleet.fixed or fleet.empty_allowed:
+        while routes and not routes[-1]:
+            routes.pop()  # trailing empty routes change nothing
+    return routes, best, p.proof
+
+
+def _shape(rules: Rules, fleet: Fleet, slots: int, keys: list[tuple[int, int]]) -> _Shape:
+    if fleet.fixed:
+        return _Shape(1, (fleet.empty_allowed,) * slots, tuple(keys))
+    if not _ordered(rules, fleet):  # identical routes: the first lo non-empty, any more optional
+        return _Shape(1, tuple(r >= fleet.lo for r in range(slots)), tuple(keys))
+    # route numbers matter: an empty route may keep a later number free, so count the non-empty ones
+    return _Shape(fleet.lo + 1, (True,) * slots, tuple(keys))
 
 
 def _tables(
@@ -159,6 +181,7 @@ def _tables(
     empties = empty_lengths(st.problem)
     paths: dict[int, np.ndarray] = {}
     by_ends: dict[tuple[int, int | None], RouteTable] = {}
+    labelled = needs_labels(rules, bottleneck)
     out = []
     for r in range(slots):
         start = idx[fleet.start(r)]
@@ -168,8 +191,8 @@ def _tables(
             if stop_flag():
                 return None
             empty = empties[min(r, len(empties) - 1)]
-            if rules.windows:
-                table = window_table(st, rules, start, end, empty, stop_flag)
+            if labelled:
+                table = label_table(st, rules, start, end, empty, bottleneck, stop_flag)
                 if table is None:
                     return None
             else:
@@ -181,15 +204,15 @@ def _tables(
     return out
 
 
-def _slot_filter(st: Stops, rules: Rules, fleet: Fleet, table: RouteTable, r: int, slots: int) -> np.ndarray:
-    """Route cost per subset on slot r, infinite where a one-route rule fails."""
+def _slot_filter(st: Stops, rules: Rules, table: RouteTable, r: int) -> tuple[np.ndarray, int]:
+    """Route cost per subset on slot r, infinite where a one-route rule fails; and the stops slot r may not take."""
     cost = table.cost.copy()
     bad = np.zeros(st.size, dtype=bool)
     if rules.capacity is not None:
         bad |= st.load > rules.capacity + 1e-9 * max(1.0, rules.capacity)
     if rules.max_stops is not None:
         bad |= st.popcount > rules.max_stops
-    if rules.max_length is not None:
+    if rules.max_length is not None and table.length is not None:
         bad |= table.length > rules.max_length + 1e-9 * max(1.0, rules.max_length)
     other = 0
     for stop, pin in rules.pins.items():
@@ -201,7 +224,7 @@ def _slot_filter(st: Stops, rules: Rules, fleet: Fleet, table: RouteTable, r: in
     if other:
         bad |= (np.arange(st.size) & other) != 0
     cost[bad] = INF
-    return cost
+    return cost, other
 
 
 def _cross_ok(st: Stops, rules: Rules, mask: np.ndarray, sub: np.ndarray) -> np.ndarray:
@@ -218,70 +241,69 @@ def _cross_ok(st: Stops, rules: Rules, mask: np.ndarray, sub: np.ndarray) -> np.
     return ok
 
 
+@dataclass(frozen=True)
+class _Step:
+    """The (mask, non-empty subset) pairs one slot can use, grouped by mask: rest = mask ^ subset."""
+
+    rest: np.ndarray
+    cost: np.ndarray  # the slot's route cost of each subset
+    firsts: np.ndarray  # where each mask's group starts
+    heads: np.ndarray  # the mask of each group
+
+
+def _step(mask: np.ndarray, sub: np.ndarray, ok: np.ndarray, g: np.ndarray) -> _Step:
+    keep = ok & np.isfinite(g[sub])
+    m, s = mask[keep], sub[keep]
+    firsts = np.flatnonzero(np.r_[True, m[1:] != m[:-1]]) if len(m) else np.zeros(0, dtype=np.int64)
+    return _Step(rest=m ^ s, cost=g[s], firsts=firsts, heads=m[firsts])
+
+
 def _layers(
     st: Stops,
     rules: Rules,
-    fleet: Fleet,
-    slots: int,
     slot_cost: list[np.ndarray],
-    ordered: bool,
+    shape: _Shape,
     combine: np.ufunc,
     stop_flag: Callable[[], bool],
-) -> tuple[list[np.ndarray], list[np.ndarray], Callable[[int], bool], bool, bool] | None:
-    """cont[r]: best first r slots (empty slots allowed where the rules allow them); term[r]: the same
-    with slot r non-empty (the last listed route). Returns which r may end the answer."""
-    size = st.size
-    start = np.full(size, INF)
-    start[0] = 0.0
-    cont = [start]
-    term = [np.full(size, INF)]
-    shared_free = not fleet.fixed and not ordered
-    empty_free = [float(c[0]) == 0.0 for c in slot_cost]
-    if fleet.fixed:
-        use_empty = fleet.empty_allowed
-
-        def terminal_ok(r: int) -> bool:
-            return r == slots or fleet.empty_allowed
-
-        zero_ok = fleet.empty_allowed
-    elif shared_free:
-        use_empty = fleet.lo <= 1 and empty_free[0]
-
-        def terminal_ok(r: int) -> bool:
-            return r >= max(fleet.lo, 1) or use_empty
-
-        zero_ok = fleet.lo == 0
-    else:  # a free count where route numbers matter: empty routes may keep later numbers free
-        use_empty = fleet.lo <= 1  # with more required routes: all non-empty, a good answer but no proof
-
-        def terminal_ok(r: int) -> bool:
-            return use_empty or r >= fleet.lo
-
-        zero_ok = fleet.lo == 0
-    if slots == 1:
-        g = slot_cost[0]
-        nonempty = g.copy()
-        nonempty[0] = INF
-        cont.append(g if use_empty else nonempty)
-        term.append(nonempty)
-        return cont, term, terminal_ok, zero_ok, use_empty
-    mask, sub, starts = _pairs(st.n)
-    ok = _cross_ok(st, rules, mask, sub)
-    rest = mask ^ sub
+) -> list[np.ndarray] | None:
+    """layers[r][c, mask]: the best first r slots visiting `mask` with count class c. Stops early once a
+    step that every later slot repeats changes nothing (more slots cannot help)."""
+    size, classes = st.size, shape.classes
+    first = np.full((classes, size), INF)
+    first[0, 0] = 0.0
+    layers = [first]
+    slots = len(slot_cost)
+    steps: dict[tuple[int, int], _Step] = {}
     for r in range(slots):
         if stop_flag():
             return None
-        g = slot_cost[r]
-        values = np.where(ok, combine(cont[r][rest], g[sub]), INF)
-        nonempty = np.where(sub != 0, values, INF)
-        term.append(np.minimum.reduceat(nonempty, starts))
-        cont.append(np.minimum.reduceat(values, starts) if use_empty else term[-1])
-        if shared_free and use_empty and np.array_equal(cont[-1], cont[-2]):
-            break  # at most r routes is as good as at most r - 1: more slots cannot help
-    while len(cont) < slots + 1:
-        cont.append(cont[-1])
-        term.append(term[-1])
-    return cont, term, terminal_ok, zero_ok, use_empty
+        key, prev = shape.keys[r], layers[-1]
+        new = np.full((classes, size), INF)
+        if r == 0:  # only the empty set comes before the first slot: no pairs needed
+            new[min(1, classes - 1), 1:] = combine(0.0, slot_cost[0][1:])
+        else:
+            if key not in steps:
+                mask, sub = _pairs(st.n)
+                steps[key] = _step(mask, sub, _cross_ok(st, rules, mask, sub), slot_cost[r])
+            _advance(prev, new, steps[key], combine)
+        if shape.allow_empty[r]:
+            new = np.minimum(new, combine(prev, slot_cost[r][0]))
+        repeats = shape.allow_empty[r] and all(k == key for k in shape.keys[r:])
+        if repeats and np.array_equal(new, prev):
+            break
+        layers.append(new)
+    return layers
+
+
+def _advance(prev: np.ndarray, new: np.ndarray, step: _Step, combine: np.ufunc) -> None:
+    """One more non-empty route: from class c to class c + 1 (the last class absorbs)."""
+    classes = prev.shape[0]
+    if not len(step.rest):
+        return
+    for c in np.flatnonzero(np.isfinite(prev).any(axis=1)):
+        values = combine(prev[c][step.rest], step.cost)
+        target = min(c + 1, classes - 1)
+        new[target, step.heads] = np.minimum(new[target, step.heads], np.minimum.reduceat(values, step.firsts))
 
 
 def _final_filter(st: Stops, rules: Rules, objective: Objective) -> tuple[np.ndarray, np.ndarray]:
@@ -291,8 +313,8 @@ def _final_filter(st: Stops, rules: Rules, objective: Objective) -> tuple[np.nda
     ok = np.ones(size, dtype=bool)
     required = st.mask_of([s for s in st.labels if s not in problem.optional])
     ok &= (np.arange(size) & required) == required
-    if rules.k is not None:
-        ok &= st.popcount == rules.k
+    for k in rules.visit_exactly:
+        ok &= st.popcount == k
     for group in rules.groups:
         gm = st.mask_of(group)
         hits = st.popcount[np.arange(size) & gm]
@@ -309,23 +331,28 @@ def _rebuild(
     rules: Rules,
     tables: list[RouteTable],
     slot_cost: list[np.ndarray],
-    cont: list[np.ndarray],
-    term: list[np.ndarray],
-    last: int,
+    layers: list[np.ndarray],
+    shape: _Shape,
     mask: int,
     combine: np.ufunc,
-    use_empty: bool,
 ) -> list[list[str]]:
-    """Walk the layers back from (last slot, visited set) to the routes."""
+    """Walk the layers back from (last slot, visited set, last class) to the routes."""
     subsets: list[int] = []
-    target = float(term[last][mask])
-    nonempty = True
-    for r in range(last, 0, -1):
-        sub = _pick_subset(st, rules, slot_cost[r - 1], cont[r - 1], mask, target, nonempty, combine)
+    c = shape.classes - 1
+    for r in range(len(layers) - 1, 0, -1):
+        sub, c = _pick_subset(
+            st,
+            rules,
+            slot_cost[r - 1],
+            layers[r - 1],
+            mask,
+            c,
+            float(layers[r][c, mask]),
+            shape.allow_empty[r - 1],
+            combine,
+        )
         subsets.append(sub)
         mask ^= sub
-        target = float(cont[r - 1][mask])
-        nonempty = not use_empty
     subsets.reverse()
     return [[st.labels[b] for b in tables[r].order(sub)] for r, sub in enumerate(subsets)]
 
@@ -336,25 +363,26 @@ def _pick_subset(
     g: np.ndarray,
     before: np.ndarray,
     mask: int,
+    c: int,
     target: float,
-    nonempty: bool,
+    allow_empty: bool,
     combine: np.ufunc,
-) -> int:
-    """The subset of `mask` on this slot that attains `target`."""
-    best_sub, best_gap = -1, INF
-    sub = mask
-    while True:
-        if sub or not nonempty:
-            ok = _cross_ok(st, rules, np.array([mask]), np.array([sub]))[0]
-            value = float(combine(before[mask ^ sub], g[sub]))
-            if ok and np.isfinite(value):
-                gap = abs(value - target)
-                if gap < best_gap:
-                    best_sub, best_gap = sub, gap
-                    if gap <= 1e-9 * max(1.0, abs(target)):
-                        break
-        if sub == 0:
-            break
-        sub = (sub - 1) & mask
-    assert best_sub >= 0, "the DP's layers and its rebuild disagree"
-    return best_sub
+) -> tuple[int, int]:
+    """The subset of `mask` on this slot, and the class before it, that attain `target`."""
+    classes = before.shape[0]
+    subs = np.flatnonzero((np.arange(st.size) & ~mask) == 0)
+    subs = subs[subs != 0]
+    fits = _cross_ok(st, rules, np.full(len(subs), mask), subs)
+    options: list[tuple[float, int, int]] = []
+    if allow_empty:
+        options.append((abs(float(combine(before[c, mask], g[0])) - target), 0, c))
+    for source in {c - 1, classes - 1} if c == classes - 1 else {c - 1}:
+        if source < 0 or not len(subs):
+            continue
+        values = np.where(fits, combine(before[source][mask ^ subs], g[subs]), INF)
+        i = int(np.argmin(np.abs(values - target)))
+        if np.isfinite(values[i]):
+            options.append((abs(float(values[i]) - target), int(subs[i]), source))
+    assert options, "the DP's layers and its rebuild disagree"
+    _, sub, source = min(options)
+    return sub, source

@@ -4,16 +4,21 @@ from __future__ import annotations
 
 from itertools import combinations, combinations_with_replacement, permutations
 
+from app.problem.constraints import Assignment
 from app.verify import Compiled, verify
 
 
 def route_counts(problem: Compiled) -> range:
+    """How many routes an answer may list. A free count may need empty routes before the last assigned
+    route number (so that a stop lands on its day), and one route per stop after it."""
     routes = problem.spec.routes
     n = len(problem.stops)
     if routes.count is not None:
         return range(routes.count, routes.count + 1)
-    hi = routes.max_count if routes.max_count is not None else max(n, 1)
-    return range(max(routes.min_count, 1) if n else 0, min(hi, max(n, 1)) + 1)
+    pinned = max((c.route for c in problem.spec.constraints if isinstance(c, Assignment)), default=0)
+    most = max(n, 1) + pinned
+    hi = routes.max_count if routes.max_count is not None else most
+    return range(max(routes.min_count, 1) if n else 0, min(hi, most) + 1)
 
 
 def brute_force(problem: Compiled) -> tuple[float, list[list[str]]] | None:

@@ -8,7 +8,9 @@ from itertools import permutations
 import numpy as np
 import pytest
 
+from app.problem.constraints import TimeWindows
 from app.solve.exact import ExactGenerator, plan, solve_exact
+from app.solve.exact_routes import essential_clocks
 from app.verify import compile_spec, verify
 from tests.solve.brute import brute_force
 from tests.solve.problems import feasible, run, scatter
@@ -125,6 +127,32 @@ TINY = {
     "free_count_min": {"routes": {"start": "D", "count": None, "min_count": 2}},
     "longest_route": {"routes": {"start": "D", "count": 2}, "objective": "longest_route"},
     "longest_leg": {"routes": {"start": "D", "count": 2}, "objective": "longest_leg"},
+    "several_time_windows": {
+        "windows": True,
+        "service": 5.0,
+        "routes": {"start": "D", "count": None},
+        "constraints": [
+            {"kind": "time_windows", "speed": 1.0, "end_by": 500.0},
+            {"kind": "time_windows", "speed": 2.0, "start_time": 60.0, "end_by": 420.0},
+        ],
+    },
+    "time_windows_longest_leg": {
+        "windows": True,
+        "routes": {"start": "D", "count": 2, "empty_allowed": True},
+        "constraints": [{"kind": "time_windows", "speed": 1.0}],
+        "objective": "longest_leg",
+    },
+    "length_limit_longest_leg": {
+        "routes": {"start": "D", "count": 2},
+        "constraints": [{"kind": "max_route_length", "limit": 150}],
+        "objective": "longest_leg",
+    },
+    "windows_length_limit_longest_leg": {
+        "windows": True,
+        "routes": {"start": "D", "count": None},
+        "constraints": [{"kind": "time_windows", "speed": 2.0}, {"kind": "max_route_length", "limit": 170}],
+        "objective": "longest_leg",
+    },
     "longest_route_capacity": {
         "demand": 5,
         "routes": {"start": "D", "count": 3, "empty_allowed": True},
@@ -150,6 +178,48 @@ def test_subset_dp_matches_brute_force(name: str) -> None:
     assert verdict.feasible, verdict.messages()
     assert verdict.cost == pytest.approx(cost)
     assert cost == pytest.approx(reference[0])
+
+
+FREE_ORDERED = {
+    "assigned_to_day_three": [{"kind": "assignment", "stop": "S0", "route": 3}],
+    "order_across_days": [
+        {"kind": "precedence", "before": "S2", "after": "S0"},
+        {"kind": "max_stops_per_route", "limit": 2},
+    ],
+    # S0 on day 2, the others after it, one stop a day: [[], [S0], [S1], [S2]], four days for three stops
+    "empty_day_then_one_stop_a_day": [
+        {"kind": "assignment", "stop": "S0", "route": 2},
+        {"kind": "precedence", "before": "S0", "after": "S1"},
+        {"kind": "precedence", "before": "S0", "after": "S2"},
+        {"kind": "max_stops_per_route", "limit": 1},
+    ],
+}
+
+
+@pytest.mark.parametrize("name", sorted(FREE_ORDERED))
+@pytest.mark.parametrize("min_count", [2, 3])
+def test_free_count_with_numbered_days_is_exact(name: str, min_count: int) -> None:
+    """A free count of at least two days where day numbers matter: empty days may be needed before an
+    assigned one, and more days than stops."""
+    routes = {"start": "D", "count": None, "min_count": min_count}
+    problem = compile_spec(scatter(3, 5, routes=routes, constraints=FREE_ORDERED[name]))
+    found = solve_exact(problem)
+    reference = brute_force(problem)
+    assert reference is not None and found is not None
+    routes_found, cost, proven = found
+    assert proven and verify(problem, routes_found).feasible
+    assert cost == pytest.approx(reference[0])
+
+
+def test_redundant_time_window_rules_are_folded() -> None:
+    """A rule that leaves no earlier, drives no faster and returns no later than another is implied by it;
+    equal rules keep one copy; rules that each bind somewhere both stay."""
+    slow_late = TimeWindows(speed=1.0, start_time=10.0, end_by=100.0)
+    fast_early = TimeWindows(speed=2.0, start_time=0.0, end_by=200.0)
+    tight_return = TimeWindows(speed=2.0, start_time=0.0, end_by=50.0)
+    assert essential_clocks([fast_early, slow_late]) == [slow_late]
+    assert essential_clocks([slow_late, slow_late.model_copy()]) == [slow_late]
+    assert essential_clocks([slow_late, tight_return]) == [slow_late, tight_return]
 
 
 def test_time_window_labels_match_brute_force_on_one_route() -> None:
