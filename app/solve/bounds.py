@@ -33,6 +33,11 @@ MAX_NODES = 1500  # the tree bounds copy the matrix a few times (18 MB each here
 INF = np.inf
 
 
+def applies(problem: Compiled) -> bool:
+    """Whether lower_bound can say anything for this spec (cheap: no bound is computed)."""
+    return _shape(problem) is not None
+
+
 def lower_bound(problem: Compiled, time_limit_s: float) -> float | None:
     """A valid lower bound on the optimal cost, or None where none is cheap and provably valid.
 

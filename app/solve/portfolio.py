@@ -14,7 +14,7 @@ from typing import Any
 
 from app.problem.constraints import OnePerGroup, VisitExactly, _num
 from app.problem.spec import Objective
-from app.solve import parallel
+from app.solve import bounds, parallel
 from app.solve.exact import ExactGenerator
 from app.solve.feasibility import infeasibility_reasons
 from app.solve.local_search import LocalSearchGenerator
@@ -92,6 +92,7 @@ class SolveResult:
 ENGINE_SHARE = {"tsp": 0.9, "pyvrp": 0.9, "ortools": 0.5, "milp": 1.0, "llm": 0.5}
 TSP_SHARE_BEFORE_PROOF = 0.3  # the TSP engine finds the optimum fast; the MILP needs the rest to prove it
 LOCAL_SEARCH_MAX_AFTER_ENGINE = 1500
+BOUND_SHARE, BOUND_MAX_S = 0.05, 0.5  # of the limit, for a lower bound where nothing else proves or bounds
 MILP_MAX_STOPS = 200  # beyond this a proof rarely finishes in seconds and the TSP engine needs the time
 
 
@@ -171,11 +172,12 @@ class _Run:
             result.infeasible_reason = " ".join(reasons)
             self._progress(final=True)
             return result
+        reserve = self._bound_reserve(generators)
         for number, gen in enumerate(generators):
             if self.should_stop():
                 result.cancelled = True
                 break
-            remaining = self.limit - self.elapsed()
+            remaining = self.limit - reserve - self.elapsed()
             if remaining <= 0:
                 break
             if not gen.supports(self.problem):
@@ -204,8 +206,24 @@ class _Run:
                 break
         if not result.cancelled and self.should_stop():
             result.cancelled = True
+        if reserve > 0 and not result.optimal and not result.cancelled and self.best_feasible is not None:
+            self._bound()
         self._progress(final=True)
         return result
+
+    def _bound_reserve(self, generators: list[Generator]) -> float:
+        """Time kept back for a lower bound (app/solve/bounds.py) where no generator brings a proof or a bound
+        of its own (the DP proves small problems; the MILP bounds plain tours up to MILP_MAX_STOPS)."""
+        if any(g.name in ("exact", "milp") and g.supports(self.problem) for g in generators):
+            return 0.0
+        return min(BOUND_SHARE * self.limit, BOUND_MAX_S) if bounds.applies(self.problem) else 0.0
+
+    def _bound(self) -> None:
+        assert self.best_feasible is not None
+        found = bounds.lower_bound(self.problem, max(0.0, self.limit - self.elapsed()))
+        if found is not None:
+            bound = min(found, self.best_feasible.verdict.cost)
+            self.result.lower_bound = max(self.result.lower_bound or -math.inf, bound)
 
     def _take(self, proposal: Proposal) -> bool:
         """Verify one proposal, tell the observers; True when a verified proof ends the solve."""

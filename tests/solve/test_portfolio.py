@@ -42,10 +42,14 @@ def test_a_proof_ends_the_solve_at_once() -> None:
 
 
 def test_no_proof_means_not_optimal() -> None:
-    """Three days over 40 stops: beyond the DP, and the MILP proves only single tours; so no claim."""
+    """Three days over 40 stops: beyond the DP, and the MILP proves only single tours; so no claim of
+    optimality, only a lower bound."""
     solved = run(scatter(40, 3, routes={"count": 3, "start": "D"}), limit=0.5)
     feasible(solved)
-    assert not solved.result.optimal and solved.result.lower_bound is None
+    assert not solved.result.optimal
+    # no proof, but a valid bound (app/solve/bounds.py) on how far the answer may be from the optimum
+    assert solved.result.lower_bound is not None and solved.result.best is not None
+    assert solved.result.lower_bound <= solved.result.best.verdict.cost
 
 
 def test_milp_proves_a_40_stop_tour_and_the_bound_is_its_cost() -> None:
@@ -155,3 +159,27 @@ def test_pipeline_runs_the_portfolio() -> None:
     assert outcome.status == "succeeded"
     assert outcome.best is not None and outcome.best["feasible"] and len(outcome.best["routes"]) == 2
     assert outcome.cost_history
+
+
+def test_an_unproven_answer_states_a_lower_bound() -> None:
+    """Past the DP's size and outside the MILP's plain tours, the answer still states its worst gap."""
+    from app.problem.spec import ProblemSpec
+    from app.solve.portfolio import solve
+    from app.solve.types import SolveCallbacks
+    from app.verify import compile_spec
+
+    rng = __import__("random").Random(4)
+    locations = [{"label": "D", "x": 50.0, "y": 50.0}] + [
+        {"label": f"S{i}", "x": rng.uniform(0, 100), "y": rng.uniform(0, 100), "demand": 3.0} for i in range(40)
+    ]
+    spec = ProblemSpec.model_validate(
+        {
+            "locations": locations,
+            "routes": {"count": None, "start": "D"},
+            "constraints": [{"kind": "capacity", "capacity": 20.0}],
+        }
+    )
+    result = solve(compile_spec(spec), 2.0, SolveCallbacks(), lambda: False, twins=False)
+    assert result.best is not None and result.best.verdict.feasible and not result.optimal
+    assert result.lower_bound is not None
+    assert 0 < result.lower_bound <= result.best.verdict.cost
