@@ -390,6 +390,7 @@ def _finish_fields(outcome: Any, error: str | None, elapsed_s: float) -> dict[st
         "interpreter": getattr(outcome, "interpreter", None),
         "best": outcome.best,
         "cost_history": outcome.cost_history,
+        "notes": list(getattr(outcome, "notes", None) or []),
         "question": outcome.question,
         "error": outcome.error,
         "reply": getattr(outcome, "reply", None),

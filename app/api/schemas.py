@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from pydantic import BaseModel
+from pydantic import BaseModel, Field
 
 
 class ViolationPublic(BaseModel):
@@ -59,6 +59,15 @@ class RunDocument(BaseModel):
     progress: ProgressPublic
     best: BestPublic | None = None
     cost_history: list[CostPoint]
+    notes: list[str] = Field(
+        default_factory=list,
+        description=(
+            "What the answer rests on besides the verifier, in words: assumptions the interpreter made, where the "
+            "model's and the built-in reading disagree, requirements the constraint vocabulary cannot express and "
+            "the model's own claims about them (NOT verified mathematically). Empty when there is nothing to say, "
+            "and for runs stored before notes were kept."
+        ),
+    )
     question: str | None = None
     error: str | None = None
     conversation_id: str | None = None

@@ -28,6 +28,7 @@ def document_of(run: Any, brief: bool = False) -> dict[str, Any]:
         time_limit_s=options.get("time_limit_s"),
         best=run.best,
         cost_history=None if brief else run.cost_history,
+        notes=run.notes,
         question=run.question,
         error=run.error,
         conversation_id=run.conversation_id,

@@ -119,6 +119,7 @@ class RunRow(Base):
     elapsed_s: Mapped[float] = mapped_column(Float, default=0.0, server_default=text("0"))
     best: Mapped[dict[str, Any] | None]
     cost_history: Mapped[list[Any] | None]
+    notes: Mapped[list[Any] | None]  # the result's notes in words (NULL for runs stored before 0003: none)
     question: Mapped[str | None] = mapped_column(Text)
     error: Mapped[str | None] = mapped_column(Text)
     attempts: Mapped[int] = mapped_column(Integer, default=0, server_default=text("0"))

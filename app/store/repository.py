@@ -91,6 +91,7 @@ class RunRecord:
     elapsed_s: float
     best: dict[str, Any] | None
     cost_history: list[Any]
+    notes: list[str]
     question: str | None
     error: str | None
     attempts: int
@@ -202,6 +203,7 @@ def _run_record(row: RunRow) -> RunRecord:
         elapsed_s=row.elapsed_s,
         best=row.best,
         cost_history=row.cost_history or [],
+        notes=row.notes or [],
         question=row.question,
         error=row.error,
         attempts=row.attempts,
@@ -359,6 +361,7 @@ def create_run(
         created_at=now,
         finished_at=now if status in TERMINAL_STATUSES else None,
         cost_history=[],
+        notes=[],
     )
     with _writing(db) as session:
         if idempotency_key is not None:
@@ -569,6 +572,7 @@ def finish_run(
     interpreter: str | None = None,
     best: dict[str, Any] | None = None,
     cost_history: list[Any] | None = None,
+    notes: Sequence[str] = (),
     question: str | None = None,
     error: str | None = None,
     reply: str | None = None,
@@ -577,7 +581,8 @@ def finish_run(
     """End our run with its outcome and the final 'status' and 'done' events, and (in a chat) add the
     reply as the assistant's message; False, with nothing written, when the lease is no longer ours.
     A None problem, template, pathway, interpreter or elapsed_s keeps what is stored; the candidate count
-    becomes the number actually stored."""
+    becomes the number actually stored. `notes` (assumptions, disagreements, the model's unverified claims)
+    are the result's own, so they replace whatever was stored."""
     if status not in TERMINAL_STATUSES:
         raise ValueError(f"finish_run needs a terminal status, not {status!r}")
     given = {
@@ -599,6 +604,7 @@ def finish_run(
             status=status,
             best=best,
             cost_history=cost_history or [],
+            notes=list(notes),
             question=_text(question),
             error=_text(error),
             finished_at=utcnow(),

@@ -103,10 +103,12 @@ def test_queued_run_is_listed_and_readable(client: TestClient) -> None:
         "progress",
         "best",
         "cost_history",
+        "notes",
         "question",
         "error",
     }
     assert expected <= set(document)
+    assert document["notes"] == []
     assert set(document["progress"]) >= {"candidates", "best_cost", "elapsed_s"}
     page = client.get("/api/v1/runs").json()
     assert [item["id"] for item in page["items"]] == [document["id"]] and page["next"] is None
@@ -154,3 +156,6 @@ def test_openapi_documents_the_api(client: TestClient) -> None:
         "/readyz",
     ):
         assert path in paths
+    notes = client.get("/openapi.json").json()["components"]["schemas"]["RunDocument"]["properties"]["notes"]
+    assert notes["type"] == "array" and notes["items"] == {"type": "string"}
+    assert "NOT verified mathematically" in notes["description"]

@@ -4,14 +4,18 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
+import sqlalchemy as sa
 from alembic import command
 from alembic.autogenerate import compare_metadata
 from alembic.runtime.migration import MigrationContext
 from sqlalchemy import Column, Integer, MetaData, Table, inspect
 from sqlalchemy.orm import Session, sessionmaker
 
-from app.store.db import alembic_config, make_engine, migrate, migrations_current
-from app.store.models import Base
+from app.api.serialize import document_of
+from app.store import repository as repo
+from app.store.db import alembic_config, make_engine, migrate, migrations_current, session_factory
+from app.store.models import Base, UtcDateTime, utcnow
 
 TABLES = {"conversations", "runs", "messages", "candidates", "run_events", "llm_calls", "idempotency_keys"}
 
@@ -52,6 +56,57 @@ def test_migrations_current_tracks_upgrade_and_downgrade(sqlite_url: str) -> Non
         assert set(inspect(engine).get_table_names()) == {"alembic_version"}
         migrate(sqlite_url)
         assert migrations_current(engine) is True
+    finally:
+        engine.dispose()
+
+
+BEFORE_NOTES = "0002_idempotency_keys"
+# the runs table as 0002 left it, with only the columns a run needs (the ORM model has notes)
+OLD_RUNS = sa.table(
+    "runs",
+    sa.column("id", sa.String),
+    sa.column("status", sa.String),
+    sa.column("input", sa.JSON),
+    sa.column("created_at", UtcDateTime()),
+)
+
+
+@pytest.fixture(params=["sqlite", pytest.param("postgres", marks=pytest.mark.postgres)])
+def empty_url(request: pytest.FixtureRequest) -> str:
+    """An empty database of either kind (the `store` fixture's are migrated already)."""
+    return str(request.getfixturevalue(f"{request.param}_url"))
+
+
+def _count(engine: sa.Engine, table: str) -> int:
+    with engine.connect() as connection:
+        return int(connection.execute(sa.text(f"SELECT count(*) FROM {table}")).scalar_one())
+
+
+def test_notes_upgrade_keeps_old_runs_with_no_notes_and_downgrade_keeps_the_runs(empty_url: str) -> None:
+    """0003 adds runs.notes: a run stored before it reads back with notes == [] (in its document too); going
+    back to 0002 drops the column and nothing else (on SQLite a table copy would cascade to the candidates)."""
+    engine = make_engine(empty_url)
+    try:
+        with engine.begin() as connection:
+            command.upgrade(alembic_config(connection), BEFORE_NOTES)
+            connection.execute(OLD_RUNS.insert().values(id="old", status="succeeded", input={}, created_at=utcnow()))
+        migrate(engine)
+        factory = session_factory(engine)
+        old = repo.get_run(factory, "old")
+        assert old is not None and old.notes == [] and document_of(old)["notes"] == []
+        run = repo.create_run(factory, {"problem": {"name": "p"}})
+        claim = repo.claim_next_run(factory, "w", 30)
+        assert claim is not None and claim.run_id == run.id
+        candidate = repo.NewCandidate(0, [["A"]], 1.0, True, [], "test", 0, 0.1)
+        assert repo.add_candidates(factory, run.id, claim.lease_token, [candidate])
+        assert repo.finish_run(factory, run.id, claim.lease_token, "succeeded", notes=["kept"])
+        assert repo.get_run(factory, run.id).notes == ["kept"]
+        rows = {table: _count(engine, table) for table in ("runs", "candidates", "run_events")}
+        assert rows["runs"] == 2 and rows["candidates"] == 1 and rows["run_events"] > 0
+        with engine.begin() as connection:
+            command.downgrade(alembic_config(connection), BEFORE_NOTES)
+        assert "notes" not in {column["name"] for column in inspect(engine).get_columns("runs")}
+        assert {table: _count(engine, table) for table in rows} == rows
     finally:
         engine.dispose()
 

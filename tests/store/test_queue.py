@@ -138,6 +138,25 @@ def test_a_stale_token_writes_nothing(store: Store) -> None:
     assert [e.type for e in repo.events_after(store, run.id)][-2:] == ["status", "done"]
 
 
+def test_notes_are_written_with_the_result_and_fenced_like_it(store: Store) -> None:
+    """A run's notes come back exactly as given (model text: markup, newlines, a NUL), only from the lease
+    holder; a finish without notes stores none."""
+    old = _claimed(store, lease_s=1)
+    repo.requeue_expired(store, utcnow() + timedelta(seconds=5), max_attempts=3)
+    new = repo.claim_next_run(store, "w2", 30)
+    assert new is not None and new.run_id == old.run_id
+    assert not repo.finish_run(store, old.run_id, old.lease_token, "succeeded", notes=["from the stale lease"])
+    notes = [
+        'The model\'s own claim, NOT verified mathematically: "<b>quiet</b> streets" — met.',
+        "two\nlines and a NUL \x00 too",
+    ]
+    assert repo.finish_run(store, new.run_id, new.lease_token, "succeeded", notes=notes)
+    assert repo.get_run(store, new.run_id).notes == notes
+    plain = _claimed(store)
+    assert repo.finish_run(store, plain.run_id, plain.lease_token, "failed", error="none found")
+    assert repo.get_run(store, plain.run_id).notes == []
+
+
 def test_a_reclaimed_run_continues_the_candidate_seqs(store: Store) -> None:
     old = _claimed(store, lease_s=1)
     repo.add_candidates(store, old.run_id, old.lease_token, [_candidate(0), _candidate(1)])

@@ -27,7 +27,8 @@ def test_create_and_get_round_trip(store: Store) -> None:
     assert got == created
     assert got.status == "queued" and got.input == INPUT and got.problem == problem
     assert (got.candidates, got.best_cost, got.elapsed_s, got.attempts) == (0, None, 0.0, 0)
-    assert got.cost_history == [] and got.cancel_requested is False and got.interpreter == "builtin"
+    assert got.cost_history == [] and got.notes == []
+    assert got.cancel_requested is False and got.interpreter == "builtin"
     assert got.created_at.tzinfo is UTC and got.finished_at is None
     assert len(created.id) == 32 and int(created.id, 16) >= 0
     with pytest.raises(AttributeError):

@@ -53,6 +53,7 @@ def store_finished_run(
     conversation_id: str | None = None,
     template: str | None = None,
     reply: str | None = None,
+    notes: list[str] | None = None,
 ) -> str:
     """Queue a run, claim it and finish it with the given candidate routes (the last feasible one is best),
     exactly as a worker would: every candidate verified and stored, then the result."""
@@ -105,6 +106,7 @@ def store_finished_run(
         cost_history=history,
         template=template,
         reply=reply,
+        notes=notes or [],
         elapsed_s=0.5,
         error=None if best else "No feasible answer was found.",
     )

@@ -1,7 +1,7 @@
 """End to end in Debian's chromium against `python -m app serve` on loopback over a real SQLite file.
 
-One server and one browser serve the module; each test gets its own browser context whose network is
-blocked except for the server, and asserts that nothing else was asked for.
+One server and one browser serve the module; each test gets its own browser context (conftest's `page`) whose
+network is blocked except for the server, and asserts that nothing else was asked for.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ import httpx
 import pytest
 
 from tests.api.conftest import LiveServer
-from tests.web.browser import ARGS, CHROMIUM, NetworkGuard, csp_listener_script, missing
+from tests.web.browser import missing
 from tests.web.fixtures import XSS, geo_trip, two_routes
 
 pytestmark = pytest.mark.skipif(missing() is not None, reason=missing() or "")
@@ -33,38 +33,6 @@ def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[LiveServer]:
         yield live
     finally:
         live.stop()
-
-
-@pytest.fixture(scope="module")
-def browser() -> Iterator[Any]:
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as playwright:
-        launched = playwright.chromium.launch(executable_path=CHROMIUM, args=ARGS)
-        try:
-            yield launched
-        finally:
-            launched.close()
-
-
-@pytest.fixture
-def page(browser: Any, server: LiveServer) -> Iterator[Any]:
-    """A fresh context with the network guard; fails the test if any request left the server."""
-    guard = NetworkGuard(server.url)
-    context = browser.new_context(accept_downloads=True, viewport={"width": 1200, "height": 900})
-    context.route("**/*", guard.handle)
-    context.add_init_script(csp_listener_script())
-    tab = context.new_page()
-    errors: list[str] = []
-    tab.on("pageerror", lambda exc: errors.append(str(exc)))
-    tab.set_default_timeout(20_000)
-    tab.guard = guard
-    try:
-        yield tab
-    finally:
-        context.close()
-    assert guard.blocked == [], f"requests outside the server: {guard.blocked}"
-    assert errors == [], f"script errors: {errors}"
 
 
 def _api(server: LiveServer) -> httpx.Client:

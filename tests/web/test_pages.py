@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import re
 
+from markupsafe import escape
 from starlette.testclient import TestClient
 
 from app.store import repository as repo
@@ -103,6 +104,23 @@ def test_user_text_is_escaped_in_every_page(web: Web) -> None:
         html = client.get(path).text
         assert "<img src=x" not in html and "<script>window" not in html
         assert "&lt;img src=x onerror=" in html
+
+
+def test_the_run_page_shows_the_notes_under_the_answer_as_text(web: Web) -> None:
+    """Notes hold model text: each one is a list item of the notes block, after the routes, escaped."""
+    client, sessions = web
+    notes = ["I took D as the depot (start and end).", f"The model's own claim, NOT verified mathematically: {XSS}"]
+    run_id = store_finished_run(sessions, two_routes(), [GOOD], notes=notes)
+    response = client.get(f"/runs/{run_id}")
+    assert response.context["page"].run["notes"] == notes
+    html = response.text
+    block = html[html.index('id="run-notes"') : html.index('id="routes-figure"')]
+    items = re.findall(r"<li>(.*?)</li>", block, re.S)
+    assert items == [str(escape(note)) for note in notes] and "&lt;img src=x" in items[1]
+    assert html.index('class="route-list"') < html.index('id="run-notes"')
+    assert "<img src=x" not in html and "<script>window" not in html
+    plain = store_finished_run(sessions, two_routes(), [GOOD])
+    assert 'id="run-notes"' not in client.get(f"/runs/{plain}").text
 
 
 def test_rerun_queues_the_same_problem_with_the_new_time_limit(web: Web) -> None:

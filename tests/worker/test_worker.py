@@ -177,6 +177,21 @@ def test_a_message_run_gets_no_problem_and_stores_what_was_understood(store: Sto
     ]
 
 
+def test_the_outcome_s_notes_are_stored_with_its_result(store: Store) -> None:
+    """RunOutcome.notes (assumptions, disagreements, the model's claims) reach the stored run, in order."""
+    run = repo.create_run(store, PROBLEM_INPUT, SQUARE)
+    notes = ["I took D as the depot (start and end).", "The model's own claim, NOT verified mathematically: <ok>."]
+
+    def noted(run_input: RunInput, problem: ProblemSpec | None, callbacks: SolveCallbacks, stop: StopFn) -> RunOutcome:
+        outcome = brute_force(run_input, problem, callbacks, stop)
+        outcome.notes = list(notes)
+        return outcome
+
+    _worker(store, noted).run_once()
+    done = repo.get_run(store, run.id)
+    assert done.status == "succeeded" and done.notes == notes
+
+
 def test_an_exception_in_the_pipeline_fails_the_run_with_a_short_reason(store: Store) -> None:
     run = repo.create_run(store, PROBLEM_INPUT, SQUARE)
 
@@ -186,6 +201,7 @@ def test_an_exception_in_the_pipeline_fails_the_run_with_a_short_reason(store: S
     _worker(store, explode).run_once()
     failed = repo.get_run(store, run.id)
     assert failed.status == "failed" and failed.error.startswith("ValueError: boom") and len(failed.error) <= 500
+    assert failed.notes == []
     assert repo.events_after(store, run.id)[-1].type == "done"
 
 
@@ -257,7 +273,7 @@ def test_a_worker_that_lost_its_lease_does_not_overwrite_the_new_owner(store: St
         callbacks.on_candidate(worse)
         _wait(stop, timeout_s=5)
         a_saw_stop.append(stop())
-        return RunOutcome(status="succeeded", problem=problem, best=_best_document(worse))
+        return RunOutcome(status="succeeded", problem=problem, best=_best_document(worse), notes=["A's note"])
 
     no_heartbeat = Settings(lease_s=5, heartbeat_s=3600, sweep_interval_s=0.1)
     a = threading.Thread(target=_worker(store, slow, no_heartbeat, worker_id="A").run_once)
@@ -270,6 +286,7 @@ def test_a_worker_that_lost_its_lease_does_not_overwrite_the_new_owner(store: St
     assert a_saw_stop == [True]
     final = repo.get_run(store, run.id)
     assert (final.status, final.worker_id, final.attempts, final.best["total_cost"]) == ("succeeded", "B", 2, 14.0)
+    assert final.notes == []  # B's outcome had none; A's were fenced off with the rest of its result
     stored = repo.list_candidates(store, run.id)[0]
     assert len(stored) == 6 and {c.generator for c in stored} == {"brute"}
 
