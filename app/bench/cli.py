@@ -19,6 +19,7 @@ from app.bench.catalog import NAMED_SETS, CatalogError, Instance, default_data_d
 from app.bench.convention import Prepared, prepare
 from app.bench.environment import capture
 from app.bench.harness import REPO_ROOT, RunRecord, run_system
+from app.bench.load import read_section, write_section
 from app.bench.peers.base import SYSTEMS
 from app.bench.report import render
 from app.problem.spec import ProblemSpec
@@ -104,6 +105,7 @@ def run_benchmark(options: Options, instances: Sequence[Instance], argv: list[st
     notes: list[str] = []
     unseeded = [s for s in options.systems if not SYSTEMS[s].seeded and len(options.seeds) > 1]
     jobs = planned_jobs(instances, options)
+    load_section = read_section(options.out)  # written by `bench load`; this report keeps it
 
     def write(complete: bool) -> None:
         text = render(
@@ -111,6 +113,8 @@ def run_benchmark(options: Options, instances: Sequence[Instance], argv: list[st
         )
         options.out.parent.mkdir(parents=True, exist_ok=True)
         options.out.write_text(text)
+        if load_section is not None:
+            write_section(options.out, load_section)
 
     with tempfile.TemporaryDirectory(prefix="rw-bench-specs-") as tmp:
         for inst in instances:

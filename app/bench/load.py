@@ -152,6 +152,15 @@ def render(results: Results, notes: str = "") -> str:
     return "\n".join(lines) + "\n"
 
 
+def read_section(path: Path) -> str | None:
+    """The 'Load' section of `path`, if it has one (`bench solvers` rewrites the file and keeps it)."""
+    if not path.exists():
+        return None
+    pattern = re.compile(rf"^{re.escape(SECTION)}\n.*?(?=^## |\Z)", re.MULTILINE | re.DOTALL)
+    found = pattern.search(path.read_text(encoding="utf-8"))
+    return found.group(0).rstrip("\n") if found else None
+
+
 def write_section(path: Path, section: str) -> None:
     """Replace the 'Load' section of `path` (up to the next '## ' heading), or append it."""
     text = path.read_text(encoding="utf-8") if path.exists() else "# Benchmarks\n"

@@ -78,3 +78,13 @@ def test_routewright_and_two_peers_on_eil51(data_dir: Path, tmp_path: Path) -> N
     assert rows[0] == ["instance", "n", "BKS", *systems, "best peer", "RW gap / best peer's", "RW ≤ best?"]
     assert len(rows) == 2 and rows[1][0] == "eil51" and len(rows[1]) == len(rows[0])
     assert rows[1][6].split()[0] in ("pyvrp", "ortools") and rows[1][8] in ("✓", "✗")
+
+
+def test_the_report_keeps_the_load_section(data_dir: Path, tmp_path: Path, fake_systems: list[str]) -> None:
+    """`bench load` writes a 'Load' section into the same file; rewriting the solver tables keeps it."""
+    out = tmp_path / "bench.md"
+    out.write_text("# Benchmarks\n\n## Gap to best-known at 9 s\n\nold\n\n## Load\n\n| p50 | 12 ms |\n")
+    _bench(data_dir, out, "eil51", ["liar"], slack=30)
+    text = out.read_text()
+    assert "## Gap to best-known at 0.5 s" in text and "old" not in text
+    assert text.count("## Load") == 1 and "| p50 | 12 ms |" in text
