@@ -92,6 +92,10 @@ class SolveResult:
 ENGINE_SHARE = {"tsp": 0.9, "pyvrp": 0.9, "ortools": 0.5, "milp": 1.0, "llm": 0.5}
 TSP_SHARE_BEFORE_PROOF = 0.3  # the TSP engine finds the optimum fast; the MILP needs the rest to prove it
 LOCAL_SEARCH_MAX_AFTER_ENGINE = 1500
+# Measured on 1,200 stops in 3 fixed non-empty routes: OR-Tools found no first solution in its 0.5 s of a 1 s
+# limit, and at 5 s it improved the local search's answer by 0.04 % while the local search alone went 2 %
+# further in that time; so past this size OR-Tools is left out.
+ORTOOLS_MAX_STOPS = 300
 BOUND_SHARE, BOUND_MAX_S = 0.05, 0.5  # of the limit, for a lower bound where nothing else proves or bounds
 MILP_MAX_STOPS = 200  # beyond this a proof rarely finishes in seconds and the TSP engine needs the time
 
@@ -106,6 +110,8 @@ def default_generators(problem: Compiled, seed: int = 0) -> list[Generator]:
         gens.append(exact)
     engines: tuple[Generator, ...] = (TSPGenerator(seed=seed), PyVRPGenerator(seed=seed), ORToolsGenerator())
     engine = next((e for e in engines if e.supports(problem)), None)
+    if engine is not None and engine.name == "ortools" and len(problem.stops) > ORTOOLS_MAX_STOPS:
+        engine = None  # the local search alone does better there (below)
     if engine is not None:
         gens.append(engine)
     milp = MilpTSPGenerator(max_stops=MILP_MAX_STOPS)
