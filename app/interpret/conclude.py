@@ -1,5 +1,6 @@
-"""The last steps every reading shares: ask what is missing, build the spec, look for a provable conflict,
-and decide the pathway. Fresh requests and follow-ups both end here, so they behave alike.
+"""The last steps every reading shares: ask what is missing, say which constraint-like sentences were not
+understood, build the spec, look for a provable conflict, and decide the pathway. Fresh requests and
+follow-ups both end here, so they behave alike.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from app.interpret.matching import pathway
 from app.interpret.places import PlaceBook
 from app.interpret.questions import ask, ask_speed
 from app.interpret.types import Interpretation
+from app.interpret.unread import unread_notes
 
 
 def conclude(
@@ -32,6 +34,7 @@ def conclude(
         if facts.per_route is None
         else len({v for pair in facts.per_route.values() for v in pair if v is not None})
     )
+    notes = [*notes, *unread_notes(text, book, latlon)]
     missing = None if facts.start or facts.per_route else "where the routes start"
     question = ask(facts, book, text, unlocated, ambiguous, depots, missing) or ask_speed(book, facts)
     if question:

@@ -137,19 +137,31 @@ def _precedence_cycle(spec: ProblemSpec) -> str | None:
                 f"{c.before} must come before {c.after}, but {c.before} is assigned to day {assigned[c.before]} "
                 f"and {c.after} to day {assigned[c.after]}."
             )
-    state: dict[str, int] = {}
+    cycle = _cycle(edges)
+    if cycle:
+        return "The precedence rules form a circle (" + " before ".join(cycle) + "), so none can be met."
+    return None
 
-    def visit(node: str, path: list[str]) -> list[str] | None:
-        state[node] = 1
-        for nxt in edges.get(node, ()):
-            if state.get(nxt) == 1:
-                return [*path, node, nxt]
-            if state.get(nxt) is None and (cycle := visit(nxt, [*path, node])):
-                return cycle
-        state[node] = 2
-        return None
 
-    for node in list(edges):
-        if state.get(node) is None and (cycle := visit(node, [])):
-            return "The precedence rules form a circle (" + " before ".join(cycle) + "), so none can be met."
+def _cycle(edges: dict[str, set[str]]) -> list[str] | None:
+    """A path from a start into a circle of `edges` (ending where the circle closes), or None. Depth-first
+    with its own stack, so a chain of thousands of rules ("S1 before S2 before ...") cannot overflow."""
+    state: dict[str, int] = {}  # 1 while on the stack, 2 when done
+    for root in list(edges):
+        if state.get(root) is not None:
+            continue
+        state[root] = 1
+        stack = [(root, iter(edges.get(root, ())))]
+        while stack:
+            node, children = stack[-1]
+            for nxt in children:
+                if state.get(nxt) == 1:
+                    return [n for n, _ in stack] + [nxt]
+                if state.get(nxt) is None:
+                    state[nxt] = 1
+                    stack.append((nxt, iter(edges.get(nxt, ()))))
+                    break
+            else:
+                state[node] = 2
+                stack.pop()
     return None

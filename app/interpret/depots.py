@@ -214,7 +214,7 @@ def depot_fallback(book: PlaceBook) -> Place | None:
         return roles[0]
     if roles:
         return None
-    named = [p for p in book if DEPOT_WORDS.search(p.label)]
+    named = [p for p in book if any(DEPOT_WORDS.search(name) for name in (p.label, *p.aliases))]
     return named[0] if len(named) == 1 else None
 
 

@@ -31,7 +31,8 @@ _UPPER = re.compile(
 )
 _FREE = re.compile(
     rf"\bas\s+many\s+(?:{NOUN}\s+)?as\s+(?:you\s+|we\s+|I\s+)?(?:need(?:ed)?|necessary|required|needed|"
-    rf"want(?:ed)?|like|it\s+takes|possible)|\b(?:any|unlimited|an\s+unlimited)\s+(?:number\s+of\s+)?{NOUN}\b|"
+    rf"want(?:ed)?|like|it\s+takes|possible)|"
+    rf"\b(?<!\bon\s)(?<!\bin\s)(?<!\bfor\s)(?<!\bof\s)(?:any|unlimited|an\s+unlimited)\s+(?:number\s+of\s+)?{NOUN}\b|"
     rf"\b(?:unlimited|plenty\s+of)\s+{NOUN}|\bfleet\s+size\s+is\s+free|\bhowever\s+many\s+{NOUN}",
     re.IGNORECASE,
 )
@@ -56,9 +57,12 @@ _EMPTY_NOT_OK = re.compile(
     r"\bat\s+least\s+(?:1|one)\s+(?:stop|city|place|customer|visit|call|site|village|town|sight|job|"
     r"delivery|location|node)|\b(?:no|none\s+of\s+the)\s+(?:day|route|van|truck|vehicle|robot)s?\s+(?:may|can|should|"
     r"must)\s+(?:be|stay)\s+empty|\b(?:all|every|each|2|both)\s+(?:of\s+the\s+)?\w+\s+(?:must|should|have\s+to|has\s+to|"
-    r"need\s+to|get|are)\s+(?:be\s+)?used|\bmust\s+(?:each\s+)?(?:do|visit|serve)\s+at\s+least",
+    r"need\s+to|get|are)\s+(?:be\s+)?used|\bmust\s+(?:each\s+)?(?:do|visit|serve)\s+at\s+least|"
+    r"\b(?:at\s+least|minimum(?:\s+of)?|min\.?)\s+(?:1|one)\s+(?:\w+\s+)?(?:per|a|each|every)\s+(?:day|route|van|"
+    r"vehicle|trip|driver|truck)|\b(?:each|every|per)\s+(?:day|route|van|vehicle|trip|driver|truck)\s+(?:\w+\s+)?"
+    r"at\s+least\s+(?:1|one)\b",
     re.IGNORECASE,
-)
+)  # "at least one per day", "each day at least one", "minimum one town per day"
 
 
 _NEGATED = re.compile(r"(?:\bno\b|\bnot\b|n't\b|\bnever\b|\bnone\b)[^.;\n]{0,25}$", re.IGNORECASE)

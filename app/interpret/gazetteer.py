@@ -213,3 +213,9 @@ def _best_tier(cands: list[tuple[City, bool]]) -> list[City]:
     """Primary-name matches when there are any (an alternate spelling of a bigger city counts less)."""
     primary = [c for c, p in cands if p]
     return primary or [c for c, _ in cands]
+
+
+def is_near(name: str, lat: float, lon: float, km: float = 30.0) -> bool:
+    """True when a city called `name` lies within `km` of (lat, lon): a pair written after a town's name is
+    its latitude and longitude when it points at that very town."""
+    return any(haversine_km((c.lat, c.lon), (lat, lon)) <= km for c, _ in candidates(name))

@@ -12,7 +12,7 @@ import re
 from dataclasses import dataclass, field
 
 from app.interpret.columns import parse_window
-from app.interpret.labels import clean, label_before
+from app.interpret.labels import clean, coded, label_before
 from app.interpret.numbers import parse_number
 from app.interpret.places import Place
 from app.interpret.tables import hint_roles
@@ -46,6 +46,13 @@ _SERVICE = re.compile(
 )
 _WINDOW = re.compile(
     rf"(?P<v>(?:between\s+|from\s+)?(?:{CLOCK}|\d+)\s*(?:-|–|—|to|until|till|and)\s*(?:{CLOCK}|\d+))",
+    re.IGNORECASE,
+)
+_WINDOWS_LEGEND = re.compile(r"\b(?:time\s+)?windows?\b", re.IGNORECASE)
+_DECLARED_RANGE = re.compile(r"(?:between\s+\d+\s*and|(?:from\s+)?\d+\s*(?:-|–|—|to|until|till))\s*\d+", re.I)
+_CAPACITY_BEFORE = re.compile(
+    r"\b(?:carr(?:y|ies)|holds?|fits?|capacity(?:\s+of)?|room\s+for|space\s+for|takes?\s+up\s+to)\s+"
+    r"(?:at\s+most\s+|up\s+to\s+|only\s+|a\s+maximum\s+of\s+|no\s+more\s+than\s+|max(?:imum)?\s+)?$",
     re.IGNORECASE,
 )
 _WINDOW_WORD = re.compile(r"\b(?:window|tw|open|available|between|slot|hours)\b", re.IGNORECASE)
@@ -110,15 +117,27 @@ def _bare_allowed(segment: str, at_start: bool) -> bool:
     )
 
 
-def attributes(place: Place, text: str, extra: list[float], roles: list[str] | None) -> None:
-    """Demand, service time, window and penalty written after a place's coordinates."""
+def _demand(text: str) -> re.Match[str] | None:
+    """The first demand after a place, not counting a vehicle's capacity written in the same sentence
+    ("the depot is at (0, 0) and each van carries at most 10 crates" gives the depot no demand)."""
+    for match in _DEMAND.finditer(text):
+        if not _CAPACITY_BEFORE.search(text[max(0, match.start() - 40) : match.start()]):
+            return match
+    return None
+
+
+def attributes(
+    place: Place, text: str, extra: list[float], roles: list[str] | None, windows_declared: bool = False
+) -> None:
+    """Demand, service time, window and penalty written after a place's coordinates; `windows_declared` when
+    a legend before the list said the ranges are windows ("window in minutes"), so '10 to 30' is one."""
     wanted = [r for r in (roles or []) if r not in ("label", "x", "y", "lat", "lon")]
     for role, value in zip(wanted, extra, strict=False):
         if role in ("demand", "prize"):
             setattr(place, role, value)
         elif role == "service":
             place.service = value
-    if place.demand is None and (m := _DEMAND.search(text)):
+    if place.demand is None and (m := _demand(text)):
         place.demand = float(m.group("v") or m.group("w"))
     if place.service is None and (m := _SERVICE.search(text)):
         place.service = duration_minutes(m.group("v") or m.group("w"))
@@ -126,7 +145,8 @@ def attributes(place: Place, text: str, extra: list[float], roles: list[str] | N
         for m in _WINDOW.finditer(text):
             window = parse_window(m.group("v"))
             clockish = re.search(r"\d[:h.]\d\d|[ap]\.?m\b|noon", m.group("v"), re.IGNORECASE)
-            if window is not None and (clockish or _WINDOW_WORD.search(text[: m.start()])):
+            declared = windows_declared and _DECLARED_RANGE.fullmatch(m.group("v"))
+            if window is not None and (clockish or declared or _WINDOW_WORD.search(text[: m.start()])):
                 place.window = window
                 break
     if place.prize is None and (m := _PRIZE.search(text)):
@@ -151,18 +171,22 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
     heading = "stop"
     unnamed = 0  # places given a made-up label so far (counted, not recounted per place: lists run long)
     rename = _RENAME.search(text)
+    windows_declared = False
     for number, line in enumerate(lines):
         if number in skip_lines:
             continue
+        matches = list(COORD.finditer(line))
+        if not matches:
+            windows_declared = windows_declared or bool(_WINDOWS_LEGEND.search(line))
         roles = hint_roles("\n".join(lines[max(0, number - 3) : number + 1]))
         if roles is None and capacity_mentioned:
             roles = ["x", "y", "demand"]
-        matches = list(COORD.finditer(line))
         previous_end = 0
         found_here: list[tuple[int, int]] = []
         for i, m in enumerate(matches):
             kind, first, second, extra = _pair(m)
             segment = line[previous_end : m.start()]
+            windows_declared = windows_declared or bool(_WINDOWS_LEGEND.search(segment))
             at_start = previous_end == 0
             if kind == "bare" and not _bare_allowed(segment, at_start):
                 continue
@@ -189,14 +213,15 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
                 previous_end = m.end()
                 continue
             else:
-                place = Place(label=label)
+                label, described = coded(label)
+                place = Place(label=label, aliases={described} if described else set())
             if kind == "latlon":
                 place.lat, place.lon = first, second
                 out.coordinates = "latlon"
             else:
                 place.x, place.y = first, second
             next_start = matches[i + 1].start() if i + 1 < len(matches) else len(line)  # finditer: in order
-            attributes(place, line[m.end() : next_start], extra, roles)
+            attributes(place, line[m.end() : next_start], extra, roles, windows_declared)
             gap = line[previous_end : m.start()]
             if found_here:
                 out.unlocated += [n for n in _listed_names(gap) if n != label]

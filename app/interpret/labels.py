@@ -2,7 +2,8 @@
 
 "City A sits at 3,4" -> "City A"; "On day 1 I sleep at North Inn (4, 30)" -> "North Inn"; "Our office (I
 call it "the office") is at 2,25" -> "the office"; "Frankfurt (am Main): 50.1, 8.7" -> "Frankfurt";
-"- Depot: (4, 20)" -> "Depot". A label is what the user calls the place, so case and inner words stay.
+"- Depot: (4, 20)" -> "Depot"; "our depot at (0, 0)" -> "depot"; "the warehouse W at (0, 0)" -> "W" (with
+"warehouse W" as an alias). A label is what the user calls the place, so case and inner words stay.
 """
 
 from __future__ import annotations
@@ -98,7 +99,7 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
                 text = tail
             elif last.start() == 0 and not _NOUN.fullmatch(text):
                 return None
-    text = clean(re.sub(r"^(?:the|an?)\s+(?=\w)", "", text, flags=re.IGNORECASE))
+    text = clean(re.sub(r"^(?:the|an?|my|our|your|their)\s+(?=\w)", "", text, flags=re.IGNORECASE))
     if not text or len(text.split()) > MAX_WORDS or not re.search(r"[\w]", text):
         return None
     if re.match(r"(?:i|we|you)\s+\w", text, re.IGNORECASE) or text.lower() in _NOT_NAMES:
@@ -106,4 +107,17 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
     return text
 
 
+_CODED = re.compile(r"^(?P<noun>[a-z]{3,}(?:\s+[a-z]{3,})?)\s+(?P<code>[A-Z][A-Z0-9]{0,3})$")
+
+
+def coded(label: str) -> tuple[str, str | None]:
+    """'warehouse W' -> ('W', 'warehouse W'): a common noun before a short code describes the place, and the
+    code is what the user calls it (and what they write in later sentences and expect in the answer)."""
+    match = _CODED.match(label)
+    if match is None or match.group("noun").split()[0] in _NOT_NOUNS:
+        return label, None
+    return match.group("code"), label
+
+
+_NOT_NOUNS = {"and", "then", "also", "visit", "plus", "near", "via"}
 _NOT_NAMES = {"and", "or", "the", "it", "them", "at", "is", "here", "there", "this", "that", "coordinates"}

@@ -17,8 +17,9 @@ N = r"(?P<n>\d+(?:\.\d+)?)"
 U = rf"\s*(?P<unit>{DISTANCE_UNIT})?"
 SUBJECT = (
     r"(?:day|route|trip|tour|vehicle|van|truck|robot|loop|driver|car|drone|technician|tech|courier|bike|"
-    r"journey|circuit|shift|one)s?"
-)
+    r"journey|circuit|shift|hike|walk|ride|drive|round|one)s?(?:['’]s?\s+(?:hike|walk|ride|drive|driving|route|"
+    r"trip|tour|journey|loop|round|distance|length|travel))?"
+)  # "no day's hike may be longer than 40 km": the possessive names what is limited
 _LENGTH = [
     re.compile(
         rf"\b(?:no|not\s+a)\s+(?:single\s+|1\s+)?{SUBJECT}\s+(?:may|can|should|must|is\s+allowed\s+to|"
@@ -33,8 +34,9 @@ _LENGTH = [
     ),
     re.compile(
         rf"\b(?:(?:can|may|could|should|must)\s+(?:only\s+)?(?:drive|travel|go|walk|ride|cover|do|fly|run)|"
-        rf"(?:can'?t|cannot|can\s+not|won'?t|shouldn'?t|mustn'?t)\s+(?:drive|travel|go|walk|ride|cover|do|fly|"
-        rf"run))\s+(?:a\s+total\s+of\s+)?(?:at\s+most|up\s+to|no\s+more\s+than|more\s+than|over|beyond|"
+        rf"(?:can'?t|cannot|can\s+not|won'?t|shouldn'?t|mustn'?t|never|(?:don'?t|do\s+not)\s+want\s+to)\s+"
+        rf"(?:drive|travel|go|walk|ride|cover|do|fly|run))\s+(?:a\s+total\s+of\s+)?"
+        rf"(?:at\s+most|up\s+to|no\s+more\s+than|more\s+than|over|beyond|"
         rf"a\s+maximum\s+of)?\s*{N}{U}",
         re.IGNORECASE,
     ),

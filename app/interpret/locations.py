@@ -11,7 +11,7 @@ import re
 from dataclasses import dataclass, field
 
 from app.interpret.columns import fill_cell
-from app.interpret.gazetteer import City, resolve
+from app.interpret.gazetteer import City, candidates, is_near, resolve
 from app.interpret.inline import read_inline
 from app.interpret.lists import read_groups, read_value_lists
 from app.interpret.places import Place, PlaceBook
@@ -140,13 +140,41 @@ def _merge_same_place(out: LocationReading) -> None:
             out.book.alias(short, long.label)
 
 
+def _towns_agree(places: list[Place]) -> str | None:
+    """'latlon' or 'lonlat' when the pairs, read that way, point at the towns the places are named after
+    ("Florence (43.7696, 11.2558)"): at least two of them, and most of the named towns the gazetteer knows.
+    Only decimal pairs that fit latitude and longitude are looked up, so 'A (3, 4)' never loads the gazetteer."""
+    pairs = [(p.label, p.x, p.y) for p in places if p.x is not None and p.y is not None]
+    if len(pairs) < 2 or all(float(x).is_integer() and float(y).is_integer() for _, x, y in pairs):
+        return None
+    for order, swap in (("latlon", False), ("lonlat", True)):
+        points = [(label, y, x) if swap else (label, x, y) for label, x, y in pairs]
+        if not all(-90 <= lat <= 90 and -180 <= lon <= 180 for _, lat, lon in points):
+            continue
+        known = [(label, lat, lon) for label, lat, lon in points if candidates(label)]
+        near = sum(1 for label, lat, lon in known if is_near(label, lat, lon))
+        if near >= 2 and near * 2 > len(known):
+            return order
+    return None
+
+
 def _orient(text: str, out: LocationReading, inline_places: list[Place]) -> None:
-    """Pairs written as latitude, longitude (the text says so) are stored as lat/lon."""
+    """Pairs written as latitude, longitude (the text says so, or they point at the towns named) are stored
+    as lat/lon."""
+    if not inline_places:
+        return
     roles = hint_roles(text)
     declared = roles is not None and "lat" in roles
-    if not inline_places or not (declared or _LATLON_WORDS.search(text)):
-        return
     lon_first = roles is not None and "lon" in roles and roles.index("lon") < roles.index("lat")
+    if not (declared or _LATLON_WORDS.search(text)):
+        towns = _towns_agree(inline_places)
+        if towns is None:
+            return
+        lon_first = towns == "lonlat"
+        out.notes.append(
+            f"I read the coordinates as {'longitude, latitude' if lon_first else 'latitude, longitude'} "
+            "(great-circle km): they match where the named towns are."
+        )
     for place in inline_places:
         if place.x is None or place.y is None:
             continue

@@ -17,7 +17,9 @@ _ROUTE = re.compile(
     r"\bbalanc\w*|\bmakespan\b|\bmin[- ]?max\b|\bminimax\b|\b(?:longest|longer|maximum|max|largest|biggest|"
     r"worst|busiest|heaviest)\s+"
     r"(?:of\s+the\s+\d+\s+)?(?:single\s+)?(?:[a-zA-Z]+\s+)?(?:day|route|tour|trip|loop|shift|van\s+route|vehicle\s+route|"
-    r"robot|vehicle|driver|technician|salesman|one)s?\b(?!\s+(?:may|can|must|should)\s+be\s+(?:at\s+most|no))|"
+    r"robot|vehicle|driver|technician|salesman|round|run|journey|circuit|itinerary|hike|walk|drive|ride|van|truck|"
+    r"car|courier|inspector|worker|nurse|engineer|agent|team|crew|one)s?\b"
+    r"(?!\s+(?:may|can|must|should)\s+be\s+(?:at\s+most|no))|"
     r"\bmaximum\s+(?:distance|travel\s+cost|length|cost|time)\s+(?:(?:traveled|travelled|driven|covered|walked|"
     r"done)\s+)?(?:of|among|by|for)?\s*(?:any|all|each|a|one)\b|\b(?:even|fair|equal)\w*\s+(?:split|spread|workload|distribution|days|routes)|"
     r"\bspread\s+(?:the\s+)?(?:work|load|stops)\s+evenly",

@@ -1,5 +1,6 @@
 """Order and choice among stops: "C has to be visited before E", "Y only after X", "Z must be on day 2",
-"day 3 must include Q", "visit exactly 4 cities (including the depot)", "one city from each group".
+"day 3 must include Q", "visit exactly 4 cities (including the depot)", "one city from each group", and
+pickups before their deliveries (pickups.py).
 
 Every rule names known places, found with the same mention finder as the depots, so the sentence may say
 "visit X before Y" or "X must come before Y" or "do Y only after X".
@@ -13,6 +14,7 @@ import re
 
 from app.interpret.facts import Facts
 from app.interpret.mentions import Mention, find_mentions
+from app.interpret.pickups import pickup_pairs
 from app.interpret.places import PlaceBook
 
 _FILLER = (
@@ -86,7 +88,8 @@ def read_ordering(text: str, book: PlaceBook, facts: Facts) -> None:
     mentions = find_mentions(text, book)
     sentences = _Sentences(text)
     zero_based = functools.cache(functools.partial(_zero_based, text))
-    for a, b, between in _pairs(text, mentions):
+    pairs = _pairs(text, mentions)
+    for a, b, between in pairs:
         same = sentences.says_same_route(a.start)
         negated = bool(_NEGATED_BEFORE.search(text[max(0, a.start - 25) : a.start])) or bool(
             _NOT_IN_BETWEEN.search(between)
@@ -101,6 +104,9 @@ def read_ordering(text: str, book: PlaceBook, facts: Facts) -> None:
             facts.precedence.append((b.place.label, a.place.label, same))
         elif _THEN.match(between) and re.search(r"\bfirst\b", text[max(0, a.start - 20) : b.start], re.I):
             facts.precedence.append((a.place.label, b.place.label, same))
+    for a, b in pickup_pairs(text, pairs):
+        if not any(r[:2] == (a.place.label, b.place.label) for r in facts.precedence):
+            facts.precedence.append((a.place.label, b.place.label, sentences.says_same_route(a.start)))
     for m in mentions:
         on = _ON_ROUTE.match(text[m.end : m.end + 60])
         if on:

@@ -21,7 +21,8 @@ from app.interpret.timing import read_timing
 from app.interpret.translate import to_english
 
 _REMOVE = re.compile(
-    r"\b(?:drop|remove|skip|delete|exclude|forget(?:\s+about)?|leave\s+out|cancel|take\s+out|no\s+longer\s+(?:visit|"
+    r"\b(?:drop(?!\s+(?:\w+\s+)?off\s+(?:at|to|in)\b)|remove|skip|delete|exclude|forget(?:\s+about)?|leave\s+out|"
+    r"cancel|take\s+out|no\s+longer\s+(?:visit|"
     r"need\s+to\s+visit|go\s+to)|don'?t\s+(?:visit|go\s+to|need\s+to\s+visit)|without|except(?:\s+for)?|excluding|"
     r"apart\s+from|but\s+not|other\s+than|no\s+need\s+to\s+(?:visit|go\s+to|see|stop\s+at))\s+(?P<names>[^.;\n]+)",
     re.IGNORECASE,

@@ -9,21 +9,23 @@ departure to 0 so both readings agree.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 
 from app.interpret.facts import Facts
-from app.interpret.units import CLOCK, DURATION, clock_minutes, duration_minutes, km_factor
+from app.interpret.units import CLOCK, DURATION, MARK, clock_minutes, duration_minutes, km_factor, mark_minutes
 
 N = r"(?P<n>\d+(?:\.\d+)?)"
 _DEPART = re.compile(
     rf"\b(?:leav(?:e|es|ing)|depart(?:s|ing|ure)?|start(?:s|ing)?|set(?:s|ting)?\s+off|set(?:s|ting)?\s+out|"
     rf"begin(?:s|ning)?|out|goes\s+out|head(?:s|ing)?\s+out|on\s+the\s+road|shift\s+starts?)\b[^.\n;]{{0,40}}?"
-    rf"(?:\bat\s+|\bfrom\s+|\s)(?P<t>{CLOCK})",
+    rf"(?:\bat\s+|\bfrom\s+|\s)(?P<t>{CLOCK}|{MARK})",
     re.IGNORECASE,
 )
 _DEPART_KEYED = re.compile(rf"\b(?:departure|start)\s*(?:time)?\s*(?:is|=|:)\s*(?P<t>{CLOCK})", re.IGNORECASE)
 _BACK_BY = re.compile(
     rf"\b(?:back|return(?:s|ed|ing)?|home|finish(?:ed)?|done|arriv\w+|close[sd]?|closing|shift\s+ends?|end)\b"
-    rf"[^.\n;]{{0,40}}?\b(?:by|before|until|no\s+later\s+than|at|latest)\s+(?P<t>{CLOCK}|\d+\s*(?:min(?:utes)?)?)",
+    rf"[^.\n;]{{0,40}}?\b(?:by|before|until|no\s+later\s+than|at|latest)\s+"
+    rf"(?P<t>{CLOCK}|{MARK}|\d+\s*(?:min(?:utes)?)?)",
     re.IGNORECASE,
 )
 _DEADLINE_KEYED = re.compile(
@@ -72,6 +74,12 @@ _RELATIVE = re.compile(
 )
 
 
+def _mark_or(raw: str, read: Callable[[str], float | None]) -> float | None:
+    """'minute 150' as 150, anything else as `read` reads it."""
+    mark = mark_minutes(raw)
+    return mark if mark is not None else read(raw)
+
+
 def read_timing(text: str, facts: Facts, metric_km: bool) -> None:
     """Fill start_time, end_by, speed, service and relative_times from the text."""
     if _RELATIVE.search(text):
@@ -80,15 +88,14 @@ def read_timing(text: str, facts: Facts, metric_km: bool) -> None:
     for pattern in (_DEPART_KEYED, _DEPART):
         match = pattern.search(text)
         if match and facts.start_time is None:
-            facts.start_time = clock_minutes(match.group("t"))
+            facts.start_time = _mark_or(match.group("t"), clock_minutes)
     for pattern in (_DEADLINE_KEYED, _BACK_BY):
         match = pattern.search(text)
         if match and facts.end_by is None:
             raw = match.group("t")
-            facts.end_by = (
-                clock_minutes(raw)
-                if re.search(r"[:h.]\d\d|[ap]\.?m|noon|midnight", raw, re.I)
-                else duration_minutes(raw)
+            facts.end_by = _mark_or(
+                raw,
+                clock_minutes if re.search(r"[:h.]\d\d|[ap]\.?m|noon|midnight", raw, re.I) else duration_minutes,
             )
     match = _SPEED.search(text)
     if match:

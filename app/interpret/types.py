@@ -14,7 +14,8 @@ Pathway = Literal["matched", "formulated"]
 class Interpretation(BaseModel):
     """A spec ready to solve, or a question to ask, or an error to show; never more than one of them.
 
-    `notes` say what was assumed (which real place a name was taken to be, a default that was applied);
+    `notes` say what was assumed (which real place a name was taken to be, a default that was applied) and
+    which constraint-like sentences could not be read (unread.py), so nothing the user wrote is dropped silently;
     `changes` say what a follow-up changed in the previous problem, so the reply can tell the user.
     """
 

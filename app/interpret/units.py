@@ -16,6 +16,7 @@ CLOCK = r"(?:(?:[01]?\d|2[0-4])[:h.][0-5]\d\s*(?:[ap]\.?m\.?\b)?|(?:1[0-2]|0?\d)
 CLOCK_RE = re.compile(CLOCK, re.IGNORECASE)
 _CLOCK_PARTS = re.compile(r"(\d{1,2})(?:[:h.](\d{2}))?\s*([ap])?", re.IGNORECASE)
 
+MARK = r"(?:minute\s+|t\s*=\s*)\d+(?:\.\d+)?"  # "at minute 30", "t=30": a time counted in minutes from t = 0
 MINUTE_WORDS = r"(?:minutes?|mins?|m)(?![a-z])"
 HOUR_WORDS = r"(?:hours?|hrs?|h)(?![a-z])"
 DURATION = rf"(?:{NUM}\s*{HOUR_WORDS}\s*(?:{NUM}\s*(?:{MINUTE_WORDS})?)?|{NUM}\s*{MINUTE_WORDS})"
@@ -55,6 +56,12 @@ def clock_minutes(text: str) -> float | None:
     if hours > 24 or minutes > 59:
         return None
     return float(hours * 60 + minutes)
+
+
+def mark_minutes(text: str) -> float | None:
+    """'minute 150' -> 150, 't=30' -> 30; None when the text is not such a mark."""
+    match = re.fullmatch(r"\s*(?:minute\s+|t\s*=\s*)(\d+(?:\.\d+)?)\s*", text, re.IGNORECASE)
+    return float(match.group(1)) if match else None
 
 
 def duration_minutes(text: str) -> float | None:

@@ -231,3 +231,22 @@ def test_values_written_in_sentences() -> None:
 def test_day_ranges_and_bases_named_before_their_days() -> None:
     f = facts("Stay in H1 for days 1-2 and in H2 for day 3.")
     assert f.per_route == {1: ("H1", "H1"), 2: ("H1", "H1"), 3: ("H2", "H2")}
+
+
+def test_a_long_chain_of_order_rules_is_checked_for_circles_without_recursion() -> None:
+    """Thousands of "S1 before S2 before ..." rules: no circle, and no RecursionError on the way."""
+    from app.interpret.conflicts import find_conflict
+    from app.problem.spec import ProblemSpec
+
+    n = 3000
+    chain = [{"kind": "precedence", "before": f"S{i}", "after": f"S{i + 1}"} for i in range(n - 1)]
+
+    def spec(rules: list[dict[str, str]]) -> ProblemSpec:
+        stops = [{"label": f"S{i}", "x": i, "y": 1} for i in range(n)]
+        return ProblemSpec.model_validate(
+            {"locations": [{"label": "D", "x": 0, "y": 0}, *stops], "routes": {"start": "D"}, "constraints": rules}
+        )
+
+    assert find_conflict(spec(chain)) is None
+    closing = {"kind": "precedence", "before": f"S{n - 1}", "after": "S0"}
+    assert "circle" in (find_conflict(spec([*chain, closing])) or "")

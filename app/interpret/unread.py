@@ -1,0 +1,164 @@
+"""Sentences that state a constraint the readers could not read: "250 km is the most I can drive in a day",
+"B must be done first", "never more than 3 stops a day", "avoid the motorway".
+
+The rule is never a silent guess: a fact in the request is read into the spec, asked about, or reported as
+not understood. Each sentence with a constraint cue (a limit word next to a number, an order word next to a
+place, a prohibition) is read again on its own; when the readers find nothing of that kind in it, the
+interpretation says so in a note, quoting the sentence, instead of planning as if it had not been written.
+Clauses count on their own: "make it 3 days and keep each day to 10 km or less" reads the days, and the
+limit is still reported when the sentence read without it says the same.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import replace
+
+from app.interpret.locations import without_examples
+from app.interpret.mentions import find_mentions
+from app.interpret.places import PlaceBook
+from app.interpret.reading import prepare, read_facts, read_only, read_removals
+
+MAX_NOTES = 3
+MAX_CHECKS = 20  # sentences re-read per message, so a long message costs a bounded amount of work
+MAX_SENTENCE = 300  # longer "sentences" are lists or pasted data, which the location readers own
+_ANY_CUE = re.compile(
+    r"\b(?:than|least|most|up\s+to|max\w*|min\w*|limit\w*|capped|exceed\w*|above|over|under|below|beyond|within|"
+    r"tops?|or\s+(?:less|fewer)|before|after|first|last|prior|ahead|earlier|later|followed|preced\w*|same|together|"
+    r"separate\w*|avoid\w*|off|allowed|forbidden|prohibited|must|mustn'?t|may|never|can'?t|cannot|can\s+not)\b",
+    re.IGNORECASE,
+)  # a cheap first look at the raw sentence: one of these words, or no cue can follow
+_SPLIT = re.compile(r"(?<=[.!?])(?<!\bSt\.)(?<!\bMt\.)(?<!\bDr\.)\s+|\n+")
+_LIMIT = re.compile(
+    r"\b(?:more\s+than|less\s+than|fewer\s+than|at\s+(?:most|least)|up\s+to|maxim(?:um|al)|max|minim(?:um|al)|"
+    r"limit\w*|capped|exceed\w*|(?:longer|shorter|further|farther|greater|higher)\s+than|above|"
+    r"over(?!\s+(?:the|\d+\s+(?:days?|nights?|weeks?)))|under|below|"
+    r"beyond|within|top)\b[^.!?\d]{0,25}\d|"
+    r"\d[^.!?]{0,25}\b(?:or\s+(?:less|fewer|under|below)|tops|at\s+(?:the\s+)?most|max(?:imum)?|the\s+most|limit)\b",
+    re.IGNORECASE,
+)  # a limit word next to a number: "never more than 3 stops", "250 km is the most I can drive"
+_ORDER = re.compile(
+    r"\b(?:before|after|first|last|prior\s+to|ahead\s+of|earlier\s+than|later\s+than|followed\s+by|precede\w*|"
+    r"same\s+(?:day|route|van|vehicle|trip)|together|separate\w*)\b",
+    re.IGNORECASE,
+)  # a rule only when it names a place: "after completing their deliveries" describes, "B first" rules
+_FORBID = re.compile(
+    r"\b(?:avoid\w*|stay\s+off|keep\s+off|not\s+allowed|forbidden|prohibited|must\s+not|mustn'?t|may\s+not|never|"
+    r"can(?:no|')t|can\s+not)\b",
+    re.IGNORECASE,
+)
+_PAIR = re.compile(r"[(\[]\s*[-+]?\d+(?:\.\d+)?\s*[,;]\s*[-+]?\d")  # a place's coordinates: a list, not a rule
+_PLACE = "\x00"
+_CLAUSE = re.compile(r",\s+|;\s*|:\s+|\s+(?:and|but|while|whereas)\s+", re.IGNORECASE)
+# facts a sentence with a limit word may state that limit nothing: where routes start, a free count
+_NOT_LIMITS = {"start", "end", "open_end", "per_route", "per_route_open", "renamed", "ambiguous_depot", "free_count"}
+
+
+NOT_READ = "I could not read"
+_ASK = "If it matters, please say it another way, e.g."
+_REPHRASE = {
+    "limit": f"{_ASK} 'no day longer than 250 km' or 'each van carries at most 10'.",
+    "order": f"{_ASK} 'visit B before C' or 'B must be on day 2'.",
+    "forbid": f"{_ASK} 'do not visit B'.",
+}
+
+
+def _sentences(text: str) -> list[str]:
+    return [s.strip() for s in _SPLIT.split(without_examples(text)) if s and s.strip()]
+
+
+def _blank_book(book: PlaceBook) -> PlaceBook:
+    """The places with nothing but their names and coordinates, so re-reading a sentence shows what it adds."""
+    return PlaceBook(
+        [replace(p, demand=None, service=None, window=None, prize=None, aliases=set(p.aliases)) for p in book]
+    )
+
+
+def _local_book(sentence: str, book: PlaceBook) -> PlaceBook:
+    """The places whose names occur in the sentence: re-reading it with the whole list of a long message
+    would make every sentence cost as much as the list."""
+    low = sentence.casefold()
+    return PlaceBook([p for p in book if any(name.casefold() in low for name in (p.label, *p.aliases))])
+
+
+def _cue(prose: str, book: PlaceBook) -> str | None:
+    """'limit', 'order' or 'forbid' when the clause reads like a constraint of that kind, else None."""
+    mentions = find_mentions(prose, book)
+    masked = prose
+    for m in reversed(mentions):
+        masked = masked[: m.start] + _PLACE + masked[m.end :]
+    if _LIMIT.search(masked):
+        return "limit"
+    if _ORDER.search(masked) and mentions:
+        return "order"
+    if _FORBID.search(masked):
+        return "forbid"
+    return None
+
+
+def _reading(text: str, cue: str, book: PlaceBook, latlon: bool) -> tuple[tuple[object, ...], ...]:
+    """What the readers find in `text` alone that a clause with this cue could have stated."""
+    blank = _blank_book(book)
+    facts = read_facts(text, blank, latlon)
+    ignored = _NOT_LIMITS | {"notes"} if cue == "limit" else {"notes"}
+    stated = tuple((name, repr(getattr(facts, name))) for name in facts.stated() if name not in ignored)
+    values = tuple((p.label, p.demand, p.service, p.window) for p in blank if p.demand or p.service or p.window)
+    removed = (*read_removals(text, book), *read_only(text, book)) if cue == "forbid" else ()
+    return stated, values, removed
+
+
+_NOTHING: tuple[tuple[object, ...], ...] = ((), (), ())
+
+
+def _clauses(sentence: str) -> list[tuple[int, int]]:
+    """Spans of the sentence's clauses; a clause of one or two words ("A" in "A and B can't ...") joins the next."""
+    separators = list(_CLAUSE.finditer(sentence))
+    starts = [0, *(m.end() for m in separators)]
+    ends = [*(m.start() for m in separators), len(sentence)]
+    spans: list[tuple[int, int]] = []
+    begin = 0
+    for index, end in enumerate(ends):
+        if len(sentence[begin:end].split()) >= 3 or index == len(ends) - 1:
+            spans.append((begin, end))
+            begin = starts[index + 1] if index + 1 < len(starts) else end
+    return spans
+
+
+def _unread_clause(sentence: str, book: PlaceBook, latlon: bool) -> tuple[str, str] | None:
+    """(clause, cue) for the first clause with a constraint cue from which nothing is read: alone it states
+    nothing, and the sentence read without it gives the same facts ("make it 3 days and keep each day to 10 km
+    or less")."""
+    for start, end in _clauses(sentence):
+        clause = sentence[start:end]
+        if _PAIR.search(clause):
+            continue  # a place and its coordinates (and its values): the location readers' part
+        cue = _cue(prepare(clause, book), book)
+        if cue is None:
+            continue
+        if _reading(clause, cue, book, latlon) != _NOTHING:
+            continue
+        rest = sentence[:start] + " " + sentence[end:]
+        if _reading(sentence, cue, book, latlon) == _reading(rest, cue, book, latlon):
+            return re.sub(r"^(?:and|but|while|whereas)\s+", "", clause.strip(), flags=re.IGNORECASE), cue
+    return None
+
+
+def unread_notes(text: str, book: PlaceBook, latlon: bool) -> list[str]:
+    """A note for each sentence (at most MAX_NOTES) that states a constraint nobody read."""
+    notes: list[str] = []
+    checks = 0
+    for sentence in _sentences(text):
+        if len(sentence) > MAX_SENTENCE or not _ANY_CUE.search(sentence):
+            continue
+        checks += 1
+        if checks > MAX_CHECKS:
+            break
+        found = _unread_clause(sentence, _local_book(sentence, book), latlon)
+        if found is None:
+            continue
+        clause, cue = found
+        where = f'"{sentence}"' if clause.rstrip(".!?") == sentence.rstrip(".!?") else f'"{clause}" in "{sentence}"'
+        notes.append(f"{NOT_READ} {where}, so the plan does not take it into account. {_REPHRASE[cue]}")
+        if len(notes) == MAX_NOTES:
+            break
+    return notes
