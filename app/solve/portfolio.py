@@ -91,6 +91,8 @@ class SolveResult:
 # and the local search improves on its best.
 ENGINE_SHARE = {"tsp": 0.9, "pyvrp": 0.9, "ortools": 0.5, "milp": 1.0, "llm": 0.5}
 TSP_SHARE_BEFORE_PROOF = 0.3  # the TSP engine finds the optimum fast; the MILP needs the rest to prove it
+TSP_BEFORE_PROOF_MAX_S = 0.5  # the C loop reaches the optimum of 200 stops in well under this: the proof comes
+# sooner (eil51 proven in 1.5 s at a 5 s limit when the TSP engine kept its whole share)
 LOCAL_SEARCH_MAX_AFTER_ENGINE = 1500
 # Measured on 1,200 stops in 3 fixed non-empty routes: OR-Tools found no first solution in its 0.5 s of a 1 s
 # limit, and at 5 s it improved the local search's answer by 0.04 % while the local search alone went 2 %
@@ -192,7 +194,7 @@ class _Run:
             # time an early generator leaves unused passes on
             share = 1.0 if last else ENGINE_SHARE.get(gen.name, FIRST_SHARE)
             if gen.name == "tsp" and any(g.name == "milp" for g in generators[number + 1 :]):
-                share = TSP_SHARE_BEFORE_PROOF
+                share = min(TSP_SHARE_BEFORE_PROOF, TSP_BEFORE_PROOF_MAX_S / remaining)
             budget = Budget(time_limit_s=remaining * share, should_stop=self.should_stop)
             done = False
             proposals = gen.generate(self.problem, budget, list(self.incumbents))
