@@ -6,7 +6,9 @@ paper's ablation instead (app/eval/ablation.py) and writes its section of the do
 Each input line is {"id", "text"} or {"id", "turns": [...]} (other fields are ignored; only the final
 turn is answered). Each output line is {"id", "outcome": "solved"|"error"|"clarify", "routes", "total_cost",
 "pathway", "template"}. Every case gets an answer whatever happens inside, so the exit code is 0 once the
-file is written; a crash in one case is that case's "error", never the run's.
+file is written; a crash in one case is that case's "error", never the run's. With a model configured
+(ROUTEWRIGHT_LLM_BASE_URL), every case goes through app.pipeline.execute, the worker's own path, so the
+figures are the configured interpreter's; each line then also names the "interpreter" that answered.
 """
 
 from __future__ import annotations
@@ -55,6 +57,48 @@ def turns_of(case: dict[str, Any]) -> list[str]:
     return [text if isinstance(text, str) else ""]
 
 
+def model_configured() -> bool:
+    """Whether ROUTEWRIGHT_LLM_BASE_URL points at a model: then cases go through the whole pipeline, so the
+    figures are the configured interpreter's, not only the built-in one's."""
+    from app.config import get_settings
+
+    return bool(get_settings().llm_base_url)
+
+
+def answer_through_pipeline(case: dict[str, Any], time_limit_s: float) -> dict[str, Any]:
+    """One case's answer line from app.pipeline.execute (the worker's path: the built-in reading, then the
+    model's when one is configured, then the solve)."""
+    from app.pipeline import RunInput, execute
+    from app.solve.types import SolveCallbacks
+
+    out: dict[str, Any] = {
+        "id": case.get("id"),
+        "outcome": "error",
+        "routes": [],
+        "total_cost": None,
+        "pathway": None,
+        "template": None,
+    }
+    turns = turns_of(case)
+    try:
+        run_input = RunInput(message=turns[-1], history=turns[:-1], options={"time_limit_s": time_limit_s})
+        outcome = execute(run_input, None, SolveCallbacks(), lambda: False)
+    except Exception as exc:  # one bad case must not stop the run  # noqa: BLE001
+        log.exception("answering %s failed", case.get("id"))
+        out["message"] = f"pipeline error: {exc}"
+        return out
+    out["pathway"], out["template"], out["interpreter"] = outcome.pathway, outcome.template, outcome.interpreter
+    if outcome.status == "needs_input":
+        out["outcome"], out["message"] = "clarify", outcome.question
+    elif outcome.status == "succeeded" and outcome.best:
+        out["outcome"] = "solved"
+        out["routes"] = [list(route["stops"]) for route in outcome.best["routes"]]
+        out["total_cost"] = outcome.best["total_cost"]
+    else:
+        out["message"] = outcome.error or "no feasible answer found"
+    return out
+
+
 def answer(case: dict[str, Any], time_limit_s: float, solver: Solver = _default_solver) -> dict[str, Any]:
     """One case's answer line."""
     out: dict[str, Any] = {
@@ -99,9 +143,12 @@ def run_cases(path: str | Path, out: str | Path, time_limit_s: float = 2.0, solv
     """Answer every case of `path` into `out` (one line each, written as they finish); returns the count."""
     count = 0
     started = time.monotonic()
+    through_pipeline = solver is _default_solver and model_configured()
     with Path(out).open("w", encoding="utf-8") as sink:
         for case in read_cases(Path(path)):
-            line = answer(case, time_limit_s, solver)
+            line = (
+                answer_through_pipeline(case, time_limit_s) if through_pipeline else answer(case, time_limit_s, solver)
+            )
             sink.write(json.dumps(line) + "\n")
             sink.flush()
             count += 1
