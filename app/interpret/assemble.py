@@ -1,6 +1,6 @@
 """Facts and places -> ProblemSpec: the defaults a dispatcher would assume, each one noted.
 
-Defaults: one closed route unless a count is stated; a free count when capacity or a length limit is given
+Defaults: one closed route unless a count is stated; a free count when capacity, a length limit or a stop cap is given
 without one; every route visits at least one stop unless an empty route is allowed; total distance.
 """
 
@@ -15,6 +15,7 @@ from app.problem.constraints import (
     Capacity,
     Constraint,
     MaxRouteLength,
+    MaxStopsPerRoute,
     OnePerGroup,
     Precedence,
     TimeWindows,
@@ -76,7 +77,13 @@ def _routes(facts: Facts, depot: str | None, stops: int) -> RoutesSpec | str:
         count = facts.max_count  # "up to 2 days, an empty day is allowed": 2 days, one may be empty
     if count is not None:
         return RoutesSpec(count=count, start=depot, end=end, open_end=open_end, empty_allowed=bool(facts.empty_allowed))
-    if facts.max_count is not None or facts.free_count or facts.capacity is not None or facts.max_length is not None:
+    if (
+        facts.max_count is not None
+        or facts.free_count
+        or facts.capacity is not None
+        or facts.max_length is not None
+        or facts.max_stops is not None
+    ):
         return RoutesSpec(
             count=None,
             min_count=1,
@@ -95,6 +102,8 @@ def _constraints(facts: Facts, book: PlaceBook, depots: set[str], notes: list[st
         found.append(MaxRouteLength(limit=facts.max_length))
     if facts.capacity is not None:
         found.append(Capacity(capacity=facts.capacity))
+    if facts.max_stops is not None:
+        found.append(MaxStopsPerRoute(limit=facts.max_stops))
     timed = any(p.window is not None for p in book) or facts.end_by is not None
     if timed:
         start = facts.start_time if facts.start_time is not None else 0.0

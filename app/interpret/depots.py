@@ -1,6 +1,7 @@
 """Where routes start and end: one depot ("leave from the Warehouse", "out of Camp", "based in Paris"), a
 different base per day or robot ("day 1 at hotel H1", "Robot 0 starts and ends at depot city 0"), an open
-end ("no need to come back", "fly out of Barcelona") and renames ("the depot is called Depot").
+end ("no need to come back", "fly out of Barcelona"), a path ("drive from A to B, visiting X and Y") and
+renames ("the depot is called Depot").
 
 Cues are read from the words right before (and after) each mention of a known place, so "from Depot and
 back to Depot" and "I leave H1 in the morning" both name the depot without a fixed sentence shape.
@@ -99,6 +100,43 @@ DEPOT_WORDS = re.compile(
 _CUE_NAME = re.compile(r"^\s*([A-Za-z][\w'.-]*(?:\s+[A-Z][\w'.-]*){0,2})")
 
 
+_FROM = re.compile(r"\bfrom" + _THE, re.IGNORECASE)
+_FROM_NOT_A_PATH = re.compile(
+    r"\b(?:(?:distance|dist|time|times|minutes?|mins?|hours?|km|miles?|far|leg|legs|cost|costs)\s+(?:\w+\s+)?|"
+    r"(?:parcels?|packages?|items?|goods|loads?|orders?|shipments?|boxes|crates?|passengers?|deliver\w*|"
+    r"carr(?:y|ies|ying)|bring(?:s|ing)?|transport\w*|mov(?:e|es|ing)|ship(?:s|ping)?|tak(?:e|es|ing)|"
+    r"send(?:s|ing)?)\b[^.;!?\n]{0,30}\b)from" + _THE,
+    re.IGNORECASE,
+)  # "the distance from A to B is 7" states a leg, "carry a parcel from A to B" a pickup: neither ends a route
+_ROUND_TRIP = re.compile(
+    r"\bround[- ]?trip\b|\bclosed\s+(?:loop|tour)\b|\b(?:a|the)\s+(?:loop|tour)\s+from\b", re.IGNORECASE
+)
+_COORDS = r"(?:\s*[(\[][^)\]\n]{0,40}[)\]])?"
+_TO = re.compile(rf"^{_COORDS}\s+(?:all\s+the\s+way\s+)?to\s+(?:the\s+|my\s+|our\s+)?$", re.IGNORECASE)
+_NOT_THE_END = re.compile(
+    rf"^{_COORDS}\s*(?:(?:is|are|takes?|was|costs?)\b|[=\d]|:\s*\d|,?\s*(?:and\s+|then\s+)?(?:back|return\w*|"
+    rf"come\s+back|coming\s+back|home)\b|,?\s*(?:then|first|next|before|after)\b)",
+    re.IGNORECASE,
+)  # "to B is 7 km" is a leg; "to B and back" comes back; "to B first, then C" goes on
+
+
+def _path_ends(text: str, mentions: list[Mention]) -> list[Mention]:
+    """'from A to B' (and 'drive from the hotel to the airport via X'): B is where the route ends, unless B
+    opens a list of stops ('from the depot to A, B and C') or the route comes back ('to B and back')."""
+    ends = []
+    for index, (first, second) in enumerate(zip(mentions, mentions[1:], strict=False)):
+        before = _clause_before(text, first)
+        if not _FROM.search(before) or _FROM_NOT_A_PATH.search(before) or first.place is second.place:
+            continue
+        if not _TO.match(text[first.end : second.start]) or _NOT_THE_END.match(text[second.end : second.end + 40]):
+            continue
+        later = mentions[index + 2] if index + 2 < len(mentions) else None
+        if later is not None and _JOIN.match(text[second.end : later.start]):
+            continue  # "from the depot to A, B and C": the stops, not an end
+        ends.append(second)
+    return ends
+
+
 def _clause_before(text: str, mention: Mention, limit: int = 60) -> str:
     """The words before a mention, back to the start of its sentence (at most `limit` characters)."""
     window = text[max(0, mention.start - limit) : mention.start]
@@ -144,7 +182,7 @@ def _route_groups(text: str) -> list[tuple[list[int], int, int, int, str]]:
     return groups
 
 
-def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts) -> None:
+def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts, path_ends: set[int]) -> None:
     """Bases named per day / robot: 'day 1 based at Hotel Roma', 'Robot 0 starts and ends at depot city 0'."""
     zero_based = {m.group("noun").lower() for m in _REF.finditer(text) if m.group("n") == "0"}
     found: dict[int, tuple[str, str | None]] = {}
@@ -160,7 +198,8 @@ def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts
         base = inside[0].place.label
         end: str | None = base
         for later in inside[1:]:
-            if _role_of(text, later) in ("end", "finish") and later.place.label != base:
+            finish = later.start in path_ends or _role_of(text, later) in ("end", "finish")
+            if finish and later.place.label != base:
                 end = later.place.label
         for n in numbers:
             found[n + 1 if noun in zero_based else n] = (base, end)
@@ -239,6 +278,8 @@ def read_depots(text: str, book: PlaceBook, facts: Facts) -> None:
             ends.append(mention.place.label)
         if role == "finish":
             finishes.append(mention.place.label)
+    path_ends = [] if ends or _ROUND_TRIP.search(text) else _path_ends(text, mentions)
+    finishes = [m.place.label for m in path_ends] + finishes  # a stated "finish at B" wins
     if starts:
         facts.start = starts[0]
     if ends and facts.start is None:
@@ -247,7 +288,7 @@ def read_depots(text: str, book: PlaceBook, facts: Facts) -> None:
     if different:
         facts.end = different[-1]
         facts.open_end = None
-    _per_route(text, book, mentions, facts)
+    _per_route(text, book, mentions, facts, {m.start for m in path_ends})
     if facts.start is None and facts.per_route is None:
         _cue_without_mention(text, book, facts)
     roles = [p for p in book if p.role == "depot"]

@@ -27,6 +27,7 @@ class Facts:
     remove_max_length: bool = False
     capacity: float | None = None
     capacity_conflict: tuple[float, float] | None = None
+    max_stops: int | None = None  # "never more than 3 stops a day"
     speed: float | None = None  # distance units per minute
     start_time: float | None = None  # minutes
     end_by: float | None = None

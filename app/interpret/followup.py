@@ -22,6 +22,7 @@ _COUNT_FIELDS = ("count", "max_count", "free_count")
 _SCALARS = (
     "empty_allowed",
     "capacity",
+    "max_stops",
     "speed",
     "start_time",
     "end_by",

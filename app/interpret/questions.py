@@ -15,6 +15,7 @@ from app.interpret.gazetteer import City, index
 from app.interpret.locations import without_examples
 from app.interpret.numbers import digitize
 from app.interpret.places import PlaceBook
+from app.interpret.stopcaps import PER_ROUTE
 
 _LETTER_RANGE = re.compile(r"(?<![\w-])([A-Z])\s*(?:-|–|—|to|through|thru|\.\.\.?|…)\s*([A-Z])(?![\w-])")
 _LOWER_RANGE = re.compile(r"(?<![\w-])([a-z])\s*(?:\.\.\.?|…|–)\s*([a-z])(?![\w-])")
@@ -73,6 +74,8 @@ def stop_count_mismatch(text: str, book: PlaceBook, depots: int) -> tuple[int, i
             before,
         ):
             continue
+        if PER_ROUTE.match(text, match.end()):
+            continue  # "2 stops per day" caps each route, it does not count the stops
         total_noun = match.group("noun").lower() in ("cities", "nodes", "locations", "points", "places")
         if stated >= 2 and stated != found and not (total_noun and stated == len(book)):
             return stated, found

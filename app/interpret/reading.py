@@ -17,6 +17,7 @@ from app.interpret.objective import read_objective
 from app.interpret.ordering import read_ordering
 from app.interpret.places import PlaceBook
 from app.interpret.prose_values import read_prose_values
+from app.interpret.stopcaps import read_stop_caps
 from app.interpret.timing import read_timing
 from app.interpret.translate import to_english
 
@@ -73,6 +74,7 @@ def read_facts(text: str, book: PlaceBook, metric_km: bool) -> Facts:
     read_fleet(prose, facts)
     read_depots(prose, book, facts)
     read_limits(prose, facts, metric_km)
+    read_stop_caps(prose, facts)
     read_timing(prose, facts, metric_km)
     read_ordering(prose, book, facts)
     read_prose_values(prose, book)

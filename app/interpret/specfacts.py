@@ -10,6 +10,7 @@ from app.problem.constraints import (
     Assignment,
     Capacity,
     MaxRouteLength,
+    MaxStopsPerRoute,
     OnePerGroup,
     Precedence,
     TimeWindows,
@@ -58,6 +59,8 @@ def facts_from_spec(spec: ProblemSpec) -> tuple[Facts, list[list[str]]]:
     for c in spec.constraints:
         if isinstance(c, MaxRouteLength):
             facts.max_length = c.limit
+        elif isinstance(c, MaxStopsPerRoute):
+            facts.max_stops = c.limit
         elif isinstance(c, Capacity):
             facts.capacity = c.capacity
         elif isinstance(c, TimeWindows):

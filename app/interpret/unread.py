@@ -1,5 +1,5 @@
 """Sentences that state a constraint the readers could not read: "250 km is the most I can drive in a day",
-"B must be done first", "never more than 3 stops a day", "avoid the motorway".
+"B must be done first", "never more than 3 coffee breaks a day", "avoid the motorway".
 
 The rule is never a silent guess: a fact in the request is read into the spec, asked about, or reported as
 not understood. Each sentence with a constraint cue (a limit word next to a number, an order word next to a

@@ -22,7 +22,7 @@ def _unread(result: Interpretation) -> list[str]:
         "250 km is the most I can drive in a day.",
         "Daily driving must not go above 250 km.",
         "Keep each day's distance to 250 or less.",
-        "Never more than 3 stops a day.",
+        "Never more than 3 coffee breaks a day.",
         "Each driver works at most 8 hours.",
         "B must be done first.",
         "A and B can't be on the same day.",
@@ -61,6 +61,7 @@ def test_a_follow_up_reports_what_it_could_not_read() -> None:
         "There are 5 places (listed above).",
         "After lunch we are free, so any order works.",
         "Minimise the total distance.",
+        "Never more than 3 stops a day.",
     ],
 )
 def test_read_or_harmless_sentences_add_no_note(sentence: str) -> None:
@@ -69,5 +70,5 @@ def test_read_or_harmless_sentences_add_no_note(sentence: str) -> None:
 
 
 def test_at_most_three_notes() -> None:
-    many = " ".join(f"Never more than {n} stops a day." for n in range(2, 8))
+    many = " ".join(f"Never more than {n} coffee breaks a day." for n in range(2, 8))
     assert len(_unread(interpret([BASE + many]))) == 3
