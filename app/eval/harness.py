@@ -57,6 +57,18 @@ def turns_of(case: dict[str, Any]) -> list[str]:
     return [text if isinstance(text, str) else ""]
 
 
+def blank_line(case: dict[str, Any]) -> dict[str, Any]:
+    """A case's answer line before anything is known: an error until an answer replaces it."""
+    return {
+        "id": case.get("id"),
+        "outcome": "error",
+        "routes": [],
+        "total_cost": None,
+        "pathway": None,
+        "template": None,
+    }
+
+
 def model_configured() -> bool:
     """Whether ROUTEWRIGHT_LLM_BASE_URL points at a model: then cases go through the whole pipeline, so the
     figures are the configured interpreter's, not only the built-in one's."""
@@ -71,14 +83,7 @@ def answer_through_pipeline(case: dict[str, Any], time_limit_s: float) -> dict[s
     from app.pipeline import RunInput, execute
     from app.solve.types import SolveCallbacks
 
-    out: dict[str, Any] = {
-        "id": case.get("id"),
-        "outcome": "error",
-        "routes": [],
-        "total_cost": None,
-        "pathway": None,
-        "template": None,
-    }
+    out = blank_line(case)
     turns = turns_of(case)
     try:
         run_input = RunInput(message=turns[-1], history=turns[:-1], options={"time_limit_s": time_limit_s})
@@ -90,25 +95,14 @@ def answer_through_pipeline(case: dict[str, Any], time_limit_s: float) -> dict[s
     out["pathway"], out["template"], out["interpreter"] = outcome.pathway, outcome.template, outcome.interpreter
     if outcome.status == "needs_input":
         out["outcome"], out["message"] = "clarify", outcome.question
-    elif outcome.status == "succeeded" and outcome.best:
-        out["outcome"] = "solved"
-        out["routes"] = [list(route["stops"]) for route in outcome.best["routes"]]
-        out["total_cost"] = outcome.best["total_cost"]
     else:
-        out["message"] = outcome.error or "no feasible answer found"
+        record_solve(out, outcome)
     return out
 
 
 def answer(case: dict[str, Any], time_limit_s: float, solver: Solver = _default_solver) -> dict[str, Any]:
     """One case's answer line."""
-    out: dict[str, Any] = {
-        "id": case.get("id"),
-        "outcome": "error",
-        "routes": [],
-        "total_cost": None,
-        "pathway": None,
-        "template": None,
-    }
+    out = blank_line(case)
     try:
         reading: Interpretation = interpret(turns_of(case))
     except Exception as exc:  # one bad case must not stop the run  # noqa: BLE001
@@ -129,6 +123,12 @@ def answer(case: dict[str, Any], time_limit_s: float, solver: Solver = _default_
         log.exception("solving %s failed", case.get("id"))
         out["message"] = f"solver error: {exc}"
         return out
+    record_solve(out, outcome)
+    return out
+
+
+def record_solve(out: dict[str, Any], outcome: Any) -> None:
+    """A solve's outcome into the answer line: its routes and cost when it succeeded, else its error."""
     best = getattr(outcome, "best", None)
     if getattr(outcome, "status", None) == "succeeded" and best:
         out["outcome"] = "solved"
@@ -136,7 +136,6 @@ def answer(case: dict[str, Any], time_limit_s: float, solver: Solver = _default_
         out["total_cost"] = best["total_cost"]
     else:
         out["message"] = getattr(outcome, "error", None) or "no feasible answer found"
-    return out
 
 
 def run_cases(path: str | Path, out: str | Path, time_limit_s: float = 2.0, solver: Solver = _default_solver) -> int:
