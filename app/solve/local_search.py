@@ -15,12 +15,11 @@ from app.solve.insertion import best_insertion
 from app.solve.model import SearchModel, Weights
 from app.solve.moves import Descent
 from app.solve.state import Solution
-from app.solve.types import Budget, Candidate, Proposal
+from app.solve.types import YIELD_GAP_S, Budget, Candidate, Proposal
 from app.verify import Compiled
 
 HISTORY = 40  # late-acceptance list length
 ADAPT_EVERY = 20  # iterations between penalty updates
-YIELD_GAP_S = 0.1  # at most this often an improving proposal, the final best always
 
 
 class LocalSearchGenerator:

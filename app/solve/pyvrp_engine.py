@@ -19,7 +19,6 @@ flag is honoured between iterations, and a feasible incumbent can seed the searc
 from __future__ import annotations
 
 import math
-import time
 import warnings
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
@@ -34,11 +33,10 @@ from pyvrp.search import LocalSearch, PerturbationManager, compute_neighbours
 from app.problem.constraints import Capacity, MaxRouteLength, MaxStopsPerRoute, OnePerGroup, TimeWindows
 from app.problem.spec import Objective
 from app.solve.rules import Rules, fleet_of, rules_of
-from app.solve.types import Budget, Candidate, Proposal
+from app.solve.types import Budget, Candidate, Proposal, spaced
 from app.verify import Compiled
 
 MAX_LOCATIONS = 3000  # two int64 matrices of 3000^2 are 144 MB; larger pure tours go to the TSP engine
-YIELD_GAP_S = 0.1  # at most this often an improving proposal; the final best always
 EXACT_SCALES = (1, 10, 100, 1000)
 RESOLUTION = 1e6  # inexact data: the largest value becomes about this many integer units
 TOL = 1e-6
@@ -469,14 +467,7 @@ class PyVRPGenerator:
         model = build_model(problem)
         start = best_incumbent(incumbents)
         initial = model.solution(start.routes) if start is not None else None
-        pending: Proposal | None = None
-        last = 0.0
-        for iteration, best in iterated_local_search(model.data, budget, self.seed, initial):
-            pending = Proposal(routes=model.routes(best), generator=self.name, iteration=iteration)
-            now = time.monotonic()
-            if last == 0.0 or now - last >= YIELD_GAP_S:
-                last = now
-                yield pending
-                pending = None
-        if pending is not None:
-            yield pending
+        found = iterated_local_search(model.data, budget, self.seed, initial)
+        yield from spaced(
+            Proposal(routes=model.routes(best), generator=self.name, iteration=iteration) for iteration, best in found
+        )

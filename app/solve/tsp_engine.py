@@ -18,7 +18,6 @@ slower), reversals take the shorter side. The internal length is a guide only: t
 from __future__ import annotations
 
 import random
-import time
 from collections import deque
 from collections.abc import Iterator, Sequence
 
@@ -26,7 +25,7 @@ import numpy as np
 
 from app.problem.spec import Objective
 from app.solve import tour_native
-from app.solve.types import Budget, Candidate, Proposal
+from app.solve.types import Budget, Candidate, Proposal, spaced
 from app.verify import Compiled
 
 NEIGHBOURS = 8
@@ -34,7 +33,6 @@ MIN_NODES = 8  # smaller tours are the exact DP's
 MAX_PATH_NODES = 6000  # paths copy the matrix once
 KICK_SEGMENT = 300  # longest segment a kick moves
 BREADTH = 5
-YIELD_GAP_S = 0.1
 KICKS_PER_CHECK = 20  # kicks between looks at the clock
 EPS = 1e-9
 NEIGHBOUR_CHUNK = 256
@@ -442,14 +440,7 @@ class TSPGenerator:
 
     def generate(self, problem: Compiled, budget: Budget, incumbents: Sequence[Candidate]) -> Iterator[Proposal]:
         labels = [loc.label for loc in problem.spec.locations]
-        last = 0.0
-        pending: Proposal | None = None
-        for kicks, order in search(problem, budget, self.seed, incumbents):
-            pending = Proposal(routes=[[labels[v] for v in order]], generator=self.name, iteration=kicks)
-            now = time.monotonic()
-            if last == 0.0 or now - last >= YIELD_GAP_S:
-                last = now
-                yield pending
-                pending = None
-        if pending is not None:
-            yield pending
+        found = search(problem, budget, self.seed, incumbents)
+        yield from spaced(
+            Proposal(routes=[[labels[v] for v in order]], generator=self.name, iteration=n) for n, order in found
+        )

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -77,3 +77,21 @@ class SolveCallbacks:
     on_interpreted: Callable[[dict[str, Any]], None] = lambda reading: None
     # one model call: (purpose, model, messages, response, prompt_tokens, completion_tokens, latency_s, error)
     on_llm_call: Callable[..., None] = lambda *args: None
+
+
+YIELD_GAP_S = 0.1  # at most this often an improving proposal; the final best always
+
+
+def spaced(proposals: Iterable[Proposal], gap_s: float = YIELD_GAP_S) -> Iterator[Proposal]:
+    """An engine's stream of ever better proposals, at most one per `gap_s` (each is verified and stored, so a
+    burst of small improvements would flood the store), and always the last one."""
+    last = 0.0
+    pending: Proposal | None = None
+    for pending in proposals:
+        now = time.monotonic()
+        if last == 0.0 or now - last >= gap_s:
+            last = now
+            yield pending
+            pending = None
+    if pending is not None:
+        yield pending
