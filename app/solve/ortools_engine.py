@@ -29,10 +29,10 @@ from app.problem.spec import Objective
 from app.solve.pyvrp_engine import (
     IntTimes,
     best_incumbent,
-    disjoint_groups,
     down,
     has_required_visit,
     int_times,
+    model_size_reason,
     power_scale,
     single_window,
     up,
@@ -53,15 +53,10 @@ def why_not(problem: Compiled) -> str | None:
     spec = problem.spec
     if spec.objective is Objective.longest_leg:
         return "objective longest_leg"
-    if len(spec.locations) + 1 > MAX_LOCATIONS:
-        return f"more than {MAX_LOCATIONS - 1} locations"
-    if not problem.stops:
-        return "no stops"
     rules = rules_of(problem)
-    if single_window(rules) is False:
-        return "several different time-window rules"
-    if not disjoint_groups(problem, rules):
-        return "overlapping groups"
+    reason = model_size_reason(problem, rules, MAX_LOCATIONS)
+    if reason is not None:
+        return reason
     if len(rules.visit_exactly) > 1 or any(k > len(problem.stops) for k in rules.visit_exactly):
         return "visit_exactly that no answer meets"
     if rules.pin_conflicts:

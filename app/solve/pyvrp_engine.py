@@ -143,6 +143,20 @@ def has_required_visit(problem: Compiled, rules: Rules) -> bool:
     return bool(rules.groups) or any(s not in problem.optional for s in problem.stops)
 
 
+def model_size_reason(problem: Compiled, rules: Rules, max_locations: int) -> str | None:
+    """What keeps either integer-model engine (PyVRP, OR-Tools) from this spec whatever its rules: too many
+    locations for dense matrices, nothing to visit, several window clocks, or groups no model can hold."""
+    if len(problem.spec.locations) + 1 > max_locations:
+        return f"more than {max_locations - 1} locations"
+    if not problem.stops:
+        return "no stops"
+    if single_window(rules) is False:
+        return "several different time-window rules"
+    if not disjoint_groups(problem, rules):
+        return "overlapping groups"
+    return None
+
+
 def route_count_reason(problem: Compiled, rules: Rules) -> str | None:
     """Why the route count is out of reach of a solver that cannot force a route to be used, or None."""
     routes = problem.spec.routes
@@ -171,16 +185,8 @@ def why_not(problem: Compiled) -> str | None:
     other = sorted({c.kind for c in spec.constraints if type(c) not in SUPPORTED_KINDS})
     if other:
         return "constraints " + ", ".join(other)
-    if len(spec.locations) + 1 > MAX_LOCATIONS:
-        return f"more than {MAX_LOCATIONS - 1} locations"
-    if not problem.stops:
-        return "no stops"
     rules = rules_of(problem)
-    if single_window(rules) is False:
-        return "several different time-window rules"
-    if not disjoint_groups(problem, rules):
-        return "overlapping groups"
-    return route_count_reason(problem, rules)
+    return model_size_reason(problem, rules, MAX_LOCATIONS) or route_count_reason(problem, rules)
 
 
 @dataclass
