@@ -12,8 +12,8 @@ import numpy as np
 from app.problem.spec import ProblemSpec
 from app.solve.local_search import LocalSearchGenerator
 from app.solve.portfolio import SolveResult, solve
-from app.solve.types import Candidate, SolveCallbacks
-from app.verify import Compiled, compile_spec, verify
+from app.solve.types import Budget, Candidate, Generator, SolveCallbacks
+from app.verify import Compiled, Verdict, compile_spec, verify
 
 
 def scatter(n: int, seed: int, depots: tuple[str, ...] = ("D",), **changes: Any) -> ProblemSpec:
@@ -177,3 +177,38 @@ def random_small(seed: int, most: int = 5) -> ProblemSpec:
     return ProblemSpec.model_validate(
         {"locations": locations, "routes": routes, "constraints": constraints, "objective": objective}
     )
+
+
+def integer_points(n: int, seed: int = 1, depots: tuple[str, ...] = ("D",), **extra: Any) -> ProblemSpec:
+    """Depots and stops S1..Sn at seeded integer points in a 100 x 100 square, plus `extra` spec fields
+    (`loc_<label>` entries update that location)."""
+    rng = np.random.default_rng(seed)
+    xy = rng.integers(0, 100, size=(len(depots) + n, 2))
+    labels = list(depots) + [f"S{i}" for i in range(1, n + 1)]
+    locs = [{"label": label, "x": float(x), "y": float(y)} for label, (x, y) in zip(labels, xy, strict=True)]
+    for loc in locs:
+        loc.update(extra.pop("loc_" + loc["label"], {}))
+    data: dict[str, Any] = {"locations": locs, "routes": {"count": 1, "start": depots[0]}}
+    data.update(extra)
+    return ProblemSpec.model_validate(data)
+
+
+def best_verified(
+    gen: Generator,
+    spec: ProblemSpec,
+    seconds: float,
+    incumbents: list[Candidate] | None,
+    why_not: Any,
+) -> tuple[Verdict, list]:
+    """The best verified answer `gen` yields within `seconds`; it must take the spec (else `why_not` says why)
+    and every proposal must be feasible."""
+    problem = compile_spec(spec)
+    assert gen.supports(problem), why_not(problem)
+    best: tuple[Verdict, list] | None = None
+    for proposal in gen.generate(problem, Budget(time_limit_s=seconds), incumbents or []):
+        verdict = verify(problem, proposal.routes)
+        assert verdict.feasible, verdict.messages()
+        if best is None or verdict.cost <= best[0].cost:
+            best = (verdict, proposal.routes)
+    assert best is not None
+    return best

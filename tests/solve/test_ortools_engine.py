@@ -6,44 +6,22 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import pytest
 
 from app.problem.instances import parse_instance_file
 from app.problem.spec import ProblemSpec
 from app.solve.ortools_engine import ORToolsGenerator, why_not
-from app.solve.types import Budget, Candidate
+from app.solve.types import Candidate
 from app.verify import Verdict, compile_spec, verify
+from tests.solve.problems import best_verified
+from tests.solve.problems import integer_points as points
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 
 
-def points(n: int, seed: int = 1, depots: tuple[str, ...] = ("D",), **extra: Any) -> ProblemSpec:
-    """Depots and stops S1..Sn at seeded integer points in a 100 x 100 square, plus `extra` spec fields."""
-    rng = np.random.default_rng(seed)
-    xy = rng.integers(0, 100, size=(len(depots) + n, 2))
-    labels = list(depots) + [f"S{i}" for i in range(1, n + 1)]
-    locs = [{"label": label, "x": float(x), "y": float(y)} for label, (x, y) in zip(labels, xy, strict=True)]
-    for loc in locs:
-        loc.update(extra.pop("loc_" + loc["label"], {}))
-    data: dict[str, Any] = {"locations": locs, "routes": {"count": 1, "start": depots[0]}}
-    data.update(extra)
-    return ProblemSpec.model_validate(data)
-
-
 def run(spec: ProblemSpec, seconds: float = 0.3, incumbents: list[Candidate] | None = None) -> tuple[Verdict, list]:
     """The best verified answer the generator yields within `seconds`; every proposal must be feasible."""
-    problem = compile_spec(spec)
-    gen = ORToolsGenerator()
-    assert gen.supports(problem), why_not(problem)
-    best: tuple[Verdict, list] | None = None
-    for proposal in gen.generate(problem, Budget(time_limit_s=seconds), incumbents or []):
-        verdict = verify(problem, proposal.routes)
-        assert verdict.feasible, verdict.messages()
-        if best is None or verdict.cost <= best[0].cost:
-            best = (verdict, proposal.routes)
-    assert best is not None
-    return best
+    return best_verified(ORToolsGenerator(), spec, seconds, incumbents, why_not)
 
 
 def position(routes: list[list[str]]) -> dict[str, tuple[int, int]]:
@@ -57,8 +35,12 @@ def test_tsp_visits_every_stop_once() -> None:
 
 def test_capacity_free_count() -> None:
     demands = {f"loc_S{i}": {"demand": float(1 + i % 4)} for i in range(1, 21)}
-    spec = points(20, routes={"count": None, "max_count": 8, "start": "D"},
-                  constraints=[{"kind": "capacity", "capacity": 12}], **demands)
+    spec = points(
+        20,
+        routes={"count": None, "max_count": 8, "start": "D"},
+        constraints=[{"kind": "capacity", "capacity": 12}],
+        **demands,
+    )
     verdict, routes = run(spec)
     demand = {loc.label: loc.demand for loc in spec.locations}
     assert all(sum(demand[s] for s in r) <= 12 for r in routes)

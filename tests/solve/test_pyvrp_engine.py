@@ -14,36 +14,15 @@ from app.problem.spec import ProblemSpec
 from app.solve.pyvrp_engine import PyVRPGenerator, power_scale, why_not
 from app.solve.types import Budget, Candidate
 from app.verify import Verdict, compile_spec, verify
+from tests.solve.problems import best_verified
+from tests.solve.problems import integer_points as points
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 
 
-def points(n: int, seed: int = 1, depots: tuple[str, ...] = ("D",), **extra: Any) -> ProblemSpec:
-    """Depots and stops S1..Sn at seeded integer points in a 100 x 100 square, plus `extra` spec fields."""
-    rng = np.random.default_rng(seed)
-    xy = rng.integers(0, 100, size=(len(depots) + n, 2))
-    labels = list(depots) + [f"S{i}" for i in range(1, n + 1)]
-    locs = [{"label": label, "x": float(x), "y": float(y)} for label, (x, y) in zip(labels, xy, strict=True)]
-    for loc in locs:
-        loc.update(extra.pop("loc_" + loc["label"], {}))
-    data: dict[str, Any] = {"locations": locs, "routes": {"count": 1, "start": depots[0]}}
-    data.update(extra)
-    return ProblemSpec.model_validate(data)
-
-
 def run(spec: ProblemSpec, seconds: float = 0.3, incumbents: list[Candidate] | None = None) -> tuple[Verdict, list]:
     """The best verified answer the generator yields within `seconds`; every proposal must be feasible."""
-    problem = compile_spec(spec)
-    gen = PyVRPGenerator(seed=1)
-    assert gen.supports(problem), why_not(problem)
-    best: tuple[Verdict, list] | None = None
-    for proposal in gen.generate(problem, Budget(time_limit_s=seconds), incumbents or []):
-        verdict = verify(problem, proposal.routes)
-        assert verdict.feasible, verdict.messages()
-        if best is None or verdict.cost <= best[0].cost:
-            best = (verdict, proposal.routes)
-    assert best is not None
-    return best
+    return best_verified(PyVRPGenerator(seed=1), spec, seconds, incumbents, why_not)
 
 
 def test_tsp_visits_every_stop_once() -> None:
@@ -53,8 +32,12 @@ def test_tsp_visits_every_stop_once() -> None:
 
 def test_capacity_free_count() -> None:
     demands = {f"loc_S{i}": {"demand": float(1 + i % 4)} for i in range(1, 21)}
-    spec = points(20, routes={"count": None, "max_count": 8, "start": "D"},
-                  constraints=[{"kind": "capacity", "capacity": 12}], **demands)
+    spec = points(
+        20,
+        routes={"count": None, "max_count": 8, "start": "D"},
+        constraints=[{"kind": "capacity", "capacity": 12}],
+        **demands,
+    )
     verdict, routes = run(spec)
     demand = {loc.label: loc.demand for loc in spec.locations}
     assert all(sum(demand[s] for s in r) <= 12 for r in routes)
@@ -63,8 +46,9 @@ def test_capacity_free_count() -> None:
 
 def test_fractional_capacity_is_never_exceeded() -> None:
     demands = {f"loc_S{i}": {"demand": 0.35 + 0.1 * (i % 3)} for i in range(1, 13)}
-    spec = points(12, routes={"count": None, "start": "D"}, constraints=[{"kind": "capacity", "capacity": 1.3}],
-                  **demands)
+    spec = points(
+        12, routes={"count": None, "start": "D"}, constraints=[{"kind": "capacity", "capacity": 1.3}], **demands
+    )
     run(spec)
 
 
@@ -103,9 +87,12 @@ def test_max_route_length_on_euclidean_floats() -> None:
 
 
 def test_max_stops_per_route_as_a_load_dimension() -> None:
-    spec = points(14, routes={"count": None, "start": "D"},
-                  constraints=[{"kind": "max_stops_per_route", "limit": 4}, {"kind": "capacity", "capacity": 100}],
-                  **{f"loc_S{i}": {"demand": 10.0} for i in range(1, 15)})
+    spec = points(
+        14,
+        routes={"count": None, "start": "D"},
+        constraints=[{"kind": "max_stops_per_route", "limit": 4}, {"kind": "capacity", "capacity": 100}],
+        **{f"loc_S{i}": {"demand": 10.0} for i in range(1, 15)},
+    )
     verdict, routes = run(spec)
     assert all(len(r) <= 4 for r in routes) and len(routes) >= 4
 
@@ -150,15 +137,23 @@ def test_open_end_per_route() -> None:
 
 def test_fixed_count_with_empty_routes_allowed() -> None:
     demands = {f"loc_S{i}": {"demand": 1.0} for i in range(1, 11)}
-    spec = points(10, routes={"count": 3, "start": "D", "empty_allowed": True},
-                  constraints=[{"kind": "capacity", "capacity": 4}], **demands)
+    spec = points(
+        10,
+        routes={"count": 3, "start": "D", "empty_allowed": True},
+        constraints=[{"kind": "capacity", "capacity": 4}],
+        **demands,
+    )
     verdict, routes = run(spec)
     assert len(routes) == 3
 
 
 def test_warm_start_from_an_incumbent_is_no_worse() -> None:
-    spec = points(30, routes={"count": None, "start": "D"}, constraints=[{"kind": "capacity", "capacity": 8}],
-                  **{f"loc_S{i}": {"demand": 1.0} for i in range(1, 31)})
+    spec = points(
+        30,
+        routes={"count": None, "start": "D"},
+        constraints=[{"kind": "capacity", "capacity": 8}],
+        **{f"loc_S{i}": {"demand": 1.0} for i in range(1, 31)},
+    )
     problem = compile_spec(spec)
     first, routes = run(spec, 0.3)
     incumbent = Candidate(routes=routes, generator="x", iteration=0, elapsed_s=0.0, verdict=first)
