@@ -212,3 +212,22 @@ def best_verified(
             best = (verdict, proposal.routes)
     assert best is not None
     return best
+
+
+def asymmetric_spec(n: int) -> ProblemSpec:
+    """One tour over n locations whose matrix is 1 one way and 2 the other: what tour-only engines decline."""
+    matrix = [[0.0 if i == j else float(1 + (i < j)) for j in range(n)] for i in range(n)]
+    return ProblemSpec.model_validate(
+        {
+            "locations": [{"label": f"L{i}"} for i in range(n)],
+            "metric": "matrix",
+            "matrix": matrix,
+            "routes": {"count": 1, "start": "L0"},
+        }
+    )
+
+
+def with_prize(spec: ProblemSpec, label: str, prize: float) -> ProblemSpec:
+    """The spec with `label` made an optional stop worth `prize`."""
+    locations = [loc.model_copy(update={"prize": prize}) if loc.label == label else loc for loc in spec.locations]
+    return spec.model_copy(update={"locations": locations})

@@ -19,6 +19,7 @@ from app.solve.milp_tsp import MilpTSPGenerator, separate, stoer_wagner_cuts
 from app.solve.tsp_engine import TSPGenerator
 from app.solve.types import Budget, Candidate, Proposal
 from app.verify import Compiled, compile_spec, verify
+from tests.solve.problems import asymmetric_spec, with_prize
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 SHARED = Path(__file__).resolve().parents[3] / "shared" / "benchmarks" / "tsplib"
@@ -147,20 +148,9 @@ def test_declines_anything_but_one_closed_plain_tour(changes: dict[str, Any]) ->
     elif changes.pop("many", False):
         spec = points(401, seed=1)
     elif changes.pop("asymmetric", False):
-        n = 30
-        matrix = [[0.0 if i == j else float(1 + (i < j)) for j in range(n)] for i in range(n)]
-        spec = ProblemSpec.model_validate(
-            {
-                "locations": [{"label": f"L{i}"} for i in range(n)],
-                "metric": "matrix",
-                "matrix": matrix,
-                "routes": {"count": 1, "start": "L0"},
-            }
-        )
+        spec = asymmetric_spec(30)
     elif changes.pop("prize", False):
-        spec = points(20, seed=1)
-        locations = [loc.model_copy(update={"prize": 5.0}) if loc.label == "S1" else loc for loc in spec.locations]
-        spec = spec.model_copy(update={"locations": locations})
+        spec = with_prize(points(20, seed=1), "S1", 5.0)
     else:
         spec = points(20, seed=1, **changes)
     assert not gen.supports(compile_spec(spec))

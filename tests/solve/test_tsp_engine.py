@@ -18,6 +18,7 @@ from app.solve import tour_native
 from app.solve.tsp_engine import TourModel, TourSearch, TSPGenerator, greedy_tour, why_not
 from app.solve.types import Budget, Candidate
 from app.verify import Verdict, compile_spec, verify
+from tests.solve.problems import asymmetric_spec, with_prize
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 
@@ -152,20 +153,9 @@ def test_declines_anything_but_one_plain_tour(changes: dict[str, Any]) -> None:
     if changes.pop("few", False):
         spec = points(4)
     elif changes.pop("asymmetric", False):
-        n = 10
-        matrix = [[0.0 if i == j else float(1 + (i < j)) for j in range(n)] for i in range(n)]
-        spec = ProblemSpec.model_validate(
-            {
-                "locations": [{"label": f"L{i}"} for i in range(n)],
-                "metric": "matrix",
-                "matrix": matrix,
-                "routes": {"count": 1, "start": "L0"},
-            }
-        )
+        spec = asymmetric_spec(10)
     elif changes.pop("locations_prize", False):
-        spec = points(10)
-        locations = [loc.model_copy(update={"prize": 5.0}) if loc.label == "S1" else loc for loc in spec.locations]
-        spec = spec.model_copy(update={"locations": locations})
+        spec = with_prize(points(10), "S1", 5.0)
     else:
         spec = points(10, **changes)
     problem = compile_spec(spec)
