@@ -36,16 +36,21 @@ def _server(tmp_path: Path, model_url: str, budget_s: float = 5) -> LiveServer:
     return server
 
 
+def _run_message(tmp_path: Path, model_url: str, message: str) -> tuple[str, dict[str, Any]]:
+    """POST one message to a fresh server pointed at the model; its run's id and finished document."""
+    server = _server(tmp_path, model_url)
+    try:
+        with httpx.Client(base_url=server.url, timeout=30) as client:
+            run_id = client.post("/api/v1/runs", json={"message": message}).json()["id"]
+            return run_id, wait_for(client, run_id)
+    finally:
+        server.stop()
+
+
 def test_a_configured_model_interprets_and_every_call_is_stored(tmp_path: Path) -> None:
     template = get_template("multi_day_one_depot")
     with ScriptedServer(competent()) as model:
-        server = _server(tmp_path, model.url)
-        try:
-            with httpx.Client(base_url=server.url, timeout=30) as client:
-                run_id = client.post("/api/v1/runs", json={"message": template.example_request}).json()["id"]
-                document = wait_for(client, run_id)
-        finally:
-            server.stop()
+        run_id, document = _run_message(tmp_path, model.url, template.example_request)
     assert document["status"] == "succeeded", document
     assert document["interpreter"] == "llm"
     assert (document["pathway"], document["template"]) == ("matched", template.id)
@@ -59,13 +64,7 @@ def test_a_configured_model_interprets_and_every_call_is_stored(tmp_path: Path) 
 def test_a_model_that_is_down_falls_back_to_the_builtin_interpreter(tmp_path: Path) -> None:
     template = get_template("tsp")
     with ScriptedServer(status(500)) as model:
-        server = _server(tmp_path, model.url)
-        try:
-            with httpx.Client(base_url=server.url, timeout=30) as client:
-                run_id = client.post("/api/v1/runs", json={"message": template.example_request}).json()["id"]
-                document = wait_for(client, run_id)
-        finally:
-            server.stop()
+        _, document = _run_message(tmp_path, model.url, template.example_request)
     assert document["status"] == "succeeded", document
     assert document["interpreter"] == "builtin"
     assert document["template"] == "tsp"
