@@ -24,6 +24,7 @@ from types import FrameType
 from typing import Any
 
 from app.config import Settings, get_settings
+from app.solve import parallel
 from app.solve.types import Candidate, SolveCallbacks
 from app.store import repository as repo
 from app.store.db import SessionFactory, make_engine, session_factory
@@ -307,6 +308,7 @@ class Worker:
     def run_forever(self, stop: threading.Event) -> None:
         """Sweep and claim until `stop` is set; a run in hand when it is set is handed back or finished."""
         self.stopping = stop
+        parallel.keep_warm()  # the twin search's child process, imports done, for the first run already
         next_sweep = 0.0
         while not stop.is_set():
             worked = False

@@ -3,15 +3,17 @@
 PyVRP's search and the TSP engine are single-threaded and their results vary by seed; two independent
 searches for the same wall-clock time give the better of two draws. The child is a fresh
 `python -m app.solve.parallel` (no fork of a threaded server, no re-import of anyone's __main__), started by
-a thread so that the parent's own search begins at once; its start-up (about half a second) comes out of
-its own time. It gets the spec as JSON, not the compiled problem (a 5,000-stop matrix is 200 MB; compiling
-again is cheaper than sending it), and sends back routes as JSON lines: the parent verifies every one like
-any other proposal. `ROUTEWRIGHT_SOLVER_PROCESSES` sets how many searches run at once (default: the number of
+a thread so that the parent's own search begins at once. Its start-up (about half a second of imports) would
+come out of its own time, most of a 1 s limit: a long-lived process (the worker) calls `keep_warm()`, which
+keeps one child started ahead, its imports done, waiting for a request. It gets the spec as JSON, not the
+compiled problem (a 5,000-stop matrix is 200 MB; compiling again is cheaper than sending it), and sends
+back routes as JSON lines: the parent verifies every one like any other proposal. `ROUTEWRIGHT_SOLVER_PROCESSES` sets how many searches run at once (default: the number of
 cores this process may use, at most 2; 1 turns the twin off).
 """
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import json
 import logging
@@ -60,13 +62,20 @@ def _engine(name: str, seed: int) -> Any:
 
 
 def child_main(stdin: IO[str], stdout: IO[str]) -> None:
-    """The child: read one request line (engine, seed, spec, deadline; time.monotonic() is one clock for
-    every process on the machine), run the engine until the deadline, write each proposal as a JSON line,
-    then {"done": true}."""
+    """The child: import the engines, say {"ready": true}, read one request line (engine, seed, spec,
+    deadline; time.monotonic() is one clock for every process on the machine), run the engine until the
+    deadline, write each proposal as a JSON line, then {"done": true}. A closed stdin (the parent is gone
+    before asking) ends it quietly."""
+    from app.solve import pyvrp_engine, tsp_engine  # noqa: F401 - imported ahead: a warm child starts at once
     from app.verify import compile_spec
 
+    stdout.write(json.dumps({"ready": True}) + "\n")
+    stdout.flush()
+    line = stdin.readline()
+    if not line.strip():
+        return
     try:
-        request = json.loads(stdin.readline())
+        request = json.loads(line)
         budget = Budget(time_limit_s=float(request["deadline"]) - time.monotonic())
         problem = compile_spec(ProblemSpec.model_validate(request["spec"]))
         for proposal in _engine(request["engine"], int(request["seed"])).generate(problem, budget, []):
@@ -76,6 +85,79 @@ def child_main(stdin: IO[str], stdout: IO[str]) -> None:
         stdout.write(json.dumps({"error": f"{type(exc).__name__}: {exc}"}) + "\n")
     stdout.write(json.dumps({"done": True}) + "\n")
     stdout.flush()
+
+
+def _spawn() -> subprocess.Popen[str]:
+    return subprocess.Popen(
+        [sys.executable, "-m", "app.solve.parallel"],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.DEVNULL,
+        text=True,
+        env={**os.environ, ENV: "1"},
+    )
+
+
+class _Standby:
+    """At most one idle child, started ahead and reused by the next twin; started again after each solve
+    once `keep_warm()` was called (so a long-lived process always has one), and killed at exit."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._process: subprocess.Popen[str] | None = None
+        self.wanted = False
+
+    def warm(self, wait: bool = False) -> None:
+        """Start the idle child if there is none; with `wait`, until its imports are done (it says so)."""
+        with self._lock:
+            if not self.wanted:
+                self.wanted = True
+                atexit.register(self.close)
+            if self._process is None or self._process.poll() is not None:
+                self._process = _spawn()
+                if wait:
+                    assert self._process.stdout is not None
+                    self._process.stdout.readline()  # {"ready": true}, or "" if it died (take() sees that)
+
+    def take(self) -> subprocess.Popen[str] | None:
+        """The idle child, if one is alive, for one twin; None means start a fresh one."""
+        with self._lock:
+            process, self._process = self._process, None
+        if process is not None and process.poll() is None:
+            return process
+        if process is not None:
+            _discard(process)
+        return None
+
+    def replenish(self) -> None:
+        if self.wanted:
+            self.warm()
+
+    def close(self) -> None:
+        with self._lock:
+            process, self._process = self._process, None
+        if process is not None:
+            _discard(process)
+
+
+def _discard(process: subprocess.Popen[str]) -> None:
+    if process.poll() is None:
+        process.kill()
+    process.wait(2.0)
+    for pipe in (process.stdin, process.stdout):
+        if pipe is not None:
+            with contextlib.suppress(OSError):
+                pipe.close()
+
+
+_standby = _Standby()
+
+
+def keep_warm(wait: bool = False) -> None:
+    """Keep one twin child started ahead in this process (workers call this when they start; the benchmark
+    before its clock, as a worker that has been up for a while would have it), when twins run at all."""
+    if processes() >= 2:
+        _standby.warm(wait)
 
 
 class Twin:
@@ -107,20 +189,15 @@ class Twin:
             with self._lock:
                 if self._stopped:
                     return
-                self._process = subprocess.Popen(
-                    [sys.executable, "-m", "app.solve.parallel"],
-                    stdin=subprocess.PIPE,
-                    stdout=subprocess.PIPE,
-                    stderr=subprocess.DEVNULL,
-                    text=True,
-                    env={**os.environ, ENV: "1"},
-                )
+                self._process = _standby.take() or _spawn()
             process = self._process
             assert process.stdin is not None and process.stdout is not None
             process.stdin.write(json.dumps(request) + "\n")
             process.stdin.close()
             for line in process.stdout:
                 message = json.loads(line)
+                if message.get("ready"):
+                    continue
                 if "routes" in message:
                     routes = [[str(s) for s in r] for r in message["routes"]]
                     self.found.put(Proposal(routes=routes, generator=self.name, iteration=int(message["iteration"])))
@@ -175,6 +252,7 @@ def with_twin(name: str, own: Iterator[Proposal], spec: ProblemSpec, budget: Bud
         yield from twin.take()
     finally:
         twin.stop()
+        _standby.replenish()  # after the search: its imports would take CPU from the two searches
 
 
 if __name__ == "__main__":

@@ -135,3 +135,35 @@ def test_a_cancelled_run_does_not_wait_for_its_twin() -> None:
     merged = parallel.with_twin("tsp", own(), spec, budget, seed=0)
     list(merged)
     assert time.monotonic() - started < 5.0  # not the 20 s of the budget
+
+
+def test_a_warm_child_is_used_by_the_next_twin_and_started_again_after_it(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv(parallel.ENV, "2")
+    standby = parallel._Standby()
+    monkeypatch.setattr(parallel, "_standby", standby)
+    parallel.keep_warm(wait=True)
+    warm = standby._process
+    assert warm is not None and warm.poll() is None  # imports done, waiting for a request
+    spec = tour_spec(200)
+    own = Proposal(routes=[[f"S{i}" for i in range(200)]], generator="tsp", iteration=0)
+    twins: list[parallel.Twin] = []
+    real_twin = parallel.Twin
+    monkeypatch.setattr(parallel, "Twin", lambda *a: twins.append(real_twin(*a)) or twins[-1])
+    merged = list(parallel.with_twin("tsp", iter([own]), spec, Budget(time_limit_s=1.5), seed=0))
+    assert len(merged) > 1  # the warm child searched and answered
+    assert twins[0]._process is warm and warm.poll() is not None  # used once, then gone
+    again = standby._process
+    assert again is not None and again is not warm and again.poll() is None  # a new one for the next solve
+    standby.close()
+    assert again.poll() is not None
+
+
+def test_a_warm_child_ends_quietly_when_its_parent_never_asks() -> None:
+    import subprocess
+    import sys
+
+    child = subprocess.run(
+        [sys.executable, "-m", "app.solve.parallel"], input="", capture_output=True, text=True, timeout=60
+    )
+    assert child.returncode == 0
+    assert child.stdout.strip() == '{"ready": true}'

@@ -30,7 +30,9 @@ def run_one_process(spec: ProblemSpec, limit: float, seed: int) -> Answer:
 
 def run(spec: ProblemSpec, limit: float, seed: int) -> Answer:
     from app.pipeline import solve_problem
+    from app.solve import parallel
 
+    parallel.keep_warm(wait=True)  # a worker keeps its twin's process started ahead from when it starts
     started = time.perf_counter()
     kwargs: dict[str, Any] = {}
     if "seed" in inspect.signature(solve_problem).parameters:
