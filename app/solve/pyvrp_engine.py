@@ -19,6 +19,7 @@ flag is honoured between iterations, and a feasible incumbent can seed the searc
 from __future__ import annotations
 
 import math
+import time
 import warnings
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
@@ -404,10 +405,25 @@ def _vehicle_types(
 # --- the search ----------------------------------------------------------------------------------------
 
 
+# PyVRP's late-acceptance history (300 solutions by default) suits runs of minutes. In runs of seconds a short
+# one wins by far: measured at 1 s (six seeds of X-n101-k25, X-n157-k13, X-n200-k36, R101, RC101) a mean gap of
+# 0.95 % with 10-30 against 1.58 % with 300; at 5 s on X-n502-k39 0.29 % with 20 against 0.86 %, on X-n1001-k43
+# 3.6 % against 4.8 %. So the history grows with the iterations the budget allows, from 20 up to PyVRP's 300.
+HISTORY_MIN, HISTORY_MAX = 20, 300
+ITERATIONS_PER_HISTORY = 250  # 5 s of a few hundred stops is 5,000-8,000 iterations: a history of 20-30
+PROBE_ITERATIONS = 20  # iterations timed before the history is sized
+
+
+def history_length(expected_iterations: float) -> int:
+    """The late-acceptance history for a search expected to make this many iterations."""
+    return int(min(HISTORY_MAX, max(HISTORY_MIN, expected_iterations / ITERATIONS_PER_HISTORY)))
+
+
 def iterated_local_search(
     data: pyvrp.ProblemData, budget: Budget, seed: int, initial: Solution | None = None
 ) -> Iterator[tuple[int, Solution]]:
-    """PyVRP's ILS (pyvrp.solve with default parameters), yielding (iteration, best) on each feasible best."""
+    """PyVRP's ILS (pyvrp.solve's loop and parameters, but the history sized to the budget: see
+    history_length), yielding (iteration, best) on each feasible best."""
     params = SolveParams()
     rng = RandomNumberGenerator(seed=seed)
     neighbours = compute_neighbours(data, params.neighbourhood)
@@ -421,10 +437,16 @@ def iterated_local_search(
     best = curr = init
     if best.is_feasible():
         yield 0, best
-    history: RingBuffer[Solution] = RingBuffer(ils.history_length)
+    history: RingBuffer[Solution] = RingBuffer(HISTORY_MIN)
     iters = since_best = 0
+    started = time.monotonic()
     while not budget.expired():
         iters += 1
+        if iters == PROBE_ITERATIONS + 1:
+            rate = PROBE_ITERATIONS / max(time.monotonic() - started, 1e-6)
+            wanted = history_length(rate * (time.monotonic() - started + budget.remaining()))
+            if wanted != history.maxlen:
+                history = RingBuffer(wanted)
         if since_best == ils.num_iters_no_improvement:
             history.clear()
             curr, since_best = best, 0

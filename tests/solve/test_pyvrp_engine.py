@@ -11,7 +11,7 @@ import pytest
 
 from app.problem.instances import parse_instance_file
 from app.problem.spec import ProblemSpec
-from app.solve.pyvrp_engine import PyVRPGenerator, power_scale, why_not
+from app.solve.pyvrp_engine import HISTORY_MAX, HISTORY_MIN, PyVRPGenerator, history_length, power_scale, why_not
 from app.solve.types import Budget, Candidate
 from app.verify import Verdict, compile_spec, verify
 from tests.solve.problems import best_verified
@@ -204,3 +204,11 @@ def test_power_scale() -> None:
 def test_benchmarks_near_best_known(path: str, best_known: float, seconds: float, gap: float) -> None:
     verdict, _ = run(parse_instance_file(DATA / path), seconds)
     assert verdict.cost <= best_known * (1 + gap) + 1e-6
+
+
+def test_the_acceptance_history_grows_with_the_iterations_the_budget_allows() -> None:
+    assert history_length(0) == HISTORY_MIN  # a second of a hundred stops: a short memory, nearly greedy
+    assert history_length(1_700) == HISTORY_MIN
+    sizes = [history_length(n) for n in (5_000, 8_000, 20_000, 50_000)]
+    assert sizes == sorted(sizes) and HISTORY_MIN < sizes[1] < sizes[-1] < HISTORY_MAX
+    assert history_length(10_000_000) == HISTORY_MAX  # runs of minutes: PyVRP's own default
