@@ -9,6 +9,12 @@
  * double-bridge kicks (two adjacent segments of up to kick_segment stops swapped), keeping a kicked tour when
  * it is not longer than the current one or within `slack` (a fraction) of the best, until `seconds` pass.
  * Returns (best length, current length, kicks). The GIL is released while it runs.
+ *
+ * penalties(matrix, size, nodes, pi, upper, seconds) -> (bound, iterations)
+ *   Held-Karp subgradient ascent on the 1-trees of the nodes (int32[n]; nodes[0] the special node), writing
+ *   the best node penalties found into pi (float64[n]); `upper` (a tour's length) sizes the steps. The
+ *   engine picks each node's candidates by d(i,j) + pi_i + pi_j (as LKH does with its alpha values): on
+ *   pr1002 that measured 0.24 % above optimal after 4 s of search against 0.36 % with plain nearest ones.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -474,8 +480,146 @@ done:
     return result;
 }
 
+/* The minimum 1-tree on d(i,j) + pi_i + pi_j over node positions 0..n-1 (dense Prim on 1..n-1, then node 0's
+ * two cheapest edges): its weight, and each node's degree in `degree`. */
+static double one_tree(const double *d, Py_ssize_t size, const int *nodes, int n, const double *pi, int *degree,
+                       double *key, int *parent, char *done) {
+    for (int v = 0; v < n; v++) {
+        degree[v] = 0;
+        key[v] = 1e300;
+        parent[v] = -1;
+        done[v] = 0;
+    }
+    double weight = 0.0;
+    int u = 1;
+    done[1] = 1;
+    for (int added = 1; added < n - 1; added++) {
+        const double *row = d + (Py_ssize_t)nodes[u] * size;
+        int next = -1;
+        double low = 1e300;
+        for (int v = 2; v < n; v++) {
+            if (done[v]) continue;
+            double c = row[nodes[v]] + pi[u] + pi[v];
+            if (c < key[v]) {
+                key[v] = c;
+                parent[v] = u;
+            }
+            if (key[v] < low) {
+                low = key[v];
+                next = v;
+            }
+        }
+        done[next] = 1;
+        weight += low;
+        degree[next]++;
+        degree[parent[next]]++;
+        u = next;
+    }
+    const double *row0 = d + (Py_ssize_t)nodes[0] * size;
+    int a = -1, b = -1;
+    double ca = 1e300, cb = 1e300;
+    for (int v = 1; v < n; v++) {
+        double c = row0[nodes[v]] + pi[0] + pi[v];
+        if (c < ca) {
+            cb = ca; b = a; ca = c; a = v;
+        } else if (c < cb) {
+            cb = c; b = v;
+        }
+    }
+    degree[0] = 2;
+    degree[a]++;
+    degree[b]++;
+    return weight + ca + cb;
+}
+
+static PyObject *penalties(PyObject *self, PyObject *args) {
+    (void)self;
+    Py_buffer mbuf, nbuf, pbuf;
+    Py_ssize_t size;
+    double upper, seconds;
+    if (!PyArg_ParseTuple(args, "y*ny*w*dd", &mbuf, &size, &nbuf, &pbuf, &upper, &seconds)) return NULL;
+    PyObject *result = NULL;
+    int n = (int)(nbuf.len / (Py_ssize_t)sizeof(int));
+    const int *nodes = (const int *)nbuf.buf;
+    double *pi = (double *)pbuf.buf;
+    double *work = NULL;
+    int *ints = NULL;
+    char *done = NULL;
+    if (mbuf.len != size * size * (Py_ssize_t)sizeof(double) || pbuf.len != n * (Py_ssize_t)sizeof(double) ||
+        n < 4 || n > size) {
+        PyErr_SetString(PyExc_ValueError, "penalties: buffer sizes do not match");
+        goto done;
+    }
+    for (int v = 0; v < n; v++) {
+        if (nodes[v] < 0 || nodes[v] >= size) {
+            PyErr_SetString(PyExc_ValueError, "penalties: node out of range");
+            goto done;
+        }
+    }
+    work = PyMem_RawMalloc(sizeof(double) * 4 * (size_t)n); /* pi now, key, previous direction, direction */
+    ints = PyMem_RawMalloc(sizeof(int) * 2 * (size_t)n);    /* degree, parent */
+    done = PyMem_RawMalloc((size_t)n);
+    if (!work || !ints || !done) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    double best = -1e300;
+    long iterations = 0;
+    Py_BEGIN_ALLOW_THREADS
+    const double *d = (const double *)mbuf.buf;
+    double *now = work, *key = work + n, *previous = work + 2 * n, *direction = work + 3 * n;
+    int *degree = ints, *parent = ints + n;
+    for (int v = 0; v < n; v++) now[v] = previous[v] = pi[v] = 0.0;
+    /* the step rule of app/solve/bounds.py's subgradient: halve after `patience` steps without a better bound */
+    double scale = 1.0;
+    int patience = n / 4 < 10 ? 10 : (n / 4 > 20 ? 20 : n / 4), stale = 0;
+    double deadline = now_s() + seconds;
+    while (scale >= 1e-5) {
+        iterations++;
+        double value = one_tree(d, size, nodes, n, now, degree, key, parent, done);
+        double total = 0.0;
+        for (int v = 0; v < n; v++) total += now[v];
+        value -= 2.0 * total;
+        if (value > best + 1e-12 * (best > 1.0 ? best : 1.0)) {
+            best = value;
+            stale = 0;
+            memcpy(pi, now, sizeof(double) * (size_t)n);
+        } else if (++stale >= patience) {
+            scale /= 2;
+            stale = 0;
+        }
+        double norm = 0.0;
+        int tour = 1;
+        for (int v = 1; v < n; v++) {
+            double g = degree[v] - 2;
+            if (g != 0) tour = 0;
+            direction[v] = 0.7 * g + 0.3 * previous[v];
+            norm += direction[v] * direction[v];
+        }
+        if (tour || norm == 0.0 || now_s() >= deadline) break;
+        double gap = upper - value;
+        double floor_gap = 1e-9 * (upper > 1.0 ? upper : 1.0);
+        double t = scale * (gap > floor_gap ? gap : floor_gap) / norm;
+        for (int v = 1; v < n; v++) {
+            now[v] += t * direction[v];
+            previous[v] = direction[v];
+        }
+    }
+    Py_END_ALLOW_THREADS
+    result = Py_BuildValue("dl", best, iterations);
+done:
+    PyMem_RawFree(work);
+    PyMem_RawFree(ints);
+    PyMem_RawFree(done);
+    PyBuffer_Release(&mbuf);
+    PyBuffer_Release(&nbuf);
+    PyBuffer_Release(&pbuf);
+    return result;
+}
+
 static PyMethodDef methods[] = {
     {"improve", improve, METH_VARARGS, "Iterated 2-opt/3-opt/Or-opt local search on a tour, in place."},
+    {"penalties", penalties, METH_VARARGS, "Held-Karp node penalties by subgradient ascent on 1-trees."},
     {NULL, NULL, 0, NULL},
 };
 

@@ -3,12 +3,13 @@
 PyVRP's search and the TSP engine are single-threaded and their results vary by seed; two independent
 searches for the same wall-clock time give the better of two draws. The child is a fresh
 `python -m app.solve.parallel` (no fork of a threaded server, no re-import of anyone's __main__), started by
-a thread so that the parent's own search begins at once. Its start-up (about half a second of imports) would
+a thread so that the parent's own search begins at once. Its start-up (a third of a second of imports) would
 come out of its own time, most of a 1 s limit: a long-lived process (the worker) calls `keep_warm()`, which
 keeps one child started ahead, its imports done, waiting for a request. It gets the spec as JSON, not the
 compiled problem (a 5,000-stop matrix is 200 MB; compiling again is cheaper than sending it), and sends
-back routes as JSON lines: the parent verifies every one like any other proposal. `ROUTEWRIGHT_SOLVER_PROCESSES` sets how many searches run at once (default: the number of
-cores this process may use, at most 2; 1 turns the twin off).
+back routes as JSON lines: the parent verifies every one like any other proposal.
+`ROUTEWRIGHT_SOLVER_PROCESSES` sets how many searches run at once (default: the number of cores this process
+may use, at most 2; 1 turns the twin off).
 """
 
 from __future__ import annotations

@@ -26,6 +26,12 @@ NEIGHBOURS = 8
 SECOND_BREADTH = 5  # the 3-opt's second join (depth 0 only)
 LK_DEPTH = 3  # measured on pr1002: 3 flips beat 2, 4, 6 and 12 (deeper moves cost more kicks than they win)
 KICK_SEGMENT = 300
+# Candidates by Held-Karp penalties (d_ij + pi_i + pi_j, as LKH's alpha-nearness approximates): measured on
+# pr1002 with 4 s of search (3 seeds), 0.24 % above optimal against 0.36 % with the nearest neighbours when
+# 1 s went to the penalties, 0.17 % (one run optimal) when 2 s did. The C ascent takes about 1 ms a step there.
+PENALTY_SHARE = 0.3  # at most this part of the budget for the ascent, after the first tour is out
+PENALTY_MAX_S = 2.0  # and at most this long: the ascent is one call, a cancellation waits for it
+PENALTY_MIN_NODES = 12
 
 
 def available() -> ModuleType | None:
@@ -39,6 +45,33 @@ def neighbour_array(neigh: list[list[int]], size: int, members: set[int], k: int
         kept = [w for w in row if w in members][:k]
         out[v, : len(kept)] = kept
     return out
+
+
+def penalised_neighbours(matrix: np.ndarray, nodes: np.ndarray, pi: np.ndarray, size: int, k: int) -> np.ndarray:
+    """Each tour node's k candidates by d(v, w) + pi_w (pi_v is the same for the whole row), in row chunks so
+    no n x n temporary is built; -1 rows for locations that are not tour nodes."""
+    out = np.full((size, k), -1, dtype=np.int32)
+    chunk = 256
+    for lo in range(0, len(nodes), chunk):
+        rows = nodes[lo : lo + chunk]
+        cost = matrix[np.ix_(rows, nodes)] + pi[None, :]
+        cost[np.arange(len(rows)), np.arange(lo, lo + len(rows))] = np.inf  # not itself
+        near = np.argpartition(cost, k - 1, axis=1)[:, :k]
+        order = np.argsort(np.take_along_axis(cost, near, axis=1), axis=1, kind="stable")
+        out[rows] = nodes[np.take_along_axis(near, order, axis=1)]
+    return out
+
+
+def candidates(matrix: np.ndarray, tour: np.ndarray, upper: float, seconds: float, k: int) -> np.ndarray | None:
+    """Candidate lists by Held-Karp penalties found in at most `seconds` (the C ascent), or None when the tour
+    is too small to bother."""
+    assert native is not None
+    if len(tour) < max(PENALTY_MIN_NODES, k + 2) or seconds <= 0:
+        return None
+    nodes = np.ascontiguousarray(tour, dtype=np.int32)
+    pi = np.zeros(len(nodes))
+    native.penalties(matrix, matrix.shape[0], nodes, pi, upper, seconds)
+    return penalised_neighbours(matrix, nodes, pi, matrix.shape[0], k)
 
 
 def search(
@@ -81,4 +114,9 @@ def search(
         if found < best - 1e-9 * max(1.0, abs(found)):
             best = found
             yield kicks, best_slice.tolist(), best
+        if first:  # the first tour is out: now the candidates that make the kicks pay
+            seconds = min(PENALTY_SHARE * budget.remaining(), PENALTY_MAX_S)
+            better = candidates(flat, current, best, seconds, k)
+            if better is not None:
+                neighbours = better
         first = False

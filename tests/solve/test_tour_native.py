@@ -106,3 +106,46 @@ def test_the_gil_is_released_while_it_searches() -> None:
         done.set()
         other.join()
     assert ticks > 10_000  # a Python thread kept running during the half second of C
+
+
+def test_the_penalties_give_a_valid_held_karp_bound_above_the_plain_one_tree() -> None:
+    from app.solve import bounds
+    from app.solve.milp_tsp import prove_tour
+    from app.solve.types import Budget
+
+    model = model_of(60, {"count": 1, "start": "D"}, seed=3)
+    nodes = np.asarray(model.nodes, dtype=np.int32)
+    sub = model.matrix[np.ix_(nodes, nodes)]
+    optimum = prove_tour(sub, Budget(time_limit_s=30.0))
+    assert optimum.proven
+    pi = np.zeros(len(nodes))
+    bound, steps = native.penalties(model.matrix, model.size, nodes, pi, optimum.cost * 1.02, 5.0)
+    weight, _ = bounds.one_tree(sub + pi[:, None] + pi[None, :])
+    assert bound == pytest.approx(weight - 2 * pi.sum(), rel=1e-9)  # the bound of the penalties it returned
+    plain, _ = bounds.one_tree(sub)
+    assert plain < bound <= optimum.cost + 1e-6
+    assert steps > 1
+
+
+def test_penalised_candidates_are_each_rows_cheapest_by_d_plus_pi() -> None:
+    model = model_of(40, {"count": 1, "start": "D"}, seed=2)
+    nodes = np.asarray(model.nodes, dtype=np.int32)
+    pi = np.random.default_rng(0).normal(0, 50, len(nodes))
+    out = tour_native.penalised_neighbours(model.matrix, nodes, pi, model.size, 5)
+    for a, v in enumerate(nodes):
+        scores = {int(w): model.matrix[v, w] + pi[b] for b, w in enumerate(nodes) if b != a}
+        want = sorted(scores.values())[:5]
+        assert [scores[int(w)] for w in out[v]] == pytest.approx(want)
+    others = np.setdiff1d(np.arange(model.size), nodes)
+    assert (out[others] == -1).all()
+
+
+def test_bad_penalty_buffers_are_refused() -> None:
+    model = model_of(20, {"count": 1, "start": "D"})
+    nodes = np.asarray(model.nodes, dtype=np.int32)
+    with pytest.raises(ValueError, match="do not match"):
+        native.penalties(model.matrix, model.size, nodes, np.zeros(len(nodes) - 1), 1000.0, 0.1)
+    bad = nodes.copy()
+    bad[3] = model.size
+    with pytest.raises(ValueError, match="out of range"):
+        native.penalties(model.matrix, model.size, bad, np.zeros(len(nodes)), 1000.0, 0.1)
