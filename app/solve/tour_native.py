@@ -3,8 +3,10 @@
 Each slice is one call that releases the GIL, so the API's threads stay responsive and a cancelled run
 stops within a slice. The C loop uses Lin-Kernighan moves three flips deep (breadth 5, 3, 1) where the
 Python moves stop at two, plus Or-opt, and makes about fifty times as many kicks: measured on pr1002 (5 s,
-3 seeds) a median of 0.28 % above optimal, against 0.5-0.6 % for the Python loop. None when the
-extension was not built (no C compiler at install time): the caller falls back to Python.
+3 seeds) a median of 0.28 % above optimal, against 0.5-0.6 % for the Python loop. After the first tour,
+the candidates become each node's nearest by Held-Karp penalties (the C subgradient ascent, one call of at
+most PENALTY_MAX_S; cancellation waits for it). None when the extension was not built (no C compiler at
+install time): the caller falls back to Python, with nearest-neighbour candidates.
 """
 
 from __future__ import annotations
