@@ -16,6 +16,7 @@ import logging
 import os
 import signal
 import socket
+import sys
 import threading
 import time
 from collections.abc import Callable
@@ -24,7 +25,6 @@ from types import FrameType
 from typing import Any
 
 from app.config import Settings, get_settings
-from app.solve import parallel
 from app.solve.types import Candidate, SolveCallbacks
 from app.store import repository as repo
 from app.store.db import SessionFactory, make_engine, session_factory
@@ -308,7 +308,6 @@ class Worker:
     def run_forever(self, stop: threading.Event) -> None:
         """Sweep and claim until `stop` is set; a run in hand when it is set is handed back or finished."""
         self.stopping = stop
-        parallel.keep_warm()  # the twin search's child process, imports done, for the first run already
         next_sweep = 0.0
         while not stop.is_set():
             worked = False
@@ -355,9 +354,11 @@ class Worker:
     def _tend(self, state: _RunState, done: threading.Event) -> None:
         tick = min(self.flush_every_s, self.settings.heartbeat_s)
         while not done.wait(tick) and not state.lost.is_set():
-            state.flush()
+            # the lease first: a busy solve starves this thread of the GIL, so each database call here can take
+            # a second or more, and a flush of many candidates before the beat could let the lease run out
             if time.monotonic() - state.last_beat >= self.settings.heartbeat_s:
                 state.beat()
+            state.flush()
             state.check_cancel()
 
     def _conclude(self, state: _RunState, outcome: Any, error: str | None) -> None:
@@ -442,11 +443,23 @@ class WorkerPool:
                 worker.hand_back()
 
 
+SWITCH_INTERVAL_S = 0.001  # Python's default is 0.005
+
+
+def _responsive_threads() -> None:
+    """A solve keeps the GIL busy; the heartbeat and sweeper threads get it back only every switch interval,
+    once per database round trip, so one heartbeat took a second and more under load (a 2 s lease expired
+    in tests/reliability/test_sweeper.py). A shorter interval costs the solve nothing measurable: switches
+    happen only while another thread waits."""
+    sys.setswitchinterval(SWITCH_INTERVAL_S)
+
+
 def start_in_process_workers(
     n: int, session_factory: SessionFactory, settings: Settings, *, execute: Execute | None = None
 ) -> WorkerPool:
     """Start `n` worker threads sharing the app's session factory (`execute` defaults to the pipeline's)."""
     base = f"{socket.gethostname()}:{os.getpid()}"
+    _responsive_threads()
     return WorkerPool([Worker(session_factory, settings, f"{base}:t{i}", execute=execute) for i in range(n)])
 
 
@@ -454,6 +467,7 @@ def run_worker_process(settings: Settings) -> None:
     """One worker in this process until SIGTERM or SIGINT; the database must already be migrated."""
     engine = make_engine(settings.database_url)
     stop = threading.Event()
+    _responsive_threads()
 
     def _on_signal(signum: int, _frame: FrameType | None) -> None:
         log.info("signal %d: stopping after the run in hand", signum)

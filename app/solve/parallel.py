@@ -4,8 +4,9 @@ PyVRP's search and the TSP engine are single-threaded and their results vary by 
 searches for the same wall-clock time give the better of two draws. The child is a fresh
 `python -m app.solve.parallel` (no fork of a threaded server, no re-import of anyone's __main__), started by
 a thread so that the parent's own search begins at once. Its start-up (a third of a second of imports) would
-come out of its own time, most of a 1 s limit: a long-lived process (the worker) calls `keep_warm()`, which
-keeps one child started ahead, its imports done, waiting for a request. It gets the spec as JSON, not the
+come out of its own time, most of a 1 s limit: so after a twin has run, the process keeps one child started
+ahead, its imports done, waiting for the next request (a worker's later runs start theirs at once; a process
+that never runs a twin never starts one). It gets the spec as JSON, not the
 compiled problem (a 5,000-stop matrix is 200 MB; compiling again is cheaper than sending it), and sends
 back routes as JSON lines: the parent verifies every one like any other proposal.
 `ROUTEWRIGHT_SOLVER_PROCESSES` sets how many searches run at once (default: the number of cores this process
@@ -100,19 +101,19 @@ def _spawn() -> subprocess.Popen[str]:
 
 
 class _Standby:
-    """At most one idle child, started ahead and reused by the next twin; started again after each solve
-    once `keep_warm()` was called (so a long-lived process always has one), and killed at exit."""
+    """At most one idle child, started ahead and reused by the next twin; started again after each twin's
+    search (and by `keep_warm()`), and killed at exit."""
 
     def __init__(self) -> None:
         self._lock = threading.Lock()
         self._process: subprocess.Popen[str] | None = None
-        self.wanted = False
+        self._exit_hook = False
 
     def warm(self, wait: bool = False) -> None:
         """Start the idle child if there is none; with `wait`, until its imports are done (it says so)."""
         with self._lock:
-            if not self.wanted:
-                self.wanted = True
+            if not self._exit_hook:
+                self._exit_hook = True
                 atexit.register(self.close)
             if self._process is None or self._process.poll() is not None:
                 self._process = _spawn()
@@ -129,10 +130,6 @@ class _Standby:
         if process is not None:
             _discard(process)
         return None
-
-    def replenish(self) -> None:
-        if self.wanted:
-            self.warm()
 
     def close(self) -> None:
         with self._lock:
@@ -155,8 +152,8 @@ _standby = _Standby()
 
 
 def keep_warm(wait: bool = False) -> None:
-    """Keep one twin child started ahead in this process (workers call this when they start; the benchmark
-    before its clock, as a worker that has been up for a while would have it), when twins run at all."""
+    """Start the idle twin child now, when twins run at all (the benchmark does before its clock, as a worker
+    that has run a twin before has it)."""
     if processes() >= 2:
         _standby.warm(wait)
 
@@ -253,7 +250,7 @@ def with_twin(name: str, own: Iterator[Proposal], spec: ProblemSpec, budget: Bud
         yield from twin.take()
     finally:
         twin.stop()
-        _standby.replenish()  # after the search: its imports would take CPU from the two searches
+        _standby.warm()  # for the next twin; after the search, as its imports would take CPU from the two
 
 
 if __name__ == "__main__":

@@ -85,7 +85,9 @@ def test_a_dead_workers_run_is_requeued_while_the_other_worker_is_busy(database:
         _wait(sessions, orphan, lambda r: r.status == "queued", REQUEUE_WITHIN_S, log)
         requeued_s = time.monotonic() - killed
         busy = repo.get_run(sessions, busy_run)
-        assert busy is not None and (busy.status, busy.worker_id, busy.attempts) == ("running", busy_worker, 1)
+        assert busy is not None and (busy.status, busy.worker_id, busy.attempts) == ("running", busy_worker, 1), (
+            log.read_text()[-3000:]
+        )
         reasons = [e.data.get("reason") for e in repo.events_after(sessions, orphan) if e.type == "status"]
         assert "lease expired" in reasons
 

@@ -32,7 +32,7 @@ def run(spec: ProblemSpec, limit: float, seed: int) -> Answer:
     from app.pipeline import solve_problem
     from app.solve import parallel
 
-    parallel.keep_warm(wait=True)  # a worker keeps its twin's process started ahead from when it starts
+    parallel.keep_warm(wait=True)  # as a worker has it from its second run on
     started = time.perf_counter()
     kwargs: dict[str, Any] = {}
     if "seed" in inspect.signature(solve_problem).parameters:
