@@ -22,7 +22,8 @@ OURS_TOO = ("routewright-1p",)  # our own variants: shown, never counted as a pe
 TIE = 1e-6  # percent: gaps closer than this are equal (floating sums of one-decimal legs)
 SETTINGS = {
     "routewright": "`app.pipeline.solve_problem(spec, time_limit_s=limit)`, the app's own entry point, as it "
-    "ships: two searches at once on a 2-core machine (PyVRP or the TSP engine, a second seed in a child process)",
+    "ships: two searches at once on a 2-core machine (PyVRP or the TSP engine, a second seed in a child process; "
+    "that child is started, its imports done, before the clock, as a worker keeps one after its first twin)",
     "routewright-1p": "the same with `ROUTEWRIGHT_SOLVER_PROCESSES=1`: one search at a time, like the "
     "single-threaded peers (not counted as a peer)",
     "pyvrp": "`pyvrp.solve(ProblemData, stop=MaxRuntime(limit), seed=seed)` on the integer matrices",
