@@ -14,7 +14,7 @@ from typing import Any
 
 from app.problem.constraints import OnePerGroup, VisitExactly, _num
 from app.problem.spec import Objective
-from app.solve import bounds, parallel
+from app.solve import bounds, parallel, tour_native
 from app.solve.exact import ExactGenerator
 from app.solve.feasibility import infeasibility_reasons
 from app.solve.local_search import LocalSearchGenerator
@@ -221,8 +221,10 @@ class _Run:
 
     def _bound_reserve(self, generators: list[Generator]) -> float:
         """Time kept back for a lower bound (app/solve/bounds.py) where no generator brings a proof or a bound
-        of its own (the DP proves small problems; the MILP bounds plain tours up to MILP_MAX_STOPS)."""
-        if any(g.name in ("exact", "milp") and g.supports(self.problem) for g in generators):
+        of its own (the DP proves small problems; the MILP bounds plain tours up to MILP_MAX_STOPS; the TSP
+        engine's C loop bounds every plain tour by the Held-Karp penalties it chooses candidates by)."""
+        bounding = {"exact", "milp"} | ({"tsp"} if tour_native.available() is not None else set())
+        if any(g.name in bounding and g.supports(self.problem) for g in generators):
             return 0.0
         return min(BOUND_SHARE * self.limit, BOUND_MAX_S) if bounds.applies(self.problem) else 0.0
 

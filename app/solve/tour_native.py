@@ -64,23 +64,28 @@ def penalised_neighbours(matrix: np.ndarray, nodes: np.ndarray, pi: np.ndarray, 
     return out
 
 
-def candidates(matrix: np.ndarray, tour: np.ndarray, upper: float, seconds: float, k: int) -> np.ndarray | None:
-    """Candidate lists by Held-Karp penalties found in at most `seconds` (the C ascent), or None when the tour
-    is too small to bother."""
+def candidates(
+    matrix: np.ndarray, tour: np.ndarray, upper: float, seconds: float, k: int
+) -> tuple[np.ndarray, float] | None:
+    """Candidate lists by Held-Karp penalties found in at most `seconds` (the C ascent), with the Held-Karp
+    bound those penalties prove (every tour on `matrix` is at least that long); None when the tour is too
+    small to bother."""
     assert native is not None
     if len(tour) < max(PENALTY_MIN_NODES, k + 2) or seconds <= 0:
         return None
     nodes = np.ascontiguousarray(tour, dtype=np.int32)
     pi = np.zeros(len(nodes))
-    native.penalties(matrix, matrix.shape[0], nodes, pi, upper, seconds)
-    return penalised_neighbours(matrix, nodes, pi, matrix.shape[0], k)
+    bound, _ = native.penalties(matrix, matrix.shape[0], nodes, pi, upper, seconds)
+    return penalised_neighbours(matrix, nodes, pi, matrix.shape[0], k), float(bound)
 
 
 def search(
     matrix: np.ndarray, tour: list[int], neigh: list[list[int]], budget: Budget, seed: int
-) -> Iterator[tuple[int, list[int], float]]:
-    """Yield (kicks so far, tour, length) for the first local optimum and each better tour until the budget
-    ends. `matrix` is the engine's (size x size, float64, fixed edges already at -BIG)."""
+) -> Iterator[tuple[int, list[int], float, float | None]]:
+    """Yield (kicks so far, tour, length, lower bound) for the first local optimum and each better tour until
+    the budget ends; the bound (on `matrix`, None until the penalties are found) comes with each tour after
+    it is known, and with the best tour once more at the end if no better tour came after it. `matrix` is
+    the engine's (size x size, float64, fixed edges already at -BIG)."""
     assert native is not None
     size = matrix.shape[0]
     flat = np.ascontiguousarray(matrix, dtype=np.float64)
@@ -90,6 +95,9 @@ def search(
     best_slice = current.copy()
     pos = np.zeros(size, dtype=np.int32)
     best = float("inf")
+    best_tour: list[int] = []
+    bound: float | None = None
+    told: float | None = None  # the bound that went out with the last tour
     kicks = 0
     first = True
     number = 0
@@ -115,10 +123,14 @@ def search(
         kicks += made
         if found < best - 1e-9 * max(1.0, abs(found)):
             best = found
-            yield kicks, best_slice.tolist(), best
+            best_tour = best_slice.tolist()
+            told = bound
+            yield kicks, best_tour, best, bound
         if first:  # the first tour is out: now the candidates that make the kicks pay
             seconds = min(PENALTY_SHARE * budget.remaining(), PENALTY_MAX_S)
             better = candidates(flat, current, best, seconds, k)
             if better is not None:
-                neighbours = better
+                neighbours, bound = better
         first = False
+    if bound is not None and bound != told:
+        yield kicks, best_tour, best, bound

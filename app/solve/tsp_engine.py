@@ -110,6 +110,13 @@ class TourModel:
                 out.append([w for w in row if w != v][:k])
         return out
 
+    def true_bound(self, bound: float | None) -> float | None:
+        """A lower bound on this model's cycles as one on the route: a path's cycle includes its fixed edge
+        at -BIG, which the route does not."""
+        if bound is None:
+            return None
+        return bound - float(self.matrix[self.fixed]) if self.fixed is not None else bound
+
     def length(self, tour: Sequence[int]) -> float:
         t = np.asarray(tour)
         return float(self.matrix[t, np.roll(t, -1)].sum())
@@ -392,8 +399,9 @@ class TourSearch:
 def search(
     problem: Compiled, budget: Budget, seed: int, incumbents: Sequence[Candidate] = ()
 ) -> Iterator[tuple[int, list[int]]]:
-    """Yield (kicks, stop order) for the first local optimum and every better tour until the budget ends;
-    the search starts from the best feasible incumbent when it is shorter than the greedy tour."""
+    """Yield (kicks, stop order, lower bound or None) for the first local optimum and every better tour until
+    the budget ends (the C loop's Held-Karp bound once its penalties are found); the search starts from the
+    best feasible incumbent when it is shorter than the greedy tour."""
     model = TourModel(problem)
     tour = greedy_tour(model)
     good = [c for c in incumbents if c.verdict.feasible]
@@ -402,14 +410,14 @@ def search(
         if start is not None and model.length(start) < model.length(tour):
             tour = start
     if tour_native.available() is not None:
-        for kicks, order, _ in tour_native.search(model.matrix, tour, model.neigh, budget, seed):
-            yield kicks, model.route(order)
+        for kicks, order, _, bound in tour_native.search(model.matrix, tour, model.neigh, budget, seed):
+            yield kicks, model.route(order), model.true_bound(bound)
         return
     ts = TourSearch(model, tour, random.Random(seed))
     ts._push(*ts.tour)
     ts.descend()
     best = ts.length
-    yield 0, model.route(ts.tour)
+    yield 0, model.route(ts.tour), None
     kicks = 0
     current = ts.snapshot()
     while not budget.expired():
@@ -424,7 +432,7 @@ def search(
                 ts.restore((current[0][:], current[1][:], current[2]))
         if current[2] < best - EPS:
             best = current[2]
-            yield kicks, model.route(current[0])
+            yield kicks, model.route(current[0]), None
 
 
 class TSPGenerator:
@@ -442,5 +450,6 @@ class TSPGenerator:
         labels = [loc.label for loc in problem.spec.locations]
         found = search(problem, budget, self.seed, incumbents)
         yield from spaced(
-            Proposal(routes=[[labels[v] for v in order]], generator=self.name, iteration=n) for n, order in found
+            Proposal(routes=[[labels[v] for v in order]], generator=self.name, iteration=n, lower_bound=bound)
+            for n, order, bound in found
         )

@@ -52,10 +52,14 @@ def run(spec: ProblemSpec, seconds: float = 0.3, incumbents: list[Candidate] | N
     gen = TSPGenerator(seed=2)
     assert gen.supports(problem), why_not(problem)
     best = None
+    bound = None
     for proposal in gen.generate(problem, Budget(time_limit_s=seconds), incumbents or []):
         verdict = verify(problem, proposal.routes)
         assert verdict.feasible, verdict.messages()
-        assert best is None or verdict.cost < best[0].cost  # every proposal improves
+        # every proposal improves, or repeats the best once with the bound that came after it
+        new_bound = proposal.lower_bound is not None and proposal.lower_bound != bound
+        assert best is None or verdict.cost < best[0].cost or (verdict.cost == best[0].cost and new_bound)
+        bound = proposal.lower_bound
         best = (verdict, proposal.routes)
     assert best is not None
     return best
@@ -161,3 +165,21 @@ def test_declines_anything_but_one_plain_tour(changes: dict[str, Any]) -> None:
     problem = compile_spec(spec)
     assert not TSPGenerator().supports(problem)
     assert why_not(problem)
+
+
+@pytest.mark.parametrize(
+    "routes",
+    [{"count": 1, "start": "D"}, {"count": 1, "start": "D", "end": "E"}, {"count": 1, "start": "D", "open_end": True}],
+)
+def test_the_compiled_engine_bounds_its_tours_by_held_karp(engine: str, routes: dict) -> None:
+    problem = compile_spec(points(300, seed=6, depots=("D", "E"), routes=routes))
+    proposals = list(TSPGenerator(seed=1).generate(problem, Budget(time_limit_s=1.5), []))
+    best = min(verify(problem, p.routes).cost for p in proposals)
+    bounds = [p.lower_bound for p in proposals if p.lower_bound is not None]
+    if engine == "python":
+        assert bounds == []  # the fallback finds no penalties, so it claims no bound
+        return
+    assert bounds, "no proposal carried the bound"
+    # Held-Karp is within a few per cent below a good tour, never above it (a path's fixed -BIG edge is
+    # taken out of the cycle's bound: left in, the bound would be hugely negative)
+    assert 0.97 * best < bounds[-1] <= best + 1e-6
