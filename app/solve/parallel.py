@@ -142,6 +142,10 @@ def _discard(process: subprocess.Popen[str]) -> None:
     if process.poll() is None:
         process.kill()
     process.wait(2.0)
+    _close_pipes(process)
+
+
+def _close_pipes(process: subprocess.Popen[str]) -> None:
     for pipe in (process.stdin, process.stdout):
         if pipe is not None:
             with contextlib.suppress(OSError):
@@ -209,10 +213,7 @@ class Twin:
         finally:
             self.stop()
             if self._process is not None:  # the reader owns the pipes: it closes them
-                for pipe in (self._process.stdin, self._process.stdout):
-                    if pipe is not None:
-                        with contextlib.suppress(OSError):
-                            pipe.close()
+                _close_pipes(self._process)
             self.finished.set()
 
     def take(self) -> list[Proposal]:

@@ -398,7 +398,7 @@ class TourSearch:
 
 def search(
     problem: Compiled, budget: Budget, seed: int, incumbents: Sequence[Candidate] = ()
-) -> Iterator[tuple[int, list[int]]]:
+) -> Iterator[tuple[int, list[int], float | None]]:
     """Yield (kicks, stop order, lower bound or None) for the first local optimum and every better tour until
     the budget ends (the C loop's Held-Karp bound once its penalties are found); the search starts from the
     best feasible incumbent when it is shorter than the greedy tour."""
