@@ -49,6 +49,13 @@ def neighbour_array(neigh: list[list[int]], size: int, members: set[int], k: int
     return out
 
 
+def smallest_per_row(rows: np.ndarray, k: int) -> np.ndarray:
+    """The column indices of each row's k smallest values, smallest first (ties in column order)."""
+    near = np.argpartition(rows, k - 1, axis=1)[:, :k]
+    order = np.argsort(np.take_along_axis(rows, near, axis=1), axis=1, kind="stable")
+    return np.take_along_axis(near, order, axis=1)
+
+
 def penalised_neighbours(matrix: np.ndarray, nodes: np.ndarray, pi: np.ndarray, size: int, k: int) -> np.ndarray:
     """Each tour node's k candidates by d(v, w) + pi_w (pi_v is the same for the whole row), in row chunks so
     no n x n temporary is built; -1 rows for locations that are not tour nodes."""
@@ -58,9 +65,7 @@ def penalised_neighbours(matrix: np.ndarray, nodes: np.ndarray, pi: np.ndarray, 
         rows = nodes[lo : lo + chunk]
         cost = matrix[np.ix_(rows, nodes)] + pi[None, :]
         cost[np.arange(len(rows)), np.arange(lo, lo + len(rows))] = np.inf  # not itself
-        near = np.argpartition(cost, k - 1, axis=1)[:, :k]
-        order = np.argsort(np.take_along_axis(cost, near, axis=1), axis=1, kind="stable")
-        out[rows] = nodes[np.take_along_axis(near, order, axis=1)]
+        out[rows] = nodes[smallest_per_row(cost, k)]
     return out
 
 

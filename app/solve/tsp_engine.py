@@ -103,9 +103,7 @@ class TourModel:
         out: list[list[int]] = []
         for lo in range(0, size, NEIGHBOUR_CHUNK):
             rows = self.matrix[lo : lo + NEIGHBOUR_CHUNK]
-            near = np.argpartition(rows, k, axis=1)[:, : k + 1]
-            order = np.argsort(np.take_along_axis(rows, near, axis=1), axis=1, kind="stable")
-            for r, row in enumerate(np.take_along_axis(near, order, axis=1).tolist()):
+            for r, row in enumerate(tour_native.smallest_per_row(rows, k + 1).tolist()):
                 v = lo + r
                 out.append([w for w in row if w != v][:k])
         return out
