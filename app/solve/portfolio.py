@@ -89,7 +89,11 @@ class SolveResult:
 # Measured (docs/benchmarks.md): the TSP engine and PyVRP beat our local search by far on what they take,
 # so they keep most of the time; OR-Tools is weaker than the local search on CVRP/VRPTW, so it gets half
 # and the local search improves on its best.
-ENGINE_SHARE = {"tsp": 0.9, "pyvrp": 0.9, "ortools": 0.5, "milp": 1.0, "llm": 0.5}
+ENGINE_SHARE = {"tsp": 0.9, "ortools": 0.5, "milp": 1.0, "llm": 0.5}
+# PyVRP keeps all the time once a feasible answer is in hand (the local search after it improved one answer
+# in nine benchmark runs at 1 s, by 0.014 %, while the 10 % it took is worth more to PyVRP); with none by this
+# share of its time it stops and the local search, which builds differently, gets the rest.
+ENGINE_SHARE_UNTIL_FEASIBLE = {"pyvrp": 0.9}
 TSP_SHARE_BEFORE_PROOF = 0.3  # the TSP engine finds the optimum fast; the MILP needs the rest to prove it
 TSP_BEFORE_PROOF_MAX_S = 0.5  # the C loop reaches the optimum of 200 stops in well under this: the proof comes
 # sooner (eil51 proven in 1.5 s at a 5 s limit when the TSP engine kept its whole share)
@@ -102,15 +106,21 @@ BOUND_SHARE, BOUND_MAX_S = 0.05, 0.5  # of the limit, for a lower bound where no
 MILP_MAX_STOPS = 200  # beyond this a proof rarely finishes in seconds and the TSP engine needs the time
 
 
-def default_generators(problem: Compiled, seed: int = 0) -> list[Generator]:
+def default_generators(problem: Compiled, seed: int = 0, twinned: bool = False) -> list[Generator]:
     """Generators by capability: the exact DP when it applies (it runs first: a proof ends the solve),
     then the strongest engine that supports the spec (a plain tour: the TSP engine; what PyVRP models:
-    PyVRP; else OR-Tools), then the local search, which takes every kind, with the rest of the time."""
+    PyVRP; else OR-Tools), then the local search, which takes every kind, with the rest of the time.
+    `twinned`: a twin will search the whole fleet beside PyVRP, so PyVRP itself searches with one spare
+    vehicle (app/solve/pyvrp_engine.py, with_spare_one)."""
     gens: list[Generator] = []
     exact = ExactGenerator()
     if exact.supports(problem):
         gens.append(exact)
-    engines: tuple[Generator, ...] = (TSPGenerator(seed=seed), PyVRPGenerator(seed=seed), ORToolsGenerator())
+    engines: tuple[Generator, ...] = (
+        TSPGenerator(seed=seed),
+        PyVRPGenerator(seed=seed, spare_fleet=twinned),
+        ORToolsGenerator(),
+    )
     engine = next((e for e in engines if e.supports(problem)), None)
     if engine is not None and engine.name == "ortools" and len(problem.stops) > ORTOOLS_MAX_STOPS:
         engine = None  # the local search alone does better there (below)
@@ -142,9 +152,9 @@ def solve(
     up to how far they get in the time. `twins`: run a second seed of PyVRP or the TSP engine on another
     core (app/solve/parallel.py); by default when more than one search may run at once and the generators
     are the default choice."""
-    chosen = generators if generators is not None else default_generators(problem, seed)
     if twins is None:
         twins = generators is None and parallel.processes() >= 2
+    chosen = generators if generators is not None else default_generators(problem, seed, twinned=twins)
     return _Run(problem, time_limit_s, callbacks, should_stop, seed=seed, twins=twins).go(chosen)
 
 
@@ -196,6 +206,8 @@ class _Run:
             if gen.name == "tsp" and any(g.name == "milp" for g in generators[number + 1 :]):
                 share = min(TSP_SHARE_BEFORE_PROOF, TSP_BEFORE_PROOF_MAX_S / remaining)
             budget = Budget(time_limit_s=remaining * share, should_stop=self.should_stop)
+            if not last and gen.name in ENGINE_SHARE_UNTIL_FEASIBLE:
+                budget = self._until_feasible(remaining, ENGINE_SHARE_UNTIL_FEASIBLE[gen.name])
             done = False
             proposals = gen.generate(self.problem, budget, list(self.incumbents))
             if gen.name in parallel.TWINNED and self.twins:
@@ -218,6 +230,14 @@ class _Run:
             self._bound()
         self._progress(final=True)
         return result
+
+    def _until_feasible(self, seconds: float, share: float) -> Budget:
+        """All of `seconds`, but stopping at `share` of them while there is still no feasible answer."""
+        give_up = time.monotonic() + share * seconds
+        return Budget(
+            time_limit_s=seconds,
+            should_stop=lambda: self.should_stop() or (self.best_feasible is None and time.monotonic() >= give_up),
+        )
 
     def _bound_reserve(self, generators: list[Generator]) -> float:
         """Time kept back for a lower bound (app/solve/bounds.py) where no generator brings a proof or a bound

@@ -402,6 +402,75 @@ def _vehicle_types(
     return types, type_slots, slot_type
 
 
+# --- the search fleet ----------------------------------------------------------------------------------
+
+
+# Spare vehicles let PyVRP's search drift: with the k + 4 of a CVRPLIB X fleet it settles on k + 1 routes where
+# the best known use k. One spare vehicle over the bin-packing count keeps room to repair overloads without
+# that drift: measured at 5 s (3-6 seeds, one process) X-n200-k36 0.81 % against 2.20 % (36 routes, not 37),
+# X-n101-k25 0.16 % against 0.70 %, X-n303-k21 1.39 % against 1.64 %, X-n502-k39 0.36 % against 0.50 %,
+# X-n1001-k43 4.74 % against 5.09 %, X-n157-k13 the same; with no spare (k vehicles) X-n101-k25 fell to 13 %.
+# At 1 s it is mixed (better up to 200 stops, worse from 300), and a fleet bound by loads alone can be wrong
+# where distances favour more routes (far clusters each over half a load), so it is the twin's hedge: one
+# search with it, one with the whole fleet (PyVRPGenerator.spare_fleet).
+
+
+def packing_fleet(data: pyvrp.ProblemData) -> int | None:
+    """Vehicles a load-bound search needs: one more than the load lower bound (each dimension's total over its
+    capacity), or first-fit decreasing's count if that is more, so a packing of the loads always fits; None
+    unless the model is one vehicle type of free count whose only limits are loads."""
+    if data.num_vehicle_types != 1 or data.num_depots != 1 or data.num_groups:
+        return None
+    vt = data.vehicle_type(0)
+    clients = data.clients()
+    if not vt.capacity or vt.max_distance < BIG or vt.tw_late < BIG or any(not c.required for c in clients):
+        return None
+    if any(c.tw_early > 0 or c.tw_late < BIG for c in clients):
+        return None
+    caps = list(vt.capacity)
+    demand = np.array([list(c.delivery) for c in clients], dtype=np.int64).reshape(len(clients), len(caps))
+    if min(caps) <= 0 or (demand > np.array(caps)).any():
+        return None
+    bound = max(math.ceil(int(demand[:, d].sum()) / caps[d]) for d in range(len(caps)))
+    return max(bound + 1, first_fit_decreasing(demand, caps))
+
+
+def first_fit_decreasing(demand: np.ndarray, caps: Sequence[int]) -> int:
+    """Bins first-fit decreasing needs (by the first dimension, every dimension checked), on plain ints: a
+    numpy call per item and bin took 0.2 s for 1,000 stops."""
+    order = np.argsort(-demand[:, 0], kind="stable")
+    if len(caps) == 1:
+        free: list[int] = []
+        for x in demand[order, 0].tolist():
+            for b, room in enumerate(free):
+                if x <= room:
+                    free[b] = room - x
+                    break
+            else:
+                free.append(caps[0] - x)
+        return len(free)
+    bins: list[list[int]] = []
+    for item in demand[order].tolist():
+        for used in bins:
+            if all(u + x <= c for u, x, c in zip(used, item, caps, strict=True)):
+                for d, x in enumerate(item):
+                    used[d] += x
+                break
+        else:
+            bins.append(list(item))
+    return len(bins)
+
+
+def with_spare_one(model: PyVRPModel) -> bool:
+    """Limit a load-bound model's fleet to packing_fleet (when that is below it); True when it did."""
+    wanted = packing_fleet(model.data) if not model.slots else None
+    vt = model.data.vehicle_type(0)
+    if wanted is None or wanted >= vt.num_available:
+        return False
+    model.data = model.data.replace(vehicle_types=[vt.replace(num_available=wanted)])
+    return True
+
+
 # --- the search ----------------------------------------------------------------------------------------
 
 
@@ -481,18 +550,24 @@ def best_incumbent(incumbents: Sequence[Candidate]) -> Candidate | None:
 
 
 class PyVRPGenerator:
-    """PyVRP's iterated local search (the state of the art for CVRP/VRPTW) on the specs it models faithfully."""
+    """PyVRP's iterated local search (the state of the art for CVRP/VRPTW) on the specs it models faithfully.
+
+    `spare_fleet`: search load-bound specs with one vehicle over the packing count instead of the whole fleet
+    (with_spare_one); the portfolio asks for it where a twin searches the whole fleet beside it."""
 
     name = "pyvrp"
 
-    def __init__(self, seed: int = 0):
+    def __init__(self, seed: int = 0, spare_fleet: bool = False):
         self.seed = seed
+        self.spare_fleet = spare_fleet
 
     def supports(self, problem: Compiled) -> bool:
         return why_not(problem) is None
 
     def generate(self, problem: Compiled, budget: Budget, incumbents: Sequence[Candidate]) -> Iterator[Proposal]:
         model = build_model(problem)
+        if self.spare_fleet:
+            with_spare_one(model)
         start = best_incumbent(incumbents)
         initial = model.solution(start.routes) if start is not None else None
         found = iterated_local_search(model.data, budget, self.seed, initial)

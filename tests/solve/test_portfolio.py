@@ -3,12 +3,17 @@ ending the solve, cancellation keeping the best so far, and big problems solved 
 
 from __future__ import annotations
 
+import time
+from collections.abc import Iterator, Sequence
+
 import numpy as np
 import pytest
 
 from app.pipeline import solve_problem
 from app.problem.spec import ProblemSpec
-from app.verify import verify
+from app.solve.portfolio import ENGINE_SHARE_UNTIL_FEASIBLE, solve
+from app.solve.types import Budget, Candidate, Proposal, SolveCallbacks
+from app.verify import Compiled, compile_spec, verify
 from tests.solve.problems import feasible, run, scatter, tour_bound
 
 
@@ -183,3 +188,53 @@ def test_an_unproven_answer_states_a_lower_bound() -> None:
     assert result.best is not None and result.best.verdict.feasible and not result.optimal
     assert result.lower_bound is not None
     assert 0 < result.lower_bound <= result.best.verdict.cost
+
+
+class TimedEngine:
+    """A generator under PyVRP's name that searches (sleeps) until its budget says stop, proposing one answer
+    first: every stop on one route (feasible here) or none (infeasible); it notes how long it was let run."""
+
+    name = "pyvrp"
+
+    def __init__(self, feasible_first: bool):
+        self.feasible_first = feasible_first
+        self.ran_s: float | None = None
+
+    def supports(self, problem: Compiled) -> bool:
+        return True
+
+    def generate(self, problem: Compiled, budget: Budget, incumbents: Sequence[Candidate]) -> Iterator[Proposal]:
+        yield Proposal(routes=[list(problem.stops)] if self.feasible_first else [], generator=self.name)
+        while not budget.expired():
+            time.sleep(0.005)
+        self.ran_s = budget.elapsed()
+
+
+class Follower:
+    """The generator after it: notes whether it was given time."""
+
+    name = "local_search"
+
+    def __init__(self) -> None:
+        self.budget_s: float | None = None
+
+    def supports(self, problem: Compiled) -> bool:
+        return True
+
+    def generate(self, problem: Compiled, budget: Budget, incumbents: Sequence[Candidate]) -> Iterator[Proposal]:
+        self.budget_s = budget.time_limit_s
+        yield from ()
+
+
+@pytest.mark.parametrize("feasible_first", [True, False], ids=["feasible", "nothing-feasible"])
+def test_pyvrp_keeps_the_time_once_feasible_and_hands_it_on_otherwise(feasible_first: bool) -> None:
+    problem = compile_spec(scatter(12, 5))
+    engine, follower = TimedEngine(feasible_first), Follower()
+    solve(problem, 1.0, SolveCallbacks(), lambda: False, generators=[engine, follower])
+    assert engine.ran_s is not None
+    if feasible_first:
+        assert engine.ran_s >= 0.9 and follower.budget_s is None  # all its time (less the bound's reserve)
+    else:
+        share = ENGINE_SHARE_UNTIL_FEASIBLE["pyvrp"]
+        assert share - 0.05 <= engine.ran_s <= share + 0.05
+        assert follower.budget_s is not None and follower.budget_s >= 0.05

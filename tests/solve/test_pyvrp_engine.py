@@ -11,7 +11,18 @@ import pytest
 
 from app.problem.instances import parse_instance_file
 from app.problem.spec import ProblemSpec
-from app.solve.pyvrp_engine import HISTORY_MAX, HISTORY_MIN, PyVRPGenerator, history_length, power_scale, why_not
+from app.solve.pyvrp_engine import (
+    HISTORY_MAX,
+    HISTORY_MIN,
+    PyVRPGenerator,
+    build_model,
+    first_fit_decreasing,
+    history_length,
+    packing_fleet,
+    power_scale,
+    why_not,
+    with_spare_one,
+)
 from app.solve.types import Budget, Candidate
 from app.verify import Verdict, compile_spec, verify
 from tests.solve.problems import best_verified
@@ -212,3 +223,72 @@ def test_the_acceptance_history_grows_with_the_iterations_the_budget_allows() ->
     sizes = [history_length(n) for n in (5_000, 8_000, 20_000, 50_000)]
     assert sizes == sorted(sizes) and HISTORY_MIN < sizes[1] < sizes[-1] < HISTORY_MAX
     assert history_length(10_000_000) == HISTORY_MAX  # runs of minutes: PyVRP's own default
+
+
+# --- the search fleet: one spare vehicle over the packing count ---------------------------------------
+
+
+def load_spec(demands: list[float], capacity: float, max_count: int | None = None, **changes: Any) -> ProblemSpec:
+    extra: dict[str, Any] = {f"loc_S{i}": {"demand": d} for i, d in enumerate(demands, start=1)}
+    for key in [k for k in changes if k.startswith("loc_")]:
+        extra[key] = {**extra.get(key, {}), **changes.pop(key)}
+    routes = {"count": None, "start": "D", **({"max_count": max_count} if max_count is not None else {})}
+    constraints = [{"kind": "capacity", "capacity": capacity}, *changes.pop("constraints", [])]
+    return points(len(demands), routes=routes, constraints=constraints, **extra, **changes)
+
+
+def fleet_of_model(spec: ProblemSpec) -> int:
+    return build_model(compile_spec(spec)).data.vehicle_type(0).num_available
+
+
+def test_packing_fleet_is_one_over_the_load_bound() -> None:
+    spec = load_spec([3.0] * 20, capacity=10, max_count=15)  # 60 units: at least 6 routes (3 stops each: 7)
+    model = build_model(compile_spec(spec))
+    assert first_fit_decreasing(np.array([[3]] * 20), [10]) == 7
+    assert packing_fleet(model.data) == 7
+    assert with_spare_one(model) and model.data.vehicle_type(0).num_available == 7
+
+
+def test_packing_fleet_takes_first_fit_where_loads_pack_badly() -> None:
+    """Six loads of 6 in vehicles of 10: the bound says 4, but no two share a vehicle: first fit says 6."""
+    spec = load_spec([6.0] * 6, capacity=10, max_count=9)
+    assert packing_fleet(build_model(compile_spec(spec)).data) == 6
+
+
+def test_packing_fleet_counts_every_load_dimension() -> None:
+    """Stops of load 1 under a capacity of 100 but at most 3 stops a route: the stop count binds (4 + 1)."""
+    spec = load_spec([1.0] * 12, capacity=100, max_count=10, constraints=[{"kind": "max_stops_per_route", "limit": 3}])
+    assert packing_fleet(build_model(compile_spec(spec)).data) == 5
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [
+        {"constraints": [{"kind": "max_route_length", "limit": 400.0}]},
+        {"constraints": [{"kind": "time_windows", "speed": 1.0}], "loc_S1": {"window": (0.0, 500.0)}},
+        {"loc_S2": {"prize": 5.0}},
+    ],
+    ids=["max-length", "time-windows", "optional-stop"],
+)
+def test_packing_fleet_only_where_loads_are_the_only_limit(changes: dict[str, Any]) -> None:
+    """Where distances or clocks also limit a route, loads say nothing about how many routes fit."""
+    spec = load_spec([2.0] * 10, capacity=10, max_count=8, **changes)
+    model = build_model(compile_spec(spec))
+    assert packing_fleet(model.data) is None
+    assert not with_spare_one(model) and model.data.vehicle_type(0).num_available == 8
+
+
+def test_a_fleet_already_tight_is_left_alone() -> None:
+    spec = load_spec([3.0] * 20, capacity=10, max_count=7)
+    model = build_model(compile_spec(spec))
+    assert not with_spare_one(model) and model.data.vehicle_type(0).num_available == 7
+
+
+def test_spare_fleet_search_is_feasible_within_the_packing_fleet() -> None:
+    demands = [float(1 + (i * 7) % 9) for i in range(40)]  # 196 units in vehicles of 25: 8 at least
+    spec = load_spec(demands, capacity=25, max_count=20)
+    verdict, routes = best_verified(PyVRPGenerator(seed=3, spare_fleet=True), spec, 0.5, None, why_not)
+    assert verdict.feasible and 8 <= len(routes) <= 9
+    demand = {loc.label: loc.demand for loc in spec.locations}
+    assert all(sum(demand[s] for s in r) <= 25 for r in routes)
+    assert fleet_of_model(spec) == 20  # the spec's own fleet is untouched
