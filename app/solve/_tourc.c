@@ -12,9 +12,11 @@
  *
  * penalties(matrix, size, nodes, pi, upper, seconds) -> (bound, iterations)
  *   Held-Karp subgradient ascent on the 1-trees of the nodes (int32[n]; nodes[0] the special node), writing
- *   the best node penalties found into pi (float64[n]); `upper` (a tour's length) sizes the steps. The
- *   engine picks each node's candidates by d(i,j) + pi_i + pi_j (as LKH does with its alpha values): on
- *   pr1002 that measured 0.24 % above optimal after 4 s of search against 0.36 % with plain nearest ones.
+ *   the best node penalties found into pi (float64[n]); `upper` (a tour's length) sizes the steps.
+ *
+ * alpha_nearest(matrix, size, nodes, pi, k, out)
+ *   Each node's k alpha-nearest nodes under those penalties (LKH's candidates), written into out
+ *   (int32[size*k]) at the rows of `nodes`: on pr1002 5 of them beat 8 nearest by d(i,j) + pi_i + pi_j.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -617,9 +619,179 @@ done:
     return result;
 }
 
+/* Each node's k alpha-nearest nodes (LKH's candidates): alpha(i,j) is how much the minimum 1-tree on
+ * d(i,j) + pi_i + pi_j grows when it must hold edge (i,j): 0 for its own edges, else the edge's cost less the
+ * costliest tree edge on the path it closes (for node 0, less the dearer of its two tree edges). Ranked by
+ * alpha, then by the penalised cost. One depth-first walk of the tree per node: O(n^2) time, O(n) space. */
+typedef struct {
+    double alpha, cost;
+    int node;
+} Ranked;
+
+static void keep_smallest(Ranked *best, int *count, int k, double alpha, double cost, int node) {
+    int q = *count;
+    if (q == k) {
+        Ranked *last = &best[k - 1];
+        if (alpha > last->alpha || (alpha == last->alpha && cost >= last->cost)) return;
+        q = k - 1;
+    } else {
+        (*count)++;
+    }
+    while (q > 0 && (best[q - 1].alpha > alpha || (best[q - 1].alpha == alpha && best[q - 1].cost > cost))) {
+        best[q] = best[q - 1];
+        q--;
+    }
+    best[q].alpha = alpha;
+    best[q].cost = cost;
+    best[q].node = node;
+}
+
+static PyObject *alpha_nearest(PyObject *self, PyObject *args) {
+    (void)self;
+    Py_buffer mbuf, nbuf, pbuf, obuf;
+    Py_ssize_t size;
+    int k;
+    if (!PyArg_ParseTuple(args, "y*ny*y*iw*", &mbuf, &size, &nbuf, &pbuf, &k, &obuf)) return NULL;
+    PyObject *result = NULL;
+    int n = (int)(nbuf.len / (Py_ssize_t)sizeof(int));
+    const int *nodes = (const int *)nbuf.buf;
+    const double *pi = (const double *)pbuf.buf;
+    int *out = (int *)obuf.buf;
+    double *work = NULL;
+    int *ints = NULL;
+    char *done = NULL;
+    Ranked *best = NULL;
+    if (mbuf.len != size * size * (Py_ssize_t)sizeof(double) || pbuf.len != n * (Py_ssize_t)sizeof(double) ||
+        obuf.len != size * k * (Py_ssize_t)sizeof(int) || n < 4 || n > size || k < 1 || k > n - 1) {
+        PyErr_SetString(PyExc_ValueError, "alpha_nearest: buffer sizes do not match");
+        goto done;
+    }
+    for (int v = 0; v < n; v++) {
+        if (nodes[v] < 0 || nodes[v] >= size) {
+            PyErr_SetString(PyExc_ValueError, "alpha_nearest: node out of range");
+            goto done;
+        }
+    }
+    work = PyMem_RawMalloc(sizeof(double) * 3 * (size_t)n); /* key, edge cost to parent, beta */
+    ints = PyMem_RawMalloc(sizeof(int) * 6 * (size_t)n);    /* parent, degree, adjacency start, adjacency (2n), stack */
+    done = PyMem_RawMalloc((size_t)n);
+    best = PyMem_RawMalloc(sizeof(Ranked) * (size_t)k);
+    if (!work || !ints || !done || !best) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    Py_BEGIN_ALLOW_THREADS
+    const double *d = (const double *)mbuf.buf;
+    double *key = work, *up = work + n, *beta = work + 2 * n;
+    int *parent = ints, *degree = ints + n, *start = ints + 2 * n, *adj = ints + 3 * n, *stack = ints + 5 * n;
+    /* the minimum spanning tree on positions 1..n-1 (Prim), each node's edge to its parent in `up` */
+    for (int v = 0; v < n; v++) {
+        key[v] = 1e300;
+        parent[v] = -1;
+        done[v] = 0;
+        degree[v] = 0;
+    }
+    int u = 1;
+    done[1] = 1;
+    for (int added = 1; added < n - 1; added++) {
+        const double *row = d + (Py_ssize_t)nodes[u] * size;
+        int next = -1;
+        double low = 1e300;
+        for (int v = 2; v < n; v++) {
+            if (done[v]) continue;
+            double c = row[nodes[v]] + pi[u] + pi[v];
+            if (c < key[v]) {
+                key[v] = c;
+                parent[v] = u;
+            }
+            if (key[v] < low) {
+                low = key[v];
+                next = v;
+            }
+        }
+        done[next] = 1;
+        up[next] = low;
+        degree[next]++;
+        degree[parent[next]]++;
+        u = next;
+    }
+    /* adjacency lists of the tree */
+    start[1] = 0;
+    for (int v = 2; v < n; v++) start[v] = start[v - 1] + degree[v - 1];
+    for (int v = 1; v < n; v++) degree[v] = 0;
+    for (int v = 2; v < n; v++) {
+        int p = parent[v];
+        adj[start[v] + degree[v]++] = p;
+        adj[start[p] + degree[p]++] = v;
+    }
+    /* node 0's two cheapest edges: the 1-tree's */
+    const double *row0 = d + (Py_ssize_t)nodes[0] * size;
+    int a = -1, b = -1;
+    double ca = 1e300, cb = 1e300;
+    for (int v = 1; v < n; v++) {
+        double c = row0[nodes[v]] + pi[0] + pi[v];
+        if (c < ca) {
+            cb = ca; b = a; ca = c; a = v;
+        } else if (c < cb) {
+            cb = c; b = v;
+        }
+    }
+    for (int i = 0; i < n; i++) {
+        const double *row = d + (Py_ssize_t)nodes[i] * size;
+        int count = 0;
+        if (i > 0) { /* beta: the costliest tree edge on the path from i to each node */
+            int top = 0;
+            beta[i] = -1e300;
+            for (int v = 1; v < n; v++) done[v] = 0;
+            done[i] = 1;
+            stack[top++] = i;
+            while (top > 0) {
+                int v = stack[--top];
+                for (int e = start[v]; e < start[v] + degree[v]; e++) {
+                    int w = adj[e];
+                    if (done[w]) continue;
+                    done[w] = 1;
+                    double edge = parent[w] == v ? up[w] : up[v];
+                    beta[w] = beta[v] > edge ? beta[v] : edge;
+                    stack[top++] = w;
+                }
+            }
+        }
+        for (int j = 0; j < n; j++) {
+            if (j == i) continue;
+            double cost = row[nodes[j]] + pi[i] + pi[j];
+            double alpha;
+            if (i == 0 || j == 0) {
+                int other = i == 0 ? j : i;
+                alpha = (other == a || other == b) ? 0.0 : cost - cb;
+            } else {
+                alpha = cost - beta[j];
+            }
+            if (alpha < 0) alpha = 0; /* rounding */
+            keep_smallest(best, &count, k, alpha, cost, j);
+        }
+        int *dst = out + (Py_ssize_t)nodes[i] * k;
+        for (int q = 0; q < k; q++) dst[q] = q < count ? nodes[best[q].node] : -1;
+    }
+    Py_END_ALLOW_THREADS
+    Py_INCREF(Py_None);
+    result = Py_None;
+done:
+    PyMem_RawFree(work);
+    PyMem_RawFree(ints);
+    PyMem_RawFree(done);
+    PyMem_RawFree(best);
+    PyBuffer_Release(&mbuf);
+    PyBuffer_Release(&nbuf);
+    PyBuffer_Release(&pbuf);
+    PyBuffer_Release(&obuf);
+    return result;
+}
+
 static PyMethodDef methods[] = {
     {"improve", improve, METH_VARARGS, "Iterated 2-opt/3-opt/Or-opt local search on a tour, in place."},
     {"penalties", penalties, METH_VARARGS, "Held-Karp node penalties by subgradient ascent on 1-trees."},
+    {"alpha_nearest", alpha_nearest, METH_VARARGS, "Each node's k alpha-nearest nodes under given penalties."},
     {NULL, NULL, 0, NULL},
 };
 

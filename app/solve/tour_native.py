@@ -4,9 +4,10 @@ Each slice is one call that releases the GIL, so the API's threads stay responsi
 stops within a slice. The C loop uses Lin-Kernighan moves three flips deep (breadth 5, 3, 1) where the
 Python moves stop at two, plus Or-opt, and makes about fifty times as many kicks: measured on pr1002 (5 s,
 3 seeds) a median of 0.28 % above optimal, against 0.5-0.6 % for the Python loop. After the first tour,
-the candidates become each node's nearest by Held-Karp penalties (the C subgradient ascent, one call of at
-most PENALTY_MAX_S; cancellation waits for it). None when the extension was not built (no C compiler at
-install time): the caller falls back to Python, with nearest-neighbour candidates.
+the candidates become each node's alpha-nearest under Held-Karp penalties (the C subgradient ascent, one call
+of at most PENALTY_MAX_S; cancellation waits for it, then LKH's alpha values from the penalised 1-tree).
+None when the extension was not built (no C compiler at install time): the caller falls back to Python,
+with nearest-neighbour candidates.
 """
 
 from __future__ import annotations
@@ -24,13 +25,16 @@ except ImportError:  # built optionally (setup.py); the Python moves are the fal
     native = None
 
 SLICE_S = 0.25  # one call's share of the budget: progress and cancellation come between slices
-NEIGHBOURS = 8
+# Five candidates a node, as LKH has: measured with alpha-nearness on pr1002 (5 s, the search alone, 16 seeds)
+# a mean of 0.18 % above optimal and 5 runs optimal, against 0.27 % and none with 8 candidates by d + pi; at
+# 1 s pcb442 0.08 % against 0.15 %, pr1002 0.33 % against 0.36 %, a280 optimal in both (8 seeds each).
+NEIGHBOURS = 5
 SECOND_BREADTH = 5  # the 3-opt's second join (depth 0 only)
 LK_DEPTH = 3  # measured on pr1002: 3 flips beat 2, 4, 6 and 12 (deeper moves cost more kicks than they win)
 KICK_SEGMENT = 300
-# Candidates by Held-Karp penalties (d_ij + pi_i + pi_j, as LKH's alpha-nearness approximates): measured on
-# pr1002 with 4 s of search (3 seeds), 0.24 % above optimal against 0.36 % with the nearest neighbours when
-# 1 s went to the penalties, 0.17 % (one run optimal) when 2 s did. The C ascent takes about 1 ms a step there.
+# Candidates by Held-Karp penalties (first as d_ij + pi_i + pi_j): measured on pr1002 with 4 s of search
+# (3 seeds), 0.24 % above optimal against 0.36 % with the nearest neighbours when 1 s went to the penalties,
+# 0.17 % (one run optimal) when 2 s did. The C ascent takes about 1 ms a step there.
 PENALTY_SHARE = 0.3  # at most this part of the budget for the ascent, after the first tour is out
 PENALTY_MAX_S = 2.0  # and at most this long: the ascent is one call, a cancellation waits for it
 PENALTY_MIN_NODES = 12
@@ -56,32 +60,22 @@ def smallest_per_row(rows: np.ndarray, k: int) -> np.ndarray:
     return np.take_along_axis(near, order, axis=1)
 
 
-def penalised_neighbours(matrix: np.ndarray, nodes: np.ndarray, pi: np.ndarray, size: int, k: int) -> np.ndarray:
-    """Each tour node's k candidates by d(v, w) + pi_w (pi_v is the same for the whole row), in row chunks so
-    no n x n temporary is built; -1 rows for locations that are not tour nodes."""
-    out = np.full((size, k), -1, dtype=np.int32)
-    chunk = 256
-    for lo in range(0, len(nodes), chunk):
-        rows = nodes[lo : lo + chunk]
-        cost = matrix[np.ix_(rows, nodes)] + pi[None, :]
-        cost[np.arange(len(rows)), np.arange(lo, lo + len(rows))] = np.inf  # not itself
-        out[rows] = nodes[smallest_per_row(cost, k)]
-    return out
-
-
 def candidates(
     matrix: np.ndarray, tour: np.ndarray, upper: float, seconds: float, k: int
 ) -> tuple[np.ndarray, float] | None:
-    """Candidate lists by Held-Karp penalties found in at most `seconds` (the C ascent), with the Held-Karp
-    bound those penalties prove (every tour on `matrix` is at least that long); None when the tour is too
-    small to bother."""
+    """Each tour node's k alpha-nearest nodes under Held-Karp penalties found in at most `seconds` (the C
+    ascent), -1 rows for locations off the tour, with the Held-Karp bound those penalties prove (every tour on
+    `matrix` is at least that long); None when the tour is too small to bother."""
     assert native is not None
     if len(tour) < max(PENALTY_MIN_NODES, k + 2) or seconds <= 0:
         return None
+    size = matrix.shape[0]
     nodes = np.ascontiguousarray(tour, dtype=np.int32)
     pi = np.zeros(len(nodes))
-    bound, _ = native.penalties(matrix, matrix.shape[0], nodes, pi, upper, seconds)
-    return penalised_neighbours(matrix, nodes, pi, matrix.shape[0], k), float(bound)
+    bound, _ = native.penalties(matrix, size, nodes, pi, upper, seconds)
+    out = np.full((size, k), -1, dtype=np.int32)
+    native.alpha_nearest(matrix, size, nodes, pi, k, out)
+    return out, float(bound)
 
 
 def search(

@@ -127,17 +127,34 @@ def test_the_penalties_give_a_valid_held_karp_bound_above_the_plain_one_tree() -
     assert steps > 1
 
 
-def test_penalised_candidates_are_each_rows_cheapest_by_d_plus_pi() -> None:
-    model = model_of(40, {"count": 1, "start": "D"}, seed=2)
+def test_alpha_candidates_are_each_rows_smallest_alpha_by_forced_one_trees() -> None:
+    """alpha(i, j) = how much the minimum 1-tree on d + pi grows when it must hold edge (i, j), recomputed here
+    by forcing each edge into bounds.one_tree; the C walk's candidates are each row's k smallest."""
+    from app.solve import bounds
+
+    model = model_of(24, {"count": 1, "start": "D"}, seed=2)
     nodes = np.asarray(model.nodes, dtype=np.int32)
     pi = np.random.default_rng(0).normal(0, 50, len(nodes))
-    out = tour_native.penalised_neighbours(model.matrix, nodes, pi, model.size, 5)
+    cost = model.matrix[np.ix_(nodes, nodes)] + pi[:, None] + pi[None, :]
+    base, _ = bounds.one_tree(cost)
+    big = 1e6
+
+    def alpha(a: int, b: int) -> float:
+        forced = cost.copy()
+        forced[a, b] = forced[b, a] = -big
+        return bounds.one_tree(forced)[0] + big + cost[a, b] - base
+
+    k = 5
+    out = np.full((model.size, k), -1, dtype=np.int32)
+    native.alpha_nearest(model.matrix, model.size, nodes, pi, k, out)
+    position = {int(v): a for a, v in enumerate(nodes)}
     for a, v in enumerate(nodes):
-        scores = {int(w): model.matrix[v, w] + pi[b] for b, w in enumerate(nodes) if b != a}
-        want = sorted(scores.values())[:5]
-        assert [scores[int(w)] for w in out[v]] == pytest.approx(want)
+        alphas = sorted(alpha(a, b) for b in range(len(nodes)) if b != a)
+        got = [alpha(a, position[int(w)]) for w in out[v]]
+        assert got == pytest.approx(alphas[:k], abs=1e-6)
     others = np.setdiff1d(np.arange(model.size), nodes)
     assert (out[others] == -1).all()
+    assert min(alphas) == pytest.approx(0.0, abs=1e-6)  # a node's own tree edges cost nothing
 
 
 def test_bad_penalty_buffers_are_refused() -> None:
@@ -149,3 +166,8 @@ def test_bad_penalty_buffers_are_refused() -> None:
     bad[3] = model.size
     with pytest.raises(ValueError, match="out of range"):
         native.penalties(model.matrix, model.size, bad, np.zeros(len(nodes)), 1000.0, 0.1)
+    out = np.full((model.size, 5), -1, dtype=np.int32)
+    with pytest.raises(ValueError, match="do not match"):
+        native.alpha_nearest(model.matrix, model.size, nodes, np.zeros(len(nodes)), 6, out)
+    with pytest.raises(ValueError, match="out of range"):
+        native.alpha_nearest(model.matrix, model.size, bad, np.zeros(len(nodes)), 5, out)
