@@ -622,7 +622,8 @@ done:
 /* Each node's k alpha-nearest nodes (LKH's candidates): alpha(i,j) is how much the minimum 1-tree on
  * d(i,j) + pi_i + pi_j grows when it must hold edge (i,j): 0 for its own edges, else the edge's cost less the
  * costliest tree edge on the path it closes (for node 0, less the dearer of its two tree edges). Ranked by
- * alpha, then by the penalised cost. One depth-first walk of the tree per node: O(n^2) time, O(n) space. */
+ * alpha, then by the penalised cost. Per node one sweep of the tree in the order Prim built it (LKH's way):
+ * O(n^2) time, O(n) space. */
 typedef struct {
     double alpha, cost;
     int node;
@@ -672,8 +673,8 @@ static PyObject *alpha_nearest(PyObject *self, PyObject *args) {
             goto done;
         }
     }
-    work = PyMem_RawMalloc(sizeof(double) * 3 * (size_t)n); /* key, edge cost to parent, beta */
-    ints = PyMem_RawMalloc(sizeof(int) * 6 * (size_t)n);    /* parent, degree, adjacency start, adjacency (2n), stack */
+    work = PyMem_RawMalloc(sizeof(double) * 5 * (size_t)n);
+    ints = PyMem_RawMalloc(sizeof(int) * 6 * (size_t)n);
     done = PyMem_RawMalloc((size_t)n);
     best = PyMem_RawMalloc(sizeof(Ranked) * (size_t)k);
     if (!work || !ints || !done || !best) {
@@ -682,18 +683,20 @@ static PyObject *alpha_nearest(PyObject *self, PyObject *args) {
     }
     Py_BEGIN_ALLOW_THREADS
     const double *d = (const double *)mbuf.buf;
-    double *key = work, *up = work + n, *beta = work + 2 * n;
-    int *parent = ints, *degree = ints + n, *start = ints + 2 * n, *adj = ints + 3 * n, *stack = ints + 5 * n;
-    /* the minimum spanning tree on positions 1..n-1 (Prim), each node's edge to its parent in `up` */
+    /* by position: key, edge to the tree parent; by rank (the order Prim added the node): beta, edge, pi */
+    double *key = work, *up = work + n, *beta = work + 2 * n, *up_r = work + 3 * n, *pi_r = work + 4 * n;
+    int *parent = ints, *order = ints + n, *rank = ints + 2 * n, *parent_r = ints + 3 * n, *node_r = ints + 4 * n;
+    int *mark = ints + 5 * n;
+    /* the minimum spanning tree on positions 1..n-1 (Prim from 1), in the order nodes joined it */
     for (int v = 0; v < n; v++) {
         key[v] = 1e300;
         parent[v] = -1;
         done[v] = 0;
-        degree[v] = 0;
     }
-    int u = 1;
+    int u = 1, m = n - 1;
     done[1] = 1;
-    for (int added = 1; added < n - 1; added++) {
+    order[0] = 1;
+    for (int added = 1; added < m; added++) {
         const double *row = d + (Py_ssize_t)nodes[u] * size;
         int next = -1;
         double low = 1e300;
@@ -711,18 +714,17 @@ static PyObject *alpha_nearest(PyObject *self, PyObject *args) {
         }
         done[next] = 1;
         up[next] = low;
-        degree[next]++;
-        degree[parent[next]]++;
+        order[added] = next;
         u = next;
     }
-    /* adjacency lists of the tree */
-    start[1] = 0;
-    for (int v = 2; v < n; v++) start[v] = start[v - 1] + degree[v - 1];
-    for (int v = 1; v < n; v++) degree[v] = 0;
-    for (int v = 2; v < n; v++) {
-        int p = parent[v];
-        adj[start[v] + degree[v]++] = p;
-        adj[start[p] + degree[p]++] = v;
+    for (int t = 0; t < m; t++) rank[order[t]] = t;
+    for (int t = 0; t < m; t++) {
+        int v = order[t];
+        parent_r[t] = t == 0 ? -1 : rank[parent[v]]; /* a parent joined before its child */
+        up_r[t] = t == 0 ? 0.0 : up[v];
+        node_r[t] = nodes[v];
+        pi_r[t] = pi[v];
+        mark[t] = -1;
     }
     /* node 0's two cheapest edges: the 1-tree's */
     const double *row0 = d + (Py_ssize_t)nodes[0] * size;
@@ -739,36 +741,37 @@ static PyObject *alpha_nearest(PyObject *self, PyObject *args) {
     for (int i = 0; i < n; i++) {
         const double *row = d + (Py_ssize_t)nodes[i] * size;
         int count = 0;
-        if (i > 0) { /* beta: the costliest tree edge on the path from i to each node */
-            int top = 0;
-            beta[i] = -1e300;
-            for (int v = 1; v < n; v++) done[v] = 0;
-            done[i] = 1;
-            stack[top++] = i;
-            while (top > 0) {
-                int v = stack[--top];
-                for (int e = start[v]; e < start[v] + degree[v]; e++) {
-                    int w = adj[e];
-                    if (done[w]) continue;
-                    done[w] = 1;
-                    double edge = parent[w] == v ? up[w] : up[v];
-                    beta[w] = beta[v] > edge ? beta[v] : edge;
-                    stack[top++] = w;
-                }
+        if (i == 0) {
+            for (int t = 0; t < m; t++) {
+                int j = order[t];
+                double cost = row[node_r[t]] + pi[0] + pi_r[t];
+                keep_smallest(best, &count, k, (j == a || j == b) ? 0.0 : cost - cb, cost, j);
             }
-        }
-        for (int j = 0; j < n; j++) {
-            if (j == i) continue;
-            double cost = row[nodes[j]] + pi[i] + pi[j];
-            double alpha;
-            if (i == 0 || j == 0) {
-                int other = i == 0 ? j : i;
-                alpha = (other == a || other == b) ? 0.0 : cost - cb;
-            } else {
-                alpha = cost - beta[j];
+        } else {
+            /* beta[t]: the costliest tree edge on the path from i to rank t. Up from i to the root first;
+             * then every other node in join order takes its parent's value and its own edge (LKH's sweep). */
+            int ti = rank[i];
+            beta[ti] = -1e300;
+            mark[ti] = i;
+            for (int v = ti; v > 0;) {
+                int p = parent_r[v];
+                beta[p] = beta[v] > up_r[v] ? beta[v] : up_r[v];
+                mark[p] = i;
+                v = p;
             }
-            if (alpha < 0) alpha = 0; /* rounding */
-            keep_smallest(best, &count, k, alpha, cost, j);
+            for (int t = 1; t < m; t++) {
+                if (mark[t] == i) continue;
+                double above = beta[parent_r[t]];
+                beta[t] = above > up_r[t] ? above : up_r[t];
+            }
+            double cost0 = row[nodes[0]] + pi[i] + pi[0];
+            keep_smallest(best, &count, k, (i == a || i == b) ? 0.0 : cost0 - cb, cost0, 0);
+            for (int t = 0; t < m; t++) {
+                if (t == ti) continue;
+                double cost = row[node_r[t]] + pi[i] + pi_r[t];
+                double alpha = cost - beta[t];
+                keep_smallest(best, &count, k, alpha > 0 ? alpha : 0.0, cost, order[t]);
+            }
         }
         int *dst = out + (Py_ssize_t)nodes[i] * k;
         for (int q = 0; q < k; q++) dst[q] = q < count ? nodes[best[q].node] : -1;
