@@ -416,9 +416,13 @@ def _vehicle_types(
 # that drift: measured at 5 s (3-6 seeds, one process) X-n200-k36 0.81 % against 2.20 % (36 routes, not 37),
 # X-n101-k25 0.16 % against 0.70 %, X-n303-k21 1.39 % against 1.64 %, X-n502-k39 0.36 % against 0.50 %,
 # X-n1001-k43 4.74 % against 5.09 %, X-n157-k13 the same; with no spare (k vehicles) X-n101-k25 fell to 13 %.
-# At 1 s it is mixed (better up to 200 stops, worse from 300), and a fleet bound by loads alone can be wrong
+# It needs time to repair loads before it pays: at 1 s it won up to 200 stops (X-n101-k25 0.20 % against
+# 1.28 %, X-n200-k36 1.83 % against 2.40 %) and lost from 300 (X-n303-k21 2.95 % against 2.53 %, X-n502-k39
+# 1.78 % against 1.27 %, X-n1001-k43 10.9 % against 9.5 %), so it applies from SPARE_FLEET_S_PER_STOP of the
+# budget per stop (every run above on the winning side of it). And a fleet bound by loads alone can be wrong
 # where distances favour more routes (far clusters each over half a load), so it is the twin's hedge: one
 # search with it, one with the whole fleet (PyVRPGenerator.spare_fleet).
+SPARE_FLEET_S_PER_STOP = 0.004
 
 
 def packing_fleet(data: pyvrp.ProblemData) -> int | None:
@@ -465,6 +469,11 @@ def first_fit_decreasing(demand: np.ndarray, caps: Sequence[int]) -> int:
         else:
             bins.append(list(item))
     return len(bins)
+
+
+def spare_fleet_pays(seconds: float, stops: int) -> bool:
+    """Whether a search this long over this many stops has the time to gain from the spare-one fleet."""
+    return seconds >= SPARE_FLEET_S_PER_STOP * stops
 
 
 def with_spare_one(model: PyVRPModel) -> bool:
@@ -559,7 +568,8 @@ class PyVRPGenerator:
     """PyVRP's iterated local search (the state of the art for CVRP/VRPTW) on the specs it models faithfully.
 
     `spare_fleet`: search load-bound specs with one vehicle over the packing count instead of the whole fleet
-    (with_spare_one); the portfolio asks for it where a twin searches the whole fleet beside it."""
+    (with_spare_one) when the budget is long enough for it to pay (SPARE_FLEET_S_PER_STOP); the portfolio asks
+    for it where a twin searches the whole fleet beside it."""
 
     name = "pyvrp"
 
@@ -572,7 +582,7 @@ class PyVRPGenerator:
 
     def generate(self, problem: Compiled, budget: Budget, incumbents: Sequence[Candidate]) -> Iterator[Proposal]:
         model = build_model(problem)
-        if self.spare_fleet:
+        if self.spare_fleet and spare_fleet_pays(budget.time_limit_s, len(problem.stops)):
             with_spare_one(model)
         start = best_incumbent(incumbents)
         initial = model.solution(start.routes) if start is not None else None

@@ -20,6 +20,7 @@ from app.solve.pyvrp_engine import (
     history_length,
     packing_fleet,
     power_scale,
+    spare_fleet_pays,
     why_not,
     with_spare_one,
 )
@@ -292,3 +293,9 @@ def test_spare_fleet_search_is_feasible_within_the_packing_fleet() -> None:
     demand = {loc.label: loc.demand for loc in spec.locations}
     assert all(sum(demand[s] for s in r) <= 25 for r in routes)
     assert fleet_of_model(spec) == 20  # the spec's own fleet is untouched
+
+
+def test_the_spare_fleet_waits_for_budgets_long_enough_to_repair_loads() -> None:
+    """Measured: at 1 s it paid on 100-200 stops and lost from 300; at 5 s it paid up to 1,000."""
+    assert spare_fleet_pays(1.0, 200) and spare_fleet_pays(5.0, 1000)
+    assert not spare_fleet_pays(1.0, 300) and not spare_fleet_pays(1.0, 1000)
