@@ -35,6 +35,8 @@ KICK_SEGMENT = 300
 # Candidates by Held-Karp penalties (first as d_ij + pi_i + pi_j): measured on pr1002 with 4 s of search
 # (3 seeds), 0.24 % above optimal against 0.36 % with the nearest neighbours when 1 s went to the penalties,
 # 0.17 % (one run optimal) when 2 s did. The C ascent takes about 1 ms a step there.
+# With alpha candidates, pr1002 at 5 s (the search alone, 8 seeds): 0.20 % mean with 0.3, 0.28 % with 0.15 and
+# 0.29 % with 0.45 of the budget to the ascent.
 PENALTY_SHARE = 0.3  # at most this part of the budget for the ascent, after the first tour is out
 PENALTY_MAX_S = 2.0  # and at most this long: the ascent is one call, a cancellation waits for it
 PENALTY_MIN_NODES = 12
