@@ -482,12 +482,12 @@ done:
     return result;
 }
 
-/* The minimum 1-tree on d(i,j) + pi_i + pi_j over node positions 0..n-1 (dense Prim on 1..n-1, then node 0's
- * two cheapest edges): its weight, and each node's degree in `degree`. */
-static double one_tree(const double *d, Py_ssize_t size, const int *nodes, int n, const double *pi, int *degree,
-                       double *key, int *parent, char *done) {
+/* Prim's minimum spanning tree on node positions 1..n-1 under d(i,j) + pi_i + pi_j (dense): each node's tree
+ * parent, the cost of its edge to it in `up`, and the order nodes joined in `order` (order[0] = 1, the root;
+ * a parent always joins before its child). Returns the tree's weight. */
+static double spanning_tree(const double *d, Py_ssize_t size, const int *nodes, int n, const double *pi,
+                            double *key, int *parent, double *up, int *order, char *done) {
     for (int v = 0; v < n; v++) {
-        degree[v] = 0;
         key[v] = 1e300;
         parent[v] = -1;
         done[v] = 0;
@@ -495,6 +495,7 @@ static double one_tree(const double *d, Py_ssize_t size, const int *nodes, int n
     double weight = 0.0;
     int u = 1;
     done[1] = 1;
+    order[0] = 1;
     for (int added = 1; added < n - 1; added++) {
         const double *row = d + (Py_ssize_t)nodes[u] * size;
         int next = -1;
@@ -512,22 +513,43 @@ static double one_tree(const double *d, Py_ssize_t size, const int *nodes, int n
             }
         }
         done[next] = 1;
+        up[next] = low;
+        order[added] = next;
         weight += low;
-        degree[next]++;
-        degree[parent[next]]++;
         u = next;
     }
+    return weight;
+}
+
+/* Node 0's two cheapest penalised edges, the 1-tree's: positions *a, *b at costs *ca <= *cb. */
+static void two_cheapest(const double *d, Py_ssize_t size, const int *nodes, int n, const double *pi, int *a, int *b,
+                         double *ca, double *cb) {
     const double *row0 = d + (Py_ssize_t)nodes[0] * size;
-    int a = -1, b = -1;
-    double ca = 1e300, cb = 1e300;
+    *a = *b = -1;
+    *ca = *cb = 1e300;
     for (int v = 1; v < n; v++) {
         double c = row0[nodes[v]] + pi[0] + pi[v];
-        if (c < ca) {
-            cb = ca; b = a; ca = c; a = v;
-        } else if (c < cb) {
-            cb = c; b = v;
+        if (c < *ca) {
+            *cb = *ca; *b = *a; *ca = c; *a = v;
+        } else if (c < *cb) {
+            *cb = c; *b = v;
         }
     }
+}
+
+/* The minimum 1-tree on d(i,j) + pi_i + pi_j over node positions 0..n-1 (the spanning tree on 1..n-1, then
+ * node 0's two cheapest edges): its weight, and each node's degree in `degree`. */
+static double one_tree(const double *d, Py_ssize_t size, const int *nodes, int n, const double *pi, int *degree,
+                       double *key, int *parent, double *up, int *order, char *done) {
+    double weight = spanning_tree(d, size, nodes, n, pi, key, parent, up, order, done);
+    for (int v = 0; v < n; v++) degree[v] = 0;
+    for (int v = 2; v < n; v++) {
+        degree[v]++;
+        degree[parent[v]]++;
+    }
+    int a, b;
+    double ca, cb;
+    two_cheapest(d, size, nodes, n, pi, &a, &b, &ca, &cb);
     degree[0] = 2;
     degree[a]++;
     degree[b]++;
@@ -558,8 +580,8 @@ static PyObject *penalties(PyObject *self, PyObject *args) {
             goto done;
         }
     }
-    work = PyMem_RawMalloc(sizeof(double) * 4 * (size_t)n); /* pi now, key, previous direction, direction */
-    ints = PyMem_RawMalloc(sizeof(int) * 2 * (size_t)n);    /* degree, parent */
+    work = PyMem_RawMalloc(sizeof(double) * 5 * (size_t)n); /* pi now, key, previous direction, direction, up */
+    ints = PyMem_RawMalloc(sizeof(int) * 3 * (size_t)n);    /* degree, parent, order */
     done = PyMem_RawMalloc((size_t)n);
     if (!work || !ints || !done) {
         PyErr_NoMemory();
@@ -569,8 +591,8 @@ static PyObject *penalties(PyObject *self, PyObject *args) {
     long iterations = 0;
     Py_BEGIN_ALLOW_THREADS
     const double *d = (const double *)mbuf.buf;
-    double *now = work, *key = work + n, *previous = work + 2 * n, *direction = work + 3 * n;
-    int *degree = ints, *parent = ints + n;
+    double *now = work, *key = work + n, *previous = work + 2 * n, *direction = work + 3 * n, *up = work + 4 * n;
+    int *degree = ints, *parent = ints + n, *order = ints + 2 * n;
     for (int v = 0; v < n; v++) now[v] = previous[v] = pi[v] = 0.0;
     /* the step rule of app/solve/bounds.py's subgradient: halve after `patience` steps without a better bound */
     double scale = 1.0;
@@ -578,7 +600,7 @@ static PyObject *penalties(PyObject *self, PyObject *args) {
     double deadline = now_s() + seconds;
     while (scale >= 1e-5) {
         iterations++;
-        double value = one_tree(d, size, nodes, n, now, degree, key, parent, done);
+        double value = one_tree(d, size, nodes, n, now, degree, key, parent, up, order, done);
         double total = 0.0;
         for (int v = 0; v < n; v++) total += now[v];
         value -= 2.0 * total;
@@ -687,36 +709,8 @@ static PyObject *alpha_nearest(PyObject *self, PyObject *args) {
     double *key = work, *up = work + n, *beta = work + 2 * n, *up_r = work + 3 * n, *pi_r = work + 4 * n;
     int *parent = ints, *order = ints + n, *rank = ints + 2 * n, *parent_r = ints + 3 * n, *node_r = ints + 4 * n;
     int *mark = ints + 5 * n;
-    /* the minimum spanning tree on positions 1..n-1 (Prim from 1), in the order nodes joined it */
-    for (int v = 0; v < n; v++) {
-        key[v] = 1e300;
-        parent[v] = -1;
-        done[v] = 0;
-    }
-    int u = 1, m = n - 1;
-    done[1] = 1;
-    order[0] = 1;
-    for (int added = 1; added < m; added++) {
-        const double *row = d + (Py_ssize_t)nodes[u] * size;
-        int next = -1;
-        double low = 1e300;
-        for (int v = 2; v < n; v++) {
-            if (done[v]) continue;
-            double c = row[nodes[v]] + pi[u] + pi[v];
-            if (c < key[v]) {
-                key[v] = c;
-                parent[v] = u;
-            }
-            if (key[v] < low) {
-                low = key[v];
-                next = v;
-            }
-        }
-        done[next] = 1;
-        up[next] = low;
-        order[added] = next;
-        u = next;
-    }
+    int m = n - 1; /* tree nodes: positions 1..n-1, ranks 0..m-1 */
+    spanning_tree(d, size, nodes, n, pi, key, parent, up, order, done);
     for (int t = 0; t < m; t++) rank[order[t]] = t;
     for (int t = 0; t < m; t++) {
         int v = order[t];
@@ -726,18 +720,9 @@ static PyObject *alpha_nearest(PyObject *self, PyObject *args) {
         pi_r[t] = pi[v];
         mark[t] = -1;
     }
-    /* node 0's two cheapest edges: the 1-tree's */
-    const double *row0 = d + (Py_ssize_t)nodes[0] * size;
-    int a = -1, b = -1;
-    double ca = 1e300, cb = 1e300;
-    for (int v = 1; v < n; v++) {
-        double c = row0[nodes[v]] + pi[0] + pi[v];
-        if (c < ca) {
-            cb = ca; b = a; ca = c; a = v;
-        } else if (c < cb) {
-            cb = c; b = v;
-        }
-    }
+    int a, b;
+    double ca, cb;
+    two_cheapest(d, size, nodes, n, pi, &a, &b, &ca, &cb);
     for (int i = 0; i < n; i++) {
         const double *row = d + (Py_ssize_t)nodes[i] * size;
         int count = 0;
