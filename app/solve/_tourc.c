@@ -556,6 +556,17 @@ static double one_tree(const double *d, Py_ssize_t size, const int *nodes, int n
     return weight + ca + cb;
 }
 
+/* Every node a row of the matrix; else a ValueError with `message` and 0. */
+static int nodes_in_range(const int *nodes, int n, Py_ssize_t size, const char *message) {
+    for (int v = 0; v < n; v++) {
+        if (nodes[v] < 0 || nodes[v] >= size) {
+            PyErr_SetString(PyExc_ValueError, message);
+            return 0;
+        }
+    }
+    return 1;
+}
+
 static PyObject *penalties(PyObject *self, PyObject *args) {
     (void)self;
     Py_buffer mbuf, nbuf, pbuf;
@@ -574,12 +585,7 @@ static PyObject *penalties(PyObject *self, PyObject *args) {
         PyErr_SetString(PyExc_ValueError, "penalties: buffer sizes do not match");
         goto done;
     }
-    for (int v = 0; v < n; v++) {
-        if (nodes[v] < 0 || nodes[v] >= size) {
-            PyErr_SetString(PyExc_ValueError, "penalties: node out of range");
-            goto done;
-        }
-    }
+    if (!nodes_in_range(nodes, n, size, "penalties: node out of range")) goto done;
     work = PyMem_RawMalloc(sizeof(double) * 5 * (size_t)n); /* pi now, key, previous direction, direction, up */
     ints = PyMem_RawMalloc(sizeof(int) * 3 * (size_t)n);    /* degree, parent, order */
     done = PyMem_RawMalloc((size_t)n);
@@ -689,12 +695,7 @@ static PyObject *alpha_nearest(PyObject *self, PyObject *args) {
         PyErr_SetString(PyExc_ValueError, "alpha_nearest: buffer sizes do not match");
         goto done;
     }
-    for (int v = 0; v < n; v++) {
-        if (nodes[v] < 0 || nodes[v] >= size) {
-            PyErr_SetString(PyExc_ValueError, "alpha_nearest: node out of range");
-            goto done;
-        }
-    }
+    if (!nodes_in_range(nodes, n, size, "alpha_nearest: node out of range")) goto done;
     work = PyMem_RawMalloc(sizeof(double) * 5 * (size_t)n);
     ints = PyMem_RawMalloc(sizeof(int) * 6 * (size_t)n);
     done = PyMem_RawMalloc((size_t)n);
