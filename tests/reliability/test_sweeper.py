@@ -1,7 +1,12 @@
 """The sweeper runs on a timer, not only between runs: a dead worker's run is requeued (and then claimed)
 within 60 s even while every live worker is busy in a long solve, and an API process with no workers
-sweeps too. Short leases (2 s, heartbeat 0.5 s, sweep every 1 s) keep the test quick; the figure that
+sweeps too. Short leases (4 s, heartbeat 0.5 s, sweep every 1 s) keep the test quick; the figure that
 matters in production is lease_s + sweep_interval_s (30 + 10 s).
+
+The lease is 4 s, not 2: the busy run (three fixed routes) is OR-Tools', whose solve holds the GIL and lets
+other threads in only at its solution callbacks (measured: a 10 ms ticker thread ran 84 times in 6 s, gaps up
+to 0.23 s), so each database round trip of the busy worker's heartbeat waits that long; on a slower machine
+a beat with a flush took over 2 s once (the busy run's own lease expired; seen in a full CI run, not alone).
 """
 
 from __future__ import annotations
@@ -23,7 +28,7 @@ from tests.reliability.conftest import reap, spawn
 
 REQUEUE_WITHIN_S = 60.0
 ENV = {
-    "ROUTEWRIGHT_LEASE_S": "2",
+    "ROUTEWRIGHT_LEASE_S": "4",
     "ROUTEWRIGHT_HEARTBEAT_S": "0.5",
     "ROUTEWRIGHT_SWEEP_INTERVAL_S": "1",
     "ROUTEWRIGHT_MAX_ATTEMPTS": "3",
