@@ -55,13 +55,6 @@ def neighbour_array(neigh: list[list[int]], size: int, members: set[int], k: int
     return out
 
 
-def smallest_per_row(rows: np.ndarray, k: int) -> np.ndarray:
-    """The column indices of each row's k smallest values, smallest first (ties in column order)."""
-    near = np.argpartition(rows, k - 1, axis=1)[:, :k]
-    order = np.argsort(np.take_along_axis(rows, near, axis=1), axis=1, kind="stable")
-    return np.take_along_axis(near, order, axis=1)
-
-
 def candidates(
     matrix: np.ndarray, tour: np.ndarray, upper: float, seconds: float, k: int
 ) -> tuple[np.ndarray, float] | None:

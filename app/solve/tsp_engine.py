@@ -63,6 +63,13 @@ def why_not(problem: Compiled) -> str | None:
     return None
 
 
+def smallest_per_row(rows: np.ndarray, k: int) -> np.ndarray:
+    """The column indices of each row's k smallest values, smallest first (ties in column order)."""
+    near = np.argpartition(rows, k - 1, axis=1)[:, :k]
+    order = np.argsort(np.take_along_axis(rows, near, axis=1), axis=1, kind="stable")
+    return np.take_along_axis(near, order, axis=1)
+
+
 class TourModel:
     """The tour's nodes (location indices, plus a dummy end), a flat distance view and neighbour lists."""
 
@@ -103,7 +110,7 @@ class TourModel:
         out: list[list[int]] = []
         for lo in range(0, size, NEIGHBOUR_CHUNK):
             rows = self.matrix[lo : lo + NEIGHBOUR_CHUNK]
-            for r, row in enumerate(tour_native.smallest_per_row(rows, k + 1).tolist()):
+            for r, row in enumerate(smallest_per_row(rows, k + 1).tolist()):
                 v = lo + r
                 out.append([w for w in row if w != v][:k])
         return out
