@@ -205,9 +205,10 @@ class _Run:
             share = 1.0 if last else ENGINE_SHARE.get(gen.name, FIRST_SHARE)
             if gen.name == "tsp" and any(g.name == "milp" for g in generators[number + 1 :]):
                 share = min(TSP_SHARE_BEFORE_PROOF, TSP_BEFORE_PROOF_MAX_S / remaining)
-            budget = Budget(time_limit_s=remaining * share, should_stop=self.should_stop)
             if not last and gen.name in ENGINE_SHARE_UNTIL_FEASIBLE:
                 budget = self._until_feasible(remaining, ENGINE_SHARE_UNTIL_FEASIBLE[gen.name])
+            else:
+                budget = Budget(time_limit_s=remaining * share, should_stop=self.should_stop)
             done = False
             proposals = gen.generate(self.problem, budget, list(self.incumbents))
             if gen.name in parallel.TWINNED and self.twins:

@@ -129,7 +129,7 @@ def test_the_penalties_give_a_valid_held_karp_bound_above_the_plain_one_tree() -
 
 def test_alpha_candidates_are_each_rows_smallest_alpha_by_forced_one_trees() -> None:
     """alpha(i, j) = how much the minimum 1-tree on d + pi grows when it must hold edge (i, j), recomputed here
-    by forcing each edge into bounds.one_tree; the C walk's candidates are each row's k smallest."""
+    by forcing each edge into bounds.one_tree; the C sweep's candidates are each row's k smallest."""
     from app.solve import bounds
 
     model = model_of(24, {"count": 1, "start": "D"}, seed=2)
