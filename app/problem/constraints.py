@@ -10,6 +10,7 @@ from typing import Annotated, Literal, Self
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from app.problem.magnitudes import MAX_COUNT, Clock, PositiveAmount, Speed
 from app.problem.view import SolutionView, Violation
 
 EPS = 1e-9
@@ -38,7 +39,7 @@ class MaxRouteLength(_Kind):
     """No route (legs from and to its depots included) longer than `limit`."""
 
     kind: Literal["max_route_length"] = "max_route_length"
-    limit: float = Field(gt=0, allow_inf_nan=False)
+    limit: PositiveAmount
 
     def sentence(self) -> str:
         return f"No route may be longer than {_num(self.limit)}."
@@ -61,7 +62,7 @@ class MaxStopsPerRoute(_Kind):
     """At most `limit` stops on any route (depots not counted)."""
 
     kind: Literal["max_stops_per_route"] = "max_stops_per_route"
-    limit: int = Field(ge=1)
+    limit: int = Field(ge=1, le=MAX_COUNT)
 
     def sentence(self) -> str:
         return f"No route may visit more than {self.limit} stops."
@@ -84,7 +85,7 @@ class Capacity(_Kind):
     """The demands on one route add up to at most `capacity` (orders are never split)."""
 
     kind: Literal["capacity"] = "capacity"
-    capacity: float = Field(gt=0, allow_inf_nan=False)
+    capacity: PositiveAmount
 
     def sentence(self) -> str:
         return f"Each vehicle carries at most {_num(self.capacity)}; the demands on a route must fit."
@@ -114,9 +115,9 @@ class TimeWindows(_Kind):
     """
 
     kind: Literal["time_windows"] = "time_windows"
-    speed: float = Field(default=1.0, gt=0, allow_inf_nan=False)
-    start_time: float = Field(default=0.0, allow_inf_nan=False)
-    end_by: float | None = Field(default=None, allow_inf_nan=False)
+    speed: Speed = 1.0
+    start_time: Clock = 0.0
+    end_by: Clock | None = None
 
     def sentence(self) -> str:
         text = (
@@ -229,7 +230,7 @@ class Assignment(_Kind):
 
     kind: Literal["assignment"] = "assignment"
     stop: str
-    route: int = Field(ge=1)
+    route: int = Field(ge=1, le=MAX_COUNT)
 
     def labels(self) -> list[str]:
         return [self.stop]
@@ -257,7 +258,7 @@ class VisitExactly(_Kind):
     """Exactly `k` of the stops are visited (the others are left out); which ones is for the solver."""
 
     kind: Literal["visit_exactly"] = "visit_exactly"
-    k: int = Field(ge=0)
+    k: int = Field(ge=0, le=MAX_COUNT)
 
     def sentence(self) -> str:
         return f"Exactly {self.k} of the stops must be visited."

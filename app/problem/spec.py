@@ -14,9 +14,9 @@ from typing import Annotated, Self
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from app.problem.constraints import Constraint
+from app.problem.magnitudes import MAX_COORDINATE, MAX_COUNT, MAX_MAGNITUDE, Amount, Clock
 
 MAX_LOCATIONS = 10_000  # the dense distance matrix is n x n float64: 10,000 locations are 800 MB
-MAX_COORDINATE = 1e12  # beyond this, squared differences overflow to infinity and distances mean nothing
 
 
 class Metric(StrEnum):
@@ -47,15 +47,13 @@ class Location(BaseModel):
     y: float | None = None
     lat: float | None = Field(default=None, ge=-90, le=90)
     lon: float | None = Field(default=None, ge=-180, le=180)
-    demand: float = Field(default=0.0, ge=0, allow_inf_nan=False)
-    service_time: float = Field(default=0.0, ge=0, allow_inf_nan=False)
-    window: tuple[float, float] | None = Field(
+    demand: Amount = 0.0
+    service_time: Amount = 0.0
+    window: tuple[Clock, Clock] | None = Field(
         default=None, description="earliest and latest start of service, in the spec's time unit"
     )
-    prize: float | None = Field(
+    prize: Amount | None = Field(
         default=None,
-        ge=0,
-        allow_inf_nan=False,
         description="set for an optional stop: leaving it out adds this prize to the cost",
     )
 
@@ -96,9 +94,9 @@ class RoutesSpec(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    count: int | None = Field(default=1, ge=1, le=10_000)
-    min_count: int = Field(default=1, ge=0, le=10_000)
-    max_count: int | None = Field(default=None, ge=1, le=10_000)
+    count: int | None = Field(default=1, ge=1, le=MAX_COUNT)
+    min_count: int = Field(default=1, ge=0, le=MAX_COUNT)
+    max_count: int | None = Field(default=None, ge=1, le=MAX_COUNT)
     empty_allowed: bool = False
     start: str | None = None
     end: str | None = None
@@ -195,8 +193,12 @@ class ProblemSpec(BaseModel):
         if self.metric is Metric.matrix:
             if self.matrix is None or len(self.matrix) != n or any(len(row) != n for row in self.matrix):
                 raise ValueError(f"matrix: metric 'matrix' needs an {n} x {n} matrix in location order")
-            if any(not math.isfinite(v) or v < 0 for row in self.matrix for v in row):
-                raise ValueError("matrix: every distance must be a finite number >= 0")
+            for i, row in enumerate(self.matrix):
+                for j, v in enumerate(row):
+                    if not (0 <= v <= MAX_MAGNITUDE):  # also false for NaN
+                        raise ValueError(
+                            f"matrix[{i}][{j}]: {v:g} is not a distance from 0 to {MAX_MAGNITUDE:g}"
+                        )
             return
         if self.metric is Metric.haversine_km:
             missing = [loc.label for loc in self.locations if loc.lat is None]

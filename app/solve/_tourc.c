@@ -20,6 +20,7 @@
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
+#include <math.h>
 #include <stdint.h>
 #include <string.h>
 #include <time.h>
@@ -503,11 +504,11 @@ static double spanning_tree(const double *d, Py_ssize_t size, const int *nodes, 
         for (int v = 2; v < n; v++) {
             if (done[v]) continue;
             double c = row[nodes[v]] + pi[u] + pi[v];
-            if (c < key[v]) {
+            if (parent[v] < 0 || c < key[v]) { /* the first edge counts whatever its cost: no -1 parent */
                 key[v] = c;
                 parent[v] = u;
             }
-            if (key[v] < low) {
+            if (next < 0 || key[v] < low) { /* a node is always chosen, even among NaN or infinite keys */
                 low = key[v];
                 next = v;
             }
@@ -529,9 +530,9 @@ static void two_cheapest(const double *d, Py_ssize_t size, const int *nodes, int
     *ca = *cb = 1e300;
     for (int v = 1; v < n; v++) {
         double c = row0[nodes[v]] + pi[0] + pi[v];
-        if (c < *ca) {
+        if (*a < 0 || c < *ca) { /* as in spanning_tree: both ends found whatever the costs */
             *cb = *ca; *b = *a; *ca = c; *a = v;
-        } else if (c < *cb) {
+        } else if (*b < 0 || c < *cb) {
             *cb = c; *b = v;
         }
     }
@@ -567,6 +568,21 @@ static int nodes_in_range(const int *nodes, int n, Py_ssize_t size, const char *
     return 1;
 }
 
+/* Every distance among the nodes finite; else a ValueError with `message` and 0. The spec bounds every distance,
+ * so this is the second line: a future gap fails the one solve with a reason instead of the process. */
+static int distances_finite(const double *d, Py_ssize_t size, const int *nodes, int n, const char *message) {
+    for (int i = 0; i < n; i++) {
+        const double *row = d + (Py_ssize_t)nodes[i] * size;
+        for (int j = 0; j < n; j++) {
+            if (!isfinite(row[nodes[j]])) {
+                PyErr_SetString(PyExc_ValueError, message);
+                return 0;
+            }
+        }
+    }
+    return 1;
+}
+
 static PyObject *penalties(PyObject *self, PyObject *args) {
     (void)self;
     Py_buffer mbuf, nbuf, pbuf;
@@ -586,6 +602,7 @@ static PyObject *penalties(PyObject *self, PyObject *args) {
         goto done;
     }
     if (!nodes_in_range(nodes, n, size, "penalties: node out of range")) goto done;
+    if (!distances_finite((const double *)mbuf.buf, size, nodes, n, "penalties: a distance is not finite")) goto done;
     work = PyMem_RawMalloc(sizeof(double) * 5 * (size_t)n); /* pi now, key, previous direction, direction, up */
     ints = PyMem_RawMalloc(sizeof(int) * 3 * (size_t)n);    /* degree, parent, order */
     done = PyMem_RawMalloc((size_t)n);
@@ -610,6 +627,7 @@ static PyObject *penalties(PyObject *self, PyObject *args) {
         double total = 0.0;
         for (int v = 0; v < n; v++) total += now[v];
         value -= 2.0 * total;
+        if (!isfinite(value)) break; /* a step overflowed: keep the last finite penalties and their bound */
         if (value > best + 1e-12 * (best > 1.0 ? best : 1.0)) {
             best = value;
             stale = 0;
@@ -696,6 +714,14 @@ static PyObject *alpha_nearest(PyObject *self, PyObject *args) {
         goto done;
     }
     if (!nodes_in_range(nodes, n, size, "alpha_nearest: node out of range")) goto done;
+    if (!distances_finite((const double *)mbuf.buf, size, nodes, n, "alpha_nearest: a distance is not finite"))
+        goto done;
+    for (int v = 0; v < n; v++) {
+        if (!isfinite(pi[v])) {
+            PyErr_SetString(PyExc_ValueError, "alpha_nearest: a penalty is not finite");
+            goto done;
+        }
+    }
     work = PyMem_RawMalloc(sizeof(double) * 5 * (size_t)n);
     ints = PyMem_RawMalloc(sizeof(int) * 6 * (size_t)n);
     done = PyMem_RawMalloc((size_t)n);

@@ -32,6 +32,7 @@ from pyvrp.RingBuffer import RingBuffer
 from pyvrp.search import LocalSearch, PerturbationManager, compute_neighbours
 
 from app.problem.constraints import Capacity, MaxRouteLength, MaxStopsPerRoute, OnePerGroup, TimeWindows
+from app.problem.magnitudes import MAX_COUNT
 from app.problem.spec import Objective
 from app.solve.rules import Rules, fleet_of, rules_of
 from app.solve.types import Budget, Candidate, Proposal, spaced
@@ -42,6 +43,7 @@ EXACT_SCALES = (1, 10, 100, 1000)
 RESOLUTION = 1e6  # inexact data: the largest value becomes about this many integer units
 TOL = 1e-6
 BIG = int(np.iinfo(np.int64).max)
+SAFE_INT = 2.0**62  # sums of scaled values stay below this, with headroom for a penalty term
 SUPPORTED_KINDS = frozenset({Capacity, MaxRouteLength, MaxStopsPerRoute, TimeWindows, OnePerGroup})
 
 
@@ -55,12 +57,26 @@ def power_scale(*arrays: np.ndarray, basis: np.ndarray | None = None) -> int:
     finite = [a for a in finite if a.size]
     if not finite:
         return 1
+    largest = max(float(np.abs(a).max(initial=0.0)) for a in finite)
     for scale in EXACT_SCALES:
         if all(_whole(a, scale) for a in finite):
-            return scale
+            return within_int64(scale, largest)
     pool = finite if basis is None else [np.asarray(basis, dtype=float).ravel()]
     top = max(float(np.abs(a[np.isfinite(a)]).max(initial=0.0)) for a in pool)
-    return int(10 ** min(9, max(3, math.ceil(math.log10(RESOLUTION / max(top, 1e-9))))))
+    return within_int64(int(10 ** min(9, max(3, math.ceil(math.log10(RESOLUTION / max(top, 1e-9)))))), largest)
+
+
+def within_int64(scale: int, largest: float) -> int:
+    """`scale`, or the largest power of ten below it at which a route of MAX_COUNT legs of `largest` each
+    still sums inside int64 (PyVRP and OR-Tools add them without an overflow check: values above 9.2e18
+    wrapped and one search never returned). Rounding stays conservative at any scale (costs up, limits down).
+    ProblemSpec's bounds keep scale 1 always safe; past them this refuses rather than wrap."""
+    room = SAFE_INT / (max(largest, 1e-300) * (MAX_COUNT + 1))
+    if room < 1:
+        raise ValueError(f"a value of {largest:g} is too large for exact integer arithmetic")
+    while scale > room:
+        scale //= 10
+    return scale
 
 
 def _whole(values: np.ndarray, scale: int) -> bool:

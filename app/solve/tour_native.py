@@ -12,6 +12,7 @@ with nearest-neighbour candidates.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator
 from types import ModuleType
 
@@ -40,6 +41,7 @@ KICK_SEGMENT = 300
 PENALTY_SHARE = 0.3  # at most this part of the budget for the ascent, after the first tour is out
 PENALTY_MAX_S = 2.0  # and at most this long: the ascent is one call, a cancellation waits for it
 PENALTY_MIN_NODES = 12
+NO_BOUND = -1e299  # the C ascent's starting bound (-1e300) when not one 1-tree was finite
 
 
 def available() -> ModuleType | None:
@@ -57,7 +59,7 @@ def neighbour_array(neigh: list[list[int]], size: int, members: set[int], k: int
 
 def candidates(
     matrix: np.ndarray, tour: np.ndarray, upper: float, seconds: float, k: int
-) -> tuple[np.ndarray, float] | None:
+) -> tuple[np.ndarray, float | None] | None:
     """Each tour node's k alpha-nearest nodes under Held-Karp penalties found in at most `seconds` (the C
     ascent), -1 rows for locations off the tour, with the Held-Karp bound those penalties prove (every tour on
     `matrix` is at least that long); None when the tour is too small to bother."""
@@ -70,7 +72,8 @@ def candidates(
     bound, _ = native.penalties(matrix, size, nodes, pi, upper, seconds)
     out = np.full((size, k), -1, dtype=np.int32)
     native.alpha_nearest(matrix, size, nodes, pi, k, out)
-    return out, float(bound)
+    # the ascent stops at its first non-finite step; with none finite it proves nothing
+    return out, (float(bound) if math.isfinite(bound) and bound > NO_BOUND else None)
 
 
 def search(

@@ -13,11 +13,11 @@ from typing import Any, TypeVar
 
 from pydantic import BaseModel, ValidationError
 
+from app.problem.magnitudes import MAX_COORDINATE
 from app.problem.spec import ProblemSpec
 
 MAX_LOCATIONS = 100_000  # ProblemSpec.locations max_length
 MAX_ROUTES = 10_000  # RoutesSpec count / max_count upper bound
-MAX_COORDINATE = 1e15  # larger values overflow squared distances long before they mean anything
 
 _NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
 _INTEGER = re.compile(r"[+-]?\d+")
