@@ -2,4 +2,5 @@
 
 from app.cli import main
 
-raise SystemExit(main())
+if __name__ == "__main__":  # not when multiprocessing's forkserver imports the main module
+    raise SystemExit(main())

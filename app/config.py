@@ -30,6 +30,10 @@ class Settings(BaseSettings):
     idempotency_takeover_s: float = Field(
         default=30.0, gt=0, description="after this long, a POST's unfinished Idempotency-Key reservation is taken over"
     )
+    isolate_runs: bool = Field(
+        default=True,
+        description="run each pipeline in a child process, killed when it overruns its limit or ignores a cancel",
+    )
     default_time_limit_s: float = Field(default=10.0, gt=0)
     solve_wait_s: float | None = Field(
         default=None,

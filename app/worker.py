@@ -45,6 +45,17 @@ def _pipeline_execute(run_input: Any, problem: Any, callbacks: SolveCallbacks, s
     return execute(run_input, problem, callbacks, should_stop)
 
 
+def _isolated_execute(run_input: Any, problem: Any, callbacks: SolveCallbacks, should_stop: Callable[[], bool]) -> Any:
+    """The pipeline in a child process that is killed when it overruns or ignores a stop (app/isolation.py)."""
+    from app import isolation
+
+    return isolation.execute(run_input, problem, callbacks, should_stop)
+
+
+def default_execute(settings: Settings) -> Execute:
+    return _isolated_execute if settings.isolate_runs else _pipeline_execute
+
+
 def _parse(claim: Claim) -> tuple[Any, Any]:
     """The stored input as a RunInput and the stored problem as a ProblemSpec (None for a message run)."""
     from app.pipeline import RunInput
@@ -274,7 +285,7 @@ class Worker:
         self.factory = session_factory
         self.settings = settings
         self.worker_id = worker_id or f"{socket.gethostname()}:{os.getpid()}:{threading.get_ident()}"
-        self.execute = execute or _pipeline_execute
+        self.execute = execute or default_execute(settings)
         self.flush_every_s = flush_every_s
         self.flush_max = flush_max
         self.idle_s = idle_s
@@ -443,6 +454,15 @@ class WorkerPool:
                 worker.hand_back()
 
 
+def _warm_isolation(settings: Settings, execute: Execute | None) -> None:
+    """Start the forkserver the runs' children come from in the background, so the first run does not wait
+    for the solvers' imports."""
+    if execute is None and settings.isolate_runs:
+        from app import isolation
+
+        threading.Thread(target=isolation.warm, name="forkserver-warm", daemon=True).start()
+
+
 SWITCH_INTERVAL_S = 0.001  # Python's default is 0.005
 
 
@@ -460,6 +480,7 @@ def start_in_process_workers(
     """Start `n` worker threads sharing the app's session factory (`execute` defaults to the pipeline's)."""
     base = f"{socket.gethostname()}:{os.getpid()}"
     _responsive_threads()
+    _warm_isolation(settings, execute)
     return WorkerPool([Worker(session_factory, settings, f"{base}:t{i}", execute=execute) for i in range(n)])
 
 
@@ -475,6 +496,7 @@ def run_worker_process(settings: Settings) -> None:
 
     previous = {sig: signal.signal(sig, _on_signal) for sig in (signal.SIGTERM, signal.SIGINT)}
     factory = session_factory(engine)
+    _warm_isolation(settings, None)
     sweeper = Sweeper(factory, settings.sweep_interval_s, settings.max_attempts).start()
     try:
         Worker(factory, settings).run_forever(stop)

@@ -1,0 +1,254 @@
+"""The pipeline in a child process that the worker can always stop.
+
+Engines run native code: a C loop, PyVRP and OR-Tools. One that aborts (a C assertion), loops forever with
+the GIL released (PyVRP on wrapped integers) or ignores the stop flag would take the worker, or the API
+process that hosts it, down with it. So each run's pipeline runs in a child forked from a forkserver that
+has the solvers imported already (a start costs milliseconds, not the second the imports take), and reports
+back over a pipe: every candidate, best, progress and model call as it happens, then the outcome.
+
+The parent forwards those to the worker's callbacks, so candidates are stored as they are found. When the
+run should stop (cancel, lease lost, shutdown) or outlives its time limit by OVERRUN_S, the child is asked to
+stop; if it has not returned CANCEL_GRACE_S later, its process group (twins included) is killed. A child that
+dies or is killed ends its run `failed` or `cancelled` with the best verified candidate it had reported; the
+worker itself never stops.
+"""
+
+from __future__ import annotations
+
+import logging
+import multiprocessing
+import os
+import signal
+import threading
+import time
+import traceback
+from collections.abc import Callable
+from multiprocessing.connection import Connection
+from multiprocessing.context import ForkServerContext
+from multiprocessing.synchronize import Event
+from typing import Any
+
+from app.solve.types import Candidate, SolveCallbacks
+
+log = logging.getLogger("app.isolation")
+
+OVERRUN_S = 3.0  # past the run's time limit (and the model's budget, when one reads the request)
+CANCEL_GRACE_S = 1.0  # after a stop request, the child's time to return on its own before it is killed
+POLL_S = 0.05
+PRELOAD = ["app.pipeline", "app.interpret.builtin", "app.interpret.preload", "app.solve.portfolio"]
+
+_context: ForkServerContext | None = None
+_context_lock = threading.Lock()
+
+
+def _forkserver() -> ForkServerContext:
+    global _context
+    with _context_lock:
+        if _context is None:
+            context = multiprocessing.get_context("forkserver")
+            context.set_forkserver_preload(PRELOAD)
+            _context = context
+        return _context
+
+
+def warm() -> None:
+    """Start the forkserver (and its imports) now, so the first run does not wait for them."""
+    from multiprocessing import forkserver
+
+    _forkserver()
+    forkserver.ensure_running()
+
+
+# --- the child ----------------------------------------------------------------------------------------------
+
+
+def _child(conn: Connection, run_input: Any, problem: Any, stop: Event) -> None:
+    """Run the pipeline, sending each callback's arguments and then the outcome (or the error) to the parent."""
+    os.setpgrp()  # the parent kills this group: the child and any twin it started
+    lock = threading.Lock()
+
+    def send(kind: str, *payload: Any) -> None:
+        with lock:
+            conn.send((kind, payload))
+
+    callbacks = SolveCallbacks(
+        on_candidate=lambda c: send("candidate", c),
+        on_best=lambda c: send("best", c),
+        on_progress=lambda count, best, elapsed: send("progress", count, best, elapsed),
+        on_interpreted=lambda reading: send("interpreted", reading),
+        on_llm_call=lambda *args: send("llm_call", *args),
+    )
+    from app.pipeline import execute
+
+    try:
+        outcome = execute(run_input, problem, callbacks, stop.is_set)
+    except BaseException as exc:  # noqa: BLE001 - reported to the parent, which fails the run with it
+        send("error", f"{type(exc).__name__}: {exc}".strip().rstrip(":"), traceback.format_exc())
+    else:
+        send("outcome", outcome)
+    finally:
+        conn.close()
+
+
+# --- the parent ---------------------------------------------------------------------------------------------
+
+
+class EngineFailure(RuntimeError):
+    """The child raised: the run fails with this message."""
+
+
+class _Seen:
+    """What the parent has heard of the search: enough to report the best verified answer if the child dies."""
+
+    def __init__(self, problem: Any) -> None:
+        self.problem = problem
+        self.best: Candidate | None = None
+        self.count = 0
+
+    def candidate(self, candidate: Candidate) -> None:
+        self.count += 1
+        best = self.best
+        rank = (not candidate.verdict.feasible, candidate.verdict.cost)
+        if best is None or rank < (not best.verdict.feasible, best.verdict.cost):
+            self.best = candidate
+
+    def interpreted(self, reading: dict[str, Any]) -> None:
+        from app.problem.spec import ProblemSpec
+
+        self.problem = ProblemSpec.model_validate(reading["problem"])
+
+
+def _deadline_s(run_input: Any) -> float:
+    from app.config import get_settings
+
+    settings = get_settings()
+    limit = float(run_input.options.time_limit_s) + OVERRUN_S
+    if settings.llm_base_url and (run_input.message is not None or run_input.options.generators):
+        limit += settings.llm_budget_s
+    return limit
+
+
+def execute(run_input: Any, problem: Any, callbacks: SolveCallbacks, should_stop: Callable[[], bool]) -> Any:
+    """app.pipeline.execute's contract, run in a child that is stopped for certain: returns the RunOutcome, or
+    one built here (failed or cancelled, with the best candidate reported) when the child had to be killed
+    or died; raises EngineFailure when the child raised."""
+    context = _forkserver()
+    receive, send = context.Pipe(duplex=False)
+    stop = context.Event()
+    child = context.Process(target=_child, args=(send, run_input, problem, stop), daemon=True)
+    child.start()
+    send.close()
+    seen = _Seen(problem if problem is not None else run_input.problem)
+    started = time.monotonic()
+    deadline = started + _deadline_s(run_input)
+    asked: float | None = None
+    reason: str | None = None
+    closed = False
+    try:
+        while True:
+            if closed:
+                child.join(POLL_S)
+            message = None if closed else _receive(receive)
+            if message is not None:
+                kind, payload = message
+                if kind == "eof":
+                    closed = True
+                    continue
+                if kind == "outcome":
+                    return payload[0]
+                if kind == "error":
+                    log.error("run pipeline raised in its child:\n%s", payload[1])
+                    raise EngineFailure(payload[0])
+                _forward(kind, payload, callbacks, seen)
+                continue
+            if closed and not child.is_alive():
+                child.join()
+                return _ended_without_outcome(seen, _exit_reason(child.exitcode), asked is not None, reason)
+            now = time.monotonic()
+            if asked is None:
+                if should_stop():
+                    asked, reason = now, "stopped"
+                elif now > deadline:
+                    asked, reason = now, "overran"
+                if asked is not None:
+                    stop.set()
+            elif now - asked > CANCEL_GRACE_S or closed:
+                _kill(child)
+                return _ended_without_outcome(seen, "it did not stop when asked", True, reason)
+    finally:
+        _kill(child)
+        receive.close()
+
+
+def _receive(conn: Connection) -> tuple[str, tuple[Any, ...]] | None:
+    """The next message within POLL_S; None when there is none yet, ("eof", ()) once the child's end closed."""
+    try:
+        if conn.poll(POLL_S):
+            kind, payload = conn.recv()
+            return str(kind), tuple(payload)
+    except (EOFError, OSError):
+        return "eof", ()
+    return None
+
+
+def _forward(kind: str, payload: tuple[Any, ...], callbacks: SolveCallbacks, seen: _Seen) -> None:
+    if kind == "candidate":
+        seen.candidate(payload[0])
+        callbacks.on_candidate(payload[0])
+    elif kind == "best":
+        callbacks.on_best(payload[0])
+    elif kind == "progress":
+        callbacks.on_progress(*payload)
+    elif kind == "interpreted":
+        seen.interpreted(payload[0])
+        callbacks.on_interpreted(payload[0])
+    elif kind == "llm_call":
+        callbacks.on_llm_call(*payload)
+
+
+def _exit_reason(code: int | None) -> str:
+    if code is not None and code < 0:
+        try:
+            return f"it was ended by signal {signal.Signals(-code).name}"
+        except ValueError:
+            return f"it was ended by signal {-code}"
+    return f"it exited with code {code}"
+
+
+def _kill(child: Any) -> None:
+    """Kill the child's process group (it and its twins); reap the child."""
+    if child.pid is None:
+        return
+    try:
+        os.killpg(child.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
+    if child.is_alive():
+        child.kill()
+    child.join(5)
+
+
+def _ended_without_outcome(seen: _Seen, how: str, asked: bool, reason: str | None) -> Any:
+    """The outcome of a child that returned none: cancelled when the run was stopped, else failed with why,
+    carrying the best verified candidate reported before it ended."""
+    from app.pipeline import RunOutcome, result_document
+    from app.solve.portfolio import SolveResult
+    from app.verify import compile_spec
+
+    best = None
+    if seen.best is not None and seen.problem is not None:
+        result = SolveResult(best=seen.best, candidates=seen.count, problem=compile_spec(seen.problem))
+        best = result_document(seen.problem, result)
+    kept = " The best answer found before that is kept." if best is not None else ""
+    if asked and reason == "stopped":
+        return RunOutcome(
+            status="cancelled", problem=seen.problem, best=best, candidates=seen.count, reply="Stopped." + kept
+        )
+    if reason == "overran":
+        error = f"The search did not end within its time limit and {OVERRUN_S:g} s more, so it was stopped."
+    else:
+        error = f"The search stopped unexpectedly: {how}."
+    log.warning("run ended without an outcome: %s", error)
+    return RunOutcome(
+        status="failed", problem=seen.problem, best=best, candidates=seen.count, error=error, reply=error + kept
+    )
