@@ -23,6 +23,8 @@ from app.solve.types import Generator, SolveCallbacks
 from app.verify import compile_spec
 
 MAX_INSTANCE_CHARS = 2_000_000
+MAX_TURNS = 12  # of one conversation, re-read by the interpreter for each new message
+MAX_CONVERSATION_CHARS = 60_000
 MAX_MESSAGE_CHARS = 50_000  # a long page of text; the built-in readers slow down past this (files: "instance")
 
 
@@ -212,7 +214,7 @@ def _interpret_and_solve(
     from app.interpret.llm import read_with_llm
 
     assert run_input.message is not None
-    conversation = [*run_input.history, run_input.message]
+    conversation, cut = recent_turns([*run_input.history, run_input.message])
     reading = interpret(conversation, run_input.previous_problem)
     unverified: list[str] = []
     if client is not None:  # a model is configured: match or formulate with it, the built-in reading as cross-check
@@ -228,9 +230,29 @@ def _interpret_and_solve(
     outcome = solve_problem(reading.spec, run_input.options.time_limit_s, callbacks, should_stop, lead=lead)
     outcome.template, outcome.pathway, outcome.interpreter = reading.template, reading.pathway, reading.interpreter
     claims = _self_check(client, conversation, unverified, outcome)
-    outcome.notes = [*reading.changes, *reading.notes, *claims]
-    outcome.reply = describe(outcome, notes=[*reading.changes, *reading.notes], after=claims)
+    read_notes = [*([_cut_note(cut, run_input.previous_problem)] if cut else []), *reading.changes, *reading.notes]
+    outcome.notes = [*read_notes, *claims]
+    outcome.reply = describe(outcome, notes=read_notes, after=claims)
     return outcome
+
+
+def recent_turns(turns: list[str]) -> tuple[list[str], int]:
+    """The newest turns the interpreter re-reads (at most MAX_TURNS and MAX_CONVERSATION_CHARS; the newest
+    message always), and how many older ones were left out. Each turn re-reads the ones before it, so an
+    uncapped conversation grew the work of every turn; the last solved problem carries what came before."""
+    kept: list[str] = []
+    size = 0
+    for turn in reversed(turns):
+        if kept and (len(kept) >= MAX_TURNS or size + len(turn) > MAX_CONVERSATION_CHARS):
+            break
+        kept.append(turn)
+        size += len(turn)
+    return kept[::-1], len(turns) - len(kept)
+
+
+def _cut_note(cut: int, previous: ProblemSpec | None) -> str:
+    carried = " (the last solved problem carries what they said)" if previous is not None else ""
+    return f"I read only your latest messages of this conversation; the {cut} before them were not read again{carried}."
 
 
 def _self_check(

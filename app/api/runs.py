@@ -205,7 +205,7 @@ async def run_events(
     run_id: str,
     request: Request,
     last_event_id: Annotated[str | None, Header()] = None,
-    after: int | None = Query(default=None, ge=-1, description="resume after this sequence id"),
+    after: int | None = Query(default=None, ge=-1, le=repo.MAX_SEQ, description="resume after this sequence id"),
 ) -> StreamingResponse:
     sessions = sessions_of(request)
     await run_in_threadpool(_load, sessions, run_id)
@@ -218,10 +218,14 @@ async def run_events(
 
 
 def _parse_last_id(value: str | None) -> int:
+    """The Last-Event-ID a browser sends back (one of our ids); not a number: replay from the start."""
     try:
-        return int(value) if value is not None else -1
+        seq = int(value) if value is not None else -1
     except ValueError:
         return -1
+    if not -1 <= seq <= repo.MAX_SEQ:
+        raise ApiProblem(400, "Invalid Last-Event-ID", f"Last-Event-ID: {seq} is not an event id", field="Last-Event-ID")
+    return seq
 
 
 def _events_after(sessions: Sessions, run_id: str, seq: int) -> tuple[list[Any], str]:

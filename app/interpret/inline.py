@@ -33,6 +33,7 @@ _BARE = (
     rf"(?!\.\d|[\w:/]|\s*(?:am|pm|%)\b)"
 )
 COORD = re.compile(f"{_PAREN}|{_XY}|{_LATLON}|{_BARE}", re.IGNORECASE)
+LABEL_CONTEXT = 200  # characters before a coordinate pair where its label and connector are looked for
 
 _DEMAND = re.compile(
     rf"\b(?:demand|load|needs?|wants?|orders?|qty|quantity|weight|size|requires?)\b\s*(?:of|=|:|is)?\s*(?P<v>{V})"
@@ -185,9 +186,11 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
         found_here: list[tuple[int, int]] = []
         for i, m in enumerate(matches):
             kind, first, second, extra = _pair(m)
-            segment = line[previous_end : m.start()]
+            # what precedes the pair since the last place, at most LABEL_CONTEXT characters: skipped pairs do not
+            # move previous_end, and rereading the whole stretch before each pair was quadratic in the line
+            at_start = previous_end == 0 and m.start() <= LABEL_CONTEXT
+            segment = line[max(previous_end, m.start() - LABEL_CONTEXT) : m.start()]
             windows_declared = windows_declared or bool(_WINDOWS_LEGEND.search(segment))
-            at_start = previous_end == 0
             if kind == "bare" and not _bare_allowed(segment, at_start):
                 continue
             if out.places and found_here and not segment.strip(" ,;") and first <= second:

@@ -261,6 +261,8 @@ def _key(value: str) -> str | None:
 
 # --- cursors ----------------------------------------------------------------------------------------------
 
+MAX_SEQ = 2**62  # a sequence number past this is no seq of ours (and past 2**63 SQLite raises OverflowError)
+
 
 def _encode_cursor(*parts: str | int) -> str:
     return base64.urlsafe_b64encode(json.dumps(list(parts)).encode()).decode().rstrip("=")
@@ -291,7 +293,7 @@ def _run_cursor(cursor: str) -> tuple[datetime, str]:
 
 def _seq_cursor(cursor: str) -> int:
     (seq,) = _decode_cursor(cursor, 1)
-    if not isinstance(seq, int) or isinstance(seq, bool):
+    if not isinstance(seq, int) or isinstance(seq, bool) or not -1 <= seq <= MAX_SEQ:
         raise ValueError("bad cursor")
     return seq
 

@@ -1,0 +1,55 @@
+"""Requests that once made one call do unbounded work, or a 500, against a real server on loopback."""
+
+from __future__ import annotations
+
+import base64
+import json
+import time
+
+import httpx
+import pytest
+
+from tests.api.conftest import LiveServer, wait_for
+
+
+@pytest.mark.parametrize("unit", ["1 ", "1\t"], ids=["spaces", "tabs"])
+def test_a_message_of_fifty_thousand_characters_is_read_within_seconds(live_server: LiveServer, unit: str) -> None:
+    """The inline reader re-read the whole stretch before every skipped number: 4 s at 12,000 characters,
+    projected 70-80 s at the 50,000 cap. Now the POST answers at once and the run ends or asks in 10 s."""
+    message = (unit * 25_000)[:50_000]
+    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+        posted = time.monotonic()
+        response = client.post("/api/v1/runs", json={"message": message, "options": {"time_limit_s": 2}})
+        assert response.status_code == 202, response.text
+        assert time.monotonic() - posted < 2.0
+        final = wait_for(client, response.json()["id"], timeout=10)
+        assert time.monotonic() - posted < 10.0
+        assert final["status"] in ("needs_input", "failed", "succeeded")
+        assert final["question"] or final["error"] or final["best"]
+        assert client.get("/healthz").status_code == 200
+
+
+def _cursor(*parts: object) -> str:
+    return base64.urlsafe_b64encode(json.dumps(list(parts)).encode()).decode().rstrip("=")
+
+
+def test_oversized_sequence_numbers_are_refused_not_a_500(live_server: LiveServer) -> None:
+    """A cursor, `after` or Last-Event-ID past int64 reached SQLite as an OverflowError: a 500."""
+    problem = {
+        "locations": [{"label": "D", "x": 0, "y": 0}, {"label": "A", "x": 3, "y": 4}, {"label": "B", "x": 6, "y": 0}],
+        "routes": {"start": "D"},
+    }
+    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+        run_id = client.post("/api/v1/solve", json={"problem": problem, "options": {"time_limit_s": 1}}).json()["id"]
+        huge = 10**30
+        answers = [
+            client.get(f"/api/v1/runs/{run_id}/candidates", params={"cursor": _cursor(huge)}),
+            client.get(f"/api/v1/runs/{run_id}/candidates", params={"cursor": _cursor(-(2**70))}),
+            client.get(f"/api/v1/runs/{run_id}/events", params={"after": huge}),
+            client.get(f"/api/v1/runs/{run_id}/events", headers={"Last-Event-ID": str(huge)}),
+        ]
+        for answer in answers:
+            assert 400 <= answer.status_code < 500, (answer.request.url, answer.status_code, answer.text)
+            assert answer.headers["content-type"].startswith("application/problem+json")
+        assert "Last-Event-ID" in answers[-1].json()["detail"]
+        assert client.get(f"/api/v1/runs/{run_id}/candidates", params={"cursor": _cursor(0)}).status_code == 200
