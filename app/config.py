@@ -41,6 +41,11 @@ class Settings(BaseSettings):
         description="most seconds POST /solve holds a request before answering 202 (default: time limit + 30 s)",
     )
     api_key: str | None = Field(default=None, repr=False, description="when set, the API requires it")
+    allowed_hosts: str | None = Field(
+        default=None,
+        description="comma-separated Host names this server answers to; unset: loopback names only, unless "
+        "an API key is set (the key then guards every request, whatever name it was sent to)",
+    )
     llm_base_url: str | None = None
     llm_model: str | None = None
     llm_api_key: str | None = Field(default=None, repr=False)

@@ -35,6 +35,7 @@ log = logging.getLogger("app.isolation")
 OVERRUN_S = 3.0  # past the run's time limit (and the model's budget, when one reads the request)
 CANCEL_GRACE_S = 1.0  # after a stop request, the child's time to return on its own before it is killed
 POLL_S = 0.05
+ENV_PREFIX = "ROUTEWRIGHT_"  # the settings' environment, handed to each child (app/config.py)
 PRELOAD = ["app.pipeline", "app.interpret.builtin", "app.interpret.preload", "app.solve.portfolio"]
 
 _context: ForkServerContext | None = None
@@ -62,9 +63,24 @@ def warm() -> None:
 # --- the child ----------------------------------------------------------------------------------------------
 
 
-def _child(conn: Connection, run_input: Any, problem: Any, stop: Event) -> None:
+def _settings_environment() -> dict[str, str]:
+    return {name: value for name, value in os.environ.items() if name.startswith(ENV_PREFIX)}
+
+
+def _adopt_environment(environment: dict[str, str]) -> None:
+    """The parent's settings, not the forkserver's: the forkserver keeps the environment it started with."""
+    from app.config import get_settings
+
+    for name in [name for name in os.environ if name.startswith(ENV_PREFIX)]:
+        del os.environ[name]
+    os.environ.update(environment)
+    get_settings.cache_clear()
+
+
+def _child(conn: Connection, run_input: Any, problem: Any, stop: Event, environment: dict[str, str]) -> None:
     """Run the pipeline, sending each callback's arguments and then the outcome (or the error) to the parent."""
     os.setpgrp()  # the parent kills this group: the child and any twin it started
+    _adopt_environment(environment)
     lock = threading.Lock()
 
     def send(kind: str, *payload: Any) -> None:
@@ -135,7 +151,7 @@ def execute(run_input: Any, problem: Any, callbacks: SolveCallbacks, should_stop
     context = _forkserver()
     receive, send = context.Pipe(duplex=False)
     stop = context.Event()
-    child = context.Process(target=_child, args=(send, run_input, problem, stop), daemon=True)
+    child = context.Process(target=_child, args=(send, run_input, problem, stop, _settings_environment()), daemon=True)
     child.start()
     send.close()
     seen = _Seen(problem if problem is not None else run_input.problem)

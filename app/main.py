@@ -10,7 +10,7 @@ from fastapi import FastAPI
 
 from app.api import meta, runs
 from app.api.errors import install_error_handlers
-from app.api.guards import ApiKey, BodyLimit, RateLimit
+from app.api.guards import LOOPBACK_NAMES, ApiKey, BodyLimit, HostCheck, RateLimit
 from app.config import Settings, get_settings
 from app.store.db import make_engine, session_factory
 from app.store.sweeper import Sweeper
@@ -62,8 +62,19 @@ def create_app(settings: Settings | None = None, workers: int = 0) -> FastAPI:
 
 
 def install_guards(app: FastAPI, settings: Settings) -> None:
-    """Outermost first: the body cap, then the rate limit, then the API key."""
+    """Outermost first: the Host check, the body cap, then the rate limit, then the API key."""
     if settings.api_key:
         app.add_middleware(ApiKey, key=settings.api_key)
     app.add_middleware(RateLimit, burst=settings.rate_burst, rate=settings.rate_per_s)
     app.add_middleware(BodyLimit, max_bytes=settings.max_body_bytes)
+    names = allowed_host_names(settings)
+    if names is not None:
+        app.add_middleware(HostCheck, names=names)
+
+
+def allowed_host_names(settings: Settings) -> tuple[str, ...] | None:
+    """The Host names to accept: the configured ones; without, loopback names when no key is set (a keyless
+    server is only safe on loopback, and only if other sites' names are refused); None: accept any."""
+    if settings.allowed_hosts:
+        return tuple(name.strip() for name in settings.allowed_hosts.split(",") if name.strip())
+    return None if settings.api_key else LOOPBACK_NAMES

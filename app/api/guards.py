@@ -22,6 +22,7 @@ Send = Callable[[Message], Awaitable[None]]
 ASGIApp = Callable[[Scope, Receive, Send], Awaitable[None]]
 
 OPEN_PATHS = ("/healthz", "/livez", "/readyz")
+LOOPBACK_NAMES = ("127.0.0.1", "localhost", "::1")
 
 
 async def send_problem(send: Send, status: int, title: str, detail: str, headers: dict[str, str] | None = None) -> None:
@@ -150,5 +151,43 @@ class ApiKey:
         if not (hmac.compare_digest(given, self.expected) or self._cookie_ok(headers.get(b"cookie"))):
             detail = "send the API key as 'Authorization: Bearer <key>'"
             await send_problem(send, 401, "Unauthorized", detail, {"WWW-Authenticate": "Bearer"})
+            return
+        await self.app(scope, receive, send)
+
+
+def host_name(raw: bytes | None) -> str | None:
+    """The name in a Host header without its port ("[::1]:8000" -> "::1"), lower-cased; None if unreadable."""
+    if not raw:
+        return None
+    try:
+        text = raw.decode("ascii").strip().lower()
+    except UnicodeDecodeError:
+        return None
+    if text.startswith("["):  # an IPv6 address
+        name, _, port = text[1:].partition("]")
+        port = port.removeprefix(":") if port.startswith(":") else (None if port else "")
+    else:
+        name, _, port = text.partition(":")
+    return name if name and port is not None and (not port or port.isdigit()) else None
+
+
+class HostCheck:
+    """Only requests whose Host header names this server: a page on another site that rebinds its own name
+    to 127.0.0.1 (DNS rebinding) sends its own name as Host and gets a 421, so a server without a key on
+    loopback cannot be read by whatever page its user has open. `names` are the configured host names."""
+
+    def __init__(self, app: ASGIApp, names: tuple[str, ...]) -> None:
+        self.app = app
+        self.names = frozenset(name.lower() for name in names)
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] not in ("http", "websocket") or scope.get("path", "") in OPEN_PATHS:
+            await self.app(scope, receive, send)
+            return
+        name = host_name(dict(scope.get("headers") or []).get(b"host"))
+        if name not in self.names:
+            shown = name if name is not None else "(none)"
+            detail = f"Host {shown} is not a name of this server; set ROUTEWRIGHT_ALLOWED_HOSTS to accept it"
+            await send_problem(send, 421, "Misdirected request", detail)
             return
         await self.app(scope, receive, send)

@@ -224,7 +224,8 @@ def _parse_last_id(value: str | None) -> int:
     except ValueError:
         return -1
     if not -1 <= seq <= repo.MAX_SEQ:
-        raise ApiProblem(400, "Invalid Last-Event-ID", f"Last-Event-ID: {seq} is not an event id", field="Last-Event-ID")
+        detail = f"Last-Event-ID: {seq} is not an event id"
+        raise ApiProblem(400, "Invalid Last-Event-ID", detail, field="Last-Event-ID")
     return seq
 
 

@@ -9,7 +9,7 @@ browser's EventSource cannot send an Authorization header; `cookie_matches` is t
 from __future__ import annotations
 
 import hmac
-from urllib.parse import quote
+from urllib.parse import quote, urlsplit
 
 from fastapi import APIRouter, Form, Request
 from fastapi.responses import RedirectResponse, Response
@@ -54,8 +54,13 @@ async def on_login_required(request: Request, exc: Exception) -> Response:
 
 
 def _safe_next(target: str | None) -> str:
-    """Only a path on this site (never //host or a scheme), so the login cannot redirect elsewhere."""
-    if not target or not target.startswith("/") or target.startswith("//") or "\\" in target:
+    """Only a path on this site, so the login cannot send anyone elsewhere. Browsers drop tabs and newlines
+    from a URL and read a backslash as a slash ("/<tab>/evil.com" is //evil.com, another host), so any control
+    character, space or backslash refuses the target, and what is left must be a path: "/" and no "//"."""
+    if not target or any(ch <= " " or ch in "\\\x7f" for ch in target):
+        return "/"
+    parts = urlsplit(target)
+    if not target.startswith("/") or target.startswith("//") or parts.scheme or parts.netloc:
         return "/"
     return target
 

@@ -11,6 +11,7 @@ from fastapi.testclient import TestClient
 from app.config import Settings
 from app.main import create_app
 from app.store.db import migrate
+from tests.loopback import LOOPBACK
 
 GOOD_PROBLEM = {
     "locations": [{"label": "D", "x": 0, "y": 0}, {"label": "A", "x": 1, "y": 1}],
@@ -22,7 +23,7 @@ GOOD_PROBLEM = {
 def client(tmp_path: Path) -> Iterator[TestClient]:
     url = f"sqlite:///{tmp_path / 'api.db'}"
     migrate(url)
-    with TestClient(create_app(Settings(database_url=url), workers=0)) as test_client:
+    with TestClient(create_app(Settings(database_url=url), workers=0), base_url=LOOPBACK) as test_client:
         yield test_client
 
 
@@ -125,7 +126,7 @@ def test_health_and_readiness(client: TestClient) -> None:
 
 def test_readyz_is_503_before_migrations(tmp_path: Path) -> None:
     url = f"sqlite:///{tmp_path / 'fresh.db'}"
-    with TestClient(create_app(Settings(database_url=url), workers=0)) as fresh:
+    with TestClient(create_app(Settings(database_url=url), workers=0), base_url=LOOPBACK) as fresh:
         response = fresh.get("/readyz")
         assert response.status_code == 503 and response.json()["status"] == "not ready"
 

@@ -11,6 +11,7 @@ from fastapi.testclient import TestClient
 from app.config import Settings
 from app.main import create_app
 from app.store.db import migrate
+from tests.loopback import LOOPBACK
 
 PROBLEM = {
     "locations": [{"label": "D", "x": 0, "y": 0}, {"label": "A", "x": 1, "y": 1}],
@@ -21,7 +22,7 @@ PROBLEM = {
 def _client(tmp_path: Path, **overrides: object) -> TestClient:
     url = f"sqlite:///{tmp_path / 'guards.db'}"
     migrate(url)
-    return TestClient(create_app(Settings(database_url=url, **overrides), workers=0))
+    return TestClient(create_app(Settings(database_url=url, **overrides), workers=0), base_url=LOOPBACK)
 
 
 @pytest.fixture

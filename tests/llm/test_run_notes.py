@@ -22,6 +22,7 @@ from app.store import repository as repo
 from app.store.db import migrate
 from app.worker import Worker
 from tests.llm.scripted import Reply, Script, ScriptedServer, purpose_of
+from tests.loopback import LOOPBACK
 
 REQUIREMENT = "keep to <b>quiet</b> streets & avoid <script>alert(1)</script>"
 REQUEST = (
@@ -59,7 +60,7 @@ def api(tmp_path: Path) -> Iterator[Api]:
     url = f"sqlite:///{tmp_path / 'notes.db'}"
     migrate(url)
     app = create_app(Settings(database_url=url), workers=0)
-    with TestClient(app) as client:
+    with TestClient(app, base_url=LOOPBACK) as client:
         yield client, Worker(app.state.sessions, app.state.settings, "notes-test")
 
 

@@ -21,6 +21,7 @@ from app.main import create_app
 from app.store import repository as repo
 from app.store.db import make_engine, migrate, session_factory
 from app.worker import Worker, _pipeline_execute
+from tests.loopback import LOOPBACK
 from tests.reliability.hostile import load_cases, problem_violation
 
 TIME_LIMIT_S = 0.3
@@ -52,7 +53,7 @@ def _hostile_round(url: str) -> None:
     settings = Settings(database_url=url, rate_burst=100_000, rate_per_s=100_000.0, lease_s=60.0)
     failures: list[str] = []
     accepted: dict[str, str] = {}
-    with TestClient(create_app(settings, workers=0), raise_server_exceptions=False) as client:
+    with TestClient(create_app(settings, workers=0), raise_server_exceptions=False, base_url=LOOPBACK) as client:
         for case in load_cases():
             response = client.post("/api/v1/runs", content=case.content(), headers=case.headers)
             try:

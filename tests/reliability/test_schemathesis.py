@@ -19,6 +19,7 @@ from app.config import Settings  # noqa: E402
 from app.main import create_app  # noqa: E402
 from app.store.db import migrate  # noqa: E402
 from app.worker import start_in_process_workers  # noqa: E402
+from tests.loopback import LOOPBACK  # noqa: E402
 
 EXAMPLES = 25
 # POST /api/v1/solve waits for a worker for up to the run's time limit (3,600 s allowed) plus 30 s. Here the
@@ -59,7 +60,7 @@ def _warm_up(app: Any) -> None:
     """Solve a problem and a message before generating cases: the solvers' first use imports modules (rich,
     through a solver library, draws from the global random at import), and hypothesis fails a case whose
     generation saw the global random state change, even from the worker threads."""
-    client = TestClient(app)
+    client = TestClient(app, base_url=LOOPBACK)
     problem = {"locations": [{"label": "D", "x": 0, "y": 0}, {"label": "A", "x": 3, "y": 4}], "routes": {"start": "D"}}
     for body in ({"problem": problem}, {"message": "Tour from the Depot: Depot (0, 0), A (3, 4), B (6, 0)"}):
         answered = client.post("/api/v1/solve", json={**body, "options": {"time_limit_s": 1}})

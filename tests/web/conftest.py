@@ -15,6 +15,7 @@ from app.config import Settings
 from app.main import create_app
 from app.store.db import SessionFactory, migrate
 from tests.api.conftest import LiveServer
+from tests.loopback import LOOPBACK
 from tests.web.browser import ARGS, CHROMIUM, NetworkGuard, csp_listener_script
 
 with warnings.catch_warnings():
@@ -29,7 +30,7 @@ def web(tmp_path: Path) -> Iterator[tuple[TestClient, SessionFactory]]:
     url = f"sqlite:///{tmp_path / 'web.db'}"
     migrate(url)
     app = create_app(Settings(database_url=url), workers=0)
-    with TestClient(app) as client:
+    with TestClient(app, base_url=LOOPBACK) as client:
         yield client, app.state.sessions
 
 

@@ -10,6 +10,7 @@ import pytest
 from app.config import Settings
 from app.main import create_app
 from app.store.db import migrate
+from tests.loopback import LOOPBACK
 from tests.web.conftest import TestClient
 
 HTML = {"accept": "text/html"}
@@ -19,7 +20,7 @@ HTML = {"accept": "text/html"}
 def keyed(tmp_path: Path) -> Iterator[TestClient]:
     url = f"sqlite:///{tmp_path / 'keyed.db'}"
     migrate(url)
-    with TestClient(create_app(Settings(database_url=url, api_key="s3cret"), workers=0)) as client:
+    with TestClient(create_app(Settings(database_url=url, api_key="s3cret"), workers=0), base_url=LOOPBACK) as client:
         yield client
 
 

@@ -43,8 +43,15 @@ def evaluate_routes(case, routes):
     if not isinstance(routes, list) or not all(isinstance(r, list) for r in routes):
         return False, None, "routes must be a list of lists"
     # labels match as the user wrote them, ignoring case and surrounding or repeated white space
-    canon = {" ".join(lab.split()).casefold(): lab for lab in known}
-    routes = [[canon.get(" ".join(str(x).split()).casefold(), str(x)) for x in r] for r in routes]
+    def norm(name):  # case, spacing and a leading "the" do not distinguish labels
+        key = " ".join(str(name).split()).casefold()
+        return key[4:] if key.startswith("the ") else key
+
+    canon = {norm(lab): lab for lab in known}
+    for lab, alts in (case.get("aliases") or {}).items():  # other names the text gives the same place
+        for alt in alts:
+            canon.setdefault(norm(alt), lab)
+    routes = [[canon.get(norm(x), str(x)) for x in r] for r in routes]
     k = ex["num_routes"]
     if k is None:
         starts = [ex["route_starts"][0]] * len(routes)
