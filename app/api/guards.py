@@ -23,6 +23,7 @@ ASGIApp = Callable[[Scope, Receive, Send], Awaitable[None]]
 
 OPEN_PATHS = ("/healthz", "/livez", "/readyz")
 LOOPBACK_NAMES = ("127.0.0.1", "localhost", "::1")
+KEYED_PREFIXES = ("/api/", "/openapi.json")  # the pages check the login cookie themselves (app/web/auth.py)
 
 
 async def send_problem(send: Send, status: int, title: str, detail: str, headers: dict[str, str] | None = None) -> None:
@@ -121,8 +122,8 @@ class RateLimit:
 
 
 class ApiKey:
-    """With a key configured, every /api/ request must send `Authorization: Bearer <key>` (constant-time),
-    or the login cookie the pages set (the browser's EventSource cannot send a header)."""
+    """With a key configured, every /api/ request and the OpenAPI schema must send `Authorization: Bearer <key>`
+    (constant-time), or the login cookie the pages set (the browser's EventSource cannot send a header)."""
 
     def __init__(self, app: ASGIApp, key: str) -> None:
         self.app = app
@@ -143,7 +144,7 @@ class ApiKey:
         return cookie_matches(morsel.value if morsel is not None else None, self.key)
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] != "http" or not scope.get("path", "").startswith("/api/"):
+        if scope["type"] != "http" or not scope.get("path", "").startswith(KEYED_PREFIXES):
             await self.app(scope, receive, send)
             return
         headers = dict(scope.get("headers") or [])
