@@ -15,6 +15,7 @@ from app.config import Settings, get_settings
 from app.store.db import make_engine, session_factory
 from app.store.sweeper import Sweeper
 from app.web import install_web
+from app.web.apidocs import install_api_docs
 
 DESCRIPTION = """Routewright plans verified routes. POST a ProblemSpec, a TSPLIB/VRPLIB/Solomon file's text
 or a plain-language message to `/api/v1/runs`; a worker solves it, and `/api/v1/runs/{id}` shows progress
@@ -32,7 +33,10 @@ def create_app(settings: Settings | None = None, workers: int = 0) -> FastAPI:
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
         # Every process sweeps on a timer, so a dead worker's run is requeued even with --workers 0 here
         # and every worker elsewhere busy in a long solve.
-        sweeper = handle["sweeper"] = Sweeper(sessions, settings.sweep_interval_s, settings.max_attempts).start()
+        from app.worker import best_of_stored
+
+        sweeper = Sweeper(sessions, settings.sweep_interval_s, settings.max_attempts, best_of_stored)
+        handle["sweeper"] = sweeper.start()
         if workers > 0:
             from app.worker import start_in_process_workers
 
@@ -45,7 +49,10 @@ def create_app(settings: Settings | None = None, workers: int = 0) -> FastAPI:
             sweeper.stop()
             engine.dispose()
 
-    app = FastAPI(title="Routewright", version="0.1.0", description=DESCRIPTION, lifespan=lifespan)
+    # FastAPI's /docs would load Swagger UI from a CDN: app/web/apidocs.py serves it from a package instead
+    app = FastAPI(
+        title="Routewright", version="0.1.0", description=DESCRIPTION, lifespan=lifespan, docs_url=None, redoc_url=None
+    )
     app.state.settings = settings
     app.state.sessions = sessions
     app.state.worker_status = lambda: {
@@ -57,6 +64,7 @@ def create_app(settings: Settings | None = None, workers: int = 0) -> FastAPI:
     app.include_router(meta.router)
     app.include_router(runs.router)
     install_web(app)
+    install_api_docs(app)
     install_guards(app, settings)
     return app
 

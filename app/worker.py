@@ -71,6 +71,13 @@ def _parse(claim: Claim) -> tuple[Any, Any]:
     return RunInput.model_validate(claim.input), problem
 
 
+def best_of_stored(problem: dict[str, Any], routes: list[list[str]], generator: str) -> dict[str, Any] | None:
+    """app.stored_best.best_document, imported when first used (it needs the verifier and the solvers' types)."""
+    from app.stored_best import best_document
+
+    return best_document(problem, routes, generator)
+
+
 def _short_error(exc: BaseException) -> str:
     text = f"{type(exc).__name__}: {exc}".strip().rstrip(":")
     return text if len(text) <= MAX_ERROR_CHARS else text[: MAX_ERROR_CHARS - 1] + "…"
@@ -304,7 +311,7 @@ class Worker:
     def sweep(self) -> dict[str, str]:
         """Requeue (or fail, after max_attempts) runs whose worker stopped heartbeating. An idle worker sweeps
         before it claims; the process's Sweeper thread sweeps on a timer however long the run in hand takes."""
-        return sweep(self.factory, self.settings.max_attempts)
+        return sweep(self.factory, self.settings.max_attempts, best_of_stored)
 
     def hand_back(self) -> None:
         """Give the run in hand back to the queue now (a pipeline that ignored should_stop at shutdown);
@@ -382,6 +389,8 @@ class Worker:
                 log.info("run %s: handed back to the queue (worker stopping)", run_id)
             return
         fields = _finish_fields(outcome, error, state.progress().elapsed_s)
+        if state.claim.next_seq > 0:  # earlier attempts stored candidates: a better one among them is the best
+            fields = _with_stored_best(self.factory, state.claim, fields)
         if not _retry(lambda: repo.finish_run(self.factory, run_id, token, **fields)):
             log.warning("run %s: finished, but the lease was no longer ours; result discarded", run_id)
             return
@@ -410,6 +419,27 @@ def _finish_fields(outcome: Any, error: str | None, elapsed_s: float) -> dict[st
         "reply": getattr(outcome, "reply", None),
         "elapsed_s": getattr(outcome, "elapsed_s", 0.0) or elapsed_s,
     }
+
+
+def _with_stored_best(factory: SessionFactory, claim: Claim, fields: dict[str, Any]) -> dict[str, Any]:
+    """`fields` with the best stored candidate of every attempt as `best` where it beats this attempt's own
+    (a retried search starts afresh); a run that failed with it in hand says so in its reply."""
+    from app.stored_best import better
+
+    problem = fields.get("problem") or claim.problem
+    try:
+        stored = repo.best_stored_candidate(factory, claim.run_id)
+        best = best_of_stored(problem, stored.routes, stored.generator) if stored and problem else None
+    except Exception:  # noqa: BLE001 - the attempt's own result still stands
+        log.warning("run %s: the stored candidates could not be judged again", claim.run_id, exc_info=True)
+        return fields
+    if not better(best, fields.get("best")):
+        return fields
+    updated = {**fields, "best": best, "problem": problem}
+    if fields["status"] == "failed":
+        note = " The best answer an earlier attempt found is kept."
+        updated["reply"] = (fields.get("reply") or fields.get("error") or "") + note
+    return updated
 
 
 def _retry(write: Callable[[], bool], attempts: int = 3, delay_s: float = 0.5) -> bool:
@@ -497,7 +527,7 @@ def run_worker_process(settings: Settings) -> None:
     previous = {sig: signal.signal(sig, _on_signal) for sig in (signal.SIGTERM, signal.SIGINT)}
     factory = session_factory(engine)
     _warm_isolation(settings, None)
-    sweeper = Sweeper(factory, settings.sweep_interval_s, settings.max_attempts).start()
+    sweeper = Sweeper(factory, settings.sweep_interval_s, settings.max_attempts, best_of_stored).start()
     try:
         Worker(factory, settings).run_forever(stop)
     finally:

@@ -16,7 +16,8 @@ from __future__ import annotations
 import base64
 import binascii
 import json
-from collections.abc import Iterable, Iterator, Sequence
+import logging
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from datetime import datetime, timedelta
@@ -42,6 +43,8 @@ from app.store.models import (
 
 Db = Session | SessionFactory
 INSERT_CHUNK = 500  # rows per INSERT, well inside SQLite's and PostgreSQL's bound-parameter limits
+
+log = logging.getLogger("app.store")
 
 
 @contextmanager
@@ -680,9 +683,16 @@ def has_expired_leases(db: Db, now: datetime | None = None) -> bool:
         return session.scalar(query) is not None
 
 
-def requeue_expired(db: Db, now: datetime | None = None, max_attempts: int = 3) -> dict[str, str]:
+BestOfStored = Callable[[dict[str, Any], list[list[str]], str], "dict[str, Any] | None"]
+
+
+def requeue_expired(
+    db: Db, now: datetime | None = None, max_attempts: int = 3, best_of: BestOfStored | None = None
+) -> dict[str, str]:
     """Runs whose lease expired (their worker died) go back to the queue; after `max_attempts` claims they
-    fail with the reason, and a run whose cancel was requested is cancelled. Returns run id -> new status."""
+    fail with the reason, and a run whose cancel was requested is cancelled. Returns run id -> new status.
+    `best_of(problem, routes, generator)` turns the best stored candidate of a run that ends here into its
+    `best` block (app/stored_best.py: the store does not judge routes itself)."""
     now = now or utcnow()
     expired = (
         select(RunRow)
@@ -692,11 +702,11 @@ def requeue_expired(db: Db, now: datetime | None = None, max_attempts: int = 3) 
     changed: dict[str, str] = {}
     with _writing(db) as session:
         for row in session.scalars(expired).all():
-            changed[row.id] = _expire(session, row, now, max_attempts)
+            changed[row.id] = _expire(session, row, now, max_attempts, best_of)
     return changed
 
 
-def _expire(session: Session, row: RunRow, now: datetime, max_attempts: int) -> str:
+def _expire(session: Session, row: RunRow, now: datetime, max_attempts: int, best_of: BestOfStored | None) -> str:
     row.lease_token = row.lease_expires_at = row.worker_id = None
     if row.cancel_requested:
         row.status, row.finished_at = "cancelled", now
@@ -705,6 +715,8 @@ def _expire(session: Session, row: RunRow, now: datetime, max_attempts: int) -> 
         row.error = f"The run was abandoned {row.attempts} times (its worker stopped responding); giving up."
     else:
         row.status = "queued"
+    if row.status != "queued" and best_of is not None and row.problem is not None and row.best is None:
+        row.best = _stored_best(session, row, best_of)
     session.flush()
     if row.status == "queued":
         _append(session, row.id, [NewEvent("status", {"status": "queued", "reason": "lease expired"})])
@@ -713,7 +725,35 @@ def _expire(session: Session, row: RunRow, now: datetime, max_attempts: int) -> 
     return row.status
 
 
+def _stored_best(session: Session, row: RunRow, best_of: BestOfStored) -> dict[str, Any] | None:
+    found = session.scalars(_best_feasible(row.id)).first()
+    if found is None:
+        return None
+    try:
+        return best_of(row.problem, [list(r) for r in found.routes], found.generator)
+    except Exception:  # noqa: BLE001 - a best that cannot be rebuilt must not stop the sweep
+        log.warning("run %s: its best stored candidate could not be judged again", row.id, exc_info=True)
+        return None
+
+
 # --- candidates and events ---------------------------------------------------------------------------------
+
+
+def _best_feasible(run_id: str) -> Any:
+    """The run's cheapest feasible candidate row over all its attempts (the first found among equals)."""
+    return (
+        select(CandidateRow)
+        .where(CandidateRow.run_id == run_id, CandidateRow.feasible.is_(True))
+        .order_by(CandidateRow.cost, CandidateRow.seq)
+        .limit(1)
+    )
+
+
+def best_stored_candidate(db: Db, run_id: str) -> CandidateRecord | None:
+    """The run's cheapest feasible candidate over all its attempts (the first found among equals)."""
+    with _reading(db) as session:
+        row = session.scalars(_best_feasible(run_id)).first()
+        return _candidate_record(row) if row is not None else None
 
 
 def list_candidates(

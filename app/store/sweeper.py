@@ -19,11 +19,12 @@ from app.store.db import SessionFactory
 log = logging.getLogger("app.sweeper")
 
 
-def sweep(factory: SessionFactory, max_attempts: int) -> dict[str, str]:
-    """Requeue (or fail, after max_attempts) every run whose worker stopped heartbeating; run id -> status."""
+def sweep(factory: SessionFactory, max_attempts: int, best_of: repo.BestOfStored | None = None) -> dict[str, str]:
+    """Requeue (or fail, after max_attempts) every run whose worker stopped heartbeating; run id -> status.
+    A run that ends here reports its best stored candidate as `best_of` builds it (app/stored_best.py)."""
     if not repo.has_expired_leases(factory):
         return {}
-    changed = repo.requeue_expired(factory, max_attempts=max_attempts)
+    changed = repo.requeue_expired(factory, max_attempts=max_attempts, best_of=best_of)
     for run_id, status in changed.items():
         log.warning("run %s: lease expired; now %s", run_id, status)
     return changed
@@ -32,10 +33,13 @@ def sweep(factory: SessionFactory, max_attempts: int) -> dict[str, str]:
 class Sweeper:
     """Sweeps every `interval_s` on a daemon thread from `start()` until `stop()`; the first sweep is at once."""
 
-    def __init__(self, factory: SessionFactory, interval_s: float, max_attempts: int) -> None:
+    def __init__(
+        self, factory: SessionFactory, interval_s: float, max_attempts: int, best_of: repo.BestOfStored | None = None
+    ) -> None:
         self.factory = factory
         self.interval_s = interval_s
         self.max_attempts = max_attempts
+        self.best_of = best_of
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._loop, name="sweeper", daemon=True)
 
@@ -54,7 +58,7 @@ class Sweeper:
     def _loop(self) -> None:
         while not self._stop.is_set():
             try:
-                sweep(self.factory, self.max_attempts)
+                sweep(self.factory, self.max_attempts, self.best_of)
             except Exception:  # noqa: BLE001 - the database may be briefly away; the next tick tries again
                 log.warning("sweep failed; retrying in %.1f s", self.interval_s, exc_info=True)
             self._stop.wait(self.interval_s)
