@@ -44,12 +44,21 @@ def is_symmetric(matrix: np.ndarray, atol: float = 1e-9) -> bool:
 
 
 def _haversine(latlon: np.ndarray) -> np.ndarray:
-    lat = np.radians(latlon[:, 0])[:, None]
-    lon = np.radians(latlon[:, 1])[:, None]
-    dlat = lat - lat.T
-    dlon = lon - lon.T
-    a = np.sin(dlat / 2) ** 2 + np.cos(lat) * np.cos(lat.T) * np.sin(dlon / 2) ** 2
-    return 2 * EARTH_RADIUS_KM * np.arcsin(np.sqrt(np.clip(a, 0.0, 1.0)))
+    """Great-circle kilometres per pair, filled in row blocks as _euclidean is: the whole-matrix expression
+    held six n x n temporaries at its peak (1.2 GB beside the 200 MB answer at 5,000 locations). Each
+    block evaluates the same expression in the same order, so every value is the same to the last bit."""
+    n = len(latlon)
+    out = np.empty((n, n), dtype=float)
+    lat = np.radians(latlon[:, 0])
+    lon = np.radians(latlon[:, 1])
+    cos_lat = np.cos(lat)
+    for lo in range(0, n, BLOCK_ROWS):
+        hi = min(n, lo + BLOCK_ROWS)
+        dlat = lat[lo:hi, None] - lat[None, :]
+        dlon = lon[lo:hi, None] - lon[None, :]
+        a = np.sin(dlat / 2) ** 2 + cos_lat[lo:hi, None] * cos_lat[None, :] * np.sin(dlon / 2) ** 2
+        out[lo:hi] = 2 * EARTH_RADIUS_KM * np.arcsin(np.sqrt(np.clip(a, 0.0, 1.0)))
+    return out
 
 
 def distance_matrix(spec: ProblemSpec) -> np.ndarray:
