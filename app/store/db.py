@@ -19,7 +19,7 @@ from alembic import command
 from alembic.config import Config
 from alembic.runtime.migration import MigrationContext
 from alembic.script import ScriptDirectory
-from sqlalchemy import Connection, Engine, create_engine, event
+from sqlalchemy import Connection, Engine, create_engine, event, text
 from sqlalchemy.engine import URL, make_url
 from sqlalchemy.orm import Session, sessionmaker
 
@@ -118,11 +118,18 @@ def alembic_config(connection: Connection | None = None) -> Config:
     return config
 
 
+MIGRATION_LOCK_KEY = 0x526F757465  # "Route": the PostgreSQL advisory lock `migrate` holds while it upgrades
+
+
 def migrate(target: str | URL | Engine) -> None:
     """`alembic upgrade head` on a URL or an engine (an engine keeps its connect args, e.g. search_path)."""
     engine = target if isinstance(target, Engine) else make_engine(target)
     try:
         with engine.begin() as connection:
+            if connection.dialect.name == "postgresql":
+                # processes starting at once take turns: the lock is held to this transaction's end, and the
+                # next one finds the schema already at head (without it, 3 of 4 failed on alembic_version)
+                connection.execute(text("SELECT pg_advisory_xact_lock(:key)"), {"key": MIGRATION_LOCK_KEY})
             command.upgrade(alembic_config(connection), "head")
     finally:
         if engine is not target:
