@@ -51,6 +51,9 @@ class Settings(BaseSettings):
     llm_api_key: str | None = Field(default=None, repr=False)
     llm_budget_s: float = Field(default=20.0, gt=0)
     max_body_bytes: int = Field(default=2 * 1024 * 1024, ge=1024, description="request bodies over this get 413")
+    event_streams_per_client: int = Field(
+        default=16, ge=1, description="server-sent event streams one client address may hold open at once"
+    )
     rate_burst: int = Field(default=100, ge=1, description="requests a client may send at once")
     rate_per_s: float = Field(default=20.0, gt=0, description="requests a second a client may sustain")
 

@@ -210,8 +210,15 @@ async def run_events(
     sessions = sessions_of(request)
     await run_in_threadpool(_load, sessions, run_id)
     start = after if after is not None else _parse_last_id(last_event_id)
+    client = request.client.host if request.client is not None else "unknown"
+    streams: dict[str, int] = request.app.state.__dict__.setdefault("event_streams", {})
+    allowed = request.app.state.settings.event_streams_per_client
+    if streams.get(client, 0) >= allowed:
+        detail = f"{client} already has {allowed} event streams open; close one, or poll the run instead"
+        raise ApiProblem(429, "Too many event streams", detail, headers={"Retry-After": "5"})
+    streams[client] = streams.get(client, 0) + 1  # one event loop: no other coroutine runs between these
     return StreamingResponse(
-        _event_stream(request, sessions, run_id, start),
+        _counted(streams, client, _event_stream(request, sessions, run_id, start)),
         media_type="text/event-stream",
         headers={"Cache-Control": "no-store", "X-Accel-Buffering": "no"},
     )
@@ -232,8 +239,18 @@ def _parse_last_id(value: str | None) -> int:
 def _events_after(sessions: Sessions, run_id: str, seq: int) -> tuple[list[Any], str]:
     with read_session(sessions) as session:
         events = repo.events_after(session, run_id, seq, 500)
-        run = repo.get_run(session, run_id)
-        return events, run.status if run is not None else "failed"
+        return events, repo.run_status(session, run_id) or "failed"
+
+
+async def _counted(streams: dict[str, int], client: str, stream: AsyncIterator[str]) -> AsyncIterator[str]:
+    """`stream`, with the client's count of open streams given back when it ends or the client leaves."""
+    try:
+        async for chunk in stream:
+            yield chunk
+    finally:
+        streams[client] -= 1
+        if streams[client] <= 0:
+            del streams[client]
 
 
 async def _event_stream(request: Request, sessions: Sessions, run_id: str, seq: int) -> AsyncIterator[str]:
@@ -259,6 +276,7 @@ async def _event_stream(request: Request, sessions: Sessions, run_id: str, seq: 
 
 
 SOLVE_GRACE_S = 30.0  # beyond the time limit: interpreting, queueing and storing the result
+SOLVE_POLL_S = 0.2  # a status-only read: the whole document is loaded once, when the run has ended
 
 
 @router.post(
@@ -277,8 +295,13 @@ async def solve_now(body: RunRequest, request: Request) -> JSONResponse:
         wait_s = min(wait_s, cap)
     deadline = time.monotonic() + wait_s
     while time.monotonic() < deadline:
-        document = document_of(await run_in_threadpool(_load, sessions, document["id"]))
-        if document["status"] in TERMINAL:
-            return JSONResponse(document, status_code=200)
-        await asyncio.sleep(0.1)
+        if await run_in_threadpool(_status, sessions, document["id"]) in TERMINAL:
+            return JSONResponse(document_of(await run_in_threadpool(_load, sessions, document["id"])), status_code=200)
+        await asyncio.sleep(SOLVE_POLL_S)
+    document = document_of(await run_in_threadpool(_load, sessions, document["id"]))
     return JSONResponse(document, status_code=202, headers={"Location": f"/api/v1/runs/{document['id']}"})
+
+
+def _status(sessions: Sessions, run_id: str) -> str | None:
+    with read_session(sessions) as session:
+        return repo.run_status(session, run_id)

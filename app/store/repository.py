@@ -412,6 +412,14 @@ def get_run(db: Db, run_id: str) -> RunRecord | None:
         return None if row is None else _run_record(row)
 
 
+def run_status(db: Db, run_id: str) -> str | None:
+    """Only the run's status column (what polling loops need, several times a second): None if no such run."""
+    if _key(run_id) is None:
+        return None
+    with _reading(db) as session:
+        return session.scalar(select(RunRow.status).where(RunRow.id == run_id))
+
+
 def last_solved_problem(db: Db, conversation_id: str) -> dict[str, Any] | None:
     """The problem of the conversation's newest run that has one (what a follow-up message amends)."""
     query = (

@@ -152,12 +152,12 @@ def test_a_search_that_never_returns_is_stopped_after_its_limit(live_server: Liv
     is killed: the run ends failed within its limit plus 5 s, with its best kept."""
     limit = 2.0
     with httpx.Client(base_url=live_server.url, timeout=30) as client:
-        started = time.monotonic()
         run_id = _searching(client, _cvrp(150, 4), limit=limit)
+        searching = time.monotonic()  # the search began a little before its first candidate was seen
         (child,) = _run_children(live_server.process.pid)
         os.kill(child, signal.SIGSTOP)
         final = wait_for(client, run_id, timeout=limit + 15)
-        assert time.monotonic() - started < limit + 5 + 1.5  # + polling and the run's own start
+        assert time.monotonic() - searching < limit + 5
         assert final["status"] == "failed"
         assert "time limit" in final["error"]
         assert final["best"] is not None and final["best"]["feasible"] is True

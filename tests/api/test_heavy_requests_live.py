@@ -5,6 +5,7 @@ from __future__ import annotations
 import base64
 import json
 import time
+from typing import Any
 
 import httpx
 import pytest
@@ -53,3 +54,35 @@ def test_oversized_sequence_numbers_are_refused_not_a_500(live_server: LiveServe
             assert answer.headers["content-type"].startswith("application/problem+json")
         assert "Last-Event-ID" in answers[-1].json()["detail"]
         assert client.get(f"/api/v1/runs/{run_id}/candidates", params={"cursor": _cursor(0)}).status_code == 200
+
+
+def test_event_streams_per_client_are_capped_and_given_back(tmp_path: Any) -> None:
+    """Each open stream polls the database four times a second: one client may hold only so many."""
+    server = LiveServer(
+        database_url=f"sqlite:///{tmp_path / 'sse.db'}", env={"ROUTEWRIGHT_EVENT_STREAMS_PER_CLIENT": "2"}
+    )
+    server.start()
+    problem = {
+        "locations": [{"label": f"P{i}", "x": (i * 37) % 101, "y": (i * 53) % 97} for i in range(300)],
+        "routes": {"start": "P0"},
+    }
+    try:
+        with httpx.Client(base_url=server.url, timeout=30) as client:
+            run_id = client.post("/api/v1/runs", json={"problem": problem, "options": {"time_limit_s": 60}}).json()[
+                "id"
+            ]
+            path = f"/api/v1/runs/{run_id}/events"
+            with client.stream("GET", path) as first, client.stream("GET", path) as second:
+                assert first.status_code == second.status_code == 200
+                refused = client.get(path)
+                assert refused.status_code == 429 and "2 event streams" in refused.json()["detail"]
+            deadline = time.monotonic() + 5  # both given back once the server sees them closed (it looks 4x a second)
+            while True:
+                with client.stream("GET", path) as again:
+                    if again.status_code == 200 or time.monotonic() > deadline:
+                        assert again.status_code == 200
+                        break
+                time.sleep(0.1)
+            client.delete(f"/api/v1/runs/{run_id}")
+    finally:
+        server.stop()
