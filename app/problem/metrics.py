@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from app.problem import tsplib_metrics
 from app.problem.spec import Metric, ProblemSpec
 
 EARTH_RADIUS_KM = 6371.0
@@ -68,7 +69,10 @@ def distance_matrix(spec: ProblemSpec) -> np.ndarray:
         return np.asarray(spec.matrix, dtype=float)
     if spec.metric is Metric.haversine_km:
         return _haversine(np.array([[loc.lat, loc.lon] for loc in spec.locations], dtype=float))
-    raw = _euclidean(np.array([[loc.x, loc.y] for loc in spec.locations], dtype=float))
+    xy = np.array([[loc.x, loc.y] for loc in spec.locations], dtype=float)
+    if (kind := spec.metric.tsplib_type) is not None:
+        return tsplib_metrics.matrix(kind, xy, BLOCK_ROWS)
+    raw = _euclidean(xy)
     if spec.metric is Metric.euc_2d:
         raw += 0.5
         return np.floor(raw, out=raw)

@@ -27,6 +27,29 @@ class Metric(StrEnum):
     euclidean_trunc1 = "euclidean_trunc1"  # DIMACS/Solomon: floor(10 d) / 10
     haversine_km = "haversine_km"  # great circle on a sphere of radius 6371.0 km
     matrix = "matrix"  # an explicit matrix in ProblemSpec.matrix, rows in location order
+    # TSPLIB's other coordinate types from x/y, with their integer rounding (app/problem/tsplib_metrics.py)
+    tsplib_att = "tsplib_att"  # pseudo-Euclidean ATT
+    tsplib_geo = "tsplib_geo"  # TSPLIB's GEO: x = latitude, y = longitude in DDD.MM, on its idealised sphere
+    tsplib_ceil_2d = "tsplib_ceil_2d"
+    tsplib_man_2d = "tsplib_man_2d"
+    tsplib_max_2d = "tsplib_max_2d"
+
+    @property
+    def tsplib_type(self) -> str | None:
+        """The TSPLIB EDGE_WEIGHT_TYPE a tsplib_* metric computes, else None."""
+        return self.value.removeprefix("tsplib_").upper() if self.value.startswith("tsplib_") else None
+
+    @property
+    def geometric(self) -> bool:
+        """Distances straight from coordinates that keep the triangle inequality (up to rounding to 0.1 or
+        1): no route is shortened by a detour, so a leg is its own shortest path. Explicit matrices and
+        TSPLIB's coarser roundings make no such promise."""
+        return self in (Metric.euclidean, Metric.euc_2d, Metric.euclidean_trunc1, Metric.haversine_km)
+
+    @property
+    def integral(self) -> bool:
+        """Every leg a whole number by construction."""
+        return self is Metric.euc_2d or self.tsplib_type is not None
 
 
 class Objective(StrEnum):

@@ -88,7 +88,7 @@ def _tree_bound(directed: np.ndarray, closed: bool, lo: int, hi: int, deadline: 
 def _integral(problem: Compiled) -> bool:
     """Whether every leg is a whole number (TSPLIB's nint, or an explicit matrix of integers), row block by
     row block so no second dense matrix is made."""
-    if problem.spec.metric is Metric.euc_2d:
+    if problem.spec.metric.integral:
         return True
     if problem.spec.metric is not Metric.matrix:
         return False

@@ -10,7 +10,6 @@ from __future__ import annotations
 import numpy as np
 
 from app.problem.constraints import _num
-from app.problem.spec import Metric
 from app.solve.rules import Fleet, Rules, exceeds, fleet_of, rules_of
 from app.verify import Compiled
 
@@ -36,7 +35,7 @@ def infeasibility_reasons(problem: Compiled) -> list[str]:
 def shortest_paths(problem: Compiled, most: int = 400) -> np.ndarray | None:
     """Distances no route can beat: the matrix itself for geometric metrics; for an explicit matrix,
     which may break the triangle inequality, its shortest paths (None when too big to compute)."""
-    if problem.spec.metric is not Metric.matrix:
+    if problem.spec.metric.geometric:
         return problem.matrix
     n = problem.matrix.shape[0]
     if n > most:

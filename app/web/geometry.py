@@ -11,8 +11,10 @@ import math
 from dataclasses import asdict, dataclass
 from typing import Any, Literal
 
+import numpy as np
 from pydantic import ValidationError
 
+from app.problem import tsplib_metrics
 from app.problem.constraints import TimeWindows
 from app.problem.metrics import EARTH_RADIUS_KM
 from app.problem.spec import Location, Metric, ProblemSpec
@@ -72,6 +74,9 @@ def leg_length(spec: ProblemSpec, index: dict[str, int], a: str, b: str) -> floa
         assert spec.matrix is not None
         return float(spec.matrix[index[a]][index[b]])
     p, q = spec.locations[index[a]], spec.locations[index[b]]
+    if (kind := spec.metric.tsplib_type) is not None:
+        pair = np.array([[p.x, p.y], [q.x, q.y]], dtype=float)
+        return float(tsplib_metrics.BY_TYPE[kind](pair[:1], pair[1:])[0, 0]) if a != b else 0.0
     if spec.metric is Metric.haversine_km:
         return _haversine(p, q)
     raw = math.hypot(float(p.x or 0) - float(q.x or 0), float(p.y or 0) - float(q.y or 0))

@@ -13,6 +13,11 @@ METRICS = {
     Metric.euclidean_trunc1: "euclidean distance truncated to one decimal (Solomon/DIMACS)",
     Metric.haversine_km: "great-circle distance in kilometres",
     Metric.matrix: "the given distance matrix",
+    Metric.tsplib_att: "TSPLIB's pseudo-Euclidean distance (ATT)",
+    Metric.tsplib_geo: "TSPLIB's great-circle distance on its idealised Earth (GEO)",
+    Metric.tsplib_ceil_2d: "euclidean distance rounded up (TSPLIB CEIL_2D)",
+    Metric.tsplib_man_2d: "Manhattan distance rounded to the nearest integer (TSPLIB MAN_2D)",
+    Metric.tsplib_max_2d: "the larger of the rounded x and y differences (TSPLIB MAX_2D)",
 }
 OBJECTIVES = {
     Objective.total_distance: "as little total distance as possible",

@@ -86,3 +86,29 @@ def test_event_streams_per_client_are_capped_and_given_back(tmp_path: Any) -> No
             client.delete(f"/api/v1/runs/{run_id}")
     finally:
         server.stop()
+
+
+def _geo_tsplib(n: int, seed: int) -> str:
+    import random
+
+    rng = random.Random(seed)
+    rows = "\n".join(f"{i} {rng.uniform(30, 60):.2f} {rng.uniform(-10, 30):.2f}" for i in range(1, n + 1))
+    return f"NAME : geo{n}\nTYPE : TSP\nDIMENSION : {n}\nEDGE_WEIGHT_TYPE : GEO\nNODE_COORD_SECTION\n{rows}\nEOF\n"
+
+
+def test_a_thousand_node_geo_run_is_stored_and_served_compactly(live_server: LiveServer) -> None:
+    """A 17 KB GEO file was stored as an 8.6 MB matrix and its run page weighed 15 MB."""
+    text = _geo_tsplib(1000, 6)
+    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+        created = client.post(
+            "/api/v1/runs", json={"instance": {"format": "tsplib", "text": text}, "options": {"time_limit_s": 2}}
+        )
+        assert created.status_code == 202, created.text
+        final = wait_for(client, created.json()["id"], timeout=60)
+        assert final["status"] == "succeeded" and final["problem"]["metric"] == "tsplib_geo"
+        asked = time.monotonic()
+        document = client.get(f"/api/v1/runs/{final['id']}")
+        took = time.monotonic() - asked
+        assert document.status_code == 200 and len(document.content) < 1_000_000 and took < 1.0
+        page = client.get(f"/runs/{final['id']}", headers={"accept": "text/html"})
+        assert page.status_code == 200 and len(page.content) < 1_500_000, len(page.content)

@@ -65,10 +65,15 @@ def test_unreadable_tsplib_text(text: str, line: int | None, message: str) -> No
     assert str(error).startswith(f"line {line}: " if line else message[:10])
 
 
-def test_computed_matrix_has_a_size_limit() -> None:
-    rows = "".join(f"{i} {i} 0\n" for i in range(1, 2002))
-    error = read_error("tsplib", f"NAME: big\nDIMENSION: 2001\nEDGE_WEIGHT_TYPE: GEO\nNODE_COORD_SECTION\n{rows}")
-    assert error.line == 3 and "at most 2000 nodes" in str(error)
+def test_explicit_matrix_has_a_size_limit() -> None:
+    """A listed matrix is held as lists of floats; coordinate types (GEO too) are computed when used."""
+    weights = " ".join("1" for _ in range(2001 * 2000 // 2))
+    text = (
+        "NAME: big\nDIMENSION: 2001\nEDGE_WEIGHT_TYPE: EXPLICIT\nEDGE_WEIGHT_FORMAT: UPPER_ROW\n"
+        f"EDGE_WEIGHT_SECTION\n{weights}\n"
+    )
+    error = read_error("tsplib", text)
+    assert error.line == 5 and "at most 2000 nodes" in str(error)
 
 
 VRP = data("A-n32-k5.vrp")  # CAPACITY on line 6, DEMAND_SECTION on line 40, DEPOT_SECTION on line 73

@@ -53,14 +53,17 @@ def test_tiny_convex_instance_identity_tour_is_its_optimum() -> None:
     assert min(others) == 48
 
 
-def test_geo_and_att_become_matrices_with_the_file_coordinates_kept() -> None:
+def test_geo_and_att_keep_their_coordinates_and_name_their_metric() -> None:
+    """Stored compactly: the file's coordinates and the metric, no matrix (a 1,000-node GEO file was 8.6 MB)."""
     geo = parse_instance("tsplib", data("ulysses16.tsp"))
-    assert geo.metric is Metric.matrix and len(geo.matrix or []) == 16
+    assert geo.metric is Metric.tsplib_geo and geo.matrix is None
     assert (geo.locations[10].x, geo.locations[10].y) == (36.08, -5.21)
-    assert all(geo.matrix[i][i] == 0 for i in range(16))  # type: ignore[index]  # GEO's own formula gives 1
+    geo_matrix = distance_matrix(geo)
+    assert geo_matrix.shape == (16, 16) and all(geo_matrix[i][i] == 0 for i in range(16))  # GEO's formula gives 1
     att = parse_instance("tsplib", data("att48.tsp"))
-    assert att.matrix is not None
-    assert att.matrix[0][1] == att.matrix[1][0] == 1495  # sqrt((4501² + 1443²) / 10) = 1494.7, rounded up
+    assert att.metric is Metric.tsplib_att and att.matrix is None
+    att_matrix = distance_matrix(att)
+    assert att_matrix[0][1] == att_matrix[1][0] == 1495  # sqrt((4501² + 1443²) / 10) = 1494.7, rounded up
 
 
 def _coords_text(kind: str, points: list[tuple[float, float]]) -> str:
@@ -79,8 +82,8 @@ def _coords_text(kind: str, points: list[tuple[float, float]]) -> str:
 )
 def test_other_coordinate_types_follow_their_tsplib_definitions(kind: str, d12: int, d13: int, d23: int) -> None:
     spec = parse_instance("tsplib", _coords_text(kind, [(0, 0), (3, 4.2), (-1.5, 2)]))
-    assert spec.metric is Metric.matrix
-    assert spec.matrix == [[0, d12, d13], [d12, 0, d23], [d13, d23, 0]]
+    assert spec.metric is Metric(f"tsplib_{kind.lower()}") and spec.matrix is None
+    assert distance_matrix(spec).tolist() == [[0, d12, d13], [d12, 0, d23], [d13, d23, 0]]
     assert (spec.locations[1].x, spec.locations[1].y) == (3, 4.2)
 
 

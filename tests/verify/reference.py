@@ -67,12 +67,41 @@ def distance(spec: ProblemSpec, a: str, b: str) -> float:
         h = math.sin(dphi / 2) ** 2 + math.cos(phi1) * math.cos(phi2) * math.sin(dlam / 2) ** 2
         return 2 * EARTH_RADIUS_KM * math.asin(math.sqrt(min(1.0, max(0.0, h))))
     assert p.x is not None and p.y is not None and q.x is not None and q.y is not None
+    if metric.startswith("tsplib_"):
+        return 0.0 if i == j else _tsplib(metric.removeprefix("tsplib_"), p.x, p.y, q.x, q.y)
     d = math.hypot(p.x - q.x, p.y - q.y)
     if metric == "euc_2d":
         return float(math.floor(d + 0.5))
     if metric == "euclidean_trunc1":
         return math.floor(10 * d + 1e-9) / 10
     return d
+
+
+def _nint(value: float) -> float:
+    return float(math.floor(value + 0.5))
+
+
+def _geo_radians(value: float) -> float:
+    degrees = math.trunc(value)
+    return 3.141592 * (degrees + 5.0 * (value - degrees) / 3.0) / 180.0
+
+
+def _tsplib(kind: str, x1: float, y1: float, x2: float, y2: float) -> float:
+    """Reinelt's TSPLIB 95 definitions, one pair at a time."""
+    dx, dy = x1 - x2, y1 - y2
+    if kind == "att":
+        r = math.sqrt((dx * dx + dy * dy) / 10.0)
+        return _nint(r) + 1 if _nint(r) < r else _nint(r)
+    if kind == "ceil_2d":
+        return float(math.ceil(math.sqrt(dx * dx + dy * dy)))
+    if kind == "man_2d":
+        return _nint(abs(dx) + abs(dy))
+    if kind == "max_2d":
+        return max(_nint(abs(dx)), _nint(abs(dy)))
+    assert kind == "geo"
+    lat1, lon1, lat2, lon2 = map(_geo_radians, (x1, y1, x2, y2))
+    q1, q2, q3 = math.cos(lon1 - lon2), math.cos(lat1 - lat2), math.cos(lat1 + lat2)
+    return float(math.trunc(6378.388 * math.acos(max(-1.0, min(1.0, 0.5 * ((1 + q1) * q2 - (1 - q1) * q3)))) + 1.0))
 
 
 def over(value: float, limit: float) -> bool:

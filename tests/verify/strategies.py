@@ -46,6 +46,10 @@ def _location(draw: st.DrawFn, label: str, metric: Metric) -> dict[str, Any]:
         loc["x"], loc["y"] = draw(HALVES), draw(HALVES)
     elif metric is Metric.haversine_km:
         loc["lat"], loc["lon"] = draw(LATITUDE), draw(LONGITUDE)
+    elif metric is Metric.tsplib_geo:  # DDD.MM latitude and longitude
+        loc["x"], loc["y"] = draw(LATITUDE), draw(LONGITUDE)
+    elif metric.tsplib_type is not None:
+        loc["x"], loc["y"] = draw(HALVES), draw(HALVES)
     loc["demand"] = draw(DEMAND)
     loc["service_time"] = draw(SERVICE)
     prize = draw(PRIZE)

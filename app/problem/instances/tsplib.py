@@ -1,7 +1,8 @@
 """TSPLIB .tsp files: one closed tour from node 1 through every node.
 
 Labels are the node numbers as written ("1".."n"), so answers read like the file. EUC_2D keeps the
-coordinates and uses Metric.euc_2d; every other type becomes an explicit matrix (Metric.matrix), with
+coordinates and uses Metric.euc_2d; CEIL_2D, MAN_2D, MAX_2D, ATT and GEO keep them too, with their tsplib_*
+metric; an EXPLICIT file becomes an explicit matrix (Metric.matrix), with
 coordinates still on the locations when the file has them (for drawing).
 """
 
@@ -71,10 +72,8 @@ def read_geometry(doc: TsplibText, n: int) -> Geometry:
     kind, line = _edge_weight_type(doc)
     if kind == "EUC_2D":
         return Geometry(Metric.euc_2d, _needed(coords, kind), None)
-    if kind in distances.COMPUTED:
-        distances.check_size(n, f"EDGE_WEIGHT_TYPE {kind}", line)
-        matrix = distances.computed_matrix(kind, _needed(coords, kind))
-        return Geometry(Metric.matrix, coords, matrix.tolist())
+    if kind in distances.COMPUTED:  # kept as coordinates and the metric: the matrix is computed when used
+        return Geometry(Metric(f"tsplib_{kind.lower()}"), _needed(coords, kind), None)
     matrix = _explicit(doc, n)
     return Geometry(Metric.matrix, coords if coords is not None else _display_coords(doc, n), matrix)
 
