@@ -46,7 +46,13 @@ def _quick(run_input: Any, problem: Any, callbacks: Any, should_stop: Any) -> An
 def api_schema(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
     url = f"sqlite:///{Path(tmp_path_factory.mktemp('schemathesis')) / 'rw.db'}"
     migrate(url)
-    settings = Settings(database_url=url, rate_burst=1_000_000, rate_per_s=1_000_000.0, solve_wait_s=SOLVE_WAIT_S)
+    settings = Settings(
+        database_url=url,
+        rate_burst=1_000_000,
+        rate_per_s=1_000_000.0,
+        solve_wait_s=SOLVE_WAIT_S,
+        allowed_hosts="testserver,127.0.0.1",  # schemathesis' ASGI client sends Host: testserver
+    )
     app = create_app(settings, workers=0)
     pool = start_in_process_workers(2, app.state.sessions, settings, execute=_quick)
     try:
