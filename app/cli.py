@@ -26,6 +26,10 @@ def _parser() -> argparse.ArgumentParser:
     sub.add_parser("worker", help="run one worker process (the database must be migrated)")
     sub.add_parser("migrate", help="apply pending database migrations")
 
+    prune = sub.add_parser("prune", help="delete runs that ended more than N days ago (retention)")
+    prune.add_argument("--older-than-days", type=float, required=True, metavar="N")
+    prune.add_argument("--dry-run", action="store_true", help="count what would go, delete nothing")
+
     solve = sub.add_parser("solve", help="solve an instance file in-process and print the result as JSON")
     solve.add_argument("file", type=Path)
     solve.add_argument("--format", choices=["tsplib", "vrplib", "solomon"], default=None)
@@ -49,6 +53,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "serve": _serve,
         "worker": _worker,
         "migrate": _migrate,
+        "prune": _prune,
         "solve": _solve,
         "eval": _eval,
         "bench": _bench,
@@ -63,6 +68,28 @@ def _migrate(args: argparse.Namespace) -> int:
     url = get_settings().database_url
     migrate(url)
     log.info("database at %s is migrated", _redacted(url))
+    return 0
+
+
+def _prune(args: argparse.Namespace) -> int:
+    from datetime import timedelta
+
+    from app.config import get_settings
+    from app.store import repository as repo
+    from app.store.db import make_engine, session_factory
+    from app.store.models import utcnow
+
+    if not args.older_than_days > 0:
+        log.error("--older-than-days must be more than 0")
+        return 2
+    engine = make_engine(get_settings().database_url)
+    try:
+        before = utcnow() - timedelta(days=args.older_than_days)
+        count = repo.prune_runs(session_factory(engine), before, dry_run=args.dry_run)
+    finally:
+        engine.dispose()
+    verb = "would delete" if args.dry_run else "deleted"
+    print(f"{verb} {count} runs that ended before {before.isoformat(timespec='seconds')}")
     return 0
 
 

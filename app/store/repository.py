@@ -23,7 +23,7 @@ from dataclasses import dataclass
 from datetime import datetime, timedelta
 from typing import Any
 
-from sqlalchemy import and_, case, func, or_, select, update
+from sqlalchemy import and_, case, delete, func, or_, select, update
 from sqlalchemy.dialects import postgresql, sqlite
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
@@ -33,6 +33,7 @@ from app.store.models import (
     TERMINAL_STATUSES,
     CandidateRow,
     ConversationRow,
+    IdempotencyKeyRow,
     LlmCallRow,
     MessageRow,
     RunEventRow,
@@ -742,6 +743,29 @@ def _stored_best(session: Session, row: RunRow, best_of: BestOfStored) -> dict[s
     except Exception:  # noqa: BLE001 - a best that cannot be rebuilt must not stop the sweep
         log.warning("run %s: its best stored candidate could not be judged again", row.id, exc_info=True)
         return None
+
+
+# --- retention --------------------------------------------------------------------------------------------
+
+
+def prune_runs(db: Db, before: datetime, dry_run: bool = False) -> int:
+    """Delete runs that ended before `before`, with their candidates, events, model calls and Idempotency-Key
+    reservations; runs still queued or running stay, as do conversations and their messages (a message's
+    link to a deleted run is cleared). Returns how many runs went (or would go, with `dry_run`)."""
+    ended = select(RunRow.id).where(
+        RunRow.status.in_(TERMINAL_STATUSES), func.coalesce(RunRow.finished_at, RunRow.created_at) < before
+    )
+    with _writing(db) as session:
+        ids = list(session.scalars(ended))
+        if dry_run or not ids:
+            return len(ids)
+        for start in range(0, len(ids), 500):  # bounded IN lists
+            chunk = ids[start : start + 500]
+            for child in (CandidateRow, RunEventRow, IdempotencyKeyRow, LlmCallRow):
+                session.execute(delete(child).where(child.run_id.in_(chunk)))
+            session.execute(update(MessageRow).where(MessageRow.run_id.in_(chunk)).values(run_id=None))
+            session.execute(delete(RunRow).where(RunRow.id.in_(chunk)))
+    return len(ids)
 
 
 # --- candidates and events ---------------------------------------------------------------------------------
