@@ -224,6 +224,34 @@ def _run_record(row: RunRow) -> RunRecord:
     )
 
 
+@dataclass(frozen=True)
+class CandidatePoint:
+    """A candidate as the cost figure draws it: no routes, no violations."""
+
+    seq: int
+    cost: float
+    feasible: bool
+    generator: str
+    iteration: int
+    elapsed_s: float
+
+
+def candidate_points(db: Db, run_id: str, limit: int) -> list[CandidatePoint]:
+    """The first `limit` candidates of a run, in the order found, with only the columns a figure needs (the
+    routes of 20,000 candidates of 1,000 stops were 100 MB read for a picture of their costs)."""
+    columns = (
+        CandidateRow.seq,
+        CandidateRow.cost,
+        CandidateRow.feasible,
+        CandidateRow.generator,
+        CandidateRow.iteration,
+        CandidateRow.elapsed_s,
+    )
+    query = select(*columns).where(CandidateRow.run_id == run_id).order_by(CandidateRow.seq).limit(limit)
+    with _reading(db) as session:
+        return [CandidatePoint(*row) for row in session.execute(query)]
+
+
 def _candidate_record(row: CandidateRow) -> CandidateRecord:
     return CandidateRecord(
         run_id=row.run_id,
@@ -318,6 +346,51 @@ def get_conversation(db: Db, conversation_id: str) -> ConversationRecord | None:
     with _reading(db) as session:
         row = session.get(ConversationRow, conversation_id)
         return None if row is None else ConversationRecord(row.id, row.title, row.created_at)
+
+
+@dataclass(frozen=True)
+class ConversationActivity:
+    """A conversation as a list of recent ones shows it: its title (else its newest request), when its
+    newest run was made, that run's status and how many runs it has."""
+
+    id: str
+    title: str | None
+    request_text: str | None
+    updated_at: datetime
+    status: str
+    runs: int
+
+
+def recent_conversations(db: Db, limit: int = 30) -> list[ConversationActivity]:
+    """Conversations by their newest run, most recent first: one grouped query over the runs' conversation,
+    time and status columns (no run's problem or answer is read)."""
+    newest = (
+        select(RunRow.conversation_id, func.max(RunRow.created_at).label("last"), func.count().label("runs"))
+        .where(RunRow.conversation_id.is_not(None))
+        .group_by(RunRow.conversation_id)
+        .order_by(func.max(RunRow.created_at).desc())
+        .limit(limit)
+        .subquery()
+    )
+    query = (
+        select(
+            newest.c.conversation_id,
+            ConversationRow.title,
+            RunRow.request_text,
+            newest.c.last,
+            RunRow.status,
+            newest.c.runs,
+        )
+        .join(ConversationRow, ConversationRow.id == newest.c.conversation_id)
+        .join(RunRow, and_(RunRow.conversation_id == newest.c.conversation_id, RunRow.created_at == newest.c.last))
+        .order_by(newest.c.last.desc(), RunRow.id.desc())
+    )
+    found: dict[str, ConversationActivity] = {}
+    with _reading(db) as session:
+        for conversation_id, title, request_text, last, status, runs in session.execute(query):
+            if conversation_id not in found:  # two runs made in the same instant: the first is enough
+                found[conversation_id] = ConversationActivity(conversation_id, title, request_text, last, status, runs)
+    return list(found.values())
 
 
 def add_message(db: Db, conversation_id: str, role: str, text: str, run_id: str | None = None) -> MessageRecord:
@@ -439,10 +512,20 @@ def list_runs(
     limit: int = 20,
     status: str | None = None,
     search: str | None = None,
+    template: str | None = None,
+    since: datetime | None = None,
+    before: datetime | None = None,
 ) -> tuple[list[RunRecord], str | None]:
     """Runs newest first, `limit` a page; the next page's opaque cursor, or None on the last page.
-    `search` matches the request text, case-insensitively. A cursor not made here is a ValueError."""
+    `search` matches the request text, case-insensitively; `since` and `before` bound the creation time
+    (from, inclusive; to, exclusive). A cursor not made here is a ValueError."""
     query = select(RunRow)
+    if template is not None:
+        query = query.where(RunRow.template == _text(template))
+    if since is not None:
+        query = query.where(RunRow.created_at >= since)
+    if before is not None:
+        query = query.where(RunRow.created_at < before)
     if cursor is not None:
         created, run_id = _run_cursor(cursor)
         older = or_(RunRow.created_at < created, and_(RunRow.created_at == created, RunRow.id < run_id))

@@ -10,23 +10,15 @@ from app.api.deps import Sessions
 from app.store import repository as repo
 
 CANDIDATE_CAP = 20_000  # the cost figure and the table stop there; the API pages through all of them
-CONVERSATION_SCAN = 300  # newest runs looked at to list recent conversations (see recent_conversations)
 
 
 def get_run(sessions: Sessions, run_id: str) -> repo.RunRecord | None:
     return repo.get_run(sessions, run_id)
 
 
-def all_candidates(sessions: Sessions, run_id: str, cap: int = CANDIDATE_CAP) -> list[repo.CandidateRecord]:
-    """Every stored candidate of a run, in the order found, up to `cap`."""
-    found: list[repo.CandidateRecord] = []
-    cursor: str | None = None
-    while len(found) < cap:
-        page, cursor = repo.list_candidates(sessions, run_id, cursor=cursor, limit=min(1_000, cap - len(found)))
-        found.extend(page)
-        if cursor is None:
-            break
-    return found
+def candidate_points(sessions: Sessions, run_id: str, cap: int = CANDIDATE_CAP) -> list[repo.CandidatePoint]:
+    """The cost of every stored candidate of a run, in the order found, up to `cap` (no routes)."""
+    return repo.candidate_points(sessions, run_id, cap)
 
 
 def candidate_page(
@@ -51,33 +43,11 @@ class ConversationSummary:
 
 
 def recent_conversations(sessions: Sessions, limit: int = 30) -> list[ConversationSummary]:
-    """Conversations with recent runs, most recently active first.
-
-    Found through the newest runs, as the store has no conversation listing yet; a conversation whose last
-    run is older than the newest CONVERSATION_SCAN runs drops off the list (it stays reachable by its link)."""
-    seen: dict[str, ConversationSummary] = {}
-    counts: dict[str, int] = {}
-    cursor: str | None = None
-    scanned = 0
-    while scanned < CONVERSATION_SCAN:
-        runs, cursor = repo.list_runs(sessions, cursor=cursor, limit=100)
-        scanned += len(runs)
-        for run in runs:
-            if run.conversation_id is None:
-                continue
-            counts[run.conversation_id] = counts.get(run.conversation_id, 0) + 1
-            if run.conversation_id not in seen and len(seen) < limit:
-                seen[run.conversation_id] = _summary(sessions, run)
-        if cursor is None:
-            break
-    return [ConversationSummary(c.id, c.title, c.updated_at, c.status, counts.get(c.id, c.runs)) for c in seen.values()]
-
-
-def _summary(sessions: Sessions, run: repo.RunRecord) -> ConversationSummary:
-    assert run.conversation_id is not None
-    conversation = repo.get_conversation(sessions, run.conversation_id)
-    title = (conversation.title if conversation else None) or (run.request_text or "Conversation")
-    return ConversationSummary(run.conversation_id, title[:80], run.created_at, run.status, 1)
+    """Conversations with runs, most recently active first (the store's listing reads no run's answer)."""
+    return [
+        ConversationSummary(c.id, (c.title or c.request_text or "Conversation")[:80], c.updated_at, c.status, c.runs)
+        for c in repo.recent_conversations(sessions, limit)
+    ]
 
 
 def conversation(sessions: Sessions, conversation_id: str) -> dict[str, Any] | None:

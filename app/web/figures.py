@@ -10,7 +10,7 @@ from typing import Any
 
 from app.api.serialize import document_of
 from app.problem.spec import ProblemSpec
-from app.store.repository import CandidateRecord, RunRecord
+from app.store.repository import CandidatePoint, RunRecord
 from app.web.geometry import coords_of, parse_spec, position, route_points
 from app.web.summary import summarise
 
@@ -39,7 +39,7 @@ def routes_layer(spec: ProblemSpec, best: dict[str, Any] | None) -> list[dict[st
     ]
 
 
-def history_layer(run: RunRecord, candidates: list[CandidateRecord]) -> dict[str, Any]:
+def history_layer(run: RunRecord, candidates: list[CandidatePoint]) -> dict[str, Any]:
     """Best feasible cost over time, every candidate as a point, and the final answer."""
     best = run.best or {}
     final = None
@@ -65,7 +65,7 @@ def history_layer(run: RunRecord, candidates: list[CandidateRecord]) -> dict[str
     }
 
 
-def run_view(run: RunRecord, candidates: list[CandidateRecord], reply: str | None) -> dict[str, Any]:
+def run_view(run: RunRecord, candidates: list[CandidatePoint], reply: str | None) -> dict[str, Any]:
     """Everything the chat's run card and the run page draw: the document, the spec in words, the figures."""
     spec = parse_spec(run.problem)
     document = document_of(run)

@@ -1,8 +1,6 @@
 """The history page's query: newest first, filtered by status, template, date and request text.
 
-Status and text are filtered by the store; template and dates are filtered here over the store's pages (a
-page may then hold up to twice `limit` rows, and a scan stops after SCAN_LIMIT runs so a rare filter stays
-quick). Dates are UTC days, inclusive.
+Every filter is the store's (one query a page, whatever the filter); dates are UTC days, inclusive.
 """
 
 from __future__ import annotations
@@ -14,8 +12,6 @@ from typing import Any
 from app.api.deps import Sessions
 from app.store import repository as repo
 from app.store.models import RUN_STATUSES
-
-SCAN_LIMIT = 5_000
 
 
 @dataclass(frozen=True)
@@ -109,31 +105,18 @@ def _depots(problem: dict[str, Any]) -> set[str]:
     return {label for e in ends for label in (e.get("start"), e.get("end")) if label}
 
 
-def _keep(run: repo.RunRecord, query: HistoryQuery) -> bool:
-    if query.template and run.template != query.template:
-        return False
-    if query.until and run.created_at >= datetime.combine(query.until + timedelta(days=1), time(), UTC):
-        return False
-    return True
-
-
 def history_page(sessions: Sessions, query: HistoryQuery) -> tuple[list[HistoryRow], str | None]:
-    """One page of rows and the cursor of the next page (None when there is none)."""
-    since = datetime.combine(query.since, time(), UTC) if query.since else None
-    rows: list[HistoryRow] = []
-    cursor, scanned = query.cursor, 0
-    while True:
-        try:
-            runs, cursor = repo.list_runs(
-                sessions, cursor=cursor, limit=query.limit, status=query.status, search=query.q
-            )
-        except ValueError:
-            runs, cursor = repo.list_runs(sessions, cursor=None, limit=query.limit, status=query.status, search=query.q)
-        scanned += len(runs)
-        for run in runs:
-            if since is not None and run.created_at < since:
-                return rows, None  # newest first: everything after this is older still
-            if _keep(run, query):
-                rows.append(_row(run))
-        if cursor is None or len(rows) >= query.limit or scanned >= SCAN_LIMIT:
-            return rows, cursor
+    """One page of rows and the cursor of the next page (None when there is none); a cursor that is not
+    ours starts from the newest."""
+    filters: dict[str, Any] = {
+        "status": query.status,
+        "search": query.q,
+        "template": query.template,
+        "since": datetime.combine(query.since, time(), UTC) if query.since else None,
+        "before": datetime.combine(query.until + timedelta(days=1), time(), UTC) if query.until else None,
+    }
+    try:
+        runs, cursor = repo.list_runs(sessions, cursor=query.cursor, limit=query.limit, **filters)
+    except ValueError:
+        runs, cursor = repo.list_runs(sessions, cursor=None, limit=query.limit, **filters)
+    return [_row(run) for run in runs], cursor

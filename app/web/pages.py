@@ -161,7 +161,7 @@ def view_json(request: Request, run_id: str) -> JSONResponse:
     run = data.get_run(sessions, run_id)
     if run is None:
         raise ApiProblem(404, "Not found", f"no run {run_id!r}", field="id")
-    view = run_view(run, data.all_candidates(sessions, run.id), data.reply_of(sessions, run))
+    view = run_view(run, data.candidate_points(sessions, run.id), data.reply_of(sessions, run))
     return JSONResponse(view, headers={"Cache-Control": "no-store"})
 
 
