@@ -103,7 +103,16 @@ def _serve(args: argparse.Namespace) -> int:
         log.error("serving on %s exposes the API beyond this machine: set ROUTEWRIGHT_API_KEY first", args.host)
         return 2
     _migrate(args)
-    uvicorn.run(create_app(workers=args.workers), host=args.host, port=args.port, log_level="info")
+    proxies = get_settings().trusted_proxies
+    uvicorn.run(
+        create_app(workers=args.workers),
+        host=args.host,
+        port=args.port,
+        log_level="info",
+        # X-Forwarded-For/-Proto only from the configured proxies (uvicorn's own default trusts 127.0.0.1)
+        proxy_headers=bool(proxies),
+        forwarded_allow_ips=proxies or "",
+    )
     return 0
 
 

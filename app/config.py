@@ -46,6 +46,11 @@ class Settings(BaseSettings):
         description="comma-separated Host names this server answers to; unset: loopback names only, unless "
         "an API key is set (the key then guards every request, whatever name it was sent to)",
     )
+    trusted_proxies: str | None = Field(
+        default=None,
+        description="comma-separated addresses of reverse proxies whose X-Forwarded-For and X-Forwarded-Proto are "
+        "believed (the client address the rate limit keys on; https for the Secure cookie); unset: none",
+    )
     llm_base_url: str | None = None
     llm_model: str | None = None
     llm_api_key: str | None = Field(default=None, repr=False)

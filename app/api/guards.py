@@ -131,7 +131,7 @@ class ApiKey:
         self.expected = f"Bearer {key}".encode()
 
     def _cookie_ok(self, raw: bytes | None) -> bool:
-        from app.web.auth import COOKIE, cookie_matches
+        from app.web.auth import COOKIE, session_valid
 
         if not raw:
             return False
@@ -141,7 +141,7 @@ class ApiKey:
         except CookieError:
             return False
         morsel = jar.get(COOKIE)
-        return cookie_matches(morsel.value if morsel is not None else None, self.key)
+        return session_valid(morsel.value if morsel is not None else None, self.key)
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http" or not scope.get("path", "").startswith(KEYED_PREFIXES):

@@ -10,6 +10,7 @@ import pytest
 from app.config import Settings
 from app.main import create_app
 from app.store.db import migrate
+from app.web.auth import COOKIE
 from tests.loopback import LOOPBACK
 from tests.web.conftest import TestClient
 
@@ -38,7 +39,7 @@ def test_pages_redirect_to_login_and_data_routes_refuse(keyed: TestClient) -> No
 def test_the_right_key_signs_in_and_the_wrong_one_does_not(keyed: TestClient) -> None:
     wrong = keyed.post("/login", data={"key": "nope", "next": "/runs"}, follow_redirects=False)
     assert wrong.status_code == 303 and "failed=1" in wrong.headers["location"]
-    assert "routewright_key" not in keyed.cookies
+    assert COOKIE not in keyed.cookies
     right = keyed.post("/login", data={"key": "s3cret", "next": "//elsewhere.example/x"}, follow_redirects=False)
     assert right.status_code == 303 and right.headers["location"] == "/"
     cookie = right.headers["set-cookie"].lower()
