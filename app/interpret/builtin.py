@@ -20,19 +20,22 @@ def interpret(messages: list[str], previous: ProblemSpec | None = None) -> Inter
     """Read a conversation (oldest message first) into a spec, a question or an error."""
     turns = [m if isinstance(m, str) else "" for m in messages] or [""]
     if previous is not None:
-        if len(turns) >= 2 and follow_up(previous, turns[-2]).question is not None:
+        if len(turns) >= 2 and (asked := follow_up(previous, turns[-2])).question is not None:
             # the last message answers what the one before asked: read them together
-            return follow_up(previous, turns[-2] + "\n" + turns[-1])
+            return follow_up(previous, turns[-2] + "\n" + turns[-1], frozenset(asked.unread))
         return follow_up(previous, turns[-1])
     state: ProblemSpec | None = None
     pending: list[str] = []
+    settled: set[str] = set()  # unread sentences a question already quoted: the next turn answered it
     result = Interpretation(question=EMPTY_QUESTION)
     for turn in turns:
         if state is not None:
-            result = follow_up(state, turn)
+            result = follow_up(state, turn, frozenset(settled))
         else:
             pending.append(turn)
-            result = read_message("\n\n".join(p for p in pending if not is_empty(p)) if len(pending) > 1 else turn)
+            joined = "\n\n".join(p for p in pending if not is_empty(p)) if len(pending) > 1 else turn
+            result = read_message(joined, frozenset(settled))
+        settled |= set(result.unread)
         if result.spec is not None:
             state, pending = result.spec, []
     return result

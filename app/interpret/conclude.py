@@ -15,7 +15,7 @@ from app.interpret.matching import pathway
 from app.interpret.places import PlaceBook
 from app.interpret.questions import ask, ask_speed
 from app.interpret.types import Interpretation
-from app.interpret.unread import unread_notes
+from app.interpret.unread import unread_sentences
 
 
 def conclude(
@@ -27,18 +27,25 @@ def conclude(
     unlocated: list[str],
     ambiguous: dict[str, list[City]],
     notes: list[str],
+    settled: frozenset[str] = frozenset(),
 ) -> Interpretation:
-    """An Interpretation with a spec, a question or an error."""
+    """An Interpretation with a spec, a question or an error. A sentence that states a constraint nobody read
+    stops the reading with a question quoting it, unless it was asked about already (`settled`: the user was
+    told and answered); then a note says the plan leaves it out."""
     depots = (
         len({facts.start, facts.end} - {None})
         if facts.per_route is None
         else len({v for pair in facts.per_route.values() for v in pair if v is not None})
     )
-    notes = [*notes, *unread_notes(text, book, latlon)]
+    unread = unread_sentences(text, book, latlon)
+    notes = [*notes, *(u.note() for u in unread if u.sentence in settled)]
+    asking = [u for u in unread if u.sentence not in settled]
     missing = None if facts.start or facts.per_route else "where the routes start"
     question = ask(facts, book, text, unlocated, ambiguous, depots, missing) or ask_speed(book, facts)
     if question:
         return Interpretation(question=question, notes=notes)
+    if asking:
+        return Interpretation(question=asking[0].question(), notes=notes, unread=[asking[0].sentence])
     assembly = assemble(book, facts, latlon, groups)
     notes = [*notes, *assembly.notes]
     if assembly.missing:

@@ -86,8 +86,8 @@ def merge(old: Facts, new: Facts) -> Facts:
     return merged
 
 
-def follow_up(previous: ProblemSpec, text: str) -> Interpretation:
-    """The previous problem with the message's changes applied."""
+def follow_up(previous: ProblemSpec, text: str, settled: frozenset[str] = frozenset()) -> Interpretation:
+    """The previous problem with the message's changes applied; `settled` as for read_message."""
     if is_empty(text):
         return Interpretation(question=EMPTY_QUESTION)
     text, injected = strip_injection(text)
@@ -95,7 +95,7 @@ def follow_up(previous: ProblemSpec, text: str) -> Interpretation:
     reading = read_locations(text)
     located = [p for p in reading.book if p.located]
     if _is_new_problem(previous, located):
-        return read_message(text)
+        return read_message(text, settled)
     latlon = is_latlon(previous)
     book = book_from_spec(previous)
     for place in reading.book:
@@ -124,7 +124,7 @@ def follow_up(previous: ProblemSpec, text: str) -> Interpretation:
     unlocated = [n for n in reading.unlocated if book.find(n) is None]
     unplaced = [p.label for p in book if not p.located]
     result = safe_conclude(
-        book, facts, latlon, groups, text, [*unlocated, *unplaced], reading.ambiguous, [*notes, *reading.notes]
+        book, facts, latlon, groups, text, [*unlocated, *unplaced], reading.ambiguous, [*notes, *reading.notes], settled
     )
     if result.spec is not None:
         result = result.model_copy(update={"changes": describe_changes(previous, result.spec)})

@@ -84,8 +84,8 @@ def _spec_from_instance(reading: LocationReading) -> Interpretation:
     )
 
 
-def read_message(text: str) -> Interpretation:
-    """One self-contained request."""
+def read_message(text: str, settled: frozenset[str] = frozenset()) -> Interpretation:
+    """One self-contained request; `settled`: unread sentences already asked about (conclude.py)."""
     if is_empty(text):
         return Interpretation(question=EMPTY_QUESTION)
     text, injected = strip_injection(text)
@@ -129,6 +129,14 @@ def read_message(text: str) -> Interpretation:
     if groups and not facts.one_per_group and re.search(r"\bgroups?\b", text, re.IGNORECASE):
         facts.one_per_group = True
     result = safe_conclude(
-        reading.book, facts, latlon, groups, prose, reading.unlocated, reading.ambiguous, [*notes, *reading.notes]
+        reading.book,
+        facts,
+        latlon,
+        groups,
+        prose,
+        reading.unlocated,
+        reading.ambiguous,
+        [*notes, *reading.notes],
+        settled,
     )
     return result.model_copy(update={"interpreter": NAME})

@@ -95,7 +95,9 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
         last = introducers[-1] if introducers else None
         if last is not None:
             tail = clean(text[last.end() :])
-            if tail:
+            if tail and re.fullmatch(r"\d+[a-z]?", tail, re.IGNORECASE) and _NOUN.fullmatch(last.group(0)):
+                text = clean(text[last.start() :])  # "Shop 2", "customer 12": the noun and its number name it
+            elif tail:
                 text = tail
             elif last.start() == 0 and not _NOUN.fullmatch(text):
                 return None

@@ -28,6 +28,7 @@ class Interpretation(BaseModel):
     error: str | None = None
     notes: list[str] = Field(default_factory=list)
     changes: list[str] = Field(default_factory=list)
+    unread: list[str] = Field(default_factory=list, description="the sentences the question asks to rephrase")
     interpreter: str = "builtin"
 
     @property

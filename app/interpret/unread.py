@@ -12,7 +12,7 @@ limit is still reported when the sentence read without it says the same.
 from __future__ import annotations
 
 import re
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 from app.interpret.locations import without_examples
 from app.interpret.mentions import find_mentions
@@ -143,9 +143,29 @@ def _unread_clause(sentence: str, book: PlaceBook, latlon: bool) -> tuple[str, s
     return None
 
 
-def unread_notes(text: str, book: PlaceBook, latlon: bool) -> list[str]:
-    """A note for each sentence (at most MAX_NOTES) that states a constraint nobody read."""
-    notes: list[str] = []
+@dataclass(frozen=True)
+class Unread:
+    """A sentence stating a constraint nobody read: quoted in the question (or, once asked, in a note)."""
+
+    sentence: str
+    where: str  # the sentence, or the clause within it, quoted
+    cue: str
+
+    def question(self) -> str:
+        example = _REPHRASE[self.cue].removeprefix(_ASK).strip()
+        return (
+            f"{NOT_READ} {self.where}, and I will not plan without it. Please say it another way, for example "
+            f"{example} Or reply 'skip it' to plan without it."
+        )
+
+    def note(self) -> str:
+        """Once asked and answered: the plan follows the reply (a rephrasing, or 'skip it')."""
+        return f"{NOT_READ} {self.where}; after I asked, the plan follows your reply."
+
+
+def unread_sentences(text: str, book: PlaceBook, latlon: bool) -> list[Unread]:
+    """Each sentence (at most MAX_NOTES) that states a constraint nobody read."""
+    found_all: list[Unread] = []
     checks = 0
     for sentence in _sentences(text):
         if len(sentence) > MAX_SENTENCE or not _ANY_CUE.search(sentence):
@@ -158,7 +178,7 @@ def unread_notes(text: str, book: PlaceBook, latlon: bool) -> list[str]:
             continue
         clause, cue = found
         where = f'"{sentence}"' if clause.rstrip(".!?") == sentence.rstrip(".!?") else f'"{clause}" in "{sentence}"'
-        notes.append(f"{NOT_READ} {where}, so the plan does not take it into account. {_REPHRASE[cue]}")
-        if len(notes) == MAX_NOTES:
+        found_all.append(Unread(sentence, where, cue))
+        if len(found_all) == MAX_NOTES:
             break
-    return notes
+    return found_all

@@ -1,0 +1,356 @@
+"""Requests composed from independent choices, each with its ground truth: a test of reading, not of recall.
+
+A request is a greeting (or none), its places written in one of many layouts, its depot and ends said one of
+several ways, a route count, at most one side constraint phrased one of several ways, label styles and
+irrelevant numbers. Every choice list is split in two by position: the even entries are the ones the
+interpreter may be tuned on, the odd ones are held back, and a request is "held back" when any of its choices
+is. The truth is what a careful reader would write down: places with coordinates, the depot, whether routes
+return, how many there are and the constraint's kind and value.
+"""
+
+from __future__ import annotations
+
+import json
+import random
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+Place = tuple[str, float, float]
+
+
+@dataclass(frozen=True)
+class Truth:
+    """What the request states, in the spec's terms."""
+
+    places: tuple[Place, ...]  # stops, in the order written
+    depot: Place
+    returns: bool  # routes end at the depot (else open paths)
+    routes: int | None  # a fixed count, or None for "as many as needed"
+    constraint: tuple[str, float] | None = None  # (kind, value): capacity, max_route_length, max_stops_per_route
+    demands: tuple[float, ...] | None = None  # per stop, when capacity is stated
+
+
+@dataclass(frozen=True)
+class Generated:
+    id: str
+    text: str
+    truth: Truth
+    choices: dict[str, int] = field(default_factory=dict)  # choice name -> index in its list
+    held_back: bool = False
+
+
+def _num(v: float) -> str:
+    return str(int(v)) if float(v).is_integer() else str(v)
+
+
+# --- how places are written: (stops with optional demands, depot or None when the depot is said elsewhere) ---
+
+Layout = Callable[[Sequence[Place], Sequence[float] | None, str], str]
+
+
+def _demand_words(d: float | None, unit: str) -> str:
+    return "" if d is None else f" {_num(d)} {unit}"
+
+
+def inline_parens(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    parts = [
+        f"{n} ({_num(x)}, {_num(y)})" + (f" needs {_num(demands[i])} {unit}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    ]
+    return "Stops: " + ", ".join(parts) + "."
+
+
+def bullets_colon(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    rows = [
+        f"- {n}: {_num(x)}, {_num(y)}" + (f" (demand {_num(demands[i])})" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    ]
+    return "Stops:\n" + "\n".join(rows)
+
+
+def lines_at(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    rows = [
+        f"{n} at ({_num(x)}, {_num(y)})" + (f", demand {_num(demands[i])}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    ]
+    return "\n".join(rows)
+
+
+def lies_at(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    rows = [
+        f"{n} lies at {_num(x)}, {_num(y)}." + (f" It needs {_num(demands[i])} {unit}." if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    ]
+    return "\n".join(rows)
+
+
+def at_sign(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    rows = [
+        f"{n} @ {_num(x)}/{_num(y)}" + (f" - {_num(demands[i])} {unit}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    ]
+    return "\n".join(rows)
+
+
+def arrow(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    rows = [
+        f"{n} => {_num(x)} / {_num(y)}" + (f" ({_num(demands[i])} {unit})" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    ]
+    return "\n".join(rows)
+
+
+def pipes(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    parts = [
+        f"{n} ({_num(x)}, {_num(y)})" + (f" {_num(demands[i])} {unit}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    ]
+    return " | ".join(parts)
+
+
+def csv_table(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    head = "name,x,y" + (",demand" if demands else "")
+    rows = [
+        f"{n},{_num(x)},{_num(y)}" + (f",{_num(demands[i])}" if demands else "") for i, (n, x, y) in enumerate(places)
+    ]
+    return "\n".join([head, *rows])
+
+
+def markdown_table(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    head = "| name | x | y |" + (" demand |" if demands else "")
+    rule = "|---|---|---|" + ("---|" if demands else "")
+    rows = [
+        f"| {n} | {_num(x)} | {_num(y)} |" + (f" {_num(demands[i])} |" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    ]
+    return "\n".join([head, rule, *rows])
+
+
+def json_objects(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    items = []
+    for i, (n, x, y) in enumerate(places):
+        item: dict[str, Any] = {"name": n, "x": x, "y": y}
+        if demands:
+            item["demand"] = demands[i]
+        items.append(item)
+    return json.dumps({"stops": items})
+
+
+def json_rows(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    rows = [[n, x, y, demands[i]] if demands else [n, x, y] for i, (n, x, y) in enumerate(places)]
+    return json.dumps({"stops": rows})
+
+
+def yaml_list(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    rows = []
+    for i, (n, x, y) in enumerate(places):
+        rows.append(
+            f"- name: {n}\n  x: {_num(x)}\n  y: {_num(y)}" + (f"\n  demand: {_num(demands[i])}" if demands else "")
+        )
+    return "stops:\n" + "\n".join(rows)
+
+
+def numbered(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    rows = [
+        f"{i + 1}. {n} - ({_num(x)}, {_num(y)})" + (f", {_num(demands[i])} {unit}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    ]
+    return "\n".join(rows)
+
+
+def xy_equals(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    rows = [
+        f"{n} is at x={_num(x)}, y={_num(y)}" + (f" and needs {_num(demands[i])} {unit}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    ]
+    return "\n".join(rows)
+
+
+def tabs(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    head = "name\tx\ty" + ("\tdemand" if demands else "")
+    rows = [
+        f"{n}\t{_num(x)}\t{_num(y)}" + (f"\t{_num(demands[i])}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    ]
+    return "\n".join([head, *rows])
+
+
+def prose(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    parts = [
+        f"{n} at ({_num(x)}, {_num(y)})" + (f" with {_num(demands[i])} {unit}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    ]
+    return "I need to visit " + ", ".join(parts[:-1]) + f" and {parts[-1]}."
+
+
+def square_brackets(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    rows = [
+        f"{n} [{_num(x)}, {_num(y)}]" + (f" demand={_num(demands[i])}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    ]
+    return "\n".join(rows)
+
+
+LAYOUTS: list[Layout] = [
+    inline_parens,
+    bullets_colon,
+    csv_table,
+    lies_at,
+    lines_at,
+    at_sign,
+    json_objects,
+    arrow,
+    markdown_table,
+    pipes,
+    yaml_list,
+    json_rows,
+    numbered,
+    xy_equals,
+    tabs,
+    prose,
+    square_brackets,
+]
+
+# --- labels ----------------------------------------------------------------------------------------------
+
+LABEL_STYLES: list[list[str]] = [
+    ["A", "B", "C", "D", "E", "F", "G", "H"],
+    ["Bakery", "Library", "Post Office", "Town Hall", "Market", "School", "Garage", "Chapel"],
+    ["Shop 1", "Shop 2", "Shop 3", "Shop 4", "Shop 5", "Shop 6", "Shop 7", "Shop 8"],
+    ["Mrs Patel", "Mr Jones", "Dr Okafor", "Ms Liu", "Mrs Brown", "Mr Ahmed", "Dr Silva", "Ms Novak"],
+    ["Alpha", "Bravo", "Charlie", "Delta", "Echo", "Foxtrot", "Golf", "Hotel California"],
+    ["North Yard", "Old Mill", "River Gate", "Hill Farm", "East Dock", "West End", "Mill Lane", "Oak Court"],
+]
+
+# --- the depot, said once: (text before the list, text after it, whether the list itself holds the depot) ----
+
+DepotSay = Callable[[Place], str]
+DEPOT_NAMES = ["Depot", "HQ", "Warehouse", "Base", "Home"]
+DEPOT_PHRASES: list[DepotSay] = [
+    lambda d: f"Start from the {d[0]} at ({_num(d[1])}, {_num(d[2])}).",
+    lambda d: f"The {d[0]} is at ({_num(d[1])}, {_num(d[2])}) and every route starts there.",
+    lambda d: f"{d[0]}: ({_num(d[1])}, {_num(d[2])}) is where we begin.",
+    lambda d: f"We set off from {d[0]}, located at ({_num(d[1])}, {_num(d[2])}).",
+    lambda d: f"Routes leave from {d[0]} ({_num(d[1])}, {_num(d[2])}).",
+]
+
+RETURN_PHRASES: list[str] = [
+    "Come back to the {depot} at the end.",
+    "Every route ends back at the {depot}.",
+    "Return to the {depot} afterwards.",
+    "Finish at the {depot} again.",
+]
+OPEN_PHRASES: list[str] = [
+    "No need to come back to the {depot}.",
+    "I won't return to the {depot}; the route ends at the last stop.",
+    "The route can end anywhere, we do not go back.",
+    "One-way trip: don't return to the {depot}.",
+    "Finish wherever the last stop is, not at the {depot}.",
+]
+
+COUNT_PHRASES: list[tuple[str, str]] = [  # (fixed count, free count) wording, {n} the count
+    ("Use {n} vans.", "Use as many vans as you need."),
+    ("Split it over {n} days.", "Take as many days as needed."),
+    ("We have {n} vehicles, all of them should be used.", "Any number of vehicles is fine."),
+    ("Plan {n} routes.", "As many routes as necessary."),
+]
+
+LIMIT_PHRASES: dict[str, list[str]] = {
+    "max_route_length": [
+        "No route may be longer than {v}.",
+        "Each route must be at most {v} long.",
+        "Keep every route under {v} in length.",
+        "A route cannot exceed {v}.",
+        "The maximum length of a route is {v}.",
+        "{v} is the most any single route may cover.",
+    ],
+    "capacity": [
+        "Each van carries at most {v} {unit}.",
+        "Vehicle capacity is {v} {unit}.",
+        "A vehicle can hold no more than {v} {unit}.",
+        "Every truck takes up to {v} {unit}.",
+        "The vans have a capacity of {v} {unit} each.",
+        "No vehicle may load more than {v} {unit}.",
+    ],
+    "max_stops_per_route": [
+        "No route may visit more than {v} stops.",
+        "At most {v} stops per route.",
+        "Each route has a maximum of {v} stops.",
+        "Keep it to {v} stops or fewer on each route.",
+        "A route cannot have more than {v} stops.",
+    ],
+}
+
+GREETINGS = ["", "Hi! ", "Hello there. ", "Good morning, ", "Hey, quick one: ", "Thanks in advance. "]
+NOISE = [
+    "",
+    " My phone is 555-0134 if anything is unclear.",
+    " This is for the 2026 spring schedule.",
+    " Ticket #4821.",
+    " We are a team of 12.",
+]
+UNITS = ["boxes", "crates", "parcels", "kg"]
+
+
+def _pick(rng: random.Random, name: str, options: Sequence[Any], choices: dict[str, int], hold: bool | None) -> Any:
+    """One option; `hold` True picks among the held-back (odd) entries, False among the tuned (even), None any."""
+    indices = list(range(len(options)))
+    if hold is not None and len(options) > 1:
+        indices = [i for i in indices if (i % 2 == 1) == hold]
+    index = rng.choice(indices)
+    choices[name] = index
+    return options[index]
+
+
+def generate(count: int, seed: int = 0, held_back: bool | None = None) -> list[Generated]:
+    """`count` requests; `held_back` True draws only held-back choices, False only tuned ones, None mixes."""
+    rng = random.Random(seed)
+    out = []
+    for number in range(count):
+        choices: dict[str, int] = {}
+        hold = held_back
+        layout = _pick(rng, "layout", LAYOUTS, choices, hold)
+        labels = _pick(rng, "labels", LABEL_STYLES, choices, hold)
+        n = rng.randint(4, 7)
+        names = rng.sample(labels, n)
+        stops = tuple((name, float(rng.randint(0, 40)), float(rng.randint(0, 40))) for name in names)
+        depot_name = _pick(rng, "depot_name", DEPOT_NAMES, choices, hold)
+        depot = (depot_name, float(rng.randint(0, 40)), float(rng.randint(0, 40)))
+        while any((x, y) == depot[1:] for _, x, y in stops):
+            depot = (depot_name, float(rng.randint(0, 40)), float(rng.randint(0, 40)))
+        depot_say = _pick(rng, "depot_phrase", DEPOT_PHRASES, choices, hold)
+        returns = rng.random() < 0.6
+        ends = _pick(rng, "ends", RETURN_PHRASES if returns else OPEN_PHRASES, choices, hold).format(depot=depot_name)
+        kind = _pick(rng, "constraint", [None, "max_route_length", "capacity", "max_stops_per_route"], choices, None)
+        unit = _pick(rng, "unit", UNITS, choices, hold)
+        demands = tuple(float(rng.randint(1, 6)) for _ in stops) if kind == "capacity" else None
+        routes: int | None = 1
+        count_text = ""
+        constraint = None
+        constraint_text = ""
+        if kind is not None:
+            fixed, free = _pick(rng, "count_phrase", COUNT_PHRASES, choices, hold)
+            if kind == "capacity":
+                assert demands is not None
+                value = float(max(max(demands), sum(demands) // 2 + 1))
+                routes, count_text = None, free
+            elif kind == "max_stops_per_route":
+                value = float(rng.randint(2, max(2, n - 1)))
+                routes, count_text = None, free
+            else:
+                value = float(rng.randint(80, 200))
+                routes = rng.randint(2, 3)
+                count_text = fixed.format(n=routes)
+            phrase = _pick(rng, "limit_phrase", LIMIT_PHRASES[kind], choices, hold)
+            constraint_text = phrase.format(v=_num(value), unit=unit)
+            constraint = (kind, value)
+        greeting = _pick(rng, "greeting", GREETINGS, choices, hold)
+        noise = _pick(rng, "noise", NOISE, choices, hold)
+        body = layout(stops, demands, unit)
+        parts = [f"{greeting}{depot_say(depot)}", body, ends, count_text, constraint_text]
+        text = "\n".join(p for p in parts if p) + noise
+        held = any(i % 2 == 1 for name, i in choices.items() if name != "constraint")
+        truth = Truth(stops, depot, returns, routes, constraint, demands)
+        out.append(Generated(f"gen-{seed}-{number}", text, truth, choices, held))
+    return out
