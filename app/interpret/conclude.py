@@ -52,6 +52,13 @@ def conclude(
         return Interpretation(question=f"Please tell me {assembly.missing}.", notes=notes)
     spec = assembly.spec
     assert spec is not None
+    if not spec.stop_labels():  # only depots were read: whatever the text lists, it was not understood
+        where = ", ".join(spec.depot_labels())
+        return Interpretation(
+            question=f"I found where the routes start ({where}) but no place to visit. Which places should they "
+            "visit? Give each a name and coordinates, e.g. 'A (3, 4)', one per line or in a table.",
+            notes=notes,
+        )
     way, template = pathway(spec)
     conflict = find_conflict(spec)
     if conflict:

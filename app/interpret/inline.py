@@ -32,7 +32,8 @@ _BARE = (
     rf"(?<![\w.:/+-])(?P<b1>{V})\s*(?:,\s*|\s+)(?P<b2>{V})(?P<bmore>(?:\s*,\s*{V})*)"
     rf"(?!\.\d|[\w:/]|\s*(?:am|pm|%)\b)"
 )
-COORD = re.compile(f"{_PAREN}|{_XY}|{_LATLON}|{_BARE}", re.IGNORECASE)
+_SLASH = rf"(?<![\w.:/+-])(?P<s1>{V})\s*/\s*(?P<s2>{V})(?![\w/]|\.\d)"  # "@ 30/24", "=> 30 / 24", after a connector
+COORD = re.compile(f"{_PAREN}|{_XY}|{_LATLON}|{_SLASH}|{_BARE}", re.IGNORECASE)
 LABEL_CONTEXT = 200  # characters before a coordinate pair where its label and connector are looked for
 
 _DEMAND = re.compile(
@@ -93,6 +94,7 @@ def _pair(match: re.Match[str]) -> tuple[str, float, float, list[float]]:
         ("paren", "q1", "q2", None),
         ("xy", "x1", "x2", None),
         ("latlon", "l1", "l2", None),
+        ("slash", "s1", "s2", None),
         ("bare", "b1", "b2", "bmore"),
     ):
         if match.group(a) is not None:
@@ -104,7 +106,7 @@ def _pair(match: re.Match[str]) -> tuple[str, float, float, list[float]]:
 def _bare_allowed(segment: str, at_start: bool) -> bool:
     """A bare '3,4' or '3 4' counts only right after a label and a connector ('A: 3,4', 'A sits at 3,4')."""
     stripped = segment.rstrip()
-    if re.search(r"(?:[:=@—–-]|\b(?:at|is|sits|located|coordinates|coords|position))$", stripped, re.IGNORECASE):
+    if re.search(r"(?:[:=@—–>-]|\b(?:at|is|sits|located|coordinates|coords|position))$", stripped, re.IGNORECASE):
         return True
     local = re.split(r"[;:\n]", segment)[-1]
     return (
@@ -191,7 +193,7 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
             at_start = previous_end == 0 and m.start() <= LABEL_CONTEXT
             segment = line[max(previous_end, m.start() - LABEL_CONTEXT) : m.start()]
             windows_declared = windows_declared or bool(_WINDOWS_LEGEND.search(segment))
-            if kind == "bare" and not _bare_allowed(segment, at_start):
+            if kind in ("bare", "slash") and not _bare_allowed(segment, at_start):
                 continue
             if out.places and found_here and not segment.strip(" ,;") and first <= second:
                 # "A (10, 0) [10, 30]": a second pair right after a place is its time window
@@ -203,7 +205,7 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
             label = None if numbered else label_before(segment, at_start)
             if label is None:
                 if numbered is None and not (at_start and _BULLET_ONLY.match(segment or "-")):
-                    if kind == "bare":
+                    if kind in ("bare", "slash"):
                         continue
                 unnamed += 1
                 index = int(numbered.group("n")) if numbered else unnamed

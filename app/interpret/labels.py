@@ -18,7 +18,7 @@ _QUOTED_NAME = re.compile(
 )
 _CALLED = re.compile(r"\b(?:called|named|known\s+as)\s+([A-Z][\w'-]*(?:\s+[A-Z0-9][\w'-]*){0,3})")
 _TRAILING = re.compile(
-    r"(?:\s*(?:[:=@\-–—,]|\b(?:is|are|was|sits?|sitting|located|situated|lies|lying|stands?|standing|placed|"
+    r"(?:\s*(?:=>|->|[:=@\-–—,]|\b(?:is|are|was|sits?|sitting|located|situated|lies|lying|stands?|standing|placed|"
     r"positioned|found|based|at|in|on|near|coordinates?|coords?|location|position|point|pos|with|of|"
     r"x\s*/\s*y|xy|lat\s*/\s*lon|latitude|longitude)\b))+\s*$",
     re.IGNORECASE,
@@ -50,7 +50,7 @@ def clean(text: str) -> str:
     """Markup, quotes and stray punctuation removed; inner spaces collapsed."""
     text = re.sub(r"[*_`|]{1,3}", "", text)
     text = text.strip().strip("\"“”'‘’").strip()
-    text = re.sub(r"[\s,;:.=@\-–—]+$", "", text)
+    text = re.sub(r"[\s,;:.=@\-–—>]+$", "", text)
     text = re.sub(r"^[\s,;:=@\-–—]+", "", text)
     return " ".join(text.split())
 

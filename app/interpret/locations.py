@@ -237,7 +237,9 @@ def read_locations(text: str) -> LocationReading:
     _merge_same_place(out)
     out.groups = read_groups(body)
     located = [p for p in out.book if p.located]
-    if len(located) < 2:
+    if len(located) < 2 and not any(p.x is not None for p in located):
+        # real place names only when no place was given on a plane: "Start from the Home at (26, 24)" with
+        # an unread list made "Come" (Benin) a stop beside Home
         _gazetteer(body, out)
     out.unlocated = [n for n in dict.fromkeys(inline.unlocated) if out.book.find(n) is None]
     if out.unlocated and out.coordinates == "latlon":

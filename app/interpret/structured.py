@@ -29,15 +29,41 @@ class StructuredReading:
     coordinates: str | None = None
 
 
+_YAML_LINE = re.compile(r"[ \t]*(?:-[ \t]+\S.*|[\w\"' -]+:(?:[ \t]+\S.*)?|[ \t]+\S.*)")
+
+
+def _yaml_blocks(text: str) -> list[tuple[str, int, int]]:
+    """Runs of three or more lines shaped as YAML (list items, "key: value", indented continuations) between
+    prose lines: a block pasted into a sentence-by-sentence request."""
+    found: list[tuple[str, int, int]] = []
+    start: int | None = None
+    count = 0
+    offset = 0
+    for line in text.splitlines(keepends=True):
+        if _YAML_LINE.fullmatch(line.rstrip("\r\n")) and not line.rstrip().endswith((".", "?", "!")):
+            if start is None:
+                start, count = offset, 0
+            count += 1
+        else:
+            if start is not None and count >= 3:
+                found.append((text[start:offset], start, offset))
+            start = None
+        offset += len(line)
+    if start is not None and count >= 3:
+        found.append((text[start:offset], start, offset))
+    return found
+
+
 def _candidates(text: str) -> list[tuple[str, int, int]]:
-    """(body, start, end) of fenced blocks, then of the whole text, then of its outermost brackets."""
+    """(body, start, end) of fenced blocks, then of the whole text, then of its outermost brackets, then of
+    YAML-shaped runs of lines."""
     found = [(m.group("body"), m.start(), m.end()) for m in _FENCE.finditer(text)]
     found.append((text, 0, len(text)))
     for opener, closer in (("{", "}"), ("[", "]")):
         start, end = text.find(opener), text.rfind(closer)
         if 0 <= start < end:
             found.append((text[start : end + 1], start, end + 1))
-    return found
+    return [*found, *_yaml_blocks(text)]
 
 
 def _load(body: str) -> Any:
