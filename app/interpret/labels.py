@@ -60,6 +60,18 @@ def _strip_qualifiers(text: str) -> str:
     return re.sub(r"\s*\([^()]*\)", "", text).strip()
 
 
+def _names_with(introducer: re.Match[str], text: str) -> bool:
+    """A singular noun in title case that opens a name: 'Town Hall', 'Site 1', 'Shop North', not 'Stops A'."""
+    word = introducer.group(0)
+    return (
+        introducer.start() == 0
+        and word[:1].isupper()
+        and not word.lower().endswith("s")
+        and bool(_NOUN.fullmatch(word))
+        and bool(re.fullmatch(r"\S+(?:\s+(?:[A-Z][\w'.-]*|\d+[a-z]?))+", text))
+    )
+
+
 def label_before(segment: str, at_line_start: bool) -> str | None:
     """The label that `segment` (the text before a coordinate) ends with, or None for an unnamed place."""
     quoted = list(_QUOTED_NAME.finditer(segment))
@@ -88,7 +100,7 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
         at_line_start
         and not _VERBISH.search(text)
         and len(text.split()) <= 4
-        and not any(m.group(0).lower() != "and" for m in _INTRODUCER.finditer(text))
+        and not any(m.group(0).lower() != "and" and not _names_with(m, text) for m in _INTRODUCER.finditer(text))
     )
     if not whole:
         introducers = list(_INTRODUCER.finditer(text))
