@@ -52,6 +52,13 @@ _AFTER_DEPOT = re.compile(
     r"home\s+base|home|hq|origin|warehouse|hub|start)\b",
     re.IGNORECASE,
 )
+_STARTS_THERE = re.compile(
+    r"^\s*(?::\s*)?(?:(?:is\s+|are\s+)?(?:at|located\s+at)?\s*\([^)]*\))?\s*,?\s*(?:"
+    r"(?:is|are)\s+where\s+(?:we|i|you|they|the\s+\w+|all\s+(?:the\s+)?\w+|every\s+\w+|each\s+\w+|\w+s)\s+"
+    r"(?:begin|start|set\s+off|set\s+out|leave|depart)s?\b|"
+    r"and\s+(?:(?:every|each|all|the|our|my)\s+)?(?:\w+\s+)?(?:start|begin|leave|depart)s?\s+(?:there|here|from\s+(?:it|there))\b)",
+    re.IGNORECASE,
+)  # after the mention: "HQ is at (2, 3) and every route starts there", "Home: (1, 1) is where we begin"
 OPEN = re.compile(
     r"\bno\s+need\s+to\s+(?:come\s+back|return|go\s+back|get\s+back)|"
     r"\b(?:don'?t|do\s+not|does\s+not|doesn'?t|won'?t|will\s+not|never|not|needn'?t)\s+(?:need\s+to\s+|have\s+to\s+)?"
@@ -156,7 +163,9 @@ def _role_of(text: str, mention: Mention) -> str | None:
         return "not_end" if _NEGATION.search(before[: end.start()]) else "end"
     if _START.search(before):
         return "start"
-    if _AFTER_DEPOT.match(text[mention.end : mention.end + 40]):
+    if _AFTER_DEPOT.match(text[mention.end : mention.end + 40]) or _STARTS_THERE.match(
+        text[mention.end : mention.end + 90]
+    ):
         return "start"
     return None
 

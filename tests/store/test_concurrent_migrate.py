@@ -20,7 +20,10 @@ def test_processes_migrating_one_database_at_once_all_succeed(postgres_url: str)
         subprocess.Popen([sys.executable, "-c", MIGRATE, postgres_url], stderr=subprocess.PIPE, text=True)
         for _ in range(4)
     ]
-    results = [(p.wait(timeout=120), p.stderr.read() if p.stderr else "") for p in processes]
+    results = []
+    for process in processes:
+        _, err = process.communicate(timeout=120)  # communicate closes the pipe (an open one is a ResourceWarning)
+        results.append((process.returncode, err or ""))
     assert [code for code, _ in results] == [0, 0, 0, 0], [err[-600:] for _, err in results]
     engine = make_engine(postgres_url)
     try:
