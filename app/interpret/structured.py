@@ -83,6 +83,13 @@ def _record(label: str | None, data: Any, role: str | None) -> Place | None:
     """A place from a dict with coordinates, or from a [x, y] pair under a name."""
     if isinstance(data, list | tuple) and len(data) == 2 and all(isinstance(v, int | float) for v in data) and label:
         return Place(label=label, x=float(data[0]), y=float(data[1]), role=role)
+    if (  # a row ["p1", 4, 9]: a name and its coordinates (a fourth number has no name to say what it is)
+        isinstance(data, list | tuple)
+        and len(data) == 3
+        and isinstance(data[0], str)
+        and all(isinstance(v, int | float) and not isinstance(v, bool) for v in data[1:])
+    ):
+        return Place(label=data[0].strip(), x=float(data[1]), y=float(data[2]), role=role)
     if not isinstance(data, dict):
         return None
     roles = {k: column_role(str(k)) for k in data}
