@@ -9,6 +9,7 @@ coordinates of their own are reported, so the interpreter can ask for them inste
 from __future__ import annotations
 
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 from app.interpret.columns import parse_window
@@ -167,6 +168,23 @@ def _listed_names(gap: str) -> list[str]:
     return names
 
 
+_PIPE = re.compile(r"\s+\|\s+")
+
+
+def _records(lines: list[str], skip_lines: set[int]) -> Iterator[tuple[int, str]]:
+    """(line number, text) of each record: a line, or each piece of a line that pipes separate into places
+    ("Site 1 (3, 9) | Site 2 (7, 1)"), so each piece's label is read as at the start of a line."""
+    for number, line in enumerate(lines):
+        if number in skip_lines:
+            continue
+        pieces = _PIPE.split(line)
+        if len(pieces) > 1 and sum(1 for piece in pieces if COORD.search(piece)) >= 2:
+            for piece in pieces:
+                yield number, piece
+        else:
+            yield number, line
+
+
 def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = False) -> InlineReading:
     """Every coordinate mention outside the lines the table readers used."""
     out = InlineReading()
@@ -175,9 +193,7 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
     unnamed = 0  # places given a made-up label so far (counted, not recounted per place: lists run long)
     rename = _RENAME.search(text)
     windows_declared = False
-    for number, line in enumerate(lines):
-        if number in skip_lines:
-            continue
+    for number, line in _records(lines, skip_lines):
         matches = list(COORD.finditer(line))
         if not matches:
             windows_declared = windows_declared or bool(_WINDOWS_LEGEND.search(line))
