@@ -135,6 +135,37 @@ def _sentence(text: str, start: int, end: int) -> str:
     return text[left : min(stops) if stops else len(text)]
 
 
+_ROUTE_NOUN = re.compile(rf"\b{SUBJECT}\b", re.IGNORECASE)
+_BOUND = re.compile(
+    r"\b(?:under|below|at\s+most|up\s+to|no\s+more\s+than|not\s+more\s+than|maxim(?:um|al)|max|the\s+most|"
+    r"limit(?:ed)?|capped|cap|exceed\w*|longer\s+than|more\s+than|less\s+than|within|or\s+less|tops)\b",
+    re.IGNORECASE,
+)
+_LENGTH_WORD = re.compile(
+    r"\b(?:length|long|distance|km|kilomet\w+|miles?|mi|cover\w*|driv\w*|travel\w*|far)\b", re.IGNORECASE
+)
+_CLAUSE_END = re.compile(r"[.;!?](?=\s|$)|\n")
+_CLAUSE_NUMBER = re.compile(rf"(?<![\w.]){N}{U}(?!\w|\.\d)")
+
+
+def _length_clause(text: str, metric_km: bool) -> float | None:
+    """A length limit said in any order within one sentence: a route noun, a length word, a bound word and
+    exactly one number, and nothing about loads, stops or time ("The maximum length of a route is 167",
+    "Keep every route under 91 in length", "150 is the most any single route may cover")."""
+    for sentence in _CLAUSE_END.split(text):
+        if len(sentence) > 200 or _NOT_DISTANCE.search(sentence) or "(" in sentence:
+            continue
+        if not (_ROUTE_NOUN.search(sentence) and _LENGTH_WORD.search(sentence) and _BOUND.search(sentence)):
+            continue
+        numbers = list(_CLAUSE_NUMBER.finditer(sentence))
+        if len(numbers) != 1:
+            continue
+        unit = numbers[0].group("unit")
+        factor = km_factor(unit) if metric_km and unit else None
+        return float(numbers[0].group("n")) * (factor or 1.0)
+    return None
+
+
 def read_limits(text: str, facts: Facts, metric_km: bool) -> None:
     """Fill max_length (and remove_max_length) and capacity from the text."""
     for pattern in _LENGTH:
@@ -152,6 +183,8 @@ def read_limits(text: str, facts: Facts, metric_km: bool) -> None:
             break
         if facts.max_length is not None:
             break
+    if facts.max_length is None:
+        facts.max_length = _length_clause(text, metric_km)
     if facts.max_length is None and _REMOVE_LIMIT.search(text):
         facts.remove_max_length = True
     found: list[float] = []
