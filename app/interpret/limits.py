@@ -166,6 +166,30 @@ def _length_clause(text: str, metric_km: bool) -> float | None:
     return None
 
 
+_VEHICLE = re.compile(
+    r"\b(?:vehicles?|vans?|trucks?|lorry|lorries|robots?|cars?|trailers?|couriers?|drones?|bikes?|drivers?)\b",
+    re.IGNORECASE,
+)
+_LOAD_WORD = re.compile(r"\b(?:load\w*|carr(?:y|ies|ying)|hold\w*|take[sn]?|fit\w*|capacit\w*|cargo)\b", re.IGNORECASE)
+_NOT_LOAD = re.compile(
+    r"\b(?:km|kilomet\w+|miles?|long|length|distance|minutes?|hours?|stops?|visits?)\b", re.IGNORECASE
+)
+
+
+def _capacity_clause(text: str) -> float | None:
+    """A capacity said in any order within one sentence: a vehicle, a load word, a bound word and exactly one
+    number, and nothing about length, time or stop counts ("No vehicle may load more than 8 crates")."""
+    for sentence in _CLAUSE_END.split(text):
+        if len(sentence) > 200 or _NOT_LOAD.search(sentence) or "(" in sentence:
+            continue
+        if not (_VEHICLE.search(sentence) and _LOAD_WORD.search(sentence) and _BOUND.search(sentence)):
+            continue
+        numbers = re.findall(r"(?<![\w.])(\d+(?:\.\d+)?)(?!\w|\.\d)", sentence)
+        if len(numbers) == 1:
+            return float(numbers[0])
+    return None
+
+
 def read_limits(text: str, facts: Facts, metric_km: bool) -> None:
     """Fill max_length (and remove_max_length) and capacity from the text."""
     for pattern in _LENGTH:
@@ -205,6 +229,8 @@ def read_limits(text: str, facts: Facts, metric_km: bool) -> None:
             ):
                 continue
             found.append(float(match.group("n")))
+    if not found and (clause := _capacity_clause(text)) is not None:
+        found.append(clause)
     distinct = list(dict.fromkeys(found))
     if distinct:
         facts.capacity = distinct[0]
