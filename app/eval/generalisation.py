@@ -3,7 +3,7 @@
 "Right" is a spec that states exactly the truth: the places with their coordinates, the depot, where routes
 end, how many there are, and the one constraint with its value (and the demands). "Asked" is a question or a
 refusal. "Wrong" is a spec that states anything else: an answer to a problem the text did not state, the
-failure that matters most. Shares are reported for the tuned and the held-back choices apart.
+failure that matters most. The tuned and the fresh choices (app/eval/generated.py) are reported apart.
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from collections import Counter
 from dataclasses import dataclass
 from typing import Literal
 
-from app.eval.generated import Generated, Truth, generate
+from app.eval.generated import FRESH, TUNED, Generated, Truth, generate
 from app.problem.constraints import Capacity, MaxRouteLength, MaxStopsPerRoute
 from app.problem.spec import ProblemSpec
 
@@ -81,10 +81,10 @@ def score(case: Generated) -> Scored:
 
 
 def run(count: int, seed: int = 0) -> dict[str, list[Scored]]:
-    """`count` tuned and `count` held-back requests, scored."""
+    """`count` requests from the tuned choices and `count` from the fresh ones, scored."""
     return {
-        "tuned": [score(c) for c in generate(count, seed, held_back=False)],
-        "held back": [score(c) for c in generate(count, seed + 1, held_back=True)],
+        "tuned": [score(c) for c in generate(count, seed, TUNED)],
+        "fresh (never tuned on)": [score(c) for c in generate(count, seed + 1, FRESH)],
     }
 
 

@@ -2,15 +2,16 @@
 
 A request is a greeting (or none), its places written in one of many layouts, its depot and ends said one of
 several ways, a route count, at most one side constraint phrased one of several ways, label styles and
-irrelevant numbers. Every choice list is split in two by position: the even entries are the ones the
-interpreter may be tuned on, the odd ones are held back, and a request is "held back" when any of its choices
-is. The truth is what a careful reader would write down: places with coordinates, the depot, whether routes
-return, how many there are and the constraint's kind and value.
+irrelevant numbers. Two sets of choice lists: TUNED, the lists the readers were measured and fixed on, and
+FRESH, written once afterwards by hand and never looked at case by case, so their pass rate says how the
+reading generalises. The truth is what a careful reader would write down: places with coordinates, the depot,
+whether routes return, how many there are and the constraint's kind and value.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import random
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -37,7 +38,7 @@ class Generated:
     text: str
     truth: Truth
     choices: dict[str, int] = field(default_factory=dict)  # choice name -> index in its list
-    held_back: bool = False
+    fresh: bool = False
 
 
 def _num(v: float) -> str:
@@ -293,44 +294,201 @@ NOISE = [
 UNITS = ["boxes", "crates", "parcels", "kg"]
 
 
-def _pick(rng: random.Random, name: str, options: Sequence[Any], choices: dict[str, int], hold: bool | None) -> Any:
-    """One option; `hold` True picks among the held-back (odd) entries, False among the tuned (even), None any."""
-    indices = list(range(len(options)))
-    if hold is not None and len(options) > 1:
-        indices = [i for i in indices if (i % 2 == 1) == hold]
-    index = rng.choice(indices)
+# --- fresh choices: written once after the tuned ones, never looked at one by one or tuned on ----------------
+
+
+def located_at(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return "\n".join(
+        f"{n} is located at ({_num(x)}, {_num(y)})" + (f" - needs {_num(demands[i])} {unit}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    )
+
+
+def semicolon_pairs(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return "\n".join(
+        f"{n}: ({_num(x)}; {_num(y)})" + (f" qty {_num(demands[i])}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    )
+
+
+def csv_semicolons(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    head = "label;x;y" + (";demand" if demands else "")
+    rows = [
+        f"{n};{_num(x)};{_num(y)}" + (f";{_num(demands[i])}" if demands else "") for i, (n, x, y) in enumerate(places)
+    ]
+    return "\n".join([head, *rows])
+
+
+def equals_pairs(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return "\n".join(
+        f"{n} = ({_num(x)}, {_num(y)})" + (f", {_num(demands[i])} {unit}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    )
+
+
+def star_bullets(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return "Places to visit:\n" + "\n".join(
+        f"* {n} ({_num(x)},{_num(y)})" + (f" - {_num(demands[i])} {unit}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    )
+
+
+def stop_table(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    head = "| Stop | X | Y |" + (" Demand |" if demands else "")
+    rule = "|------|---|---|" + ("--------|" if demands else "")
+    rows = [
+        f"| {n} | {_num(x)} | {_num(y)} |" + (f" {_num(demands[i])} |" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    ]
+    return "\n".join([head, rule, *rows])
+
+
+def json_ids(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    items = [
+        {"id": n, "x": x, "y": y, **({"demand": demands[i]} if demands else {})} for i, (n, x, y) in enumerate(places)
+    ]
+    return json.dumps(items, indent=2)
+
+
+def coordinates_word(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return "\n".join(
+        f"{n} at coordinates {_num(x)}, {_num(y)}" + (f"; demand {_num(demands[i])}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    )
+
+
+def paren_numbered(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return "\n".join(
+        f"{i + 1}) {n} ({_num(x)}, {_num(y)})" + (f" {_num(demands[i])} {unit}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    )
+
+
+def sentence_each(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return " ".join(
+        f"There is {n} at ({_num(x)}, {_num(y)})"
+        + (f", which needs {_num(demands[i])} {unit}" if demands else "")
+        + "."
+        for i, (n, x, y) in enumerate(places)
+    )
+
+
+@dataclass(frozen=True)
+class Choices:
+    """Every list a request is composed from."""
+
+    layouts: Sequence[Layout]
+    labels: Sequence[Sequence[str]]
+    depot_names: Sequence[str]
+    depot_phrases: Sequence[DepotSay]
+    returns: Sequence[str]
+    opens: Sequence[str]
+    counts: Sequence[tuple[str, str]]
+    limits: dict[str, list[str]]
+    greetings: Sequence[str]
+    noise: Sequence[str]
+    units: Sequence[str]
+
+
+TUNED = Choices(
+    LAYOUTS,
+    LABEL_STYLES,
+    DEPOT_NAMES,
+    DEPOT_PHRASES,
+    RETURN_PHRASES,
+    OPEN_PHRASES,
+    COUNT_PHRASES,
+    LIMIT_PHRASES,
+    GREETINGS,
+    NOISE,
+    UNITS,
+)
+FRESH = Choices(
+    layouts=[
+        located_at,
+        semicolon_pairs,
+        csv_semicolons,
+        equals_pairs,
+        star_bullets,
+        stop_table,
+        json_ids,
+        coordinates_word,
+        paren_numbered,
+        sentence_each,
+    ],
+    labels=[
+        ["Site A", "Site B", "Site C", "Site D", "Site E", "Site F", "Site G", "Site H"],
+        ["Corner Cafe", "Green Grocer", "Blue Door", "Red Barn", "Tall Tower", "Little Pub", "Big Mill", "Old Bank"],
+        ["K1", "K2", "K3", "K4", "K5", "K6", "K7", "K8"],
+        ["Mr Green", "Mrs White", "Dr Black", "Ms Scarlet", "Mr Plum", "Mrs Peacock", "Dr Mustard", "Ms Rose"],
+        ["Ashby", "Brompton", "Carlow", "Dunmore", "Elston", "Fairley", "Glenholt", "Harwick"],
+    ],
+    depot_names=["Depot", "Yard", "Hub"],
+    depot_phrases=[
+        lambda d: f"Our {d[0]} is at ({_num(d[1])}, {_num(d[2])}); all routes start from the {d[0]}.",
+        lambda d: f"Starting point: {d[0]} ({_num(d[1])}, {_num(d[2])}).",
+        lambda d: f"All vans are based at the {d[0]} ({_num(d[1])}, {_num(d[2])}).",
+        lambda d: f"Depart from the {d[0]} at ({_num(d[1])}, {_num(d[2])}).",
+    ],
+    returns=["Each route is a round trip from the {depot}.", "Then back to the {depot} at the end of the day."],
+    opens=[
+        "No return to the {depot} is needed.",
+        "We don't go back to the {depot} afterwards.",
+        "Routes end at their last stop, not at the {depot}.",
+    ],
+    counts=[
+        ("We run {n} vans.", "As many vans as it takes."),
+        ("There are {n} drivers and all of them must drive.", "Use any number of drivers."),
+    ],
+    limits={
+        "max_route_length": [
+            "Routes must stay below {v} in distance.",
+            "Max route length: {v}.",
+            "No route over {v} long, please.",
+        ],
+        "capacity": ["Capacity per van: {v} {unit}.", "Each vehicle holds {v} {unit} at most."],
+        "max_stops_per_route": ["Max {v} stops per van.", "No more than {v} stops on a route."],
+    },
+    greetings=["", "Hello team, ", "Hiya - ", "Morning! "],
+    noise=["", " Order ref 2024-117.", " Call me on 07700 900123.", " Budget code 88."],
+    units=["bags", "cases", "units"],
+)
+
+
+def _pick(rng: random.Random, name: str, options: Sequence[Any], choices: dict[str, int]) -> Any:
+    index = rng.randrange(len(options))
     choices[name] = index
     return options[index]
 
 
-def generate(count: int, seed: int = 0, held_back: bool | None = None) -> list[Generated]:
-    """`count` requests; `held_back` True draws only held-back choices, False only tuned ones, None mixes."""
+def generate(count: int, seed: int = 0, share: Choices = TUNED) -> list[Generated]:
+    """`count` requests composed from `share`'s choices (TUNED: the lists the readers were fixed on; FRESH:
+    lists written once and never tuned on)."""
     rng = random.Random(seed)
     out = []
     for number in range(count):
         choices: dict[str, int] = {}
-        hold = held_back
-        layout = _pick(rng, "layout", LAYOUTS, choices, hold)
-        labels = _pick(rng, "labels", LABEL_STYLES, choices, hold)
+        layout = _pick(rng, "layout", share.layouts, choices)
+        labels = _pick(rng, "labels", share.labels, choices)
         n = rng.randint(4, 7)
-        names = rng.sample(labels, n)
+        names = rng.sample(list(labels), n)
         stops = tuple((name, float(rng.randint(0, 40)), float(rng.randint(0, 40))) for name in names)
-        depot_name = _pick(rng, "depot_name", DEPOT_NAMES, choices, hold)
+        depot_name = _pick(rng, "depot_name", share.depot_names, choices)
         depot = (depot_name, float(rng.randint(0, 40)), float(rng.randint(0, 40)))
         while any((x, y) == depot[1:] for _, x, y in stops):
             depot = (depot_name, float(rng.randint(0, 40)), float(rng.randint(0, 40)))
-        depot_say = _pick(rng, "depot_phrase", DEPOT_PHRASES, choices, hold)
+        depot_say = _pick(rng, "depot_phrase", share.depot_phrases, choices)
         returns = rng.random() < 0.6
-        ends = _pick(rng, "ends", RETURN_PHRASES if returns else OPEN_PHRASES, choices, hold).format(depot=depot_name)
-        kind = _pick(rng, "constraint", [None, "max_route_length", "capacity", "max_stops_per_route"], choices, None)
-        unit = _pick(rng, "unit", UNITS, choices, hold)
+        ends = _pick(rng, "ends", share.returns if returns else share.opens, choices).format(depot=depot_name)
+        kind = _pick(rng, "constraint", [None, "max_route_length", "capacity", "max_stops_per_route"], choices)
+        unit = _pick(rng, "unit", share.units, choices)
         demands = tuple(float(rng.randint(1, 6)) for _ in stops) if kind == "capacity" else None
         routes: int | None = 1
         count_text = ""
         constraint = None
         constraint_text = ""
         if kind is not None:
-            fixed, free = _pick(rng, "count_phrase", COUNT_PHRASES, choices, hold)
+            fixed, free = _pick(rng, "count_phrase", share.counts, choices)
             if kind == "capacity":
                 assert demands is not None
                 value = float(max(max(demands), sum(demands) // 2 + 1))
@@ -338,19 +496,19 @@ def generate(count: int, seed: int = 0, held_back: bool | None = None) -> list[G
             elif kind == "max_stops_per_route":
                 value = float(rng.randint(2, max(2, n - 1)))
                 routes, count_text = None, free
-            else:
-                value = float(rng.randint(80, 200))
+            else:  # long enough to reach every stop and come back, so the request is feasible
+                reach = max(2 * math.dist(depot[1:], (x, y)) for _, x, y in stops)
+                value = float(math.ceil(reach) + rng.randint(20, 80))
                 routes = rng.randint(2, 3)
                 count_text = fixed.format(n=routes)
-            phrase = _pick(rng, "limit_phrase", LIMIT_PHRASES[kind], choices, hold)
+            phrase = _pick(rng, "limit_phrase", share.limits[kind], choices)
             constraint_text = phrase.format(v=_num(value), unit=unit)
             constraint = (kind, value)
-        greeting = _pick(rng, "greeting", GREETINGS, choices, hold)
-        noise = _pick(rng, "noise", NOISE, choices, hold)
+        greeting = _pick(rng, "greeting", share.greetings, choices)
+        noise = _pick(rng, "noise", share.noise, choices)
         body = layout(stops, demands, unit)
         parts = [f"{greeting}{depot_say(depot)}", body, ends, count_text, constraint_text]
         text = "\n".join(p for p in parts if p) + noise
-        held = any(i % 2 == 1 for name, i in choices.items() if name != "constraint")
         truth = Truth(stops, depot, returns, routes, constraint, demands)
-        out.append(Generated(f"gen-{seed}-{number}", text, truth, choices, held))
+        out.append(Generated(f"gen-{seed}-{number}", text, truth, choices, share is FRESH))
     return out
