@@ -2,7 +2,8 @@
 
 Reads "2 days", "3-day itinerary", "exactly 2 trucks", "at most 4 vans", "up to 2 days", "as many vehicles
 as needed", "Number of robots: 8", "a single technician"; the text has already had number words turned into
-digits. Two different fixed counts ("3 days" ... "over the 2 days") are reported, not settled silently.
+digits. Two different fixed counts ("3 days" ... "over the 2 days") are reported, not settled silently. A
+number and its noun are on one line: "qty 5" ending one line and "Routes end" opening the next are not 5 routes.
 """
 
 from __future__ import annotations
@@ -19,8 +20,8 @@ NOUN = (
     r"camiones|camions?|lkws?|robots?)"
 )
 _FIXED = re.compile(
-    rf"(?<![\w.:,/-])(?P<n>\d+)(?![.,:]\d)[\s-]*(?:(?:separate|different|identical|delivery|service|whole|full|"
-    rf"working|work|more|other|of\s+(?:the\s+|my\s+|our\s+)?|available\s+|)\s*)?(?P<noun>{NOUN})\b",
+    rf"(?<![\w.:,;/-])(?P<n>\d+)(?![.,:;]\d)[ \t-]*(?:(?:separate|different|identical|delivery|service|whole|"
+    rf"full|working|work|more|other|of\s+(?:the\s+|my\s+|our\s+)?|available\s+|)[ \t]*)?(?P<noun>{NOUN})\b",
     re.IGNORECASE,
 )
 _KEYED = re.compile(rf"\b(?:number\s+of\s+)?(?P<noun>{NOUN})\s*(?:count|number)?\s*[:=]\s*(?P<n>\d+)\b", re.IGNORECASE)

@@ -42,7 +42,7 @@ _VERBISH = re.compile(
     r"must|should|please|there|here)\b",
     re.IGNORECASE,
 )
-_SENTENCE = re.compile(r"(?<!\bSt)(?<!\bMt)(?<!\bFt)(?<!\bDr)(?<!\bNo)(?<!\b[A-Z])[.!?]\s+|[;\n]")
+_SENTENCE = re.compile(r"(?<!\bSt)(?<!\bMt)(?<!\bFt)(?<!\bDr)(?<!\bNo)(?<!\b[A-Z])[.!?]\s+|[;\n]|\s[-–—]\s")
 MAX_WORDS = 6
 
 
@@ -61,10 +61,11 @@ def _strip_qualifiers(text: str) -> str:
 
 
 def _names_with(introducer: re.Match[str], text: str) -> bool:
-    """A singular noun in title case that opens a name: 'Town Hall', 'Site 1', 'Shop North', not 'Stops A'."""
+    """A singular noun in title case that opens `text`, a name: 'Town Hall', 'Site 1', 'Shop North', not
+    'Stops A' (`introducer` is matched in `text` or in a text that `text` is the tail of)."""
     word = introducer.group(0)
     return (
-        introducer.start() == 0
+        text.startswith(word)
         and word[:1].isupper()
         and not word.lower().endswith("s")
         and bool(_NOUN.fullmatch(word))
@@ -107,8 +108,11 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
         last = introducers[-1] if introducers else None
         if last is not None:
             tail = clean(text[last.end() :])
-            if tail and re.fullmatch(r"\d+[a-z]?", tail, re.IGNORECASE) and _NOUN.fullmatch(last.group(0)):
-                text = clean(text[last.start() :])  # "Shop 2", "customer 12": the noun and its number name it
+            if tail and (
+                (re.fullmatch(r"\d+[a-z]?", tail, re.IGNORECASE) and _NOUN.fullmatch(last.group(0)))
+                or _names_with(last, text[last.start() :])
+            ):
+                text = clean(text[last.start() :])  # "Shop 2", "customer 12", "There is Site A": noun and name
             elif tail:
                 text = tail
             elif last.start() == 0 and not _NOUN.fullmatch(text):

@@ -107,7 +107,7 @@ _REMOVE_LIMIT = re.compile(
 )
 _CAPACITY = [
     re.compile(
-        rf"\bcapacit(?:y|ies)\s*(?:of\s+(?:each|every|a|the|one)\s+\w+\s*)?(?:is|are|=|:|of|equals|at)?\s*"
+        rf"\bcapacit(?:y|ies)\s*(?:(?:of|per|for)\s+(?:(?:each|every|a|the|one)\s+)?[A-Za-z]+\s*)?(?:is|are|=|:|of|equals|at)?\s*"
         rf"(?:only\s+|up\s+to\s+|of\s+)?{N}",
         re.IGNORECASE,
     ),

@@ -79,17 +79,20 @@ def _load(body: str) -> Any:
         return None
 
 
-def _record(label: str | None, data: Any, role: str | None) -> Place | None:
+def _record(label: str | None, data: Any, role: str | None, row_roles: tuple[str, ...] = ()) -> Place | None:
     """A place from a dict with coordinates, or from a [x, y] pair under a name."""
     if isinstance(data, list | tuple) and len(data) == 2 and all(isinstance(v, int | float) for v in data) and label:
         return Place(label=label, x=float(data[0]), y=float(data[1]), role=role)
-    if (  # a row ["p1", 4, 9]: a name and its coordinates (a fourth number has no name to say what it is)
+    if (  # a row ["p1", 4, 9]: a name and its coordinates; a fourth number only when the text names it
         isinstance(data, list | tuple)
-        and len(data) == 3
+        and len(data) in (3, 3 + len(row_roles))
         and isinstance(data[0], str)
         and all(isinstance(v, int | float) and not isinstance(v, bool) for v in data[1:])
     ):
-        return Place(label=data[0].strip(), x=float(data[1]), y=float(data[2]), role=role)
+        place = Place(label=data[0].strip(), x=float(data[1]), y=float(data[2]), role=role)
+        for extra, value in zip(row_roles, data[3:], strict=False):
+            fill_cell(place, extra, str(value))
+        return place
     if not isinstance(data, dict):
         return None
     roles = {k: column_role(str(k)) for k in data}
@@ -118,9 +121,9 @@ def _depot_path(path: list[str]) -> bool:
     return any(re.search(rf"\b{w}", p.lower()) for p in path[-1:] for w in DEPOT_ROLE_WORDS)
 
 
-def _walk(data: Any, out: StructuredReading, path: list[str]) -> None:
+def _walk(data: Any, out: StructuredReading, path: list[str], row_roles: tuple[str, ...] = ()) -> None:
     label = path[-1] if path else None
-    place = _record(label, data, None)
+    place = _record(label, data, None, row_roles)
     if place is not None:
         container = path[:-1] if path and place.label == path[-1] else path
         place.role = place.role or ("depot" if _depot_path(container) else None)
@@ -128,25 +131,28 @@ def _walk(data: Any, out: StructuredReading, path: list[str]) -> None:
         return
     if isinstance(data, dict):
         for k, v in data.items():
-            _walk(v, out, [*path, str(k)])
+            _walk(v, out, [*path, str(k)], row_roles)
     elif isinstance(data, list):
         if all(not isinstance(v, dict | list) for v in data) and path:
             out.prose.append(f"{path[-1]}: {', '.join(str(v) for v in data)}")
             return
         for v in data:
-            _walk(v, out, path)
+            _walk(v, out, path, row_roles)
     elif data is not None and path:
         out.prose.append(f"{path[-1].replace('_', ' ')}: {data}")
 
 
 def read_structured(text: str) -> StructuredReading | None:
-    """The first JSON or YAML paste in the text that holds at least two located places."""
+    """The first JSON or YAML paste in the text that holds at least two located places. Rows ["A", 3, 4, 2]
+    carry a demand as their fourth number only when the text speaks of capacity or demand (as a table's
+    unnamed third column does, app/interpret/inline.py)."""
+    row_roles = ("demand",) if re.search(r"capacit|demand", text, re.IGNORECASE) else ()
     for body, start, end in _candidates(text):
         data = _load(body)
         if not isinstance(data, dict | list):
             continue
         out = StructuredReading()
-        _walk(data, out, [])
+        _walk(data, out, [], row_roles)
         if len(out.places) >= 2:
             out.remaining_text = (text[:start] + "\n" + text[end:]).strip()
             out.coordinates = "latlon" if any(p.lat is not None for p in out.places) else "xy"

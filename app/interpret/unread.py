@@ -25,7 +25,8 @@ MAX_SENTENCE = 300  # longer "sentences" are lists or pasted data, which the loc
 _ANY_CUE = re.compile(
     r"\b(?:than|least|most|up\s+to|max\w*|min\w*|limit\w*|capped|exceed\w*|above|over|under|below|beyond|within|"
     r"tops?|or\s+(?:less|fewer)|before|after|first|last|prior|ahead|earlier|later|followed|preced\w*|same|together|"
-    r"separate\w*|avoid\w*|off|allowed|forbidden|prohibited|must|mustn'?t|may|never|can'?t|cannot|can\s+not)\b",
+    r"separate\w*|avoid\w*|off|allowed|forbidden|prohibited|must|mustn'?t|may|never|can'?t|cannot|can\s+not|"
+    r"capacit\w*)\b",
     re.IGNORECASE,
 )  # a cheap first look at the raw sentence: one of these words, or no cue can follow
 _SPLIT = re.compile(r"(?<=[.!?])(?<!\bSt\.)(?<!\bMt\.)(?<!\bDr\.)\s+|\n+")
@@ -34,7 +35,8 @@ _LIMIT = re.compile(
     r"limit\w*|capped|exceed\w*|(?:longer|shorter|further|farther|greater|higher)\s+than|above|"
     r"over(?!\s+(?:the|\d+\s+(?:days?|nights?|weeks?)))|under|below|"
     r"beyond|within|top)\b[^.!?\d]{0,25}\d|"
-    r"\d[^.!?]{0,25}\b(?:or\s+(?:less|fewer|under|below)|tops|at\s+(?:the\s+)?most|max(?:imum)?|the\s+most|limit)\b",
+    r"\d[^.!?]{0,25}\b(?:or\s+(?:less|fewer|under|below)|tops|at\s+(?:the\s+)?most|max(?:imum)?|the\s+most|limit)\b|"
+    r"\bcapacit\w*\b[^.!?\d]{0,25}\d",
     re.IGNORECASE,
 )  # a limit word next to a number: "never more than 3 stops", "250 km is the most I can drive"
 _ORDER = re.compile(
