@@ -12,7 +12,7 @@ from collections import Counter
 from dataclasses import dataclass
 from typing import Literal
 
-from app.eval.generated import FRESH, TUNED, Generated, Truth, generate
+from app.eval.generated import FRESH, FRESH_2, TUNED, Generated, Truth, generate
 from app.problem.constraints import Capacity, MaxRouteLength, MaxStopsPerRoute
 from app.problem.spec import ProblemSpec
 
@@ -84,7 +84,8 @@ def run(count: int, seed: int = 0) -> dict[str, list[Scored]]:
     """`count` requests from the tuned choices and `count` from the fresh ones, scored."""
     return {
         "tuned": [score(c) for c in generate(count, seed, TUNED)],
-        "fresh (never tuned on)": [score(c) for c in generate(count, seed + 1, FRESH)],
+        "first fresh set (tuned on since)": [score(c) for c in generate(count, seed + 1, FRESH)],
+        "second fresh set (never tuned on)": [score(c) for c in generate(count, seed + 2, FRESH_2)],
     }
 
 

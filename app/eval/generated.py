@@ -455,6 +455,89 @@ FRESH = Choices(
 )
 
 
+# --- a second fresh set, written after the first one was fixed on, and run once before any fix -------------
+
+
+def sits_at(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return "\n".join(
+        f"{n} sits at {_num(x)},{_num(y)}" + (f" and wants {_num(demands[i])} {unit}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    )
+
+
+def unicode_arrow(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return "\n".join(
+        f"{n} → ({_num(x)}, {_num(y)})" + (f" [{_num(demands[i])} {unit}]" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    )
+
+
+def colon_xy(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return "\n".join(
+        f"{n}: x={_num(x)}, y={_num(y)}" + (f", demand={_num(demands[i])}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    )
+
+
+def keyed_parens(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return "\n".join(
+        f"{n} (x: {_num(x)}, y: {_num(y)})" + (f" needs {_num(demands[i])} {unit}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    )
+
+
+def spaced_columns(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    head = "name x y" + (" demand" if demands else "")
+    rows = [
+        f"{n} {_num(x)} {_num(y)}" + (f" {_num(demands[i])}" if demands else "") for i, (n, x, y) in enumerate(places)
+    ]
+    return "\n".join([head, *rows])
+
+
+def json_by_name(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    if demands:
+        return json.dumps({n: {"x": x, "y": y, "demand": demands[i]} for i, (n, x, y) in enumerate(places)})
+    return json.dumps({n: [x, y] for n, x, y in places})
+
+
+def located_bare(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return "; ".join(
+        f"{n} located at {_num(x)}, {_num(y)}" + (f" ({_num(demands[i])} {unit})" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    )
+
+
+FRESH_2 = Choices(
+    layouts=[sits_at, unicode_arrow, colon_xy, keyed_parens, spaced_columns, json_by_name, located_bare],
+    labels=[
+        ["Newcastle upon Tyne", "York", "New York", "Yorkshire Dales", "Bath", "Bristol", "Stoke", "Hull"],
+        ["Unit 4B", "Unit 7", "Unit 12", "Unit 3A", "Unit 9", "Unit 15", "Unit 21", "Unit 2C"],
+        ["St Anne's", "St John's", "Kings Arms", "Queens Park", "Bishops Gate", "Abbey Road", "Mill Hill", "Elm Row"],
+        ["Ms. Lee", "Mr. Khan", "Dr. Ortiz", "Mrs. Hill", "Mr. Novak", "Ms. Grey", "Dr. Rao", "Mrs. Diaz"],
+    ],
+    depot_names=["Depot", "Base", "Store"],
+    depot_phrases=[
+        lambda d: f"Everything starts at the {d[0]} ({_num(d[1])}, {_num(d[2])}).",
+        lambda d: f"The {d[0]} is our starting point, at ({_num(d[1])}, {_num(d[2])}).",
+        lambda d: f"Leave the {d[0]} at ({_num(d[1])}, {_num(d[2])}) in the morning.",
+    ],
+    returns=["Come home to the {depot} at night.", "The vans always return to the {depot}."],
+    opens=["Nobody needs to return to the {depot}.", "There's no need to get back to the {depot}."],
+    counts=[
+        ("{n} trucks are available and each must be used.", "Use as few or as many trucks as you like."),
+        ("Spread the visits over {n} days.", "However many days it takes."),
+    ],
+    limits={
+        "max_route_length": ["Each day's driving must not go beyond {v}.", "A single route is limited to {v}."],
+        "capacity": ["Trucks carry {v} {unit} maximum.", "Load limit per truck is {v} {unit}."],
+        "max_stops_per_route": ["Each truck visits {v} stops at most.", "Up to {v} stops per day."],
+    },
+    greetings=["", "Dear planner, ", "Quick question: "],
+    noise=["", " Our office is on 5th Avenue.", " Invoice 3391 is attached."],
+    units=["pallets", "sacks"],
+)
+
+
 def _pick(rng: random.Random, name: str, options: Sequence[Any], choices: dict[str, int]) -> Any:
     index = rng.randrange(len(options))
     choices[name] = index
@@ -510,5 +593,5 @@ def generate(count: int, seed: int = 0, share: Choices = TUNED) -> list[Generate
         parts = [f"{greeting}{depot_say(depot)}", body, ends, count_text, constraint_text]
         text = "\n".join(p for p in parts if p) + noise
         truth = Truth(stops, depot, returns, routes, constraint, demands)
-        out.append(Generated(f"gen-{seed}-{number}", text, truth, choices, share is FRESH))
+        out.append(Generated(f"gen-{seed}-{number}", text, truth, choices, share is not TUNED))
     return out
