@@ -11,6 +11,7 @@ from app.interpret.fresh import read_message, resolve_groups
 from app.interpret.gazetteer import resolve
 from app.interpret.locations import read_locations
 from app.interpret.places import Place
+from app.interpret.questions import clash_question
 from app.interpret.reading import read_facts, read_removals
 from app.interpret.refusals import EMPTY_QUESTION, INJECTION_NOTE, is_empty, strip_injection
 from app.interpret.specfacts import book_from_spec, describe_changes, facts_from_spec, is_latlon
@@ -93,6 +94,8 @@ def follow_up(previous: ProblemSpec, text: str, settled: frozenset[str] = frozen
     text, injected = strip_injection(text)
     notes = [INJECTION_NOTE] if injected else []
     reading = read_locations(text)
+    if (clash := clash_question(reading.book)) is not None:
+        return Interpretation(question=clash, notes=notes)
     located = [p for p in reading.book if p.located]
     if _is_new_problem(previous, located):
         return read_message(text, settled)

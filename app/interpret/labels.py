@@ -9,6 +9,7 @@ call it "the office") is at 2,25" -> "the office"; "Frankfurt (am Main): 50.1, 8
 from __future__ import annotations
 
 import re
+import unicodedata
 
 _BULLET = re.compile(r"^\s*(?:[-*•·+>▪◦‣]+|\(?\d{1,3}[.):]|\(?[a-zA-Z][.)]|#\d*)\s+")
 _QUOTED_NAME = re.compile(
@@ -42,14 +43,25 @@ _VERBISH = re.compile(
     r"must|should|please|there|here)\b",
     re.IGNORECASE,
 )
-_SENTENCE = re.compile(r"(?<!\bSt)(?<!\bMt)(?<!\bFt)(?<!\bDr)(?<!\bNo)(?<!\b[A-Z])[.!?]\s+|[;\n]|\s[-–—]\s")
+_SENTENCE = re.compile(
+    r"(?<!\bSt)(?<!\bMt)(?<!\bFt)(?<!\bDr)(?<!\bNo)(?<!\bMr)(?<!\bMrs)(?<!\bMs)(?<!\bMx)(?<!\bProf)(?<!\bJr)"
+    r"(?<!\bSr)(?<!\b[A-Z])[.!?]\s+|[;\n]|\s[-–—]\s"
+)  # titles with a full stop ("Ms. Lee") do not end a sentence
 MAX_WORDS = 6
+
+
+def _trailing_symbols(text: str) -> str:
+    """Arrows, maths and other symbols, dashes and opening brackets at the end go: 'York →', 'Bath ('."""
+    while text and (unicodedata.category(text[-1]) in ("Sm", "So", "Pd", "Ps") or text[-1].isspace()):
+        text = text[:-1]
+    return text
 
 
 def clean(text: str) -> str:
     """Markup, quotes and stray punctuation removed; inner spaces collapsed."""
     text = re.sub(r"[*_`|]{1,3}", "", text)
     text = text.strip().strip("\"“”'‘’").strip()
+    text = _trailing_symbols(text)
     text = re.sub(r"[\s,;:.=@\-–—>]+$", "", text)
     text = re.sub(r"^[\s,;:=@\-–—]+", "", text)
     return " ".join(text.split())
@@ -64,6 +76,10 @@ def _names_with(introducer: re.Match[str], text: str) -> bool:
     """A singular noun in title case that opens `text`, a name: 'Town Hall', 'Site 1', 'Shop North', not
     'Stops A' (`introducer` is matched in `text` or in a text that `text` is the tail of)."""
     word = introducer.group(0)
+    if word == "New":  # "New York", "New Street": the adjective of a name, not "add a new stop"
+        return text.startswith(word) and bool(re.fullmatch(r"New(?:\s+[A-Z][\w'.-]*)+", text)) and not any(
+            _NOUN.fullmatch(w) for w in text.split()[1:]
+        )
     return (
         text.startswith(word)
         and word[:1].isupper()

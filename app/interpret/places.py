@@ -42,6 +42,10 @@ class Place:
         self.aliases |= other.aliases | {other.label}
 
 
+def _position(place: Place) -> tuple[float | None, ...]:
+    return (place.x, place.y) if place.x is not None else (place.lat, place.lon)
+
+
 def key(label: str) -> str:
     """How labels are compared: case and white space ignored, as the user would."""
     return " ".join(label.split()).casefold()
@@ -53,6 +57,9 @@ class PlaceBook:
     def __init__(self, places: list[Place] | None = None) -> None:
         self.places: list[Place] = []
         self._index: dict[str, Place] = {}
+        # a label given two different positions: (label, first, second). A reading that lost or merged words
+        # of a name ("New York" read as "York") shows up here, and is asked about rather than merged
+        self.clashes: list[tuple[str, tuple[float | None, ...], tuple[float | None, ...]]] = []
         for place in places or []:
             self.add(place)
 
@@ -69,6 +76,9 @@ class PlaceBook:
         """Add a place, or merge it into the one already known by that label."""
         known = self.find(place.label)
         if known is not None:
+            first, second = _position(known), _position(place)
+            if known.located and place.located and first != second:
+                self.clashes.append((known.label, first, second))
             known.absorb(place)
             self._reindex(known)
             return known

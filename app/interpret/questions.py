@@ -136,3 +136,18 @@ def ask_speed(book: PlaceBook, facts: Facts) -> str | None:
             "to check the time windows."
         )
     return None
+
+
+def _shown(position: tuple[float | None, ...]) -> str:
+    return "(" + ", ".join("?" if v is None else f"{v:g}" for v in position) + ")"
+
+
+def clash_question(book: PlaceBook) -> str | None:
+    """Two positions under one name: the text either names two places alike or I misread a name."""
+    if not book.clashes:
+        return None
+    label, first, second = book.clashes[0]
+    return (
+        f"I read two places called {label}, at {_shown(first)} and at {_shown(second)}. Are they one place, or "
+        "should they have different names? Please give each place its own name."
+    )
