@@ -65,6 +65,8 @@ OPEN = re.compile(
     r"(?:return|come\s+back|go\s+back|get\s+back|head\s+back)|\bone[- ]way\b|\bopen[- ](?:path|route|tour|ended|end)|"
     r"\b(?:end|finish|stop)s?\s+(?:anywhere|wherever|at\s+any)|\bany\s+(?:city|stop|place|location|node)\s+as\s+"
     r"(?:their|its|the)\s+end|\bwithout\s+returning|\bno\s+return\b|\bnot\s+(?:required|necessary)\s+to\s+return|"
+    r"\b(?:nobody|no\s+one|none\s+of\s+(?:us|them|the\s+\w+))\s+(?:needs?|has|have)\s+to\s+"
+    r"(?:return|come\s+back|go\s+back|get\s+back|head\s+back)|"
     r"\b(?:end|finish|stop|terminate)(?:s|es)?\s+(?:at|with|on)\s+(?:the|their|its|each|every)\s+(?:\w+\s+)?"
     r"(?:last|final)\s+(?:stop|visit|customer|delivery|place|location|call|job)",
     re.IGNORECASE,

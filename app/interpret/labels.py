@@ -77,8 +77,10 @@ def _names_with(introducer: re.Match[str], text: str) -> bool:
     'Stops A' (`introducer` is matched in `text` or in a text that `text` is the tail of)."""
     word = introducer.group(0)
     if word == "New":  # "New York", "New Street": the adjective of a name, not "add a new stop"
-        return text.startswith(word) and bool(re.fullmatch(r"New(?:\s+[A-Z][\w'.-]*)+", text)) and not any(
-            _NOUN.fullmatch(w) for w in text.split()[1:]
+        return (
+            text.startswith(word)
+            and bool(re.fullmatch(r"New(?:\s+[A-Z][\w'.-]*)+", text))
+            and not any(_NOUN.fullmatch(w) for w in text.split()[1:])
         )
     return (
         text.startswith(word)
@@ -133,6 +135,9 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
                 text = tail
             elif last.start() == 0 and not _NOUN.fullmatch(text):
                 return None
+    copula = re.match(r"(?P<name>.+?)\s+(?:is|are|was|will\s+be)\s+(?!at\b|in\b|on\b)\S", text)
+    if copula and len(copula.group("name").split()) <= 4:
+        text = copula.group("name")  # "The Depot is our starting point": the name comes before the verb
     text = clean(re.sub(r"^(?:the|an?|my|our|your|their)\s+(?=\w)", "", text, flags=re.IGNORECASE))
     if not text or len(text.split()) > MAX_WORDS or not re.search(r"[\w]", text):
         return None

@@ -61,6 +61,11 @@ def range_gaps(text: str, book: PlaceBook) -> list[str]:
     return list(dict.fromkeys(missing))
 
 
+_BOUND_AFTER = re.compile(
+    r"\s*(?:at\s+(?:the\s+)?most|or\s+(?:fewer|less)|max(?:imum)?|tops|a\s+piece)\b", re.IGNORECASE
+)
+
+
 def stop_count_mismatch(text: str, book: PlaceBook, depots: int) -> tuple[int, int] | None:
     """(stated, found) when the text says 'all 12 customers' but a different number of stops is listed."""
     found = len(book) - depots
@@ -74,8 +79,8 @@ def stop_count_mismatch(text: str, book: PlaceBook, depots: int) -> tuple[int, i
             before,
         ):
             continue
-        if PER_ROUTE.match(text, match.end()):
-            continue  # "2 stops per day" caps each route, it does not count the stops
+        if PER_ROUTE.match(text, match.end()) or _BOUND_AFTER.match(text, match.end()):
+            continue  # "2 stops per day", "3 stops at most" cap each route, they do not count the stops
         total_noun = match.group("noun").lower() in ("cities", "nodes", "locations", "points", "places")
         if stated >= 2 and stated != found and not (total_noun and stated == len(book)):
             return stated, found
