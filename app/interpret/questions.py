@@ -119,6 +119,12 @@ def ask(
     if facts.capacity_conflict:
         a, b = facts.capacity_conflict
         return f"The capacity is given as both {a:g} and {b:g}. Which is right?"
+    stops = [p for p in book if p.label not in {facts.start, facts.end} and p.role != "depot"]
+    if facts.capacity is not None and stops and not any(p.demand for p in stops):
+        return (
+            f"Each vehicle carries {facts.capacity:g}, but I did not find how much any stop needs. How much is "
+            f"each stop's demand? For example '{stops[0].label} needs 3'."
+        )  # a capacity without demands constrains nothing: planning it would ignore what the user said
     mismatch = stop_count_mismatch(text, book, depots)
     if mismatch:
         stated, found = mismatch
