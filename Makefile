@@ -44,11 +44,12 @@ test: install-test vendor browser lint
 bench: install-test
 	$(PY) -m app bench solvers
 
-# docs/evaluation.md: pass rates per category on dev.jsonl and LLM_Routing's 85 tasks, and the paper's ablation
+# docs/evaluation.md: pass rates per category on dev.jsonl and LLM_Routing's 85 tasks, generated requests per
+# choice set (right, asked, wrong), and the paper's ablation
 # (Table 1, validity with and without verification) for the configured interpreter and generators.
 eval: install-test
 	$(PY) -m app.eval.report --cases ../shared/nl-cases/dev.jsonl --llm-routing ../shared/peer-data/LLM_Routing \
-		--out docs/evaluation.md --time-limit 2 --ablation
+		--out docs/evaluation.md --time-limit 2 --ablation --generated 200
 
 screenshots: install-test vendor browser
 	$(PY) -m tests.web.screenshots docs/screenshots

@@ -218,8 +218,15 @@ def _interpret_and_solve(
     reading = interpret(conversation, run_input.previous_problem)
     unverified: list[str] = []
     if client is not None:  # a model is configured: match or formulate with it, the built-in reading as cross-check
-        llm_reading = read_with_llm(conversation, run_input.previous_problem, client, reading)
-        reading, unverified = llm_reading.interpretation, llm_reading.unverified
+        # (with what the built-in readers could not read only noted: the model may read it)
+        check = interpret(conversation, run_input.previous_problem, ask_unread=False) if reading.unread else reading
+        llm_reading = read_with_llm(conversation, run_input.previous_problem, client, check)
+        if llm_reading.interpretation.interpreter == "builtin" and check is not reading:
+            # the model could not be used: the built-in question about what it could not read stands
+            reading = reading.model_copy(update={"notes": [*reading.notes, *llm_reading.interpretation.notes[-1:]]})
+        else:
+            reading = llm_reading.interpretation
+        unverified = llm_reading.unverified
     common = {"template": reading.template, "pathway": reading.pathway, "interpreter": reading.interpreter}
     if reading.error:
         return RunOutcome(status="failed", problem=reading.spec, error=reading.error, reply=reading.error, **common)

@@ -110,6 +110,45 @@ def llm_section(root: Path, time_limit_s: float, work: Path) -> list[str]:
     return lines
 
 
+# first runs of each fresh choice set, before any reader was fixed on it (commit messages give the detail)
+FIRST_RUNS = [
+    ("first fresh set", 200, 145, 13, 42),
+    ("second fresh set", 200, 39, 62, 99),
+]
+
+
+def generated_section(count: int) -> list[str]:
+    """Generated requests with ground truth: right, asked and wrong per choice set (app/eval/generalisation.py)."""
+    from app.eval import generalisation
+
+    results = generalisation.run(count)
+    lines = [
+        f"## Generated requests ({count} per choice set)",
+        "",
+        "Requests composed from independent choices with known ground truth (app/eval/generated.py: layouts of",
+        "places, label styles, depot, end, count and limit phrasings, greetings and irrelevant numbers), read by",
+        "the built-in interpreter. *Right*: the spec states exactly the truth. *Asked*: a question or a refusal.",
+        "*Wrong*: an answer to another problem, the failure that matters most.",
+        "",
+        generalisation.table(results),
+        "",
+        "Each fresh set was written in one go after the sets before it had been fixed on, and run once before",
+        "any reader was changed for it; that first run is its honest measure of generalisation:",
+        "",
+        "| first run of | requests | right | asked | wrong answers |",
+        "|---|---|---|---|---|",
+    ]
+    for name, total, right, asked, wrong in FIRST_RUNS:
+        lines.append(f"| {name} | {total} | {right} ({100 * right / total:.1f} %) | {asked} | {wrong} |")
+    lines += [
+        "",
+        "Since then the classes those runs showed were fixed at their cause, so both fresh sets now count as",
+        "tuned; a new set is needed to measure generalisation again.",
+        "",
+    ]
+    return lines
+
+
 # --- the ablation section -------------------------------------------------------------------------------
 
 
@@ -317,6 +356,7 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--out", type=Path, required=True)
     parser.add_argument("--time-limit", type=float, default=2.0, dest="time_limit")
     parser.add_argument("--ablation", action="store_true", help="also run the ablation on --cases")
+    parser.add_argument("--generated", type=int, default=0, help="score this many generated requests per choice set")
     args = parser.parse_args(argv)
     lines = [
         "# Evaluation",
@@ -332,6 +372,8 @@ def main(argv: list[str]) -> int:
             lines += nl_section(args.cases, args.time_limit, work)
         if args.llm_routing is not None and args.llm_routing.exists():
             lines += llm_section(args.llm_routing, args.time_limit, work)
+    if args.generated > 0:
+        lines += generated_section(args.generated)
     if args.ablation and args.cases is not None and args.cases.exists():
         kept = ablation_section(ablation.run_ablation(args.cases, args.time_limit))
     args.out.parent.mkdir(parents=True, exist_ok=True)

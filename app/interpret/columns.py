@@ -214,6 +214,9 @@ _WINDOW = re.compile(
     re.IGNORECASE,
 )
 
+# the text speaks of loads: a number after a place's coordinates with no word of its own is its demand
+LOADS_MENTIONED = re.compile(r"capacit|demand|\b(?:carr(?:y|ies)|loads?|holds?)\b", re.IGNORECASE)
+
 
 def column_role(header: str) -> str | None:
     """'Pallets' -> 'demand', 'Service (min)' -> 'service', 'Y' -> 'y'; None for an unknown header."""

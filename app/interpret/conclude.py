@@ -15,7 +15,7 @@ from app.interpret.matching import pathway
 from app.interpret.places import PlaceBook
 from app.interpret.questions import ask, ask_speed
 from app.interpret.types import Interpretation
-from app.interpret.unread import unread_sentences
+from app.interpret.unread import ask_about, unread_sentences
 
 
 def conclude(
@@ -45,7 +45,7 @@ def conclude(
     if question:
         return Interpretation(question=question, notes=notes)
     if asking:
-        return Interpretation(question=asking[0].question(), notes=notes, unread=[asking[0].sentence])
+        return Interpretation(question=ask_about(asking), notes=notes, unread=[u.sentence for u in asking])
     assembly = assemble(book, facts, latlon, groups)
     notes = [*notes, *assembly.notes]
     if assembly.missing:

@@ -72,6 +72,10 @@ def _strip_qualifiers(text: str) -> str:
     return re.sub(r"\s*\([^()]*\)", "", text).strip()
 
 
+# "city 3", "node 7": a graph's numbered vertices, named by their number (groups and rules cite "3")
+_INDEX_NOUN = re.compile(r"cit(?:y|ies)|nodes?|vert(?:ex|ices)|points?|locations?", re.IGNORECASE)
+
+
 def _names_with(introducer: re.Match[str], text: str) -> bool:
     """A singular noun in title case that opens `text`, a name: 'Town Hall', 'Site 1', 'Shop North', not
     'Stops A' (`introducer` is matched in `text` or in a text that `text` is the tail of)."""
@@ -87,6 +91,7 @@ def _names_with(introducer: re.Match[str], text: str) -> bool:
         and word[:1].isupper()
         and not word.lower().endswith("s")
         and bool(_NOUN.fullmatch(word))
+        and not _INDEX_NOUN.fullmatch(word)
         and bool(re.fullmatch(r"\S+(?:\s+(?:[A-Z][\w'.-]*|\d+[a-z]?))+", text))
     )
 
@@ -127,7 +132,11 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
         if last is not None:
             tail = clean(text[last.end() :])
             if tail and (
-                (re.fullmatch(r"\d+[a-z]?", tail, re.IGNORECASE) and _NOUN.fullmatch(last.group(0)))
+                (
+                    re.fullmatch(r"\d+[a-z]?", tail, re.IGNORECASE)
+                    and _NOUN.fullmatch(last.group(0))
+                    and not _INDEX_NOUN.fullmatch(last.group(0))
+                )
                 or _names_with(last, text[last.start() :])
             ):
                 text = clean(text[last.start() :])  # "Shop 2", "customer 12", "There is Site A": noun and name
@@ -138,6 +147,7 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
     copula = re.match(r"(?P<name>.+?)\s+(?:is|are|was|will\s+be)\s+(?!at\b|in\b|on\b)\S", text)
     if copula and len(copula.group("name").split()) <= 4:
         text = copula.group("name")  # "The Depot is our starting point": the name comes before the verb
+    text = re.sub(r"^(?:and|or|then|also|plus)\s+(?=\w)", "", text, flags=re.IGNORECASE)  # "... and West End"
     text = clean(re.sub(r"^(?:the|an?|my|our|your|their)\s+(?=\w)", "", text, flags=re.IGNORECASE))
     if not text or len(text.split()) > MAX_WORDS or not re.search(r"[\w]", text):
         return None

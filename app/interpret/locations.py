@@ -10,7 +10,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 
-from app.interpret.columns import fill_cell
+from app.interpret.columns import LOADS_MENTIONED, fill_cell
 from app.interpret.gazetteer import City, candidates, is_near, resolve
 from app.interpret.inline import read_inline
 from app.interpret.lists import read_groups, read_value_lists
@@ -224,7 +224,7 @@ def read_locations(text: str) -> LocationReading:
     for place in tables.places:
         out.book.add(place)
     out.coordinates = out.coordinates or tables.coordinates
-    inline = read_inline(body, tables.used_lines, bool(re.search(r"capacity|demand", text, re.IGNORECASE)))
+    inline = read_inline(body, tables.used_lines, LOADS_MENTIONED.search(text) is not None)
     _orient(body, out, inline.places)
     for place in inline.places:
         out.book.add(place)

@@ -12,7 +12,7 @@ from typing import Any
 
 import yaml
 
-from app.interpret.columns import DEPOT_ROLE_WORDS, column_role, fill_cell
+from app.interpret.columns import DEPOT_ROLE_WORDS, LOADS_MENTIONED, column_role, fill_cell
 from app.interpret.places import Place
 
 _FENCE = re.compile(r"```[ \t]*(?P<lang>\w*)[ \t]*\n(?P<body>.*?)```", re.DOTALL)
@@ -29,6 +29,9 @@ class StructuredReading:
     coordinates: str | None = None
 
 
+_COORD_KEY_LINE = re.compile(
+    r"^[ \t]*(?:-[ \t]+)?[\"']?(?:x|y|lat|lon|lng|latitude|longitude)[\"']?[ \t]*:", re.M | re.I
+)
 _YAML_LINE = re.compile(r"[ \t]*(?:-[ \t]+\S.*|[\w\"' -]+:(?:[ \t]+\S.*)?|[ \t]+\S.*)")
 
 
@@ -51,7 +54,9 @@ def _yaml_blocks(text: str) -> list[tuple[str, int, int]]:
         offset += len(line)
     if start is not None and count >= 3:
         found.append((text[start:offset], start, offset))
-    return found
+    # a run inside prose is a place list only when it names coordinates by key ("x: 3"); "Group 1: [2, 3]"
+    # lists members, not a position
+    return [block for block in found if _COORD_KEY_LINE.search(block[0])]
 
 
 def _candidates(text: str) -> list[tuple[str, int, int]]:
@@ -144,9 +149,9 @@ def _walk(data: Any, out: StructuredReading, path: list[str], row_roles: tuple[s
 
 def read_structured(text: str) -> StructuredReading | None:
     """The first JSON or YAML paste in the text that holds at least two located places. Rows ["A", 3, 4, 2]
-    carry a demand as their fourth number only when the text speaks of capacity or demand (as a table's
-    unnamed third column does, app/interpret/inline.py)."""
-    row_roles = ("demand",) if re.search(r"capacit|demand", text, re.IGNORECASE) else ()
+    carry a demand as their fourth number only when the text speaks of loads (as an unnamed number after
+    coordinates does, app/interpret/locations.py)."""
+    row_roles = ("demand",) if LOADS_MENTIONED.search(text) else ()
     for body, start, end in _candidates(text):
         data = _load(body)
         if not isinstance(data, dict | list):

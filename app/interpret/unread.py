@@ -153,16 +153,22 @@ class Unread:
     where: str  # the sentence, or the clause within it, quoted
     cue: str
 
-    def question(self) -> str:
-        example = _REPHRASE[self.cue].removeprefix(_ASK).strip()
-        return (
-            f"{NOT_READ} {self.where}, and I will not plan without it. Please say it another way, for example "
-            f"{example} Or reply 'skip it' to plan without it."
-        )
-
     def note(self) -> str:
         """Once asked and answered: the plan follows the reply (a rephrasing, or 'skip it')."""
         return f"{NOT_READ} {self.where}; after I asked, the plan follows your reply."
+
+
+def ask_about(unread: list[Unread]) -> str:
+    """One question quoting every sentence nobody read, so the user answers them together."""
+    example = _REPHRASE[unread[0].cue].removeprefix(_ASK).strip()
+    quoted = unread[0].where
+    if len(unread) > 1:
+        quoted = ", ".join(u.where for u in unread[:-1]) + " and " + unread[-1].where
+    them = "it" if len(unread) == 1 else "them"
+    return (
+        f"{NOT_READ} {quoted}, and I will not plan without {them}. Please say {them} another way, for example "
+        f"{example} Or reply 'skip it' to plan without {them}."
+    )
 
 
 def unread_sentences(text: str, book: PlaceBook, latlon: bool) -> list[Unread]:

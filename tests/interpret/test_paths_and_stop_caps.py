@@ -141,7 +141,12 @@ def test_near_misses_are_no_stop_cap(sentence: str, kinds: list[str]) -> None:
     read_stop_caps(prepare(sentence), facts)
     assert facts.max_stops is None
     result = interpret([BASE + sentence + PLACES])
-    assert result.spec is not None
+    if kinds == ["capacity"]:  # read as a capacity; with no stop's demand given, that is asked, not planned
+        assert result.spec is None and result.question is not None and "demand" in result.question
+        return
+    if result.spec is None:  # a rule read by no reader is asked about, quoting it (it was a note before)
+        assert result.question is not None and sentence in result.question
+        return
     assert [c.kind for c in result.spec.constraints] == kinds
 
 

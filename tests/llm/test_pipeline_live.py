@@ -72,6 +72,17 @@ def test_a_model_that_is_down_falls_back_to_the_builtin_interpreter(tmp_path: Pa
     assert calls and all(c["error"] for c in calls)
 
 
+def test_a_model_that_is_down_leaves_the_builtin_question_about_an_unread_rule(tmp_path: Path) -> None:
+    """The model may read what the built-in readers cannot, so it is asked; when it cannot be used, the
+    unread sentence is asked about, not planned without."""
+    message = "Round trip from Depot (0, 0) through A (0, 4), B (4, 4), C (4, 0). Never more than 2 coffee breaks."
+    with ScriptedServer(status(500)) as model:
+        _, document = _run_message(tmp_path, model.url, message)
+    assert document["status"] == "needs_input", document
+    assert "coffee breaks" in document["question"]
+    assert document["best"] is None
+
+
 SLOW = "Shortest round trip from Depot, please: Depot (0, 0), A (0, 4), B (4, 4), C (4, 0)."
 DRIP = "Shortest round trip from Depot, please: Depot (0, 0), A (0, 5), B (5, 5), C (5, 0)."
 
