@@ -12,7 +12,7 @@ from app.interpret.facts import Facts
 from app.interpret.locations import LocationReading, read_locations
 from app.interpret.matching import pathway
 from app.interpret.places import PlaceBook
-from app.interpret.questions import clash_question
+from app.interpret.questions import apply_corrections, clash_question
 from app.interpret.reading import read_facts, read_only, read_removals
 from app.interpret.refusals import (
     EMPTY_QUESTION,
@@ -96,6 +96,7 @@ def read_message(text: str, settled: frozenset[str] = frozenset()) -> Interpreta
     reading = read_locations(text)
     if reading.instance_error:
         return Interpretation(error=reading.instance_error)
+    notes += apply_corrections(text, reading.book)
     if (clash := clash_question(reading.book)) is not None:
         return Interpretation(question=clash, notes=notes)
     if reading.instance is not None:

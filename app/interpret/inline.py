@@ -211,9 +211,11 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
             windows_declared = windows_declared or bool(_WINDOWS_LEGEND.search(segment))
             if kind in ("bare", "slash") and not _bare_allowed(segment, at_start):
                 continue
-            if out.places and found_here and not segment.strip(" ,;") and first <= second:
-                # "A (10, 0) [10, 30]": a second pair right after a place is its time window
-                if out.places[-1].window is None and kind == "paren":
+            after_place = bool(out.places and found_here) and not segment.strip(" ,;") and first <= second
+            if after_place and kind == "paren" and (windows_declared or m.group(0)[:1] != line[found_here[-1][0]]):
+                # "A (10, 0) [10, 30]": a pair in other brackets right after a place (or any pair, once a
+                # legend said windows) is its time window; "(2,2) (6,1) (3,8)" are three places
+                if out.places[-1].window is None:
                     out.places[-1].window = (first, second)
                 previous_end = m.end()
                 continue

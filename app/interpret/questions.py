@@ -162,3 +162,28 @@ def clash_question(book: PlaceBook) -> str | None:
         f"I read two places called {label}, at {_shown(first)} and at {_shown(second)}. Are they one place, or "
         "should they have different names? Please give each place its own name."
     )
+
+
+_CORRECTION = re.compile(
+    r"\b(?:sorry|correction|i\s+meant?|i\s+mean|actually|rather|make\s+that|typo|wrong|should\s+(?:be|read))\b",
+    re.IGNORECASE,
+)
+
+
+def apply_corrections(text: str, book: PlaceBook) -> list[str]:
+    """A place given again after a correction ("sorry, I mean: B is at (4, 4)") is where the correction puts
+    it; the clash is settled, and a note says so. Notes for the corrections applied."""
+    notes = []
+    for label, _first, second in list(book.clashes):
+        first_at, last_at = text.lower().find(label.lower()), text.lower().rfind(label.lower())
+        cue = _CORRECTION.search(text, first_at + 1) if first_at >= 0 else None
+        place = book.find(label)
+        if cue is None or cue.start() > last_at or place is None:
+            continue
+        if place.x is not None:
+            place.x, place.y = second
+        else:
+            place.lat, place.lon = second
+        book.clashes.remove((label, _first, second))
+        notes.append(f"I took {label} at {_shown(second)}, as you corrected.")
+    return notes

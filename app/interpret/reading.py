@@ -42,6 +42,10 @@ _WEEKDAYS = ("monday", "tuesday", "wednesday", "thursday", "friday", "saturday",
 _WEEKDAY = re.compile(r"\b(" + "|".join(_WEEKDAYS) + r")s?\b", re.IGNORECASE)
 
 
+def _named_weekdays(text: str) -> int:
+    return len({m.group(1).lower() for m in _WEEKDAY.finditer(text)})
+
+
 def _weekdays_as_days(text: str) -> str:
     """'Monday' ... 'Friday' become 'day 1' ... in week order of the days the text names."""
     named = sorted({m.group(1).lower() for m in _WEEKDAY.finditer(text)}, key=_WEEKDAYS.index)
@@ -72,6 +76,9 @@ def read_facts(text: str, book: PlaceBook, metric_km: bool) -> Facts:
     prose = prepare(text, book)
     facts = Facts()
     read_fleet(prose, facts)
+    days = _named_weekdays(to_english(without_examples(text), set()))
+    if days >= 2 and facts.count is None and facts.max_count is None and not facts.free_count:
+        facts.count = days  # "deliveries Monday and Tuesday": one route a named day, in week order
     read_depots(prose, book, facts)
     read_limits(prose, facts, metric_km)
     read_stop_caps(prose, facts)

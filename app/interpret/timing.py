@@ -18,7 +18,7 @@ N = r"(?P<n>\d+(?:\.\d+)?)"
 _DEPART = re.compile(
     rf"\b(?:leav(?:e|es|ing)|depart(?:s|ing|ure)?|start(?:s|ing)?|set(?:s|ting)?\s+off|set(?:s|ting)?\s+out|"
     rf"begin(?:s|ning)?|out|goes\s+out|head(?:s|ing)?\s+out|on\s+the\s+road|shift\s+starts?)\b[^.\n;]{{0,40}}?"
-    rf"(?:\bat\s+|\bfrom\s+|\s)(?P<t>{CLOCK}|{MARK})",
+    rf"(?:\bat\s+|\bfrom\s+|\s)\(?(?P<t>{CLOCK}|{MARK})(?![\d:])(?!\s*[,/]\s*\d)",  # not "start at (0, 0)"
     re.IGNORECASE,
 )
 _DEPART_KEYED = re.compile(rf"\b(?:departure|start)\s*(?:time)?\s*(?:is|=|:)\s*(?P<t>{CLOCK})", re.IGNORECASE)
