@@ -12,7 +12,7 @@ from collections import Counter
 from dataclasses import dataclass
 from typing import Literal
 
-from app.eval.generated import FRESH, FRESH_2, TUNED, Generated, Truth, generate
+from app.eval.generated import FRESH, FRESH_2, FRESH_3, TUNED, Generated, Truth, generate
 from app.problem.constraints import Capacity, MaxRouteLength, MaxStopsPerRoute
 from app.problem.spec import ProblemSpec
 
@@ -85,7 +85,8 @@ def run(count: int, seed: int = 0) -> dict[str, list[Scored]]:
     return {
         "tuned": [score(c) for c in generate(count, seed, TUNED)],
         "first fresh set (tuned on since)": [score(c) for c in generate(count, seed + 1, FRESH)],
-        "second fresh set (never tuned on)": [score(c) for c in generate(count, seed + 2, FRESH_2)],
+        "second fresh set (tuned on since)": [score(c) for c in generate(count, seed + 2, FRESH_2)],
+        "third fresh set (never tuned on)": [score(c) for c in generate(count, seed + 3, FRESH_3)],
     }
 
 

@@ -538,6 +538,84 @@ FRESH_2 = Choices(
 )
 
 
+# --- a third fresh set, written after the second had been fixed on, run once before any fix ---------------
+
+
+def dash_bare(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return "\n".join(
+        f"{n} — {_num(x)}, {_num(y)}" + (f" — {_num(demands[i])} {unit}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    )
+
+
+def at_xy_words(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return "\n".join(
+        f"{n} at x={_num(x)} y={_num(y)}" + (f", load {_num(demands[i])}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    )
+
+
+def bare_pipe_table(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    head = "Name | X | Y" + (" | Demand" if demands else "")
+    rows = [
+        f"{n} | {_num(x)} | {_num(y)}" + (f" | {_num(demands[i])}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    ]
+    return "\n".join([head, *rows])
+
+
+def dash_bullets(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return "\n".join(
+        f"- {n} ({_num(x)}, {_num(y)})" + (f", {_num(demands[i])} {unit}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    )
+
+
+def json_coords(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    items = [
+        {"name": n, "coords": [x, y], **({"demand": demands[i]} if demands else {})}
+        for i, (n, x, y) in enumerate(places)
+    ]
+    return json.dumps({"locations": items})
+
+
+def stop_sentences(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return " ".join(
+        f"{n} is at ({_num(x)}, {_num(y)})" + (f" and needs {_num(demands[i])} {unit}" if demands else "") + "."
+        for i, (n, x, y) in enumerate(places)
+    )
+
+
+FRESH_3 = Choices(
+    layouts=[dash_bare, at_xy_words, bare_pipe_table, dash_bullets, json_coords, stop_sentences],
+    labels=[
+        ["Pier 1", "Pier 2", "Pier 3", "Pier 4", "Pier 5", "Pier 6", "Pier 7", "Pier 8"],
+        ["The Old Forge", "The Crown", "The Swan", "The Bell", "The Anchor", "The Plough", "The Mitre", "The Ship"],
+        ["North", "South", "East", "West", "Centre", "Harbour", "Airport", "Station"],
+    ],
+    depot_names=["Depot", "Office"],
+    depot_phrases=[
+        lambda d: f"Head {d[0].lower()}: ({_num(d[1])}, {_num(d[2])}). All runs begin at the {d[0]}.",
+        lambda d: f"We're based at the {d[0]}, ({_num(d[1])}, {_num(d[2])}).",
+        lambda d: f"Routes originate at the {d[0]} ({_num(d[1])}, {_num(d[2])}).",
+    ],
+    returns=["Everyone comes back to the {depot}.", "Close each loop at the {depot}."],
+    opens=["Don't come back to the {depot} at the end.", "Stop at the final customer; no return trip."],
+    counts=[
+        ("Book {n} vehicles.", "The number of vehicles is up to you."),
+        ("Over {n} days please.", "No limit on the number of days."),
+    ],
+    limits={
+        "max_route_length": ["Routes may be at most {v} long.", "Distance per route: max {v}."],
+        "capacity": ["Van capacity {v} {unit}.", "Load per vehicle cannot exceed {v} {unit}."],
+        "max_stops_per_route": ["Max. {v} stops per route.", "No route with more than {v} stops."],
+    },
+    greetings=["", "Hi there! ", "Good afternoon. "],
+    noise=["", " Thanks, Sam (ext. 204).", " Deadline for this plan is the 14th."],
+    units=["trays", "kg"],
+)
+
+
 def _pick(rng: random.Random, name: str, options: Sequence[Any], choices: dict[str, int]) -> Any:
     index = rng.randrange(len(options))
     choices[name] = index

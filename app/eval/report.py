@@ -114,6 +114,7 @@ def llm_section(root: Path, time_limit_s: float, work: Path) -> list[str]:
 FIRST_RUNS = [
     ("first fresh set", 200, 145, 13, 42),
     ("second fresh set", 200, 39, 62, 99),
+    ("third fresh set", 200, 112, 68, 20),
 ]
 
 
