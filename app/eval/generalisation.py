@@ -86,7 +86,7 @@ def run(count: int, seed: int = 0) -> dict[str, list[Scored]]:
         "tuned": [score(c) for c in generate(count, seed, TUNED)],
         "first fresh set (tuned on since)": [score(c) for c in generate(count, seed + 1, FRESH)],
         "second fresh set (tuned on since)": [score(c) for c in generate(count, seed + 2, FRESH_2)],
-        "third fresh set (never tuned on)": [score(c) for c in generate(count, seed + 3, FRESH_3)],
+        "third fresh set (tuned on since)": [score(c) for c in generate(count, seed + 3, FRESH_3)],
     }
 
 

@@ -595,7 +595,7 @@ FRESH_3 = Choices(
     ],
     depot_names=["Depot", "Office"],
     depot_phrases=[
-        lambda d: f"Head {d[0].lower()}: ({_num(d[1])}, {_num(d[2])}). All runs begin at the {d[0]}.",
+        lambda d: f"Our head office is the {d[0]}: ({_num(d[1])}, {_num(d[2])}). All runs begin at the {d[0]}.",
         lambda d: f"We're based at the {d[0]}, ({_num(d[1])}, {_num(d[2])}).",
         lambda d: f"Routes originate at the {d[0]} ({_num(d[1])}, {_num(d[2])}).",
     ],

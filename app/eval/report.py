@@ -143,7 +143,7 @@ def generated_section(count: int) -> list[str]:
         lines.append(f"| {name} | {total} | {right} ({100 * right / total:.1f} %) | {asked} | {wrong} |")
     lines += [
         "",
-        "Since then the classes those runs showed were fixed at their cause, so both fresh sets now count as",
+        "Since then the classes those runs showed were fixed at their cause, so every fresh set now counts as",
         "tuned; a new set is needed to measure generalisation again.",
         "",
     ]

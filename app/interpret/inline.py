@@ -130,11 +130,30 @@ def _demand(text: str) -> re.Match[str] | None:
     return None
 
 
+_LOAD_UNIT = re.compile(
+    rf"\b(?:capacit\w*|carr(?:y|ies)|holds?|loads?|takes?|exceed\w*|up\s+to|at\s+most|maximum|max)\b[^.\n;]{{0,30}}?"
+    rf"{V}\s*(?P<unit>[a-z]{{3,}})\b",
+    re.IGNORECASE,
+)
+
+
+def load_units(text: str) -> set[str]:
+    """The words a vehicle's load is counted in ("Van capacity 9 trays": trays), so "4 trays" after a place's
+    coordinates is its demand whatever the unit is called."""
+    return {m.group("unit").lower() for m in _LOAD_UNIT.finditer(text)} - {"per", "each", "and", "the", "for", "km"}
+
+
 def attributes(
-    place: Place, text: str, extra: list[float], roles: list[str] | None, windows_declared: bool = False
+    place: Place,
+    text: str,
+    extra: list[float],
+    roles: list[str] | None,
+    windows_declared: bool = False,
+    units: frozenset[str] = frozenset(),
 ) -> None:
     """Demand, service time, window and penalty written after a place's coordinates; `windows_declared` when
-    a legend before the list said the ranges are windows ("window in minutes"), so '10 to 30' is one."""
+    a legend before the list said the ranges are windows ("window in minutes"), so '10 to 30' is one; `units`
+    the words the text counts loads in (load_units)."""
     wanted = [r for r in (roles or []) if r not in ("label", "x", "y", "lat", "lon")]
     for role, value in zip(wanted, extra, strict=False):
         if role in ("demand", "prize"):
@@ -143,6 +162,10 @@ def attributes(
             place.service = value
     if place.demand is None and (m := _demand(text)):
         place.demand = float(m.group("v") or m.group("w"))
+    if place.demand is None and units:
+        counted = re.search(rf"(?P<w>{V})\s*(?P<unit>[A-Za-z]+)\b", text)
+        if counted and counted.group("unit").lower() in units:
+            place.demand = float(counted.group("w"))
     if place.service is None and (m := _SERVICE.search(text)):
         place.service = duration_minutes(m.group("v") or m.group("w"))
     if place.window is None:
@@ -193,6 +216,7 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
     unnamed = 0  # places given a made-up label so far (counted, not recounted per place: lists run long)
     rename = _RENAME.search(text)
     windows_declared = False
+    units = frozenset(load_units(text))
     for number, line in _records(lines, skip_lines):
         matches = list(COORD.finditer(line))
         if not matches:
@@ -244,7 +268,7 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
             else:
                 place.x, place.y = first, second
             next_start = matches[i + 1].start() if i + 1 < len(matches) else len(line)  # finditer: in order
-            attributes(place, line[m.end() : next_start], extra, roles, windows_declared)
+            attributes(place, line[m.end() : next_start], extra, roles, windows_declared, units)
             gap = line[previous_end : m.start()]
             if found_here:
                 out.unlocated += [n for n in _listed_names(gap) if n != label]

@@ -113,8 +113,12 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
         segment = tail if clean(tail) else head
         at_line_start = at_line_start and not clean(tail)
     if "," in segment:
-        segment = segment.rsplit(",", 1)[1]
-        at_line_start = False
+        head, tail = segment.rsplit(",", 1)
+        if clean(tail) or not clean(head):
+            segment = tail
+            at_line_start = False
+        else:  # "based at the Depot, (37, 14)": the name is before the comma that leads to its coordinates
+            segment = _TRAILING.sub("", head)
     segment = _BULLET.sub("", segment)
     segment = _TRAILING.sub("", segment)
     text = clean(segment)

@@ -95,6 +95,12 @@ _NOT_DISTANCE = re.compile(
     r"o'?clock|orders?|deliveries)\b",
     re.IGNORECASE,
 )
+_LENGTH_FOLLOWER = re.compile(
+    r"long|in|per|each|every|a|an|on|for|and|or|the|of|to|when|if|but|please|total|daily|overall|at|with|by|"
+    r"from|max|maximum|tops|units?|distance|length|away|far|is|are|so|then|while|whereas|as|that|which|"
+    r"altogether|combined|round|there|back|driving|travel\w*",
+    re.IGNORECASE,
+)  # words that may follow a length limit's number; any other word names what the number counts
 _DISTANCE_WORDS = re.compile(
     r"\b(?:drive|driving|travel\w*|distance|long|length|km|kilomet\w+|miles?|metres?|meters?|range|route|day|"
     r"trip|tour|walk\w*|ride|cover|far|further|farther|loop|units?)\b",
@@ -200,6 +206,8 @@ def read_limits(text: str, facts: Facts, metric_km: bool) -> None:
             following = re.match(r"\s*\(?([A-Za-z']+)", text[match.end() : match.end() + 20])
             if unit is None and following and _NOT_DISTANCE.fullmatch(following.group(1)):
                 continue
+            if unit is None and following and not _LENGTH_FOLLOWER.fullmatch(following.group(1)):
+                continue  # "cannot exceed 12 trays": a number counting something, not a length
             if unit is None and _NOT_DISTANCE.search(local) and not _DISTANCE_WORDS.search(local):
                 continue
             factor = km_factor(unit) if metric_km else None

@@ -20,7 +20,7 @@ from app.interpret.stopcaps import PER_ROUTE
 _LETTER_RANGE = re.compile(r"(?<![\w-])([A-Z])\s*(?:-|–|—|to|through|thru|\.\.\.?|…)\s*([A-Z])(?![\w-])")
 _LOWER_RANGE = re.compile(r"(?<![\w-])([a-z])\s*(?:\.\.\.?|…|–)\s*([a-z])(?![\w-])")
 _NUMBERED_RANGE = re.compile(
-    r"(?<![\w-])([A-Za-z]+ ?)(\d+)\s*(?:-|–|—|to|through|thru|\.\.\.?|…)\s*(?:\1)?(\d+)(?![\w.])"
+    r"(?<![\w-])([A-Za-z]+ ?)(\d+)\s*(?:-|–|—|to|through|thru|\.\.\.?|…)\s*(?:\1)?(\d+)(?![\w.])(?!\s*,\s*\d)"
 )
 _STOP_COUNT = re.compile(
     r"(?<![\w.,:/-])(?P<n>\d+)[ \t]+(?:of[ \t]+(?:my|our|the)[ \t]+)?(?:(?!consecutive|adjacent|successive|"

@@ -8,16 +8,21 @@ from collections import Counter
 import pytest
 
 from app.eval.generalisation import score
-from app.eval.generated import FRESH, FRESH_2, LAYOUTS, TUNED, Choices, _num, generate
+from app.eval.generated import FRESH, FRESH_2, FRESH_3, LAYOUTS, TUNED, Choices, _num, generate
 from app.interpret.builtin import interpret
 
-SHARES = {"tuned": (TUNED, 0.97), "first fresh": (FRESH, 0.97), "second fresh": (FRESH_2, 0.65)}
+SHARES = {
+    "tuned": (TUNED, 0.97),
+    "first fresh": (FRESH, 0.97),
+    "second fresh": (FRESH_2, 0.7),
+    "third fresh": (FRESH_3, 0.97),
+}
 
 
 @pytest.mark.parametrize("name", list(SHARES))
 def test_no_generated_request_is_answered_wrongly(name: str) -> None:
-    """The bar for the second set is what it measured after its classes were fixed (70.5 % of 200); the
-    first run of each fresh set is recorded in docs/evaluation.md."""
+    """The bar for the second set is near what it measured after its classes were fixed (75.5 % of 200);
+    the first run of each fresh set is recorded in docs/evaluation.md."""
     share, bar = SHARES[name]
     scored = [score(case) for case in generate(150, seed=11, share=share)]
     counts = Counter(s.verdict for s in scored)
@@ -54,7 +59,7 @@ def test_the_same_request_in_every_layout_reads_the_same() -> None:
 def test_choice_sets_are_disjoint_in_their_layouts() -> None:
     """A fresh set measures generalisation only if it is not the tuned one again."""
     tuned = {layout.__name__ for layout in TUNED.layouts}
-    for share in (FRESH, FRESH_2):
+    for share in (FRESH, FRESH_2, FRESH_3):
         assert isinstance(share, Choices)
         assert tuned.isdisjoint(layout.__name__ for layout in share.layouts)
     assert _num(3.0) == "3" and _num(2.5) == "2.5"
