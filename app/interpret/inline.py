@@ -163,7 +163,7 @@ def attributes(
     if place.demand is None and (m := _demand(text)):
         place.demand = float(m.group("v") or m.group("w"))
     if place.demand is None and units:
-        counted = re.search(rf"(?P<w>{V})\s*(?P<unit>[A-Za-z]+)\b", text)
+        counted = re.match(rf"\s*[,;:–—-]?\s*(?P<w>{V})\s*(?P<unit>[A-Za-z]+)\b", text)  # right after the pair
         if counted and counted.group("unit").lower() in units:
             place.demand = float(counted.group("w"))
     if place.service is None and (m := _SERVICE.search(text)):
