@@ -144,7 +144,8 @@ def _sentence(text: str, start: int, end: int) -> str:
 _ROUTE_NOUN = re.compile(rf"\b{SUBJECT}\b", re.IGNORECASE)
 _BOUND = re.compile(
     r"\b(?:under|below|at\s+most|up\s+to|no\s+more\s+than|not\s+more\s+than|maxim(?:um|al)|max|the\s+most|"
-    r"limit(?:ed)?|capped|cap|exceed\w*|longer\s+than|more\s+than|less\s+than|within|or\s+less|tops)\b",
+    r"limit(?:ed)?|capped|cap|exceed\w*|longer\s+than|more\s+than|less\s+than|within|or\s+less|tops|beyond|"
+    r"above)\b",
     re.IGNORECASE,
 )
 _LENGTH_WORD = re.compile(

@@ -69,5 +69,35 @@ def read_stop_caps(text: str, facts: Facts) -> None:
             limit = int(match.group("n")) - (1 if groups.get("fewer") else 0)
             if limit >= 1:
                 found.append(limit)
+    if not found and (clause := _cap_clause(text)) is not None:
+        found.append(clause)
     if found:
         facts.max_stops = min(found)
+
+
+_CAP_HOLDER = re.compile(
+    r"\b(?:routes?|days?|trips?|tours?|vehicles?|vans?|trucks?|drivers?|robots?|cars?|couriers?|loops?|shifts?)\b",
+    re.IGNORECASE,
+)
+_CAP_BOUND = re.compile(
+    r"\b(?:at\s+(?:the\s+)?most|no\s+more\s+than|not\s+more\s+than|up\s+to|max(?:imum)?|or\s+(?:fewer|less)|"
+    r"tops|limit(?:ed)?|cap(?:ped)?|never\s+more\s+than|exceed\w*)\b",
+    re.IGNORECASE,
+)
+_NOT_A_CAP = re.compile(
+    r"\b(?:at\s+least|minimum|min\.?|km|miles?|hours?|minutes?|long|length|distance)\b", re.IGNORECASE
+)
+
+
+def _cap_clause(text: str) -> int | None:
+    """A stop cap said in any order within a sentence: what holds the stops (a route, day, vehicle), the stop
+    noun, a bound word and exactly one number ("Each truck visits 3 stops at most")."""
+    for sentence in re.split(r"[.;!?](?=\s|$)|\n", text):
+        if len(sentence) > 200 or _NOT_A_CAP.search(sentence) or "(" in sentence:
+            continue
+        numbers = re.findall(rf"(?<![\w.])(\d+)\s+(?:\w+\s+)?{_NOUN}\b", sentence, re.IGNORECASE)
+        if len(numbers) != 1 or len(re.findall(r"(?<![\w.])\d+(?:\.\d+)?(?![\w.])", sentence)) != 1:
+            continue
+        if _CAP_HOLDER.search(sentence) and _CAP_BOUND.search(sentence) and int(numbers[0]) >= 1:
+            return int(numbers[0])
+    return None
