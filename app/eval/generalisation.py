@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from typing import Literal
 
 from app.eval.generated import FRESH, FRESH_2, FRESH_3, TUNED, Generated, Truth, generate
-from app.problem.constraints import Capacity, MaxRouteLength, MaxStopsPerRoute
+from app.problem.constraints import Assignment, Capacity, MaxRouteLength, MaxStopsPerRoute, Precedence
 from app.problem.spec import ProblemSpec
 
 Verdict = Literal["right", "asked", "wrong"]
@@ -51,6 +51,8 @@ def mismatch(spec: ProblemSpec, truth: Truth) -> str | None:
             return f"{spec.routes.count} routes, the text left the count free"
     elif spec.routes.count != truth.routes:
         return f"{spec.routes.count} routes, not {truth.routes}"
+    if spec.objective.value != truth.objective:
+        return f"objective {spec.objective.value}, not {truth.objective}"
     kinds = {MaxRouteLength: "max_route_length", Capacity: "capacity", MaxStopsPerRoute: "max_stops_per_route"}
     found = [(kinds.get(type(c), c.kind), c) for c in spec.constraints]
     if truth.constraint is None:
@@ -59,6 +61,12 @@ def mismatch(spec: ProblemSpec, truth: Truth) -> str | None:
     if [k for k, _ in found] != [kind]:
         return f"constraints {[k for k, _ in found]}, not [{kind}]"
     constraint = found[0][1]
+    if isinstance(constraint, Precedence):
+        read_pair = (_key(constraint.before), _key(constraint.after))
+        return None if read_pair == (_key(value[0]), _key(value[1])) else f"precedence {read_pair}, not {value}"
+    if isinstance(constraint, Assignment):
+        read_pair = (_key(constraint.stop), constraint.route)
+        return None if read_pair == (_key(value[0]), value[1]) else f"assignment {read_pair}, not {value}"
     read = getattr(constraint, "limit", None) if kind != "capacity" else getattr(constraint, "capacity", None)
     if read is None or float(read) != value:
         return f"{kind} {read}, not {value}"

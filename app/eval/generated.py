@@ -28,8 +28,9 @@ class Truth:
     depot: Place
     returns: bool  # routes end at the depot (else open paths)
     routes: int | None  # a fixed count, or None for "as many as needed"
-    constraint: tuple[str, float] | None = None  # (kind, value): capacity, max_route_length, max_stops_per_route
+    constraint: tuple[str, Any] | None = None  # (kind, value): a limit's number, (before, after), (stop, day)
     demands: tuple[float, ...] | None = None  # per stop, when capacity is stated
+    objective: str = "total_distance"
 
 
 @dataclass(frozen=True)
@@ -280,6 +281,13 @@ LIMIT_PHRASES: dict[str, list[str]] = {
         "Each route has a maximum of {v} stops.",
         "Keep it to {v} stops or fewer on each route.",
         "A route cannot have more than {v} stops.",
+    ],
+    "precedence": ["Visit {a} before {b}.", "{a} must come before {b}.", "Do {b} only after {a}."],
+    "assignment": ["{a} must be on day {d}.", "Put {a} on day {d}.", "{a} has to be visited on day {d}."],
+    "makespan": [
+        "Make the longest route as short as possible.",
+        "Minimise the longest route.",
+        "Balance the routes so the longest one is as short as possible.",
     ],
 }
 
@@ -641,14 +649,31 @@ def generate(count: int, seed: int = 0, share: Choices = TUNED) -> list[Generate
         depot_say = _pick(rng, "depot_phrase", share.depot_phrases, choices)
         returns = rng.random() < 0.6
         ends = _pick(rng, "ends", share.returns if returns else share.opens, choices).format(depot=depot_name)
-        kind = _pick(rng, "constraint", [None, "max_route_length", "capacity", "max_stops_per_route"], choices)
+        kinds = [None, "max_route_length", "capacity", "max_stops_per_route"]
+        kinds += [k for k in ("precedence", "assignment", "makespan") if k in share.limits]
+        kind = _pick(rng, "constraint", kinds, choices)
         unit = _pick(rng, "unit", share.units, choices)
         demands = tuple(float(rng.randint(1, 6)) for _ in stops) if kind == "capacity" else None
         routes: int | None = 1
         count_text = ""
-        constraint = None
+        constraint: tuple[str, Any] | None = None
         constraint_text = ""
-        if kind is not None:
+        objective = "total_distance"
+        if kind in ("precedence", "assignment", "makespan"):
+            fixed, _free = _pick(rng, "count_phrase", share.counts, choices)
+            phrase = _pick(rng, "limit_phrase", share.limits[kind], choices)
+            first, second = rng.sample(names, 2)
+            if kind == "precedence":
+                constraint, constraint_text = ("precedence", (first, second)), phrase.format(a=first, b=second)
+            else:
+                routes = rng.randint(2, 3)
+                count_text = fixed.format(n=routes)
+                if kind == "assignment":
+                    day = rng.randint(1, routes)
+                    constraint, constraint_text = ("assignment", (first, day)), phrase.format(a=first, d=day)
+                else:
+                    objective, constraint_text = "longest_route", phrase
+        elif kind is not None:
             fixed, free = _pick(rng, "count_phrase", share.counts, choices)
             if kind == "capacity":
                 assert demands is not None
@@ -670,6 +695,6 @@ def generate(count: int, seed: int = 0, share: Choices = TUNED) -> list[Generate
         body = layout(stops, demands, unit)
         parts = [f"{greeting}{depot_say(depot)}", body, ends, count_text, constraint_text]
         text = "\n".join(p for p in parts if p) + noise
-        truth = Truth(stops, depot, returns, routes, constraint, demands)
+        truth = Truth(stops, depot, returns, routes, constraint, demands, objective)
         out.append(Generated(f"gen-{seed}-{number}", text, truth, choices, share is not TUNED))
     return out

@@ -215,7 +215,9 @@ _WINDOW = re.compile(
 )
 
 # the text speaks of loads: a number after a place's coordinates with no word of its own is its demand
-LOADS_MENTIONED = re.compile(r"capacit|demand|\b(?:carr(?:y|ies)|loads?|holds?)\b", re.IGNORECASE)
+LOADS_MENTIONED = re.compile(
+    r"capacit|demand|\b(?:carr(?:y|ies)|loads?|holds?)\b|\btakes?\s+(?:up\s+to|at\s+most)\b", re.IGNORECASE
+)
 
 
 def column_role(header: str) -> str | None:

@@ -124,6 +124,15 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
     text = clean(segment)
     if not text:
         return None
+    copula = re.match(
+        r"(?P<name>.+?)\s+(?:is|are|was|will\s+be)\s+(?P<rest>(?:the|an?|my|our|your|their)\s+\S.*)",
+        text,
+        re.IGNORECASE,
+    )
+    rest = re.sub(r"^(?:the|an?|my|our|your|their)\s+", "", copula.group("rest"), flags=re.IGNORECASE) if copula else ""
+    if copula and not rest[:1].isupper() and len(copula.group("name").split()) <= 4:
+        # "The Depot is our starting point": the name comes before the verb (not "Our office is the Depot")
+        text = clean(copula.group("name"))
     whole = (
         at_line_start
         and not _VERBISH.search(text)
@@ -132,7 +141,9 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
     )
     if not whole:
         introducers = list(_INTRODUCER.finditer(text))
-        last = introducers[-1] if introducers else None
+        # the last introducer with a name after it: in "visit West End", End (a route's end) ends the name
+        named = [m for m in introducers if clean(text[m.end() :])]
+        last = named[-1] if named else (introducers[-1] if introducers else None)
         if last is not None:
             tail = clean(text[last.end() :])
             if tail and (
@@ -148,9 +159,6 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
                 text = tail
             elif last.start() == 0 and not _NOUN.fullmatch(text):
                 return None
-    copula = re.match(r"(?P<name>.+?)\s+(?:is|are|was|will\s+be)\s+(?!at\b|in\b|on\b)\S", text)
-    if copula and len(copula.group("name").split()) <= 4:
-        text = copula.group("name")  # "The Depot is our starting point": the name comes before the verb
     text = re.sub(r"^(?:and|or|then|also|plus)\s+(?=\w)", "", text, flags=re.IGNORECASE)  # "... and West End"
     text = clean(re.sub(r"^(?:the|an?|my|our|your|their)\s+(?=\w)", "", text, flags=re.IGNORECASE))
     if not text or len(text.split()) > MAX_WORDS or not re.search(r"[\w]", text):

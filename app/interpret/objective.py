@@ -19,7 +19,8 @@ _ROUTE = re.compile(
     r"(?:of\s+the\s+\d+\s+)?(?:single\s+)?(?:[a-zA-Z]+\s+)?(?:day|route|tour|trip|loop|shift|van\s+route|vehicle\s+route|"
     r"robot|vehicle|driver|technician|salesman|round|run|journey|circuit|itinerary|hike|walk|drive|ride|van|truck|"
     r"car|courier|inspector|worker|nurse|engineer|agent|team|crew|one)s?\b"
-    r"(?!\s+(?:may|can|must|should)\s+be\s+(?:at\s+most|no))|"
+    r"(?!\s+(?:may|can|must|should)\s+be\s+(?:at\s+most|no))"
+    r"(?!\s*(?:length|distance|duration)?\s*(?:is|of|=|:)?\s*\d)|"  # "Max route length: 120" is a limit
     r"\bmaximum\s+(?:distance|travel\s+cost|length|cost|time)\s+(?:(?:traveled|travelled|driven|covered|walked|"
     r"done)\s+)?(?:of|among|by|for)?\s*(?:any|all|each|a|one)\b|\b(?:even|fair|equal)\w*\s+(?:split|spread|workload|distribution|days|routes)|"
     r"\bspread\s+(?:the\s+)?(?:work|load|stops)\s+evenly",
@@ -27,10 +28,11 @@ _ROUTE = re.compile(
 )
 _TOTAL = re.compile(r"\b(?:total|overall|combined|sum|shortest)\b", re.IGNORECASE)
 _MINIMISE = re.compile(
-    r"\b(?:minimi[sz]e|as\s+short\s+as\s+possible|shortest|smallest|reduce|keep|make|balance|"
-    r"lowest|least|goal|objective|want|fair|even|primary)\w*",
+    r"\b(?:minimi[sz](?:e|es|ed|ing)|as\s+short\s+as\s+possible|shortest|smallest|reduc(?:e|es|ed|ing)|"
+    r"keep(?:s|ing)?|mak(?:e|es|ing)|balanc(?:e|es|ed|ing)|lowest|least|goals?|objectives?|want(?:s|ed)?|"
+    r"fair(?:ly|ness)?|even(?:ly)?|primary)\b",
     re.IGNORECASE,
-)
+)  # whole words: "Fairley" and "Evensham" are names, not a wish for fairness
 
 
 def read_objective(text: str) -> str | None:
