@@ -624,6 +624,63 @@ FRESH_3 = Choices(
 )
 
 
+# --- a fourth fresh set, with order rules, day assignments and balance, run once before any fix ------------
+
+
+def numbered_colon(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return "\n".join(
+        f"{i + 1}: {n} ({_num(x)}, {_num(y)})" + (f" / {_num(demands[i])} {unit}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    )
+
+
+def comma_csv_quoted(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    head = '"place","x","y"' + (',"demand"' if demands else "")
+    rows = [
+        f'"{n}",{_num(x)},{_num(y)}' + (f",{_num(demands[i])}" if demands else "") for i, (n, x, y) in enumerate(places)
+    ]
+    return "\n".join([head, *rows])
+
+
+def then_prose(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    parts = [
+        f"{n} ({_num(x)}, {_num(y)}" + (f"; {_num(demands[i])} {unit}" if demands else "") + ")"
+        for i, (n, x, y) in enumerate(places)
+    ]
+    return "The stops are " + ", ".join(parts[:-1]) + f", and finally {parts[-1]}."
+
+
+FRESH_4 = Choices(
+    layouts=[numbered_colon, comma_csv_quoted, then_prose],
+    labels=[
+        ["Maple", "Birch", "Cedar", "Willow", "Aspen", "Rowan", "Hazel", "Holly"],
+        ["Client 1", "Client 2", "Client 3", "Client 4", "Client 5", "Client 6", "Client 7", "Client 8"],
+    ],
+    depot_names=["Depot", "Garage"],
+    depot_phrases=[
+        lambda d: f"The vans leave the {d[0]} at ({_num(d[1])}, {_num(d[2])}).",
+        lambda d: f"Start point: the {d[0]}, ({_num(d[1])}, {_num(d[2])}).",
+    ],
+    returns=["At the end of the day they return to the {depot}.", "Each van comes back to the {depot}."],
+    opens=["They do not need to return to the {depot}.", "No need to finish at the {depot}."],
+    counts=[
+        ("Use {n} vans in total.", "Use whatever number of vans works best."),
+        ("It's a {n}-day job.", "Take as many days as you need."),
+    ],
+    limits={
+        "max_route_length": ["A van may drive at most {v} per day.", "The distance limit per route is {v}."],
+        "capacity": ["Each van fits {v} {unit}.", "Vans carry up to {v} {unit}."],
+        "max_stops_per_route": ["A van can make at most {v} stops.", "Limit each route to {v} stops."],
+        "precedence": ["{a} has to be visited before {b}.", "Go to {a} first, and only then {b}."],
+        "assignment": ["{a} needs to be on day {d}.", "Schedule {a} for day {d}."],
+        "makespan": ["Keep the routes balanced: the longest should be as short as possible.", "Minimise the makespan."],
+    },
+    greetings=["", "Hello, "],
+    noise=["", " Room 12 is free for the briefing."],
+    units=["crates", "boxes"],
+)
+
+
 def _pick(rng: random.Random, name: str, options: Sequence[Any], choices: dict[str, int]) -> Any:
     index = rng.randrange(len(options))
     choices[name] = index

@@ -115,6 +115,7 @@ FIRST_RUNS = [
     ("first fresh set", 200, 145, 13, 42),
     ("second fresh set", 200, 39, 62, 99),
     ("third fresh set", 200, 112, 68, 20),
+    ("fourth fresh set (with order rules, days and balance)", 200, 117, 40, 43),
 ]
 
 
