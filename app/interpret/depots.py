@@ -60,7 +60,7 @@ _STARTS_THERE = re.compile(
     re.IGNORECASE,
 )  # after the mention: "HQ is at (2, 3) and every route starts there", "Home: (1, 1) is where we begin"
 OPEN = re.compile(
-    r"\bno\s+need\s+to\s+(?:come\s+back|return|go\s+back|get\s+back)|"
+    r"\bno\s+need\s+to\s+(?:come\s+back|return|go\s+back|get\s+back|finish\s+(?:at|in)|end\s+(?:at|in)|be\s+back)|"
     r"\b(?:don'?t|do\s+not|does\s+not|doesn'?t|won'?t|will\s+not|never|not|needn'?t)\s+(?:need\s+to\s+|have\s+to\s+)?"
     r"(?:return|come\s+back|go\s+back|get\s+back|head\s+back)|\bone[- ]way\b|\bopen[- ](?:path|route|tour|ended|end)|"
     r"\b(?:end|finish|stop)s?\s+(?:anywhere|wherever|at\s+any)|\bany\s+(?:city|stop|place|location|node)\s+as\s+"

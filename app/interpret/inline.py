@@ -21,7 +21,7 @@ from app.interpret.units import CLOCK, DURATION, duration_minutes
 
 V = r"[-+]?\d+(?:\.\d+)?"
 _PAREN = (
-    rf"\(\s*(?P<p1>{V})\s*[,;]\s*(?P<p2>{V})(?P<pmore>(?:\s*[,;]\s*{V})*)\s*\)"
+    rf"\(\s*(?P<p1>{V})\s*[,;]\s*(?P<p2>{V})(?P<pmore>(?:\s*[,;]\s*{V})*)(?P<pnote>\s*[;,]\s*[A-Za-z0-9][^()\n]*)?\s*\)"
     rf"|\[\s*(?P<q1>{V})\s*[,;]\s*(?P<q2>{V})\s*\]"
 )
 _XY = rf"\b[xX]\s*[=:]?\s*(?P<x1>{V})\s*[,;]?\s*(?:and\s+)?\b[yY]\s*[=:]?\s*(?P<x2>{V})"
@@ -268,7 +268,8 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
             else:
                 place.x, place.y = first, second
             next_start = matches[i + 1].start() if i + 1 < len(matches) else len(line)  # finditer: in order
-            attributes(place, line[m.end() : next_start], extra, roles, windows_declared, units)
+            note = (m.group("pnote") or "").lstrip(" ;,")  # "(37, 35; 3 crates)": what the brackets add
+            attributes(place, note + " " + line[m.end() : next_start], extra, roles, windows_declared, units)
             gap = line[previous_end : m.start()]
             if found_here:
                 out.unlocated += [n for n in _listed_names(gap) if n != label]

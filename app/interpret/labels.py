@@ -159,7 +159,9 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
                 text = tail
             elif last.start() == 0 and not _NOUN.fullmatch(text):
                 return None
-    text = re.sub(r"^(?:and|or|then|also|plus)\s+(?=\w)", "", text, flags=re.IGNORECASE)  # "... and West End"
+    text = re.sub(  # "... and West End", "and finally Birch"
+        r"^(?:(?:and|or|then|also|plus|finally|lastly|next|after\s+that)\s+)+(?=\w)", "", text, flags=re.IGNORECASE
+    )
     text = clean(re.sub(r"^(?:the|an?|my|our|your|their)\s+(?=\w)", "", text, flags=re.IGNORECASE))
     if not text or len(text.split()) > MAX_WORDS or not re.search(r"[\w]", text):
         return None

@@ -31,7 +31,9 @@ _AFTER = re.compile(
     r"we\s+visit|you\s+visit|i\s+visit|the\s+visit\s+to|stop)\s+)?$",
     re.IGNORECASE,
 )
-_THEN = re.compile(r"^\s*(?:first\s*)?,?\s*(?:and\s+)?then\s+(?:visit\s+|go\s+to\s+)?$", re.IGNORECASE)
+_THEN = re.compile(
+    r"^\s*(?:first\s*)?,?\s*(?:and\s+)?(?:only\s+)?then\s+(?:visit\s+|go\s+to\s+)?$", re.IGNORECASE
+)  # "A first, then B", "Go to A first, and only then B"
 _SAME_ROUTE = re.compile(r"\b(?:same\s+(?:day|route|trip|tour|vehicle|van|truck)|on\s+one\s+route)\b", re.IGNORECASE)
 _ON_ROUTE = re.compile(
     rf"^{_FILLER}(?:on|in|during|for|into|onto|to|with)\s+(?:the\s+)?(?P<noun>day|route|trip|tour|vehicle|van|"
