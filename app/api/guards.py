@@ -165,11 +165,13 @@ def host_name(raw: bytes | None) -> str | None:
     except UnicodeDecodeError:
         return None
     if text.startswith("["):  # an IPv6 address
-        name, _, port = text[1:].partition("]")
-        port = port.removeprefix(":") if port.startswith(":") else (None if port else "")
+        name, _, after = text[1:].partition("]")
+        if after and not after.startswith(":"):
+            return None
+        port = after.removeprefix(":")
     else:
         name, _, port = text.partition(":")
-    return name if name and port is not None and (not port or port.isdigit()) else None
+    return name if name and (not port or port.isdigit()) else None
 
 
 class HostCheck:

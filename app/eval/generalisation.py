@@ -62,11 +62,11 @@ def mismatch(spec: ProblemSpec, truth: Truth) -> str | None:
         return f"constraints {[k for k, _ in found]}, not [{kind}]"
     constraint = found[0][1]
     if isinstance(constraint, Precedence):
-        read_pair = (_key(constraint.before), _key(constraint.after))
-        return None if read_pair == (_key(value[0]), _key(value[1])) else f"precedence {read_pair}, not {value}"
+        order = (_key(constraint.before), _key(constraint.after))
+        return None if order == (_key(value[0]), _key(value[1])) else f"precedence {order}, not {value}"
     if isinstance(constraint, Assignment):
-        read_pair = (_key(constraint.stop), constraint.route)
-        return None if read_pair == (_key(value[0]), value[1]) else f"assignment {read_pair}, not {value}"
+        placed = (_key(constraint.stop), constraint.route)
+        return None if placed == (_key(value[0]), value[1]) else f"assignment {placed}, not {value}"
     read = getattr(constraint, "limit", None) if kind != "capacity" else getattr(constraint, "capacity", None)
     if read is None or float(read) != value:
         return f"{kind} {read}, not {value}"

@@ -132,8 +132,8 @@ def ask(
         a, b = facts.count_conflict
         return f"You mention both {a} and {b} routes/days. How many should there be?"
     if facts.capacity_conflict:
-        a, b = facts.capacity_conflict
-        return f"The capacity is given as both {a:g} and {b:g}. Which is right?"
+        low, high = facts.capacity_conflict
+        return f"The capacity is given as both {low:g} and {high:g}. Which is right?"
     stops = [p for p in book if p.label not in {facts.start, facts.end} and p.role != "depot"]
     if facts.capacity is not None and stops and not any(p.demand for p in stops):
         return (

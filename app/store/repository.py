@@ -819,7 +819,7 @@ def _expire(session: Session, row: RunRow, now: datetime, max_attempts: int, bes
 
 def _stored_best(session: Session, row: RunRow, best_of: BestOfStored) -> dict[str, Any] | None:
     found = session.scalars(_best_feasible(row.id)).first()
-    if found is None:
+    if found is None or row.problem is None:
         return None
     try:
         return best_of(row.problem, [list(r) for r in found.routes], found.generator)
