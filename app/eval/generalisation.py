@@ -12,7 +12,7 @@ from collections import Counter
 from dataclasses import dataclass
 from typing import Literal
 
-from app.eval.generated import FRESH, FRESH_2, FRESH_3, FRESH_4, TUNED, Generated, Truth, generate
+from app.eval.generated import FRESH, FRESH_2, FRESH_3, FRESH_4, FRESH_5, TUNED, Generated, Truth, generate
 from app.problem.constraints import Assignment, Capacity, MaxRouteLength, MaxStopsPerRoute, Precedence
 from app.problem.spec import ProblemSpec
 
@@ -96,6 +96,7 @@ def run(count: int, seed: int = 0) -> dict[str, list[Scored]]:
         "second fresh set (tuned on since)": [score(c) for c in generate(count, seed + 2, FRESH_2)],
         "third fresh set (tuned on since)": [score(c) for c in generate(count, seed + 3, FRESH_3)],
         "fourth fresh set (tuned on since)": [score(c) for c in generate(count, seed + 4, FRESH_4)],
+        "fifth fresh set (never tuned on)": [score(c) for c in generate(count, seed + 5, FRESH_5)],
     }
 
 

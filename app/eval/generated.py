@@ -681,6 +681,83 @@ FRESH_4 = Choices(
 )
 
 
+# --- a fifth fresh set, written at the end of the session after every fix, run once and left as measured ---
+
+
+def name_then_pair_words(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return "\n".join(
+        f"Stop {n}: coordinates {_num(x)} and {_num(y)}" + (f", {_num(demands[i])} {unit} to drop" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    )
+
+
+def tab_table_no_header(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return "\n".join(
+        f"{n}\t({_num(x)}, {_num(y)})" + (f"\t{_num(demands[i])} {unit}" if demands else "")
+        for i, (n, x, y) in enumerate(places)
+    )
+
+
+def inline_semicolons(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    return (
+        "Addresses: "
+        + "; ".join(
+            f"{n} ({_num(x)},{_num(y)})" + (f" {_num(demands[i])} {unit}" if demands else "")
+            for i, (n, x, y) in enumerate(places)
+        )
+        + "."
+    )
+
+
+def yaml_inline_maps(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
+    rows = [
+        f"  - {{name: {n}, x: {_num(x)}, y: {_num(y)}" + (f", demand: {_num(demands[i])}" if demands else "") + "}"
+        for i, (n, x, y) in enumerate(places)
+    ]
+    return "customers:\n" + "\n".join(rows)
+
+
+FRESH_5 = Choices(
+    layouts=[name_then_pair_words, tab_table_no_header, inline_semicolons, yaml_inline_maps],
+    labels=[
+        ["Ash", "Beech", "Oak", "Elm", "Pine", "Yew", "Fir", "Larch"],
+        ["R1", "R2", "R3", "R4", "R5", "R6", "R7", "R8"],
+        [
+            "Greenway Farm",
+            "Hilltop Café",
+            "Riverside Inn",
+            "Station Road",
+            "Church Lane",
+            "Mill House",
+            "Bridge End",
+            "Park View",
+        ],
+    ],
+    depot_names=["Depot", "Warehouse"],
+    depot_phrases=[
+        lambda d: f"Our {d[0].lower()} sits at ({_num(d[1])}, {_num(d[2])}) and that is where the day starts.",
+        lambda d: f"Begin at the {d[0]}, which is at ({_num(d[1])}, {_num(d[2])}).",
+    ],
+    returns=["Drivers go back to the {depot} when done.", "Every tour closes at the {depot}."],
+    opens=["Drivers can go home from their last stop.", "No return leg to the {depot}."],
+    counts=[
+        ("Two or more is fine but use exactly {n} vans.", "Use as many vans as required."),
+        ("Split this into {n} trips.", "Any number of trips."),
+    ],
+    limits={
+        "max_route_length": ["Nobody should drive more than {v} on one route.", "Keep each trip within {v}."],
+        "capacity": ["A van holds {v} {unit}.", "Vans are limited to {v} {unit}."],
+        "max_stops_per_route": ["{v} stops per van at most.", "Each van handles no more than {v} stops."],
+        "precedence": ["{b} cannot be visited until {a} is done.", "Visit {a} earlier than {b}."],
+        "assignment": ["{a} is for day {d}.", "Day {d} must include {a}."],
+        "makespan": ["Spread the work evenly across the vans.", "The busiest van should finish as early as possible."],
+    },
+    greetings=["", "Morning team. "],
+    noise=["", " PO number 55123.", " We have 3 drivers on holiday next week."],
+    units=["bags", "parcels"],
+)
+
+
 def _pick(rng: random.Random, name: str, options: Sequence[Any], choices: dict[str, int]) -> Any:
     index = rng.randrange(len(options))
     choices[name] = index

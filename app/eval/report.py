@@ -116,6 +116,7 @@ FIRST_RUNS = [
     ("second fresh set", 200, 39, 62, 99),
     ("third fresh set", 200, 112, 68, 20),
     ("fourth fresh set (with order rules, days and balance)", 200, 117, 40, 43),
+    ("fifth fresh set (written after every fix)", 200, 39, 145, 16),
 ]
 
 
