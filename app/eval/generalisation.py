@@ -96,7 +96,7 @@ def run(count: int, seed: int = 0) -> dict[str, list[Scored]]:
         "second fresh set (tuned on since)": [score(c) for c in generate(count, seed + 2, FRESH_2)],
         "third fresh set (tuned on since)": [score(c) for c in generate(count, seed + 3, FRESH_3)],
         "fourth fresh set (tuned on since)": [score(c) for c in generate(count, seed + 4, FRESH_4)],
-        "fifth fresh set (never tuned on)": [score(c) for c in generate(count, seed + 5, FRESH_5)],
+        "fifth fresh set (tuned on since)": [score(c) for c in generate(count, seed + 5, FRESH_5)],
     }
 
 

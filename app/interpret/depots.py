@@ -53,10 +53,11 @@ _AFTER_DEPOT = re.compile(
     re.IGNORECASE,
 )
 _STARTS_THERE = re.compile(
-    r"^\s*(?::\s*)?(?:(?:is\s+|are\s+)?(?:at|located\s+at)?\s*\([^)]*\))?\s*,?\s*(?:"
+    r"^\s*(?::\s*)?(?:(?:(?:is|are|sits|lies|stands)\s+)?(?:at|located\s+at)?\s*\([^)]*\))?\s*,?\s*(?:"
     r"(?:is|are)\s+where\s+(?:we|i|you|they|the\s+\w+|all\s+(?:the\s+)?\w+|every\s+\w+|each\s+\w+|\w+s)\s+"
     r"(?:begin|start|set\s+off|set\s+out|leave|depart)s?\b|"
-    r"and\s+(?:(?:every|each|all|the|our|my)\s+)?(?:\w+\s+)?(?:start|begin|leave|depart)s?\s+(?:there|here|from\s+(?:it|there))\b)",
+    r"and\s+(?:(?:every|each|all|the|our|my)\s+)?(?:\w+\s+)?(?:start|begin|leave|depart)s?\s+(?:there|here|from\s+(?:it|there))\b|"
+    r"(?:and\s+)?(?:that|this|it)\s+is\s+where\s+(?:the\s+|our\s+|my\s+)?\w+\s+(?:start|begin)s?\b)",
     re.IGNORECASE,
 )  # after the mention: "HQ is at (2, 3) and every route starts there", "Home: (1, 1) is where we begin"
 OPEN = re.compile(
@@ -65,6 +66,7 @@ OPEN = re.compile(
     r"(?:return|come\s+back|go\s+back|get\s+back|head\s+back)|\bone[- ]way\b|\bopen[- ](?:path|route|tour|ended|end)|"
     r"\b(?:end|finish|stop)s?\s+(?:anywhere|wherever|at\s+any)|\bany\s+(?:city|stop|place|location|node)\s+as\s+"
     r"(?:their|its|the)\s+end|\bwithout\s+returning|\bno\s+return\b|\bnot\s+(?:required|necessary)\s+to\s+return|"
+    r"\bgo(?:es)?\s+home\s+from\s+(?:their|the|its|each)\s+(?:last|final)\b|\bno\s+return\s+(?:leg|trip|journey)\b|"
     r"\b(?:nobody|no\s+one|none\s+of\s+(?:us|them|the\s+\w+))\s+(?:needs?|has|have)\s+to\s+"
     r"(?:return|come\s+back|go\s+back|get\s+back|head\s+back)|"
     r"\b(?:end|finish|stop|terminate)(?:s|es)?\s+(?:at|with|on)\s+(?:the|their|its|each|every)\s+(?:\w+\s+)?"

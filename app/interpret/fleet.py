@@ -66,6 +66,11 @@ _EMPTY_NOT_OK = re.compile(
 )  # "at least one per day", "each day at least one", "minimum one town per day"
 
 
+_UNAVAILABLE = re.compile(
+    r"\s*(?:are\s+|is\s+|will\s+be\s+)?(?:on\s+holiday|on\s+vacation|on\s+leave|off\s+sick|off\s+work|away|"
+    r"unavailable|not\s+available|sick|absent|out\s+of\s+service|in\s+(?:the\s+)?(?:shop|repair|garage)|broken)\b",
+    re.IGNORECASE,
+)
 _NEGATED = re.compile(r"(?:\bno\b|\bnot\b|n't\b|\bnever\b|\bnone\b)[^.;\n]{0,25}$", re.IGNORECASE)
 
 
@@ -85,6 +90,8 @@ def read_fleet(text: str, facts: Facts) -> None:
             before = text[max(0, match.start() - 12) : match.start()].lower()
             if re.search(r"(?:every|each|per|all)\s*$", before) or re.search(r"\bday\s*$|\bdays?\s+of\s*$", before):
                 continue
+            if _UNAVAILABLE.match(text, match.end()):
+                continue  # "3 drivers on holiday": a count of what is not there
             value = int(match.group("n"))
             singular = not match.group("noun").lower().endswith("s")
             if value == 1 and singular and re.search(r"\b(?:by|in|per|on|a|within|exactly|only)\s*$", before):

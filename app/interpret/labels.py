@@ -20,7 +20,7 @@ _QUOTED_NAME = re.compile(
 _CALLED = re.compile(r"\b(?:called|named|known\s+as)\s+([A-Z][\w'-]*(?:\s+[A-Z0-9][\w'-]*){0,3})")
 _TRAILING = re.compile(
     r"(?:\s*(?:=>|->|[:=@\-–—,]|\b(?:is|are|was|sits?|sitting|located|situated|lies|lying|stands?|standing|placed|"
-    r"positioned|found|based|at|in|on|near|coordinates?|coords?|location|position|point|pos|with|of|"
+    r"positioned|found|based|at|in|on|near|coordinates?|coords?|location|position|point|pos|with|of|which|that|who|"
     r"x\s*/\s*y|xy|lat\s*/\s*lon|latitude|longitude)\b))+\s*$",
     re.IGNORECASE,
 )

@@ -28,7 +28,8 @@ _ROUTE = re.compile(
 )
 _TOTAL = re.compile(r"\b(?:total|overall|combined|sum|shortest)\b", re.IGNORECASE)
 _MINIMISE = re.compile(
-    r"\b(?:minimi[sz](?:e|es|ed|ing)|as\s+short\s+as\s+possible|shortest|smallest|reduc(?:e|es|ed|ing)|"
+    r"\b(?:minimi[sz](?:e|es|ed|ing)|as\s+(?:short|early|soon)\s+as\s+possible|shortest|smallest|earliest|"
+    r"reduc(?:e|es|ed|ing)|"
     r"keep(?:s|ing)?|mak(?:e|es|ing)|balanc(?:e|es|ed|ing)|lowest|least|goals?|objectives?|want(?:s|ed)?|"
     r"fair(?:ly|ness)?|even(?:ly)?|primary)\b",
     re.IGNORECASE,

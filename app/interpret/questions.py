@@ -131,6 +131,11 @@ def ask(
     if facts.count_conflict:
         a, b = facts.count_conflict
         return f"You mention both {a} and {b} routes/days. How many should there be?"
+    if facts.free_count and facts.count is not None and facts.count > 1:
+        return (
+            f"You say to use as many routes as needed, but also mention {facts.count}. Should there be exactly "
+            f"{facts.count}, or as many as needed?"
+        )  # "as many vans as required ... we have 3 drivers on holiday": which is it
     if facts.capacity_conflict:
         low, high = facts.capacity_conflict
         return f"The capacity is given as both {low:g} and {high:g}. Which is right?"

@@ -30,8 +30,8 @@ class StructuredReading:
 
 
 _COORD_KEY_LINE = re.compile(
-    r"^[ \t]*(?:-[ \t]+)?[\"']?(?:x|y|lat|lon|lng|latitude|longitude)[\"']?[ \t]*:", re.M | re.I
-)
+    r"(?:^|[{,])[ \t]*(?:-[ \t]+)?[\"']?(?:x|y|lat|lon|lng|latitude|longitude)[\"']?[ \t]*:", re.M | re.I
+)  # "x: 3" on its line or inside a flow map "{name: A, x: 3, y: 4}"
 _YAML_LINE = re.compile(r"[ \t]*(?:-[ \t]+\S.*|[\w\"' -]+:(?:[ \t]+\S.*)?|[ \t]+\S.*)")
 
 

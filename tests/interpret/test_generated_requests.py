@@ -8,7 +8,7 @@ from collections import Counter
 import pytest
 
 from app.eval.generalisation import score
-from app.eval.generated import FRESH, FRESH_2, FRESH_3, FRESH_4, LAYOUTS, TUNED, Choices, _num, generate
+from app.eval.generated import FRESH, FRESH_2, FRESH_3, FRESH_4, FRESH_5, LAYOUTS, TUNED, Choices, _num, generate
 from app.interpret.builtin import interpret
 
 SHARES = {
@@ -17,6 +17,7 @@ SHARES = {
     "second fresh": (FRESH_2, 0.65),
     "third fresh": (FRESH_3, 0.97),
     "fourth fresh": (FRESH_4, 0.97),
+    "fifth fresh": (FRESH_5, 0.5),  # one of its layouts is not read at all ('Stop X: coordinates a and b')
 }
 
 
@@ -60,7 +61,7 @@ def test_the_same_request_in_every_layout_reads_the_same() -> None:
 def test_choice_sets_are_disjoint_in_their_layouts() -> None:
     """A fresh set measures generalisation only if it is not the tuned one again."""
     tuned = {layout.__name__ for layout in TUNED.layouts}
-    for share in (FRESH, FRESH_2, FRESH_3, FRESH_4):
+    for share in (FRESH, FRESH_2, FRESH_3, FRESH_4, FRESH_5):
         assert isinstance(share, Choices)
         assert tuned.isdisjoint(layout.__name__ for layout in share.layouts)
     assert _num(3.0) == "3" and _num(2.5) == "2.5"
