@@ -91,5 +91,5 @@ def test_a_second_writer_waits_instead_of_failing(sqlite_url: str) -> None:
 def test_json_writes_non_finite_numbers_as_null() -> None:
     """PostgreSQL's json type rejects NaN and Infinity; a violation amount of inf must still store."""
     assert dumps_json({"a": [1.5, math.inf, {"b": math.nan}], "c": (1, -math.inf)}) == (
-        '{"a": [1.5, null, {"b": null}], "c": [1, null]}'
+        '{"a":[1.5,null,{"b":null}],"c":[1,null]}'  # and compact: no spaces after separators
     )
