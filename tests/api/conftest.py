@@ -8,6 +8,7 @@ import subprocess
 import sys
 import time
 from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -68,14 +69,21 @@ class LiveServer:
         self.start()
 
 
-@pytest.fixture
-def live_server(tmp_path: Path) -> Iterator[LiveServer]:
-    server = LiveServer(database_url=f"sqlite:///{tmp_path / 'routewright.db'}")
+@contextmanager
+def serving(database: Path, env: dict[str, str] | None = None) -> Iterator[LiveServer]:
+    """A started server over the SQLite file `database`, with these settings, stopped afterwards."""
+    server = LiveServer(database_url=f"sqlite:///{database}", env=env)
     server.start()
     try:
         yield server
     finally:
         server.stop()
+
+
+@pytest.fixture
+def live_server(tmp_path: Path) -> Iterator[LiveServer]:
+    with serving(tmp_path / "routewright.db") as server:
+        yield server
 
 
 def wait_for(client: httpx.Client, run_id: str, timeout: float = 60.0) -> dict:

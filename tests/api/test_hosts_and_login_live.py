@@ -10,17 +10,13 @@ from urllib.parse import urljoin, urlsplit
 import httpx
 import pytest
 
-from tests.api.conftest import LiveServer
+from tests.api.conftest import LiveServer, serving
 
 
 @pytest.fixture
 def keyed_server(tmp_path: Path) -> Iterator[LiveServer]:
-    server = LiveServer(database_url=f"sqlite:///{tmp_path / 'keyed.db'}", env={"ROUTEWRIGHT_API_KEY": "s3cret"})
-    server.start()
-    try:
+    with serving(tmp_path / "keyed.db", {"ROUTEWRIGHT_API_KEY": "s3cret"}) as server:
         yield server
-    finally:
-        server.stop()
 
 
 def _as_a_browser_reads(href: str, base: str) -> str:
@@ -62,14 +58,10 @@ def test_a_keyless_server_answers_only_to_its_own_names(live_server: LiveServer)
 
 
 def test_configured_host_names_replace_the_loopback_ones(tmp_path: Path) -> None:
-    server = LiveServer(
-        database_url=f"sqlite:///{tmp_path / 'named.db'}", env={"ROUTEWRIGHT_ALLOWED_HOSTS": "routes.example, ops"}
-    )
-    server.start()
-    try:
-        with httpx.Client(base_url=server.url, timeout=10) as client:
-            assert client.get("/api/v1/runs", headers={"Host": "routes.example"}).status_code == 200
-            assert client.get("/api/v1/runs", headers={"Host": "OPS:8443"}).status_code == 200
-            assert client.get("/api/v1/runs", headers={"Host": "evil.example"}).status_code == 421
-    finally:
-        server.stop()
+    with (
+        serving(tmp_path / "named.db", {"ROUTEWRIGHT_ALLOWED_HOSTS": "routes.example, ops"}) as server,
+        httpx.Client(base_url=server.url, timeout=10) as client,
+    ):
+        assert client.get("/api/v1/runs", headers={"Host": "routes.example"}).status_code == 200
+        assert client.get("/api/v1/runs", headers={"Host": "OPS:8443"}).status_code == 200
+        assert client.get("/api/v1/runs", headers={"Host": "evil.example"}).status_code == 421

@@ -10,45 +10,32 @@ import httpx
 import pytest
 
 from app.web.auth import COOKIE, issue_session, session_valid
-from tests.api.conftest import LiveServer
+from tests.api.conftest import LiveServer, serving
 
 KEY = "s3cret-key-for-tests"
 
 
-def _server(tmp_path: Path, **env: str) -> LiveServer:
-    settings = {"ROUTEWRIGHT_API_KEY": KEY, "ROUTEWRIGHT_RATE_BURST": "3", "ROUTEWRIGHT_RATE_PER_S": "0.01", **env}
-    return LiveServer(database_url=f"sqlite:///{tmp_path / 'rw.db'}", env=settings)
+def _settings(**env: str) -> dict[str, str]:
+    return {"ROUTEWRIGHT_API_KEY": KEY, "ROUTEWRIGHT_RATE_BURST": "3", "ROUTEWRIGHT_RATE_PER_S": "0.01", **env}
 
 
 @pytest.fixture
 def behind_proxy(tmp_path: Path) -> Iterator[LiveServer]:
-    server = _server(tmp_path, ROUTEWRIGHT_TRUSTED_PROXIES="127.0.0.1")
-    server.start()
-    try:
+    with serving(tmp_path / "proxied.db", _settings(ROUTEWRIGHT_TRUSTED_PROXIES="127.0.0.1")) as server:
         yield server
-    finally:
-        server.stop()
 
 
 @pytest.fixture
 def direct(tmp_path: Path) -> Iterator[LiveServer]:
-    server = _server(tmp_path)
-    server.start()
-    try:
+    with serving(tmp_path / "direct.db", _settings()) as server:
         yield server
-    finally:
-        server.stop()
 
 
 @pytest.fixture
 def roomy(tmp_path: Path) -> Iterator[LiveServer]:
     """No proxy, and room for many requests."""
-    server = _server(tmp_path, ROUTEWRIGHT_RATE_BURST="1000")
-    server.start()
-    try:
+    with serving(tmp_path / "roomy.db", _settings(ROUTEWRIGHT_RATE_BURST="1000")) as server:
         yield server
-    finally:
-        server.stop()
 
 
 def _sign_in(client: httpx.Client, headers: dict[str, str] | None = None) -> httpx.Response:
