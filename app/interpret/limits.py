@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import re
 
+from app.interpret.clauses import rule_sentences, sentence_around
 from app.interpret.facts import Facts
 from app.interpret.units import DISTANCE_UNIT, km_factor
 
@@ -135,12 +136,6 @@ _CAPACITY = [
 _CAPACITY_CONTEXT = re.compile(r"\b(?:minutes?|hours?|km|miles?|long|distance|drive|per\s+hour|speed)\b", re.IGNORECASE)
 
 
-def _sentence(text: str, start: int, end: int) -> str:
-    left = max(text.rfind(".", 0, start), text.rfind("\n", 0, start), text.rfind(";", 0, start)) + 1
-    stops = [i for i in (text.find(".", end), text.find("\n", end), text.find(";", end)) if i >= 0]
-    return text[left : min(stops) if stops else len(text)]
-
-
 _ROUTE_NOUN = re.compile(rf"\b{SUBJECT}\b", re.IGNORECASE)
 _BOUND = re.compile(
     r"\b(?:under|below|at\s+most|up\s+to|no\s+more\s+than|not\s+more\s+than|maxim(?:um|al)|max|the\s+most|"
@@ -151,7 +146,6 @@ _BOUND = re.compile(
 _LENGTH_WORD = re.compile(
     r"\b(?:length|long|distance|km|kilomet\w+|miles?|mi|cover\w*|driv\w*|travel\w*|far)\b", re.IGNORECASE
 )
-_CLAUSE_END = re.compile(r"[.;!?](?=\s|$)|\n")
 _CLAUSE_NUMBER = re.compile(rf"(?<![\w.]){N}{U}(?!\w|\.\d)")
 
 
@@ -159,11 +153,7 @@ def _length_clause(text: str, metric_km: bool) -> float | None:
     """A length limit said in any order within one sentence: a route noun, a length word, a bound word and
     exactly one number, and nothing about loads, stops or time ("The maximum length of a route is 167",
     "Keep every route under 91 in length", "150 is the most any single route may cover")."""
-    for sentence in _CLAUSE_END.split(text):
-        if len(sentence) > 200 or _NOT_DISTANCE.search(sentence) or "(" in sentence:
-            continue
-        if not (_ROUTE_NOUN.search(sentence) and _LENGTH_WORD.search(sentence) and _BOUND.search(sentence)):
-            continue
+    for sentence in rule_sentences(text, _NOT_DISTANCE, _ROUTE_NOUN, _LENGTH_WORD, _BOUND):
         numbers = list(_CLAUSE_NUMBER.finditer(sentence))
         if len(numbers) != 1:
             continue
@@ -186,11 +176,7 @@ _NOT_LOAD = re.compile(
 def _capacity_clause(text: str) -> float | None:
     """A capacity said in any order within one sentence: a vehicle, a load word, a bound word and exactly one
     number, and nothing about length, time or stop counts ("No vehicle may load more than 8 crates")."""
-    for sentence in _CLAUSE_END.split(text):
-        if len(sentence) > 200 or _NOT_LOAD.search(sentence) or "(" in sentence:
-            continue
-        if not (_VEHICLE.search(sentence) and _LOAD_WORD.search(sentence) and _BOUND.search(sentence)):
-            continue
+    for sentence in rule_sentences(text, _NOT_LOAD, _VEHICLE, _LOAD_WORD, _BOUND):
         numbers = re.findall(r"(?<![\w.])(\d+(?:\.\d+)?)(?!\w|\.\d)", sentence)
         if len(numbers) == 1:
             return float(numbers[0])
@@ -205,8 +191,6 @@ def read_limits(text: str, facts: Facts, metric_km: bool) -> None:
             local = text[max(0, match.start() - 5) : match.end() + 25]
             unit = match.group("unit")
             following = re.match(r"\s*\(?([A-Za-z']+)", text[match.end() : match.end() + 20])
-            if unit is None and following and _NOT_DISTANCE.fullmatch(following.group(1)):
-                continue
             if unit is None and following and not _LENGTH_FOLLOWER.fullmatch(following.group(1)):
                 continue  # "cannot exceed 12 trays": a number counting something, not a length
             if unit is None and _NOT_DISTANCE.search(local) and not _DISTANCE_WORDS.search(local):
@@ -232,7 +216,7 @@ def read_limits(text: str, facts: Facts, metric_km: bool) -> None:
                 and not re.search(
                     r"\b(?:vehicles?|vans?|trucks?|lorry|lorries|robots?|cars?|trailers?|each|every|couriers?|drones?|"
                     r"bikes?|capacit\w*)\b",
-                    _sentence(text, match.start(), match.end()),
+                    sentence_around(text, match.start(), match.end()),
                     re.IGNORECASE,
                 )
             ):

@@ -10,6 +10,7 @@ from __future__ import annotations
 import re
 import string
 
+from app.interpret.clauses import sentence_around
 from app.interpret.facts import Facts
 from app.interpret.gazetteer import City, index
 from app.interpret.locations import without_examples
@@ -73,12 +74,6 @@ _CAP_IN_SENTENCE = re.compile(
 )
 
 
-def _sentence_of(text: str, at: int) -> str:
-    start = max(text.rfind(".", 0, at), text.rfind("\n", 0, at), text.rfind(";", 0, at)) + 1
-    ends = [i for i in (text.find(".", at), text.find("\n", at), text.find(";", at)) if i >= 0]
-    return text[start : min(ends) if ends else len(text)]
-
-
 def stop_count_mismatch(text: str, book: PlaceBook, depots: int) -> tuple[int, int] | None:
     """(stated, found) when the text says 'all 12 customers' but a different number of stops is listed."""
     found = len(book) - depots
@@ -94,7 +89,7 @@ def stop_count_mismatch(text: str, book: PlaceBook, depots: int) -> tuple[int, i
             continue
         if PER_ROUTE.match(text, match.end()) or _BOUND_AFTER.match(text, match.end()):
             continue  # "2 stops per day", "3 stops at most" cap each route, they do not count the stops
-        if _CAP_IN_SENTENCE.search(_sentence_of(text, match.start())):
+        if _CAP_IN_SENTENCE.search(sentence_around(text, match.start(), match.end())):
             continue  # "Limit each route to 3 stops": a cap, said anywhere in its sentence
         total_noun = match.group("noun").lower() in ("cities", "nodes", "locations", "points", "places")
         if stated >= 2 and stated != found and not (total_noun and stated == len(book)):

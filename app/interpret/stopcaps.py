@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import re
 
+from app.interpret.clauses import rule_sentences
 from app.interpret.facts import Facts
 
 _NOUN = (
@@ -92,12 +93,10 @@ _NOT_A_CAP = re.compile(
 def _cap_clause(text: str) -> int | None:
     """A stop cap said in any order within a sentence: what holds the stops (a route, day, vehicle), the stop
     noun, a bound word and exactly one number ("Each truck visits 3 stops at most")."""
-    for sentence in re.split(r"[.;!?](?=\s|$)|\n", text):
-        if len(sentence) > 200 or _NOT_A_CAP.search(sentence) or "(" in sentence:
-            continue
+    for sentence in rule_sentences(text, _NOT_A_CAP, _CAP_HOLDER, _CAP_BOUND):
         numbers = re.findall(rf"(?<![\w.])(\d+)\s+(?:\w+\s+)?{_NOUN}\b", sentence, re.IGNORECASE)
         if len(numbers) != 1 or len(re.findall(r"(?<![\w.])\d+(?:\.\d+)?(?![\w.])", sentence)) != 1:
             continue
-        if _CAP_HOLDER.search(sentence) and _CAP_BOUND.search(sentence) and int(numbers[0]) >= 1:
+        if int(numbers[0]) >= 1:
             return int(numbers[0])
     return None
