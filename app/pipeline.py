@@ -219,7 +219,8 @@ def _interpret_and_solve(
     unverified: list[str] = []
     if client is not None:  # a model is configured: match or formulate with it, the built-in reading as cross-check
         # (with what the built-in readers could not read only noted: the model may read it)
-        check = interpret(conversation, run_input.previous_problem, ask_unread=False) if reading.unread else reading
+        unread = frozenset(reading.unread)
+        check = interpret(conversation, run_input.previous_problem, settled=unread) if unread else reading
         llm_reading = read_with_llm(conversation, run_input.previous_problem, client, check)
         if llm_reading.interpretation.interpreter == "builtin" and check is not reading:
             # the model could not be used: the built-in question about what it could not read stands

@@ -16,38 +16,33 @@ from app.problem.spec import ProblemSpec
 __all__ = ["interpret", "read_message"]
 
 
-def interpret(messages: list[str], previous: ProblemSpec | None = None, ask_unread: bool = True) -> Interpretation:
+def interpret(
+    messages: list[str], previous: ProblemSpec | None = None, settled: frozenset[str] = frozenset()
+) -> Interpretation:
     """Read a conversation (oldest message first) into a spec, a question or an error. A sentence stating a
-    constraint nobody read is asked about; with `ask_unread` False it is only noted (a model's reading is
-    cross-checked against that spec: the model may read what the built-in readers cannot)."""
-    result = _interpret(messages, previous, frozenset())
-    if not ask_unread and result.unread:
-        result = _interpret(messages, previous, frozenset(result.unread))
-    return result
-
-
-def _interpret(messages: list[str], previous: ProblemSpec | None, settled_before: frozenset[str]) -> Interpretation:
+    constraint nobody read is asked about, unless it is in `settled` (then it is only noted: a model's reading
+    is cross-checked against that spec, as the model may read what the built-in readers cannot)."""
     turns = [m if isinstance(m, str) else "" for m in messages] or [""]
     if previous is not None:
-        if len(turns) >= 2 and (asked := follow_up(previous, turns[-2], settled_before)).question is not None:
+        if len(turns) >= 2 and (asked := follow_up(previous, turns[-2], settled)).question is not None:
             # the last message answers what the one before asked: read them together
-            return follow_up(previous, turns[-2] + "\n" + turns[-1], settled_before | frozenset(asked.unread))
-        return follow_up(previous, turns[-1], settled_before)
+            return follow_up(previous, turns[-2] + "\n" + turns[-1], settled | frozenset(asked.unread))
+        return follow_up(previous, turns[-1], settled)
     state: ProblemSpec | None = None
     pending: list[str] = []
-    settled: set[str] = set(settled_before)  # unread sentences a question already quoted: the next turn answered
+    answered: set[str] = set(settled)  # unread sentences a question already quoted: the next turn answered
     result = Interpretation(question=EMPTY_QUESTION)
     for turn in turns:
         if state is not None:
             if result.question is not None and pending:  # this turn answers what the follow-up before asked
                 turn = pending[-1] + "\n" + turn
-            result = follow_up(state, turn, frozenset(settled))
+            result = follow_up(state, turn, frozenset(answered))
             pending = [turn] if result.question is not None else []
         else:
             pending.append(turn)
             joined = "\n\n".join(p for p in pending if not is_empty(p)) if len(pending) > 1 else turn
-            result = read_message(joined, frozenset(settled))
-        settled |= set(result.unread)
+            result = read_message(joined, frozenset(answered))
+        answered |= set(result.unread)
         if result.spec is not None:
             state, pending = result.spec, []
     return result
