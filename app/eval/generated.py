@@ -51,82 +51,56 @@ def _num(v: float) -> str:
 Layout = Callable[[Sequence[Place], Sequence[float] | None, str], str]
 
 
-def _demand_words(d: float | None, unit: str) -> str:
-    return "" if d is None else f" {_num(d)} {unit}"
+def _rows(
+    places: Sequence[Place], demands: Sequence[float] | None, unit: str, row: str, demand: str, end: str = ""
+) -> list[str]:
+    """One text per place: `row` with {n} (the name), {x}, {y} and {i} (its number from 1), then `demand` with
+    {d} and {u} (the unit) when the request has demands, then `end`. Every written layout is a choice of these."""
+    return [
+        row.format(n=n, x=_num(x), y=_num(y), i=i + 1)
+        + (demand.format(d=_num(demands[i]), u=unit) if demands else "")
+        + end
+        for i, (n, x, y) in enumerate(places)
+    ]
 
 
 def inline_parens(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    parts = [
-        f"{n} ({_num(x)}, {_num(y)})" + (f" needs {_num(demands[i])} {unit}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    ]
-    return "Stops: " + ", ".join(parts) + "."
+    return "Stops: " + ", ".join(_rows(places, demands, unit, "{n} ({x}, {y})", " needs {d} {u}")) + "."
 
 
 def bullets_colon(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    rows = [
-        f"- {n}: {_num(x)}, {_num(y)}" + (f" (demand {_num(demands[i])})" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    ]
-    return "Stops:\n" + "\n".join(rows)
+    return "Stops:\n" + "\n".join(_rows(places, demands, unit, "- {n}: {x}, {y}", " (demand {d})"))
 
 
 def lines_at(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    rows = [
-        f"{n} at ({_num(x)}, {_num(y)})" + (f", demand {_num(demands[i])}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    ]
-    return "\n".join(rows)
+    return "\n".join(_rows(places, demands, unit, "{n} at ({x}, {y})", ", demand {d}"))
 
 
 def lies_at(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    rows = [
-        f"{n} lies at {_num(x)}, {_num(y)}." + (f" It needs {_num(demands[i])} {unit}." if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    ]
-    return "\n".join(rows)
+    return "\n".join(_rows(places, demands, unit, "{n} lies at {x}, {y}.", " It needs {d} {u}."))
 
 
 def at_sign(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    rows = [
-        f"{n} @ {_num(x)}/{_num(y)}" + (f" - {_num(demands[i])} {unit}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    ]
-    return "\n".join(rows)
+    return "\n".join(_rows(places, demands, unit, "{n} @ {x}/{y}", " - {d} {u}"))
 
 
 def arrow(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    rows = [
-        f"{n} => {_num(x)} / {_num(y)}" + (f" ({_num(demands[i])} {unit})" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    ]
-    return "\n".join(rows)
+    return "\n".join(_rows(places, demands, unit, "{n} => {x} / {y}", " ({d} {u})"))
 
 
 def pipes(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    parts = [
-        f"{n} ({_num(x)}, {_num(y)})" + (f" {_num(demands[i])} {unit}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    ]
-    return " | ".join(parts)
+    return " | ".join(_rows(places, demands, unit, "{n} ({x}, {y})", " {d} {u}"))
 
 
 def csv_table(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
     head = "name,x,y" + (",demand" if demands else "")
-    rows = [
-        f"{n},{_num(x)},{_num(y)}" + (f",{_num(demands[i])}" if demands else "") for i, (n, x, y) in enumerate(places)
-    ]
-    return "\n".join([head, *rows])
+    return "\n".join([head, *_rows(places, demands, unit, "{n},{x},{y}", ",{d}")])
 
 
 def markdown_table(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
     head = "| name | x | y |" + (" demand |" if demands else "")
     rule = "|---|---|---|" + ("---|" if demands else "")
-    rows = [
-        f"| {n} | {_num(x)} | {_num(y)} |" + (f" {_num(demands[i])} |" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    ]
-    return "\n".join([head, rule, *rows])
+    return "\n".join([head, rule, *_rows(places, demands, unit, "| {n} | {x} | {y} |", " {d} |")])
 
 
 def json_objects(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
@@ -145,53 +119,30 @@ def json_rows(places: Sequence[Place], demands: Sequence[float] | None, unit: st
 
 
 def yaml_list(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    rows = []
-    for i, (n, x, y) in enumerate(places):
-        rows.append(
-            f"- name: {n}\n  x: {_num(x)}\n  y: {_num(y)}" + (f"\n  demand: {_num(demands[i])}" if demands else "")
-        )
+    rows = _rows(places, demands, unit, "- name: {n}\n  x: {x}\n  y: {y}", "\n  demand: {d}")
     return "stops:\n" + "\n".join(rows)
 
 
 def numbered(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    rows = [
-        f"{i + 1}. {n} - ({_num(x)}, {_num(y)})" + (f", {_num(demands[i])} {unit}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    ]
-    return "\n".join(rows)
+    return "\n".join(_rows(places, demands, unit, "{i}. {n} - ({x}, {y})", ", {d} {u}"))
 
 
 def xy_equals(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    rows = [
-        f"{n} is at x={_num(x)}, y={_num(y)}" + (f" and needs {_num(demands[i])} {unit}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    ]
-    return "\n".join(rows)
+    return "\n".join(_rows(places, demands, unit, "{n} is at x={x}, y={y}", " and needs {d} {u}"))
 
 
 def tabs(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
     head = "name\tx\ty" + ("\tdemand" if demands else "")
-    rows = [
-        f"{n}\t{_num(x)}\t{_num(y)}" + (f"\t{_num(demands[i])}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    ]
-    return "\n".join([head, *rows])
+    return "\n".join([head, *_rows(places, demands, unit, "{n}\t{x}\t{y}", "\t{d}")])
 
 
 def prose(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    parts = [
-        f"{n} at ({_num(x)}, {_num(y)})" + (f" with {_num(demands[i])} {unit}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    ]
+    parts = _rows(places, demands, unit, "{n} at ({x}, {y})", " with {d} {u}")
     return "I need to visit " + ", ".join(parts[:-1]) + f" and {parts[-1]}."
 
 
 def square_brackets(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    rows = [
-        f"{n} [{_num(x)}, {_num(y)}]" + (f" demand={_num(demands[i])}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    ]
-    return "\n".join(rows)
+    return "\n".join(_rows(places, demands, unit, "{n} [{x}, {y}]", " demand={d}"))
 
 
 LAYOUTS: list[Layout] = [
@@ -306,49 +257,30 @@ UNITS = ["boxes", "crates", "parcels", "kg"]
 
 
 def located_at(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return "\n".join(
-        f"{n} is located at ({_num(x)}, {_num(y)})" + (f" - needs {_num(demands[i])} {unit}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    )
+    return "\n".join(_rows(places, demands, unit, "{n} is located at ({x}, {y})", " - needs {d} {u}"))
 
 
 def semicolon_pairs(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return "\n".join(
-        f"{n}: ({_num(x)}; {_num(y)})" + (f" qty {_num(demands[i])}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    )
+    return "\n".join(_rows(places, demands, unit, "{n}: ({x}; {y})", " qty {d}"))
 
 
 def csv_semicolons(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
     head = "label;x;y" + (";demand" if demands else "")
-    rows = [
-        f"{n};{_num(x)};{_num(y)}" + (f";{_num(demands[i])}" if demands else "") for i, (n, x, y) in enumerate(places)
-    ]
-    return "\n".join([head, *rows])
+    return "\n".join([head, *_rows(places, demands, unit, "{n};{x};{y}", ";{d}")])
 
 
 def equals_pairs(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return "\n".join(
-        f"{n} = ({_num(x)}, {_num(y)})" + (f", {_num(demands[i])} {unit}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    )
+    return "\n".join(_rows(places, demands, unit, "{n} = ({x}, {y})", ", {d} {u}"))
 
 
 def star_bullets(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return "Places to visit:\n" + "\n".join(
-        f"* {n} ({_num(x)},{_num(y)})" + (f" - {_num(demands[i])} {unit}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    )
+    return "Places to visit:\n" + "\n".join(_rows(places, demands, unit, "* {n} ({x},{y})", " - {d} {u}"))
 
 
 def stop_table(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
     head = "| Stop | X | Y |" + (" Demand |" if demands else "")
     rule = "|------|---|---|" + ("--------|" if demands else "")
-    rows = [
-        f"| {n} | {_num(x)} | {_num(y)} |" + (f" {_num(demands[i])} |" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    ]
-    return "\n".join([head, rule, *rows])
+    return "\n".join([head, rule, *_rows(places, demands, unit, "| {n} | {x} | {y} |", " {d} |")])
 
 
 def json_ids(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
@@ -359,26 +291,15 @@ def json_ids(places: Sequence[Place], demands: Sequence[float] | None, unit: str
 
 
 def coordinates_word(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return "\n".join(
-        f"{n} at coordinates {_num(x)}, {_num(y)}" + (f"; demand {_num(demands[i])}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    )
+    return "\n".join(_rows(places, demands, unit, "{n} at coordinates {x}, {y}", "; demand {d}"))
 
 
 def paren_numbered(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return "\n".join(
-        f"{i + 1}) {n} ({_num(x)}, {_num(y)})" + (f" {_num(demands[i])} {unit}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    )
+    return "\n".join(_rows(places, demands, unit, "{i}) {n} ({x}, {y})", " {d} {u}"))
 
 
 def sentence_each(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return " ".join(
-        f"There is {n} at ({_num(x)}, {_num(y)})"
-        + (f", which needs {_num(demands[i])} {unit}" if demands else "")
-        + "."
-        for i, (n, x, y) in enumerate(places)
-    )
+    return " ".join(_rows(places, demands, unit, "There is {n} at ({x}, {y})", ", which needs {d} {u}", "."))
 
 
 @dataclass(frozen=True)
@@ -467,39 +388,24 @@ FRESH = Choices(
 
 
 def sits_at(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return "\n".join(
-        f"{n} sits at {_num(x)},{_num(y)}" + (f" and wants {_num(demands[i])} {unit}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    )
+    return "\n".join(_rows(places, demands, unit, "{n} sits at {x},{y}", " and wants {d} {u}"))
 
 
 def unicode_arrow(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return "\n".join(
-        f"{n} → ({_num(x)}, {_num(y)})" + (f" [{_num(demands[i])} {unit}]" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    )
+    return "\n".join(_rows(places, demands, unit, "{n} → ({x}, {y})", " [{d} {u}]"))
 
 
 def colon_xy(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return "\n".join(
-        f"{n}: x={_num(x)}, y={_num(y)}" + (f", demand={_num(demands[i])}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    )
+    return "\n".join(_rows(places, demands, unit, "{n}: x={x}, y={y}", ", demand={d}"))
 
 
 def keyed_parens(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return "\n".join(
-        f"{n} (x: {_num(x)}, y: {_num(y)})" + (f" needs {_num(demands[i])} {unit}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    )
+    return "\n".join(_rows(places, demands, unit, "{n} (x: {x}, y: {y})", " needs {d} {u}"))
 
 
 def spaced_columns(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
     head = "name x y" + (" demand" if demands else "")
-    rows = [
-        f"{n} {_num(x)} {_num(y)}" + (f" {_num(demands[i])}" if demands else "") for i, (n, x, y) in enumerate(places)
-    ]
-    return "\n".join([head, *rows])
+    return "\n".join([head, *_rows(places, demands, unit, "{n} {x} {y}", " {d}")])
 
 
 def json_by_name(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
@@ -509,10 +415,7 @@ def json_by_name(places: Sequence[Place], demands: Sequence[float] | None, unit:
 
 
 def located_bare(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return "; ".join(
-        f"{n} located at {_num(x)}, {_num(y)}" + (f" ({_num(demands[i])} {unit})" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    )
+    return "; ".join(_rows(places, demands, unit, "{n} located at {x}, {y}", " ({d} {u})"))
 
 
 FRESH_2 = Choices(
@@ -550,33 +453,20 @@ FRESH_2 = Choices(
 
 
 def dash_bare(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return "\n".join(
-        f"{n} — {_num(x)}, {_num(y)}" + (f" — {_num(demands[i])} {unit}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    )
+    return "\n".join(_rows(places, demands, unit, "{n} — {x}, {y}", " — {d} {u}"))
 
 
 def at_xy_words(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return "\n".join(
-        f"{n} at x={_num(x)} y={_num(y)}" + (f", load {_num(demands[i])}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    )
+    return "\n".join(_rows(places, demands, unit, "{n} at x={x} y={y}", ", load {d}"))
 
 
 def bare_pipe_table(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
     head = "Name | X | Y" + (" | Demand" if demands else "")
-    rows = [
-        f"{n} | {_num(x)} | {_num(y)}" + (f" | {_num(demands[i])}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    ]
-    return "\n".join([head, *rows])
+    return "\n".join([head, *_rows(places, demands, unit, "{n} | {x} | {y}", " | {d}")])
 
 
 def dash_bullets(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return "\n".join(
-        f"- {n} ({_num(x)}, {_num(y)})" + (f", {_num(demands[i])} {unit}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    )
+    return "\n".join(_rows(places, demands, unit, "- {n} ({x}, {y})", ", {d} {u}"))
 
 
 def json_coords(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
@@ -588,10 +478,7 @@ def json_coords(places: Sequence[Place], demands: Sequence[float] | None, unit: 
 
 
 def stop_sentences(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return " ".join(
-        f"{n} is at ({_num(x)}, {_num(y)})" + (f" and needs {_num(demands[i])} {unit}" if demands else "") + "."
-        for i, (n, x, y) in enumerate(places)
-    )
+    return " ".join(_rows(places, demands, unit, "{n} is at ({x}, {y})", " and needs {d} {u}", "."))
 
 
 FRESH_3 = Choices(
@@ -628,25 +515,16 @@ FRESH_3 = Choices(
 
 
 def numbered_colon(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return "\n".join(
-        f"{i + 1}: {n} ({_num(x)}, {_num(y)})" + (f" / {_num(demands[i])} {unit}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    )
+    return "\n".join(_rows(places, demands, unit, "{i}: {n} ({x}, {y})", " / {d} {u}"))
 
 
 def comma_csv_quoted(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
     head = '"place","x","y"' + (',"demand"' if demands else "")
-    rows = [
-        f'"{n}",{_num(x)},{_num(y)}' + (f",{_num(demands[i])}" if demands else "") for i, (n, x, y) in enumerate(places)
-    ]
-    return "\n".join([head, *rows])
+    return "\n".join([head, *_rows(places, demands, unit, '"{n}",{x},{y}', ",{d}")])
 
 
 def then_prose(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    parts = [
-        f"{n} ({_num(x)}, {_num(y)}" + (f"; {_num(demands[i])} {unit}" if demands else "") + ")"
-        for i, (n, x, y) in enumerate(places)
-    ]
+    parts = _rows(places, demands, unit, "{n} ({x}, {y}", "; {d} {u}", ")")
     return "The stops are " + ", ".join(parts[:-1]) + f", and finally {parts[-1]}."
 
 
@@ -685,35 +563,19 @@ FRESH_4 = Choices(
 
 
 def name_then_pair_words(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return "\n".join(
-        f"Stop {n}: coordinates {_num(x)} and {_num(y)}" + (f", {_num(demands[i])} {unit} to drop" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    )
+    return "\n".join(_rows(places, demands, unit, "Stop {n}: coordinates {x} and {y}", ", {d} {u} to drop"))
 
 
 def tab_table_no_header(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return "\n".join(
-        f"{n}\t({_num(x)}, {_num(y)})" + (f"\t{_num(demands[i])} {unit}" if demands else "")
-        for i, (n, x, y) in enumerate(places)
-    )
+    return "\n".join(_rows(places, demands, unit, "{n}\t({x}, {y})", "\t{d} {u}"))
 
 
 def inline_semicolons(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    return (
-        "Addresses: "
-        + "; ".join(
-            f"{n} ({_num(x)},{_num(y)})" + (f" {_num(demands[i])} {unit}" if demands else "")
-            for i, (n, x, y) in enumerate(places)
-        )
-        + "."
-    )
+    return "Addresses: " + "; ".join(_rows(places, demands, unit, "{n} ({x},{y})", " {d} {u}")) + "."
 
 
 def yaml_inline_maps(places: Sequence[Place], demands: Sequence[float] | None, unit: str) -> str:
-    rows = [
-        f"  - {{name: {n}, x: {_num(x)}, y: {_num(y)}" + (f", demand: {_num(demands[i])}" if demands else "") + "}"
-        for i, (n, x, y) in enumerate(places)
-    ]
+    rows = _rows(places, demands, unit, "  - {{name: {n}, x: {x}, y: {y}", ", demand: {d}", "}")
     return "customers:\n" + "\n".join(rows)
 
 
