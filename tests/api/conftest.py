@@ -70,9 +70,9 @@ class LiveServer:
 
 
 @contextmanager
-def serving(database: Path, env: dict[str, str] | None = None) -> Iterator[LiveServer]:
+def serving(database: Path, env: dict[str, str] | None = None, workers: int = 1) -> Iterator[LiveServer]:
     """A started server over the SQLite file `database`, with these settings, stopped afterwards."""
-    server = LiveServer(database_url=f"sqlite:///{database}", env=env)
+    server = LiveServer(database_url=f"sqlite:///{database}", env=env, workers=workers)
     server.start()
     try:
         yield server

@@ -10,7 +10,7 @@ from typing import Any
 import httpx
 import pytest
 
-from tests.api.conftest import LiveServer, wait_for
+from tests.api.conftest import LiveServer, serving, wait_for
 
 
 @pytest.mark.parametrize("unit", ["1 ", "1\t"], ids=["spaces", "tabs"])
@@ -58,15 +58,11 @@ def test_oversized_sequence_numbers_are_refused_not_a_500(live_server: LiveServe
 
 def test_event_streams_per_client_are_capped_and_given_back(tmp_path: Any) -> None:
     """Each open stream polls the database four times a second: one client may hold only so many."""
-    server = LiveServer(
-        database_url=f"sqlite:///{tmp_path / 'sse.db'}", env={"ROUTEWRIGHT_EVENT_STREAMS_PER_CLIENT": "2"}
-    )
-    server.start()
     problem = {
         "locations": [{"label": f"P{i}", "x": (i * 37) % 101, "y": (i * 53) % 97} for i in range(300)],
         "routes": {"start": "P0"},
     }
-    try:
+    with serving(tmp_path / "sse.db", {"ROUTEWRIGHT_EVENT_STREAMS_PER_CLIENT": "2"}) as server:
         with httpx.Client(base_url=server.url, timeout=30) as client:
             run_id = client.post("/api/v1/runs", json={"problem": problem, "options": {"time_limit_s": 60}}).json()[
                 "id"
@@ -84,8 +80,6 @@ def test_event_streams_per_client_are_capped_and_given_back(tmp_path: Any) -> No
                         break
                 time.sleep(0.1)
             client.delete(f"/api/v1/runs/{run_id}")
-    finally:
-        server.stop()
 
 
 def _geo_tsplib(n: int, seed: int) -> str:

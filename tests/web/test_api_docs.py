@@ -8,7 +8,7 @@ from typing import Any
 import httpx
 import pytest
 
-from tests.api.conftest import LiveServer
+from tests.api.conftest import LiveServer, serving
 from tests.web.browser import missing
 
 pytestmark = pytest.mark.skipif(missing() is not None, reason=missing() or "")
@@ -16,12 +16,8 @@ pytestmark = pytest.mark.skipif(missing() is not None, reason=missing() or "")
 
 @pytest.fixture(scope="module")
 def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[LiveServer]:
-    live = LiveServer(database_url=f"sqlite:///{tmp_path_factory.mktemp('docs') / 'routewright.db'}")
-    live.start()
-    try:
+    with serving(tmp_path_factory.mktemp("docs") / "routewright.db") as live:
         yield live
-    finally:
-        live.stop()
 
 
 def test_the_api_docs_render_from_this_server_alone(page: Any, server: LiveServer) -> None:
@@ -35,17 +31,15 @@ def test_the_api_docs_render_from_this_server_alone(page: Any, server: LiveServe
 
 
 def test_with_a_key_the_docs_and_schema_are_closed(tmp_path: Any) -> None:
-    keyed = LiveServer(database_url=f"sqlite:///{tmp_path / 'keyed.db'}", env={"ROUTEWRIGHT_API_KEY": "s3cret"})
-    keyed.start()
-    try:
-        with httpx.Client(base_url=keyed.url, timeout=10) as client:
-            page = client.get("/docs", headers={"accept": "text/html"})
-            assert page.status_code == 303 and page.headers["location"].startswith("/login?next=%2Fdocs")
-            assert client.get("/openapi.json").status_code == 401
-            schema = client.get("/openapi.json", headers={"Authorization": "Bearer s3cret"})
-            assert schema.status_code == 200 and "/api/v1/runs" in schema.json()["paths"]
-            client.post("/login", data={"key": "s3cret", "next": "/docs"})
-            assert client.get("/docs", headers={"accept": "text/html"}).status_code == 200
-            assert client.get("/openapi.json").status_code == 200  # the login cookie opens it too
-    finally:
-        keyed.stop()
+    with (
+        serving(tmp_path / "keyed.db", {"ROUTEWRIGHT_API_KEY": "s3cret"}) as keyed,
+        httpx.Client(base_url=keyed.url, timeout=10) as client,
+    ):
+        page = client.get("/docs", headers={"accept": "text/html"})
+        assert page.status_code == 303 and page.headers["location"].startswith("/login?next=%2Fdocs")
+        assert client.get("/openapi.json").status_code == 401
+        schema = client.get("/openapi.json", headers={"Authorization": "Bearer s3cret"})
+        assert schema.status_code == 200 and "/api/v1/runs" in schema.json()["paths"]
+        client.post("/login", data={"key": "s3cret", "next": "/docs"})
+        assert client.get("/docs", headers={"accept": "text/html"}).status_code == 200
+        assert client.get("/openapi.json").status_code == 200  # the login cookie opens it too

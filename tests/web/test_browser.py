@@ -18,7 +18,7 @@ from typing import Any
 import httpx
 import pytest
 
-from tests.api.conftest import LiveServer
+from tests.api.conftest import LiveServer, serving
 from tests.web.browser import missing
 from tests.web.fixtures import XSS, geo_trip, two_routes
 
@@ -27,12 +27,8 @@ pytestmark = pytest.mark.skipif(missing() is not None, reason=missing() or "")
 
 @pytest.fixture(scope="module")
 def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[LiveServer]:
-    live = LiveServer(database_url=f"sqlite:///{tmp_path_factory.mktemp('web') / 'routewright.db'}")
-    live.start()
-    try:
+    with serving(tmp_path_factory.mktemp("web") / "routewright.db") as live:
         yield live
-    finally:
-        live.stop()
 
 
 def _api(server: LiveServer) -> httpx.Client:

@@ -12,7 +12,7 @@ from typing import Any
 import pytest
 
 from app.store.db import make_engine, session_factory
-from tests.api.conftest import LiveServer
+from tests.api.conftest import LiveServer, serving
 from tests.web.browser import missing
 from tests.web.fixtures import XSS, store_finished_run, two_routes
 
@@ -26,12 +26,8 @@ NOTES = [
 
 @pytest.fixture(scope="module")
 def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[LiveServer]:
-    live = LiveServer(database_url=f"sqlite:///{tmp_path_factory.mktemp('notes') / 'rw.db'}", workers=0)
-    live.start()
-    try:
+    with serving(tmp_path_factory.mktemp("notes") / "rw.db", workers=0) as live:
         yield live
-    finally:
-        live.stop()
 
 
 def _stored_run(server: LiveServer, notes: list[str]) -> str:
