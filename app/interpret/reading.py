@@ -42,13 +42,14 @@ _WEEKDAYS = ("monday", "tuesday", "wednesday", "thursday", "friday", "saturday",
 _WEEKDAY = re.compile(r"\b(" + "|".join(_WEEKDAYS) + r")s?\b", re.IGNORECASE)
 
 
-def _named_weekdays(text: str) -> int:
-    return len({m.group(1).lower() for m in _WEEKDAY.finditer(text)})
+def _named_weekdays(text: str) -> list[str]:
+    """The weekdays the text names, in week order (the translation table names none, so any text will do)."""
+    return sorted({m.group(1).lower() for m in _WEEKDAY.finditer(text)}, key=_WEEKDAYS.index)
 
 
 def _weekdays_as_days(text: str) -> str:
     """'Monday' ... 'Friday' become 'day 1' ... in week order of the days the text names."""
-    named = sorted({m.group(1).lower() for m in _WEEKDAY.finditer(text)}, key=_WEEKDAYS.index)
+    named = _named_weekdays(text)
     if len(named) < 2:
         return text
     return _WEEKDAY.sub(lambda m: f"day {named.index(m.group(1).lower()) + 1}", text)
@@ -76,7 +77,7 @@ def read_facts(text: str, book: PlaceBook, metric_km: bool) -> Facts:
     prose = prepare(text, book)
     facts = Facts()
     read_fleet(prose, facts)
-    days = _named_weekdays(to_english(without_examples(text), set()))
+    days = len(_named_weekdays(without_examples(text)))
     if days >= 2 and facts.count is None and facts.max_count is None and not facts.free_count:
         facts.count = days  # "deliveries Monday and Tuesday": one route a named day, in week order
     read_depots(prose, book, facts)
