@@ -48,7 +48,6 @@ class Compiled:
     symmetric: bool = True  # d(a, b) == d(b, a) for every pair: always so for coordinates
 
 
-
 def compile_spec(spec: ProblemSpec, matrix: np.ndarray | None = None) -> Compiled:
     """Index the spec; pass `matrix` when the caller already has the distance matrix."""
     stops = spec.stop_labels()

@@ -147,8 +147,16 @@ def _prepare(inst: Instance, loader: Loader, notes: list[str]) -> Prepared | Non
 
 def _log(r: RunRecord) -> None:
     gap = f"gap {r.gap:.2f}%" if r.gap is not None else r.message[:120]
-    log.info("%s %gs %s seed %d: %s %s (process %.1f s)", r.instance, r.limit, r.system, r.seed, r.status, gap,
-             r.process_s or 0.0)
+    log.info(
+        "%s %gs %s seed %d: %s %s (process %.1f s)",
+        r.instance,
+        r.limit,
+        r.system,
+        r.seed,
+        r.status,
+        gap,
+        r.process_s or 0.0,
+    )
 
 
 def _parse(argv: Sequence[str]) -> Options:

@@ -67,8 +67,9 @@ def _with_fleet(instance: Instance, spec: ProblemSpec, notes: list[str]) -> Prob
     fleet = fleet_limit(instance)
     if routes.count is None and routes.max_count == fleet:
         return spec
-    notes.append(f"{instance.name}: routes set to at most {fleet} (parser: count={routes.count}, "
-                 f"max_count={routes.max_count})")
+    notes.append(
+        f"{instance.name}: routes set to at most {fleet} (parser: count={routes.count}, max_count={routes.max_count})"
+    )
     updated = {**routes.model_dump(), "count": None, "max_count": fleet}
     return ProblemSpec.model_validate({**spec.model_dump(), "routes": updated})
 

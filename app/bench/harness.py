@@ -51,9 +51,7 @@ def gap_percent(cost: float, bks: float) -> float:
     return 100.0 * (cost - bks) / bks
 
 
-def run_system(
-    prepared: Prepared, spec_path: Path, system: str, limit: float, seed: int, slack: float
-) -> RunRecord:
+def run_system(prepared: Prepared, spec_path: Path, system: str, limit: float, seed: int, slack: float) -> RunRecord:
     """Start the worker, wait at most limit + slack, then verify whatever it answered."""
     name = prepared.instance.name
     record = RunRecord(instance=name, system=system, limit=limit, seed=seed, status="error")

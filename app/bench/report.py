@@ -211,8 +211,19 @@ def _limit_table(
 
 
 def _runs_table(records: Sequence[RunRecord]) -> list[str]:
-    header = ["instance", "limit s", "system", "seed", "status", "cost (verifier)", "gap %", "first feasible s",
-              "solve s", "process s", "details"]
+    header = [
+        "instance",
+        "limit s",
+        "system",
+        "seed",
+        "status",
+        "cost (verifier)",
+        "gap %",
+        "first feasible s",
+        "solve s",
+        "process s",
+        "details",
+    ]
     lines = ["## Every run", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for r in records:
         details = r.message or ", ".join(f"{k}={v}" for k, v in r.notes.items() if v is not None)

@@ -219,9 +219,7 @@ class ProblemSpec(BaseModel):
             for i, row in enumerate(self.matrix):
                 for j, v in enumerate(row):
                     if not (0 <= v <= MAX_MAGNITUDE):  # also false for NaN
-                        raise ValueError(
-                            f"matrix[{i}][{j}]: {v:g} is not a distance from 0 to {MAX_MAGNITUDE:g}"
-                        )
+                        raise ValueError(f"matrix[{i}][{j}]: {v:g} is not a distance from 0 to {MAX_MAGNITUDE:g}")
             return
         if self.metric is Metric.haversine_km:
             missing = [loc.label for loc in self.locations if loc.lat is None]

@@ -23,8 +23,23 @@ def _table(text: str, limit: str) -> list[list[str]]:
 
 
 def _bench(data_dir: Path, out: Path, instances: str, systems: list[str], slack: float) -> list[RunRecord]:
-    argv = ["solvers", "--instances", instances, "--limits", "0.5", "--seeds", "1", "--systems", ",".join(systems),
-            "--out", str(out), "--slack", str(slack), "--data", str(data_dir)]
+    argv = [
+        "solvers",
+        "--instances",
+        instances,
+        "--limits",
+        "0.5",
+        "--seeds",
+        "1",
+        "--systems",
+        ",".join(systems),
+        "--out",
+        str(out),
+        "--slack",
+        str(slack),
+        "--data",
+        str(data_dir),
+    ]
     return cli.run_benchmark(cli._parse(argv), select(discover(data_dir), instances), ["bench", *argv], load_spec)
 
 
@@ -58,14 +73,28 @@ def test_only_the_verifier_is_trusted(data_dir: Path, tmp_path: Path, fake_syste
     assert "python -m app bench solvers --instances eil51,A-n32-k5" in text
 
 
-@pytest.mark.skipif(importlib.util.find_spec("app.solve.portfolio") is None,
-                    reason="Routewright's solver (app/solve/portfolio.py) has not landed yet")
+@pytest.mark.skipif(
+    importlib.util.find_spec("app.solve.portfolio") is None,
+    reason="Routewright's solver (app/solve/portfolio.py) has not landed yet",
+)
 def test_routewright_and_two_peers_on_eil51(data_dir: Path, tmp_path: Path) -> None:
     out = tmp_path / "bench.md"
     systems = ["routewright", "pyvrp", "ortools"]
-    argv = ["solvers", "--instances", "eil51", "--limits", "1", "--seeds", "1", "--systems", ",".join(systems),
-            "--out", str(out),
-            "--data", str(data_dir)]
+    argv = [
+        "solvers",
+        "--instances",
+        "eil51",
+        "--limits",
+        "1",
+        "--seeds",
+        "1",
+        "--systems",
+        ",".join(systems),
+        "--out",
+        str(out),
+        "--data",
+        str(data_dir),
+    ]
     records = cli.run_benchmark(cli._parse(argv), select(discover(data_dir), "eil51"), ["bench", *argv], load_spec)
     assert [r.system for r in records] == systems
     eil51 = select(discover(data_dir), "eil51")[0]

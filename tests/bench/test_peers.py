@@ -45,8 +45,14 @@ def vrptw(n: int = 12) -> ProblemSpec:
     for i, (x, y) in enumerate(rng.integers(0, 50, (n, 2))):
         ready = float(rng.integers(0, 100))
         locations.append(
-            {"label": str(i), "x": float(x), "y": float(y), "demand": 0.0 if i == 0 else 4.0,
-             "service_time": 0.0 if i == 0 else 5.0, "window": None if i == 0 else (ready, ready + 60.0)}
+            {
+                "label": str(i),
+                "x": float(x),
+                "y": float(y),
+                "demand": 0.0 if i == 0 else 4.0,
+                "service_time": 0.0 if i == 0 else 5.0,
+                "window": None if i == 0 else (ready, ready + 60.0),
+            }
         )
     return ProblemSpec(
         metric="euclidean_trunc1",

@@ -9,8 +9,16 @@ from app.bench.report import Cell, comparison
 
 
 def rec(system: str, gap: float | None, status: str = "feasible", seed: int = 1) -> RunRecord:
-    return RunRecord(instance="x", system=system, limit=1.0, seed=seed, status=status, gap=gap,
-                     first_feasible_s=0.1 if gap is not None else None, wall_s=1.0)
+    return RunRecord(
+        instance="x",
+        system=system,
+        limit=1.0,
+        seed=seed,
+        status=status,
+        gap=gap,
+        first_feasible_s=0.1 if gap is not None else None,
+        wall_s=1.0,
+    )
 
 
 def test_an_infeasible_seed_counts_as_infinite() -> None:
@@ -22,8 +30,9 @@ def test_an_infeasible_seed_counts_as_infinite() -> None:
 
 
 def test_ratio_against_the_best_peer() -> None:
-    best, ratio, ok = comparison(Cell([rec("routewright", 1.0)]), [("p", Cell([rec("p", 2.0)])),
-                                                                   ("q", Cell([rec("q", 4.0)]))], 1.0)
+    best, ratio, ok = comparison(
+        Cell([rec("routewright", 1.0)]), [("p", Cell([rec("p", 2.0)])), ("q", Cell([rec("q", 4.0)]))], 1.0
+    )
     assert (best, ratio, ok) == ("p 2.00 %", "0.50", True)
     assert comparison(Cell([rec("routewright", 0.0)]), [("p", Cell([rec("p", 0.0)]))], 1.0)[1:] == ("tie at 0", True)
     assert comparison(Cell([rec("routewright", 0.5)]), [("p", Cell([rec("p", 0.0)]))], 1.0)[1:] == ("∞", False)
@@ -33,8 +42,9 @@ def test_ratio_against_the_best_peer() -> None:
 
 def test_a_late_peer_is_named_but_does_not_set_the_bar() -> None:
     late = RunRecord(instance="x", system="lkh", limit=1.0, seed=1, status="feasible", gap=0.0, wall_s=7.0)
-    best, ratio, ok = comparison(Cell([rec("routewright", 1.0)]), [("lkh", Cell([late])), ("p", Cell([rec("p", 2.0)]))],
-                                 1.0)
+    best, ratio, ok = comparison(
+        Cell([rec("routewright", 1.0)]), [("lkh", Cell([late])), ("p", Cell([rec("p", 2.0)]))], 1.0
+    )
     assert best == "p 2.00 % (lkh 0.00 % †)" and ok is True
     slow_ours = RunRecord(instance="x", system="routewright", limit=1.0, seed=1, status="feasible", gap=1.0, wall_s=3.0)
     assert comparison(Cell([slow_ours]), [("p", Cell([rec("p", 2.0)]))], 1.0)[1:] == ("0.50 (late †)", False)

@@ -40,8 +40,14 @@ def _solomon(name: str, data: dict) -> ProblemSpec:  # type: ignore[type-arg]
         zip(data["node_coord"], data["demand"], data["time_window"], data["service_time"], strict=True)
     ):
         locations.append(
-            {"label": str(i), "x": float(x), "y": float(y), "demand": float(demand), "service_time": float(service),
-             "window": (float(early), float(late))}
+            {
+                "label": str(i),
+                "x": float(x),
+                "y": float(y),
+                "demand": float(demand),
+                "service_time": float(service),
+                "window": (float(early), float(late)),
+            }
         )
     due = float(data["time_window"][0][1])
     return ProblemSpec(

@@ -11,8 +11,10 @@ TSP_HEAD = "NAME : bad\nTYPE : TSP\nDIMENSION : 3\nEDGE_WEIGHT_TYPE : EUC_2D\nNO
 
 
 def _explicit(layout: str, weights: str) -> str:
-    return (f"NAME: m\nTYPE: TSP\nDIMENSION: 4\nEDGE_WEIGHT_TYPE: EXPLICIT\nEDGE_WEIGHT_FORMAT: {layout}\n"
-            f"EDGE_WEIGHT_SECTION\n{weights}\nEOF\n")  # the section is line 6
+    return (
+        f"NAME: m\nTYPE: TSP\nDIMENSION: 4\nEDGE_WEIGHT_TYPE: EXPLICIT\nEDGE_WEIGHT_FORMAT: {layout}\n"
+        f"EDGE_WEIGHT_SECTION\n{weights}\nEOF\n"
+    )  # the section is line 6
 
 
 TSPLIB_CASES = [
@@ -33,27 +35,45 @@ TSPLIB_CASES = [
     (TSP_HEAD.replace("DIMENSION : 3", "DIMENSION : 0") + "1 0 0\n", 3, "DIMENSION must be a whole number"),
     (TSP_HEAD.replace("DIMENSION : 3", "DIMENSION : 200000"), 3, "more than the 100000 locations"),
     (TSP_HEAD.replace("DIMENSION : 3\n", "") + "1 0 0\n", None, "DIMENSION is missing"),
-    (TSP_HEAD.replace("DIMENSION : 3", "DIMENSION : 3\nDIMENSION : 4"), 4,
-     "DIMENSION is given twice (first on line 3)"),
+    (
+        TSP_HEAD.replace("DIMENSION : 3", "DIMENSION : 3\nDIMENSION : 4"),
+        4,
+        "DIMENSION is given twice (first on line 3)",
+    ),
     (TSP_HEAD + "1 0 0\n2 1 1\n3 2 2\nNODE_COORD_SECTION\n", 9, "NODE_COORD_SECTION appears twice"),
     (TSP_HEAD.replace("EUC_2D", "EUC_3D") + "1 0 0\n2 1 1\n3 2 2\n", 4, "EDGE_WEIGHT_TYPE EUC_3D is not supported"),
-    (TSP_HEAD.replace("EDGE_WEIGHT_TYPE : EUC_2D\n", "") + "1 0 0\n2 1 1\n3 2 2\n", None,
-     "EDGE_WEIGHT_TYPE is missing"),
+    (
+        TSP_HEAD.replace("EDGE_WEIGHT_TYPE : EUC_2D\n", "") + "1 0 0\n2 1 1\n3 2 2\n",
+        None,
+        "EDGE_WEIGHT_TYPE is missing",
+    ),
     (TSP_HEAD.replace("EUC_2D", "") + "1 0 0\n2 1 1\n3 2 2\n", 4, "EDGE_WEIGHT_TYPE has no value"),
     ("NAME: x\nDIMENSION: 3\nEDGE_WEIGHT_TYPE: CEIL_2D\nEOF\n", None, "NODE_COORD_SECTION is missing"),
-    (TSP_HEAD.replace("TYPE : TSP", "TYPE : CVRP"), 2, "TYPE CVRP is not a travelling salesman problem (TSP or "
-     "ATSP); read it as vrplib"),
-    (_explicit("UPPER_ROW", "1 2 3\n4 5"), 6, "EDGE_WEIGHT_SECTION has 5 numbers, but UPPER_ROW for DIMENSION 4 "
-     "needs 6"),
+    (
+        TSP_HEAD.replace("TYPE : TSP", "TYPE : CVRP"),
+        2,
+        "TYPE CVRP is not a travelling salesman problem (TSP or ATSP); read it as vrplib",
+    ),
+    (
+        _explicit("UPPER_ROW", "1 2 3\n4 5"),
+        6,
+        "EDGE_WEIGHT_SECTION has 5 numbers, but UPPER_ROW for DIMENSION 4 needs 6",
+    ),
     (_explicit("FULL_MATRIX", "0 1 2 3 1 0 4 5 2 4 0 6 3 5 6 0 7"), 6, "has 17 numbers, but FULL_MATRIX"),
     (_explicit("LOWER_ROW", "1\n2 x\n4 5 6"), 8, "expected numbers in EDGE_WEIGHT_SECTION, got 'x'"),
     (_explicit("LOWER_ROW", "1\n2 3\n4 -5 6"), 9, "EDGE_WEIGHT_SECTION has a negative distance"),
     (_explicit("TRIANGLE", "1 2 3 4 5 6"), 5, "EDGE_WEIGHT_FORMAT TRIANGLE is not supported"),
     (_explicit("UPPER_ROW", "1").replace("EDGE_WEIGHT_FORMAT: UPPER_ROW\n", ""), None, "EDGE_WEIGHT_FORMAT is missing"),
-    ("NAME: m\nDIMENSION: 2\nEDGE_WEIGHT_TYPE: EXPLICIT\nEDGE_WEIGHT_FORMAT: UPPER_ROW\nEOF\n", None,
-     "EDGE_WEIGHT_SECTION is missing"),
-    (TSP_HEAD.replace("TSP\n", "TSP\nNODE_COORD_TYPE : THREED_COORDS\n") + "1 0 0 0\n", 3,
-     "NODE_COORD_TYPE THREED_COORDS is not supported"),
+    (
+        "NAME: m\nDIMENSION: 2\nEDGE_WEIGHT_TYPE: EXPLICIT\nEDGE_WEIGHT_FORMAT: UPPER_ROW\nEOF\n",
+        None,
+        "EDGE_WEIGHT_SECTION is missing",
+    ),
+    (
+        TSP_HEAD.replace("TSP\n", "TSP\nNODE_COORD_TYPE : THREED_COORDS\n") + "1 0 0 0\n",
+        3,
+        "NODE_COORD_TYPE THREED_COORDS is not supported",
+    ),
 ]
 
 
@@ -91,8 +111,11 @@ VRPLIB_CASES = [
     (VRP.replace("DIMENSION : 32", "DIMENSION : 33"), 7, "NODE_COORD_SECTION lists 32 nodes, but DIMENSION is 33"),
     (VRP.replace("DIMENSION : 32", "DIMENSION : 31"), 39, "node 32 in NODE_COORD_SECTION is outside 1..31"),
     (_vrp_cut("DEMAND_SECTION"), None, "DEMAND_SECTION is missing"),
-    (_vrp_cut("DEMAND_SECTION", "DEMAND_SECTION\n1 0\n2 19\n"), 40,
-     "DEMAND_SECTION lists 2 nodes, but DIMENSION is 32"),
+    (
+        _vrp_cut("DEMAND_SECTION", "DEMAND_SECTION\n1 0\n2 19\n"),
+        40,
+        "DEMAND_SECTION lists 2 nodes, but DIMENSION is 32",
+    ),
     (VRP.replace("\n3 21 \n", "\n3 twenty \n"), 43, "expected 2 numbers in DEMAND_SECTION, got '3 twenty'"),
     (VRP.replace("\n3 21 \n", "\n3 -21 \n"), 43, "node 3 has a negative value -21 in DEMAND_SECTION"),
     (_vrp_cut("DEPOT_SECTION"), None, "DEPOT_SECTION is missing"),
@@ -101,8 +124,11 @@ VRPLIB_CASES = [
     (_vrp_cut("DEPOT_SECTION", "DEPOT_SECTION\n -1\n"), 74, "DEPOT_SECTION lists no nodes before -1"),
     (_vrp_cut("DEPOT_SECTION", "DEPOT_SECTION\n 1\n depot\n"), 75, "expected node numbers in DEPOT_SECTION"),
     (VRP.replace("CAPACITY : 100", "CAPACITY : 100\nVEHICLES : 0"), 7, "VEHICLES must be a whole number of at least 1"),
-    (VRP.replace("EOF", "TIME_WINDOW_SECTION\n" + "".join(f"{i} 9 1\n" for i in range(1, 33))), 77,
-     "node 1 has a time window [9, 1] that closes before it opens"),
+    (
+        VRP.replace("EOF", "TIME_WINDOW_SECTION\n" + "".join(f"{i} 9 1\n" for i in range(1, 33))),
+        77,
+        "node 1 has a time window [9, 1] that closes before it opens",
+    ),
 ]
 
 
@@ -126,8 +152,13 @@ SOLOMON_CASES = [
     (SOLOMON.replace("  3         12", "  2.5         12"), 5, "the vehicle NUMBER must be a whole number"),
     (SOLOMON.replace("  3         12", "  3         0"), 5, "the vehicle CAPACITY must be greater than 0"),
     (SOLOMON.replace("NUMBER     CAPACITY", "NUMBER\nCAP\nACITY"), 6, "expected 2 numbers in the VEHICLE block"),
-    (SOLOMON.replace("    1      3          4          4          0        100         5", "    1   3  4  4  0  100"),
-     11, "expected 7 numbers in the CUSTOMER block, got '1   3  4  4  0  100'"),
+    (
+        SOLOMON.replace(
+            "    1      3          4          4          0        100         5", "    1   3  4  4  0  100"
+        ),
+        11,
+        "expected 7 numbers in the CUSTOMER block, got '1   3  4  4  0  100'",
+    ),
     (SOLOMON + "   5  1  1  four  0  100  5\n", 15, "expected 7 numbers in the CUSTOMER block"),
     (SOLOMON + "EOF\n", 15, "expected 7 numbers in the CUSTOMER block, got 'EOF'"),
     (SOLOMON + "   2  1  1  1  0  100  5\n", 15, "customer 2 appears twice (first on line 12)"),

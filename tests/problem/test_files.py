@@ -22,8 +22,14 @@ def test_extension_picks_the_reader(name: str, metric: Metric) -> None:
 
 @pytest.mark.parametrize(
     ("name", "fmt"),
-    [("eil51.tsp", "tsplib"), ("gr17.tsp", "tsplib"), ("A-n32-k5.vrp", "vrplib"), ("C101.txt", "solomon"),
-     ("tiny.txt", "solomon"), ("tiny_multi_depot.vrp", "vrplib")],
+    [
+        ("eil51.tsp", "tsplib"),
+        ("gr17.tsp", "tsplib"),
+        ("A-n32-k5.vrp", "vrplib"),
+        ("C101.txt", "solomon"),
+        ("tiny.txt", "solomon"),
+        ("tiny_multi_depot.vrp", "vrplib"),
+    ],
 )
 def test_content_alone_tells_the_format(name: str, fmt: str) -> None:
     assert guess_format(data(name)) == fmt

@@ -23,10 +23,32 @@ READERS: dict[str, tuple[Callable[[str], ProblemSpec], list[str]]] = {
     "vrplib": (parse_vrplib, ["tiny_multi_depot.vrp", "A-n32-k5.vrp"]),
     "solomon": (parse_solomon, ["tiny.txt"]),
 }
-TOKENS = st.sampled_from(["", "-1", "0", "1", "-3", "2.5", "1e400", "nan", "abc", ":", "EOF", "DIMENSION : 2",
-                          "NODE_COORD_SECTION", "DEPOT_SECTION", "EDGE_WEIGHT_SECTION", "VEHICLE", "CUSTOMER",
-                          "EDGE_WEIGHT_TYPE : GEO", "EDGE_WEIGHT_FORMAT : FULL_MATRIX", "TYPE : ATSP", "9" * 30,
-                          "9" * 250])
+TOKENS = st.sampled_from(
+    [
+        "",
+        "-1",
+        "0",
+        "1",
+        "-3",
+        "2.5",
+        "1e400",
+        "nan",
+        "abc",
+        ":",
+        "EOF",
+        "DIMENSION : 2",
+        "NODE_COORD_SECTION",
+        "DEPOT_SECTION",
+        "EDGE_WEIGHT_SECTION",
+        "VEHICLE",
+        "CUSTOMER",
+        "EDGE_WEIGHT_TYPE : GEO",
+        "EDGE_WEIGHT_FORMAT : FULL_MATRIX",
+        "TYPE : ATSP",
+        "9" * 30,
+        "9" * 250,
+    ]
+)
 
 
 @st.composite

@@ -103,14 +103,25 @@ def _layout_values(layout: str, m: list[list[int]]) -> list[int]:
 
 @pytest.mark.parametrize(
     "layout",
-    ["FULL_MATRIX", "UPPER_ROW", "LOWER_ROW", "UPPER_DIAG_ROW", "LOWER_DIAG_ROW",
-     "UPPER_COL", "LOWER_COL", "UPPER_DIAG_COL", "LOWER_DIAG_COL"],
+    [
+        "FULL_MATRIX",
+        "UPPER_ROW",
+        "LOWER_ROW",
+        "UPPER_DIAG_ROW",
+        "LOWER_DIAG_ROW",
+        "UPPER_COL",
+        "LOWER_COL",
+        "UPPER_DIAG_COL",
+        "LOWER_DIAG_COL",
+    ],
 )
 def test_every_explicit_layout_gives_the_same_symmetric_matrix(layout: str) -> None:
     values = _layout_values(layout, SYMMETRIC)
     wrapped = "\n".join(" ".join(map(str, values[i : i + 4])) for i in range(0, len(values), 4))  # wraps anywhere
-    text = (f"NAME: m4\nTYPE: TSP\nDIMENSION: 4\nEDGE_WEIGHT_TYPE: EXPLICIT\nEDGE_WEIGHT_FORMAT: {layout}\n"
-            f"EDGE_WEIGHT_SECTION\n{wrapped}\nEOF\n")
+    text = (
+        f"NAME: m4\nTYPE: TSP\nDIMENSION: 4\nEDGE_WEIGHT_TYPE: EXPLICIT\nEDGE_WEIGHT_FORMAT: {layout}\n"
+        f"EDGE_WEIGHT_SECTION\n{wrapped}\nEOF\n"
+    )
     spec = parse_instance("tsplib", text)
     assert spec.metric is Metric.matrix and spec.matrix == SYMMETRIC
     assert all(loc.x is None for loc in spec.locations)
@@ -124,8 +135,10 @@ def test_explicit_file_takes_drawing_positions_from_display_data() -> None:
 
 
 def test_full_matrix_keeps_asymmetry_and_zeroes_the_diagonal() -> None:
-    text = ("NAME: a3\nTYPE: ATSP\nDIMENSION: 3\nEDGE_WEIGHT_TYPE: EXPLICIT\nEDGE_WEIGHT_FORMAT: FULL_MATRIX\n"
-            "EDGE_WEIGHT_SECTION\n9999 1 2\n3 9999 4\n5 6 9999\nEOF\n")
+    text = (
+        "NAME: a3\nTYPE: ATSP\nDIMENSION: 3\nEDGE_WEIGHT_TYPE: EXPLICIT\nEDGE_WEIGHT_FORMAT: FULL_MATRIX\n"
+        "EDGE_WEIGHT_SECTION\n9999 1 2\n3 9999 4\n5 6 9999\nEOF\n"
+    )
     spec = parse_instance("tsplib", text)
     assert spec.matrix == [[0, 1, 2], [3, 0, 4], [5, 6, 0]]
     assert verify(spec, [["2", "3"]]).cost == 1 + 4 + 5

@@ -35,8 +35,10 @@ def test_a_n32_k5_best_known_solution_verifies_at_784() -> None:
 
 
 def _vrp(name: str, extra: str = "") -> str:
-    return (f"NAME : {name}\nTYPE : CVRP\nDIMENSION : 3\n{extra}EDGE_WEIGHT_TYPE : EUC_2D\nCAPACITY : 5\n"
-            "NODE_COORD_SECTION\n1 0 0\n2 1 0\n3 0 1\nDEMAND_SECTION\n1 0\n2 1\n3 2\nDEPOT_SECTION\n1\n-1\nEOF\n")
+    return (
+        f"NAME : {name}\nTYPE : CVRP\nDIMENSION : 3\n{extra}EDGE_WEIGHT_TYPE : EUC_2D\nCAPACITY : 5\n"
+        "NODE_COORD_SECTION\n1 0 0\n2 1 0\n3 0 1\nDEMAND_SECTION\n1 0\n2 1\n3 2\nDEPOT_SECTION\n1\n-1\nEOF\n"
+    )
 
 
 @pytest.mark.parametrize(
@@ -83,9 +85,11 @@ def test_time_windows_and_per_node_service_times() -> None:
 
 
 def test_explicit_vrp_and_overloaded_routes_fail_capacity() -> None:
-    text = ("NAME : E-n4-k1\nTYPE : CVRP\nDIMENSION : 4\nEDGE_WEIGHT_TYPE : EXPLICIT\nEDGE_WEIGHT_FORMAT : LOWER_ROW\n"
-            "CAPACITY : 3\nEDGE_WEIGHT_SECTION\n1\n2 3\n4 5 6\nDEMAND_SECTION\n1 0\n2 1\n3 1\n4 2\n"
-            "DEPOT_SECTION\n1\n-1\nEOF\n")
+    text = (
+        "NAME : E-n4-k1\nTYPE : CVRP\nDIMENSION : 4\nEDGE_WEIGHT_TYPE : EXPLICIT\nEDGE_WEIGHT_FORMAT : LOWER_ROW\n"
+        "CAPACITY : 3\nEDGE_WEIGHT_SECTION\n1\n2 3\n4 5 6\nDEMAND_SECTION\n1 0\n2 1\n3 1\n4 2\n"
+        "DEPOT_SECTION\n1\n-1\nEOF\n"
+    )
     spec = parse_instance("vrplib", text)
     assert spec.matrix == [[0, 1, 2, 4], [1, 0, 3, 5], [2, 3, 0, 6], [4, 5, 6, 0]]
     assert spec.routes.max_count == 3  # k = 1: 1 + 2

@@ -26,9 +26,7 @@ def run(spec: ProblemSpec, limit: float, seed: int) -> Answer:
     clock = _FirstFeasible(started)
     params = pyvrp.SolveParams(ils=pyvrp.IteratedLocalSearchParams(callbacks=clock))
     result = pyvrp.solve(data, stop=MaxRuntime(limit), seed=seed, collect_stats=False, params=params)
-    routes = [
-        [problem.clients[a.idx] for a in route.schedule() if a.is_client()] for route in result.best.routes()
-    ]
+    routes = [[problem.clients[a.idx] for a in route.schedule() if a.is_client()] for route in result.best.routes()]
     return Answer(
         routes=problem.to_labels(routes),
         first_feasible_s=clock.at,
@@ -82,7 +80,8 @@ class _FirstFeasible(pyvrp.IteratedLocalSearchCallbacks):
         self.started = started
         self.at: float | None = None
 
-    def on_iteration(self, current: pyvrp.Solution, candidate: pyvrp.Solution, best: pyvrp.Solution,
-                     cost_evaluator: object) -> None:
+    def on_iteration(
+        self, current: pyvrp.Solution, candidate: pyvrp.Solution, best: pyvrp.Solution, cost_evaluator: object
+    ) -> None:
         if self.at is None and best.is_feasible():
             self.at = time.perf_counter() - self.started

@@ -48,9 +48,7 @@ def run(spec: ProblemSpec, limit: float, seed: int) -> Answer:
             for i in p.clients
         ]
     )
-    solution = problem.solve(
-        exploration_level=EXPLORATION_LEVEL, nb_threads=threads, timeout=timedelta(seconds=limit)
-    )
+    solution = problem.solve(exploration_level=EXPLORATION_LEVEL, nb_threads=threads, timeout=timedelta(seconds=limit))
     document = solution.to_dict()
     routes = [[int(s["location_index"]) for s in r["steps"] if s["type"] == "job"] for r in document["routes"]]
     summary = document.get("summary", {})

@@ -92,8 +92,9 @@ def checked(model: type[M], line: int | None = None, **fields: Any) -> M:
         first = exc.errors()[0]
         where = ".".join(str(part) for part in first.get("loc", ()))
         detail = str(first.get("msg", "invalid value")).removeprefix("Value error, ")
-        raise InstanceError(f"the instance is not a valid problem: {where + ': ' if where else ''}{detail}",
-                            line) from exc
+        raise InstanceError(
+            f"the instance is not a valid problem: {where + ': ' if where else ''}{detail}", line
+        ) from exc
 
 
 def guarded(parse: Callable[[str], ProblemSpec], text: str) -> ProblemSpec:

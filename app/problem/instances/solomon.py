@@ -83,19 +83,33 @@ def parse_solomon(text: str) -> ProblemSpec:
     vehicles, capacity = _vehicle_block(lines)
     rows = _customer_block(lines)
     depot, customers = rows[0], rows[1:]
-    locations = [checked(Location, depot.line, label=label_of(depot.node), x=depot.x, y=depot.y,
-                         service_time=depot.service)]
+    locations = [
+        checked(Location, depot.line, label=label_of(depot.node), x=depot.x, y=depot.y, service_time=depot.service)
+    ]
     locations += [
-        checked(Location, c.line, label=label_of(c.node), x=c.x, y=c.y, demand=c.demand, service_time=c.service,
-                window=(c.ready, c.due))
+        checked(
+            Location,
+            c.line,
+            label=label_of(c.node),
+            x=c.x,
+            y=c.y,
+            demand=c.demand,
+            service_time=c.service,
+            window=(c.ready, c.due),
+        )
         for c in customers
     ]
     return build_spec(
         name=title,
         locations=locations,
         metric=Metric.euclidean_trunc1,
-        routes=RoutesSpec(count=None, min_count=1 if customers else 0, max_count=vehicles, empty_allowed=True,
-                          start=label_of(depot.node)),
+        routes=RoutesSpec(
+            count=None,
+            min_count=1 if customers else 0,
+            max_count=vehicles,
+            empty_allowed=True,
+            start=label_of(depot.node),
+        ),
         constraints=[
             Capacity(capacity=capacity),
             TimeWindows(speed=1.0, start_time=depot.ready, end_by=depot.due),
@@ -140,8 +154,9 @@ def _vehicle_block(lines: _Lines) -> tuple[int, float]:
     line = _numbers_after_header(lines, "VEHICLE", 2)
     count, capacity = _row(line, "VEHICLE", 2)
     if not count.is_integer() or not 1 <= count <= MAX_ROUTES:
-        raise InstanceError(f"the vehicle NUMBER must be a whole number from 1 to {MAX_ROUTES}, got {count:g}",
-                            line.number)
+        raise InstanceError(
+            f"the vehicle NUMBER must be a whole number from 1 to {MAX_ROUTES}, got {count:g}", line.number
+        )
     if capacity <= 0:
         raise InstanceError(f"the vehicle CAPACITY must be greater than 0, got {capacity:g}", line.number)
     return int(count), capacity
@@ -175,5 +190,13 @@ def _customer(line: _Line) -> _Customer:
             raise InstanceError(f"customer {whole} has a negative {what} {value:g}", line.number)
     if ready > due:
         raise InstanceError(f"customer {whole} has READY TIME {ready:g} after DUE DATE {due:g}", line.number)
-    return _Customer(whole, check_coordinate(x, line.number, "XCOORD."), check_coordinate(y, line.number, "YCOORD."),
-                     demand, ready, due, service, line.number)
+    return _Customer(
+        whole,
+        check_coordinate(x, line.number, "XCOORD."),
+        check_coordinate(y, line.number, "YCOORD."),
+        demand,
+        ready,
+        due,
+        service,
+        line.number,
+    )

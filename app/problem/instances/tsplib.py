@@ -95,8 +95,7 @@ def _edge_weight_type(doc: TsplibText) -> tuple[str, int]:
         raise InstanceError(f"EDGE_WEIGHT_TYPE is missing; it must be one of {', '.join(SUPPORTED_TYPES)}")
     kind, line = found
     if kind not in SUPPORTED_TYPES:
-        raise InstanceError(f"EDGE_WEIGHT_TYPE {kind} is not supported; use one of {', '.join(SUPPORTED_TYPES)}",
-                            line)
+        raise InstanceError(f"EDGE_WEIGHT_TYPE {kind} is not supported; use one of {', '.join(SUPPORTED_TYPES)}", line)
     return kind, line
 
 
@@ -113,15 +112,18 @@ def _explicit(doc: TsplibText, n: int) -> list[list[float]]:
         raise InstanceError("EDGE_WEIGHT_FORMAT is missing; EDGE_WEIGHT_TYPE EXPLICIT needs it")
     layout, line = found
     if layout not in distances.FORMATS:
-        raise InstanceError(f"EDGE_WEIGHT_FORMAT {layout} is not supported; use one of "
-                            f"{', '.join(distances.FORMATS)}", line)
+        raise InstanceError(
+            f"EDGE_WEIGHT_FORMAT {layout} is not supported; use one of {', '.join(distances.FORMATS)}", line
+        )
     section = require(doc, "EDGE_WEIGHT_SECTION", "EDGE_WEIGHT_TYPE EXPLICIT needs the distances")
     distances.check_size(n, "EDGE_WEIGHT_TYPE EXPLICIT", section.line)
     values = stream(section)
     expected = distances.weight_count(layout, n)
     if len(values) != expected:
-        raise InstanceError(f"EDGE_WEIGHT_SECTION has {len(values)} numbers, but {layout} for DIMENSION {n} "
-                            f"needs {expected}", section.line)
+        raise InstanceError(
+            f"EDGE_WEIGHT_SECTION has {len(values)} numbers, but {layout} for DIMENSION {n} needs {expected}",
+            section.line,
+        )
     if any(v < 0 for v in values):
         raise InstanceError("EDGE_WEIGHT_SECTION has a negative distance", _first_negative_line(doc))
     return distances.explicit_matrix(layout, values, n).tolist()

@@ -128,8 +128,7 @@ def whole(doc: TsplibText, key: str, *, least: int) -> int | None:
         return None
     value = integer(entry.value)
     if value is None or value < least:
-        raise InstanceError(f"{key} must be a whole number of at least {least}, got {shown(entry.value)!r}",
-                            entry.line)
+        raise InstanceError(f"{key} must be a whole number of at least {least}, got {shown(entry.value)!r}", entry.line)
     return value
 
 
@@ -152,8 +151,7 @@ def dimension(doc: TsplibText) -> int:
         raise InstanceError("DIMENSION is missing; it gives the number of nodes")
     if n > MAX_LOCATIONS:
         entry = doc.keys["DIMENSION"]
-        raise InstanceError(f"DIMENSION {n} is more than the {MAX_LOCATIONS} locations a problem may have",
-                            entry.line)
+        raise InstanceError(f"DIMENSION {n} is more than the {MAX_LOCATIONS} locations a problem may have", entry.line)
     return n
 
 
@@ -193,8 +191,9 @@ def node_table(section: Section, width: int, n: int) -> dict[int, tuple[list[flo
         if not 1 <= node <= n:
             raise InstanceError(f"node {node} in {section.name} is outside 1..{n} (DIMENSION is {n})", row.line)
         if node in table:
-            raise InstanceError(f"node {node} appears twice in {section.name} (first on line {table[node][1]})",
-                                row.line)
+            raise InstanceError(
+                f"node {node} appears twice in {section.name} (first on line {table[node][1]})", row.line
+            )
         table[node] = (values[1:], row.line)
     if len(table) != n:
         missing = next(i for i in range(1, n + 1) if i not in table)
@@ -238,8 +237,7 @@ def node_list(section: Section, n: int) -> list[int]:
             if node == -1:
                 return _checked_nodes(section, nodes, row.line)
             if not 1 <= node <= n:
-                raise InstanceError(f"node {node} in {section.name} is outside 1..{n} (DIMENSION is {n})",
-                                    row.line)
+                raise InstanceError(f"node {node} in {section.name} is outside 1..{n} (DIMENSION is {n})", row.line)
             if node in nodes:
                 raise InstanceError(f"node {node} appears twice in {section.name}", row.line)
             nodes.append(node)

@@ -82,8 +82,10 @@ def fleet_size(doc: TsplibText, customers: int) -> int:
     vehicles = whole(doc, "VEHICLES", least=1)
     if vehicles is not None:
         if vehicles > MAX_ROUTES:
-            raise InstanceError(f"VEHICLES {vehicles} is more than the {MAX_ROUTES} routes a problem may have",
-                                doc.keys["VEHICLES"].line)
+            raise InstanceError(
+                f"VEHICLES {vehicles} is more than the {MAX_ROUTES} routes a problem may have",
+                doc.keys["VEHICLES"].line,
+            )
         return vehicles
     matches = _FLEET_IN_NAME.findall(name(doc) or "")
     if matches:
@@ -105,8 +107,9 @@ def _routes(depots: list[int], fleet: int, customers: int) -> RoutesSpec:
         return RoutesSpec(count=None, min_count=min_count, max_count=fleet, empty_allowed=True, start=depot)
     slots = len(depots) * fleet
     if slots > MAX_ROUTES:
-        raise InstanceError(f"{len(depots)} depots with {fleet} vehicles each is {slots} routes; at most "
-                            f"{MAX_ROUTES} are supported")
+        raise InstanceError(
+            f"{len(depots)} depots with {fleet} vehicles each is {slots} routes; at most {MAX_ROUTES} are supported"
+        )
     each = [RouteEnds(start=label_of(d), end=label_of(d)) for d in depots for _ in range(fleet)]
     return RoutesSpec(count=len(each), each=each, empty_allowed=True)
 
@@ -139,8 +142,9 @@ def _windows(doc: TsplibText, n: int) -> dict[int, tuple[float, float]] | None:
     windows = {}
     for node, ((early, late), line) in node_table(section, 3, n).items():
         if early > late:
-            raise InstanceError(f"node {node} has a time window [{early:g}, {late:g}] that closes before it opens",
-                                line)
+            raise InstanceError(
+                f"node {node} has a time window [{early:g}, {late:g}] that closes before it opens", line
+            )
         windows[node] = (early, late)
     return windows
 
