@@ -11,11 +11,14 @@ import os
 import platform
 import shlex
 import subprocess
+import tomllib
 from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
 
-PACKAGES = ("routewright", "pyvrp", "ortools", "pyvroom", "elkai", "numpy", "highspy")
+OURS = "routewright"
+PACKAGES = (OURS, "pyvrp", "ortools", "pyvroom", "elkai", "numpy", "highspy")
+REPO_ROOT = Path(__file__).resolve().parents[2]
 
 
 @dataclass(frozen=True)
@@ -49,7 +52,10 @@ def capture(argv: list[str], repo: Path) -> Environment:
 
 
 def licence(package: str) -> str:
-    """The licence a distribution declares (License-Expression, License, or its classifier)."""
+    """The licence a distribution declares (License-Expression, License, or its classifier), and a warning
+    when its description says non-commercial use only. Our own is what we declare (see `own_licence`)."""
+    if package == OURS:
+        return own_licence()
     try:
         md = metadata.metadata(package)
     except metadata.PackageNotFoundError:
@@ -69,6 +75,36 @@ def licence(package: str) -> str:
     if "non-commercial" in description.lower():
         declared += " (its description: non-commercial use only)"
     return declared
+
+
+def own_licence(repo: Path = REPO_ROOT) -> str:
+    """Routewright's licence: pyproject.toml's license field, else a LICENSE file's first line, else the
+    installed metadata's field. Never our description: the README names other packages' licences (LKH's
+    non-commercial terms), which are not ours."""
+    try:
+        declared = tomllib.loads((repo / "pyproject.toml").read_text(encoding="utf-8"))["project"]["license"]
+    except (OSError, tomllib.TOMLDecodeError, KeyError, TypeError):
+        declared = None
+    if isinstance(declared, dict):  # the older table form: {text = "..."} or {file = "..."}
+        declared = declared.get("text")
+    if isinstance(declared, str) and declared.strip():
+        return declared.strip()
+    for name in ("LICENSE", "LICENSE.txt", "LICENSE.md", "COPYING"):
+        try:
+            first = (repo / name).read_text(encoding="utf-8").strip().splitlines()
+        except OSError:
+            continue
+        if first:
+            return first[0].strip()
+    try:
+        md = metadata.metadata(OURS)
+    except metadata.PackageNotFoundError:
+        return "unstated"
+    for key in ("License-Expression", "License"):
+        value = md.get(key)
+        if value and len(value) < 80:
+            return value.strip()
+    return "unstated"
 
 
 def _version(package: str) -> str:
