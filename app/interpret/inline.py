@@ -34,7 +34,11 @@ _BARE = (
     rf"(?!\.\d|[\w:/]|\s*(?:am|pm|%)\b)"
 )
 _SLASH = rf"(?<![\w.:/+-])(?P<s1>{V})\s*/\s*(?P<s2>{V})(?![\w/]|\.\d)"  # "@ 30/24", "=> 30 / 24", after a connector
-COORD = re.compile(f"{_PAREN}|{_XY}|{_LATLON}|{_SLASH}|{_BARE}", re.IGNORECASE)
+_AND = (  # "coordinates 23 and 35", "position: 4 and 9": a pair joined by a word, only after a coordinate cue
+    rf"\b(?:coordinates|co-ordinates|coords|position|located\s+at|location)\s*[:=]?\s*(?P<a1>{V})\s*,?\s*and\s+"
+    rf"(?P<a2>{V})(?![\w.:]|\.\d)"
+)
+COORD = re.compile(f"{_PAREN}|{_XY}|{_LATLON}|{_AND}|{_SLASH}|{_BARE}", re.IGNORECASE)
 LABEL_CONTEXT = 200  # characters before a coordinate pair where its label and connector are looked for
 
 _DEMAND = re.compile(
@@ -95,6 +99,7 @@ def _pair(match: re.Match[str]) -> tuple[str, float, float, list[float]]:
         ("paren", "q1", "q2", None),
         ("xy", "x1", "x2", None),
         ("latlon", "l1", "l2", None),
+        ("and", "a1", "a2", None),
         ("slash", "s1", "s2", None),
         ("bare", "b1", "b2", "bmore"),
     ):
@@ -163,7 +168,7 @@ def attributes(
     if place.demand is None and (m := _demand(text)):
         place.demand = float(m.group("v") or m.group("w"))
     if place.demand is None and units:
-        counted = re.match(rf"\s*[,;:–—-]?\s*(?P<w>{V})\s*(?P<unit>[A-Za-z]+)\b", text)  # right after the pair
+        counted = re.match(rf"\s*[,;:–—\[(-]?\s*(?P<w>{V})\s*(?P<unit>[A-Za-z]+)\b", text)  # right after the pair
         if counted and counted.group("unit").lower() in units:
             place.demand = float(counted.group("w"))
     if place.service is None and (m := _SERVICE.search(text)):
@@ -286,4 +291,27 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
             if words:
                 noun = words[-1].lower()
                 heading = noun[:-1] if noun.endswith("s") and len(noun) > 3 else noun
+    _drop_record_noun(out.places)
     return out
+
+
+_RECORD_NOUN = re.compile(r"(?P<noun>stop|customer|client|job|drop|delivery|order|visit|call)\s+(?P<name>\S.*)", re.I)
+
+
+def _drop_record_noun(places: list[Place]) -> None:
+    """'Stop R1: ...', 'Stop R2: ...': when the records open with the same word for what a record is, the
+    rest is the name the user calls each place ('R1'; 'Stop R1' stays an alias). A number or one letter after
+    the word is no name of its own ('Stop 3', 'Customer A' stay whole)."""
+    found = [(p, m) for p in places if p.note != "unnamed" and (m := _RECORD_NOUN.fullmatch(p.label))]
+    named = [p for p, _ in found]
+    matches = [m for _, m in found]
+    if len(found) < 2:
+        return
+    if len({m.group("noun").lower() for m in matches if m}) != 1:
+        return
+    if any(re.fullmatch(r"\d+[a-z]?|[A-Za-z]", m.group("name")) for m in matches if m):
+        return
+    for place, match in zip(named, matches, strict=True):
+        assert match is not None
+        place.aliases.add(place.label)
+        place.label = match.group("name")

@@ -25,11 +25,11 @@ _REMOVE = re.compile(
     r"\b(?:drop(?!\s+(?:\w+\s+)?off\s+(?:at|to|in)\b)|remove|skip|delete|exclude|forget(?:\s+about)?|leave\s+out|"
     r"cancel|take\s+out|no\s+longer\s+(?:visit|"
     r"need\s+to\s+visit|go\s+to)|don'?t\s+(?:visit|go\s+to|need\s+to\s+visit)|without|except(?:\s+for)?|excluding|"
-    r"apart\s+from|but\s+not|other\s+than|no\s+need\s+to\s+(?:visit|go\s+to|see|stop\s+at))\s+(?P<names>[^.;\n]+)",
+    r"apart\s+from|but\s+not|other\s+than|no\s+need\s+to\s+(?:visit|go\s+to|see|stop\s+at))[^\S\n]+(?P<names>[^.;\n]+)",
     re.IGNORECASE,
 )
 _ONLY = re.compile(
-    r"\b(?:only\s+(?:visit|need\s+to\s+visit|go\s+to|see|serve|deliver\s+to)|(?:visit|see|serve)\s+only)\s+"
+    r"\b(?:only\s+(?:visit|need\s+to\s+visit|go\s+to|see|serve|deliver\s+to)|(?:visit|see|serve)\s+only)[^\S\n]+"
     r"(?P<names>[^.;\n]+)",
     re.IGNORECASE,
 )
