@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-from pydantic import Field
+from pydantic import Field, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 
@@ -61,6 +61,24 @@ class Settings(BaseSettings):
     )
     rate_burst: int = Field(default=100, ge=1, description="requests a client may send at once")
     rate_per_s: float = Field(default=20.0, gt=0, description="requests a second a client may sustain")
+    template_dir: str | None = Field(
+        default=None,
+        description="a directory of template files that join the built-in library (app/library); empty: none",
+    )
+    topojson_dir: str | None = Field(
+        default=None,
+        description="where the offline maps' topojson files are; unset: vendor/ as the Makefile installs it",
+    )
+    web_webgl: bool = Field(
+        default=False,
+        description="pages allow eval for Plotly's WebGL traces, drawn for runs of 1,000+ stops (1, true or yes)",
+    )
+
+    @field_validator("web_webgl", mode="before")
+    @classmethod
+    def _flag(cls, value: object) -> object:
+        """As it was read before it lived here: on for exactly 1, true or yes; any other text is off."""
+        return value in ("1", "true", "yes") if isinstance(value, str) else value
 
 
 @lru_cache(maxsize=1)

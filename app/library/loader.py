@@ -9,13 +9,13 @@ noticed at start-up and not at the first request that happens to need it.
 from __future__ import annotations
 
 import json
-import os
 from functools import lru_cache
 from pathlib import Path
 from typing import Annotated
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from app.config import get_settings
 from app.problem.spec import ProblemSpec
 
 BUILTIN_DIR = Path(__file__).parent / "templates"
@@ -81,7 +81,7 @@ def _load(extra_dir: str | None) -> tuple[Template, ...]:
 
 def load_templates() -> list[Template]:
     """Every template, built-in and dropped-in, sorted by id. Read once per directory setting."""
-    return list(_load(os.environ.get(ENV_DIR) or None))
+    return list(_load(get_settings().template_dir or None))
 
 
 def get_template(template_id: str) -> Template:

@@ -8,7 +8,6 @@ hands to Plotly as `topojsonURL`.
 
 from __future__ import annotations
 
-import os
 import re
 from functools import lru_cache
 from pathlib import Path
@@ -18,6 +17,7 @@ from fastapi import APIRouter
 from fastapi.responses import FileResponse, Response
 
 from app.api.errors import ApiProblem
+from app.config import get_settings
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 STATIC_DIR = REPO_ROOT / "static"
@@ -34,7 +34,7 @@ router = APIRouter(include_in_schema=False)
 
 def topojson_dir() -> Path:
     """Where the topojson files are: ROUTEWRIGHT_TOPOJSON_DIR, else vendor/ as the Makefile installs it."""
-    configured = os.environ.get("ROUTEWRIGHT_TOPOJSON_DIR")
+    configured = get_settings().topojson_dir
     return Path(configured) if configured else TOPOJSON_DEFAULT
 
 

@@ -11,12 +11,12 @@ WebGL on for runs of 1,000+ stops.
 
 from __future__ import annotations
 
-import os
+from app.config import get_settings
 
 
 def webgl_allowed() -> bool:
     """Whether pages allow eval for Plotly's WebGL traces (off unless ROUTEWRIGHT_WEB_WEBGL=1)."""
-    return os.environ.get("ROUTEWRIGHT_WEB_WEBGL", "") in ("1", "true", "yes")
+    return get_settings().web_webgl
 
 
 def content_security_policy(allow_eval: bool = False) -> str:

@@ -10,6 +10,7 @@ from typing import Any
 
 import pytest
 
+from app.config import get_settings
 from app.library import loader
 from app.library.loader import BUILTIN_DIR, TemplateError, get_template, load_template_file, load_templates
 from app.library.match import match_template
@@ -17,17 +18,26 @@ from app.library.match import match_template
 
 @pytest.fixture(autouse=True)
 def _fresh_cache(monkeypatch: pytest.MonkeyPatch) -> Iterator[None]:
-    """Built-in templates only, read afresh, unless a test sets the directory itself."""
+    """Built-in templates only, read afresh, unless a test sets the directory itself (settings are read
+    again after it does, and after the test, so no other test sees its directory)."""
     monkeypatch.delenv("ROUTEWRIGHT_TEMPLATE_DIR", raising=False)
+    get_settings.cache_clear()
     loader.clear_cache()
     yield
+    get_settings.cache_clear()
     loader.clear_cache()
+
+
+def set_template_dir(monkeypatch: pytest.MonkeyPatch, value: str) -> None:
+    """ROUTEWRIGHT_TEMPLATE_DIR as an operator sets it before the process starts."""
+    monkeypatch.setenv("ROUTEWRIGHT_TEMPLATE_DIR", value)
+    get_settings.cache_clear()
 
 
 @pytest.fixture
 def extra(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     """An operator's template directory, set in the environment."""
-    monkeypatch.setenv("ROUTEWRIGHT_TEMPLATE_DIR", str(tmp_path))
+    set_template_dir(monkeypatch, str(tmp_path))
     return tmp_path
 
 
@@ -116,13 +126,13 @@ def test_duplicate_id_names_both_files(extra: Path) -> None:
 def test_missing_directory_is_an_error(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """A misspelt directory in the environment is reported, not ignored."""
     missing = tmp_path / "nope"
-    monkeypatch.setenv("ROUTEWRIGHT_TEMPLATE_DIR", str(missing))
+    set_template_dir(monkeypatch, str(missing))
     with pytest.raises(TemplateError, match="does not exist"):
         load_templates()
 
 
 def test_empty_setting_means_builtin_only(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setenv("ROUTEWRIGHT_TEMPLATE_DIR", "")
+    set_template_dir(monkeypatch, "")
     assert "tsp" in [t.id for t in load_templates()]
 
 
