@@ -28,7 +28,7 @@ def fake_systems(monkeypatch: pytest.MonkeyPatch) -> list[str]:
     """Register the misbehaving systems of fake_peers for one test."""
     families = frozenset({"tsp", "cvrp", "vrptw"})
     fakes = {
-        name: System(name, f"tests.bench.fake_peers:{name}", families, False, ()) for name in ("liar", "hang", "crash")
+        name: System(name, f"tests.bench.fake_peers:{name}", families, False) for name in ("liar", "hang", "crash")
     }
     monkeypatch.setattr("app.bench.peers.base.SYSTEMS", {**SYSTEMS, **fakes})
     for module in ("app.bench.harness", "app.bench.cli"):

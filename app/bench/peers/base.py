@@ -36,7 +36,6 @@ class System:
     module: str  # where the runner is: `package.module` (its `run`) or `package.module:function`
     families: frozenset[str]
     seeded: bool  # False: the answer does not depend on the seed, so it runs once per instance and limit
-    packages: tuple[str, ...]  # distributions whose versions the report names
 
     def runner(self) -> Runner:
         """The runner, imported in this process (the harness runs it in a worker process instead)."""
@@ -55,11 +54,11 @@ ALL_FAMILIES = frozenset({"tsp", "cvrp", "vrptw"})
 SYSTEMS: dict[str, System] = {
     s.name: s
     for s in (
-        System("routewright", "app.bench.peers.routewright", ALL_FAMILIES, True, ("routewright",)),
-        System("routewright-1p", "app.bench.peers.routewright:run_one_process", ALL_FAMILIES, True, ()),
-        System("pyvrp", "app.bench.peers.pyvrp_peer", ALL_FAMILIES, True, ("pyvrp",)),
-        System("ortools", "app.bench.peers.ortools_peer", ALL_FAMILIES, False, ("ortools",)),
-        System("vroom", "app.bench.peers.vroom_peer", ALL_FAMILIES, False, ("pyvroom",)),
-        System("lkh", "app.bench.peers.lkh_peer", frozenset({"tsp"}), False, ("elkai",)),
+        System("routewright", "app.bench.peers.routewright", ALL_FAMILIES, True),
+        System("routewright-1p", "app.bench.peers.routewright:run_one_process", ALL_FAMILIES, True),
+        System("pyvrp", "app.bench.peers.pyvrp_peer", ALL_FAMILIES, True),
+        System("ortools", "app.bench.peers.ortools_peer", ALL_FAMILIES, False),
+        System("vroom", "app.bench.peers.vroom_peer", ALL_FAMILIES, False),
+        System("lkh", "app.bench.peers.lkh_peer", frozenset({"tsp"}), False),
     )
 }
