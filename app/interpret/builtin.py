@@ -24,7 +24,8 @@ def interpret(
     is cross-checked against that spec, as the model may read what the built-in readers cannot)."""
     turns = [m if isinstance(m, str) else "" for m in messages] or [""]
     if previous is not None:
-        if len(turns) >= 2 and (asked := follow_up(previous, turns[-2], settled)).question is not None:
+        asked = follow_up(previous, turns[-2], settled, expect_change=False) if len(turns) >= 2 else None
+        if asked is not None and asked.question is not None:
             # the last message answers what the one before asked: read them together
             return follow_up(previous, turns[-2] + "\n" + turns[-1], settled | frozenset(asked.unread))
         return follow_up(previous, turns[-1], settled)

@@ -5,6 +5,8 @@ everything else stays, and the reply lists what changed.
 
 from __future__ import annotations
 
+import re
+
 from app.interpret.conclude import safe_conclude
 from app.interpret.facts import Facts
 from app.interpret.fresh import read_message, resolve_groups
@@ -14,7 +16,7 @@ from app.interpret.places import Place
 from app.interpret.questions import clash_question
 from app.interpret.reading import read_facts, read_removals
 from app.interpret.refusals import EMPTY_QUESTION, INJECTION_NOTE, is_empty, strip_injection
-from app.interpret.specfacts import book_from_spec, describe_changes, facts_from_spec, is_latlon
+from app.interpret.specfacts import NOTHING_CHANGED, book_from_spec, describe_changes, facts_from_spec, is_latlon
 from app.interpret.types import Interpretation
 from app.problem.spec import ProblemSpec
 
@@ -87,8 +89,11 @@ def merge(old: Facts, new: Facts) -> Facts:
     return merged
 
 
-def follow_up(previous: ProblemSpec, text: str, settled: frozenset[str] = frozenset()) -> Interpretation:
-    """The previous problem with the message's changes applied; `settled` as for read_message."""
+def follow_up(
+    previous: ProblemSpec, text: str, settled: frozenset[str] = frozenset(), expect_change: bool = True
+) -> Interpretation:
+    """The previous problem with the message's changes applied; `settled` as for read_message. With
+    `expect_change`, a message that changes nothing (and is no 'same again') is asked about."""
     if is_empty(text):
         return Interpretation(question=EMPTY_QUESTION)
     text, injected = strip_injection(text)
@@ -130,5 +135,29 @@ def follow_up(previous: ProblemSpec, text: str, settled: frozenset[str] = frozen
         book, facts, latlon, groups, text, [*unlocated, *unplaced], reading.ambiguous, [*notes, *reading.notes], settled
     )
     if result.spec is not None:
-        result = result.model_copy(update={"changes": describe_changes(previous, result.spec)})
+        changes = describe_changes(previous, result.spec)
+        unchanged = changes == [NOTHING_CHANGED] and expect_change and text.strip() not in settled
+        if unchanged and not _ASKS_NO_CHANGE.search(text):
+            return Interpretation(question=_unchanged_question(text), unread=[text.strip()], notes=notes)
+        result = result.model_copy(update={"changes": changes})
     return result
+
+
+_ASKS_NO_CHANGE = re.compile(
+    r"^\W*(?:(?:ok(?:ay)?|thanks?(?:\s+you)?|thx|cheers|great|perfect|nice|good|cool|fine|yes|yep|sure|"
+    r"(?:solve|run|plan|do)\s+(?:it|that|this)\s+again|again|same(?:\s+again)?|keep\s+(?:it|everything)(?:\s+as\s+"
+    r"(?:it\s+is|before))?|no\s+changes?|as\s+(?:it\s+is|before)|re-?run|retry|one\s+more\s+time)\W*)+$",
+    re.IGNORECASE,
+)  # a follow-up that asks for nothing new: solving the same problem again is the right answer
+
+
+def _unchanged_question(text: str) -> str:
+    """A follow-up that said something but changed nothing the readers know: planning the old problem again
+    would answer a request the user just changed, so ask, quoting what they wrote."""
+    quoted = " ".join(text.split())
+    quoted = quoted if len(quoted) <= 240 else quoted[:237] + "..."
+    return (
+        f'I could not tell what to change from "{quoted}": the plan would be the same as before. Please say the '
+        "change another way, for example 'drop C', 'make it 3 days' or 'no need to come back', or reply "
+        "'same again' to plan it unchanged."
+    )

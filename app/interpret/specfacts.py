@@ -96,6 +96,9 @@ def _routes_words(spec: ProblemSpec) -> str:
     return f"{count} route(s) from {routes.start} to {end}"
 
 
+NOTHING_CHANGED = "Nothing changed in the problem."
+
+
 def describe_changes(old: ProblemSpec, new: ProblemSpec) -> list[str]:
     """What a follow-up changed, in words."""
     changes = []
@@ -115,4 +118,4 @@ def describe_changes(old: ProblemSpec, new: ProblemSpec) -> list[str]:
     changes += [f"Removed rule: {s}" for s in sorted(old_c - new_c)]
     if old.objective != new.objective:
         changes.append(f"Objective: {old.objective.value} -> {new.objective.value}.")
-    return changes or ["Nothing changed in the problem."]
+    return changes or [NOTHING_CHANGED]
