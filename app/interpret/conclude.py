@@ -8,7 +8,6 @@ from __future__ import annotations
 from pydantic import ValidationError
 
 from app.interpret.assemble import assemble
-from app.interpret.conflicts import find_conflict
 from app.interpret.facts import Facts
 from app.interpret.gazetteer import City
 from app.interpret.matching import pathway
@@ -16,6 +15,7 @@ from app.interpret.places import PlaceBook
 from app.interpret.questions import ask, ask_speed
 from app.interpret.types import Interpretation
 from app.interpret.unread import ask_about, unread_sentences
+from app.verify import find_conflict
 
 
 def conclude(

@@ -26,8 +26,8 @@ from collections.abc import Callable
 import numpy as np
 
 from app.problem.spec import Metric, Objective
-from app.solve.rules import fleet_of, rules_of
 from app.verify import Compiled
+from app.verify.rules import fleet_of, rules_of
 
 MAX_NODES = 1500  # the tree bounds copy the matrix a few times (18 MB each here) and take O(n^2) a step
 INF = np.inf

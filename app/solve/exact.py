@@ -23,9 +23,9 @@ import numpy as np
 
 from app.problem.spec import Objective
 from app.solve.exact_routes import RouteTable, Stops, held_karp, label_table, needs_labels, route_table
-from app.solve.rules import Fleet, Rules, empty_lengths, fleet_of, rules_of
 from app.solve.types import Budget, Candidate, Proposal
 from app.verify import Compiled
+from app.verify.rules import Fleet, Rules, empty_lengths, fleet_of, rules_of
 
 MAX_SINGLE = 17  # stops for one route: 2^17 x 17 states, about 0.4 s
 MAX_MULTI = 13  # stops when splitting among routes: 3^13 (mask, subset) pairs

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from app.problem.constraints import EPS, TimeWindows
-from app.solve.rules import Rules
 from app.verify import Compiled
+from app.verify.rules import Rules
 
 INF = np.inf
 LABEL_FLOATS = 4_000_000  # labels kept (32 MB of float64): beyond, the DP gives up and proves nothing

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from app.problem.spec import Objective
-from app.solve.rules import empty_lengths, fleet_of, rules_of
 from app.verify import Compiled
+from app.verify.rules import empty_lengths, fleet_of, rules_of
 
 BIG = 1e12  # an unbounded time window edge, finite so differences stay well defined
 SECONDARY = 1e-6  # weight of total length behind a max-type objective: a tie-breaker that steers plateaus

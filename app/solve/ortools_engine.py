@@ -37,9 +37,9 @@ from app.solve.pyvrp_engine import (
     single_window,
     up,
 )
-from app.solve.rules import Rules, rules_of
 from app.solve.types import Budget, Candidate, Proposal
 from app.verify import Compiled
+from app.verify.rules import Rules, rules_of
 
 MAX_LOCATIONS = 2000
 SPAN_COST = 100  # longest route: span weight over the total distance (the tie-breaker that guides the search)

@@ -16,7 +16,6 @@ from app.problem.constraints import OnePerGroup, VisitExactly, _num
 from app.problem.spec import Objective
 from app.solve import bounds, parallel, tour_native
 from app.solve.exact import ExactGenerator
-from app.solve.feasibility import infeasibility_reasons
 from app.solve.local_search import LocalSearchGenerator
 from app.solve.milp_tsp import MilpTSPGenerator
 from app.solve.ortools_engine import ORToolsGenerator
@@ -24,6 +23,7 @@ from app.solve.pyvrp_engine import PyVRPGenerator
 from app.solve.tsp_engine import TSPGenerator
 from app.solve.types import Budget, Candidate, Generator, Proposal, SolveCallbacks
 from app.verify import Compiled, verify
+from app.verify.prover import infeasibility_reasons
 
 PROGRESS_EVERY_S = 0.25
 FIRST_SHARE = 0.6  # at most this part of the remaining time for a generator that is not the last

@@ -34,9 +34,9 @@ from pyvrp.search import LocalSearch, PerturbationManager, compute_neighbours
 from app.problem.constraints import Capacity, MaxRouteLength, MaxStopsPerRoute, OnePerGroup, TimeWindows
 from app.problem.magnitudes import MAX_COUNT
 from app.problem.spec import Objective
-from app.solve.rules import Rules, fleet_of, rules_of
 from app.solve.types import Budget, Candidate, Proposal, spaced
 from app.verify import Compiled
+from app.verify.rules import Rules, fleet_of, rules_of
 
 MAX_LOCATIONS = 3000  # two int64 matrices of 3000^2 are 144 MB; larger pure tours go to the TSP engine
 EXACT_SCALES = (1, 10, 100, 1000)

@@ -235,8 +235,8 @@ def test_day_ranges_and_bases_named_before_their_days() -> None:
 
 def test_a_long_chain_of_order_rules_is_checked_for_circles_without_recursion() -> None:
     """Thousands of "S1 before S2 before ..." rules: no circle, and no RecursionError on the way."""
-    from app.interpret.conflicts import find_conflict
     from app.problem.spec import ProblemSpec
+    from app.verify import find_conflict
 
     n = 3000
     chain = [{"kind": "precedence", "before": f"S{i}", "after": f"S{i + 1}"} for i in range(n - 1)]

@@ -11,8 +11,8 @@ from hypothesis import strategies as hs
 
 from app.problem.spec import ProblemSpec
 from app.solve.exact import plan, solve_exact
-from app.solve.feasibility import infeasibility_reasons
 from app.verify import compile_spec, verify
+from app.verify.prover import infeasibility_reasons
 from tests.solve.brute import brute_force
 from tests.solve.problems import random_small, run
 

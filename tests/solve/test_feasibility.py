@@ -6,8 +6,8 @@ from typing import Any
 
 import pytest
 
-from app.solve.feasibility import infeasibility_reasons
 from app.verify import compile_spec
+from app.verify.prover import infeasibility_reasons
 from tests.solve.problems import run, scatter
 
 

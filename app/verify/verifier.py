@@ -33,11 +33,11 @@ class Verdict:
 
 
 @dataclass(frozen=True)
-class Compiled:
-    """What verification needs from a spec, computed once and reused for every candidate."""
+class Indexed:
+    """What a spec says about its locations, indexed: everything verification needs except distances.
+    The prover (app/verify/prover.py) reads a spec this way before anyone computes a matrix."""
 
     spec: ProblemSpec
-    matrix: np.ndarray
     index_of: dict[str, int]
     depots: frozenset[str]
     stops: list[str]
@@ -45,11 +45,18 @@ class Compiled:
     demand: np.ndarray
     service_time: np.ndarray
     windows: list[tuple[float, float] | None]
+
+
+@dataclass(frozen=True)
+class Compiled(Indexed):
+    """What verification needs from a spec, computed once and reused for every candidate."""
+
+    matrix: np.ndarray
     symmetric: bool = True  # d(a, b) == d(b, a) for every pair: always so for coordinates
 
 
-def compile_spec(spec: ProblemSpec, matrix: np.ndarray | None = None) -> Compiled:
-    """Index the spec; pass `matrix` when the caller already has the distance matrix."""
+def index_spec(spec: ProblemSpec) -> Indexed:
+    """The spec's locations indexed, stops and optional stops named; no distances."""
     stops = spec.stop_labels()
     optional = {loc.label for loc in spec.locations if loc.prize is not None}
     for constraint in spec.constraints:
@@ -57,11 +64,8 @@ def compile_spec(spec: ProblemSpec, matrix: np.ndarray | None = None) -> Compile
             optional.update(stops)
         elif isinstance(constraint, OnePerGroup):
             optional.update(constraint.labels())
-    given = matrix is not None
-    matrix = distance_matrix(spec) if matrix is None else matrix
-    return Compiled(
+    return Indexed(
         spec=spec,
-        matrix=matrix,
         index_of={loc.label: i for i, loc in enumerate(spec.locations)},
         depots=frozenset(spec.depot_labels()),
         stops=stops,
@@ -69,6 +73,24 @@ def compile_spec(spec: ProblemSpec, matrix: np.ndarray | None = None) -> Compile
         demand=np.array([loc.demand for loc in spec.locations], dtype=float),
         service_time=np.array([loc.service_time for loc in spec.locations], dtype=float),
         windows=[loc.window for loc in spec.locations],
+    )
+
+
+def compile_spec(spec: ProblemSpec, matrix: np.ndarray | None = None) -> Compiled:
+    """Index the spec; pass `matrix` when the caller already has the distance matrix."""
+    indexed = index_spec(spec)
+    given = matrix is not None
+    matrix = distance_matrix(spec) if matrix is None else matrix
+    return Compiled(
+        spec=spec,
+        index_of=indexed.index_of,
+        depots=indexed.depots,
+        stops=indexed.stops,
+        optional=indexed.optional,
+        demand=indexed.demand,
+        service_time=indexed.service_time,
+        windows=indexed.windows,
+        matrix=matrix,
         symmetric=is_symmetric(matrix) if given or spec.metric is Metric.matrix else True,
     )
 

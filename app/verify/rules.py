@@ -19,7 +19,7 @@ from app.problem.constraints import (
     TimeWindows,
     VisitExactly,
 )
-from app.verify import Compiled, verify
+from app.verify.verifier import Compiled, Indexed, verify
 
 
 def exceeds(value: float, limit: float) -> bool:
@@ -51,7 +51,7 @@ class Rules:
         return self.visit_exactly[0] if self.visit_exactly else None
 
 
-def rules_of(problem: Compiled) -> Rules:
+def rules_of(problem: Indexed) -> Rules:
     """Fold the spec's constraint list."""
     capacity = max_length = None
     max_stops = None
@@ -131,7 +131,7 @@ class Fleet:
         return nonempty_after >= self.lo
 
 
-def fleet_of(problem: Compiled) -> Fleet:
+def fleet_of(problem: Indexed) -> Fleet:
     routes = problem.spec.routes
     slots = problem.spec.route_slots()
     ends = [routes.ends(i) for i in range(slots)]
