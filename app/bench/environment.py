@@ -62,7 +62,7 @@ def licence(package: str) -> str:
         return "not installed"
     declared = "unstated"
     for key in ("License-Expression", "License"):
-        value = md.get(key)
+        value = (md.get_all(key) or [None])[0]
         if value and len(value) < 80:
             declared = value.strip()
             break
@@ -101,9 +101,9 @@ def own_licence(repo: Path = REPO_ROOT) -> str:
     except metadata.PackageNotFoundError:
         return "unstated"
     for key in ("License-Expression", "License"):
-        value = md.get(key)
+        value = (md.get_all(key) or [None])[0]
         if value and len(value) < 80:
-            return value.strip()
+            return str(value).strip()
     return "unstated"
 
 

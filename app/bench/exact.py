@@ -165,7 +165,7 @@ def _tw_wide(rng: random.Random, n: int) -> Spec:
 
 
 def _tw_fleet(rng: random.Random, n: int) -> Spec:
-    rules = [{"kind": "time_windows", "end_by": None}, {"kind": "capacity", "capacity": 30}]
+    rules: list[Spec] = [{"kind": "time_windows", "end_by": None}, {"kind": "capacity", "capacity": 30}]
     spec = _demands(_spec(rng, n, {"start": "D", "count": None}, rules), rng)
     return _windows(spec, rng, _plan(rng, n, 3), [(1.0, 0.0)])
 
@@ -226,7 +226,7 @@ def _depots_per_day(rng: random.Random, n: int) -> Spec:
 
 
 def _numbered_free(rng: random.Random, n: int) -> Spec:
-    rules = [
+    rules: list[Spec] = [
         {"kind": "assignment", "stop": "S0", "route": 3},
         {"kind": "precedence", "before": "S1", "after": "S2"},
         {"kind": "max_stops_per_route", "limit": 5},
@@ -260,7 +260,7 @@ def _route_capacity(rng: random.Random, n: int) -> Spec:
 
 
 def _vrptw_length(rng: random.Random, n: int) -> Spec:
-    rules = [
+    rules: list[Spec] = [
         {"kind": "time_windows", "end_by": None},
         {"kind": "capacity", "capacity": 30},
         {"kind": "max_route_length", "limit": 260},
