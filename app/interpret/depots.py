@@ -24,8 +24,9 @@ _START_AND_END = re.compile(
 _FLY_OUT = re.compile(r"\b(?:fly|flying|flight)\s+(?:out|home)\s+(?:of|from)" + _THE, re.IGNORECASE)
 _START = re.compile(
     r"(?:\b(?:start(?:s|ing|ed)?|begin(?:s|ning)?|depart(?:s|ing)?|leav(?:e|es|ing)|set(?:s|ting)?\s+(?:off|out)|"
-    r"head(?:s|ing)?\s+out|fly\s+into|flying\s+into|arriv(?:e|ing)\s+in|land(?:ing)?\s+in)\s*(?:from|at|in|out\s+of)?|"
-    r"\bfrom|\bout\s+of|\b(?:based|stationed|located|living|live|lives|staying|sleeping|stay|sleep|reside|"
+    r"head(?:s|ing)?\s+out|(?:fly|flying|flies)\s+in(?:to|\s+to|\s+at)?|arriv(?:e|ing)\s+in|land(?:ing)?\s+in)\s*"
+    r"(?:from|at|in|out\s+of)?|"
+    r"\bfrom|\bout\s+of|\b(?:based|stationed|parked|located|living|live|lives|staying|sleeping|stay|sleep|reside|"
     r"residing)\s+(?:at|in|out\s+of)|\bhome\s+is\s+(?:at|in)|"
     r"\b(?:home\s+base|depot|base|hq|starting\s+point|start\s+point|origin|start)\s*(?:is|=|:)\s*(?:at|in)?|"
     r"\b(?:my|our)\s+(?:base|depot|start)\s+(?:is\s+)?(?:at|in)?)" + _THE,
@@ -38,8 +39,8 @@ _FINISH = re.compile(
 )
 _END = re.compile(
     r"(?:\b(?:back|return(?:s|ing)?|come\s+back|comes\s+back|get\s+back|go\s+back|head\s+back|drive\s+back|"
-    r"coming\s+back|returns?\s+home)\s*(?:home\s+)?(?:to|at|in|into)?|\bthen\s+(?:back\s+)?to|\band\s+back\s+(?:to|at))"
-    + _THE,
+    r"coming\s+back|returns?\s+home)\s*(?:home\s+)?(?:to|at|in|into)?|\bthen\s+(?:back\s+)?to|\band\s+back\s+(?:to|at)|"
+    r"\b(?:come|comes|coming|go|goes|going|head|heads|drive|drives|get|gets)\s+home\s+to)" + _THE,
     re.IGNORECASE,
 )
 _NEGATION = re.compile(
@@ -53,11 +54,12 @@ _AFTER_DEPOT = re.compile(
     re.IGNORECASE,
 )
 _STARTS_THERE = re.compile(
-    r"^\s*(?::\s*)?(?:(?:(?:is|are|sits|lies|stands)\s+)?(?:at|located\s+at)?\s*\([^)]*\))?\s*,?\s*(?:"
+    r"^\s*(?::\s*)?(?:(?:(?:is|are|sits|lies|stands)\s+)?(?:at|located\s+at)?\s*,?\s*(?:\([^)]*\)|\d[\d\s.,/|;]*\d))?\s*,?\s*(?:"
     r"(?:is|are)\s+where\s+(?:we|i|you|they|the\s+\w+|all\s+(?:the\s+)?\w+|every\s+\w+|each\s+\w+|\w+s)\s+"
     r"(?:begin|start|set\s+off|set\s+out|leave|depart)s?\b|"
     r"and\s+(?:(?:every|each|all|the|our|my)\s+)?(?:\w+\s+)?(?:start|begin|leave|depart)s?\s+(?:there|here|from\s+(?:it|there))\b|"
-    r"(?:and\s+)?(?:that|this|it)\s+is\s+where\s+(?:the\s+|our\s+|my\s+)?\w+\s+(?:start|begin)s?\b)",
+    r"(?:and\s+)?(?:that|this|it)(?:\s+is|['’]s)\s+where\s+(?:the\s+|our\s+|my\s+)?\w+(?:\s+will|['’]ll)?\s+"
+    r"(?:start|begin|set\s+off|leave)s?\b)",
     re.IGNORECASE,
 )  # after the mention: "HQ is at (2, 3) and every route starts there", "Home: (1, 1) is where we begin"
 OPEN = re.compile(

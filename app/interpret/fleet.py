@@ -13,7 +13,7 @@ import re
 from app.interpret.facts import Facts
 
 NOUN = (
-    r"(?:days?|nights?|routes?|tours?|trips?|loops?|vehicles?|vans?|trucks?|lorries|lorry|cars?|robots?|drones?|"
+    r"(?:days?|routes?|tours?|trips?|loops?|vehicles?|vans?|trucks?|lorries|lorry|cars?|robots?|drones?|"
     r"drivers?|couriers?|riders?|bikes?|technicians?|techs?|engineers?|salesm[ae]n|salespeople|salespersons?|"
     r"shifts?|agents?|teams?|crews?|nurses?|workers?|buses|bus|boats?|ships?|planes?|tours?|circuits?|"
     r"employees?|inspectors?|runs?|días?|dias?|jours?|tage?n?|giorni|giorno|vehículos?|véhicules?|fahrzeuge?|"

@@ -23,14 +23,15 @@ V = r"[-+]?\d+(?:\.\d+)?"
 _PAREN = (
     rf"\(\s*(?P<p1>{V})\s*[,;]\s*(?P<p2>{V})(?P<pmore>(?:\s*[,;]\s*{V})*)(?P<pnote>\s*[;,]\s*[A-Za-z0-9][^()\n]*)?\s*\)"
     rf"|\[\s*(?P<q1>{V})\s*[,;]\s*(?P<q2>{V})\s*\]"
-)
+    rf"|\(\s*(?P<r1>{V})(?:\s*\|\s*|\s+)(?P<r2>{V})\s*\)"
+)  # "(3, 4)", "[3, 4]", and "(3|4)" or "(64 54)": two numbers alone in brackets
 _XY = rf"\b[xX]\s*[=:]?\s*(?P<x1>{V})\s*[,;]?\s*(?:and\s+)?\b[yY]\s*[=:]?\s*(?P<x2>{V})"
 _LATLON = (
     rf"\blat(?:itude)?\s*[=:]?\s*(?P<l1>{V})\s*°?\s*[NS]?\s*[,;/]?\s*(?:and\s+)?"
     rf"\b(?:lon|lng|long|longitude)\s*[=:]?\s*(?P<l2>{V})"
 )
 _BARE = (
-    rf"(?<![\w.:/+-])(?P<b1>{V})\s*(?:,\s*|\s+)(?P<b2>{V})(?P<bmore>(?:\s*,\s*{V})*)"
+    rf"(?<![\w.:/+-])(?P<b1>{V})\s*(?:,\s*|\s+;\s+|\s+)(?P<b2>{V})(?P<bmore>(?:\s*,\s*{V})*)"
     rf"(?!\.\d|[\w:/]|\s*(?:am|pm|%)\b)"
 )
 _SLASH = rf"(?<![\w.:/+-])(?P<s1>{V})\s*/\s*(?P<s2>{V})(?![\w/]|\.\d)"  # "@ 30/24", "=> 30 / 24", after a connector
@@ -97,6 +98,7 @@ def _pair(match: re.Match[str]) -> tuple[str, float, float, list[float]]:
     for kind, a, b, more in (
         ("paren", "p1", "p2", "pmore"),
         ("paren", "q1", "q2", None),
+        ("paren", "r1", "r2", None),
         ("xy", "x1", "x2", None),
         ("latlon", "l1", "l2", None),
         ("and", "a1", "a2", None),
@@ -109,15 +111,30 @@ def _pair(match: re.Match[str]) -> tuple[str, float, float, list[float]]:
     raise AssertionError("no coordinate group matched")
 
 
-def _bare_allowed(segment: str, at_start: bool) -> bool:
-    """A bare '3,4' or '3 4' counts only right after a label and a connector ('A: 3,4', 'A sits at 3,4')."""
+_NOT_A_NAME_BEFORE_DATE = re.compile(
+    r"(?:mon|tues|wednes|thurs|fri|satur|sun)day|jan\w*|feb\w*|march|april|may|june|july|aug\w*|sept?\w*|oct\w*|"
+    r"nov\w*|dec\w*|no|ref|order|invoice|ticket",
+    re.IGNORECASE,
+)
+
+
+def _bare_allowed(segment: str, at_start: bool, kind: str = "bare") -> bool:
+    """A bare '3,4' or '3 4' counts only right after a label and a connector ('A: 3,4', 'A sits at 3,4'); a
+    slash pair also right after a name and a comma ('Port Ellis Marina, 77/15'), not after a day or a month
+    ('Friday, 14/3' is a date)."""
     stripped = segment.rstrip()
     if re.search(r"(?:[:=@—–>-]|\b(?:at|is|sits|located|coordinates|coords|position))$", stripped, re.IGNORECASE):
+        return True
+    named = re.search(r"\b([A-Z][\w'’.-]*),$", stripped)
+    if kind == "slash" and named and not _NOT_A_NAME_BEFORE_DATE.fullmatch(named.group(1)):
         return True
     local = re.split(r"[;:\n]", segment)[-1]
     return (
         (at_start or local != segment)
-        and bool(re.fullmatch(r"\s*(?:[-*•]\s+)?[A-Z][\w'.-]*(?:\s[A-Za-z0-9][\w'.-]*){0,3}\s*|\s*[a-z]\d*\s*", local))
+        and bool(
+            re.fullmatch(r"\s*(?:[-*•]\s+)?[A-Z][\w'.-]*(?:\s[A-Za-z0-9][\w'.-]*){0,3}\s*|\s*[a-z]\d*\s*", local)
+            or (local != segment and re.fullmatch(r"\s*[a-z][a-z'-]{2,}\s*", local))  # "...: practice 57, 73;"
+        )
         or (
             at_start
             and bool(re.fullmatch(r"\s*(?:[-*•]\s+)?[A-Za-z][\w' .-]{0,40}", segment))
@@ -238,7 +255,7 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
             at_start = previous_end == 0 and m.start() <= LABEL_CONTEXT
             segment = line[max(previous_end, m.start() - LABEL_CONTEXT) : m.start()]
             windows_declared = windows_declared or bool(_WINDOWS_LEGEND.search(segment))
-            if kind in ("bare", "slash") and not _bare_allowed(segment, at_start):
+            if kind in ("bare", "slash") and not _bare_allowed(segment, at_start, kind):
                 continue
             after_place = bool(out.places and found_here) and not segment.strip(" ,;") and first <= second
             if after_place and kind == "paren" and (windows_declared or m.group(0)[:1] != line[found_here[-1][0]]):

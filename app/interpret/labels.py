@@ -19,11 +19,16 @@ _QUOTED_NAME = re.compile(
 )
 _CALLED = re.compile(r"\b(?:called|named|known\s+as)\s+([A-Z][\w'-]*(?:\s+[A-Z0-9][\w'-]*){0,3})")
 _TRAILING = re.compile(
-    r"(?:\s*(?:=>|->|[:=@\-–—,]|\b(?:is|are|was|sits?|sitting|located|situated|lies|lying|stands?|standing|placed|"
-    r"positioned|found|based|at|in|on|near|coordinates?|coords?|location|position|point|pos|with|of|which|that|who|"
-    r"x\s*/\s*y|xy|lat\s*/\s*lon|latitude|longitude)\b))+\s*$",
+    r"(?:\s*(?:=>|->|[:=@\-–—,]|\b(?:is|are|was|sits?|sitting|located|situated|lies|lying|stands?|standing|"
+    r"placed|positioned|found|based|at|in|on|near|coordinates?|coords?|(?-i:location|position|point)|pos|with|of|"
+    r"which|that|who|the|x\s*/\s*y|xy|lat\s*/\s*lon|latitude|longitude)\b))+\s*$",
     re.IGNORECASE,
-)
+)  # "Gull Point at" keeps its Point: a capital starts a word of a name
+_IS_CONTRACTED = re.compile(r"(?<=\b[a-z])(?P<noun>[a-z-]*)['’]s(?=\s+(?:at|in)\s*$)")  # "workshop's at": 's is "is"
+_RELATIVE = re.compile(
+    r"\s+(?:where|which|that|who|whom)\s+(?:i|we|you|they|he|she|it|is|are|was|were|i'm|we're|has|have)\b.*$",
+    re.IGNORECASE,
+)  # "the farmhouse where I'm staying", "the shop that we own": the clause describes the place it follows
 _INTRODUCER = re.compile(
     r"\b(?:at|from|to|through|thru|via|visit|visiting|and|then|plus|also|including|is|are|in|towards?|add|adding|"
     r"include|insert|new|put|"
@@ -105,6 +110,7 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
     if called:
         return clean(called[-1].group(1))
     segment = _strip_qualifiers(segment)
+    segment = _IS_CONTRACTED.sub(r"\g<noun>", segment)
     pieces = [p for p in _SENTENCE.split(segment) if p and p.strip()]
     segment = pieces[-1] if pieces else segment
     segment = _TRAILING.sub("", segment)
@@ -121,6 +127,7 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
             segment = _TRAILING.sub("", head)
     segment = _BULLET.sub("", segment)
     segment = _TRAILING.sub("", segment)
+    segment = _RELATIVE.sub("", segment)
     text = clean(segment)
     if not text:
         return None

@@ -14,6 +14,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, replace
 
+from app.interpret.defaults import without_restatements
 from app.interpret.locations import without_examples
 from app.interpret.mentions import find_mentions
 from app.interpret.places import PlaceBook
@@ -137,10 +138,13 @@ def _unread_clause(sentence: str, book: PlaceBook, latlon: bool) -> tuple[str, s
         cue = _cue(prepare(clause, book), book)
         if cue is None:
             continue
+        rest = without_restatements(clause)
+        if rest is not None and _cue(prepare(rest, book), book) is None:
+            continue  # "each day at least one visit": what every plan guarantees, said again
         if _reading(clause, cue, book, latlon) != _NOTHING:
             continue
-        rest = sentence[:start] + " " + sentence[end:]
-        if _reading(sentence, cue, book, latlon) == _reading(rest, cue, book, latlon):
+        others = sentence[:start] + " " + sentence[end:]
+        if _reading(sentence, cue, book, latlon) == _reading(others, cue, book, latlon):
             return re.sub(r"^(?:and|but|while|whereas)\s+", "", clause.strip(), flags=re.IGNORECASE), cue
     return None
 
