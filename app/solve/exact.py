@@ -23,7 +23,7 @@ import numpy as np
 
 from app.problem.spec import Objective
 from app.solve.exact_routes import RouteTable, Stops, held_karp, label_table, needs_labels, route_table
-from app.solve.types import Budget, Candidate, Proposal
+from app.solve.types import Budget, Candidate, Proposal, Traits
 from app.verify import Compiled
 from app.verify.rules import Fleet, Rules, empty_lengths, fleet_of, rules_of
 
@@ -78,6 +78,7 @@ class ExactGenerator:
     """Subset dynamic programming: optimal, with a proof, for small problems."""
 
     name = "exact"
+    traits = Traits(brings_bound=True)  # a proof, on what it supports
 
     def supports(self, problem: Compiled) -> bool:
         return plan(problem) is not None

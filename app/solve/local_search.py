@@ -15,7 +15,7 @@ from app.solve.insertion import best_insertion
 from app.solve.model import SearchModel, Weights
 from app.solve.moves import Descent
 from app.solve.state import Solution
-from app.solve.types import YIELD_GAP_S, Budget, Candidate, Proposal
+from app.solve.types import YIELD_GAP_S, Budget, Candidate, Proposal, Traits
 from app.verify import Compiled
 
 HISTORY = 40  # late-acceptance list length
@@ -26,6 +26,9 @@ class LocalSearchGenerator:
     """Own iterated local search; handles every kind in the vocabulary (by penalties)."""
 
     name = "local_search"
+    # after an engine, past this many stops its set-up alone (Python rows of the matrix) costs seconds that
+    # the engine would use better
+    traits = Traits(most_stops_after_engine=1500)
 
     def __init__(self, seed: int = 0):
         self.seed = seed

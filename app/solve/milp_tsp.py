@@ -29,7 +29,7 @@ import highspy
 import numpy as np
 
 from app.solve.tsp_engine import why_not
-from app.solve.types import Budget, Candidate, Proposal
+from app.solve.types import Budget, Candidate, Proposal, Traits
 from app.verify import Compiled
 
 MIN_STOPS = 18  # below this the DP proves faster
@@ -79,6 +79,7 @@ class MilpTSPGenerator:
     """Proves plain closed tours optimal with HiGHS; reports the bound it reached when time runs out."""
 
     name = "milp"
+    traits = Traits(share=1.0, proves=True, brings_bound=True)  # all it is given: the proof needs it
 
     def __init__(self, min_stops: int = MIN_STOPS, max_stops: int = MAX_STOPS, neighbours: int = NEIGHBOURS):
         self.min_stops = min_stops

@@ -37,7 +37,7 @@ from app.solve.pyvrp_engine import (
     single_window,
     up,
 )
-from app.solve.types import Budget, Candidate, Proposal
+from app.solve.types import Budget, Candidate, Proposal, Traits
 from app.verify import Compiled
 from app.verify.rules import Rules, rules_of
 
@@ -359,10 +359,18 @@ def first_solution(model: ORModel, budget: Budget, start: Candidate | None) -> p
     return None
 
 
+# OR-Tools is weaker than the local search on CVRP/VRPTW (docs/benchmarks.md), so it gets half the time and
+# the local search improves on its best. Measured on 1,200 stops in 3 fixed non-empty routes: it found no
+# first solution in its 0.5 s of a 1 s limit, and at 5 s it improved the local search's answer by 0.04 % while
+# the local search alone went 2 % further in that time; so past 300 stops the portfolio leaves it out.
+TRAITS = Traits(share=0.5, most_stops=300)
+
+
 class ORToolsGenerator:
     """OR-Tools routing with guided local search: precedence, assignment, exact counts, longest route."""
 
     name = "ortools"
+    traits = TRAITS
 
     def supports(self, problem: Compiled) -> bool:
         return why_not(problem) is None

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import atexit
 import contextlib
+import importlib
 import json
 import logging
 import os
@@ -25,16 +26,16 @@ import subprocess
 import sys
 import threading
 import time
-from collections.abc import Iterator
-from typing import IO, Any
+from collections.abc import Iterator, Sequence
+from typing import IO
 
 from app.problem.spec import ProblemSpec
-from app.solve.types import Budget, Proposal
+from app.solve import registry
+from app.solve.types import Budget, Generator, Proposal, traits_of
 
 log = logging.getLogger("app.solve")
 
 ENV = "ROUTEWRIGHT_SOLVER_PROCESSES"
-TWINNED = frozenset({"pyvrp", "tsp"})
 MIN_SECONDS = 0.5  # below this a child's start-up eats what it could search
 WAIT_PAST_LIMIT_S = 0.15  # for the child's last answer, which it sends as its budget ends
 
@@ -51,25 +52,26 @@ def processes() -> int:
     return max(1, min(2, len(os.sched_getaffinity(0))))
 
 
-def _engine(name: str, seed: int) -> Any:
-    if name == "pyvrp":
-        from app.solve.pyvrp_engine import PyVRPGenerator
-
-        return PyVRPGenerator(seed=seed)
-    if name == "tsp":
-        from app.solve.tsp_engine import TSPGenerator
-
-        return TSPGenerator(seed=seed)
-    raise ValueError(f"no twin for engine {name!r}")
+def _engine(name: str, seed: int) -> Generator:
+    """The registry's generator of that name, when it declares that a twin helps it."""
+    found = registry.entry(name)
+    engine = found.make(seed) if found is not None else None
+    if engine is None or not traits_of(engine).twin:
+        raise ValueError(f"no twin for engine {name!r}")
+    return engine
 
 
-def child_main(stdin: IO[str], stdout: IO[str]) -> None:
-    """The child: import the engines, say {"ready": true}, read one request line (engine, seed, spec,
-    deadline; time.monotonic() is one clock for every process on the machine), run the engine until the
-    deadline, write each proposal as a JSON line, then {"done": true}. A closed stdin (the parent is gone
-    before asking) ends it quietly."""
-    from app.solve import pyvrp_engine, tsp_engine  # noqa: F401 - imported ahead: a warm child starts at once
+def child_main(stdin: IO[str], stdout: IO[str], engines: Sequence[str] = ()) -> None:
+    """The child: import the `engines` (by name; the parent names those that take twins), say {"ready":
+    true}, read one request line (engine, seed, spec, deadline; time.monotonic() is one clock for every
+    process on the machine), run the engine until the deadline, write each proposal as a JSON line, then
+    {"done": true}. A closed stdin (the parent is gone before asking) ends it quietly."""
     from app.verify import compile_spec
+
+    for name in engines:  # imported ahead: a warm child starts at once
+        found = registry.entry(name)
+        if found is not None:
+            importlib.import_module(found.module)
 
     stdout.write(json.dumps({"ready": True}) + "\n")
     stdout.flush()
@@ -89,9 +91,10 @@ def child_main(stdin: IO[str], stdout: IO[str]) -> None:
     stdout.flush()
 
 
-def _spawn() -> subprocess.Popen[str]:
+def _spawn(engines: Sequence[str]) -> subprocess.Popen[str]:
+    """A child that imports the named engines ahead of its request."""
     return subprocess.Popen(
-        [sys.executable, "-m", "app.solve.parallel"],
+        [sys.executable, "-m", "app.solve.parallel", *engines],
         stdin=subprocess.PIPE,
         stdout=subprocess.PIPE,
         stderr=subprocess.DEVNULL,
@@ -110,13 +113,14 @@ class _Standby:
         self._exit_hook = False
 
     def warm(self, wait: bool = False) -> None:
-        """Start the idle child if there is none; with `wait`, until its imports are done (it says so)."""
+        """Start the idle child if there is none, with every engine that takes twins imported (the next twin
+        may be any of them); with `wait`, until its imports are done (it says so)."""
         with self._lock:
             if not self._exit_hook:
                 self._exit_hook = True
                 atexit.register(self.close)
             if self._process is None or self._process.poll() is not None:
-                self._process = _spawn()
+                self._process = _spawn(registry.twin_names())
                 if wait:
                     assert self._process.stdout is not None
                     self._process.stdout.readline()  # {"ready": true}, or "" if it died (take() sees that)
@@ -191,7 +195,7 @@ class Twin:
             with self._lock:
                 if self._stopped:
                     return
-                self._process = _standby.take() or _spawn()
+                self._process = _standby.take() or _spawn((self.name,))
             process = self._process
             assert process.stdin is not None and process.stdout is not None
             process.stdin.write(json.dumps(request) + "\n")
@@ -255,4 +259,4 @@ def with_twin(name: str, own: Iterator[Proposal], spec: ProblemSpec, budget: Bud
 
 
 if __name__ == "__main__":
-    child_main(sys.stdin, sys.stdout)
+    child_main(sys.stdin, sys.stdout, sys.argv[1:])

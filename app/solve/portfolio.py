@@ -1,7 +1,9 @@
 """The portfolio: prove infeasibility or pick generators, share the time, judge every proposal.
 
 Generators only propose; every proposal goes through the verifier, and the verdict alone decides what
-is best. Exact generators run first on small problems: a verified proof ends the solve at once.
+is best. Exact generators run first on small problems: a verified proof ends the solve at once. Which
+generators run comes from the registry (app/solve/registry.py); how much time each gets, and whether a
+twin runs beside it, from what it declares (`Traits`, app/solve/types.py).
 """
 
 from __future__ import annotations
@@ -14,19 +16,13 @@ from typing import Any
 
 from app.problem.constraints import OnePerGroup, VisitExactly, _num
 from app.problem.spec import Objective
-from app.solve import bounds, parallel, tour_native
-from app.solve.exact import ExactGenerator
-from app.solve.local_search import LocalSearchGenerator
-from app.solve.milp_tsp import MilpTSPGenerator
-from app.solve.ortools_engine import ORToolsGenerator
-from app.solve.pyvrp_engine import PyVRPGenerator
-from app.solve.tsp_engine import TSPGenerator
-from app.solve.types import Budget, Candidate, Generator, Proposal, SolveCallbacks
+from app.solve import bounds, parallel, registry
+from app.solve.registry import Role
+from app.solve.types import Budget, Candidate, Generator, Proposal, SolveCallbacks, traits_of
 from app.verify import Compiled, verify
 from app.verify.prover import infeasibility_reasons
 
 PROGRESS_EVERY_S = 0.25
-FIRST_SHARE = 0.6  # at most this part of the remaining time for a generator that is not the last
 
 
 @dataclass
@@ -86,54 +82,32 @@ class SolveResult:
         return " ".join(why)
 
 
-# Measured (docs/benchmarks.md): the TSP engine and PyVRP beat our local search by far on what they take,
-# so they keep most of the time; OR-Tools is weaker than the local search on CVRP/VRPTW, so it gets half
-# and the local search improves on its best.
-ENGINE_SHARE = {"tsp": 0.9, "ortools": 0.5, "milp": 1.0, "llm": 0.5}
-# PyVRP keeps all the time once a feasible answer is in hand (the local search after it improved one answer
-# in nine benchmark runs at 1 s, by 0.014 %, while the 10 % it took is worth more to PyVRP); with none by this
-# share of its time it stops and the local search, which builds differently, gets the rest.
-ENGINE_SHARE_UNTIL_FEASIBLE = {"pyvrp": 0.9}
-TSP_SHARE_BEFORE_PROOF = 0.3  # the TSP engine finds the optimum fast; the MILP needs the rest to prove it
-TSP_BEFORE_PROOF_MAX_S = 0.5  # the C loop reaches the optimum of 200 stops in well under this: the proof comes
-# sooner (eil51 proven in 1.5 s at a 5 s limit when the TSP engine kept its whole share)
-LOCAL_SEARCH_MAX_AFTER_ENGINE = 1500
-# Measured on 1,200 stops in 3 fixed non-empty routes: OR-Tools found no first solution in its 0.5 s of a 1 s
-# limit, and at 5 s it improved the local search's answer by 0.04 % while the local search alone went 2 %
-# further in that time; so past this size OR-Tools is left out.
-ORTOOLS_MAX_STOPS = 300
 BOUND_SHARE, BOUND_MAX_S = 0.05, 0.5  # of the limit, for a lower bound where nothing else proves or bounds
-MILP_MAX_STOPS = 200  # beyond this a proof rarely finishes in seconds and the TSP engine needs the time
 
 
 def default_generators(problem: Compiled, seed: int = 0, twinned: bool = False) -> list[Generator]:
-    """Generators by capability: the exact DP when it applies (it runs first: a proof ends the solve),
-    then the strongest engine that supports the spec (a plain tour: the TSP engine; what PyVRP models:
-    PyVRP; else OR-Tools), then the local search, which takes every kind, with the rest of the time.
-    `twinned`: a twin will search the whole fleet beside PyVRP, so PyVRP itself searches with one spare
-    vehicle (app/solve/pyvrp_engine.py, with_spare_one)."""
-    gens: list[Generator] = []
-    exact = ExactGenerator()
-    if exact.supports(problem):
-        gens.append(exact)
-    engines: tuple[Generator, ...] = (
-        TSPGenerator(seed=seed),
-        PyVRPGenerator(seed=seed, spare_fleet=twinned),
-        ORToolsGenerator(),
+    """Generators by capability, from the registry (app/solve/registry.py): the FIRST ones that apply (the
+    exact DP: a proof ends the solve), then the first ENGINE that supports the spec (a plain tour: the TSP
+    engine; what PyVRP models: PyVRP; else OR-Tools) unless the spec is over the engine's `most_stops`, then
+    the PROVERs that apply (the MILP: it proves the TSP engine's tour optimal), then the LAST, which takes
+    every kind: alone, or after an engine that it may improve on (`last_improves`) up to its
+    `most_stops_after_engine`. `twinned`: a twin will search beside the engine (PyVRP then searches with one
+    spare vehicle itself, app/solve/pyvrp_engine.py, with_spare_one)."""
+    gens = [g for g in (e.make(seed, twinned) for e in registry.of_role(Role.FIRST)) if g.supports(problem)]
+    engine = next(
+        (g for g in (e.make(seed, twinned) for e in registry.of_role(Role.ENGINE)) if g.supports(problem)), None
     )
-    engine = next((e for e in engines if e.supports(problem)), None)
-    if engine is not None and engine.name == "ortools" and len(problem.stops) > ORTOOLS_MAX_STOPS:
-        engine = None  # the local search alone does better there (below)
+    if engine is not None:
+        most = traits_of(engine).most_stops
+        if most is not None and len(problem.stops) > most:
+            engine = None  # the last generator alone does better there
     if engine is not None:
         gens.append(engine)
-    milp = MilpTSPGenerator(max_stops=MILP_MAX_STOPS)
-    if milp.supports(problem):  # a plain closed tour: prove the TSP engine's tour optimal
-        gens.append(milp)
-    # The local search takes every kind, so it follows an engine to improve on its answer; after the TSP
-    # engine it has nothing to add (its moves are a subset), and past LOCAL_SEARCH_MAX_AFTER_ENGINE stops
-    # its set-up alone (Python rows of the matrix) costs seconds that the engine would use better.
-    if engine is None or (engine.name != "tsp" and len(problem.stops) <= LOCAL_SEARCH_MAX_AFTER_ENGINE):
-        gens.append(LocalSearchGenerator(seed=seed))
+    gens += [g for g in (e.make(seed, twinned) for e in registry.of_role(Role.PROVER)) if g.supports(problem)]
+    for last in (e.make(seed, twinned) for e in registry.of_role(Role.LAST)):
+        most = traits_of(last).most_stops_after_engine
+        if engine is None or (traits_of(engine).last_improves and (most is None or len(problem.stops) <= most)):
+            gens.append(last)
     return gens
 
 
@@ -201,17 +175,19 @@ class _Run:
             if not gen.supports(self.problem):
                 continue
             last = number == len(generators) - 1
+            traits = traits_of(gen)
             # time an early generator leaves unused passes on
-            share = 1.0 if last else ENGINE_SHARE.get(gen.name, FIRST_SHARE)
-            if gen.name == "tsp" and any(g.name == "milp" for g in generators[number + 1 :]):
-                share = min(TSP_SHARE_BEFORE_PROOF, TSP_BEFORE_PROOF_MAX_S / remaining)
-            if not last and gen.name in ENGINE_SHARE_UNTIL_FEASIBLE:
-                budget = self._until_feasible(remaining, ENGINE_SHARE_UNTIL_FEASIBLE[gen.name])
+            share = 1.0 if last else traits.share
+            before_proof = traits.share_before_proof
+            if before_proof is not None and any(traits_of(g).proves for g in generators[number + 1 :]):
+                share = min(before_proof[0], before_proof[1] / remaining)
+            if not last and traits.share_until_feasible is not None:
+                budget = self._until_feasible(remaining, traits.share_until_feasible)
             else:
                 budget = Budget(time_limit_s=remaining * share, should_stop=self.should_stop)
             done = False
             proposals = gen.generate(self.problem, budget, list(self.incumbents))
-            if gen.name in parallel.TWINNED and self.twins:
+            if traits.twin and self.twins:
                 proposals = parallel.with_twin(gen.name, proposals, self.problem.spec, budget, self.seed)
             for proposal in proposals:
                 done = self._take(proposal)
@@ -241,11 +217,10 @@ class _Run:
         )
 
     def _bound_reserve(self, generators: list[Generator]) -> float:
-        """Time kept back for a lower bound (app/solve/bounds.py) where no generator brings a proof or a bound
-        of its own (the DP proves small problems; the MILP bounds plain tours up to MILP_MAX_STOPS; the TSP
-        engine's C loop bounds every plain tour by the Held-Karp penalties it chooses candidates by)."""
-        bounding = {"exact", "milp"} | ({"tsp"} if tour_native.available() is not None else set())
-        if any(g.name in bounding and g.supports(self.problem) for g in generators):
+        """Time kept back for a lower bound (app/solve/bounds.py) where no generator that applies brings a proof
+        or a bound of its own (`brings_bound`: the DP proves small problems; the MILP bounds plain tours up to
+        registry.MILP_MAX_STOPS; the TSP engine's C loop bounds every plain tour)."""
+        if any(traits_of(g).brings_bound and g.supports(self.problem) for g in generators):
             return 0.0
         return min(BOUND_SHARE * self.limit, BOUND_MAX_S) if bounds.applies(self.problem) else 0.0
 

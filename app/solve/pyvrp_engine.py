@@ -34,7 +34,7 @@ from pyvrp.search import LocalSearch, PerturbationManager, compute_neighbours
 from app.problem.constraints import Capacity, MaxRouteLength, MaxStopsPerRoute, OnePerGroup, TimeWindows
 from app.problem.magnitudes import MAX_COUNT
 from app.problem.spec import Objective
-from app.solve.types import Budget, Candidate, Proposal, spaced
+from app.solve.types import Budget, Candidate, Proposal, Traits, spaced
 from app.verify import Compiled
 from app.verify.rules import Rules, fleet_of, rules_of
 
@@ -569,6 +569,13 @@ def best_incumbent(incumbents: Sequence[Candidate]) -> Candidate | None:
     return min(good, key=lambda c: c.verdict.cost) if good else None
 
 
+# PyVRP beats our local search by far on what it takes (docs/benchmarks.md). It keeps all the time once a
+# feasible answer is in hand (the local search after it improved one answer in nine benchmark runs at 1 s, by
+# 0.014 %, while the 10 % it took is worth more to PyVRP); with none by this share of its time it stops and
+# the local search, which builds differently, gets the rest.
+TRAITS = Traits(share_until_feasible=0.9, twin=True)
+
+
 class PyVRPGenerator:
     """PyVRP's iterated local search (the state of the art for CVRP/VRPTW) on the specs it models faithfully.
 
@@ -577,6 +584,7 @@ class PyVRPGenerator:
     for it where a twin searches the whole fleet beside it."""
 
     name = "pyvrp"
+    traits = TRAITS
 
     def __init__(self, seed: int = 0, spare_fleet: bool = False):
         self.seed = seed

@@ -20,12 +20,13 @@ from __future__ import annotations
 import random
 from collections import deque
 from collections.abc import Iterator, Sequence
+from dataclasses import replace
 
 import numpy as np
 
 from app.problem.spec import Objective
 from app.solve import tour_native
-from app.solve.types import Budget, Candidate, Proposal, spaced
+from app.solve.types import Budget, Candidate, Proposal, Traits, spaced
 from app.verify import Compiled
 
 NEIGHBOURS = 8
@@ -440,10 +441,24 @@ def search(
             yield kicks, model.route(current[0]), None
 
 
+# Measured (docs/benchmarks.md): the TSP engine beats our local search by far on what it takes, so it keeps
+# most of the time, and the local search after it has nothing to add (its moves are a subset). Before a
+# proof (the MILP) it finds the optimum fast and leaves the MILP the rest: the C loop reaches the optimum of
+# 200 stops in well under 0.5 s, so the proof comes sooner (eil51 proven in 1.5 s at a 5 s limit when the
+# TSP engine kept its whole share).
+TRAITS = Traits(share=0.9, share_before_proof=(0.3, 0.5), brings_bound=True, twin=True, last_improves=False)
+
+
 class TSPGenerator:
     """Our own tour improver for one plain route (no side rules), closed or a path."""
 
     name = "tsp"
+
+    @property
+    def traits(self) -> Traits:
+        """Its C loop bounds every plain tour by the Held-Karp penalties it picks candidates by: a bound of its
+        own only when that loop is built."""
+        return TRAITS if tour_native.available() is not None else replace(TRAITS, brings_bound=False)
 
     def __init__(self, seed: int = 0):
         self.seed = seed

@@ -55,13 +55,49 @@ class Budget:
 
 
 class Generator(Protocol):
-    """A plug-in that proposes candidate routes for the specs it supports."""
+    """A plug-in that proposes candidate routes for the specs it supports. What the portfolio needs to know
+    about it beyond that it declares as `traits` (a `Traits`); one that declares nothing gets the defaults.
+    The ones the portfolio picks by itself are listed in app/solve/registry.py."""
 
     name: str
 
     def supports(self, problem: Compiled) -> bool: ...
 
     def generate(self, problem: Compiled, budget: Budget, incumbents: Sequence[Candidate]) -> Iterator[Proposal]: ...
+
+
+FIRST_SHARE = 0.6  # at most this part of the remaining time for a generator that is not the last
+
+
+@dataclass(frozen=True)
+class Traits:
+    """What a generator declares for the portfolio (app/solve/portfolio.py): how much time it takes, whether
+    it brings its own bound, whether a twin helps it, and where the portfolio stops picking it."""
+
+    share: float = FIRST_SHARE  # of the remaining time when it is not the last; unused time passes on
+    # keeps all its time once a feasible answer is in hand; with none by this share of it, it stops
+    share_until_feasible: float | None = None
+    # (share, most seconds) when a later generator proves answers optimal and needs the rest for it
+    share_before_proof: tuple[float, float] | None = None
+    proves: bool = False  # proves (or bounds) an earlier generator's answer, given the time after it
+    brings_bound: bool = False  # a proof or lower bound of its own: no time kept back for app/solve/bounds.py
+    twin: bool = False  # randomised by its seed: a second copy on another core helps (app/solve/parallel.py)
+    most_stops: int | None = None  # the portfolio picks it up to this many stops, though it supports more
+    most_stops_after_engine: int | None = None  # as the last generator after an engine: up to this many stops
+    last_improves: bool = True  # the last generator (the local search) may improve on its answers
+
+
+# Generators outside app/solve that do not declare `traits` yet, by name: app/llm's route generator (half
+# of the remaining time, as OR-Tools: the local search improves on its answer). Remove once it declares.
+UNDECLARED = {"llm": Traits(share=0.5)}
+
+
+def traits_of(generator: Generator) -> Traits:
+    """The generator's declared traits; the defaults when it declares none."""
+    found = getattr(generator, "traits", None)
+    if isinstance(found, Traits):
+        return found
+    return UNDECLARED.get(generator.name, Traits())
 
 
 @dataclass

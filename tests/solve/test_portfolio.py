@@ -11,7 +11,8 @@ import pytest
 
 from app.pipeline import solve_problem
 from app.problem.spec import ProblemSpec
-from app.solve.portfolio import ENGINE_SHARE_UNTIL_FEASIBLE, solve
+from app.solve.portfolio import solve
+from app.solve.pyvrp_engine import PyVRPGenerator
 from app.solve.types import Budget, Candidate, Proposal, SolveCallbacks
 from app.verify import Compiled, compile_spec, verify
 from tests.solve.problems import feasible, run, scatter, tour_bound
@@ -191,10 +192,12 @@ def test_an_unproven_answer_states_a_lower_bound() -> None:
 
 
 class TimedEngine:
-    """A generator under PyVRP's name that searches (sleeps) until its budget says stop, proposing one answer
-    first: every stop on one route (feasible here) or none (infeasible); it notes how long it was let run."""
+    """A generator under PyVRP's name and declarations that searches (sleeps) until its budget says stop,
+    proposing one answer first: every stop on one route (feasible here) or none (infeasible); it notes how
+    long it was let run."""
 
     name = "pyvrp"
+    traits = PyVRPGenerator.traits
 
     def __init__(self, feasible_first: bool):
         self.feasible_first = feasible_first
@@ -235,6 +238,7 @@ def test_pyvrp_keeps_the_time_once_feasible_and_hands_it_on_otherwise(feasible_f
     if feasible_first:
         assert engine.ran_s >= 0.9 and follower.budget_s is None  # all its time (less the bound's reserve)
     else:
-        share = ENGINE_SHARE_UNTIL_FEASIBLE["pyvrp"]
+        share = PyVRPGenerator.traits.share_until_feasible
+        assert share is not None
         assert share - 0.05 <= engine.ran_s <= share + 0.05
         assert follower.budget_s is not None and follower.budget_s >= 0.05
