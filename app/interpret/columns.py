@@ -56,6 +56,11 @@ ROLE_WORDS: dict[str, tuple[str, ...]] = {
         "waypoint",
         "facility",
         "patient",
+        "who",
+        "title",
+        "ticket",
+        "ref",
+        "reference",
     ),
     "x": ("x", "x coord", "xcoord", "x_coord", "coord x", "east", "easting", "x (km)", "xc"),
     "y": ("y", "y coord", "ycoord", "y_coord", "coord y", "north", "northing", "y (km)", "yc"),
@@ -210,7 +215,7 @@ DEPOT_ROLE_WORDS = (
     "garage",
 )
 _WINDOW = re.compile(
-    rf"\[?\s*({CLOCK}|-?\d+(?:\.\d+)?)\s*(?:-|–|—|to|until|till|and|,)\s*({CLOCK}|-?\d+(?:\.\d+)?)\s*\]?",
+    rf"\[?\s*({CLOCK}|-?\d+(?:\.\d+)?h?)\s*(?:-|–|—|\.\.|to|until|till|and|,)\s*({CLOCK}|-?\d+(?:\.\d+)?h?)\s*\]?",
     re.IGNORECASE,
 )
 
@@ -218,6 +223,25 @@ _WINDOW = re.compile(
 LOADS_MENTIONED = re.compile(
     r"capacit|demand|\b(?:carr(?:y|ies)|loads?|holds?)\b|\btakes?\s+(?:up\s+to|at\s+most)\b", re.IGNORECASE
 )
+
+
+# label columns from most to least name-like: beside a "Customer" column, a "#", "ID" or "Ticket" column is an
+# index or a code (an attribute), and an "Address" beside a "Who" is where that person lives
+_ADDRESS_WORDS = {"address", "location", "where", "point", "spot", "destination", "waypoint", "node", "poi"}
+_INDEX_WORDS = {"id", "no", "nr", "number", "#", "key", "code", "ticket", "ref", "reference", "job", "task", "order"}
+_INDEX_WORDS |= {"cust no"}
+
+
+def label_rank(header: str) -> int | None:
+    """0 for a name column ('Name', 'Customer', 'Who'), 1 for an address-like one, 2 for an index or code
+    ('#', 'ID', 'Ticket'); None when the header is no label at all."""
+    if column_role(header) != "label":
+        return None
+    low = re.sub(r"\s+", " ", header.strip().strip("*_`").lower())
+    bare = re.sub(r"\s*[(\[].*?[)\]]\s*", " ", low).strip().replace("-", " ").replace("_", " ")
+    if low in _INDEX_WORDS or bare in _INDEX_WORDS:
+        return 2
+    return 1 if low in _ADDRESS_WORDS or bare in _ADDRESS_WORDS else 0
 
 
 def column_role(header: str) -> str | None:

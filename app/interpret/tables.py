@@ -11,7 +11,7 @@ import csv
 import re
 from dataclasses import dataclass, field
 
-from app.interpret.columns import column_role, fill_cell
+from app.interpret.columns import column_role, fill_cell, label_rank
 from app.interpret.labels import clean
 from app.interpret.places import Place
 from app.interpret.units import CLOCK
@@ -69,6 +69,36 @@ def _header_roles(cells: list[str]) -> list[str | None] | None:
     return None
 
 
+def _one_label(header: list[str], roles: list[str | None], rows: list[list[str]]) -> list[str | None]:
+    """The roles with one label column: the most name-like header whose cells tell the rows apart ("Customer"
+    over "#" or "ID", a "Location" over a "Job" that repeats for a pickup and its drop); the other label
+    columns are attributes of the place."""
+    columns = [i for i, r in enumerate(roles) if r == "label"]
+    if len(columns) < 2 or _pairs_rows(roles, rows):
+        return roles
+
+    def order(i: int) -> tuple[bool, int, int]:
+        cells = [r[i].strip() for r in rows if i < len(r)]
+        distinct = len(set(cells)) == len(cells) and not all(_is_number(c) for c in cells)
+        rank = label_rank(header[i]) if i < len(header) else None
+        return (not distinct, 2 if rank is None else rank, i)
+
+    best = min(columns, key=order)
+    return [r if r != "label" or i == best else None for i, r in enumerate(roles)]
+
+
+_PICKUP_CELL = re.compile(r"\b(?:pick\s*-?\s*up|collect\w*|load\w*)\b", re.IGNORECASE)
+_DROP_CELL = re.compile(r"\b(?:drop\w*|deliver\w*|unload\w*)\b", re.IGNORECASE)
+
+
+def _pairs_rows(roles: list[str | None], rows: list[list[str]]) -> bool:
+    """True when a type column pairs pickup rows with drop rows ("J1 | pickup | ...", "J1 | drop | ..."): the
+    pairing is a precedence that no reader hands on from a table, so the rows keep their first label column
+    and the repeated "J1" is asked about rather than planned without the order."""
+    cells = [r[i] for r in rows for i, role in enumerate(roles) if role == "role" and i < len(r)]
+    return any(_PICKUP_CELL.search(c) for c in cells) and any(_DROP_CELL.search(c) for c in cells)
+
+
 def _positional_roles(rows: list[list[str]], hint: list[str] | None) -> list[str | None]:
     """Roles for a table without a header: label column, then x, y, then what the hint says."""
     width = len(rows[0])
@@ -123,6 +153,8 @@ def read_markdown(lines: list[str], out: TableReading) -> None:
             data = rows[1:] if roles is not None else rows
             if roles is None:
                 roles = _positional_roles(data, hint_roles(_around(lines, i, j)))
+            else:
+                roles = _one_label(rows[0], roles, data)
             width = len(roles)
             data = [r + [""] * (width - len(r)) for r in data]
             places = rows_to_places(data, roles)
@@ -181,6 +213,8 @@ def read_delimited(lines: list[str], out: TableReading) -> None:
         if data and all(_clean_row(r) for r in data) and (len(data) >= 2 or roles is not None):
             if roles is None:
                 roles = _positional_roles(data, hint_roles(_around(lines, i, j)))
+            else:
+                roles = _one_label(rows[0], roles, data)
             places = rows_to_places(data, roles)
             if places:
                 out.places += places

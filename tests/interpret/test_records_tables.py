@@ -1,0 +1,52 @@
+"""Tables with more columns than a name and coordinates: an index or code column beside a name column, a
+name column called "Site", "address" or "client", eastings and northings, phones and notes. The most
+name-like column that tells the rows apart names them; names with numbers in them are kept whole."""
+
+from __future__ import annotations
+
+from app.interpret.builtin import interpret
+from app.interpret.tables import read_tables
+
+
+def _rows(text: str) -> list[tuple[str, float | None, float | None]]:
+    return [(p.label, p.x, p.y) for p in read_tables(text).places]
+
+
+def test_an_index_column_before_the_name_column_is_no_name() -> None:
+    text = "| No | Client | Y | X | Slot |\n|---|---|---|---|---|\n| 1 | Plot 7 Mill Lane | 20 | 10 | 9:00-10:00 |\n"
+    text += "| 2 | Hardware 24 | 40 | 30 | - |\n"
+    places = read_tables(text).places
+    assert [(p.label, p.x, p.y) for p in places] == [("Plot 7 Mill Lane", 10.0, 20.0), ("Hardware 24", 30.0, 40.0)]
+    assert places[0].window == (540.0, 600.0)
+
+
+def test_a_tab_sheet_named_by_its_address_column_with_phones_and_notes() -> None:
+    text = (
+        "Ref\tPhone\tNorthing\tEasting\tLocation\tNotes\n"
+        "A1\t01632 960111\t5\t95\tBlock 3\tside door\n"
+        "A2\t01632 960222\t81\t22\tFlat 12 Beacon Court\t\n"
+        "A3\t01632 960333\t62\t14\tThe Granary\tring twice\n"
+    )
+    assert _rows(text) == [("Block 3", 95.0, 5.0), ("Flat 12 Beacon Court", 22.0, 81.0), ("The Granary", 14.0, 62.0)]
+
+
+def test_a_semicolon_sheet_with_a_name_column_after_an_id() -> None:
+    text = "id;site;easting;northing;contact\n7;Yard 2;50;50;Kev\n8;Unit 5 Leeds Road;62;71;Sue\n"
+    text += "9;Hollis Garage;55;12;\n"
+    assert _rows(text) == [("Yard 2", 50.0, 50.0), ("Unit 5 Leeds Road", 62.0, 71.0), ("Hollis Garage", 55.0, 12.0)]
+
+
+def test_a_name_column_that_repeats_gives_way_to_one_that_tells_rows_apart() -> None:
+    text = "| Customer | Site | x | y |\n|---|---|---|---|\n| Acme | North gate | 1 | 2 |\n"
+    text += "| Acme | South gate | 5 | 6 |\n| Bolt | Main | 9 | 9 |\n"
+    assert [label for label, _, _ in _rows(text)] == ["North gate", "South gate", "Main"]
+
+
+def test_a_table_that_pairs_pickups_with_drops_is_asked_about_not_planned_without_the_order() -> None:
+    text = (
+        "Courier from the Depot and back, shortest total.\n\n"
+        "order,kind,place,x,y\n-,depot,Depot,0,0\nK1,collect,Mill,1,5\nK1,deliver,Farm,8,2\n"
+        "K2,collect,Shop,4,4\nK2,deliver,School,9,9\n"
+    )
+    result = interpret([text])
+    assert result.spec is None and result.question
