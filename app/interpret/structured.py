@@ -12,11 +12,10 @@ from typing import Any
 
 import yaml
 
-from app.interpret.columns import DEPOT_ROLE_WORDS, LOADS_MENTIONED, column_role, fill_cell
+from app.interpret.columns import DEPOT_ROLE_WORDS, LOADS_MENTIONED, column_role, fill_cell, label_rank
 from app.interpret.places import Place
 
 _FENCE = re.compile(r"```[ \t]*(?P<lang>\w*)[ \t]*\n(?P<body>.*?)```", re.DOTALL)
-_COORD_KEYS = {"x", "y", "lat", "lon"}
 
 
 @dataclass
@@ -30,8 +29,11 @@ class StructuredReading:
 
 
 _COORD_KEY_LINE = re.compile(
-    r"(?:^|[{,])[ \t]*(?:-[ \t]+)?[\"']?(?:x|y|lat|lon|lng|latitude|longitude)[\"']?[ \t]*:", re.M | re.I
-)  # "x: 3" on its line or inside a flow map "{name: A, x: 3, y: 4}"
+    r"(?:^|[{,])[ \t]*(?:-[ \t]+)?[\"']?(?:x|y|lat|lon|lng|latitude|longitude)[\"']?[ \t]*:|"
+    r"(?:^|[{,])[ \t]*(?:-[ \t]+)?[\"']?(?:\w+[_ ])?(?:pos|position|at|xy|coords?|coordinates|location|point)[\"']?"
+    r"[ \t]*:[ \t]*\[[ \t]*[-+]?\d",
+    re.M | re.I,
+)  # "x: 3" on its line or inside a flow map "{name: A, x: 3, y: 4}", or "pos: [50, 50]"
 _YAML_LINE = re.compile(r"[ \t]*(?:-[ \t]+\S.*|[\w\"' -]+:(?:[ \t]+\S.*)?|[ \t]+\S.*)")
 
 
@@ -84,67 +86,265 @@ def _load(body: str) -> Any:
         return None
 
 
-def _record(label: str | None, data: Any, role: str | None, row_roles: tuple[str, ...] = ()) -> Place | None:
-    """A place from a dict with coordinates, or from a [x, y] pair under a name."""
-    if isinstance(data, list | tuple) and len(data) == 2 and all(isinstance(v, int | float) for v in data) and label:
-        return Place(label=label, x=float(data[0]), y=float(data[1]), role=role)
-    if (  # a row ["p1", 4, 9]: a name and its coordinates; a fourth number only when the text names it
-        isinstance(data, list | tuple)
-        and len(data) in (3, 3 + len(row_roles))
-        and isinstance(data[0], str)
-        and all(isinstance(v, int | float) and not isinstance(v, bool) for v in data[1:])
-    ):
-        place = Place(label=data[0].strip(), x=float(data[1]), y=float(data[2]), role=role)
-        for extra, value in zip(row_roles, data[3:], strict=False):
-            fill_cell(place, extra, str(value))
-        return place
-    if not isinstance(data, dict):
-        return None
+_PAIR_WORDS = {"coords", "coord", "coordinates", "position", "pos", "location", "loc", "xy", "point", "at", "where"}
+_PAIR_WORDS |= {"grid", "latlon", "latlng", "lonlat", "gps", "geo"}
+_LATLON_PAIR = re.compile(r"lat|gps|geo", re.IGNORECASE)
+# a record's fields that say something the prose readers should read or ask about, as "<name>: <text>"
+_NOTE_WORDS = {"note", "notes", "comment", "comments", "remark", "remarks", "info", "instructions", "instruction"}
+_NOTE_WORDS |= {"constraint", "constraints", "requirement", "requirements", "restriction", "restrictions"}
+# fields that only describe who or where a place is: never places, never constraints
+_ATTRIBUTE_WORDS = {"phone", "tel", "telephone", "mobile", "cell", "email", "mail", "contact", "fax", "postcode"}
+_ATTRIBUTE_WORDS |= {"zip", "street", "account", "invoice", "vat", "url", "web", "website", "contract", "person"}
+_VISIT_WORDS = {"visits", "stops", "jobs", "customers", "deliveries", "calls", "orders", "drops", "clients", "tasks"}
+_NUMBER = (int, float)
+_UNIT_WORDS = {"units", "unit", "km", "kms", "kilometres", "kilometers", "miles", "mi", "metres", "meters", "m"}
+_UNIT_WORDS |= {"minutes", "mins", "min", "hours", "hrs", "h", "kmh", "kph", "mph", "kg", "seconds", "secs", "s"}
+
+
+def prose_line(key: str, value: Any) -> str:
+    """The sentence a "key: value" field says: "speed_units_per_hour: 50" -> "speed: 50 units per hour" (a unit
+    in the key belongs after the number), "max_shift_distance: 70" -> "max shift distance: 70"."""
+    tokens = _tokens(key)
+    unit = next((i for i, t in enumerate(tokens) if i and t in _UNIT_WORDS), None)
+    if unit is not None and (_is_number(value) or isinstance(value, str) and re.fullmatch(r"[\d.:]+", value)):
+        return f"{' '.join(tokens[:unit])}: {value} {' '.join(tokens[unit:])}"
+    return f"{key.replace('_', ' ')}: {value}"
+
+
+def _tokens(key: str) -> list[str]:
+    return [t for t in re.split(r"[\s_\-/.]+", key.strip().lower()) if t]
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, _NUMBER) and not isinstance(value, bool)
+
+
+def _pair(value: Any) -> tuple[float, float, bool] | None:
+    """(a, b, is_latlon) when the value is one coordinate pair: [50, 50], "50, 50", {"x": 28, "y": 54} or
+    {"lat": .., "lon": ..}."""
+    if isinstance(value, list | tuple) and len(value) == 2 and all(_is_number(v) for v in value):
+        return float(value[0]), float(value[1]), False
+    if isinstance(value, str):
+        match = re.fullmatch(r"\s*[(\[]?\s*([-+]?\d+(?:\.\d+)?)\s*[,;]\s*([-+]?\d+(?:\.\d+)?)\s*[)\]]?\s*", value)
+        return (float(match.group(1)), float(match.group(2)), False) if match else None
+    if isinstance(value, dict) and len(value) == 2 and all(_is_number(v) for v in value.values()):
+        roles = {column_role(str(k)): v for k, v in value.items()}
+        if set(roles) == {"x", "y"}:
+            return float(roles["x"]), float(roles["y"]), False
+        if set(roles) == {"lat", "lon"}:
+            return float(roles["lat"]), float(roles["lon"]), True
+    return None
+
+
+def _pair_key(key: str) -> bool:
+    """'pos', 'at', 'xy', 'coords', 'base_xy', 'home location': a key whose value is where a place is."""
+    tokens = _tokens(key)
+    return bool(tokens) and (key.strip().lower() in _PAIR_WORDS or tokens[-1] in _PAIR_WORDS)
+
+
+def _depot_key(key: str | None) -> bool:
+    """'depot', 'base', 'bases', 'home', 'start_point', 'start/end': the key of a depot, not of visits."""
+    if not key:
+        return False
+    tokens = _tokens(key)
+    if not tokens or tokens[-1] in _VISIT_WORDS:
+        return False
+    words = set(DEPOT_ROLE_WORDS)
+    return any(t in words or (t.endswith("s") and t[:-1] in words) for t in tokens[:1] + tokens[-1:])
+
+
+def _position(data: dict[Any, Any]) -> tuple[float, float, bool, set[Any]] | None:
+    """Where a record is and the keys that said so: x/y-like or lat/lon keys, or the one coordinate pair it
+    holds under any key (with a name beside it, or under a key such as 'pos', 'at', 'xy')."""
     roles = {k: column_role(str(k)) for k in data}
-    for k, v in data.items():
-        if (
-            str(k).lower() in ("coords", "coordinates", "position", "pos", "location", "xy", "point")
-            and isinstance(v, list | tuple)
-            and len(v) == 2
-        ):
-            data = {**data, "x": v[0], "y": v[1]}
-            roles.update({"x": "x", "y": "y"})
-    if not (_COORD_KEYS & {r for r in roles.values() if r}):
+    for first, second in (("x", "y"), ("lat", "lon")):
+        a = [k for k, r in roles.items() if r == first and _is_number(data[k])]
+        b = [k for k, r in roles.items() if r == second and _is_number(data[k])]
+        if len(a) == 1 and len(b) == 1:
+            return float(data[a[0]]), float(data[b[0]]), first == "lat", {a[0], b[0]}
+    pairs = [(k, p) for k, v in data.items() if (p := _pair(v)) is not None]
+    if len(pairs) != 1:
         return None
-    name = next((str(data[k]) for k, r in roles.items() if r == "label" and data[k] is not None), label)
-    if not name:
+    key, (a_, b_, latlon) = pairs[0]
+    named = _name_fields(data)
+    if not (_pair_key(str(key)) or (named and named[0][0] < 2)):
         return None
-    place = Place(label=name, role=role)
-    for k, r in roles.items():
-        if r is not None and r != "label" and data.get(k) is not None:
-            fill_cell(place, r, str(data[k]) if not isinstance(data[k], list) else "-".join(map(str, data[k])))
-    return place if place.located else None
+    return a_, b_, latlon or bool(_LATLON_PAIR.search(str(key))), {key}
 
 
-def _depot_path(path: list[str]) -> bool:
-    """True when the container the record sits in is called depot, hotel, start, ..."""
-    return any(re.search(rf"\b{w}", p.lower()) for p in path[-1:] for w in DEPOT_ROLE_WORDS)
+def _name_fields(data: dict[Any, Any]) -> list[tuple[int, str, Any]]:
+    """(rank, value, key) of the fields that could name the record, most name-like first."""
+    found = []
+    for index, (k, v) in enumerate(data.items()):
+        rank = label_rank(str(k))
+        if rank is not None and (isinstance(v, str) and v.strip() or _is_number(v)):
+            found.append((rank, index, str(v).strip(), k))
+    return [(rank, value, k) for rank, _, value, k in sorted(found)]
 
 
-def _walk(data: Any, out: StructuredReading, path: list[str], row_roles: tuple[str, ...] = ()) -> None:
-    label = path[-1] if path else None
-    place = _record(label, data, None, row_roles)
-    if place is not None:
-        container = path[:-1] if path and place.label == path[-1] else path
-        place.role = place.role or ("depot" if _depot_path(container) else None)
-        out.places.append(place)
-        return
-    if isinstance(data, dict):
+def _is_record(data: Any) -> bool:
+    return isinstance(data, dict) and _position(data) is not None and not any(_holds_places(v) for v in data.values())
+
+
+def _holds_places(data: Any) -> bool:
+    """A list or mapping with two or more records or coordinate pairs in it."""
+    items = list(data.values()) if isinstance(data, dict) else data if isinstance(data, list) else []
+    return sum(1 for v in items if _is_record(v) or _pair(v) is not None or _is_row(v)) >= 2
+
+
+def _is_row(data: Any) -> bool:
+    """A row ["p1", 4, 9]: a name and its coordinates, maybe one number more."""
+    return (
+        isinstance(data, list | tuple)
+        and len(data) in (3, 4)
+        and isinstance(data[0], str)
+        and all(_is_number(v) for v in data[1:])
+    )
+
+
+class _Walker:
+    """Turns parsed JSON/YAML into places and prose lines."""
+
+    def __init__(self, out: StructuredReading, row_roles: tuple[str, ...]) -> None:
+        self.out = out
+        self.row_roles = row_roles
+        self.numbers: dict[int, dict[str, float]] = {}  # unnamed numeric fields per place, by id(place)
+
+    def walk(self, data: Any, key: str | None, depot: bool) -> None:
+        if isinstance(data, dict):
+            if _is_record(data):  # an item of a list: the list's key names it only when nothing else does
+                self.record(data, [(4, key)] if key else [], depot)
+                return
+            self.mapping(data, key, depot)
+        elif isinstance(data, list):
+            if all(not isinstance(v, dict | list) for v in data) and key:
+                self.out.prose.append(f"{key}: {', '.join(str(v) for v in data)}")
+                return
+            if self.days(data):
+                return
+            for v in data:
+                if _is_row(v) and len(v) in (3, 3 + len(self.row_roles)):
+                    self.row(v, depot)
+                elif _pair(v) is not None and not isinstance(v, str) and key:
+                    self.pair(key, v, depot)
+                else:
+                    self.walk(v, key, depot)
+        elif data is not None and key:
+            self.out.prose.append(prose_line(key, data))
+
+    def days(self, data: list[Any]) -> bool:
+        """A schedule: a list of two or more mappings, each with a day or date and no position, is one day per
+        item, in order ("{date: 2024-05-06, base: Harbour Hotel}" -> "day 1 (2024-05-06): base: Harbour Hotel")."""
+        if len(data) < 2 or not all(isinstance(v, dict) and not _is_record(v) for v in data):
+            return False
+        day_keys = [[k for k in v if column_role(str(k)) == "day" and not isinstance(v[k], dict | list)] for v in data]
+        if not all(len(keys) == 1 for keys in day_keys):
+            return False
+        for number, (item, (day_key,)) in enumerate(zip(data, day_keys, strict=True), start=1):
+            value = item[day_key]
+            if _is_number(value) and float(value).is_integer():
+                head = f"day {int(value)}"
+            else:
+                head = f"day {number} ({value})" if value is not None else f"day {number}"
+            for k, v in item.items():
+                if k != day_key and v is not None and not isinstance(v, dict | list):
+                    self.out.prose.append(f"{head}: {prose_line(str(k), v)}")
+        return True
+
+    def mapping(self, data: dict[Any, Any], key: str | None, depot: bool) -> None:
+        members = _holds_places(data)  # a mapping of name -> record or name -> pair
+        singles = [k for k, v in data.items() if _is_record(v) or (_pair(v) is not None and not isinstance(v, str))]
+        beside = len(singles) == 1 and not members and any(_holds_places(v) for v in data.values())
+        scalars = {str(k).strip().lower(): v for k, v in data.items() if isinstance(v, str)}
         for k, v in data.items():
-            _walk(v, out, [*path, str(k)], row_roles)
-    elif isinstance(data, list):
-        if all(not isinstance(v, dict | list) for v in data) and path:
-            out.prose.append(f"{path[-1]}: {', '.join(str(v) for v in data)}")
+            name = str(k)
+            if members:
+                in_depot = depot or _depot_key(key) or name.strip().lower() in DEPOT_ROLE_WORDS
+            else:
+                in_depot = depot or _depot_key(name) or (beside and k in singles)
+            if _is_record(v):
+                self.record(v, [(1 if members else 3, name)], in_depot)
+            elif _pair(v) is not None and not isinstance(v, str):
+                tokens = _tokens(name)
+                prefix = " ".join(tokens[:-1]) if len(tokens) > 1 and _pair_key(name) else None
+                if prefix is not None:  # "base_xy: [40, 40]" beside "base: Workshop"
+                    sibling = scalars.get(prefix) or scalars.get(prefix.replace(" ", "_"))
+                    name = sibling.strip() if sibling else prefix
+                    in_depot = in_depot or _depot_key(prefix)
+                self.pair(name, v, in_depot)
+            else:
+                self.walk(v, name, in_depot if isinstance(v, dict | list) else depot)
+
+    def pair(self, name: str, value: Any, depot: bool) -> None:
+        a, b, latlon = _pair(value)  # type: ignore[misc]
+        place = Place(label=name.strip(), role="depot" if depot else None)
+        place.lat, place.lon = (a, b) if latlon else (None, None)
+        place.x, place.y = (None, None) if latlon else (a, b)
+        self.out.places.append(place)
+
+    def row(self, data: Any, depot: bool) -> None:
+        place = Place(label=data[0].strip(), x=float(data[1]), y=float(data[2]), role="depot" if depot else None)
+        for extra, value in zip(self.row_roles, data[3:], strict=False):
+            fill_cell(place, extra, str(value))
+        self.out.places.append(place)
+
+    def record(self, data: dict[Any, Any], keys: list[tuple[int, str]], depot: bool) -> None:
+        """A mapping with one position. Its name: the most name-like field ('name', 'customer', 'who'), else
+        the key it sits under in a mapping of places, else a code ('ticket', 'id'), else the key of a single
+        record ('home'); other fields are what the place needs (demand, window) or attributes."""
+        position = _position(data)
+        assert position is not None
+        a, b, latlon, used = position
+        names = [(rank if rank == 0 else rank + 1, value, k) for rank, value, k in _name_fields(data)]
+        options = sorted([*names, *((rank, value, None) for rank, value in keys)], key=lambda o: o[0])
+        if not options:
             return
-        for v in data:
-            _walk(v, out, path, row_roles)
-    elif data is not None and path:
-        out.prose.append(f"{path[-1].replace('_', ' ')}: {data}")
+        _, label, name_key = options[0]
+        place = Place(label=label, role="depot" if depot else None)
+        if latlon:
+            place.lat, place.lon = a, b
+        else:
+            place.x, place.y = a, b
+        numbers: dict[str, float] = {}
+        for k, v in data.items():
+            if k in used or k == name_key or v is None or isinstance(v, dict | list):
+                continue
+            self.field(place, str(k), v, numbers)
+        self.numbers[id(place)] = numbers
+        self.out.places.append(place)
+
+    def field(self, place: Place, key: str, value: Any, numbers: dict[str, float]) -> None:
+        role = column_role(key)
+        tokens = set(_tokens(key))
+        if role == "label" or tokens & _ATTRIBUTE_WORDS or role in ("x", "y", "lat", "lon", "coords", "latlon"):
+            return  # an address, a phone number, a code: who or where the place is
+        if place.role == "depot" and role not in ("demand", "service", "prize", "role", "day", "group"):
+            self.out.prose.append(prose_line(key, value))  # "departure: 08:00" is the routes' own
+            return
+        if role is not None:
+            fill_cell(place, role, str(value))
+        elif tokens & _NOTE_WORDS:
+            self.out.prose.append(f"{place.label}: {value}")
+        elif _is_number(value):
+            numbers[key] = float(value)
+        elif isinstance(value, str) and re.search(r"[^\W\d_]", value):
+            self.out.prose.append(f"{place.label}, {key.replace('_', ' ')}: {value}")
+
+    def loads(self, text: str) -> None:
+        """An unnamed number every visit has ("trolleys: 2") is its demand when the text speaks of loads and
+        names that field outside the records ("9 trolleys per cart")."""
+        stops = [p for p in self.out.places if p.role != "depot" and id(p) in self.numbers]
+        if not stops or not LOADS_MENTIONED.search(text.replace("_", " ")) or any(p.demand is not None for p in stops):
+            return
+        shared = set.intersection(*(set(self.numbers[id(p)]) for p in stops))
+        named = [
+            k
+            for k in shared
+            if re.search(rf"\b{re.escape(k.replace('_', ' '))}\b(?![\"']?\s*:)", text.replace("_", " "), re.I)
+        ]
+        if len(named) == 1:
+            for p in stops:
+                p.demand = self.numbers[id(p)][named[0]]
 
 
 def read_structured(text: str) -> StructuredReading | None:
@@ -157,7 +357,9 @@ def read_structured(text: str) -> StructuredReading | None:
         if not isinstance(data, dict | list):
             continue
         out = StructuredReading()
-        _walk(data, out, [], row_roles)
+        walker = _Walker(out, row_roles)
+        walker.walk(data, None, False)
+        walker.loads(text)
         if len(out.places) >= 2:
             out.remaining_text = (text[:start] + "\n" + text[end:]).strip()
             out.coordinates = "latlon" if any(p.lat is not None for p in out.places) else "xy"
