@@ -54,7 +54,7 @@ _RESTATEMENTS = [
     # one vehicle per order
     re.compile(
         r"\b(?:can(?:no|')?t|cannot|can\s+not|never|must\s+not|mustn'?t|shouldn'?t|should\s+not|may\s+not|don'?t|"
-        r"do\s+not|won'?t|not\s+to|no)\s+(?:be\s+)?split\w*(?:\s+\w+){0,5}|\bno\s+splitting\b|\bwithout\s+splitting\b|"
+        r"do\s+not|won'?t|not\s+to|no)\s+(?:be\s+)?split\w*[^.;!?]*|\bno\s+splitting\b|\bwithout\s+splitting\b|"
         r"\b(?:goes|go|travels?|fits?)\s+(?:on|in)\s+(?:a\s+single|one)\s+(?:run|trip|van|vehicle|truck|tour|route)\b",
         re.IGNORECASE,
     ),

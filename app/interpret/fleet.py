@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import re
 
+from app.interpret.clauses import sentence_around
 from app.interpret.facts import Facts
 
 NOUN = (
@@ -74,6 +75,18 @@ _UNAVAILABLE = re.compile(
 _NEGATED = re.compile(r"(?:\bno\b|\bnot\b|n't\b|\bnever\b|\bnone\b)[^.;\n]{0,25}$", re.IGNORECASE)
 
 
+_NO_SPLIT = re.compile(
+    r"\b(?:don'?t|do\s+not|never|not|can'?t|cannot|must\s*n[o']t|shouldn'?t|no)\s+(?:be\s+)?split", re.IGNORECASE
+)
+_RELOADS = re.compile(
+    r"\b(?:(?:back|return\w*|come\s+back|go\s+back|head\s+back)\s+(?:\w+\s+){0,4}?to\s+(?:re-?load|load\s+(?:up\s+)?"
+    r"again|refill|restock|pick\s+up\s+more)|re-?load(?:s|ing)?\s+(?:and|then)\s+(?:go|head|set)\w*\s+(?:out\s+)?"
+    r"again|(?:several|multiple|many|more\s+than\s+one)\s+(?:runs|trips|tours|loops|rounds)|"
+    r"(?:runs|trips|tours|loops|rounds)\s+as\s+(?:often|many\s+times)\s+as\s+(?:needed|necessary|required))\b",
+    re.IGNORECASE,
+)  # "it may have to come back to the farm to reload", "it can do several runs"
+
+
 def read_fleet(text: str, facts: Facts) -> None:
     """Fill count, max_count, free_count, empty_allowed and count_conflict from the text."""
     fixed: list[int] = []
@@ -81,8 +94,9 @@ def read_fleet(text: str, facts: Facts) -> None:
     for match in _UPPER.finditer(text):
         facts.max_count = int(match.group("n"))
         upper_spans.append(match.span())
-    if _FREE.search(text):
-        facts.free_count = True
+    reloads = bool(_RELOADS.search(text))
+    if _FREE.search(text) or reloads:
+        facts.free_count = True  # one van that goes back to reload: as many trips (routes) as it needs
     for pattern in (_FIXED, _KEYED):
         for match in pattern.finditer(text):
             if any(s <= match.start() < e for s, e in upper_spans):
@@ -92,6 +106,10 @@ def read_fleet(text: str, facts: Facts) -> None:
                 continue
             if _UNAVAILABLE.match(text, match.end()):
                 continue  # "3 drivers on holiday": a count of what is not there
+            if _NO_SPLIT.search(sentence_around(text, match.start(), match.end())):
+                continue  # "don't split an order over 2 trips": no count of routes
+            if reloads and int(match.group("n")) == 1:
+                continue  # "one truck ... it can do several runs": the runs are the routes
             value = int(match.group("n"))
             singular = not match.group("noun").lower().endswith("s")
             if value == 1 and singular and re.search(r"\b(?:by|in|per|on|a|within|exactly|only)\s*$", before):

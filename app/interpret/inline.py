@@ -31,10 +31,12 @@ _LATLON = (
     rf"\b(?:lon|lng|long|longitude)\s*[=:]?\s*(?P<l2>{V})"
 )
 _BARE = (
-    rf"(?<![\w.:/+-])(?P<b1>{V})\s*(?:,\s*|\s+;\s+|\s+)(?P<b2>{V})(?P<bmore>(?:\s*,\s*{V})*)"
-    rf"(?!\.\d|[\w:/]|\s*(?:am|pm|%)\b)"
+    rf"(?<![\w.:/+-])(?!0\d)(?P<b1>{V})\s*(?:,\s*|\s+;\s+|\s+)(?!0\d)(?P<b2>{V})(?P<bmore>(?:\s*,\s*{V})*)"
+    rf"(?!\.\d|[\w:/]|\s*(?:am|pm|%|€|\$|£|kg|km|tons?|tonnes?|units|pallets|boxes|crates|parcels|items|cages|"
+    rf"bags|pcs|pieces)\b)"
 )
-_SLASH = rf"(?<![\w.:/+-])(?P<s1>{V})\s*/\s*(?P<s2>{V})(?![\w/]|\.\d)"  # "@ 30/24", "=> 30 / 24", after a connector
+# "@ 30/24", "=> 30 / 24", after a connector
+_SLASH = rf"(?<![\w.:/+-])(?!0\d)(?P<s1>{V})\s*/\s*(?P<s2>{V})(?![\w/]|\.\d)"
 _AND = (  # "coordinates 23 and 35", "position: 4 and 9": a pair joined by a word, only after a coordinate cue
     rf"\b(?:coordinates|co-ordinates|coords|position|located\s+at|location)\s*[:=]?\s*(?P<a1>{V})\s*,?\s*and\s+"
     rf"(?P<a2>{V})(?![\w.:]|\.\d)"
@@ -53,11 +55,11 @@ _SERVICE = re.compile(
     re.IGNORECASE,
 )
 _WINDOW = re.compile(
-    rf"(?P<v>(?:between\s+|from\s+)?(?:{CLOCK}|\d+)\s*(?:-|–|—|to|until|till|and)\s*(?:{CLOCK}|\d+))",
+    rf"(?P<v>(?:between\s+|from\s+)?(?:{CLOCK}|\d+h?)\s*(?:-|–|—|\.\.|to|until|till|and)\s*(?:{CLOCK}|\d+h?))(?![\w:])",
     re.IGNORECASE,
-)
-_WINDOWS_LEGEND = re.compile(r"\b(?:time\s+)?windows?\b", re.IGNORECASE)
-_DECLARED_RANGE = re.compile(r"(?:between\s+\d+\s*and|(?:from\s+)?\d+\s*(?:-|–|—|to|until|till))\s*\d+", re.I)
+)  # "9:00-10:30", "13h-15h", "14h30-16h30", "t = 40..85"
+_WINDOWS_LEGEND = re.compile(r"\b(?:time\s+)?(?:windows?|slots?)\b", re.IGNORECASE)
+_DECLARED_RANGE = re.compile(r"(?:between\s+\d+\s*and|(?:from\s+)?\d+\s*(?:-|–|—|\.\.|to|until|till))\s*\d+", re.I)
 _CAPACITY_BEFORE = re.compile(
     r"\b(?:carr(?:y|ies)|holds?|fits?|capacity(?:\s+of)?|room\s+for|space\s+for|takes?\s+up\s+to)\s+"
     r"(?:at\s+most\s+|up\s+to\s+|only\s+|a\s+maximum\s+of\s+|no\s+more\s+than\s+|max(?:imum)?\s+)?$",
@@ -193,7 +195,7 @@ def attributes(
     if place.window is None:
         for m in _WINDOW.finditer(text):
             window = parse_window(m.group("v"))
-            clockish = re.search(r"\d[:h.]\d\d|[ap]\.?m\b|noon", m.group("v"), re.IGNORECASE)
+            clockish = re.search(r"\d[:h.]\d\d|\d{1,2}h\b|[ap]\.?m\b|noon", m.group("v"), re.IGNORECASE)
             declared = windows_declared and _DECLARED_RANGE.fullmatch(m.group("v"))
             if window is not None and (clockish or declared or _WINDOW_WORD.search(text[: m.start()])):
                 place.window = window

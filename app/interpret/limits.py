@@ -114,7 +114,7 @@ _REMOVE_LIMIT = re.compile(
 )
 _CAPACITY = [
     re.compile(
-        rf"\bcapacit(?:y|ies)\s*(?:(?:of|per|for)\s+(?:(?:each|every|a|the|one)\s+)?[A-Za-z]+\s*)?(?:is|are|=|:|of|equals|at)?\s*"
+        rf"\b(?:capacit(?:y|ies)|payload)\s*(?:(?:of|per|for)\s+(?:(?:each|every|a|the|one)\s+)?[A-Za-z]+\s*)?(?:is|are|=|:|of|equals|at)?\s*"
         rf"(?:only\s+|up\s+to\s+|of\s+)?{N}",
         re.IGNORECASE,
     ),
@@ -132,6 +132,9 @@ _CAPACITY = [
         re.IGNORECASE,
     ),
     re.compile(rf"\b(?:Q\s*[=:]|cap\s*[=:]|max(?:imum)?\s+load\s*(?:of|is|[=:])?)\s*{N}", re.IGNORECASE),
+    re.compile(  # "pallets_per_truck: 14", "kg per van = 800": a key naming what one vehicle takes
+        rf"\b[a-z]+[ _]per[ _](?:truck|van|vehicle|lorry|car|bike|trailer)\s*[=:]\s*{N}", re.IGNORECASE
+    ),
 ]
 _CAPACITY_CONTEXT = re.compile(r"\b(?:minutes?|hours?|km|miles?|long|distance|drive|per\s+hour|speed)\b", re.IGNORECASE)
 
@@ -213,6 +216,7 @@ def read_limits(text: str, facts: Facts, metric_km: bool) -> None:
             if (
                 pattern is not _CAPACITY[0]
                 and pattern is not _CAPACITY[3]
+                and pattern is not _CAPACITY[4]
                 and not re.search(
                     r"\b(?:vehicles?|vans?|trucks?|lorry|lorries|robots?|cars?|trailers?|each|every|couriers?|drones?|"
                     r"bikes?|capacit\w*)\b",

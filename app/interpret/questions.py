@@ -34,6 +34,20 @@ _STOP_COUNT = re.compile(
 )
 
 
+_LOAD_CUE = re.compile(
+    r"\b(?:payload|capacit\w*|carr(?:y|ies|ying)|holds?|load\w*|fits?|cargo|max(?:imum)?|limit\w*)\b[^.\n]{0,40}\d|"
+    r"\d[^.\n]{0,25}\b(?:per|each|a|every)[ _](?:truck|van|vehicle|trip|run|tour|lorry|car|bike)s?\b|"
+    r"\b\w+[ _]per[ _](?:truck|van|vehicle|trip|run|lorry|car)\b",
+    re.IGNORECASE,
+)  # a sentence that speaks of what a vehicle takes
+_NO_LOAD_LIMIT = re.compile(
+    r"\bcarr(?:y|ies)\s+(?:everything|it\s+all|all\s+of\s+(?:it|them))|\bno\s+(?:capacity|load|weight)\s+"
+    r"(?:limit|restriction|issue|problem)|\bunlimited\s+capacity|\bcapacity\s+(?:is\s+)?(?:not\s+an?\s+(?:issue|"
+    r"problem)|unlimited|no\s+problem|doesn'?t\s+matter)|\b(?:fits|room\s+for)\s+everything",
+    re.IGNORECASE,
+)
+
+
 def _join(names: list[str]) -> str:
     if len(names) <= 1:
         return "".join(names)
@@ -140,6 +154,12 @@ def ask(
             f"Each vehicle carries {facts.capacity:g}, but I did not find how much any stop needs. How much is "
             f"each stop's demand? For example '{stops[0].label} needs 3'."
         )  # a capacity without demands constrains nothing: planning it would ignore what the user said
+    loads_said = _LOAD_CUE.search(text) and not _NO_LOAD_LIMIT.search(text)
+    if facts.capacity is None and any(p.demand for p in stops) and loads_said:
+        return (
+            "I read how much each stop needs, but not how much a vehicle carries. What is a vehicle's capacity "
+            "(for example 'each van carries 20'), or is there no limit?"
+        )  # amounts and a sentence about loads that no reader took: planning would drop the capacity
     mismatch = stop_count_mismatch(text, book, depots)
     if mismatch:
         stated, found = mismatch

@@ -38,21 +38,59 @@ _NOT_A_LIST = re.compile(
 )
 
 
+_THOUSANDS = re.compile(r"(?<![\d.,])\d{1,3}(?:,\d{3})+(?=\s*[A-Za-z€$£])")
 _WEEKDAYS = ("monday", "tuesday", "wednesday", "thursday", "friday", "saturday", "sunday")
-_WEEKDAY = re.compile(r"\b(" + "|".join(_WEEKDAYS) + r")s?\b", re.IGNORECASE)
+_WEEKDAY = re.compile(
+    r"\b(?:(?i:(?P<full>" + "|".join(_WEEKDAYS) + r"))s?|(?P<short>Mon|Tues?|Wed|Thu(?:rs?)?|Fri|Sat|Sun)\.?)\b"
+)  # "Monday", "mondays", and "Tue", "Thurs" (capitalised: "sun" and "wed" are words)
+_RANGE = re.compile(
+    r"(?P<a>\w+)\.?\s*(?:-|–|—|to|through|thru|until|till)\s*(?P<b>\w+)\.?", re.IGNORECASE
+)  # "Monday to Thursday", "Mon-Thu"
+_DAY_OFF = re.compile(
+    r"^\.?\s*(?:is|are|will\s+be)\s+(?:a\s+)?(?:bank\s+|public\s+)?(?:holiday|off|closed|free)\b", re.IGNORECASE
+)  # "(Mon is a bank holiday)": a day with no route
+_OPENS_WITH_DAY = re.compile(r"^\W*(?:(?:and|then|on|every|each|for|day\s*\d*\s*[:=-]?)\s+)*$", re.IGNORECASE)
+_SCHEDULE_SPLIT = re.compile(r"(?<=[.!?])\s+|\n+")
+
+
+def _weekday(match: re.Match[str]) -> str:
+    """The weekday a match names, as its full lowercase name."""
+    if match.group("full"):
+        return match.group("full").lower()
+    return next(day for day in _WEEKDAYS if day.startswith(match.group("short").lower()[:3]))
 
 
 def _named_weekdays(text: str) -> list[str]:
-    """The weekdays the text names, in week order (the translation table names none, so any text will do)."""
-    return sorted({m.group(1).lower() for m in _WEEKDAY.finditer(text)}, key=_WEEKDAYS.index)
+    """The weekdays the plan runs on, in week order: those named together in one sentence or line ("Monday
+    and Wednesday at the campsite", "days: [Mon, Tue, Wed]", "Monday to Thursday" as four) or opening one
+    ("On Monday I sleep at X."); not a lone weekday in passing ("the round is on Saturday ... a party on
+    Sunday") nor one said to be off ("Mon is a bank holiday")."""
+    days: set[str] = set()
+    for sentence in _SCHEDULE_SPLIT.split(text):
+        found = [m for m in _WEEKDAY.finditer(sentence) if not _DAY_OFF.match(sentence[m.end() :])]
+        names = {_weekday(m) for m in found}
+        for span in _RANGE.finditer(sentence):
+            first, last = (_WEEKDAY.fullmatch(span.group(k) or "") for k in ("a", "b"))
+            if first and last:
+                a, b = _WEEKDAYS.index(_weekday(first)), _WEEKDAYS.index(_weekday(last))
+                names |= set(_WEEKDAYS[a : b + 1]) if a <= b else set()
+        opens = bool(found) and bool(_OPENS_WITH_DAY.match(sentence[: found[0].start()]))
+        if len(names) >= 2 or opens:
+            days |= names
+    return sorted(days, key=_WEEKDAYS.index)
 
 
 def _weekdays_as_days(text: str) -> str:
-    """'Monday' ... 'Friday' become 'day 1' ... in week order of the days the text names."""
+    """The plan's weekdays ('Monday' ... 'Friday') become 'day 1' ... in week order; other weekdays stay."""
     named = _named_weekdays(text)
     if len(named) < 2:
         return text
-    return _WEEKDAY.sub(lambda m: f"day {named.index(m.group(1).lower()) + 1}", text)
+
+    def day(match: re.Match[str]) -> str:
+        name = _weekday(match)
+        return f"day {named.index(name) + 1}" if name in named else match.group(0)
+
+    return _WEEKDAY.sub(day, text)
 
 
 def prepare(text: str, book: PlaceBook | None = None) -> str:
@@ -67,6 +105,7 @@ def prepare(text: str, book: PlaceBook | None = None) -> str:
             if count:
                 protected[token] = name
     text = _weekdays_as_days(digitize(text))
+    text = _THOUSANDS.sub(lambda m: m.group(0).replace(",", ""), text)  # "a payload of 1,000 kg": one number
     for token, name in protected.items():
         text = text.replace(token, name)
     return text

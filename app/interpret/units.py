@@ -12,7 +12,10 @@ import re
 from app.interpret.numbers import parse_number
 
 NUM = r"\d+(?:[.,]\d+)?"
-CLOCK = r"(?:(?:[01]?\d|2[0-4])[:h.][0-5]\d\s*(?:[ap]\.?m\.?\b)?|(?:1[0-2]|0?\d)\s*[ap]\.?m\.?\b|noon|midday|midnight)"
+CLOCK = (
+    r"(?:(?:[01]?\d|2[0-4])[:h.][0-5]\d\s*(?:[ap]\.?m\.?\b)?|(?:1[0-2]|0?\d)\s*[ap]\.?m\.?\b|noon|midday|midnight|"
+    r"(?:[01]?\d|2[0-3])h(?![\w.:]))"
+)  # "8:00", "8.30", "9am", and the French "8h" ("14h30" is the first form)
 CLOCK_RE = re.compile(CLOCK, re.IGNORECASE)
 _CLOCK_PARTS = re.compile(r"(\d{1,2})(?:[:h.](\d{2}))?\s*([ap])?", re.IGNORECASE)
 
