@@ -97,6 +97,7 @@ _ATTRIBUTE_WORDS = {"phone", "tel", "telephone", "mobile", "cell", "email", "mai
 _ATTRIBUTE_WORDS |= {"zip", "street", "account", "invoice", "vat", "url", "web", "website", "contract", "person"}
 _VISIT_WORDS = {"visits", "stops", "jobs", "customers", "deliveries", "calls", "orders", "drops", "clients", "tasks"}
 _NUMBER = (int, float)
+_COUNT_WORDS = {"count", "number", "num", "n", "total", "qty", "quantity", "amount", "how many"}
 _UNIT_WORDS = {"units", "unit", "km", "kms", "kilometres", "kilometers", "miles", "mi", "metres", "meters", "m"}
 _UNIT_WORDS |= {"minutes", "mins", "min", "hours", "hrs", "h", "kmh", "kph", "mph", "kg", "seconds", "secs", "s"}
 
@@ -272,6 +273,8 @@ class _Walker:
                     name = sibling.strip() if sibling else prefix
                     in_depot = in_depot or _depot_key(prefix)
                 self.pair(name, v, in_depot)
+            elif key and set(_tokens(name)) <= _COUNT_WORDS and _is_number(v):
+                self.out.prose.append(prose_line(key, v))  # "vehicles: {count: 2}" says "vehicles: 2"
             else:
                 self.walk(v, name, in_depot if isinstance(v, dict | list) else depot)
 

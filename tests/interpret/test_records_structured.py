@@ -161,3 +161,15 @@ def test_an_unnamed_number_nobody_speaks_of_stays_an_attribute() -> None:
     text = "```yaml\ndepot: {name: Mill, at: [0, 0]}\nshops:\n"
     text += "  Baker: {at: [1, 2], floor: 4}\n  Grocer: {at: [3, 3], floor: 5}\n```"
     assert [p.demand for p in read_locations(text).book] == [None, None, None]
+
+
+def test_a_count_inside_a_mapping_is_the_count_of_its_key() -> None:
+    text = (
+        '{"trucks": {"number": 3, "make": "Ford"}, "base": {"name": "Mill", "xy": [0, 0]},'
+        ' "drops": [{"name": "A", "xy": [1, 1]}, {"name": "B", "xy": [2, 2]}, {"name": "C", "xy": [3, 1]}]}'
+    )
+    reading = read_structured(text)
+    assert reading is not None
+    assert reading.prose[:2] == ["trucks: 3", "make: Ford"]
+    result = interpret([text])
+    assert result.spec is not None and result.spec.routes.count == 3 and result.spec.routes.start == "Mill"
