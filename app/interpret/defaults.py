@@ -58,6 +58,13 @@ _RESTATEMENTS = [
         r"\b(?:goes|go|travels?|fits?)\s+(?:on|in)\s+(?:a\s+single|one)\s+(?:run|trip|van|vehicle|truck|tour|route)\b",
         re.IGNORECASE,
     ),
+    # back at the base after each route ("after which the guard has to check in at the Gatehouse again")
+    re.compile(
+        r"\b(?:after\s+which|after\s+that|and\s+then|then|afterwards?)\b[^.;!?]{0,60}?\b(?:check(?:s)?\s+in|"
+        r"reports?|returns?|come\s+back|comes\s+back|go\s+back|goes\s+back|head\s+back|be\s+back|is\s+back)\b"
+        r"[^.;!?]*",
+        re.IGNORECASE,
+    ),
     # waiting at a window
     re.compile(
         r"\b(?:if|when)\s+(?:i|we|you|he|she|they|the\s+\w+|a\s+\w+)\s+(?:arrives?|gets?\s+there|(?:is|are|am)\s+"

@@ -17,7 +17,7 @@ from app.interpret.units import DISTANCE_UNIT, km_factor
 N = r"(?P<n>\d+(?:\.\d+)?)"
 U = rf"\s*(?P<unit>{DISTANCE_UNIT})?"
 SUBJECT = (
-    r"(?:day|route|trip|tour|vehicle|van|truck|robot|loop|driver|car|drone|technician|tech|courier|bike|"
+    r"(?:day|route|trip|tour|vehicle|van|truck|robot|loop|driver|car|drone|technician|tech|courier|bike|sortie|"
     r"journey|circuit|shift|hike|walk|ride|drive|round|one)s?(?:['’]s?\s+(?:hike|walk|ride|drive|driving|route|"
     r"trip|tour|journey|loop|round|distance|length|travel))?"
 )  # "no day's hike may be longer than 40 km": the possessive names what is limited
@@ -83,6 +83,17 @@ _LENGTH.append(
         re.IGNORECASE,
     )
 )
+_LENGTH.append(  # "must be back at HUB within 75 units": a distance to be back within is a route's limit
+    re.compile(rf"\bback\s+(?:at|to|in|home)\s+(?:the\s+)?[\w' -]{{0,30}}?\s*within\s+{N}{U}", re.IGNORECASE)
+)
+_LENGTH.append(  # "the van only does 60 km on a full charge": a range per charge or tank is a route's limit
+    re.compile(
+        rf"\b(?:does|do|goes|go|covers?|manages?|runs?|drives?|lasts?|gets?|has\s+a\s+range\s+of)\s+(?:only\s+)?"
+        rf"(?:about\s+|around\s+)?{N}{U}\s+(?:on|per|with|from)\s+(?:a|one|each|every)\s+(?:full\s+)?"
+        rf"(?:charge|tank|battery|fill)",
+        re.IGNORECASE,
+    )
+)
 _LENGTH.append(
     re.compile(
         rf"\b(?:at\s+most|up\s+to|no\s+more\s+than|not\s+more\s+than|a\s+maximum\s+of|max(?:imum)?|under|below|"
@@ -142,12 +153,13 @@ _CAPACITY_CONTEXT = re.compile(r"\b(?:minutes?|hours?|km|miles?|long|distance|dr
 _ROUTE_NOUN = re.compile(rf"\b{SUBJECT}\b", re.IGNORECASE)
 _BOUND = re.compile(
     r"\b(?:under|below|at\s+most|up\s+to|no\s+more\s+than|not\s+more\s+than|maxim(?:um|al)|max|the\s+most|"
-    r"limit(?:ed)?|capped|cap|exceed\w*|longer\s+than|more\s+than|less\s+than|within|or\s+less|tops|beyond|"
+    r"limit(?:ed)?|capped|cap|exceed\w*|longer\s+than|more\s+than|less\s+than|greater\s+than|bigger\s+than|"
+    r"within|or\s+less|tops|beyond|"
     r"above)\b",
     re.IGNORECASE,
 )
 _LENGTH_WORD = re.compile(
-    r"\b(?:length|long|distance|km|kilomet\w+|miles?|mi|cover\w*|driv\w*|travel\w*|far)\b", re.IGNORECASE
+    r"\b(?:length|long|distance|km|kilomet\w+|miles?|mi|cover\w*|driv\w*|travel\w*|far|units?)\b", re.IGNORECASE
 )
 _CLAUSE_NUMBER = re.compile(rf"(?<![\w.]){N}{U}(?!\w|\.\d)")
 
@@ -193,7 +205,8 @@ def read_limits(text: str, facts: Facts, metric_km: bool) -> None:
             value = float(match.group("n"))
             local = text[max(0, match.start() - 5) : match.end() + 25]
             unit = match.group("unit")
-            following = re.match(r"\s*\(?([A-Za-z']+)", text[match.end() : match.end() + 20])
+            after = re.sub(r"^\s*\([^)]{0,30}\)", "", text[match.end() : match.end() + 50])  # "70 (plan units)"
+            following = re.match(r"\s*\(?([A-Za-z']+)", after)
             if unit is None and following and not _LENGTH_FOLLOWER.fullmatch(following.group(1)):
                 continue  # "cannot exceed 12 trays": a number counting something, not a length
             if unit is None and _NOT_DISTANCE.search(local) and not _DISTANCE_WORDS.search(local):

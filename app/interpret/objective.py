@@ -23,7 +23,11 @@ _ROUTE = re.compile(
     r"(?!\s*(?:length|distance|duration)?\s*(?:is|of|=|:)?\s*\d)|"  # "Max route length: 120" is a limit
     r"\bmaximum\s+(?:distance|travel\s+cost|length|cost|time)\s+(?:(?:traveled|travelled|driven|covered|walked|"
     r"done)\s+)?(?:of|among|by|for)?\s*(?:any|all|each|a|one)\b|\b(?:even|fair|equal)\w*\s+(?:split|spread|workload|distribution|days|routes)|"
-    r"\bspread\s+(?:the\s+)?(?:work|load|stops)\s+evenly",
+    r"\bspread\s+(?:the\s+)?(?:work|load|stops)\s+evenly|"
+    r"\b(?:the\s+)?last\s+(?:\w+\s+)?(?:van|vehicle|truck|driver|car|crew|team|courier|one|route|tour|trip|robot|"
+    r"technician|salesman|person)s?\s+(?:to\s+)?(?:get(?:s|ting)?\s+back|return\w*|com(?:e|es|ing)\s+back|"
+    r"finish\w*|arriv\w+|be\s+back|back|home)|\b(?:everyone|everybody|all\s+(?:of\s+)?(?:the\s+)?\w+)\s+"
+    r"(?:is\s+|are\s+|get\s+|gets\s+)?(?:back|home|finished|done)\s+as\s+(?:early|soon)\s+as",
     re.IGNORECASE,
 )
 _TOTAL = re.compile(r"\b(?:total|overall|combined|sum|shortest)\b", re.IGNORECASE)
@@ -34,6 +38,13 @@ _MINIMISE = re.compile(
     r"fair(?:ly|ness)?|even(?:ly)?|primary)\b",
     re.IGNORECASE,
 )  # whole words: "Fairley" and "Evensham" are names, not a wish for fairness
+
+
+_LAST_EARLY = re.compile(
+    r"\blast\s+(?:van|vehicle|truck|driver|crew|robot|technician|courier|car|team)\b[^.\n]{0,40}?\bas\s+(?:early|"
+    r"soon)\s+as\s+(?:possible|we\s+can|you\s+can)",
+    re.IGNORECASE,
+)  # "finish the last van as early as possible": the longest route decides when the last one is back
 
 
 def read_objective(text: str) -> str | None:
@@ -49,6 +60,8 @@ def read_objective(text: str) -> str | None:
                 continue
             if _MINIMISE.search(window) or name == "longest_leg":
                 return name
+    if _LAST_EARLY.search(text):
+        return "longest_route"
     if re.search(
         r"\b(?:minimi[sz]e|shortest|smallest|least|lowest)\b[^.\n]{0,40}\b(?:total|overall|combined|sum)",
         text,

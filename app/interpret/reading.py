@@ -38,6 +38,9 @@ _NOT_A_LIST = re.compile(
 )
 
 
+_THEN_FOR_THAN = re.compile(
+    r"\b(more|less|longer|shorter|further|farther|greater|fewer|higher|bigger|later|earlier)\s+then\b", re.I
+)  # "not more then 75 km": the common slip
 _THOUSANDS = re.compile(r"(?<![\d.,])\d{1,3}(?:,\d{3})+(?=\s*[A-Za-z€$£])")
 _WEEKDAYS = ("monday", "tuesday", "wednesday", "thursday", "friday", "saturday", "sunday")
 _WEEKDAY = re.compile(
@@ -104,7 +107,7 @@ def prepare(text: str, book: PlaceBook | None = None) -> str:
             text, count = re.subn(rf"(?<!\w){re.escape(name)}(?!\w)", token, text, flags=re.IGNORECASE)
             if count:
                 protected[token] = name
-    text = _weekdays_as_days(digitize(text))
+    text = _THEN_FOR_THAN.sub(r"\1 than", _weekdays_as_days(digitize(text)))
     text = _THOUSANDS.sub(lambda m: m.group(0).replace(",", ""), text)  # "a payload of 1,000 kg": one number
     for token, name in protected.items():
         text = text.replace(token, name)
