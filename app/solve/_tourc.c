@@ -1,4 +1,4 @@
-/* The TSP engine's inner loop in C: the same moves as app/solve/tsp_engine.py's TourSearch, about fifty
+/* The TSP engine's inner loop in C: the same moves as app/solve/tsp/engine.py's TourSearch, about fifty
  * times faster, so the iterated local search makes fifty times as many kicks in the same time.
  *
  * improve(matrix, size, tour, best, pos, neigh, k, k2, kick_segment, depth, seed, seconds, slack, descend_first)

@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import highspy
 import numpy as np
 
-from app.solve.tsp_engine import why_not
+from app.solve.tsp.engine import why_not
 from app.solve.types import Budget, Candidate, Proposal, Traits
 from app.verify import Compiled
 

@@ -46,7 +46,7 @@ def _exact(seed: int, twinned: bool) -> Generator:
 
 
 def _tsp(seed: int, twinned: bool) -> Generator:
-    from app.solve.tsp_engine import TSPGenerator
+    from app.solve.tsp import TSPGenerator
 
     return TSPGenerator(seed=seed)
 
@@ -78,7 +78,7 @@ def _local_search(seed: int, twinned: bool) -> Generator:
 
 ENTRIES: tuple[Entry, ...] = (
     Entry("exact", Role.FIRST, "app.solve.exact", _exact),
-    Entry("tsp", Role.ENGINE, "app.solve.tsp_engine", _tsp),
+    Entry("tsp", Role.ENGINE, "app.solve.tsp", _tsp),
     Entry("pyvrp", Role.ENGINE, "app.solve.pyvrp_engine", _pyvrp),
     Entry("ortools", Role.ENGINE, "app.solve.ortools_engine", _ortools),
     Entry("milp", Role.PROVER, "app.solve.milp_tsp", _milp),

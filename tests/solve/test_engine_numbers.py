@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.solve import tour_native
 from app.solve.pyvrp_engine import SAFE_INT, power_scale, up, within_int64
+from app.solve.tsp import tour_native
 
 pytestmark = pytest.mark.skipif(tour_native.available() is None, reason="the C extension is not built")
 

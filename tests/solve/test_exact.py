@@ -10,7 +10,7 @@ import pytest
 
 from app.problem.constraints import TimeWindows
 from app.solve.exact import ExactGenerator, plan, solve_exact
-from app.solve.exact_routes import essential_clocks
+from app.solve.exact.routes import essential_clocks
 from app.verify import compile_spec, verify
 from tests.solve.brute import brute_force
 from tests.solve.problems import feasible, run, scatter

@@ -16,7 +16,7 @@ from app.problem.instances import parse_instance_file
 from app.problem.spec import ProblemSpec
 from app.solve.exact import solve_exact
 from app.solve.milp_tsp import MilpTSPGenerator, separate, stoer_wagner_cuts
-from app.solve.tsp_engine import TSPGenerator
+from app.solve.tsp.engine import TSPGenerator
 from app.solve.types import Budget, Candidate, Proposal
 from app.verify import Compiled, compile_spec, verify
 from tests.solve.problems import asymmetric_spec, with_prize

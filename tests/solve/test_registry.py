@@ -12,7 +12,7 @@ def test_each_entry_builds_the_generator_it_names() -> None:
     for entry in registry.ENTRIES:
         generator = entry.make(seed=1)
         assert generator.name == entry.name
-        assert type(generator).__module__ == entry.module
+        assert type(generator).__module__.startswith(entry.module)
         assert isinstance(traits_of(generator), Traits)
 
 

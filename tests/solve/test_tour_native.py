@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from app.problem.spec import ProblemSpec
-from app.solve import tour_native
-from app.solve.tsp_engine import TourModel, greedy_tour
+from app.solve.tsp import tour_native
+from app.solve.tsp.engine import TourModel, greedy_tour
 from app.verify import compile_spec
 
 native = tour_native.available()

@@ -14,8 +14,8 @@ import pytest
 
 from app.problem.instances import parse_instance_file
 from app.problem.spec import ProblemSpec
-from app.solve import tour_native
-from app.solve.tsp_engine import TourModel, TourSearch, TSPGenerator, greedy_tour, why_not
+from app.solve.tsp import tour_native
+from app.solve.tsp.engine import TourModel, TourSearch, TSPGenerator, greedy_tour, why_not
 from app.solve.types import Budget, Candidate
 from app.verify import Verdict, compile_spec, verify
 from tests.solve.problems import asymmetric_spec, with_prize

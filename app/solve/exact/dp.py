@@ -22,7 +22,7 @@ from functools import lru_cache
 import numpy as np
 
 from app.problem.spec import Objective
-from app.solve.exact_routes import RouteTable, Stops, held_karp, label_table, needs_labels, route_table
+from app.solve.exact.routes import RouteTable, Stops, held_karp, label_table, needs_labels, route_table
 from app.solve.types import Budget, Candidate, Proposal, Traits
 from app.verify import Compiled
 from app.verify.rules import Fleet, Rules, empty_lengths, fleet_of, rules_of

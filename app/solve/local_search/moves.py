@@ -12,8 +12,8 @@ import random
 from collections import deque
 from collections.abc import Callable
 
-from app.solve.insertion import best_insertion
-from app.solve.state import Change, Piece, Solution
+from app.solve.local_search.insertion import best_insertion
+from app.solve.local_search.state import Change, Piece, Solution
 
 EPS = 1e-9
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import random
 
-from app.solve.state import Change, Solution
+from app.solve.local_search.state import Change, Solution
 
 
 def insertion_changes(sol: Solution, w: int) -> list[list[Change]]:

@@ -10,11 +10,11 @@ import random
 import time
 from collections.abc import Iterator, Sequence
 
-from app.solve.construct import add_spare, build_initial, insert_optional
-from app.solve.insertion import best_insertion
-from app.solve.model import SearchModel, Weights
-from app.solve.moves import Descent
-from app.solve.state import Solution
+from app.solve.local_search.construct import add_spare, build_initial, insert_optional
+from app.solve.local_search.insertion import best_insertion
+from app.solve.local_search.model import SearchModel, Weights
+from app.solve.local_search.moves import Descent
+from app.solve.local_search.state import Solution
 from app.solve.types import YIELD_GAP_S, Budget, Candidate, Proposal, Traits
 from app.verify import Compiled
 

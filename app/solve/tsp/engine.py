@@ -25,7 +25,7 @@ from dataclasses import replace
 import numpy as np
 
 from app.problem.spec import Objective
-from app.solve import tour_native
+from app.solve.tsp import tour_native
 from app.solve.types import Budget, Candidate, Proposal, Traits, spaced
 from app.verify import Compiled
 

@@ -13,7 +13,7 @@ from itertools import accumulate, pairwise
 
 import numpy as np
 
-from app.solve.model import SECONDARY, SearchModel, Weights
+from app.solve.local_search.model import SECONDARY, SearchModel, Weights
 
 Piece = tuple[int, int, int]
 Change = tuple[int, list[Piece]]
