@@ -20,11 +20,19 @@ NOUN = (
     r"employees?|inspectors?|runs?|días?|dias?|jours?|tage?n?|giorni|giorno|vehículos?|véhicules?|fahrzeuge?|"
     r"camiones|camions?|lkws?|robots?)"
 )
+_NOT_ADJECTIVE = (
+    r"of|for|in|on|at|per|to|from|and|or|with|a|an|the|each|every|more|than|km|kms|miles?|units?|stops?|"
+    r"customers?|clients?|places?|visits?|jobs?|cities|city|towns?|villages?|sites?|shops?|stores?|calls?|"
+    r"deliver(?:y|ies)|hours?|minutes?|mins?|kg|tons?|boxes|crates|pallets|parcels|items|people|persons?|nights?|"
+    r"weeks?|months?|years?|times?"
+)  # words that end a count's description: "3 stops a day" counts stops, not days
 _FIXED = re.compile(
     rf"(?<![\w.:,;/-])(?P<n>\d+)(?![.,:;]\d)[ \t-]*(?:(?:separate|different|identical|delivery|service|whole|"
-    rf"full|working|work|more|other|of\s+(?:the\s+|my\s+|our\s+)?|available\s+|)[ \t]*)?(?P<noun>{NOUN})\b",
+    rf"full|working|work|more|other|of\s+(?:the\s+|my\s+|our\s+)?|available\s+|)[ \t]*)?"
+    rf"(?:(?!(?:{NOUN}|{_NOT_ADJECTIVE})\b)[a-z]+[ \t-]+){{0,2}}?"
+    rf"(?P<noun>{NOUN})\b",
     re.IGNORECASE,
-)
+)  # "3 volunteer drivers", "2 refrigerated vans": a word or two may describe what is counted
 _KEYED = re.compile(rf"\b(?:number\s+of\s+)?(?P<noun>{NOUN})\s*(?:count|number)?\s*[:=]\s*(?P<n>\d+)\b", re.IGNORECASE)
 _UPPER = re.compile(
     rf"\b(?:up\s+to|at\s+most|no\s+more\s+than|not\s+more\s+than|a\s+maximum\s+of|maximum\s+of|max(?:imum)?\.?|"

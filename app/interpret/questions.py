@@ -154,6 +154,13 @@ def ask(
             f"Each vehicle carries {facts.capacity:g}, but I did not find how much any stop needs. How much is "
             f"each stop's demand? For example '{stops[0].label} needs 3'."
         )  # a capacity without demands constrains nothing: planning it would ignore what the user said
+    without = [p.label for p in stops if not p.demand]
+    if facts.capacity is not None and without and len(without) < len(stops):
+        return (
+            f"I read how much some stops need, but not {_join(without[:6])}"
+            f"{' and others' if len(without) > 6 else ''}. "
+            f"How much does each of them need (for example '{without[0]} needs 3'), or nothing?"
+        )  # planning the rest as needing nothing would overload the vans the user described
     loads_said = _LOAD_CUE.search(text) and not _NO_LOAD_LIMIT.search(text)
     if facts.capacity is None and any(p.demand for p in stops) and loads_said:
         return (
