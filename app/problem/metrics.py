@@ -75,7 +75,8 @@ def distance_matrix(spec: ProblemSpec) -> np.ndarray:
     raw = _euclidean(xy)
     if spec.metric is Metric.euc_2d:
         raw += 0.5
-        return np.floor(raw, out=raw)
+        np.floor(raw, out=raw)
+        return raw
     if spec.metric is Metric.euclidean_trunc1:
         raw *= 10.0
         raw += 1e-9

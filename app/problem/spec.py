@@ -195,9 +195,9 @@ class ProblemSpec(BaseModel):
             seen.add(label)
         for index in range(self.route_slots()):
             ends = self.routes.ends(index)
-            for which, label in (("start", ends.start), ("end", ends.end)):
-                if label is not None and label not in seen:
-                    raise ValueError(f"routes: route {index + 1} {which} {label!r} is not a location")
+            for which, end in (("start", ends.start), ("end", ends.end)):
+                if end is not None and end not in seen:
+                    raise ValueError(f"routes: route {index + 1} {which} {end!r} is not a location")
         self._check_metric()
         depots = set(self.depot_labels())
         for constraint in self.constraints:

@@ -30,7 +30,7 @@ def _deltas(rows: np.ndarray, cols: np.ndarray) -> tuple[np.ndarray, np.ndarray]
 
 def ceil_2d(rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
     dx, dy = _deltas(rows, cols)
-    return np.ceil(np.sqrt(dx * dx + dy * dy))
+    return np.asarray(np.ceil(np.sqrt(dx * dx + dy * dy)))
 
 
 def man_2d(rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
@@ -40,7 +40,7 @@ def man_2d(rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
 
 def max_2d(rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
     dx, dy = _deltas(rows, cols)
-    return np.maximum(_nint(np.abs(dx)), _nint(np.abs(dy)))
+    return np.asarray(np.maximum(_nint(np.abs(dx)), _nint(np.abs(dy))))
 
 
 def att(rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
@@ -55,7 +55,7 @@ def _geo_radians(degrees_minutes: np.ndarray) -> np.ndarray:
     """DDD.MM (degrees and minutes) to radians; degrees truncate toward zero as in TSPLIB's reference code."""
     deg = np.trunc(degrees_minutes)
     minutes = degrees_minutes - deg
-    return GEO_PI * (deg + 5.0 * minutes / 3.0) / 180.0
+    return np.asarray(GEO_PI * (deg + 5.0 * minutes / 3.0) / 180.0)
 
 
 def geo(rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
@@ -66,7 +66,7 @@ def geo(rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
     q2 = np.cos(lat_r[:, None] - lat_c[None, :])
     q3 = np.cos(lat_r[:, None] + lat_c[None, :])
     cosine = np.clip(0.5 * ((1.0 + q1) * q2 - (1.0 - q1) * q3), -1.0, 1.0)
-    return np.trunc(GEO_RADIUS * np.arccos(cosine) + 1.0)
+    return np.asarray(np.trunc(GEO_RADIUS * np.arccos(cosine) + 1.0))
 
 
 BY_TYPE: dict[str, Block] = {"CEIL_2D": ceil_2d, "MAN_2D": man_2d, "MAX_2D": max_2d, "ATT": att, "GEO": geo}

@@ -47,14 +47,14 @@ def new_highs() -> highspy.Highs:
     options say, so that one is sent to /dev/null."""
     global _banner_hidden
     if _banner_hidden:
-        h = highspy.Highs()
+        h = highspy.Highs()  # type: ignore[no-untyped-call]  # highspy is untyped here
     else:
         sys.stdout.flush()
         saved = os.dup(1)
         devnull = os.open(os.devnull, os.O_WRONLY)
         try:
             os.dup2(devnull, 1)
-            h = highspy.Highs()
+            h = highspy.Highs()  # type: ignore[no-untyped-call]  # highspy is untyped here
         finally:
             os.dup2(saved, 1)
             os.close(saved)
@@ -265,7 +265,8 @@ class TourModel:
             fresh.append(m)
         if not fresh:
             return 0
-        starts, index = [], []
+        starts: list[int] = []
+        index: list[np.ndarray] = []
         for m in fresh:
             starts.append(sum(len(x) for x in index))
             index.append(np.nonzero(m[self.ei] != m[self.ej])[0])

@@ -23,9 +23,11 @@ import time
 import warnings
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+from typing import Any, Literal
 
 import numpy as np
 import pyvrp
+from numpy.typing import ArrayLike
 from pyvrp import PenaltyManager, RandomNumberGenerator, Solution, SolveParams
 from pyvrp.exceptions import PenaltyBoundWarning
 from pyvrp.RingBuffer import RingBuffer
@@ -50,7 +52,7 @@ SUPPORTED_KINDS = frozenset({Capacity, MaxRouteLength, MaxStopsPerRoute, TimeWin
 # --- integer scaling (shared with the OR-Tools engine) -------------------------------------------------
 
 
-def power_scale(*arrays: np.ndarray, basis: np.ndarray | None = None) -> int:
+def power_scale(*arrays: ArrayLike, basis: ArrayLike | None = None) -> int:
     """The smallest power of ten (up to 1000) making every finite value whole; else about RESOLUTION units
     on the largest value of `basis` (default: of all), so rounding moves a route by a relative 1e-6 at most."""
     finite = [a[np.isfinite(a)] for a in (np.asarray(x, dtype=float).ravel() for x in arrays)]
@@ -142,7 +144,7 @@ def int_times(problem: Compiled, tw: TimeWindows, scale: int | None = None) -> I
     return IntTimes(scale, travel, service, early, late, end_by, horizon)
 
 
-def single_window(rules: Rules) -> TimeWindows | None | bool:
+def single_window(rules: Rules) -> TimeWindows | Literal[False] | None:
     """The one time-window rule (None without any); False when several differing rules are given."""
     if not rules.windows:
         return None
@@ -288,8 +290,8 @@ def build_model(problem: Compiled) -> PyVRPModel:
         clients=clients,
         depots=depots,
         vehicle_types=types,
-        distance_matrices=[dist],
-        duration_matrices=[dur],
+        distance_matrices=[dist],  # type: ignore[list-item]  # pyvrp's stub spells the shape `int`
+        duration_matrices=[dur],  # type: ignore[list-item]
         groups=groups,
     )
     return PyVRPModel(
@@ -357,7 +359,7 @@ def _clients(
         delivery = ([int(demand[i])] if demand is not None else []) + ([scale] if rules.max_stops is not None else [])
         prize = problem.spec.locations[i].prize
         optional = label in problem.optional
-        window = {}
+        window: dict[str, Any] = {}
         if times is not None:
             window = {
                 "service_duration": int(times.service[i]),
@@ -403,7 +405,7 @@ def _vehicle_types(
         by_ends = {ends[0]: list(range(max(1, min(count, len(problem.stops)))))}
     types, type_slots, slot_type = [], [], [0] * len(ends)
     for t, ((start, end), slots) in enumerate(by_ends.items()):
-        extra: dict[str, int] = {}
+        extra: dict[str, Any] = {}
         if rules.max_length is not None:
             extra["max_distance"] = down(rules.max_length, scale)
         if times is not None and times.end_by is not None and end is not None:
@@ -537,7 +539,7 @@ def iterated_local_search(
             if wanted != history.maxlen:
                 history = RingBuffer(wanted)
         if since_best == ils.num_iters_no_improvement:
-            history.clear()
+            history.clear()  # type: ignore[no-untyped-call]  # pyvrp's RingBuffer is untyped
             curr, since_best = best, 0
         cost_eval = pm.cost_evaluator()
         cand = ls(curr, cost_eval, exhaustive=False)
@@ -561,7 +563,7 @@ def iterated_local_search(
         if curr_cost < late_cost or late is None:
             history.append(curr)
         else:
-            history.skip()
+            history.skip()  # type: ignore[no-untyped-call]
 
 
 def best_incumbent(incumbents: Sequence[Candidate]) -> Candidate | None:

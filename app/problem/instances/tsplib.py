@@ -126,7 +126,8 @@ def _explicit(doc: TsplibText, n: int) -> list[list[float]]:
         )
     if any(v < 0 for v in values):
         raise InstanceError("EDGE_WEIGHT_SECTION has a negative distance", _first_negative_line(doc))
-    return distances.explicit_matrix(layout, values, n).tolist()
+    matrix: list[list[float]] = distances.explicit_matrix(layout, values, n).tolist()
+    return matrix
 
 
 def _first_negative_line(doc: TsplibText) -> int | None:

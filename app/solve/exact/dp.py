@@ -321,7 +321,7 @@ def _final_filter(st: Stops, rules: Rules, objective: Objective) -> tuple[np.nda
         hits = st.popcount[np.arange(size) & gm]
         ok &= hits == 1
     prizes = np.zeros(size)
-    if objective is Objective.total_distance and st.n:
+    if objective is Objective.total_distance and st.members is not None:
         prize = np.array([problem.spec.locations[i].prize or 0.0 for i in st.loc])
         prizes = (1 - st.members) @ prize
     return ok, prizes

@@ -56,7 +56,7 @@ class Stops:
         members = (np.arange(self.size)[:, None] >> np.arange(self.n)[None, :]) & 1 if self.n else None
         self.members = members  # (2^n, n) 0/1
         demand = problem.demand[self.loc] if self.n else np.zeros(0)
-        self.load = members @ demand if self.n else np.zeros(1)
+        self.load = members @ demand if members is not None else np.zeros(1)
         # succ[j]: stops that must come after j whenever both share a route
         self.succ = np.zeros(max(self.n, 1), dtype=np.int64)
         for p in rules.precedences:
@@ -320,13 +320,15 @@ def _pareto(group: np.ndarray, vals: np.ndarray) -> np.ndarray:
         run = np.minimum.accumulate(key)
         before = np.r_[np.iinfo(np.int64).max, run[:-1]]
         before[start] = np.iinfo(np.int64).max
-        return order[key < before]
+        kept: np.ndarray = order[key < before]
+        return kept
     res = vals[order, 1:]
     gid = np.cumsum(start) - 1
     out = _dominated_by_probes(res, gid, start)
     live = np.flatnonzero(~out)
     out[live] = _dominated_in_groups(res[live], np.r_[True, gid[live][1:] != gid[live][:-1]])
-    return order[~out]
+    survivors: np.ndarray = order[~out]
+    return survivors
 
 
 def _dominated_by_probes(res: np.ndarray, gid: np.ndarray, start: np.ndarray) -> np.ndarray:

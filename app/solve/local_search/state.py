@@ -79,7 +79,7 @@ class Solution:
         md = self.md
         self.routes.append([md.start_of(r), md.end_of(r)])
         for cache in (self.cum, self.rcum, self.lcum, self.fwd, self.bwd, self.pmax, self.smax):
-            cache.append([])  # type: ignore[arg-type]
+            cache.append([])
         for stat in (self.length, self.load, self.warp, self.mleg, self.pen):
             stat.append(0.0)
         self.nst.append(0)
@@ -571,7 +571,7 @@ class Solution:
     def labels(self) -> list[list[str]]:
         """The routes as stop labels, trailing empty routes dropped where the count allows it."""
         md = self.md
-        out = [[md.labels[x] for x in route[1:-1]] for route in self.routes]  # type: ignore[misc]
+        out = [[md.labels[x] for x in route[1:-1]] for route in self.routes]
         fleet = md.fleet
         if not fleet.fixed or fleet.empty_allowed:
             while out and not out[-1]:

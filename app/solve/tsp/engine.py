@@ -98,7 +98,7 @@ class TourModel:
             self.fixed = (tail, self.start)
         self.size = size
         self.matrix = matrix
-        self.flat = memoryview(matrix.reshape(-1))
+        self.flat = matrix.reshape(-1).data
         self.nodes = nodes
         self.neigh = self._neighbours(neighbours if neighbours is not None else NEIGHBOURS)
         self.second = [row[:BREADTH] for row in self.neigh]  # the 3-opt's second join looks at fewer

@@ -12,6 +12,7 @@ with nearest-neighbour candidates.
 
 from __future__ import annotations
 
+import importlib
 import math
 from collections.abc import Iterator
 from types import ModuleType
@@ -20,8 +21,9 @@ import numpy as np
 
 from app.solve.types import Budget
 
+native: ModuleType | None
 try:
-    from app.solve import _tourc as native
+    native = importlib.import_module("app.solve._tourc")
 except ImportError:  # built optionally (setup.py); the Python moves are the fallback
     native = None
 
