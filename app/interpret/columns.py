@@ -244,8 +244,41 @@ def label_rank(header: str) -> int | None:
     return 1 if low in _ADDRESS_WORDS or bare in _ADDRESS_WORDS else 0
 
 
-def column_role(header: str) -> str | None:
-    """'Pallets' -> 'demand', 'Service (min)' -> 'service', 'Y' -> 'y'; None for an unknown header."""
+_DEFINED = re.compile(
+    r"(?<![\w.])(?P<head>[A-Za-z][\w.]{0,19})\s*(?:=|:=|\bis\b|\bare\b|\bmeans\b|\bstands\s+for\b)\s*"
+    r"(?:the\s+|an?\s+)?(?P<word>[A-Za-z][\w-]{0,19}(?:\s+[A-Za-z][\w-]{0,19})?)"
+)
+# "grid is x, y": the header is both coordinates, not x ("e = x, n = y" defines two headers)
+_PAIRED = re.compile(r"\s*[,/]\s*[A-Za-z]\b(?!\s*(?:=|is\b|are\b|means\b))")
+
+
+_DEFINABLE = ("x", "y", "lat", "lon", "demand", "service", "prize")
+
+
+def defined_roles(text: str) -> dict[str, str]:
+    """Headers the text defines: "e = x, n = y", "Easting = x and Northing = y", "q_i is the demand of
+    customer i" -> {"e": "x", "n": "y", "easting": "x", "northing": "y", "q_i": "demand"}."""
+    found: dict[str, str] = {}
+    for match in _DEFINED.finditer(text):
+        if _PAIRED.match(text, match.end()):
+            continue
+        head = match.group("head").lower()
+        if column_role(head) is not None and len(head) > 2:
+            continue  # "the window is when ..." describes a known column; "e = x" renames a letter
+        words = match.group("word").lower().split()
+        for word in (" ".join(words), words[0]):
+            role = next((r for r in _DEFINABLE if word in ROLE_WORDS[r]), None)
+            if role is not None:
+                found.setdefault(head, role)
+                break
+    return found
+
+
+def column_role(header: str, defined: dict[str, str] | None = None) -> str | None:
+    """'Pallets' -> 'demand', 'Service (min)' -> 'service', 'Y' -> 'y'; None for an unknown header. A header
+    the text defines ('e = x') means what it says."""
+    if defined and (meant := defined.get(header.strip().strip("*_`\"'").lower())) is not None:
+        return meant
     low = re.sub(r"\s+", " ", header.strip().strip("*_`").lower())
     bare = re.sub(r"\s*[(\[].*?[)\]]\s*", " ", low).strip().replace("-", " ")
     for text in (low, bare, bare.replace("_", " ")):

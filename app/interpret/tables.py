@@ -11,7 +11,7 @@ import csv
 import re
 from dataclasses import dataclass, field
 
-from app.interpret.columns import column_role, fill_cell, label_rank
+from app.interpret.columns import column_role, defined_roles, fill_cell, label_rank
 from app.interpret.labels import clean
 from app.interpret.places import Place
 from app.interpret.units import CLOCK
@@ -56,11 +56,11 @@ def _is_number(cell: str) -> bool:
     return bool(NUMERIC.match(cell))
 
 
-def _header_roles(cells: list[str]) -> list[str | None] | None:
+def _header_roles(cells: list[str], defined: dict[str, str] | None = None) -> list[str | None] | None:
     """Roles when `cells` is a header row (mostly words, at least a coordinate pair recognised)."""
     if any(_is_number(c) for c in cells):
         return None
-    roles = [column_role(c) for c in cells]
+    roles = [column_role(c, defined) for c in cells]
     found = set(roles)
     if {"x", "y"} <= found or {"lat", "lon"} <= found or found & {"coords", "latlon"}:
         if "label" not in found and roles and roles[0] is None:
@@ -134,7 +134,7 @@ def _coordinates(roles: list[str | None]) -> str:
     return "latlon" if "lat" in roles or "latlon" in roles else "xy"
 
 
-def read_markdown(lines: list[str], out: TableReading) -> None:
+def read_markdown(lines: list[str], out: TableReading, defined: dict[str, str] | None = None) -> None:
     """Pipe tables: a header row, an optional |---| rule, then data rows."""
     i = 0
     while i < len(lines):
@@ -149,7 +149,7 @@ def read_markdown(lines: list[str], out: TableReading) -> None:
         rows = [[c.strip() for c in lines[k].strip().strip("|").split("|")] for k in block]
         rows = [r for r in rows if not all(re.fullmatch(r":?-{2,}:?|", c) for c in r)]
         if len(rows) >= 2:
-            roles = _header_roles(rows[0])
+            roles = _header_roles(rows[0], defined)
             data = rows[1:] if roles is not None else rows
             if roles is None:
                 roles = _positional_roles(data, hint_roles(_around(lines, i, j)))
@@ -182,14 +182,19 @@ def _delimiter(line: str) -> str | None:
     return None
 
 
-def _clean_row(cells: list[str]) -> bool:
-    """A data row: at least two numbers, and no cell that looks like prose or an inline coordinate."""
+_PLACING = ("label", "x", "y", "lat", "lon", "coords", "latlon")
+
+
+def _clean_row(cells: list[str], roles: list[str | None] | None = None) -> bool:
+    """A data row: at least two numbers, and no cell that looks like prose or an inline coordinate. Under a
+    header, only the cells of known columns are judged: a phone "(555) 201-3341" is no coordinate."""
     numbers = sum(1 for c in cells if _is_number(c))
-    bad = any(re.search(r"[:=()\[\]]", c) and not TIMEISH.match(c) for c in cells)
-    return numbers >= 2 and not bad and all(len(c) <= 60 for c in cells)
+    judged = cells if roles is None else [c for c, r in zip(cells, roles, strict=False) if r is not None]
+    bad = any(re.search(r"[:=()\[\]]", c) and not TIMEISH.match(c) for c in judged)
+    return numbers >= 2 and not bad and all(len(c) <= 60 for c in judged)
 
 
-def read_delimited(lines: list[str], out: TableReading) -> None:
+def read_delimited(lines: list[str], out: TableReading, defined: dict[str, str] | None = None) -> None:
     """CSV-like blocks (comma, semicolon or tab) with or without a header row."""
     i = 0
     while i < len(lines):
@@ -198,19 +203,23 @@ def read_delimited(lines: list[str], out: TableReading) -> None:
             i += 1
             continue
         width = len(_split(lines[i], delimiter))
-        j = i
+        header = _header_roles(_split(lines[i], delimiter), defined)
+        # under a header, a row may end early: a sheet drops the empty cells of its last columns
+        shortest = width if header is None else 1 + max(k for k, r in enumerate(header) if r in _PLACING)
+        j = i + 1
         while (
             j < len(lines)
             and j not in out.used_lines
             and lines[j].strip()
             and _delimiter(lines[j]) == delimiter
-            and len(_split(lines[j], delimiter)) == width
+            and shortest <= len(_split(lines[j], delimiter)) <= width
         ):
             j += 1
         rows = [_split(lines[k], delimiter) for k in range(i, j)]
-        roles = _header_roles(rows[0]) if rows else None
+        rows = [r + [""] * (width - len(r)) for r in rows]
+        roles = _header_roles(rows[0], defined) if rows else None
         data = rows[1:] if roles is not None else rows
-        if data and all(_clean_row(r) for r in data) and (len(data) >= 2 or roles is not None):
+        if data and all(_clean_row(r, roles) for r in data) and (len(data) >= 2 or roles is not None):
             if roles is None:
                 roles = _positional_roles(data, hint_roles(_around(lines, i, j)))
             else:
@@ -225,13 +234,44 @@ def read_delimited(lines: list[str], out: TableReading) -> None:
         i += 1
 
 
+def read_spaced(lines: list[str], out: TableReading, defined: dict[str, str] | None = None) -> None:
+    """A header of single words ("i x y q_i") over rows with as many space-separated cells ("0 74 27 -"): a
+    table typed with spaces, whose labels may be numbers."""
+    i = 0
+    while i + 2 < len(lines):
+        header = lines[i].split()
+        roles = _header_roles(header, defined) if len(header) >= 3 and i not in out.used_lines else None
+        if roles is None:
+            i += 1
+            continue
+        placing = [k for k, r in enumerate(roles) if r in ("x", "y", "lat", "lon")]
+        j = i + 1
+        while (
+            j < len(lines)
+            and j not in out.used_lines
+            and len(cells := lines[j].split()) == len(header)
+            and all(_is_number(cells[k]) for k in placing)
+        ):
+            j += 1
+        if j - i - 1 >= 2 and len(placing) >= 2:
+            rows = [lines[k].split() for k in range(i + 1, j)]
+            places = rows_to_places(rows, _one_label(header, roles, rows))
+            if len(places) == len(rows):
+                out.places += places
+                out.used_lines.update(range(i, j))
+                out.coordinates = out.coordinates or _coordinates(roles)
+                i = j
+                continue
+        i += 1
+
+
 _ALIGNED = re.compile(
     r"^\s*(?:[-*•]\s+)?(?P<label>[^\s\d(\[|,;:=\-][^()\[\]|,;:=]*?)\s+"
     r"(?P<values>[-+]?\d+(?:\.\d+)?(?:\s+(?:[-+]?\d+(?:\.\d+)?|\d{1,2}:\d{2}))+)\s*$"
 )
 
 
-def read_aligned(lines: list[str], out: TableReading) -> None:
+def read_aligned(lines: list[str], out: TableReading, defined: dict[str, str] | None = None) -> None:
     """'Adams 12 68' rows: a name then numbers separated by spaces, two or more such rows in a block."""
     i = 0
     while i < len(lines):
@@ -243,7 +283,7 @@ def read_aligned(lines: list[str], out: TableReading) -> None:
             j += 1
         if j - i >= 2:
             header = lines[i - 1].split() if i > 0 else []
-            header_roles = [column_role(h) for h in header]
+            header_roles = [column_role(h, defined) for h in header]
             hint = hint_roles(_around(lines, i, j))
             named = set(header_roles)
             if header and all(header_roles) and ({"x", "y"} <= named or {"lat", "lon"} <= named):
@@ -267,7 +307,9 @@ def read_tables(text: str) -> TableReading:
     """Every tabular block in the text."""
     lines = text.splitlines()
     out = TableReading()
-    read_markdown(lines, out)
-    read_delimited(lines, out)
-    read_aligned(lines, out)
+    defined = defined_roles(text)
+    read_markdown(lines, out, defined)
+    read_delimited(lines, out, defined)
+    read_spaced(lines, out, defined)
+    read_aligned(lines, out, defined)
     return out

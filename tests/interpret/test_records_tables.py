@@ -50,3 +50,33 @@ def test_a_table_that_pairs_pickups_with_drops_is_asked_about_not_planned_withou
     )
     result = interpret([text])
     assert result.spec is None and result.question
+
+
+def test_a_sheet_row_may_drop_its_empty_last_cells() -> None:
+    text = "site\tx\ty\tphone\taccess\nRose Cottage\t70\t66\t07700 900290\tdog!\n7 Abbey Close\t55\t80\n"
+    text += "2 The Mews\t62\t40\t07700 900002\n"
+    assert _rows(text) == [("Rose Cottage", 70.0, 66.0), ("7 Abbey Close", 55.0, 80.0), ("2 The Mews", 62.0, 40.0)]
+
+
+def test_a_phone_in_brackets_does_not_make_a_sheet_row_prose() -> None:
+    text = "client;tel;east;north;from;until\nBistro 21;(555) 201-8870;12;19;8:00 AM;9:45 AM\n"
+    text += "Mrs. Ivanova;(555) 201-7723;52;52;;\n"
+    places = read_tables(text).places
+    assert [(p.label, p.x, p.y) for p in places] == [("Bistro 21", 12.0, 19.0), ("Mrs. Ivanova", 52.0, 52.0)]
+    assert places[0].window == (480.0, 585.0) and places[1].window is None
+
+
+def test_a_space_typed_table_with_numbered_rows_and_a_column_the_text_defines() -> None:
+    text = "Stop 0 is the depot; w_j is the demand of stop j.\n\n  j    x    y   w_j\n  0   10   20     -\n"
+    text += "  1   30   40     5\n  2   50   10     2\n"
+    places = read_tables(text).places
+    assert [(p.label, p.x, p.y, p.demand) for p in places] == [
+        ("0", 10.0, 20.0, None),
+        ("1", 30.0, 40.0, 5.0),
+        ("2", 50.0, 10.0, 2.0),
+    ]
+
+
+def test_letters_the_text_defines_as_coordinates_are_coordinates() -> None:
+    text = "(a = x, b = y)\n| Name | a | b |\n|---|---|---|\n| Quay | 3 | 4 |\n| Fort | 5 | 6 |\n"
+    assert _rows(text) == [("Quay", 3.0, 4.0), ("Fort", 5.0, 6.0)]
