@@ -12,7 +12,7 @@ from typing import Any
 
 import yaml
 
-from app.interpret.columns import DEPOT_ROLE_WORDS, LOADS_MENTIONED, column_role, fill_cell, label_rank
+from app.interpret.columns import DEPOT_ROLE_WORDS, LOADS_MENTIONED, column_role, defined_roles, fill_cell, label_rank
 from app.interpret.places import Place
 
 _FENCE = re.compile(r"```[ \t]*(?P<lang>\w*)[ \t]*\n(?P<body>.*?)```", re.DOTALL)
@@ -120,7 +120,7 @@ def _is_number(value: Any) -> bool:
     return isinstance(value, _NUMBER) and not isinstance(value, bool)
 
 
-def _pair(value: Any) -> tuple[float, float, bool] | None:
+def _pair(value: Any, defined: dict[str, str] | None = None) -> tuple[float, float, bool] | None:
     """(a, b, is_latlon) when the value is one coordinate pair: [50, 50], "50, 50", {"x": 28, "y": 54} or
     {"lat": .., "lon": ..}."""
     if isinstance(value, list | tuple) and len(value) == 2 and all(_is_number(v) for v in value):
@@ -129,7 +129,7 @@ def _pair(value: Any) -> tuple[float, float, bool] | None:
         match = re.fullmatch(r"\s*[(\[]?\s*([-+]?\d+(?:\.\d+)?)\s*[,;]\s*([-+]?\d+(?:\.\d+)?)\s*[)\]]?\s*", value)
         return (float(match.group(1)), float(match.group(2)), False) if match else None
     if isinstance(value, dict) and len(value) == 2 and all(_is_number(v) for v in value.values()):
-        roles = {column_role(str(k)): v for k, v in value.items()}
+        roles = {column_role(str(k), defined): v for k, v in value.items()}
         if set(roles) == {"x", "y"}:
             return float(roles["x"]), float(roles["y"]), False
         if set(roles) == {"lat", "lon"}:
@@ -154,16 +154,18 @@ def _depot_key(key: str | None) -> bool:
     return any(t in words or (t.endswith("s") and t[:-1] in words) for t in tokens[:1] + tokens[-1:])
 
 
-def _position(data: dict[Any, Any]) -> tuple[float, float, bool, set[Any]] | None:
+def _position(
+    data: dict[Any, Any], defined: dict[str, str] | None = None
+) -> tuple[float, float, bool, set[Any]] | None:
     """Where a record is and the keys that said so: x/y-like or lat/lon keys, or the one coordinate pair it
     holds under any key (with a name beside it, or under a key such as 'pos', 'at', 'xy')."""
-    roles = {k: column_role(str(k)) for k in data}
+    roles = {k: column_role(str(k), defined) for k in data}
     for first, second in (("x", "y"), ("lat", "lon")):
         a = [k for k, r in roles.items() if r == first and _is_number(data[k])]
         b = [k for k, r in roles.items() if r == second and _is_number(data[k])]
         if len(a) == 1 and len(b) == 1:
             return float(data[a[0]]), float(data[b[0]]), first == "lat", {a[0], b[0]}
-    pairs = [(k, p) for k, v in data.items() if (p := _pair(v)) is not None]
+    pairs = [(k, p) for k, v in data.items() if (p := _pair(v, defined)) is not None]
     if len(pairs) != 1:
         return None
     key, (a_, b_, latlon) = pairs[0]
@@ -183,14 +185,18 @@ def _name_fields(data: dict[Any, Any]) -> list[tuple[int, str, Any]]:
     return [(rank, value, k) for rank, _, value, k in sorted(found)]
 
 
-def _is_record(data: Any) -> bool:
-    return isinstance(data, dict) and _position(data) is not None and not any(_holds_places(v) for v in data.values())
+def _is_record(data: Any, defined: dict[str, str] | None = None) -> bool:
+    return (
+        isinstance(data, dict)
+        and _position(data, defined) is not None
+        and not any(_holds_places(v, defined) for v in data.values())
+    )
 
 
-def _holds_places(data: Any) -> bool:
+def _holds_places(data: Any, defined: dict[str, str] | None = None) -> bool:
     """A list or mapping with two or more records or coordinate pairs in it."""
     items = list(data.values()) if isinstance(data, dict) else data if isinstance(data, list) else []
-    return sum(1 for v in items if _is_record(v) or _pair(v) is not None or _is_row(v)) >= 2
+    return sum(1 for v in items if _is_record(v, defined) or _pair(v, defined) is not None or _is_row(v)) >= 2
 
 
 def _is_row(data: Any) -> bool:
@@ -206,14 +212,15 @@ def _is_row(data: Any) -> bool:
 class _Walker:
     """Turns parsed JSON/YAML into places and prose lines."""
 
-    def __init__(self, out: StructuredReading, row_roles: tuple[str, ...]) -> None:
+    def __init__(self, out: StructuredReading, row_roles: tuple[str, ...], defined: dict[str, str]) -> None:
         self.out = out
+        self.defined = defined  # headers the text defines: "e = x, n = y"
         self.row_roles = row_roles
         self.numbers: dict[int, dict[str, float]] = {}  # unnamed numeric fields per place, by id(place)
 
     def walk(self, data: Any, key: str | None, depot: bool) -> None:
         if isinstance(data, dict):
-            if _is_record(data):  # an item of a list: the list's key names it only when nothing else does
+            if _is_record(data, self.defined):  # an item of a list: the list's key names it only when nothing else does
                 self.record(data, [(4, key)] if key else [], depot)
                 return
             self.mapping(data, key, depot)
@@ -226,7 +233,7 @@ class _Walker:
             for v in data:
                 if _is_row(v) and len(v) in (3, 3 + len(self.row_roles)):
                     self.row(v, depot)
-                elif _pair(v) is not None and not isinstance(v, str) and key:
+                elif _pair(v, self.defined) is not None and not isinstance(v, str) and key:
                     self.pair(key, v, depot)
                 else:
                     self.walk(v, key, depot)
@@ -236,9 +243,12 @@ class _Walker:
     def days(self, data: list[Any]) -> bool:
         """A schedule: a list of two or more mappings, each with a day or date and no position, is one day per
         item, in order ("{date: 2024-05-06, base: Harbour Hotel}" -> "day 1 (2024-05-06): base: Harbour Hotel")."""
-        if len(data) < 2 or not all(isinstance(v, dict) and not _is_record(v) for v in data):
+        if len(data) < 2 or not all(isinstance(v, dict) and not _is_record(v, self.defined) for v in data):
             return False
-        day_keys = [[k for k in v if column_role(str(k)) == "day" and not isinstance(v[k], dict | list)] for v in data]
+        day_keys = [
+            [k for k in v if column_role(str(k), self.defined) == "day" and not isinstance(v[k], dict | list)]
+            for v in data
+        ]
         if not all(len(keys) == 1 for keys in day_keys):
             return False
         for number, (item, (day_key,)) in enumerate(zip(data, day_keys, strict=True), start=1):
@@ -253,9 +263,13 @@ class _Walker:
         return True
 
     def mapping(self, data: dict[Any, Any], key: str | None, depot: bool) -> None:
-        members = _holds_places(data)  # a mapping of name -> record or name -> pair
-        singles = [k for k, v in data.items() if _is_record(v) or (_pair(v) is not None and not isinstance(v, str))]
-        beside = len(singles) == 1 and not members and any(_holds_places(v) for v in data.values())
+        members = _holds_places(data, self.defined)  # a mapping of name -> record or name -> pair
+        singles = [
+            k
+            for k, v in data.items()
+            if _is_record(v, self.defined) or (_pair(v, self.defined) is not None and not isinstance(v, str))
+        ]
+        beside = len(singles) == 1 and not members and any(_holds_places(v, self.defined) for v in data.values())
         scalars = {str(k).strip().lower(): v for k, v in data.items() if isinstance(v, str)}
         for k, v in data.items():
             name = str(k)
@@ -263,9 +277,9 @@ class _Walker:
                 in_depot = depot or _depot_key(key) or name.strip().lower() in DEPOT_ROLE_WORDS
             else:
                 in_depot = depot or _depot_key(name) or (beside and k in singles)
-            if _is_record(v):
+            if _is_record(v, self.defined):
                 self.record(v, [(1 if members else 3, name)], in_depot)
-            elif _pair(v) is not None and not isinstance(v, str):
+            elif _pair(v, self.defined) is not None and not isinstance(v, str):
                 tokens = _tokens(name)
                 prefix = " ".join(tokens[:-1]) if len(tokens) > 1 and _pair_key(name) else None
                 if prefix is not None:  # "base_xy: [40, 40]" beside "base: Workshop"
@@ -279,7 +293,7 @@ class _Walker:
                 self.walk(v, name, in_depot if isinstance(v, dict | list) else depot)
 
     def pair(self, name: str, value: Any, depot: bool) -> None:
-        a, b, latlon = _pair(value)  # type: ignore[misc]
+        a, b, latlon = _pair(value, self.defined)  # type: ignore[misc]
         place = Place(label=name.strip(), role="depot" if depot else None)
         place.lat, place.lon = (a, b) if latlon else (None, None)
         place.x, place.y = (None, None) if latlon else (a, b)
@@ -295,7 +309,7 @@ class _Walker:
         """A mapping with one position. Its name: the most name-like field ('name', 'customer', 'who'), else
         the key it sits under in a mapping of places, else a code ('ticket', 'id'), else the key of a single
         record ('home'); other fields are what the place needs (demand, window) or attributes."""
-        position = _position(data)
+        position = _position(data, self.defined)
         assert position is not None
         a, b, latlon, used = position
         names = [(rank if rank == 0 else rank + 1, value, k) for rank, value, k in _name_fields(data)]
@@ -317,7 +331,7 @@ class _Walker:
         self.out.places.append(place)
 
     def field(self, place: Place, key: str, value: Any, numbers: dict[str, float]) -> None:
-        role = column_role(key)
+        role = column_role(key, self.defined)
         tokens = set(_tokens(key))
         if role == "label" or tokens & _ATTRIBUTE_WORDS or role in ("x", "y", "lat", "lon", "coords", "latlon"):
             return  # an address, a phone number, a code: who or where the place is
@@ -355,12 +369,13 @@ def read_structured(text: str) -> StructuredReading | None:
     carry a demand as their fourth number only when the text speaks of loads (as an unnamed number after
     coordinates does, app/interpret/locations.py)."""
     row_roles = ("demand",) if LOADS_MENTIONED.search(text) else ()
+    defined = defined_roles(text)
     for body, start, end in _candidates(text):
         data = _load(body)
         if not isinstance(data, dict | list):
             continue
         out = StructuredReading()
-        walker = _Walker(out, row_roles)
+        walker = _Walker(out, row_roles, defined)
         walker.walk(data, None, False)
         walker.loads(text)
         if len(out.places) >= 2:

@@ -173,3 +173,11 @@ def test_a_count_inside_a_mapping_is_the_count_of_its_key() -> None:
     assert reading.prose[:2] == ["trucks: 3", "make: Ford"]
     result = interpret([text])
     assert result.spec is not None and result.spec.routes.count == 3 and result.spec.routes.start == "Mill"
+
+
+def test_position_keys_the_text_defines() -> None:
+    text = (
+        '{"units": "E = x, N = y", "yard": {"name": "Works", "pos": {"E": 1, "N": 2}},'
+        ' "lamps": [{"site": "Lamp 4", "pos": {"E": 5, "N": 6}}, {"site": "Lamp 9", "pos": {"E": 7, "N": 3}}]}'
+    )
+    assert _places(text) == {"Works": (1.0, 2.0, "depot"), "Lamp 4": (5.0, 6.0, None), "Lamp 9": (7.0, 3.0, None)}
