@@ -24,8 +24,8 @@ from dataclasses import replace
 
 import numpy as np
 
+import app.solve.tsp.tour_native as tour_native
 from app.problem.spec import Objective
-from app.solve.tsp import tour_native
 from app.solve.types import Budget, Candidate, Proposal, Traits, spaced
 from app.verify import Compiled
 
