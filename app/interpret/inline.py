@@ -93,6 +93,7 @@ class InlineReading:
     places: list[Place] = field(default_factory=list)
     unlocated: list[str] = field(default_factory=list)
     coordinates: str | None = None
+    record_lines: list[int] = field(default_factory=list)  # lines that open with a place: a list's rows
 
 
 def _pair(match: re.Match[str]) -> tuple[str, float, float, list[float]]:
@@ -297,6 +298,8 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
             gap = line[previous_end : m.start()]
             if found_here:
                 out.unlocated += [n for n in _listed_names(gap) if n != label]
+            if not found_here and at_start:
+                out.record_lines.append(number)
             found_here.append((m.start(), m.end()))
             out.places.append(place)
             previous_end = m.end()

@@ -18,6 +18,7 @@ from app.interpret.places import Place, PlaceBook
 from app.interpret.realplaces import find_places
 from app.interpret.structured import read_structured
 from app.interpret.tables import hint_roles, read_tables
+from app.interpret.unplaced import unplaced_in_list, unplaced_in_prose
 from app.problem.spec import ProblemSpec
 
 _INSTANCE = re.compile(
@@ -241,7 +242,10 @@ def read_locations(text: str) -> LocationReading:
         # real place names only when no place was given on a plane: "Start from the Home at (26, 24)" with
         # an unread list made "Come" (Benin) a stop beside Home
         _gazetteer(body, out)
-    out.unlocated = [n for n in dict.fromkeys(inline.unlocated) if out.book.find(n) is None]
+    named = [*inline.unlocated, *unplaced_in_list(body.splitlines(), inline.record_lines, out.book)]
+    if out.coordinates == "xy":
+        named += unplaced_in_prose(body, out.book)
+    out.unlocated = [n for n in dict.fromkeys(named) if out.book.find(n) is None]
     if out.unlocated and out.coordinates == "latlon":
         _gazetteer(body, out, out.unlocated)
         out.unlocated = [n for n in out.unlocated if out.book.find(n) is None]

@@ -47,16 +47,26 @@ _ANY_WINDOW = re.compile(
     rf"(?:{CLOCK}|\d{{1,2}}(?:\s*[ap]\.?m\.?)?))",
     re.IGNORECASE,
 )
+_ELLIPTIC_DEMAND = re.compile(
+    r"^\s*(?:\([^)]*\)\s*)?(?:only\s+|just\s+)?(?P<n>\d+(?:\.\d+)?)\b(?!\s*(?:min|minutes|hours?|h|am|pm|[:.]\d))"
+)
 FAR = float("inf")
 
 
 def read_prose_values(text: str, book: PlaceBook) -> None:
     """Fill demand, service and window of places from sentences about them."""
+    listing_from: int | None = None  # where the last "A wants 3 crates" ended, while its sentence goes on
     for m in find_mentions(text, book):
         place = m.place
         after = text[m.end : m.end + 80]
+        if listing_from is not None and re.search(r"[.;!?\n]", text[listing_from : m.start]):
+            listing_from = None
         if place.demand is None and (d := _DEMAND.match(after)):
             place.demand = float(d.group("n"))
+            listing_from = m.end + d.end()
+        elif place.demand is None and listing_from is not None and (e := _ELLIPTIC_DEMAND.match(after)):
+            place.demand = float(e.group("n"))  # "Mrs Ode wants 3 crates, Mr Falk 5, the Deli 4"
+            listing_from = m.end + e.end()
         if place.service is None and (s := _SERVICE.match(after)):
             place.service = duration_minutes(s.group("d"))
         if place.window is None and (w := _OPEN.match(after) or _ANY_WINDOW.match(after)):
