@@ -180,7 +180,8 @@ def must_visit(problem: Indexed, rules: Rules) -> set[str]:
     them, and the only member of a one-stop group."""
     if rules.k is not None and rules.k >= len(problem.stops):
         return set(problem.stops)
-    return {s for s in problem.stops if s not in problem.optional} | {g[0] for g in rules.groups if len(g) == 1}
+    alone = {g[0] for g in rules.groups if len(g) == 1}
+    return {s for s in problem.stops if s not in problem.optional or s in alone}
 
 
 def _count_reasons(problem: Indexed, rules: Rules, fleet: Fleet, visitable: list[str]) -> list[str]:

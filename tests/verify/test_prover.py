@@ -31,6 +31,10 @@ def test_a_cycle_among_stops_all_of_which_must_be_visited_is_proven() -> None:
     cycle = [{"kind": "precedence", "before": a, "after": b} for a, b in ("AB", "BC", "CA")]
     assert "circle" in (find_conflict(_spec(constraints=[*cycle, {"kind": "visit_exactly", "k": 3}])) or "")
     assert find_conflict(_spec(constraints=[*cycle, {"kind": "visit_exactly", "k": 2}])) is None
+    groups = {"kind": "one_per_group", "groups": [["A"], ["B", "C"]]}  # A must be visited; B or C may not
+    assert find_conflict(_spec(constraints=[*cycle, groups])) is None
+    alone = {"kind": "one_per_group", "groups": [["A"], ["B"], ["C"]]}
+    assert "cycle" in (find_conflict(_spec(constraints=[*cycle, alone])) or "")
 
 
 def test_an_explicit_matrix_is_bounded_by_shortest_paths_not_legs() -> None:
