@@ -35,6 +35,7 @@ class Facts:
     relative_times: bool = False  # times are minutes after departure
     precedence: list[tuple[str, str, bool]] = field(default_factory=list)  # (before, after, same_route)
     assignments: dict[str, int] = field(default_factory=dict)
+    assignment_conflict: tuple[str, int, int] | None = None  # one stop put on two different days
     visit_exactly: int | None = None
     one_per_group: bool = False
     objective: str | None = None  # "total_distance" | "longest_route" | "longest_leg"
@@ -43,6 +44,13 @@ class Facts:
     ambiguous_depot: list[str] | None = None  # "the station" matches two places
     unknown_depot: str | None = None  # a start named but not located
     notes: list[str] = field(default_factory=list)
+
+    def assign(self, label: str, route: int) -> None:
+        """Fix a stop to a route (1-based); a second, different route for it is a conflict to ask about."""
+        known = self.assignments.get(label)
+        if known is not None and known != route and self.assignment_conflict is None:
+            self.assignment_conflict = (label, known, route)
+        self.assignments[label] = route
 
     def stated(self) -> list[str]:
         """Names of the fields this message states (for follow-ups: what it changes)."""

@@ -64,7 +64,7 @@ def _apply_day_column(book: PlaceBook, facts: Facts) -> None:
         if place.role == "depot" or DEPOT_WORDS.search(place.label):
             facts.per_route = {**(facts.per_route or {}), place.day: (place.label, place.label)}
         else:
-            facts.assignments.setdefault(place.label, place.day)
+            facts.assign(place.label, place.day)
 
 
 def resolve_groups(book: PlaceBook, raw: list[list[str]]) -> list[list[str]]:

@@ -70,6 +70,7 @@ _PRIZE = re.compile(
     rf"\b(?:penalty|prize|reward|profit|skip(?:ping)?(?:\s+it)?(?:\s+costs?)?)\b\s*(?:of|=|:|is)?\s*(?P<v>{V})",
     re.IGNORECASE,
 )
+_DAY = re.compile(r"(?:^|[\s,;:(\[–—-])(?:on\s+)?day\s*#?\s*(?P<d>\d{1,2})\b(?!\s*(?:and|or|,|-|–|to)\s*\d)", re.I)
 _NUMBERED = re.compile(r"^\s*(?:[-*•]\s*)?\(?(?P<n>\d{1,3})(?:[.)]|\))?\s*$")
 _BULLET_ONLY = re.compile(r"^\s*[-*•]\s*$")
 _RENAME = re.compile(
@@ -203,6 +204,8 @@ def attributes(
                 break
     if place.prize is None and (m := _PRIZE.search(text)):
         place.prize = parse_number(m.group("v"))
+    if place.day is None and (m := _DAY.search(text)):
+        place.day = int(m.group("d"))  # "Kessler Bau (10, 20) — day 1": the stop is fixed to that day
 
 
 def _listed_names(gap: str) -> list[str]:

@@ -113,12 +113,12 @@ def read_ordering(text: str, book: PlaceBook, facts: Facts) -> None:
         on = _ON_ROUTE.match(text[m.end : m.end + 60])
         if on:
             number = int(on.group("n")) + (1 if zero_based(on.group("noun").lower()) else 0)
-            facts.assignments[m.place.label] = number
+            facts.assign(m.place.label, number)
             continue
         has = _ROUTE_HAS.search(text[max(0, m.start - 60) : m.start])
         if has:
             number = int(has.group("n")) + (1 if zero_based(has.group("noun").lower()) else 0)
-            facts.assignments[m.place.label] = number
+            facts.assign(m.place.label, number)
     exactly = next(
         (
             m

@@ -145,6 +145,9 @@ def ask(
             f"You say to use as many routes as needed, but also mention {facts.count}. Should there be exactly "
             f"{facts.count}, or as many as needed?"
         )  # "as many vans as required ... we have 3 drivers on holiday": which is it
+    if facts.assignment_conflict:
+        stop, first, second = facts.assignment_conflict
+        return f"You put {stop} on day {first} and also on day {second}. Which day is right?"
     if facts.capacity_conflict:
         low, high = facts.capacity_conflict
         return f"The capacity is given as both {low:g} and {high:g}. Which is right?"
