@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from datetime import datetime
 from typing import Literal
 
-from sqlalchemy import Insert, delete, select, update
+from sqlalchemy import CursorResult, Insert, delete, select, update
 from sqlalchemy.dialects import postgresql, sqlite
 from sqlalchemy.orm import Session
 
@@ -67,6 +67,7 @@ def reserve(
             .values(token=token, fingerprint=digest, reserved_at=now)
             .execution_options(synchronize_session=False)
         )
+        assert isinstance(taken, CursorResult)  # an UPDATE's result; it has the row count
         return Reservation("reserved", token=token) if taken.rowcount == 1 else Reservation("in_flight")
 
 
@@ -80,6 +81,7 @@ def complete(session: Session, key: str, token: str, run_id: str, now: datetime 
         .values(run_id=run_id, completed_at=now or utcnow())
         .execution_options(synchronize_session=False)
     )
+    assert isinstance(done, CursorResult)  # an UPDATE's result; it has the row count
     return done.rowcount == 1
 
 
@@ -97,5 +99,5 @@ def release(factory: SessionFactory, key: str, token: str) -> None:
 def _insert(session: Session, key: str, digest: str, token: str, now: datetime) -> Insert:
     dialect = postgresql if session.get_bind().dialect.name == "postgresql" else sqlite
     row = {"key": key, "fingerprint": digest, "token": token, "reserved_at": now}
-    insert = dialect.insert(IdempotencyKeyRow).values(row).on_conflict_do_nothing(index_elements=["key"])
+    insert: Insert = dialect.insert(IdempotencyKeyRow).values(row).on_conflict_do_nothing(index_elements=["key"])
     return insert.returning(IdempotencyKeyRow.key)

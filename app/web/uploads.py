@@ -58,7 +58,7 @@ def _looks_like_csv(text: str) -> bool:
 
 def _columns(header: list[str]) -> dict[str, int]:
     names = [h.strip().lower().replace("-", "_") for h in header]
-    found = {}
+    found: dict[str, int] = {}
     for role, aliases in ALIASES.items():
         for i, name in enumerate(names):
             if name in aliases or name.replace("_", " ") in aliases:
