@@ -99,8 +99,33 @@ def _pairs_rows(roles: list[str | None], rows: list[list[str]]) -> bool:
     return any(_PICKUP_CELL.search(c) for c in cells) and any(_DROP_CELL.search(c) for c in cells)
 
 
+_PAIR_CELL = re.compile(
+    r"\s*[(\[]?\s*(?:x\s*[:=]?\s*)?[-+]?\d+(?:\.\d+)?\s*(?:[,;/]\s*|\s+)(?:y\s*[:=]?\s*)?[-+]?\d+(?:\.\d+)?\s*[)\]]?\s*",
+    re.IGNORECASE,
+)  # "x:40 y:70", "(40, 70)", "40/70": one cell holding both coordinates
+
+
+def _pair_column_roles(
+    header: list[str], rows: list[list[str]], defined: dict[str, str] | None
+) -> list[str | None] | None:
+    """Roles for a header without x and y over one column whose every cell is a coordinate pair ("Location" of
+    "x:40 y:70"); the other columns keep what their headers say."""
+    width = len(header)
+    pairs = [i for i in range(width) if all(i < len(r) and _PAIR_CELL.fullmatch(r[i]) for r in rows)]
+    if len(pairs) != 1 or any(_is_number(c) for c in header):
+        return None
+    roles = [column_role(c, defined) if i != pairs[0] else "coords" for i, c in enumerate(header)]
+    if "label" not in roles:
+        first = next((i for i, r in enumerate(roles) if r is None), None)
+        if first is None:
+            return None
+        roles[first] = "label"
+    return roles
+
+
 def _positional_roles(rows: list[list[str]], hint: list[str] | None) -> list[str | None]:
-    """Roles for a table without a header: label column, then x, y, then what the hint says."""
+    """Roles for a table without a header: label column, then x, y, then what the hint says. A coordinate
+    is never read from a cell with words in it ("12 portions")."""
     width = len(rows[0])
     label_col = next((i for i in range(width) if not all(_is_number(r[i]) for r in rows)), None)
     numeric = [i for i in range(width) if i != label_col]
@@ -112,6 +137,9 @@ def _positional_roles(rows: list[list[str]], hint: list[str] | None) -> list[str
     wanted = [r for r in (hint or ["x", "y", "demand", "service"]) if r != "label"]
     for col, role in zip(numeric, wanted, strict=False):
         roles[col] = role
+    placing = [i for i, r in enumerate(roles) if r in ("x", "y", "lat", "lon")]
+    if any(not _is_number(r[i]) and r[i].strip() not in ("", "-") for r in rows for i in placing if i < len(r)):
+        return [None] * width
     return roles
 
 
@@ -149,7 +177,7 @@ def read_markdown(lines: list[str], out: TableReading, defined: dict[str, str] |
         rows = [[c.strip() for c in lines[k].strip().strip("|").split("|")] for k in block]
         rows = [r for r in rows if not all(re.fullmatch(r":?-{2,}:?|", c) for c in r)]
         if len(rows) >= 2:
-            roles = _header_roles(rows[0], defined)
+            roles = _header_roles(rows[0], defined) or _pair_column_roles(rows[0], rows[1:], defined)
             data = rows[1:] if roles is not None else rows
             if roles is None:
                 roles = _positional_roles(data, hint_roles(_around(lines, i, j)))

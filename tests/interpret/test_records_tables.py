@@ -80,3 +80,16 @@ def test_a_space_typed_table_with_numbered_rows_and_a_column_the_text_defines() 
 def test_letters_the_text_defines_as_coordinates_are_coordinates() -> None:
     text = "(a = x, b = y)\n| Name | a | b |\n|---|---|---|\n| Quay | 3 | 4 |\n| Fort | 5 | 6 |\n"
     assert _rows(text) == [("Quay", 3.0, 4.0), ("Fort", 5.0, 6.0)]
+
+
+def test_a_column_of_coordinate_pairs_under_any_header() -> None:
+    text = (
+        "| Client | Spot | Boxes |\n|---|---|---|\n| Hill Farm | x:4 y:7 | 12 boxes |\n| Mill 2 | x:9 y:1 | 1 box |\n"
+    )
+    text += "| Quay | (3, 8) | 2 boxes |\n"
+    assert _rows(text) == [("Hill Farm", 4.0, 7.0), ("Mill 2", 9.0, 1.0), ("Quay", 3.0, 8.0)]
+
+
+def test_no_coordinate_is_read_from_a_cell_with_words() -> None:
+    text = "| Hill Farm | 4 | 7 portions |\n| Mill 2 | 9 | 1 portion |\n"
+    assert _rows(text) == []
