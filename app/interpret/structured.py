@@ -226,7 +226,10 @@ class _Walker:
             self.mapping(data, key, depot)
         elif isinstance(data, list):
             if all(not isinstance(v, dict | list) for v in data) and key:
-                self.out.prose.append(f"{key}: {', '.join(str(v) for v in data)}")
+                if any(isinstance(v, str) and len(v.split()) >= 3 for v in data):  # a list of rules: one a line
+                    self.out.prose += [str(v) for v in data if v is not None]
+                else:
+                    self.out.prose.append(f"{key}: {', '.join(str(v) for v in data)}")
                 return
             if self.days(data):
                 return

@@ -181,3 +181,13 @@ def test_position_keys_the_text_defines() -> None:
         ' "lamps": [{"site": "Lamp 4", "pos": {"E": 5, "N": 6}}, {"site": "Lamp 9", "pos": {"E": 7, "N": 3}}]}'
     )
     assert _places(text) == {"Works": (1.0, 2.0, "depot"), "Lamp 4": (5.0, 6.0, None), "Lamp 9": (7.0, 3.0, None)}
+
+
+def test_a_list_of_rules_is_one_sentence_a_line() -> None:
+    text = (
+        '{"base": {"id": "B", "pos": [0, 0]}, "sites": [{"id": "S1", "pos": [1, 1]}, {"id": "S2", "pos": [2, 2]}],'
+        ' "rules": ["S1 on day 2 (closed on day 1)", "S2 before S1 please"], "tags": ["a", "b"]}'
+    )
+    reading = read_structured(text)
+    assert reading is not None
+    assert reading.prose == ["S1 on day 2 (closed on day 1)", "S2 before S1 please", "tags: a, b"]
