@@ -214,8 +214,12 @@ def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts
             continue
         base = inside[0].place.label
         end: str | None = base
+        departs = re.search(r"\bfrom\s+(?:the\s+)?$", clause, re.IGNORECASE)
         for later in inside[1:]:
             finish = later.start in path_ends or _role_of(text, later) in ("end", "finish")
+            between = text[inside[0].end : later.start]
+            # "ride from home to the Red Lion Inn, sleep there": a day from one base to another
+            finish = finish or bool(departs and _ON_TO.fullmatch(between))
             if finish and later.place.label != base:
                 end = later.place.label
         for n in numbers:
@@ -225,6 +229,7 @@ def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts
         facts.per_route = found
 
 
+_ON_TO = re.compile(r"\s*(?:\([^)]*\)\s*)?(?:on\s+)?(?:to|towards|into|until|till)\s+(?:the\s+)?", re.IGNORECASE)
 _STAY_BEFORE = re.compile(
     r"\b(?:(?:stay\w*|sleep\w*|based|lodg\w*|overnight|be)\s+(?:in|at)|hotel|nights?\s+(?:at|in)|at|in)\s+(?:the\s+)?$",
     re.IGNORECASE,

@@ -34,12 +34,27 @@ _AFTER = re.compile(
 _THEN = re.compile(
     r"^\s*(?:first\s*)?,?\s*(?:and\s+)?(?:only\s+)?then\s+(?:visit\s+|go\s+to\s+)?$", re.IGNORECASE
 )  # "A first, then B", "Go to A first, and only then B"
-_SAME_ROUTE = re.compile(r"\b(?:same\s+(?:day|route|trip|tour|vehicle|van|truck)|on\s+one\s+route)\b", re.IGNORECASE)
+_SAME_ROUTE = re.compile(
+    r"(?<!\bor\s)(?<!\bor\son\s)(?<!\bor\searlier\son\s)(?<!\bor\slater\son\s)\b(?:the\s+)?(?:same\s+(?:day|route|trip|"
+    r"tour|vehicle|van|truck)|on\s+one\s+route)\b(?!\s+(?:is|are|would\s+be|will\s+be)\s+(?:also\s+)?(?:fine|ok|okay|"
+    r"allowed|acceptable|possible|good))",
+    re.IGNORECASE,
+)  # a rule for one route, not "the same day is fine as long as ..." nor "an earlier day, or the same day"
 _ON_ROUTE = re.compile(
     rf"^{_FILLER}(?:on|in|during|for|into|onto|to|with)\s+(?:the\s+)?(?P<noun>day|route|trip|tour|vehicle|van|"
     r"truck|robot|driver|shift|car)\s*#?\s*(?P<n>\d+)\b",
     re.IGNORECASE,
 )
+_ONLY_ON = re.compile(
+    r"^[^.;\n]{0,40}?\b(?:only|just|exclusively)\b[^.;\n]{0,30}?\b(?:on|in|during)\s+(?:the\s+)?"
+    r"(?P<noun>day)\s*#?\s*(?P<n>\d+)\b(?!\s*(?:and|or|,|-|–|to)\s*\d)",
+    re.IGNORECASE,
+)  # "Brandt & Söhne only has someone in on Tuesday" (weekdays became days)
+_TO_BE_ON = re.compile(
+    r"^\s*(?:\([^)]*\)\s*)?[:,–—-]?\s*(?:note\s*:\s*)?(?:has|have|needs?|must|should|is)\s+(?:to\s+)?be\s+"
+    r"(?:(?:on|in|during)\s+)?(?:the\s+)?(?P<noun>day)\s*#?\s*(?P<n>\d+)\b(?!\s*(?:and|or|,|-|–|to)\s*\d)",
+    re.IGNORECASE,
+)  # "Kim Dental Practice: has to be Monday" (weekdays became days)
 _ROUTE_HAS = re.compile(
     r"(?P<noun>day|route|trip|tour|vehicle|van|truck|robot|driver)\s*#?\s*(?P<n>\d+)\s+(?:must|should|has\s+to|needs\s+to|"
     r"will)?\s*(?:include|includes|contain|contains|cover|covers|visit|visits|serve|serves|do|does|handle|handles|"
@@ -110,7 +125,8 @@ def read_ordering(text: str, book: PlaceBook, facts: Facts) -> None:
         if not any(r[:2] == (a.place.label, b.place.label) for r in facts.precedence):
             facts.precedence.append((a.place.label, b.place.label, sentences.says_same_route(a.start)))
     for m in mentions:
-        on = _ON_ROUTE.match(text[m.end : m.end + 60])
+        after = text[m.end : m.end + 80]
+        on = _ON_ROUTE.match(after) or _ONLY_ON.match(after) or _TO_BE_ON.match(after)
         if on:
             number = int(on.group("n")) + (1 if zero_based(on.group("noun").lower()) else 0)
             facts.assign(m.place.label, number)

@@ -27,7 +27,7 @@ _ANY_CUE = re.compile(
     r"\b(?:than|least|most|up\s+to|max\w*|min\w*|limit\w*|capped|exceed\w*|above|over|under|below|beyond|within|"
     r"tops?|or\s+(?:less|fewer)|before|after|first|last|prior|ahead|earlier|later|followed|preced\w*|same|together|"
     r"separate\w*|avoid\w*|off|allowed|forbidden|prohibited|must|mustn'?t|may|never|can'?t|cannot|can\s+not|"
-    r"capacit\w*)\b",
+    r"capacit\w*|day|(?:mon|tues|wednes|thurs|fri|satur|sun)day)\b",
     re.IGNORECASE,
 )  # a cheap first look at the raw sentence: one of these words, or no cue can follow
 _SPLIT = re.compile(r"(?<=[.!?])(?<!\bSt\.)(?<!\bMt\.)(?<!\bDr\.)\s+|\n+")
@@ -42,7 +42,7 @@ _LIMIT = re.compile(
 )  # a limit word next to a number: "never more than 3 stops", "250 km is the most I can drive"
 _ORDER = re.compile(
     r"\b(?:before|after|first|last|prior\s+to|ahead\s+of|earlier\s+than|later\s+than|followed\s+by|precede\w*|"
-    r"same\s+(?:day|route|van|vehicle|trip)|together|separate\w*)\b",
+    r"same\s+(?:day|route|van|vehicle|trip)|together|separate\w*|day\s*#?\s*\d+)\b",
     re.IGNORECASE,
 )  # a rule only when it names a place: "after completing their deliveries" describes, "B first" rules
 _FORBID = re.compile(
