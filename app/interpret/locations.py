@@ -15,7 +15,7 @@ from app.interpret.gazetteer import City, candidates, is_near, resolve
 from app.interpret.inline import read_inline
 from app.interpret.lists import read_groups, read_value_lists
 from app.interpret.places import Place, PlaceBook
-from app.interpret.realplaces import find_places
+from app.interpret.realplaces import find_places, unknown_names
 from app.interpret.structured import read_structured
 from app.interpret.tables import hint_roles, read_tables
 from app.interpret.unplaced import unplaced_in_list, unplaced_in_prose
@@ -245,6 +245,8 @@ def read_locations(text: str) -> LocationReading:
     named = [*inline.unlocated, *unplaced_in_list(body.splitlines(), inline.record_lines, out.book)]
     if out.coordinates == "xy":
         named += unplaced_in_prose(body, out.book)
+    if out.coordinates == "latlon":
+        named += unknown_names(body)  # "Glenvarrow Springs": a town the gazetteer does not know is asked about
     out.unlocated = [n for n in dict.fromkeys(named) if out.book.find(n) is None]
     if out.unlocated and out.coordinates == "latlon":
         _gazetteer(body, out, out.unlocated)

@@ -84,18 +84,47 @@ def _sentence_start(text: str, position: int) -> bool:
     return not before or before[-1] in ".!?:\n"
 
 
-def find_places(text: str, exclude: set[str] | None = None) -> list[Mention]:
-    """Every gazetteer place named in the text, in order (a repeated name is returned each time)."""
+def _run_end(tokens: list[tuple[str, int, int]], i: int) -> int:
+    """The index after the run of capitalised words (and name connectors) that starts at token i."""
+    j = i
+    while j < len(tokens) and (tokens[j][0][0].isupper() or (j > i and tokens[j][0].lower() in _CONNECTORS)):
+        j += 1
+    while j > i + 1 and not tokens[j - 1][0][0].isupper():
+        j -= 1
+    return j
+
+
+def _names_something(word: str) -> bool:
+    """A capitalised word that is no ordinary English word: part of a name."""
+    return word.lower().rstrip(".,;:") not in COMMON and word.lower() not in _CONNECTORS and len(word) > 2
+
+
+_FOLLOWS_IN_A_LIST = re.compile(r"\s*(?:[,;:)(/]|\band\b|\bor\b|\bto\b|\bthen\b|\bvia\b|$|\.\s|\n)")
+
+
+def unknown_names(text: str) -> list[str]:
+    """Runs of capitalised words that look like a place's name but are no place the gazetteer knows, even in
+    part ("Glenvarrow Springs": a town that is not in the gazetteer, not the Springs in South Africa)."""
+    find_places(text, unknown := [])
+    return list(dict.fromkeys(unknown))
+
+
+def find_places(text: str, unknown: list[str] | None = None) -> list[Mention]:
+    """Every gazetteer place named in the text, in order (a repeated name is returned each time). A run of
+    capitalised words is taken whole or not at all: a known town inside a longer unknown name is no mention
+    of that town; such runs are added to `unknown` when given."""
     index()
-    exclude = {fold(e) for e in (exclude or set())}
     tokens = [(m.group(0), m.start(), m.end()) for m in _TOKEN.finditer(text)]
     found: list[Mention] = []
     i = 0
+    run_start, run_end = 0, 0
     while i < len(tokens):
         word, start, _ = tokens[i]
         if not word[0].isupper():
             i += 1
             continue
+        if i >= run_end:
+            run_start, run_end = i, _run_end(tokens, i)
         best = None
         for length in range(min(5, len(tokens) - i), 0, -1):
             span = tokens[i : i + length]
@@ -109,13 +138,23 @@ def find_places(text: str, exclude: set[str] | None = None) -> list[Mention]:
             if length == 1 and (name.lower() in COMMON or len(name) < 3 or (name.isupper() and len(name) <= 3)):
                 if _sentence_start(text, start) or name.lower() in COMMON or name.isupper():
                     continue
-            if fold(name) in exclude or re.match(r"(?:I|We|You|They|It|Let)['’]", name):
+            if re.match(r"(?:I|We|You|They|It|Let)['’]", name):
                 continue
+            if length == 1 and _sentence_start(text, start) and not _FOLLOWS_IN_A_LIST.match(text, span[-1][2]):
+                if not any(fold(c.name) == fold(name) and c.population >= 100_000 for c, _ in candidates(name)):
+                    continue  # "Pub quiz argument, ...": a sentence's first word, not a small town's name
             if is_region(name) and not any(p for _, p in candidates(name)):
                 continue
             if candidates(name):
                 best = (name, span[-1][2] - (len(text[span[0][1] : span[-1][2]]) - len(name)))
                 break
+        if best is not None:
+            outside = [w for w, b, e in tokens[run_start:run_end] if e <= start or b >= best[1]]
+            if any(_names_something(w) for w in outside):
+                if unknown is not None:
+                    unknown.append(text[tokens[run_start][1] : tokens[run_end - 1][2]].rstrip(".,;:"))
+                i = run_end  # "Glenvarrow Springs": the run names one place, and not the town "Springs"
+                continue
         if best is None:
             i += 1
             continue
