@@ -233,7 +233,10 @@ class _Walker:
                 return
             if self.days(data):
                 return
+            records = sum(1 for v in data if _is_record(v, self.defined))
             for v in data:
+                if records and isinstance(v, dict) and not _is_record(v, self.defined) and self.unplaced(v):
+                    continue
                 if _is_row(v) and len(v) in (3, 3 + len(self.row_roles)):
                     self.row(v, depot)
                 elif _pair(v, self.defined) is not None and not isinstance(v, str) and key:
@@ -242,6 +245,23 @@ class _Walker:
                     self.walk(v, key, depot)
         elif data is not None and key:
             self.out.prose.append(prose_line(key, data))
+
+    def alike(self, item: dict[Any, Any], siblings: dict[Any, Any]) -> bool:
+        """True when a mapping among records is one of them that lost its position: it has a position key, or a
+        key its sibling records have."""
+        keys = {str(k).lower() for v in siblings.values() if _is_record(v, self.defined) for k in v}
+        return any(_pair_key(str(k)) or str(k).lower() in keys for k in item)
+
+    def unplaced(self, data: dict[Any, Any]) -> bool:
+        """An item among records that names a place but gives no position it can be read at ("pos": [5]):
+        a place without coordinates, which is asked about, never dropped."""
+        if any(isinstance(v, dict | list) and _holds_places(v, self.defined) for v in data.values()):
+            return False
+        names = _name_fields(data)
+        if not names:
+            return False
+        self.out.places.append(Place(label=names[0][1]))
+        return True
 
     def days(self, data: list[Any]) -> bool:
         """A schedule: a list of two or more mappings, each with a day or date and no position, is one day per
@@ -292,6 +312,8 @@ class _Walker:
                 self.pair(name, v, in_depot)
             elif key and set(_tokens(name)) <= _COUNT_WORDS and _is_number(v):
                 self.out.prose.append(prose_line(key, v))  # "vehicles: {count: 2}" says "vehicles: 2"
+            elif members and isinstance(v, dict) and self.alike(v, data) and self.unplaced({"name": name, **v}):
+                continue  # "Quay: {at: tba}" among "Mill: {at: [1, 2]}": a place without its position
             else:
                 self.walk(v, name, in_depot if isinstance(v, dict | list) else depot)
 

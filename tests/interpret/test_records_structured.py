@@ -191,3 +191,22 @@ def test_a_list_of_rules_is_one_sentence_a_line() -> None:
     reading = read_structured(text)
     assert reading is not None
     assert reading.prose == ["S1 on day 2 (closed on day 1)", "S2 before S1 please", "tags: a, b"]
+
+
+def test_a_record_without_a_readable_position_is_asked_about_never_dropped() -> None:
+    listed = (
+        '{"depot": {"name": "D", "pos": [0, 0]},'
+        ' "stops": [{"name": "A", "pos": [1, 2]}, {"name": "B", "pos": [5]}, {"name": "C", "pos": [3, 4]}]}'
+    )
+    keyed = "stops:\n  Mill: {at: [1, 2], boxes: 3}\n  Farm: {at: [3, 4], boxes: 1}\n  Quay: {boxes: 2}\n"
+    for text, missing in ((listed, "B"), (keyed, "Quay")):
+        reading = read_structured(text)
+        assert reading is not None and any(p.label == missing and not p.located for p in reading.places)
+        result = interpret(["Shortest loop from the first place.\n" + text])
+        assert result.spec is None and result.question
+
+
+def test_a_mapping_unlike_its_sibling_records_is_no_place() -> None:
+    text = "stops:\n  Mill: {at: [1, 2]}\n  Farm: {at: [3, 4]}\n  meta: {units: km}\n"
+    reading = read_structured(text)
+    assert reading is not None and [p.label for p in reading.places] == ["Mill", "Farm"]
