@@ -41,7 +41,11 @@ _AND = (  # "coordinates 23 and 35", "position: 4 and 9": a pair joined by a wor
     rf"\b(?:coordinates|co-ordinates|coords|position|located\s+at|location)\s*[:=]?\s*(?P<a1>{V})\s*,?\s*and\s+"
     rf"(?P<a2>{V})(?![\w.:]|\.\d)"
 )
-COORD = re.compile(f"{_PAREN}|{_XY}|{_LATLON}|{_AND}|{_SLASH}|{_BARE}", re.IGNORECASE)
+_COMPASS = (  # "40 east 22 north", "50 east, 50 north", "(E 30, N 20)": a grid reference, east first
+    rf"(?P<c1>{V})\s*(?:east|e)\b\s*[,;/]?\s*(?:and\s+)?(?P<c2>{V})\s*(?:north|n)\b"
+    rf"|\bE\s*(?P<d1>{V})\s*[,;/]?\s*N\s*(?P<d2>{V})\b"
+)
+COORD = re.compile(f"{_PAREN}|{_XY}|{_LATLON}|{_COMPASS}|{_AND}|{_SLASH}|{_BARE}", re.IGNORECASE)
 LABEL_CONTEXT = 200  # characters before a coordinate pair where its label and connector are looked for
 
 _DEMAND = re.compile(
@@ -106,6 +110,8 @@ def _pair(match: re.Match[str]) -> tuple[str, float, float, list[float]]:
         ("xy", "x1", "x2", None),
         ("latlon", "l1", "l2", None),
         ("and", "a1", "a2", None),
+        ("compass", "c1", "c2", None),
+        ("compass", "d1", "d2", None),
         ("slash", "s1", "s2", None),
         ("bare", "b1", "b2", "bmore"),
     ):
@@ -127,7 +133,8 @@ def _bare_allowed(segment: str, at_start: bool, kind: str = "bare") -> bool:
     slash pair also right after a name and a comma ('Port Ellis Marina, 77/15'), not after a day or a month
     ('Friday, 14/3' is a date)."""
     stripped = segment.rstrip()
-    if re.search(r"(?:[:=@—–>-]|\b(?:at|is|sits|located|coordinates|coords|position))$", stripped, re.IGNORECASE):
+    connector = r"(?:[:=@—–>-]|\b(?:at|is|sits|located|coordinates|coords|position|pos|grid(?:\s+ref\w*)?|ref))$"
+    if re.search(connector, stripped, re.IGNORECASE):
         return True
     named = re.search(r"\b([A-Z][\w'’.-]*),$", stripped)
     if kind == "slash" and named and not _NOT_A_NAME_BEFORE_DATE.fullmatch(named.group(1)):

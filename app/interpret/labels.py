@@ -21,6 +21,7 @@ _CALLED = re.compile(r"\b(?:called|named|known\s+as)\s+([A-Z][\w'-]*(?:\s+[A-Z0-
 _TRAILING = re.compile(
     r"(?:\s*(?:=>|->|[:=@\-–—,]|\b(?:is|are|was|sits?|sitting|located|situated|lies|lying|stands?|standing|"
     r"placed|positioned|found|based|at|in|on|near|coordinates?|coords?|(?-i:location|position|point)|pos|with|of|"
+    r"(?-i:grid)(?:\s+ref\w*)?|"
     r"which|that|who|the|x\s*/\s*y|xy|lat\s*/\s*lon|latitude|longitude)\b))+\s*$",
     re.IGNORECASE,
 )  # "Gull Point at" keeps its Point: a capital starts a word of a name
@@ -30,7 +31,7 @@ _RELATIVE = re.compile(
     re.IGNORECASE,
 )  # "the farmhouse where I'm staying", "the shop that we own": the clause describes the place it follows
 _INTRODUCER = re.compile(
-    r"\b(?:at|from|to|through|thru|via|visit|visiting|and|then|plus|also|including|is|are|in|towards?|add|adding|"
+    r"\b(?:at|from|to|through|thru|via|visit|visiting|see|seeing|and|then|plus|also|including|is|are|in|towards?|add|adding|"
     r"include|insert|new|put|"
     r"sleeping|staying|stay|sleep|start|starting|starts|leave|leaving|leaves|based|begin|beginning|end|ending|"
     r"finish|finishing|return|returning|back|stops?|customers?|clients?|cities|places|sites?|points?|"

@@ -18,28 +18,30 @@ from app.interpret.pickups import pickup_pairs
 from app.interpret.places import PlaceBook
 
 _FILLER = (
-    r"(?:\s*\([^)]*\))?\s*(?:(?:has|have|needs?|must|should|is|are|to|be|been|being|gets?|got|visited|served|"
-    r"done|seen|reached|handled|picked\s+up|come|comes|go|goes|always|only|strictly|first|also|the|stop)\s+)*"
+    r"(?:\s*\([^)]*\))?\s*,?\s*(?:(?:has|have|needs?|must|should|is|are|to|be|been|being|gets?|got|visited|served|"
+    r"done|seen|reached|handled|picked\s+up|come|comes|go|goes|always|only|strictly|first|also|the|stop|"
+    r"[a-z]+ed|i|we|you|he|she|they|can|could|may|will|shall|visit|do|see)\s+)*"
 )
 _BEFORE = re.compile(
     rf"^{_FILLER}(?:before|ahead\s+of|prior\s+to|earlier\s+than|precede[sd]?)\s+(?:(?:visiting|"
-    r"serving|going\s+to|reaching|we\s+visit|you\s+visit|i\s+visit|the\s+visit\s+to|stop)\s+)?$",
+    r"serving|going\s+to|reaching|we\s+visit|you\s+visit|i\s+visit|the\s+visit\s+to|stop)\s+)?(?:the\s+)?$",
     re.IGNORECASE,
 )
 _AFTER = re.compile(
     rf"^{_FILLER}(?:after|later\s+than|following)\s+(?:(?:visiting|serving|going\s+to|reaching|"
-    r"we\s+visit|you\s+visit|i\s+visit|the\s+visit\s+to|stop)\s+)?$",
+    r"we\s+visit|you\s+visit|i\s+visit|the\s+visit\s+to|stop)\s+)?(?:the\s+)?$",
     re.IGNORECASE,
 )
 _THEN = re.compile(
     r"^\s*(?:first\s*)?,?\s*(?:and\s+)?(?:only\s+)?then\s+(?:visit\s+|go\s+to\s+)?$", re.IGNORECASE
 )  # "A first, then B", "Go to A first, and only then B"
-_SAME_ROUTE = re.compile(
-    r"(?<!\bor\s)(?<!\bor\son\s)(?<!\bor\searlier\son\s)(?<!\bor\slater\son\s)\b(?:the\s+)?(?:same\s+(?:day|route|trip|"
-    r"tour|vehicle|van|truck)|on\s+one\s+route)\b(?!\s+(?:is|are|would\s+be|will\s+be)\s+(?:also\s+)?(?:fine|ok|okay|"
-    r"allowed|acceptable|possible|good))",
+_SAME_ROUTE = re.compile(r"\b(?:same\s+(?:day|route|trip|tour|vehicle|van|truck)|on\s+one\s+route)\b", re.IGNORECASE)
+_SAME_ALLOWED = re.compile(
+    r"\bor\s+(?:\w+\s+){0,2}?(?:on\s+|in\s+)?(?:the\s+)?same\s+(?:day|route|trip|tour|vehicle|van|truck)\b|"
+    r"\bsame\s+(?:day|route|trip|tour|vehicle|van|truck)\s+(?:is|are|would\s+be|will\s+be)\s+(?:also\s+)?(?:fine|ok|"
+    r"okay|allowed|acceptable|possible|good)\b",
     re.IGNORECASE,
-)  # a rule for one route, not "the same day is fine as long as ..." nor "an earlier day, or the same day"
+)  # "an earlier day, or earlier on the same day", "the same day is fine as long as ...": no one-route rule
 _ON_ROUTE = re.compile(
     rf"^{_FILLER}(?:on|in|during|for|into|onto|to|with)\s+(?:the\s+)?(?P<noun>day|route|trip|tour|vehicle|van|"
     r"truck|robot|driver|shift|car)\s*#?\s*(?P<n>\d+)\b",
@@ -121,6 +123,7 @@ def read_ordering(text: str, book: PlaceBook, facts: Facts) -> None:
             facts.precedence.append((b.place.label, a.place.label, same))
         elif _THEN.match(between) and re.search(r"\bfirst\b", text[max(0, a.start - 20) : b.start], re.I):
             facts.precedence.append((a.place.label, b.place.label, same))
+    facts.precedence = list(dict.fromkeys(facts.precedence))  # a rule said twice (a note and a sentence) is one
     for a, b in pickup_pairs(text, pairs):
         if not any(r[:2] == (a.place.label, b.place.label) for r in facts.precedence):
             facts.precedence.append((a.place.label, b.place.label, sentences.says_same_route(a.start)))
@@ -168,5 +171,5 @@ class _Sentences:
         if index not in self.same:
             left = self.ends[index - 1] + 1 if index > 0 else 0
             right = self.ends[index] if index < len(self.ends) else len(self.text)
-            self.same[index] = bool(_SAME_ROUTE.search(self.text, left, right))
+            self.same[index] = bool(_SAME_ROUTE.search(_SAME_ALLOWED.sub(" ", self.text[left:right])))
         return self.same[index]

@@ -20,7 +20,8 @@ _NAME = re.compile(
 _HEAD = re.compile(r"^\s*(?:[-*•]\s*|\d{1,3}[.)]\s*)?(?P<head>[^:=(\[\d–—|;]{2,60}?)\s*(?:[:=(\[–—|;]|\s-\s|$)")
 _REMARK = re.compile(
     r"^(?:note|notes|ps|p\.s|thanks?|thank\s+you|cheers|regards|kind\s+regards|best|hi|hello|dear|sorry|"
-    r"please|total|sum|all|each|every|the\s+\w+\s+is|we|i|our|my|it|this|that|there|here)\b",
+    r"please|total|sum|all|each|every|the\s+\w+\s+is|we|i|our|my|it|this|that|there|here|places|stops|customers|"
+    r"clients|sites|jobs|deliveries|addresses|locations|cities|towns|shops|stores|visits|points|nodes)\b",
     re.IGNORECASE,
 )
 _VISIT = re.compile(
@@ -62,8 +63,8 @@ def unplaced_in_list(lines: list[str], record_lines: list[int], book: PlaceBook)
         head = _HEAD.match(line)
         name = clean(head.group("head")) if head else ""
         rest = line[head.end() :].strip(" :;,.-–—") if head else ""
-        if not rest:
-            continue  # "Stops:", "Customers": a heading over the rows, not a row
+        if not rest or line.rstrip().endswith(":"):
+            continue  # "Stops:", "Places (x, y):": a heading over the rows, not a row
         if not name or _REMARK.match(name) or not _NAME.match(name) or _known(book, name):
             continue
         found.append(name)
