@@ -10,7 +10,7 @@ import re
 
 from app.interpret.numbers import parse_number
 from app.interpret.places import Place
-from app.interpret.units import CLOCK, time_value
+from app.interpret.units import CLOCK, CLOCK_RE, time_value
 
 ROLE_WORDS: dict[str, tuple[str, ...]] = {
     "label": (
@@ -252,6 +252,8 @@ _DEFINED = re.compile(
 _PAIRED = re.compile(r"\s*[,/]\s*[A-Za-z]\b(?!\s*(?:=|is\b|are\b|means\b))")
 
 
+_POSITION_WORDS = {"pos", "position", "coord", "coords", "coordinate", "grid", "map", "loc", "location", "plan", "gps"}
+_AXES = {"x", "y", "lat", "lon", "lng", "latitude", "longitude", "east", "north", "easting", "northing"}
 _DEFINABLE = ("x", "y", "lat", "lon", "demand", "service", "prize")
 
 
@@ -285,6 +287,11 @@ def column_role(header: str, defined: dict[str, str] | None = None) -> str | Non
         for role, words in ROLE_WORDS.items():
             if text in words:
                 return role
+    words = re.split(r"[\s_]+", bare)
+    if len(words) == 2 and (words[0] in _POSITION_WORDS) != (words[1] in _POSITION_WORDS):
+        axis = words[1] if words[0] in _POSITION_WORDS else words[0]
+        if axis in _AXES:
+            return column_role(axis)  # "Pos X", "grid_y", "x position", "coord lat"
     for role in ("service", "demand", "prize", "window", "earliest", "latest"):
         if any(len(w) > 3 and w in bare for w in ROLE_WORDS[role]):
             return role
@@ -309,6 +316,12 @@ def parse_window(text: str) -> tuple[float, float] | None:
     if re.fullmatch(r"\d{1,2}", first) and re.fullmatch(r"\d{1,2}", second) and re.match(r"\s*[ap]\.?m", tail, re.I):
         meridian = re.match(r"\s*([ap])", tail, re.I).group(1)  # type: ignore[union-attr]
         first, second = f"{first} {meridian}m", f"{second} {meridian}m"
+    clock_first, clock_second = bool(CLOCK_RE.fullmatch(first)), bool(CLOCK_RE.fullmatch(second))
+    if clock_first != clock_second:  # "between 10:30 and 12", "9 to 11:30": the bare side is an hour too
+        if not clock_first and re.fullmatch(r"\d{1,2}", first) and int(first) <= 24:
+            first = f"{first}:00"
+        if not clock_second and re.fullmatch(r"\d{1,2}", second) and int(second) <= 24:
+            second = f"{second}:00"
     early, late = time_value(first), time_value(second)
     if early is None or late is None:
         return None

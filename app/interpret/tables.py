@@ -74,6 +74,10 @@ def _one_label(header: list[str], roles: list[str | None], rows: list[list[str]]
     over "#" or "ID", a "Location" over a "Job" that repeats for a pickup and its drop); the other label
     columns are attributes of the place."""
     columns = [i for i, r in enumerate(roles) if r == "label"]
+    if len(columns) == 1 and not _pairs_rows(roles, rows):
+        named = _name_column(header, roles, rows, columns[0])
+        if named is not None:
+            return [("label" if i == named else None) if i in (named, columns[0]) else r for i, r in enumerate(roles)]
     if len(columns) < 2 or _pairs_rows(roles, rows):
         return roles
 
@@ -85,6 +89,28 @@ def _one_label(header: list[str], roles: list[str | None], rows: list[list[str]]
 
     best = min(columns, key=order)
     return [r if r != "label" or i == best else None for i, r in enumerate(roles)]
+
+
+_NOT_NAMES = re.compile(
+    r"note|comment|remark|phone|tel|mobile|contact|access|info|instruction|descr|email|status|type|kind", re.I
+)
+
+
+def _name_column(header: list[str], roles: list[str | None], rows: list[list[str]], index: int) -> int | None:
+    """Beside an index label column ("#", "Ref" of 1, 2, 3), the one unnamed column of distinct words, filled
+    in every row ("Outlet"), is the name; notes, phones and types never are."""
+    cells = [r[index] for r in rows if index < len(r)]
+    if label_rank(header[index]) != 2 and not all(_is_number(c) for c in cells):
+        return None
+    found = []
+    for i, role in enumerate(roles):
+        column = [r[i].strip() for r in rows if i < len(r)]
+        if role is not None or i >= len(header) or _NOT_NAMES.search(header[i]) or len(column) < len(rows):
+            continue
+        words = all(c and re.search(r"[^\W\d_]", c) for c in column)
+        if words and len(set(column)) == len(column) and all(len(c) <= 60 for c in column):
+            found.append(i)
+    return found[0] if len(found) == 1 else None
 
 
 _PICKUP_CELL = re.compile(r"\b(?:pick\s*-?\s*up|collect\w*|load\w*)\b", re.IGNORECASE)

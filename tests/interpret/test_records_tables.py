@@ -93,3 +93,11 @@ def test_a_column_of_coordinate_pairs_under_any_header() -> None:
 def test_no_coordinate_is_read_from_a_cell_with_words() -> None:
     text = "| Hill Farm | 4 | 7 portions |\n| Mill 2 | 9 | 1 portion |\n"
     assert _rows(text) == []
+
+
+def test_position_words_before_or_after_an_axis_name_a_coordinate_column() -> None:
+    text = "| Ref | Grid X | Grid Y | Last order (€) | Outlet |\n|---|--:|--:|--:|---|\n"
+    text += "| 1 | 50 | 50 | – | Main Yard |\n| 2 | 78 | 61 | 1,240 | Store 12 |\n| 3 | 22 | 70 | 860 | Store 3 |\n"
+    assert _rows(text) == [("Main Yard", 50.0, 50.0), ("Store 12", 78.0, 61.0), ("Store 3", 22.0, 70.0)]
+    text = "name,x_position,y_position\nA,1,2\nB,3,4\n"
+    assert _rows(text) == [("A", 1.0, 2.0), ("B", 3.0, 4.0)]
