@@ -112,6 +112,8 @@ def read_fleet(text: str, facts: Facts) -> None:
             before = text[max(0, match.start() - 12) : match.start()].lower()
             if re.search(r"(?:every|each|per|all)\s*$", before) or re.search(r"\bday\s*$|\bdays?\s+of\s*$", before):
                 continue
+            if re.search(r"\b(?:about|around|roughly|approximately|approx\.?|some|nearly|almost|~)\s*$", before):
+                continue  # "we have about 12 days": how long the trip is, not how many routes
             if _UNAVAILABLE.match(text, match.end()):
                 continue  # "3 drivers on holiday": a count of what is not there
             if _NO_SPLIT.search(sentence_around(text, match.start(), match.end())):

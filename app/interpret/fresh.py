@@ -56,6 +56,19 @@ def _drop_unwanted(text: str, book: PlaceBook, facts: Facts, notes: list[str]) -
         notes.append(f"Left out {', '.join(dropped)}, as asked.")
 
 
+def _windows_in_hours(book: PlaceBook, facts: Facts, notes: list[str]) -> None:
+    """Windows written as bare hours ('8-11', '12-14') beside a clock departure ('start at 8', 'back by
+    14:00'): read as minutes they would all close before anyone leaves, so they are hours of the day."""
+    windows = [p.window for p in book if p.window is not None]
+    clock = max(facts.start_time or 0.0, facts.end_by or 0.0)
+    if not windows or clock < 60 or facts.relative_times or any(b > 24 or a < 0 for a, b in windows):
+        return
+    for place in book:
+        if place.window is not None:
+            place.window = (place.window[0] * 60.0, place.window[1] * 60.0)
+    notes.append("I read the time windows as hours of the day ('8-11' as 8:00 to 11:00).")
+
+
 def _apply_day_column(book: PlaceBook, facts: Facts) -> None:
     """A 'Day' column: a hotel's day makes it that day's base, a stop's day fixes the stop to that day."""
     for place in book:
@@ -101,6 +114,15 @@ def read_message(text: str, settled: frozenset[str] = frozenset()) -> Interpreta
         return Interpretation(question=clash, notes=notes)
     if reading.instance is not None:
         return _spec_from_instance(reading)
+    rows = [row for row in reading.unread_rows if row not in settled]
+    if rows:
+        quoted = " and ".join(f'"{row}"' for row in rows[:3])
+        return Interpretation(
+            question=f"I could not read the time in {quoted}. When can the visit start, for example "
+            "'9:00-11:00', 'by 10:00' or 'after 14:00'? Or reply 'skip it' to plan without it.",
+            unread=rows,
+            notes=notes,
+        )  # a stop's time said in words that no window took: planning without it would drop it
     if not len(reading.book):
         if injected and not looks_like_routing(text):
             return Interpretation(error=INJECTION_ERROR)
@@ -121,6 +143,7 @@ def read_message(text: str, settled: frozenset[str] = frozenset()) -> Interpreta
     facts = read_facts(prose, reading.book, latlon)
     _apply_renames(reading.book, facts)
     _apply_day_column(reading.book, facts)
+    _windows_in_hours(reading.book, facts, notes)
     if facts.start is None and facts.per_route is None:
         fallback = depot_fallback(reading.book)
         if fallback is not None:

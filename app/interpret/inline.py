@@ -17,7 +17,7 @@ from app.interpret.labels import clean, coded, label_before
 from app.interpret.numbers import parse_number
 from app.interpret.places import Place
 from app.interpret.tables import hint_roles
-from app.interpret.units import CLOCK, DURATION, duration_minutes
+from app.interpret.units import CLOCK, DURATION, clock_minutes, duration_minutes
 
 V = r"[-+]?\d+(?:\.\d+)?"
 _PAREN = (
@@ -75,6 +75,14 @@ _PRIZE = re.compile(
     re.IGNORECASE,
 )
 _DAY = re.compile(r"(?:^|[\s,;:(\[–—-])(?:on\s+)?day\s*#?\s*(?P<d>\d{1,2})\b(?!\s*(?:and|or|,|-|–|to)\s*\d)", re.I)
+_UNTIL = re.compile(
+    rf"\b(?:by|before|no\s+later\s+than|until|till|latest(?:\s+at)?)\s+(?:\w+\s+){{0,1}}?(?P<t>{CLOCK})", re.IGNORECASE
+)
+_FROM = re.compile(
+    rf"\b(?:after|not\s+before|from|earliest(?:\s+at)?)\s+(?P<t>{CLOCK})(?!\s*(?:-|–|—|to|until|till)\s*\d)", re.I
+)
+_TIMEISH = re.compile(rf"{CLOCK}|\b(?:morning|afternoon|evening|lunch\w*|noon|midday)\b", re.IGNORECASE)
+FAR = float("inf")
 _NUMBERED = re.compile(r"^\s*(?:[-*•]\s*)?\(?(?P<n>\d{1,3})(?:[.)]|\))?\s*$")
 _BULLET_ONLY = re.compile(r"^\s*[-*•]\s*$")
 _RENAME = re.compile(
@@ -99,6 +107,7 @@ class InlineReading:
     unlocated: list[str] = field(default_factory=list)
     coordinates: str | None = None
     record_lines: list[int] = field(default_factory=list)  # lines that open with a place: a list's rows
+    unread: list[str] = field(default_factory=list)  # rows whose time words no window took ("only in the morning")
 
 
 def _pair(match: re.Match[str]) -> tuple[str, float, float, list[float]]:
@@ -209,6 +218,12 @@ def attributes(
             if window is not None and (clockish or declared or _WINDOW_WORD.search(text[: m.start()])):
                 place.window = window
                 break
+    if place.window is None and (m := _UNTIL.search(text)):
+        late = clock_minutes(m.group("t"))
+        place.window = (0.0, late) if late is not None else None  # "need him there by 10am at the latest"
+    if place.window is None and (m := _FROM.search(text)):
+        early = clock_minutes(m.group("t"))
+        place.window = (early, FAR) if early is not None else None  # "after 2pm", "not before 1pm"
     if place.prize is None and (m := _PRIZE.search(text)):
         place.prize = parse_number(m.group("v"))
     if place.day is None and (m := _DAY.search(text)):
@@ -241,6 +256,14 @@ def _records(lines: list[str], skip_lines: set[int]) -> Iterator[tuple[int, str]
                 yield number, piece
         else:
             yield number, line
+
+
+def _opens_with(segment: str, label: str) -> bool:
+    """The text before a pair is the place's name and punctuation: the line is a row of a list."""
+    words = re.sub(r"[^\w]+", " ", segment).split()
+    return " ".join(words).casefold().endswith(" ".join(re.sub(r"[^\w]+", " ", label).split()).casefold()) and (
+        len(words) <= len(label.split()) + 2
+    )
 
 
 def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = False) -> InlineReading:
@@ -304,12 +327,16 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
                 place.x, place.y = first, second
             next_start = matches[i + 1].start() if i + 1 < len(matches) else len(line)  # finditer: in order
             note = (m.group("pnote") or "").lstrip(" ;,")  # "(37, 35; 3 crates)": what the brackets add
-            attributes(place, note + " " + line[m.end() : next_start], extra, roles, windows_declared, units)
+            tail = note + " " + line[m.end() : next_start]
+            attributes(place, tail, extra, roles, windows_declared, units)
+            row = not found_here and at_start and _opens_with(segment, place.label)
+            if row:
+                out.record_lines.append(number)
+            if row and place.window is None and _TIMEISH.search(tail):
+                out.unread.append(line.strip())  # a list row, not a sentence that also says when to leave
             gap = line[previous_end : m.start()]
             if found_here:
                 out.unlocated += [n for n in _listed_names(gap) if n != label]
-            if not found_here and at_start:
-                out.record_lines.append(number)
             found_here.append((m.start(), m.end()))
             out.places.append(place)
             previous_end = m.end()

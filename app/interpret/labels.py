@@ -51,7 +51,8 @@ _VERBISH = re.compile(
 )
 _SENTENCE = re.compile(
     r"(?<!\bSt)(?<!\bMt)(?<!\bFt)(?<!\bDr)(?<!\bNo)(?<!\bMr)(?<!\bMrs)(?<!\bMs)(?<!\bMx)(?<!\bProf)(?<!\bJr)"
-    r"(?<!\bSr)(?<!\b[A-Z])[.!?]\s+|[;\n]|\s[-–—]\s"
+    r"(?<!\bSr)(?<!\bSra)(?<!\bSrta)(?<!\bMme)(?<!\bMlle)(?<!\bHr)(?<!\bFr)(?<!\bRev)(?<!\bCapt)(?<!\bCol)"
+    r"(?<!\bGen)(?<!\bSgt)(?<!\bLt)(?<!\bDott)(?<!\bIng)(?<!\bSt)(?<!\b[A-Z])[.!?]\s+|[;\n]|\s[-–—]\s"
 )  # titles with a full stop ("Ms. Lee") do not end a sentence
 MAX_WORDS = 6
 
@@ -145,7 +146,9 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
         at_line_start
         and not _VERBISH.search(text)
         and len(text.split()) <= 4
-        and not any(m.group(0).lower() != "and" and not _names_with(m, text) for m in _INTRODUCER.finditer(text))
+        and not any(
+            m.group(0).lower() != "and" and not _names_with(m, text[m.start() :]) for m in _INTRODUCER.finditer(text)
+        )
     )
     if not whole:
         introducers = list(_INTRODUCER.finditer(text))

@@ -46,6 +46,7 @@ class LocationReading:
     extra_prose: list[str] = field(default_factory=list)
     instance: ProblemSpec | None = None
     instance_error: str | None = None
+    unread_rows: list[str] = field(default_factory=list)  # place rows with a time said in words no reader took
 
 
 def without_examples(text: str) -> str:
@@ -226,6 +227,7 @@ def read_locations(text: str) -> LocationReading:
         out.book.add(place)
     out.coordinates = out.coordinates or tables.coordinates
     inline = read_inline(body, tables.used_lines, LOADS_MENTIONED.search(text) is not None)
+    out.unread_rows = inline.unread
     _orient(body, out, inline.places)
     for place in inline.places:
         out.book.add(place)

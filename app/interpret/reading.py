@@ -132,9 +132,20 @@ def read_facts(text: str, book: PlaceBook, metric_km: bool) -> Facts:
     return facts
 
 
+_CANCELLED = re.compile(
+    r"(?P<names>[^.;!?\n]{1,80}?)\s+(?:has\s+|have\s+|just\s+|has\s+just\s+)?(?:cancell?ed|dropped\s+out|pulled\s+out|"
+    r"called\s+off)\b|\btake\s+(?P<obj>[^.;!?\n]{1,60}?)\s+off\s+(?:the\s+|my\s+|our\s+)?(?:plan|list|route|"
+    r"schedule|round|run)\b",
+    re.IGNORECASE,
+)  # "Kingsmead Academy just cancelled on us, please take them off the plan"
+
+
 def read_removals(text: str, book: PlaceBook) -> list[str]:
-    """Labels a follow-up drops: 'drop F', 'remove B and C', 'skip the Bakery'."""
+    """Labels a follow-up drops: 'drop F', 'remove B and C', 'skip the Bakery', 'X cancelled'."""
     found: list[str] = []
+    for match in _CANCELLED.finditer(prepare(text, book)):
+        names = match.group("names") or match.group("obj")
+        found += [m.place.label for m in find_mentions(names, book)]
     for match in _REMOVE.finditer(prepare(text, book)):
         names = match.group("names")
         if _NOT_A_LIST.search(names):

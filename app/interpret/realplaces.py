@@ -74,8 +74,11 @@ def _qualifier_after(text: str, end: int) -> tuple[str | None, int]:
             return inner, end + paren.end()
         return None, end + paren.end()
     comma = re.match(r",\s*([A-Z][\w.]*(?:\s+[A-Z][\w.]*)?)", text[end:])
-    if comma and is_region(comma.group(1)):
-        return comma.group(1), end + comma.end()
+    if comma:
+        region = comma.group(1).rstrip(".")  # "Portland, Oregon." ends a sentence; the full stop is not the state's
+        two_words = region if is_region(region) else region.split()[0] if " " in region else None
+        if two_words and is_region(two_words):
+            return two_words, end + comma.start(1) + len(two_words)
     return None, end
 
 

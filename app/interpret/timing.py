@@ -15,15 +15,17 @@ from app.interpret.facts import Facts
 from app.interpret.units import CLOCK, DURATION, MARK, clock_minutes, duration_minutes, km_factor, mark_minutes
 
 N = r"(?P<n>\d+(?:\.\d+)?)"
+# "both start at the depot at 8 and ...": a bare hour right after 'at', before a joint or the sentence's end
+_HOUR = r"(?<=\bat\s)(?:[01]?\d|2[0-3])(?=\s*(?:and\b|,|;|\.(?!\d)|$|\s+(?:sharp|o'?clock|in\s+the\s+morning)))"
 _DEPART = re.compile(
     rf"\b(?:leav(?:e|es|ing)|depart(?:s|ing|ure)?|start(?:s|ing)?|set(?:s|ting)?\s+off|set(?:s|ting)?\s+out|"
     rf"begin(?:s|ning)?|out|goes\s+out|head(?:s|ing)?\s+out|on\s+the\s+road|shift\s+starts?)\b[^.\n;]{{0,40}}?"
-    rf"(?:\bat\s+|\bfrom\s+|\s)\(?(?P<t>{CLOCK}|{MARK})(?![\d:])(?!\s*[,/]\s*\d)",  # not "start at (0, 0)"
+    rf"(?:\bat\s+|\bfrom\s+|\s)\(?(?P<t>{CLOCK}|{MARK}|{_HOUR})(?![\d:])(?!\s*[,/]\s*\d)",  # not "start at (0, 0)"
     re.IGNORECASE,
 )
 _DEPART_KEYED = re.compile(rf"\b(?:departure|start)\s*(?:time)?\s*(?:is|=|:)\s*(?P<t>{CLOCK})", re.IGNORECASE)
 _BACK_BY = re.compile(
-    rf"\b(?:back|return(?:s|ed|ing)?|home|finish(?:ed)?|done|arriv\w+|close[sd]?|closing|shift\s+ends?|end)\b"
+    rf"\b(?:back|return(?:s|ed|ing)?|home|finish(?:ed)?|done|close[sd]?|closing|shift\s+ends?|end|locks?\s+up)\b"
     rf"[^.\n;]{{0,40}}?\b(?:by|before|until|no\s+later\s+than|at|latest)\s+"
     rf"(?P<t>{CLOCK}|{MARK}|\d+\s*(?:min(?:utes)?)?)(?![\d:])(?!\s*[,/]\s*\d)",  # not a pair: "End lies at 37, 38"
     re.IGNORECASE,
