@@ -167,12 +167,19 @@ _CLAUSE_NUMBER = re.compile(rf"(?<![\w.]){N}{U}(?!\w|\.\d)")
 _COUNTS_ROUTES = re.compile(rf"\s*(?:[a-z]+\s+)?{SUBJECT}\b", re.IGNORECASE)  # "of the 2 cars": a count of vehicles
 
 
+def _counts_something(after: str) -> bool:
+    """'at least 1 village every day': the word after a number names what it counts, so it is no length."""
+    following = re.match(r"\s*\(?([A-Za-z']+)", re.sub(r"^\s*\([^)]{0,30}\)", "", after[:50]))
+    return bool(following) and not _LENGTH_FOLLOWER.fullmatch(following.group(1))  # type: ignore[union-attr]
+
+
 def _length_clause(text: str, metric_km: bool) -> float | None:
     """A length limit said in any order within one sentence: a route noun, a length word, a bound word and
     exactly one number, and nothing about loads, stops or time ("The maximum length of a route is 167",
     "Keep every route under 91 in length", "150 is the most any single route may cover")."""
     for sentence in rule_sentences(text, _NOT_DISTANCE, _ROUTE_NOUN, _LENGTH_WORD, _BOUND):
         numbers = [n for n in _CLAUSE_NUMBER.finditer(sentence) if not _COUNTS_ROUTES.match(sentence, n.end())]
+        numbers = [n for n in numbers if n.group("unit") or not _counts_something(sentence[n.end() :])]
         if len(numbers) != 1:
             continue
         unit = numbers[0].group("unit")
