@@ -112,15 +112,15 @@ class _Standby:
         self._process: subprocess.Popen[str] | None = None
         self._exit_hook = False
 
-    def warm(self, wait: bool = False, engines: Sequence[str] | None = None) -> None:
-        """Start the idle child if there is none, the `engines` imported ahead (default: every engine that
-        takes twins); with `wait`, until its imports are done (it says so)."""
+    def warm(self, wait: bool = False) -> None:
+        """Start the idle child if there is none, every engine that takes twins imported ahead (the next twin
+        may be any of them); with `wait`, until its imports are done (it says so)."""
         with self._lock:
             if not self._exit_hook:
                 self._exit_hook = True
                 atexit.register(self.close)
             if self._process is None or self._process.poll() is not None:
-                self._process = _spawn(registry.twin_names() if engines is None else engines)
+                self._process = _spawn(registry.twin_names())
                 if wait:
                     assert self._process.stdout is not None
                     self._process.stdout.readline()  # {"ready": true}, or "" if it died (take() sees that)
@@ -157,9 +157,6 @@ def _close_pipes(process: subprocess.Popen[str]) -> None:
 
 
 _standby = _Standby()
-# the engines this process has twinned: the standby child imports them ahead. Not every engine that takes
-# twins: naming those would import, in the parent and in the middle of a solve, engines it never ran.
-_twinned: set[str] = set()
 
 
 def keep_warm(wait: bool = False) -> None:
@@ -250,7 +247,6 @@ class Twin:
 def with_twin(name: str, own: Iterator[Proposal], spec: ProblemSpec, budget: Budget, seed: int) -> Iterator[Proposal]:
     """The parent's proposals with the twin's interleaved (each time the parent yields, and at the end)."""
     twin = Twin(name, seed + 7919, spec, budget)
-    _twinned.add(name)
     try:
         for proposal in own:
             yield proposal
@@ -259,8 +255,7 @@ def with_twin(name: str, own: Iterator[Proposal], spec: ProblemSpec, budget: Bud
         yield from twin.take()
     finally:
         twin.stop()
-        # for the next twin; after the search, as its imports would take CPU from the two
-        _standby.warm(engines=sorted(_twinned))
+        _standby.warm()  # for the next twin; after the search, as its imports would take CPU from the two
 
 
 if __name__ == "__main__":

@@ -22,6 +22,8 @@ from app.solve.types import Budget, Candidate, Generator, Proposal, SolveCallbac
 from app.verify import Compiled, verify
 from app.verify.prover import infeasibility_reasons
 
+registry.import_all()  # the engines load with the portfolio, not inside a solve's time
+
 PROGRESS_EVERY_S = 0.25
 
 

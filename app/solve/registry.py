@@ -8,6 +8,7 @@ the one engine it runs and not every engine of the portfolio.
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Callable
 from dataclasses import dataclass
 from enum import Enum
@@ -84,6 +85,13 @@ ENTRIES: tuple[Entry, ...] = (
     Entry("milp", Role.PROVER, "app.solve.milp_tsp", _milp),
     Entry("local_search", Role.LAST, "app.solve.local_search", _local_search),
 )
+
+
+def import_all() -> None:
+    """Import every generator's module now: what a process that will run the portfolio wants done before its
+    first solve (a forkserver that preloads app.solve.portfolio, app/isolation.py, gets them this way)."""
+    for e in ENTRIES:
+        importlib.import_module(e.module)
 
 
 def entry(name: str) -> Entry | None:
