@@ -28,6 +28,7 @@ class TableReading:
     places: list[Place] = field(default_factory=list)
     used_lines: set[int] = field(default_factory=set)
     coordinates: str | None = None  # "xy" or "latlon" when a header said so
+    prose: list[str] = field(default_factory=list)  # what a notes column says, as "<name>: <note>"
 
 
 def hint_roles(text: str) -> list[str] | None:
@@ -111,6 +112,34 @@ def _name_column(header: list[str], roles: list[str | None], rows: list[list[str
         if words and len(set(column)) == len(column) and all(len(c) <= 60 for c in column):
             found.append(i)
     return found[0] if len(found) == 1 else None
+
+
+_NOTE_HEADER = re.compile(r"^\W*(?:notes?|comments?|remarks?|access|instructions?|info|special|restrictions?)\b", re.I)
+
+
+def _notes(header: list[str], roles: list[str | None], rows: list[list[str]], places: list[Place]) -> list[str]:
+    """The cells of a notes column as sentences about their place ("Hollis Garage: closes at 5"), so the
+    constraint readers read or ask about them without reading the row itself as a sentence."""
+    label = next((i for i, r in enumerate(roles) if r == "label"), None)
+    notes = (
+        [i for i, h in enumerate(header) if roles[i] is None and _NOTE_HEADER.search(h)] if label is not None else []
+    )
+    found = {p.label for p in places}
+    lines = []
+    for row in rows:
+        name = clean(row[label]) if label is not None and label < len(row) else ""
+        for i in notes:
+            cell = row[i].strip() if i < len(row) else ""
+            if name in found and cell and cell not in ("-", "–", "—"):
+                lines.append(f"{name}: {cell}")
+    return lines
+
+
+def without_tables(text: str) -> str:
+    """The text with every line a table reader used left blank: a row is data, never a sentence
+    ("141 Kings Road 34 70 07700 900141 tenant home after 2" states no order)."""
+    used = read_tables(text).used_lines
+    return "\n".join("" if i in used else line for i, line in enumerate(text.splitlines()))
 
 
 _PICKUP_CELL = re.compile(r"\b(?:pick\s*-?\s*up|collect\w*|load\w*)\b", re.IGNORECASE)
@@ -204,6 +233,7 @@ def read_markdown(lines: list[str], out: TableReading, defined: dict[str, str] |
         rows = [r for r in rows if not all(re.fullmatch(r":?-{2,}:?|", c) for c in r)]
         if len(rows) >= 2:
             roles = _header_roles(rows[0], defined) or _pair_column_roles(rows[0], rows[1:], defined)
+            header = rows[0] if roles is not None else None
             data = rows[1:] if roles is not None else rows
             if roles is None:
                 roles = _positional_roles(data, hint_roles(_around(lines, i, j)))
@@ -214,6 +244,7 @@ def read_markdown(lines: list[str], out: TableReading, defined: dict[str, str] |
             places = rows_to_places(data, roles)
             if places:
                 out.places += places
+                out.prose += _notes(rows[0], roles, data, places) if header is not None else []
                 out.used_lines.update(block)
                 out.coordinates = out.coordinates or _coordinates(roles)
         i = j
@@ -281,6 +312,7 @@ def read_delimited(lines: list[str], out: TableReading, defined: dict[str, str] 
             places = rows_to_places(data, roles)
             if places:
                 out.places += places
+                out.prose += _notes(rows[0], roles, data, places) if len(data) < len(rows) else []
                 out.used_lines.update(range(i, j))
                 out.coordinates = out.coordinates or _coordinates(roles)
                 i = j

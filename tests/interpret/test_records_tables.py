@@ -5,7 +5,7 @@ name-like column that tells the rows apart names them; names with numbers in the
 from __future__ import annotations
 
 from app.interpret.builtin import interpret
-from app.interpret.tables import read_tables
+from app.interpret.tables import read_tables, without_tables
 
 
 def _rows(text: str) -> list[tuple[str, float | None, float | None]]:
@@ -101,3 +101,15 @@ def test_position_words_before_or_after_an_axis_name_a_coordinate_column() -> No
     assert _rows(text) == [("Main Yard", 50.0, 50.0), ("Store 12", 78.0, 61.0), ("Store 3", 22.0, 70.0)]
     text = "name,x_position,y_position\nA,1,2\nB,3,4\n"
     assert _rows(text) == [("A", 1.0, 2.0), ("B", 3.0, 4.0)]
+
+
+def test_a_notes_column_gives_sentences_and_the_rows_are_no_prose() -> None:
+    text = (
+        "Shortest loop from the Yard please.\n\n"
+        "client;east;north;tel;remarks\nYard;50;50;01632 960123;\nBaxter 2;62;71;01632 960451;open after 2\n"
+        "Old Mill;38;80;01632 960002;-\n\nThanks!"
+    )
+    reading = read_tables(text)
+    assert [p.label for p in reading.places] == ["Yard", "Baxter 2", "Old Mill"]
+    assert reading.prose == ["Baxter 2: open after 2"]
+    assert without_tables(text).splitlines() == ["Shortest loop from the Yard please.", "", *[""] * 4, "", "Thanks!"]
