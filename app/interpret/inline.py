@@ -76,7 +76,8 @@ _PRIZE = re.compile(
 )
 _DAY = re.compile(r"(?:^|[\s,;:(\[–—-])(?:on\s+)?day\s*#?\s*(?P<d>\d{1,2})\b(?!\s*(?:and|or|,|-|–|to)\s*\d)", re.I)
 _UNTIL = re.compile(
-    rf"\b(?:by|before|no\s+later\s+than|until|till|latest(?:\s+at)?)\s+(?:\w+\s+){{0,1}}?(?P<t>{CLOCK})", re.IGNORECASE
+    rf"(?<!\bnot\s)\b(?:by|before|no\s+later\s+than|until|till|latest(?:\s+at)?)\s+(?:\w+\s+){{0,1}}?(?P<t>{CLOCK})",
+    re.IGNORECASE,
 )
 _FROM = re.compile(
     rf"\b(?:after|not\s+before|from|earliest(?:\s+at)?)\s+(?P<t>{CLOCK})(?!\s*(?:-|–|—|to|until|till)\s*\d)", re.I
@@ -260,10 +261,11 @@ def _records(lines: list[str], skip_lines: set[int]) -> Iterator[tuple[int, str]
 
 def _opens_with(segment: str, label: str) -> bool:
     """The text before a pair is the place's name and punctuation: the line is a row of a list."""
-    words = re.sub(r"[^\w]+", " ", segment).split()
-    return " ".join(words).casefold().endswith(" ".join(re.sub(r"[^\w]+", " ", label).split()).casefold()) and (
-        len(words) <= len(label.split()) + 2
-    )
+    words = [w.casefold() for w in re.sub(r"[^\w]+", " ", segment).split()]
+    name = [w.casefold() for w in re.sub(r"[^\w]+", " ", label).split()]
+    if words[:1] and words[0].isdigit() and words[1 : 1 + len(name)] == name:
+        words = words[1:]  # "3. Bakery - (3, 4)": a numbered row
+    return words[: len(name)] == name and len(words) <= len(name) + 3  # "Bakery lies at", "Bakery:"
 
 
 def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = False) -> InlineReading:
@@ -327,7 +329,10 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
                 place.x, place.y = first, second
             next_start = matches[i + 1].start() if i + 1 < len(matches) else len(line)  # finditer: in order
             note = (m.group("pnote") or "").lstrip(" ;,")  # "(37, 35; 3 crates)": what the brackets add
-            tail = note + " " + line[m.end() : next_start]
+            rest_of_line = line[m.end() : next_start]
+            if not (at_start and _opens_with(segment, place.label)):
+                rest_of_line = re.split(r"(?<=[.!?])\s+(?=[A-Z])", rest_of_line, maxsplit=1)[0]  # its sentence only
+            tail = note + " " + rest_of_line
             attributes(place, tail, extra, roles, windows_declared, units)
             row = not found_here and at_start and _opens_with(segment, place.label)
             if row:

@@ -70,7 +70,8 @@ _SERVICE = [
     re.compile(rf"\b(?:spend|spends|stay|stays|wait)\s+(?P<d>{DURATION})\s+(?:at|in)\s+(?:each|every)", re.IGNORECASE),
     re.compile(  # "every intervention take 30 minute", "each inspection lasts 20 min": any visit noun but a route's
         rf"\b(?:every|each|all|per)\s+(?!(?:day|route|trip|tour|van|vehicle|truck|shift|drive|leg|loop|journey|"
-        rf"night|week)s?\b)(?:[a-z]+\s+){{1,2}}?(?:takes?|needs?|lasts?|requires?)\s+(?:about\s+|around\s+)?"
+        rf"night|week)s?\b)(?:[a-z]+\s+){{1,2}}?(?:takes?|needs?|lasts?|requires?)\s+(?:(?:him|her|them|us|me|you)\s+)?"
+        rf"(?:about\s+|around\s+)?"
         rf"(?P<d>{DURATION})",
         re.IGNORECASE,
     ),
