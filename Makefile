@@ -49,7 +49,7 @@ bench: install-test
 # (Table 1, validity with and without verification) for the configured interpreter and generators.
 eval: install-test
 	$(PY) -m app.eval.report --cases ../shared/nl-cases/dev.jsonl --llm-routing ../shared/peer-data/LLM_Routing \
-		--out docs/evaluation.md --time-limit 2 --ablation --generated 200
+		--out docs/evaluation.md --time-limit 2 --ablation --generated 200 --heldout
 
 screenshots: install-test vendor browser
 	$(PY) -m tests.web.screenshots docs/screenshots

@@ -79,6 +79,65 @@ def nl_section(cases: Path, time_limit_s: float, work: Path) -> list[str]:
     return lines
 
 
+HELDOUT = Path(__file__).parent / "heldout"
+# Each set's first run, before any reader was changed for it: (set, what it holds, cases, right, asked, wrong).
+HELDOUT_FIRST_RUNS = [
+    ("set_a", "tsp, several days from one depot, a depot per day, follow-ups", 30, 10, 16, 4),
+    ("set_b", "length limits, capacity, time windows, makespan", 32, 3, 23, 6),
+    ("set_c", "precedence and days, real places, bad input", 30, 13, 11, 6),
+]
+
+
+def score_answers(cases: Path, answers: Path, checker: Path) -> tuple[int, int, int, int, list[str]]:
+    """(cases, right, asked, wrong, failure lines) by check.py's rule; wrong = solved but failing."""
+    result = subprocess.run(
+        [sys.executable, str(checker), str(cases), str(answers), "-v"], capture_output=True, text=True, check=False
+    )
+    rows = [row for row in result.stdout.splitlines() if re.match(r"^\S+\s+(?:PASS|FAIL)\s", row)]
+    failures = [row for row in rows if " FAIL " in row]
+    asked = sum(1 for row in failures if re.search(r"outcome '(?:clarify|error)', expected solved", row))
+    wrong = len(failures) - asked
+    return len(rows), len(rows) - len(failures), asked, wrong, failures
+
+
+def heldout_section(checker: Path, time_limit_s: float, work: Path) -> list[str]:
+    """The sets in app/eval/heldout: requests written by people who never saw the readers, scored by check.py."""
+    lines = [
+        "## Requests written by other people (app/eval/heldout)",
+        "",
+        "Each set was written by a helper who was shown only the case format and the scorer, never the readers,",
+        "with the exact optimum from a solver of its own and checked by check.py (app/eval/heldout/README.md).",
+        "*Asked*: a question or an error where the truth is an answer; *wrong*: an answer (outcome solved) that",
+        "check.py fails, the failure that matters most.",
+        "",
+        "| set | holds | cases | right | asked | wrong answers |",
+        "|---|---|---|---|---|---|",
+    ]
+    failures: list[str] = []
+    for name, holds, *_ in HELDOUT_FIRST_RUNS:
+        cases = HELDOUT / f"{name}.jsonl"
+        if not cases.exists():
+            continue
+        answers = work / f"{name}_answers.jsonl"
+        run_cases(cases, answers, time_limit_s)
+        total, right, asked, wrong, failed = score_answers(cases, answers, checker)
+        lines.append(f"| {name} | {holds} | {total} | {right} ({100 * right / total:.1f} %) | {asked} | {wrong} |")
+        failures += [f"- `{row.split()[0]}`: {row.split('FAIL', 1)[1].strip()}" for row in failed]
+    lines += [
+        "",
+        "Their first runs, before any reader was changed for them (the honest measure; they count as tuned since):",
+        "",
+        "| first run of | cases | right | asked | wrong answers |",
+        "|---|---|---|---|---|",
+    ]
+    for name, _, total, right, asked, wrong in HELDOUT_FIRST_RUNS:
+        lines.append(f"| {name} | {total} | {right} ({100 * right / total:.1f} %) | {asked} | {wrong} |")
+    lines.append("")
+    if failures:
+        lines += ["Not right now:", "", *failures, ""]
+    return lines
+
+
 def llm_section(root: Path, time_limit_s: float, work: Path) -> list[str]:
     """Run the harness on the 85 LLM_Routing tasks and score them against the oracle."""
     tasks, answers = work / "llm_tasks.jsonl", work / "llm_answers.jsonl"
@@ -360,6 +419,7 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--time-limit", type=float, default=2.0, dest="time_limit")
     parser.add_argument("--ablation", action="store_true", help="also run the ablation on --cases")
     parser.add_argument("--generated", type=int, default=0, help="score this many generated requests per choice set")
+    parser.add_argument("--heldout", action="store_true", help="score app/eval/heldout's sets with --cases' check.py")
     args = parser.parse_args(argv)
     lines = [
         "# Evaluation",
@@ -375,6 +435,9 @@ def main(argv: list[str]) -> int:
             lines += nl_section(args.cases, args.time_limit, work)
         if args.llm_routing is not None and args.llm_routing.exists():
             lines += llm_section(args.llm_routing, args.time_limit, work)
+        checker = args.cases.parent / "check.py" if args.cases is not None else None
+        if args.heldout and checker is not None and checker.exists():
+            lines += heldout_section(checker, args.time_limit, work)
     if args.generated > 0:
         lines += generated_section(args.generated)
     if args.ablation and args.cases is not None and args.cases.exists():
