@@ -146,12 +146,46 @@ _PICKUP_CELL = re.compile(r"\b(?:pick\s*-?\s*up|collect\w*|load\w*)\b", re.IGNOR
 _DROP_CELL = re.compile(r"\b(?:drop\w*|deliver\w*|unload\w*)\b", re.IGNORECASE)
 
 
+# True once app/interpret/locations.py adds TableReading.prose to the prose the constraint readers read:
+# then a pickup/drop table is named by its place column and its pairs reach them as sentences
+PAIRS_HANDED_ON = False
+
+
 def _pairs_rows(roles: list[str | None], rows: list[list[str]]) -> bool:
-    """True when a type column pairs pickup rows with drop rows ("J1 | pickup | ...", "J1 | drop | ..."): the
-    pairing is a precedence that no reader hands on from a table, so the rows keep their first label column
-    and the repeated "J1" is asked about rather than planned without the order."""
+    """True when a type column pairs pickup rows with drop rows ("J1 | pickup | ...", "J1 | drop | ...") and
+    the pairing cannot be handed on (PAIRS_HANDED_ON): the rows keep their first label column and the
+    repeated "J1" is asked about rather than planned without the order."""
+    return not PAIRS_HANDED_ON and _pickup_table(roles, rows)
+
+
+def _pickup_table(roles: list[str | None], rows: list[list[str]]) -> bool:
     cells = [r[i] for r in rows for i, role in enumerate(roles) if role == "role" and i < len(r)]
     return any(_PICKUP_CELL.search(c) for c in cells) and any(_DROP_CELL.search(c) for c in cells)
+
+
+def pickup_sentences(header: list[str], roles: list[str | None], rows: list[list[str]]) -> list[str]:
+    """'pick up at A and deliver to B' for each value of a label column shared by one pickup row and one drop
+    row ("J1 | pickup | Print Shop 4", "J1 | drop | Law Office Berger"), named by the chosen label column."""
+    if not _pickup_table(roles, rows):
+        return []
+    kind = next(i for i, r in enumerate(roles) if r == "role")
+    label = next((i for i, r in enumerate(roles) if r == "label"), None)
+    keys = [i for i, h in enumerate(header) if i != label and label_rank(h) is not None]
+    if label is None or not keys:
+        return []
+    sentences = []
+    for key in keys:
+        groups: dict[str, list[list[str]]] = {}
+        for row in rows:
+            groups.setdefault(row[key].strip(), []).append(row)
+        for members in groups.values():
+            picks = [clean(r[label]) for r in members if _PICKUP_CELL.search(r[kind])]
+            drops = [clean(r[label]) for r in members if _DROP_CELL.search(r[kind])]
+            if len(picks) == 1 and len(drops) == 1 and len(members) == 2:
+                sentences.append(f"pick up at {picks[0]} and deliver to {drops[0]}")
+        if sentences:
+            return sentences
+    return []
 
 
 _PAIR_CELL = re.compile(
@@ -245,6 +279,7 @@ def read_markdown(lines: list[str], out: TableReading, defined: dict[str, str] |
             if places:
                 out.places += places
                 out.prose += _notes(rows[0], roles, data, places) if header is not None else []
+                out.prose += pickup_sentences(rows[0], roles, data) if header is not None and PAIRS_HANDED_ON else []
                 out.used_lines.update(block)
                 out.coordinates = out.coordinates or _coordinates(roles)
         i = j
@@ -313,6 +348,8 @@ def read_delimited(lines: list[str], out: TableReading, defined: dict[str, str] 
             if places:
                 out.places += places
                 out.prose += _notes(rows[0], roles, data, places) if len(data) < len(rows) else []
+                handed = len(data) < len(rows) and PAIRS_HANDED_ON
+                out.prose += pickup_sentences(rows[0], roles, data) if handed else []
                 out.used_lines.update(range(i, j))
                 out.coordinates = out.coordinates or _coordinates(roles)
                 i = j

@@ -4,6 +4,9 @@ name-like column that tells the rows apart names them; names with numbers in the
 
 from __future__ import annotations
 
+import pytest
+
+from app.interpret import tables
 from app.interpret.builtin import interpret
 from app.interpret.tables import read_tables, without_tables
 
@@ -113,3 +116,15 @@ def test_a_notes_column_gives_sentences_and_the_rows_are_no_prose() -> None:
     assert [p.label for p in reading.places] == ["Yard", "Baxter 2", "Old Mill"]
     assert reading.prose == ["Baxter 2: open after 2"]
     assert without_tables(text).splitlines() == ["Shortest loop from the Yard please.", "", *[""] * 4, "", "Thanks!"]
+
+
+def test_pickup_and_drop_rows_become_sentences_once_tables_hand_prose_on(monkeypatch: pytest.MonkeyPatch) -> None:
+    text = (
+        "order|kind|place|x|y\n|---|---|---|---|---|\n|-|depot|Depot|0|0|\n|K1|collect|Mill 3|1|5|\n"
+        "|K1|deliver|Farm|8|2|\n|K2|collect|Shop|4|4|\n|K2|deliver|School 9|9|9|\n"
+    ).replace("order|kind|place|x|y", "|order|kind|place|x|y|")
+    assert [p.label for p in read_tables(text).places][1:3] == ["K1", "K1"]  # asked about, not planned
+    monkeypatch.setattr(tables, "PAIRS_HANDED_ON", True)
+    reading = read_tables(text)
+    assert [p.label for p in reading.places] == ["Depot", "Mill 3", "Farm", "Shop", "School 9"]
+    assert reading.prose == ["pick up at Mill 3 and deliver to Farm", "pick up at Shop and deliver to School 9"]
