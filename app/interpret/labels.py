@@ -181,13 +181,18 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
     return text
 
 
-_CODED = re.compile(r"^(?P<noun>[a-z]{3,}(?:\s+[a-z]{3,})?)\s+(?P<code>[A-Z][A-Z0-9]{0,3})$")
+_CODED = re.compile(
+    r"^(?P<noun>[a-z]{3,}(?:\s+[a-z]{3,})?)\s+(?P<code>[A-Z][A-Z0-9]{0,3})$|"
+    r"^(?P<graph>[Vv]ert(?:ex|ices)|[Nn]odes?|[Pp]oints?)\s+(?P<short>[a-z]_?\d{1,3})$"
+)  # "warehouse W", and "vertex v_0" / "Vertices v1" (the text's own short names for a graph's points)
 
 
 def coded(label: str) -> tuple[str, str | None]:
     """'warehouse W' -> ('W', 'warehouse W'): a common noun before a short code describes the place, and the
     code is what the user calls it (and what they write in later sentences and expect in the answer)."""
     match = _CODED.match(label)
+    if match is not None and match.group("short"):
+        return match.group("short").replace("_", ""), label
     if match is None or match.group("noun").split()[0] in _NOT_NOUNS:
         return label, None
     return match.group("code"), label
