@@ -158,20 +158,19 @@ def _solve(args: argparse.Namespace) -> int:
         return 2
     log.info("solving %s (%d locations) for up to %.1f s", args.file, len(problem.locations), args.time_limit)
     outcome = solve_problem(problem, args.time_limit)
-    best = outcome.best or {}
     document = run_document(
         id=None,
         status=outcome.status,
         problem=problem.model_dump(mode="json"),
         best=outcome.best,
-        best_cost=best.get("total_cost"),
+        best_cost=outcome.best.total_cost if outcome.best is not None else None,
         candidates=outcome.candidates,
         elapsed_s=outcome.elapsed_s,
         time_limit_s=args.time_limit,
         cost_history=outcome.cost_history,
         error=outcome.error,
     )
-    json.dump(document, sys.stdout)
+    json.dump(document.as_json(), sys.stdout)
     sys.stdout.write("\n")
     return 0
 

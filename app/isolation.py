@@ -26,9 +26,14 @@ from collections.abc import Callable
 from multiprocessing.connection import Connection
 from multiprocessing.context import ForkServerContext
 from multiprocessing.synchronize import Event
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
+from app.result import RunOutcome, RunStatus
 from app.solve.types import Candidate, SolveCallbacks
+
+if TYPE_CHECKING:
+    from app.pipeline import RunInput
+    from app.problem.spec import ProblemSpec
 
 log = logging.getLogger("app.isolation")
 
@@ -77,7 +82,9 @@ def _adopt_environment(environment: dict[str, str]) -> None:
     get_settings.cache_clear()
 
 
-def _child(conn: Connection, run_input: Any, problem: Any, stop: Event, environment: dict[str, str]) -> None:
+def _child(
+    conn: Connection, run_input: RunInput, problem: ProblemSpec | None, stop: Event, environment: dict[str, str]
+) -> None:
     """Run the pipeline, sending each callback's arguments and then the outcome (or the error) to the parent."""
     os.setpgrp()  # the parent kills this group: the child and any twin it started
     _adopt_environment(environment)
@@ -116,7 +123,7 @@ class EngineFailure(RuntimeError):
 class _Seen:
     """What the parent has heard of the search: enough to report the best verified answer if the child dies."""
 
-    def __init__(self, problem: Any) -> None:
+    def __init__(self, problem: ProblemSpec | None) -> None:
         self.problem = problem
         self.best: Candidate | None = None
         self.count = 0
@@ -134,7 +141,7 @@ class _Seen:
         self.problem = ProblemSpec.model_validate(reading["problem"])
 
 
-def _deadline_s(run_input: Any) -> float:
+def _deadline_s(run_input: RunInput) -> float:
     from app.config import get_settings
 
     settings = get_settings()
@@ -144,7 +151,9 @@ def _deadline_s(run_input: Any) -> float:
     return limit
 
 
-def execute(run_input: Any, problem: Any, callbacks: SolveCallbacks, should_stop: Callable[[], bool]) -> Any:
+def execute(
+    run_input: RunInput, problem: ProblemSpec | None, callbacks: SolveCallbacks, should_stop: Callable[[], bool]
+) -> RunOutcome:
     """app.pipeline.execute's contract, run in a child that is stopped for certain: returns the RunOutcome, or
     one built here (failed or cancelled, with the best candidate reported) when the child had to be killed
     or died; raises EngineFailure when the child raised."""
@@ -171,7 +180,8 @@ def execute(run_input: Any, problem: Any, callbacks: SolveCallbacks, should_stop
                     closed = True
                     continue
                 if kind == "outcome":
-                    return payload[0]
+                    outcome: RunOutcome = payload[0]
+                    return outcome
                 if kind == "error":
                     log.error("run pipeline raised in its child:\n%s", payload[1])
                     raise EngineFailure(payload[0])
@@ -244,21 +254,21 @@ def _kill(child: Any) -> None:
     child.join(5)
 
 
-def _ended_without_outcome(seen: _Seen, how: str, asked: bool, reason: str | None) -> Any:
+def _ended_without_outcome(seen: _Seen, how: str, asked: bool, reason: str | None) -> RunOutcome:
     """The outcome of a child that returned none: cancelled when the run was stopped, else failed with why,
     carrying the best verified candidate reported before it ended."""
-    from app.pipeline import RunOutcome, result_document
+    from app.pipeline import best_answer
     from app.solve.portfolio import SolveResult
     from app.verify import compile_spec
 
     best = None
     if seen.best is not None and seen.problem is not None:
         result = SolveResult(best=seen.best, candidates=seen.count, problem=compile_spec(seen.problem))
-        best = result_document(seen.problem, result)
+        best = best_answer(seen.problem, result)
     kept = " The best answer found before that is kept." if best is not None else ""
     if asked and reason == "stopped":
         return RunOutcome(
-            status="cancelled", problem=seen.problem, best=best, candidates=seen.count, reply="Stopped." + kept
+            status=RunStatus.cancelled, problem=seen.problem, best=best, candidates=seen.count, reply="Stopped." + kept
         )
     if reason == "overran":
         error = f"The search did not end within its time limit and {OVERRUN_S:g} s more, so it was stopped."
@@ -266,5 +276,5 @@ def _ended_without_outcome(seen: _Seen, how: str, asked: bool, reason: str | Non
         error = f"The search stopped unexpectedly: {how}."
     log.warning("run ended without an outcome: %s", error)
     return RunOutcome(
-        status="failed", problem=seen.problem, best=best, candidates=seen.count, error=error, reply=error + kept
+        status=RunStatus.failed, problem=seen.problem, best=best, candidates=seen.count, error=error, reply=error + kept
     )

@@ -9,12 +9,12 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from contextlib import ExitStack
-from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Literal, Self
+from typing import TYPE_CHECKING, Literal, Self
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from app.problem.spec import ProblemSpec
+from app.result import BestAnswer, RouteResult, RunOutcome, RunStatus, UnassignedStop, ViolationResult
 
 if TYPE_CHECKING:
     from app.llm.client import ChatClient
@@ -79,27 +79,8 @@ class RunInput(RunRequest):
     previous_problem: ProblemSpec | None = None
 
 
-@dataclass
-class RunOutcome:
-    """How a run ended: the status and everything the result document shows."""
-
-    status: Literal["succeeded", "failed", "needs_input", "cancelled"]
-    problem: ProblemSpec | None = None
-    template: str | None = None
-    pathway: str | None = None
-    best: dict[str, Any] | None = None
-    question: str | None = None
-    error: str | None = None
-    interpreter: str | None = None
-    reply: str | None = None
-    candidates: int = 0
-    elapsed_s: float = 0.0
-    cost_history: list[dict[str, float]] = field(default_factory=list)
-    notes: list[str] = field(default_factory=list)  # what was assumed, disagreed on or only claimed by the model
-
-
-def result_document(problem: ProblemSpec, result: SolveResult) -> dict[str, Any] | None:
-    """The 'best' block of the API's run document, built from the verifier's verdict."""
+def best_answer(problem: ProblemSpec, result: SolveResult) -> BestAnswer | None:
+    """The run's best answer, built from the verifier's verdict on the solve's best candidate."""
     best = result.best
     if best is None:
         return None
@@ -107,17 +88,17 @@ def result_document(problem: ProblemSpec, result: SolveResult) -> dict[str, Any]
     for number, stops in enumerate(best.routes, start=1):
         ends = problem.routes.ends(min(number - 1, problem.route_slots() - 1))
         full = [ends.start, *stops] + ([ends.end] if ends.end is not None else [])
-        routes.append({"stops": full, "cost": best.verdict.route_costs[number - 1]})
-    return {
-        "routes": routes,
-        "total_cost": best.verdict.cost,
-        "feasible": best.verdict.feasible,
-        "violations": [v.as_dict() for v in best.verdict.violations],
-        "optimal": result.optimal,
-        "lower_bound": result.lower_bound,
-        "unassigned": [{"stop": s, "reason": result.unassigned_reason(s)} for s in best.verdict.unassigned],
-        "generator": best.generator,
-    }
+        routes.append(RouteResult(stops=full, cost=best.verdict.route_costs[number - 1]))
+    return BestAnswer(
+        routes=routes,
+        total_cost=best.verdict.cost,
+        feasible=best.verdict.feasible,
+        violations=[ViolationResult.model_validate(v.as_dict()) for v in best.verdict.violations],
+        optimal=result.optimal,
+        lower_bound=result.lower_bound,
+        unassigned=[UnassignedStop(stop=s, reason=result.unassigned_reason(s)) for s in best.verdict.unassigned],
+        generator=best.generator,
+    )
 
 
 MIN_SEARCH_SHARE = 0.05  # of the time limit, for the search when compiling took the rest
@@ -138,14 +119,14 @@ def solve_problem(
     # the limit covers compiling too (a second for 5,000 locations), but the search always gets a little
     left = max(time_limit_s - (time.monotonic() - started), MIN_SEARCH_SHARE * time_limit_s)
     result = solve(compiled, left, callbacks or SolveCallbacks(), should_stop, generators=generators, seed=seed)
-    best = result_document(problem, result)
+    best = best_answer(problem, result)
+    error: str | None = None
     if result.cancelled:
-        status: Literal["succeeded", "failed", "cancelled"] = "cancelled"
-        error = None
-    elif best is not None and best["feasible"]:
-        status, error = "succeeded", None
+        status = RunStatus.cancelled
+    elif best is not None and best.feasible:
+        status = RunStatus.succeeded
     else:
-        status = "failed"
+        status = RunStatus.failed
         error = result.infeasible_reason or "No feasible answer was found within the time limit."
     return RunOutcome(
         status=status,
@@ -177,8 +158,7 @@ def execute(
         lead = _llm_route_generators(run_input, client)
         if problem is not None:
             outcome = solve_problem(problem, time_limit, callbacks, should_stop, lead=lead)
-            outcome.reply = describe(outcome)
-            return outcome
+            return outcome.model_copy(update={"reply": describe(outcome)})
         return _interpret_and_solve(run_input, callbacks, should_stop, client, lead)
 
 
@@ -228,20 +208,26 @@ def _interpret_and_solve(
         else:
             reading = llm_reading.interpretation
         unverified = llm_reading.unverified
-    common = {"template": reading.template, "pathway": reading.pathway, "interpreter": reading.interpreter}
+    read = RunOutcome(
+        status=RunStatus.failed,
+        problem=reading.spec,
+        template=reading.template,
+        pathway=reading.pathway,
+        interpreter=reading.interpreter,
+    )
     if reading.error:
-        return RunOutcome(status="failed", problem=reading.spec, error=reading.error, reply=reading.error, **common)
+        return read.model_copy(update={"error": reading.error, "reply": reading.error})
     if reading.question or reading.spec is None:
         question = reading.question or "Which places should the route visit, and where does it start?"
-        return RunOutcome(status="needs_input", problem=reading.spec, question=question, reply=question, **common)
+        return read.model_copy(update={"status": RunStatus.needs_input, "question": question, "reply": question})
+    common = {"template": reading.template, "pathway": reading.pathway, "interpreter": reading.interpreter}
     callbacks.on_interpreted({"problem": reading.spec.model_dump(mode="json"), **common})
-    outcome = solve_problem(reading.spec, run_input.options.time_limit_s, callbacks, should_stop, lead=lead)
-    outcome.template, outcome.pathway, outcome.interpreter = reading.template, reading.pathway, reading.interpreter
+    solved = solve_problem(reading.spec, run_input.options.time_limit_s, callbacks, should_stop, lead=lead)
+    outcome = solved.model_copy(update=common)
     claims = _self_check(client, conversation, unverified, outcome)
     read_notes = [*([_cut_note(cut, run_input.previous_problem)] if cut else []), *reading.changes, *reading.notes]
-    outcome.notes = [*read_notes, *claims]
-    outcome.reply = describe(outcome, notes=read_notes, after=claims)
-    return outcome
+    notes = [*read_notes, *claims]
+    return outcome.model_copy(update={"notes": notes, "reply": describe(outcome, notes=read_notes, after=claims)})
 
 
 def recent_turns(turns: list[str]) -> tuple[list[str], int]:
@@ -272,7 +258,7 @@ def _self_check(
     from app.llm.self_check import self_check
 
     best = outcome.best
-    routes = [route["stops"] for route in best["routes"]] if outcome.status == "succeeded" and best else None
+    routes = [route.stops for route in best.routes] if outcome.status == RunStatus.succeeded and best else None
     return self_check(client, conversation, unverified, routes)
 
 
@@ -281,18 +267,16 @@ def describe(outcome: RunOutcome, notes: list[str] | None = None, after: list[st
     only the model's claim about them (`after`)."""
     lines = list(notes or [])
     best = outcome.best
-    if outcome.status == "failed" and outcome.error:
+    if outcome.status == RunStatus.failed and outcome.error:
         lines.append(outcome.error)
     if best is not None:
-        for number, route in enumerate(best["routes"], start=1):
-            lines.append(f"Route {number}: {' -> '.join(route['stops'])} ({route['cost']:.6g})")
+        for number, route in enumerate(best.routes, start=1):
+            lines.append(f"Route {number}: {' -> '.join(route.stops)} ({route.cost:.6g})")
         proof = (
             "proven optimal"
-            if best["optimal"]
-            else (
-                f"lower bound {best['lower_bound']:.6g}" if best["lower_bound"] is not None else "no optimality proof"
-            )
+            if best.optimal
+            else (f"lower bound {best.lower_bound:.6g}" if best.lower_bound is not None else "no optimality proof")
         )
-        verdict = "verified feasible" if best["feasible"] else f"{len(best['violations'])} constraints violated"
-        lines.append(f"Total {best['total_cost']:.6g}; {verdict}; {proof}.")
+        verdict = "verified feasible" if best.feasible else f"{len(best.violations)} constraints violated"
+        lines.append(f"Total {best.total_cost:.6g}; {verdict}; {proof}.")
     return "\n".join([*lines, *(after or [])])

@@ -22,30 +22,41 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from types import FrameType
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypeAlias
+
+from pydantic import ValidationError
 
 from app.config import Settings, get_settings
+from app.result import BestAnswer, RunOutcome, RunStatus
 from app.solve.types import Candidate, SolveCallbacks
 from app.store import repository as repo
 from app.store.db import SessionFactory, make_engine, session_factory
 from app.store.repository import Claim, NewCandidate, NewEvent, Progress
 from app.store.sweeper import Sweeper, sweep
 
+if TYPE_CHECKING:
+    from app.pipeline import RunInput
+    from app.problem.spec import ProblemSpec
+
 log = logging.getLogger("app.worker")  # also when run as python -m app.worker
 
-Execute = Callable[[Any, Any, SolveCallbacks, Callable[[], bool]], Any]
-TERMINAL = ("succeeded", "failed", "needs_input", "cancelled")
+# app.pipeline.execute's signature (app.pipeline is imported only when a run needs it: it loads the solvers)
+Execute: TypeAlias = "Callable[[RunInput, ProblemSpec | None, SolveCallbacks, Callable[[], bool]], RunOutcome]"
 MAX_ERROR_CHARS = 500
 
 
-def _pipeline_execute(run_input: Any, problem: Any, callbacks: SolveCallbacks, should_stop: Callable[[], bool]) -> Any:
+def _pipeline_execute(
+    run_input: RunInput, problem: ProblemSpec | None, callbacks: SolveCallbacks, should_stop: Callable[[], bool]
+) -> RunOutcome:
     """app.pipeline.execute, imported when first used so the store and its tests do not need the solvers."""
     from app.pipeline import execute
 
     return execute(run_input, problem, callbacks, should_stop)
 
 
-def _isolated_execute(run_input: Any, problem: Any, callbacks: SolveCallbacks, should_stop: Callable[[], bool]) -> Any:
+def _isolated_execute(
+    run_input: RunInput, problem: ProblemSpec | None, callbacks: SolveCallbacks, should_stop: Callable[[], bool]
+) -> RunOutcome:
     """The pipeline in a child process that is killed when it overruns or ignores a stop (app/isolation.py)."""
     from app import isolation
 
@@ -56,7 +67,7 @@ def default_execute(settings: Settings) -> Execute:
     return _isolated_execute if settings.isolate_runs else _pipeline_execute
 
 
-def _parse(claim: Claim) -> tuple[Any, Any]:
+def _parse(claim: Claim) -> tuple[RunInput, ProblemSpec | None]:
     """The stored input as a RunInput and the stored problem as a ProblemSpec (None for a message run)."""
     from app.pipeline import RunInput
     from app.problem.spec import MAX_LOCATIONS, ProblemSpec
@@ -71,11 +82,11 @@ def _parse(claim: Claim) -> tuple[Any, Any]:
     return RunInput.model_validate(claim.input), problem
 
 
-def best_of_stored(problem: dict[str, Any], routes: list[list[str]], generator: str) -> dict[str, Any] | None:
-    """app.stored_best.best_document, imported when first used (it needs the verifier and the solvers' types)."""
-    from app.stored_best import best_document
+def best_of_stored(problem: dict[str, Any], routes: list[list[str]], generator: str) -> BestAnswer | None:
+    """app.stored_best.stored_answer, imported when first used (it needs the verifier and the solvers' types)."""
+    from app.stored_best import stored_answer
 
-    return best_document(problem, routes, generator)
+    return stored_answer(problem, routes, generator)
 
 
 def _short_error(exc: BaseException) -> str:
@@ -308,7 +319,7 @@ class Worker:
         self._process(claim)
         return True
 
-    def sweep(self) -> dict[str, str]:
+    def sweep(self) -> dict[str, RunStatus]:
         """Requeue (or fail, after max_attempts) runs whose worker stopped heartbeating. An idle worker sweeps
         before it claims; the process's Sweeper thread sweeps on a timer however long the run in hand takes."""
         return sweep(self.factory, self.settings.max_attempts, best_of_stored)
@@ -351,7 +362,7 @@ class Worker:
         finally:
             self.current = None
 
-    def _run_pipeline(self, claim: Claim, state: _RunState) -> tuple[Any, str | None]:
+    def _run_pipeline(self, claim: Claim, state: _RunState) -> tuple[object, str | None]:
         """The pipeline's outcome, or None and a short error; the tender runs alongside it."""
         done = threading.Event()
         tender = threading.Thread(target=self._tend, args=(state, done), name=f"tend-{claim.run_id[:8]}", daemon=True)
@@ -365,7 +376,7 @@ class Worker:
             done.set()
             tender.join()
 
-    def _execute(self, claim: Claim, state: _RunState) -> Any:
+    def _execute(self, claim: Claim, state: _RunState) -> RunOutcome:
         run_input, problem = _parse(claim)
         return self.execute(run_input, problem, state.callbacks(), state.should_stop)
 
@@ -379,7 +390,7 @@ class Worker:
             state.flush()
             state.check_cancel()
 
-    def _conclude(self, state: _RunState, outcome: Any, error: str | None) -> None:
+    def _conclude(self, state: _RunState, outcome: object, error: str | None) -> None:
         """Finish the run with its outcome, or hand it back if shutdown cut it short."""
         run_id, token = state.claim.run_id, state.claim.lease_token
         if state.lost.is_set():
@@ -388,58 +399,74 @@ class Worker:
             if _retry(lambda: repo.release_run(self.factory, run_id, token)):
                 log.info("run %s: handed back to the queue (worker stopping)", run_id)
             return
-        fields = _finish_fields(outcome, error, state.progress().elapsed_s)
+        outcome = _valid_outcome(outcome, error, state.progress().elapsed_s)
+        problem = outcome.problem.model_dump(mode="json") if outcome.problem is not None else None
         if state.claim.next_seq > 0:  # earlier attempts stored candidates: a better one among them is the best
-            fields = _with_stored_best(self.factory, state.claim, fields)
-        if not _retry(lambda: repo.finish_run(self.factory, run_id, token, **fields)):
+            outcome, problem = _with_stored_best(self.factory, state.claim, outcome, problem)
+        if not _retry(lambda: _finish(self.factory, run_id, token, outcome, problem)):
             log.warning("run %s: finished, but the lease was no longer ours; result discarded", run_id)
             return
-        log.info("run %s: %s", run_id, fields["status"])
+        log.info("run %s: %s", run_id, outcome.status)
 
 
-def _finish_fields(outcome: Any, error: str | None, elapsed_s: float) -> dict[str, Any]:
-    """finish_run's arguments from a RunOutcome (or from the error that stopped the pipeline)."""
-    if outcome is None or getattr(outcome, "status", None) not in TERMINAL:
+def _valid_outcome(outcome: object, error: str | None, elapsed_s: float) -> RunOutcome:
+    """The pipeline's RunOutcome (one of another type read by its attributes), or a failed one with the error
+    that stopped the pipeline or the reason the outcome is not valid."""
+    valid = outcome if isinstance(outcome, RunOutcome) else None
+    if valid is None and outcome is not None:
+        try:
+            valid = RunOutcome.model_validate(outcome, from_attributes=True)
+        except ValidationError as exc:
+            log.warning("the pipeline returned an invalid outcome: %s", exc)
+    if valid is None:
         reason = error or f"The pipeline returned no valid outcome ({type(outcome).__name__})."
-        return {"status": "failed", "error": reason, "reply": reason, "elapsed_s": elapsed_s}
-    problem = outcome.problem
-    if hasattr(problem, "model_dump"):
-        problem = problem.model_dump(mode="json")
-    return {
-        "status": outcome.status,
-        "problem": problem,
-        "template": outcome.template,
-        "pathway": outcome.pathway,
-        "interpreter": getattr(outcome, "interpreter", None),
-        "best": outcome.best,
-        "cost_history": outcome.cost_history,
-        "notes": list(getattr(outcome, "notes", None) or []),
-        "question": outcome.question,
-        "error": outcome.error,
-        "reply": getattr(outcome, "reply", None),
-        "elapsed_s": getattr(outcome, "elapsed_s", 0.0) or elapsed_s,
-    }
+        return RunOutcome(status=RunStatus.failed, error=reason, reply=reason, elapsed_s=elapsed_s)
+    return valid if valid.elapsed_s else valid.model_copy(update={"elapsed_s": elapsed_s})
 
 
-def _with_stored_best(factory: SessionFactory, claim: Claim, fields: dict[str, Any]) -> dict[str, Any]:
-    """`fields` with the best stored candidate of every attempt as `best` where it beats this attempt's own
-    (a retried search starts afresh); a run that failed with it in hand says so in its reply."""
-    from app.stored_best import better
+def _finish(
+    factory: SessionFactory, run_id: str, token: str, outcome: RunOutcome, problem: dict[str, Any] | None
+) -> bool:
+    """Store the outcome as the run's result (`problem`: the outcome's, or the stored one, as JSON)."""
+    return repo.finish_run(
+        factory,
+        run_id,
+        token,
+        outcome.status,
+        problem=problem,
+        template=outcome.template,
+        pathway=outcome.pathway,
+        interpreter=outcome.interpreter,
+        best=outcome.best,
+        cost_history=outcome.cost_history,
+        notes=outcome.notes,
+        question=outcome.question,
+        error=outcome.error,
+        reply=outcome.reply,
+        elapsed_s=outcome.elapsed_s,
+    )
 
-    problem = fields.get("problem") or claim.problem
+
+def _with_stored_best(
+    factory: SessionFactory, claim: Claim, outcome: RunOutcome, problem: dict[str, Any] | None
+) -> tuple[RunOutcome, dict[str, Any] | None]:
+    """The outcome with the best stored candidate of every attempt as its best where that beats this
+    attempt's own (a retried search starts afresh), and the problem it was judged on; a run that failed with
+    it in hand says so in its reply."""
+    judged_on = problem or claim.problem
     try:
         stored = repo.best_stored_candidate(factory, claim.run_id)
-        best = best_of_stored(problem, stored.routes, stored.generator) if stored and problem else None
+        best = best_of_stored(judged_on, stored.routes, stored.generator) if stored and judged_on else None
     except Exception:  # noqa: BLE001 - the attempt's own result still stands
         log.warning("run %s: the stored candidates could not be judged again", claim.run_id, exc_info=True)
-        return fields
-    if not better(best, fields.get("best")):
-        return fields
-    updated = {**fields, "best": best, "problem": problem}
-    if fields["status"] == "failed":
+        return outcome, problem
+    if best is None or not best.beats(outcome.best):
+        return outcome, problem
+    update: dict[str, Any] = {"best": best}
+    if outcome.status == RunStatus.failed:
         note = " The best answer an earlier attempt found is kept."
-        updated["reply"] = (fields.get("reply") or fields.get("error") or "") + note
-    return updated
+        update["reply"] = (outcome.reply or outcome.error or "") + note
+    return outcome.model_copy(update=update), judged_on
 
 
 def _retry(write: Callable[[], bool], attempts: int = 3, delay_s: float = 0.5) -> bool:

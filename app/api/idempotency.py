@@ -17,6 +17,7 @@ from sqlalchemy.orm import Session
 from app.api.deps import Sessions
 from app.api.errors import ApiProblem
 from app.api.serialize import document_of
+from app.documents import RunDocument
 from app.pipeline import RunRequest
 from app.store import idempotency as keys
 from app.store import repository as repo
@@ -28,7 +29,7 @@ RETRY_AFTER_S = 1  # a run is created in one short transaction: the first POST i
 FIELD = "Idempotency-Key"
 
 Complete = Callable[[Session, str], None]
-Store = Callable[[Complete | None], dict[str, Any]]
+Store = Callable[[Complete | None], RunDocument]
 
 
 def canonical(request: dict[str, Any]) -> str:
@@ -41,7 +42,7 @@ def digest(body: RunRequest) -> str:
     return keys.fingerprint(canonical(body.model_dump(mode="json", exclude_none=True)))
 
 
-def create_once(sessions: Sessions, body: RunRequest, key: str, takeover_s: float, store: Store) -> dict[str, Any]:
+def create_once(sessions: Sessions, body: RunRequest, key: str, takeover_s: float, store: Store) -> RunDocument:
     """The run for `key`: an earlier one, or one made now by `store(complete)`, where `complete(session,
     run_id)` must run in the transaction that stores the run (it raises, rolling it back, when the key was
     taken over meanwhile)."""
@@ -82,7 +83,7 @@ def create_once(sessions: Sessions, body: RunRequest, key: str, takeover_s: floa
         raise
 
 
-def _replay(sessions: Sessions, body: RunRequest, key: str) -> dict[str, Any] | None:
+def _replay(sessions: Sessions, body: RunRequest, key: str) -> RunDocument | None:
     """The run an earlier POST with this key created, if the body is the same; 422 if not. Reads the runs
     table, so keys used before reservations existed keep working."""
     with read_session(sessions) as session:
@@ -97,7 +98,7 @@ def _replay(sessions: Sessions, body: RunRequest, key: str) -> dict[str, Any] | 
     return document_of(earlier)
 
 
-def _document(sessions: Sessions, run_id: str | None) -> dict[str, Any]:
+def _document(sessions: Sessions, run_id: str | None) -> RunDocument:
     run = repo.get_run(sessions, run_id) if run_id is not None else None
     if run is None:
         raise ApiProblem(404, "Not found", f"{FIELD}: the run made for this key is gone", field=FIELD)

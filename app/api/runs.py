@@ -16,16 +16,18 @@ from starlette.concurrency import run_in_threadpool
 from app.api.deps import Sessions, sessions_of
 from app.api.errors import ApiProblem
 from app.api.idempotency import Complete, create_once
-from app.api.schemas import CandidatePage, RunDocument, RunPage
+from app.api.schemas import CandidatePage, RunPage
 from app.api.serialize import candidate_item, document_of
 from app.config import Settings
+from app.documents import RunDocument
 from app.pipeline import RunInput, RunRequest
+from app.problem.spec import ProblemSpec
+from app.result import TERMINAL, RunStatus
 from app.store import repository as repo
 from app.store.db import read_session, write_session
 
 router = APIRouter(prefix="/api/v1", tags=["runs"])
 
-TERMINAL = {"succeeded", "failed", "cancelled", "needs_input"}
 MAX_PAGE = 200
 DEFAULT_TAKEOVER_S = Settings.model_fields["idempotency_takeover_s"].default
 Limit = Annotated[int, Query(ge=1, le=MAX_PAGE, description="items per page")]
@@ -48,7 +50,7 @@ def _prepare(body: RunRequest) -> dict[str, Any] | None:
     return spec.model_dump(mode="json")
 
 
-def _conversation_context(session: Any, body: RunRequest) -> tuple[str | None, list[str], dict[str, Any] | None]:
+def _conversation_context(session: Any, body: RunRequest) -> tuple[str | None, list[str], ProblemSpec | None]:
     """The conversation a message continues (created if new), its earlier user turns and last solved spec."""
     if body.message is None:
         return None, [], None
@@ -61,7 +63,7 @@ def _conversation_context(session: Any, body: RunRequest) -> tuple[str | None, l
         )
     history = [m.text for m in repo.list_messages(session, body.conversation_id) if m.role == "user"]
     previous = repo.last_solved_problem(session, body.conversation_id)
-    return body.conversation_id, history, previous
+    return body.conversation_id, history, ProblemSpec.model_validate(previous) if previous is not None else None
 
 
 def _check_message(body: RunRequest) -> None:
@@ -85,7 +87,7 @@ def create_run_record(
     body: RunRequest,
     idempotency_key: str | None = None,
     takeover_s: float = DEFAULT_TAKEOVER_S,
-) -> dict[str, Any]:
+) -> RunDocument:
     """Validate, snapshot the conversation, store the run queued; the worker does the rest. With an
     Idempotency-Key, at most one run is ever made for the key (app/api/idempotency.py)."""
     _check_message(body)
@@ -102,7 +104,7 @@ def _store(
     problem: dict[str, Any] | None,
     idempotency_key: str | None,
     complete: Complete | None,
-) -> dict[str, Any]:
+) -> RunDocument:
     """The run, its conversation and the user's message in one transaction (with the key's completion)."""
     with write_session(sessions) as session:
         conversation_id, history, previous = _conversation_context(session, body)
@@ -147,7 +149,7 @@ def create_run(
     while the first request with the key is still creating its run, 409 with Retry-After."""
     takeover_s = request.app.state.settings.idempotency_takeover_s
     document = create_run_record(sessions_of(request), body, idempotency_key, takeover_s)
-    return JSONResponse(document, status_code=202, headers={"Location": f"/api/v1/runs/{document['id']}"})
+    return JSONResponse(document.as_json(), status_code=202, headers={"Location": f"/api/v1/runs/{document.id}"})
 
 
 @router.get("/runs", response_model=RunPage, summary="Page through runs, newest first")
@@ -157,16 +159,16 @@ def list_runs(
     limit: Limit = 50,
     status: str | None = None,
     q: str | None = Query(default=None, max_length=200, description="search in the request text"),
-) -> dict[str, Any]:
+) -> RunPage:
     with read_session(sessions_of(request)) as session:
         try:
             runs, next_cursor = repo.list_runs(session, cursor=cursor, limit=limit, status=status, search=q)
         except ValueError as exc:
             raise ApiProblem(422, "Invalid cursor", f"cursor: {exc}", field="cursor") from exc
-        return {"items": [document_of(r, brief=True) for r in runs], "next": next_cursor}
+        return RunPage(items=[document_of(r, brief=True) for r in runs], next=next_cursor)
 
 
-def _load(sessions: Sessions, run_id: str) -> Any:
+def _load(sessions: Sessions, run_id: str) -> repo.RunRecord:
     with read_session(sessions) as session:
         run = repo.get_run(session, run_id)
     if run is None:
@@ -175,7 +177,7 @@ def _load(sessions: Sessions, run_id: str) -> Any:
 
 
 @router.get("/runs/{run_id}", response_model=RunDocument, summary="One run with its best answer")
-def get_run(run_id: str, request: Request) -> dict[str, Any]:
+def get_run(run_id: str, request: Request) -> RunDocument:
     return document_of(_load(sessions_of(request), run_id))
 
 
@@ -192,7 +194,7 @@ def list_candidates(run_id: str, request: Request, cursor: str | None = None, li
 
 
 @router.delete("/runs/{run_id}", response_model=RunDocument, summary="Stop a run, keeping its best so far")
-def cancel_run(run_id: str, request: Request) -> dict[str, Any]:
+def cancel_run(run_id: str, request: Request) -> RunDocument:
     sessions = sessions_of(request)
     _load(sessions, run_id)
     with write_session(sessions) as session:
@@ -236,10 +238,10 @@ def _parse_last_id(value: str | None) -> int:
     return seq
 
 
-def _events_after(sessions: Sessions, run_id: str, seq: int) -> tuple[list[Any], str]:
+def _events_after(sessions: Sessions, run_id: str, seq: int) -> tuple[list[repo.EventRecord], RunStatus]:
     with read_session(sessions) as session:
         events = repo.events_after(session, run_id, seq, 500)
-        return events, repo.run_status(session, run_id) or "failed"
+        return events, repo.run_status(session, run_id) or RunStatus.failed
 
 
 async def _counted(streams: dict[str, int], client: str, stream: AsyncIterator[str]) -> AsyncIterator[str]:
@@ -266,7 +268,7 @@ async def _event_stream(request: Request, sessions: Sessions, run_id: str, seq: 
                 return
         if events:
             idle_since = time.monotonic()
-        elif status in TERMINAL and time.monotonic() - idle_since > 2.0:
+        elif status.terminal and time.monotonic() - idle_since > 2.0:
             yield f"event: done\ndata: {json.dumps({'status': status})}\n\n"
             return
         elif time.monotonic() - idle_since > 15.0:
@@ -290,18 +292,22 @@ async def solve_now(body: RunRequest, request: Request) -> JSONResponse:
     if shorter) for a worker, then answers 200 with the finished run, or 202 with the run so far."""
     sessions = sessions_of(request)
     document = await run_in_threadpool(create_run_record, sessions, body)
+    assert document.id is not None
+    run_id = document.id
     wait_s = body.options.time_limit_s + SOLVE_GRACE_S
     if (cap := request.app.state.settings.solve_wait_s) is not None:
         wait_s = min(wait_s, cap)
     deadline = time.monotonic() + wait_s
     while time.monotonic() < deadline:
-        if await run_in_threadpool(_status, sessions, document["id"]) in TERMINAL:
-            return JSONResponse(document_of(await run_in_threadpool(_load, sessions, document["id"])), status_code=200)
+        if await run_in_threadpool(_status, sessions, run_id) in TERMINAL:
+            return JSONResponse(
+                document_of(await run_in_threadpool(_load, sessions, run_id)).as_json(), status_code=200
+            )
         await asyncio.sleep(SOLVE_POLL_S)
-    document = document_of(await run_in_threadpool(_load, sessions, document["id"]))
-    return JSONResponse(document, status_code=202, headers={"Location": f"/api/v1/runs/{document['id']}"})
+    document = document_of(await run_in_threadpool(_load, sessions, run_id))
+    return JSONResponse(document.as_json(), status_code=202, headers={"Location": f"/api/v1/runs/{run_id}"})
 
 
-def _status(sessions: Sessions, run_id: str) -> str | None:
+def _status(sessions: Sessions, run_id: str) -> RunStatus | None:
     with read_session(sessions) as session:
         return repo.run_status(session, run_id)

@@ -5,14 +5,15 @@ from __future__ import annotations
 from datetime import datetime
 from typing import Any
 
-from app.documents import run_document
+from app.documents import RunDocument, run_document
+from app.store.repository import RunRecord
 
 
 def _iso(value: datetime | None) -> str | None:
     return value.isoformat() if value is not None else None
 
 
-def document_of(run: Any, brief: bool = False) -> dict[str, Any]:
+def document_of(run: RunRecord, brief: bool = False) -> RunDocument:
     """The run document; `brief` leaves out the problem and cost history (for list pages)."""
     options = (run.input or {}).get("options", {})
     return run_document(

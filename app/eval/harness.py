@@ -25,12 +25,13 @@ from typing import Any
 from app.interpret.builtin import interpret
 from app.interpret.types import Interpretation
 from app.problem.spec import ProblemSpec
+from app.result import RunOutcome, RunStatus
 
 log = logging.getLogger("app.eval")
-Solver = Callable[[ProblemSpec, float], Any]
+Solver = Callable[[ProblemSpec, float], RunOutcome]
 
 
-def _default_solver(spec: ProblemSpec, time_limit_s: float) -> Any:
+def _default_solver(spec: ProblemSpec, time_limit_s: float) -> RunOutcome:
     from app.pipeline import solve_problem
 
     return solve_problem(spec, time_limit_s)
@@ -80,20 +81,20 @@ def model_configured() -> bool:
 def answer_through_pipeline(case: dict[str, Any], time_limit_s: float) -> dict[str, Any]:
     """One case's answer line from app.pipeline.execute (the worker's path: the built-in reading, then the
     model's when one is configured, then the solve)."""
-    from app.pipeline import RunInput, execute
+    from app.pipeline import RunInput, RunOptions, execute
     from app.solve.types import SolveCallbacks
 
     out = blank_line(case)
     turns = turns_of(case)
     try:
-        run_input = RunInput(message=turns[-1], history=turns[:-1], options={"time_limit_s": time_limit_s})
+        run_input = RunInput(message=turns[-1], history=turns[:-1], options=RunOptions(time_limit_s=time_limit_s))
         outcome = execute(run_input, None, SolveCallbacks(), lambda: False)
     except Exception as exc:  # one bad case must not stop the run  # noqa: BLE001
         log.exception("answering %s failed", case.get("id"))
         out["message"] = f"pipeline error: {exc}"
         return out
     out["pathway"], out["template"], out["interpreter"] = outcome.pathway, outcome.template, outcome.interpreter
-    if outcome.status == "needs_input":
+    if outcome.status == RunStatus.needs_input:
         out["outcome"], out["message"] = "clarify", outcome.question
     else:
         record_solve(out, outcome)
@@ -127,15 +128,15 @@ def answer(case: dict[str, Any], time_limit_s: float, solver: Solver = _default_
     return out
 
 
-def record_solve(out: dict[str, Any], outcome: Any) -> None:
+def record_solve(out: dict[str, Any], outcome: RunOutcome) -> None:
     """A solve's outcome into the answer line: its routes and cost when it succeeded, else its error."""
-    best = getattr(outcome, "best", None)
-    if getattr(outcome, "status", None) == "succeeded" and best:
+    best = outcome.best
+    if outcome.status == RunStatus.succeeded and best is not None:
         out["outcome"] = "solved"
-        out["routes"] = [list(route["stops"]) for route in best["routes"]]
-        out["total_cost"] = best["total_cost"]
+        out["routes"] = [list(route.stops) for route in best.routes]
+        out["total_cost"] = best.total_cost
     else:
-        out["message"] = getattr(outcome, "error", None) or "no feasible answer found"
+        out["message"] = outcome.error or "no feasible answer found"
 
 
 def run_cases(path: str | Path, out: str | Path, time_limit_s: float = 2.0, solver: Solver = _default_solver) -> int:

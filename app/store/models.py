@@ -7,6 +7,7 @@ schema with it on SQLite and PostgreSQL so they cannot drift.
 from __future__ import annotations
 
 import uuid
+from collections.abc import Iterable
 from datetime import UTC, datetime
 from typing import Any
 
@@ -29,8 +30,8 @@ from sqlalchemy import (
 )
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column
 
-RUN_STATUSES = ("queued", "running", "needs_input", "succeeded", "failed", "cancelled")
-TERMINAL_STATUSES = ("needs_input", "succeeded", "failed", "cancelled")
+from app.result import RunStatus
+
 EVENT_TYPES = ("progress", "candidate", "best", "status", "done")
 MESSAGE_ROLES = ("user", "assistant")
 
@@ -72,7 +73,7 @@ class UtcDateTime(TypeDecorator[datetime]):
         return value.replace(tzinfo=UTC) if value.tzinfo is None else value.astimezone(UTC)
 
 
-def _one_of(column: str, values: tuple[str, ...], name: str) -> CheckConstraint:
+def _one_of(column: str, values: Iterable[str], name: str) -> CheckConstraint:
     listed = ", ".join(f"'{v}'" for v in values)
     return CheckConstraint(f"{column} IN ({listed})", name=name)
 
@@ -101,14 +102,14 @@ class RunRow(Base):
 
     __tablename__ = "runs"
     __table_args__ = (
-        _one_of("status", RUN_STATUSES, "status"),
+        _one_of("status", RunStatus, "status"),
         Index(None, "status", "created_at"),
         Index(None, "created_at", "id"),
         Index(None, "status", "lease_expires_at"),
     )
 
     id: Mapped[str] = mapped_column(String(32), primary_key=True, default=new_id)
-    status: Mapped[str] = mapped_column(String(16))
+    status: Mapped[str] = mapped_column(String(16))  # a RunStatus; the repository converts
     input: Mapped[dict[str, Any]]
     problem: Mapped[dict[str, Any] | None]
     template: Mapped[str | None] = mapped_column(String(200))
@@ -117,7 +118,7 @@ class RunRow(Base):
     candidates: Mapped[int] = mapped_column(Integer, default=0, server_default=text("0"))
     best_cost: Mapped[float | None] = mapped_column(Float)
     elapsed_s: Mapped[float] = mapped_column(Float, default=0.0, server_default=text("0"))
-    best: Mapped[dict[str, Any] | None]
+    best: Mapped[dict[str, Any] | None]  # a BestAnswer as JSON; the repository converts
     cost_history: Mapped[list[Any] | None]
     notes: Mapped[list[Any] | None]  # the result's notes in words (NULL for runs stored before 0003: none)
     question: Mapped[str | None] = mapped_column(Text)

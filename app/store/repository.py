@@ -23,14 +23,14 @@ from dataclasses import dataclass
 from datetime import datetime, timedelta
 from typing import Any
 
-from sqlalchemy import and_, case, delete, func, or_, select, update
+from sqlalchemy import CursorResult, and_, case, delete, func, or_, select, update
 from sqlalchemy.dialects import postgresql, sqlite
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
+from app.result import TERMINAL, BestAnswer, RunStatus
 from app.store.db import SessionFactory, read_session, write_session
 from app.store.models import (
-    TERMINAL_STATUSES,
     CandidateRow,
     ConversationRow,
     IdempotencyKeyRow,
@@ -84,7 +84,7 @@ class RunRecord:
     """A run as the API and pages see it (the lease token stays in the store and the worker)."""
 
     id: str
-    status: str
+    status: RunStatus
     input: dict[str, Any]
     problem: dict[str, Any] | None
     template: str | None
@@ -93,7 +93,7 @@ class RunRecord:
     candidates: int
     best_cost: float | None
     elapsed_s: float
-    best: dict[str, Any] | None
+    best: BestAnswer | None
     cost_history: list[Any]
     notes: list[str]
     question: str | None
@@ -112,7 +112,7 @@ class RunRecord:
 
     @property
     def terminal(self) -> bool:
-        return self.status in TERMINAL_STATUSES
+        return self.status.terminal
 
     @property
     def progress(self) -> Progress:
@@ -196,7 +196,7 @@ class MessageRecord:
 def _run_record(row: RunRow) -> RunRecord:
     return RunRecord(
         id=row.id,
-        status=row.status,
+        status=RunStatus(row.status),
         input=row.input,
         problem=row.problem,
         template=row.template,
@@ -205,7 +205,7 @@ def _run_record(row: RunRow) -> RunRecord:
         candidates=row.candidates,
         best_cost=row.best_cost,
         elapsed_s=row.elapsed_s,
-        best=row.best,
+        best=_answer(row.best),
         cost_history=row.cost_history or [],
         notes=row.notes or [],
         question=row.question,
@@ -222,6 +222,16 @@ def _run_record(row: RunRow) -> RunRecord:
         idempotency_key=row.idempotency_key,
         request_text=row.request_text,
     )
+
+
+def _answer(stored: dict[str, Any] | None) -> BestAnswer | None:
+    """The `best` column (JSON) as the answer it holds."""
+    return BestAnswer.model_validate(stored) if stored is not None else None
+
+
+def _stored(best: BestAnswer | None) -> dict[str, Any] | None:
+    """An answer as the `best` column keeps it."""
+    return best.model_dump(mode="json") if best is not None else None
 
 
 @dataclass(frozen=True)
@@ -420,13 +430,14 @@ def create_run(
     problem: dict[str, Any] | None = None,
     conversation_id: str | None = None,
     request_text: str | None = None,
-    status: str = "queued",
+    status: RunStatus = RunStatus.queued,
     *,
     interpreter: str | None = None,
     idempotency_key: str | None = None,
 ) -> RunRecord:
     """A new run (queued unless told otherwise) with its first status event. With an idempotency key
     already used, the earlier run is returned instead and nothing is created."""
+    status = RunStatus(status)
     now = utcnow()
     row = RunRow(
         id=new_id(),
@@ -438,7 +449,7 @@ def create_run(
         interpreter=interpreter,
         idempotency_key=idempotency_key,
         created_at=now,
-        finished_at=now if status in TERMINAL_STATUSES else None,
+        finished_at=now if status.terminal else None,
         cost_history=[],
         notes=[],
     )
@@ -486,12 +497,13 @@ def get_run(db: Db, run_id: str) -> RunRecord | None:
         return None if row is None else _run_record(row)
 
 
-def run_status(db: Db, run_id: str) -> str | None:
+def run_status(db: Db, run_id: str) -> RunStatus | None:
     """Only the run's status column (what polling loops need, several times a second): None if no such run."""
     if _key(run_id) is None:
         return None
     with _reading(db) as session:
-        return session.scalar(select(RunRow.status).where(RunRow.id == run_id))
+        status = session.scalar(select(RunRow.status).where(RunRow.id == run_id))
+    return RunStatus(status) if status is not None else None
 
 
 def last_solved_problem(db: Db, conversation_id: str) -> dict[str, Any] | None:
@@ -554,7 +566,7 @@ def claim_next_run(db: Db, worker_id: str, lease_s: float, now: datetime | None 
     token = new_id()
     oldest = (
         select(RunRow.id)
-        .where(RunRow.status == "queued")
+        .where(RunRow.status == RunStatus.queued)
         .order_by(RunRow.created_at, RunRow.id)
         .limit(1)
         .with_for_update(skip_locked=True)
@@ -564,7 +576,7 @@ def claim_next_run(db: Db, worker_id: str, lease_s: float, now: datetime | None 
         update(RunRow)
         .where(RunRow.id == oldest)
         .values(
-            status="running",
+            status=RunStatus.running,
             lease_token=token,
             lease_expires_at=now + timedelta(seconds=lease_s),
             worker_id=worker_id,
@@ -583,7 +595,7 @@ def claim_next_run(db: Db, worker_id: str, lease_s: float, now: datetime | None 
         next_seq = session.scalar(
             select(func.coalesce(func.max(CandidateRow.seq) + 1, 0)).where(CandidateRow.run_id == claimed.id)
         )
-        _append(session, claimed.id, [NewEvent("status", {"status": "running", "attempt": claimed.attempts})])
+        _append(session, claimed.id, [NewEvent("status", {"status": RunStatus.running, "attempt": claimed.attempts})])
     return Claim(claimed.id, token, claimed.input, claimed.problem, claimed.attempts, int(next_seq or 0))
 
 
@@ -591,11 +603,13 @@ def _fence(session: Session, run_id: str, token: str, **values: Any) -> bool:
     """Update our run only while it is still running under our lease; False means the lease is gone."""
     statement = (
         update(RunRow)
-        .where(RunRow.id == run_id, RunRow.lease_token == token, RunRow.status == "running")
+        .where(RunRow.id == run_id, RunRow.lease_token == token, RunRow.status == RunStatus.running)
         .values(**values)
         .execution_options(synchronize_session=False)
     )
-    return session.execute(statement).rowcount == 1
+    result = session.execute(statement)
+    assert isinstance(result, CursorResult)  # an UPDATE's result; it has the row count
+    return result.rowcount == 1
 
 
 def _progress_values(progress: Progress | None) -> dict[str, Any]:
@@ -611,7 +625,7 @@ def record_interpretation(db: Db, run_id: str, token: str, reading: dict[str, An
     with _writing(db) as session:
         if not _fence(session, run_id, token, **values):
             return False
-        _append(session, run_id, [NewEvent("status", {"status": "running", "interpreted": True})])
+        _append(session, run_id, [NewEvent("status", {"status": RunStatus.running, "interpreted": True})])
         return True
 
 
@@ -661,13 +675,13 @@ def finish_run(
     db: Db,
     run_id: str,
     token: str,
-    status: str,
+    status: RunStatus,
     *,
     problem: dict[str, Any] | None = None,
     template: str | None = None,
     pathway: str | None = None,
     interpreter: str | None = None,
-    best: dict[str, Any] | None = None,
+    best: BestAnswer | None = None,
     cost_history: list[Any] | None = None,
     notes: Sequence[str] = (),
     question: str | None = None,
@@ -680,8 +694,9 @@ def finish_run(
     A None problem, template, pathway, interpreter or elapsed_s keeps what is stored; the candidate count
     becomes the number actually stored. `notes` (assumptions, disagreements, the model's unverified claims)
     are the result's own, so they replace whatever was stored."""
-    if status not in TERMINAL_STATUSES:
-        raise ValueError(f"finish_run needs a terminal status, not {status!r}")
+    status = RunStatus(status)
+    if not status.terminal:
+        raise ValueError(f"finish_run needs a terminal status, not {status.value!r}")
     given = {
         "problem": problem,
         "template": template,
@@ -690,8 +705,8 @@ def finish_run(
         "elapsed_s": elapsed_s,
     }
     values = {k: v for k, v in given.items() if v is not None}
-    if best is not None and best.get("feasible") and best.get("total_cost") is not None:
-        values["best_cost"] = best["total_cost"]
+    if best is not None and best.feasible:
+        values["best_cost"] = best.total_cost
     stored = select(func.count()).select_from(CandidateRow).where(CandidateRow.run_id == run_id)
     with _writing(db) as session:
         ended = _fence(
@@ -699,7 +714,7 @@ def finish_run(
             run_id,
             token,
             status=status,
-            best=best,
+            best=_stored(best),
             cost_history=cost_history or [],
             notes=list(notes),
             question=_text(question),
@@ -734,14 +749,14 @@ def release_run(db: Db, run_id: str, token: str) -> bool:
             session,
             run_id,
             token,
-            status="queued",
+            status=RunStatus.queued,
             lease_token=None,
             lease_expires_at=None,
             worker_id=None,
             attempts=case((RunRow.attempts > 0, RunRow.attempts - 1), else_=0),
         )
         if released:
-            _append(session, run_id, [NewEvent("status", {"status": "queued", "reason": "worker stopped"})])
+            _append(session, run_id, [NewEvent("status", {"status": RunStatus.queued, "reason": "worker stopped"})])
         return released
 
 
@@ -752,14 +767,14 @@ def request_cancel(db: Db, run_id: str) -> RunRecord | None:
         row = session.get(RunRow, run_id, with_for_update=True)
         if row is None:
             return None
-        if row.status == "queued":
-            row.status, row.finished_at = "cancelled", utcnow()
+        if row.status == RunStatus.queued:
+            row.status, row.finished_at = RunStatus.cancelled, utcnow()
             session.flush()
-            _append_final(session, run_id, "cancelled")
-        elif row.status == "running" and not row.cancel_requested:
+            _append_final(session, run_id, RunStatus.cancelled)
+        elif row.status == RunStatus.running and not row.cancel_requested:
             row.cancel_requested = True
             session.flush()
-            _append(session, run_id, [NewEvent("status", {"status": "running", "cancel_requested": True})])
+            _append(session, run_id, [NewEvent("status", {"status": RunStatus.running, "cancel_requested": True})])
         return _run_record(row)
 
 
@@ -770,17 +785,21 @@ def cancel_requested(db: Db, run_id: str) -> bool:
 
 def has_expired_leases(db: Db, now: datetime | None = None) -> bool:
     """Whether any running run's lease has expired: a read, so an idle sweep takes no write lock."""
-    query = select(RunRow.id).where(RunRow.status == "running", RunRow.lease_expires_at < (now or utcnow())).limit(1)
+    query = (
+        select(RunRow.id)
+        .where(RunRow.status == RunStatus.running, RunRow.lease_expires_at < (now or utcnow()))
+        .limit(1)
+    )
     with _reading(db) as session:
         return session.scalar(query) is not None
 
 
-BestOfStored = Callable[[dict[str, Any], list[list[str]], str], "dict[str, Any] | None"]
+BestOfStored = Callable[[dict[str, Any], list[list[str]], str], BestAnswer | None]
 
 
 def requeue_expired(
     db: Db, now: datetime | None = None, max_attempts: int = 3, best_of: BestOfStored | None = None
-) -> dict[str, str]:
+) -> dict[str, RunStatus]:
     """Runs whose lease expired (their worker died) go back to the queue; after `max_attempts` claims they
     fail with the reason, and a run whose cancel was requested is cancelled. Returns run id -> new status.
     `best_of(problem, routes, generator)` turns the best stored candidate of a run that ends here into its
@@ -788,36 +807,37 @@ def requeue_expired(
     now = now or utcnow()
     expired = (
         select(RunRow)
-        .where(RunRow.status == "running", RunRow.lease_expires_at < now)
+        .where(RunRow.status == RunStatus.running, RunRow.lease_expires_at < now)
         .with_for_update(skip_locked=True)
     )
-    changed: dict[str, str] = {}
+    changed: dict[str, RunStatus] = {}
     with _writing(db) as session:
         for row in session.scalars(expired).all():
             changed[row.id] = _expire(session, row, now, max_attempts, best_of)
     return changed
 
 
-def _expire(session: Session, row: RunRow, now: datetime, max_attempts: int, best_of: BestOfStored | None) -> str:
+def _expire(session: Session, row: RunRow, now: datetime, max_attempts: int, best_of: BestOfStored | None) -> RunStatus:
     row.lease_token = row.lease_expires_at = row.worker_id = None
     if row.cancel_requested:
-        row.status, row.finished_at = "cancelled", now
+        status, row.finished_at = RunStatus.cancelled, now
     elif row.attempts >= max_attempts:
-        row.status, row.finished_at = "failed", now
+        status, row.finished_at = RunStatus.failed, now
         row.error = f"The run was abandoned {row.attempts} times (its worker stopped responding); giving up."
     else:
-        row.status = "queued"
-    if row.status != "queued" and best_of is not None and row.problem is not None and row.best is None:
-        row.best = _stored_best(session, row, best_of)
+        status = RunStatus.queued
+    row.status = status
+    if status.terminal and best_of is not None and row.problem is not None and row.best is None:
+        row.best = _stored(_stored_best(session, row, best_of))
     session.flush()
-    if row.status == "queued":
-        _append(session, row.id, [NewEvent("status", {"status": "queued", "reason": "lease expired"})])
+    if status.terminal:
+        _append_final(session, row.id, status, error=row.error)
     else:
-        _append_final(session, row.id, row.status, error=row.error)
-    return row.status
+        _append(session, row.id, [NewEvent("status", {"status": status, "reason": "lease expired"})])
+    return status
 
 
-def _stored_best(session: Session, row: RunRow, best_of: BestOfStored) -> dict[str, Any] | None:
+def _stored_best(session: Session, row: RunRow, best_of: BestOfStored) -> BestAnswer | None:
     found = session.scalars(_best_feasible(row.id)).first()
     if found is None or row.problem is None:
         return None
@@ -836,7 +856,7 @@ def prune_runs(db: Db, before: datetime, dry_run: bool = False) -> int:
     reservations; runs still queued or running stay, as do conversations and their messages (a message's
     link to a deleted run is cleared). Returns how many runs went (or would go, with `dry_run`)."""
     ended = select(RunRow.id).where(
-        RunRow.status.in_(TERMINAL_STATUSES), func.coalesce(RunRow.finished_at, RunRow.created_at) < before
+        RunRow.status.in_(sorted(TERMINAL)), func.coalesce(RunRow.finished_at, RunRow.created_at) < before
     )
     with _writing(db) as session:
         ids = list(session.scalars(ended))
@@ -915,14 +935,14 @@ def _append(session: Session, run_id: str, events: Iterable[NewEvent]) -> list[E
     return [_event_record(row) for row in rows]
 
 
-def _append_status(session: Session, run_id: str, status: str) -> None:
-    if status in TERMINAL_STATUSES:
+def _append_status(session: Session, run_id: str, status: RunStatus) -> None:
+    if status.terminal:
         _append_final(session, run_id, status)
     else:
         _append(session, run_id, [NewEvent("status", {"status": status})])
 
 
-def _append_final(session: Session, run_id: str, status: str, **details: str | None) -> None:
+def _append_final(session: Session, run_id: str, status: RunStatus, **details: str | None) -> None:
     data: dict[str, Any] = {"status": status, **{k: v for k, v in details.items() if v is not None}}
     _append(session, run_id, [NewEvent("status", data), NewEvent("done", {"status": status})])
 

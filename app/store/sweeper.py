@@ -13,13 +13,14 @@ from __future__ import annotations
 import logging
 import threading
 
+from app.result import RunStatus
 from app.store import repository as repo
 from app.store.db import SessionFactory
 
 log = logging.getLogger("app.sweeper")
 
 
-def sweep(factory: SessionFactory, max_attempts: int, best_of: repo.BestOfStored | None = None) -> dict[str, str]:
+def sweep(factory: SessionFactory, max_attempts: int, best_of: repo.BestOfStored | None = None) -> dict[str, RunStatus]:
     """Requeue (or fail, after max_attempts) every run whose worker stopped heartbeating; run id -> status.
     A run that ends here reports its best stored candidate as `best_of` builds it (app/stored_best.py)."""
     if not repo.has_expired_leases(factory):

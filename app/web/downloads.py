@@ -40,11 +40,11 @@ def result_csv(run: RunRecord) -> str:
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow(CSV_COLUMNS)
     spec = parse_spec(run.problem)
-    if spec is None or not run.best:
+    if spec is None or run.best is None:
         return out.getvalue()
     index = {loc.label: loc for loc in spec.locations}
-    costs = [route.get("cost") for route in run.best["routes"]]
-    for points in route_points(spec, [route["stops"] for route in run.best["routes"]]):
+    costs = [route.cost for route in run.best.routes]
+    for points in route_points(spec, [route.stops for route in run.best.routes]):
         for p in points:
             loc = index[p.label]
             writer.writerow(
@@ -77,12 +77,12 @@ def result_geojson(run: RunRecord) -> dict[str, Any]:
     spec = parse_spec(run.problem)
     features: list[dict[str, Any]] = []
     coords = coords_of(spec) if spec is not None else "none"
-    if spec is not None and run.best and coords != "none":
-        routes = run.best["routes"]
-        for points in route_points(spec, [route["stops"] for route in routes]):
+    if spec is not None and run.best is not None and coords != "none":
+        routes = run.best.routes
+        for points in route_points(spec, [route.stops for route in routes]):
             line = [[p.px, p.py] for p in points]
             number = points[0].route if points else 0
-            cost = routes[number - 1].get("cost") if points else None
+            cost = routes[number - 1].cost if points else None
             features.append(_feature("LineString", line, route=number, cost=cost, stops=[p.label for p in points]))
             features += [
                 _feature(
@@ -101,7 +101,11 @@ def result_geojson(run: RunRecord) -> dict[str, Any]:
     return {
         "type": "FeatureCollection",
         "coordinates": "lon/lat (WGS84)" if coords == "geo" else "planar x/y",
-        "properties": {"run": run.id, "status": run.status, "total_cost": (run.best or {}).get("total_cost")},
+        "properties": {
+            "run": run.id,
+            "status": run.status,
+            "total_cost": run.best.total_cost if run.best is not None else None,
+        },
         "features": features,
     }
 
@@ -113,7 +117,7 @@ def _feature(kind: str, coordinates: Any, **properties: Any) -> dict[str, Any]:
 @router.get("/runs/{run_id}/download.json")
 def download_json(run_id: str, request: Request) -> Response:
     run = _load(request, run_id)
-    return _attachment(json.dumps(document_of(run), indent=2), run.id, "json", "application/json")
+    return _attachment(json.dumps(document_of(run).as_json(), indent=2), run.id, "json", "application/json")
 
 
 @router.get("/runs/{run_id}/download.csv")

@@ -10,6 +10,7 @@ from typing import Any
 
 from app.api.serialize import document_of
 from app.problem.spec import ProblemSpec
+from app.result import BestAnswer
 from app.store.repository import CandidatePoint, RunRecord
 from app.web.geometry import coords_of, parse_spec, position, route_points
 from app.web.summary import summarise
@@ -28,24 +29,24 @@ def locations_layer(spec: ProblemSpec) -> list[dict[str, Any]]:
     return out
 
 
-def routes_layer(spec: ProblemSpec, best: dict[str, Any] | None) -> list[dict[str, Any]]:
+def routes_layer(spec: ProblemSpec, best: BestAnswer | None) -> list[dict[str, Any]]:
     """The best answer's routes, stop by stop, with each route's cost."""
-    if not best:
+    if best is None:
         return []
-    stops = [route["stops"] for route in best.get("routes", [])]
+    stops = [route.stops for route in best.routes]
     return [
-        {"number": n, "cost": route.get("cost"), "points": [p.as_dict() for p in points]}
-        for n, (route, points) in enumerate(zip(best["routes"], route_points(spec, stops), strict=True), start=1)
+        {"number": n, "cost": route.cost, "points": [p.as_dict() for p in points]}
+        for n, (route, points) in enumerate(zip(best.routes, route_points(spec, stops), strict=True), start=1)
     ]
 
 
 def history_layer(run: RunRecord, candidates: list[CandidatePoint]) -> dict[str, Any]:
     """Best feasible cost over time, every candidate as a point, and the final answer."""
-    best = run.best or {}
+    best = run.best
     final = None
-    if best.get("feasible") and best.get("total_cost") is not None:
-        times = [c.elapsed_s for c in candidates if c.feasible and abs(c.cost - best["total_cost"]) <= 1e-9]
-        final = {"t": min(times) if times else run.elapsed_s, "cost": best["total_cost"]}
+    if best is not None and best.feasible:
+        times = [c.elapsed_s for c in candidates if c.feasible and abs(c.cost - best.total_cost) <= 1e-9]
+        final = {"t": min(times) if times else run.elapsed_s, "cost": best.total_cost}
     return {
         "best": [
             {"t": p.get("t"), "iteration": p.get("iteration"), "cost": p.get("best_cost")} for p in run.cost_history
@@ -68,9 +69,8 @@ def history_layer(run: RunRecord, candidates: list[CandidatePoint]) -> dict[str,
 def run_view(run: RunRecord, candidates: list[CandidatePoint], reply: str | None) -> dict[str, Any]:
     """Everything the chat's run card and the run page draw: the document, the spec in words, the figures."""
     spec = parse_spec(run.problem)
-    document = document_of(run)
     view: dict[str, Any] = {
-        "run": document,
+        "run": document_of(run).as_json(),
         "request": run.request_text,
         "reply": reply,
         "summary": summarise(spec) if spec is not None else None,

@@ -10,15 +10,15 @@ from datetime import UTC, date, datetime, time, timedelta
 from typing import Any
 
 from app.api.deps import Sessions
+from app.result import RunStatus
 from app.store import repository as repo
-from app.store.models import RUN_STATUSES
 
 
 @dataclass(frozen=True)
 class HistoryQuery:
     """What the filter form asks for; every field optional."""
 
-    status: str | None = None
+    status: RunStatus | None = None
     template: str | None = None
     since: date | None = None
     until: date | None = None
@@ -29,9 +29,9 @@ class HistoryQuery:
     @classmethod
     def from_params(cls, params: dict[str, str]) -> HistoryQuery:
         """Read the query string, ignoring values that do not parse (the form shows them cleared)."""
-        status = params.get("status") or None
+        status = params.get("status") or ""
         return cls(
-            status=status if status in RUN_STATUSES else None,
+            status=RunStatus(status) if status in tuple(RunStatus) else None,
             template=(params.get("template") or "").strip() or None,
             since=_day(params.get("since")),
             until=_day(params.get("until")),
@@ -78,7 +78,7 @@ class HistoryRow:
     pathway: str | None
     stops: int | None
     best_cost: float | None
-    status: str
+    status: RunStatus
     created_at: datetime
     elapsed_s: float
 

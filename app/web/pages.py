@@ -19,9 +19,10 @@ from starlette.concurrency import run_in_threadpool
 from app.api.deps import sessions_of
 from app.api.errors import ApiProblem
 from app.api.serialize import candidate_item, document_of
+from app.documents import RunDocument
 from app.pipeline import RunOptions, RunRequest
 from app.problem.spec import ProblemSpec
-from app.store.models import RUN_STATUSES
+from app.result import RunStatus
 from app.web import assets, auth, chat_api, data, downloads
 from app.web.figures import run_view
 from app.web.geometry import parse_spec
@@ -56,13 +57,13 @@ class HistoryPage:
     rows: list[HistoryRow]
     query: HistoryQuery
     next_url: str | None
-    statuses: tuple[str, ...]
+    statuses: tuple[RunStatus, ...]
     templates: list[tuple[str, str]]
 
 
 @dataclass(frozen=True)
 class RunPage:
-    run: dict[str, Any]
+    run: RunDocument
     request_text: str | None
     summary: dict[str, Any] | None
     locations: list[dict[str, Any]]
@@ -103,7 +104,7 @@ def runs(request: Request) -> Response:
         rows=rows,
         query=query,
         next_url=next_url,
-        statuses=RUN_STATUSES,
+        statuses=tuple(RunStatus),
         templates=[(t.id, t.title) for t in data.templates()],
     )
     return render(request, "runs.html", page, title="History")
@@ -133,7 +134,7 @@ def run_detail(request: Request, run_id: str, candidates: str | None = None) -> 
         candidates=[candidate_item(c) for c in items],
         candidates_next_url=f"/runs/{run.id}?{urlencode({'candidates': cursor})}#candidates" if cursor else None,
         template_title=titles.get(run.template or ""),
-        time_limit_s=document["progress"]["time_limit_s"] or request.app.state.settings.default_time_limit_s,
+        time_limit_s=document.progress.time_limit_s or request.app.state.settings.default_time_limit_s,
         can_rerun=spec is not None,
         terminal=run.terminal,
     )
@@ -151,7 +152,7 @@ async def rerun(request: Request, run_id: str, time_limit_s: float = Form(gt=0, 
 
     body = RunRequest(problem=ProblemSpec.model_validate(run.problem), options=RunOptions(time_limit_s=time_limit_s))
     created = await run_in_threadpool(create_run_record, sessions, body)
-    return RedirectResponse(f"/runs/{created['id']}", status_code=303)
+    return RedirectResponse(f"/runs/{created.id}", status_code=303)
 
 
 @router.get("/runs/{run_id}/view.json")

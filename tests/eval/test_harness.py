@@ -5,31 +5,25 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import pytest
 
 from app.eval.harness import answer, main, run_cases, turns_of
 from app.problem.spec import ProblemSpec
+from app.result import BestAnswer, RouteResult, RunOutcome, RunStatus
 
 CASES = Path(__file__).resolve().parents[1] / "data" / "nl" / "cases.jsonl"
 SHARED_CHECKER = Path(__file__).resolve().parents[3] / "shared" / "nl-cases" / "check.py"
 
 
-@dataclass
-class FakeOutcome:
-    status: str
-    best: dict[str, Any] | None
-    error: str | None = None
-
-
-def _fake_solver(spec: ProblemSpec, time_limit_s: float) -> FakeOutcome:
+def _fake_solver(spec: ProblemSpec, time_limit_s: float) -> RunOutcome:
     """Visits the stops in listed order on route 1 (enough to test the answer's shape)."""
     ends = spec.routes.ends(0)
     stops = [ends.start, *spec.stop_labels()] + ([ends.end] if ends.end else [])
-    return FakeOutcome("succeeded", {"routes": [{"stops": stops, "cost": 1.0}], "total_cost": 1.0})
+    route = RouteResult(stops=stops, cost=1.0)
+    best = BestAnswer(routes=[route], total_cost=1.0, feasible=True, violations=[], optimal=False, unassigned=[])
+    return RunOutcome(status=RunStatus.succeeded, best=best)
 
 
 def test_turns_of_reads_text_or_turns() -> None:
@@ -50,7 +44,7 @@ def test_questions_and_errors_become_outcomes() -> None:
 
 
 def test_a_crashing_solver_is_that_case_s_error() -> None:
-    def broken(spec: ProblemSpec, time_limit_s: float) -> FakeOutcome:
+    def broken(spec: ProblemSpec, time_limit_s: float) -> RunOutcome:
         raise RuntimeError("boom")
 
     line = answer({"id": "x", "text": "Tour from Depot.\nDepot (0,0)\nA (1,1)"}, 1.0, broken)

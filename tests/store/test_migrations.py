@@ -93,7 +93,7 @@ def test_notes_upgrade_keeps_old_runs_with_no_notes_and_downgrade_keeps_the_runs
         migrate(engine)
         factory = session_factory(engine)
         old = repo.get_run(factory, "old")
-        assert old is not None and old.notes == [] and document_of(old)["notes"] == []
+        assert old is not None and old.notes == [] and document_of(old).notes == []
         run = repo.create_run(factory, {"problem": {"name": "p"}})
         claim = repo.claim_next_run(factory, "w", 30)
         assert claim is not None and claim.run_id == run.id

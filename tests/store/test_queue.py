@@ -7,6 +7,7 @@ from datetime import timedelta
 
 from sqlalchemy.orm import Session, sessionmaker
 
+from app.result import BestAnswer, RouteResult
 from app.store import repository as repo
 from app.store.models import utcnow
 from app.store.repository import NewCandidate, NewEvent, Progress
@@ -26,6 +27,12 @@ def _candidate(seq: int, cost: float = 10.0, feasible: bool = True) -> NewCandid
         iteration=seq,
         elapsed_s=0.1 * seq,
     )
+
+
+def _answer(cost: float) -> BestAnswer:
+    """A feasible one-route answer costing `cost`."""
+    route = RouteResult(stops=["D", "A", "D"], cost=cost)
+    return BestAnswer(routes=[route], total_cost=cost, feasible=True, violations=[], optimal=False, unassigned=[])
 
 
 def _claimed(store: Store, lease_s: float = 30.0) -> repo.Claim:
@@ -123,13 +130,13 @@ def test_a_stale_token_writes_nothing(store: Store) -> None:
     assert new is not None and new.run_id == old.run_id and new.attempts == 2
 
     assert not repo.add_candidates(store, old.run_id, old.lease_token, [_candidate(0, cost=1.0)], Progress(1))
-    assert not repo.finish_run(store, old.run_id, old.lease_token, "succeeded", best={"total_cost": 1.0})
+    assert not repo.finish_run(store, old.run_id, old.lease_token, "succeeded", best=_answer(1.0))
     assert not repo.release_run(store, old.run_id, old.lease_token)
     assert repo.list_candidates(store, old.run_id) == ([], None)
     assert repo.get_run(store, old.run_id).status == "running"
 
     assert repo.add_candidates(store, new.run_id, new.lease_token, [_candidate(0, cost=2.0)])
-    best = {"total_cost": 2.0, "feasible": True}
+    best = _answer(2.0)
     assert repo.finish_run(store, new.run_id, new.lease_token, "succeeded", best=best, elapsed_s=1.5)
     run = repo.get_run(store, new.run_id)
     assert (run.status, run.best, run.best_cost, run.candidates, run.elapsed_s) == ("succeeded", best, 2.0, 1, 1.5)

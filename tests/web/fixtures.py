@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from app.pipeline import RunInput, result_document
+from app.pipeline import RunInput, best_answer
 from app.problem.spec import ProblemSpec
 from app.solve.types import Candidate
 from app.store import repository as repo
@@ -96,7 +96,7 @@ def store_finished_run(
             best = found
             history.append({"t": elapsed, "iteration": seq, "best_cost": verdict.cost})
     repo.add_candidates(sessions, run.id, claim.lease_token, stored, repo.Progress(len(stored), None, 0.5))
-    document = result_document(spec, _Result(best)) if best is not None else None
+    document = best_answer(spec, _Result(best)) if best is not None else None
     repo.finish_run(
         sessions,
         run.id,
@@ -114,7 +114,7 @@ def store_finished_run(
 
 
 class _Result:
-    """The few facts result_document reads from a solve result."""
+    """The few facts best_answer reads from a solve result."""
 
     def __init__(self, best: Candidate) -> None:
         self.best = best

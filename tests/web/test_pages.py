@@ -112,7 +112,7 @@ def test_the_run_page_shows_the_notes_under_the_answer_as_text(web: Web) -> None
     notes = ["I took D as the depot (start and end).", f"The model's own claim, NOT verified mathematically: {XSS}"]
     run_id = store_finished_run(sessions, two_routes(), [GOOD], notes=notes)
     response = client.get(f"/runs/{run_id}")
-    assert response.context["page"].run["notes"] == notes
+    assert response.context["page"].run.notes == notes
     html = response.text
     block = html[html.index('id="run-notes"') : html.index('id="routes-figure"')]
     items = re.findall(r"<li>(.*?)</li>", block, re.S)

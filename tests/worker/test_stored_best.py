@@ -52,8 +52,8 @@ def test_a_retried_attempt_keeps_the_better_answer_an_earlier_one_stored(store: 
     assert Worker(store, SETTINGS, "second", execute=worse, flush_every_s=0.05).run_once()
     done = repo.get_run(store, run.id)
     assert done.status == "succeeded"
-    assert done.best is not None and done.best["total_cost"] == verify(SPEC, SHORT).cost == 14
-    assert [r["stops"] for r in done.best["routes"]] == [["D", "A", "B", "C", "D"]]
+    assert done.best is not None and done.best.total_cost == verify(SPEC, SHORT).cost == 14
+    assert [r.stops for r in done.best.routes] == [["D", "A", "B", "C", "D"]]
     assert done.candidates == 2  # the first attempt's candidate and the second's, both kept
 
 
@@ -68,7 +68,7 @@ def test_a_failing_retry_still_reports_the_earlier_best(store: Store) -> None:
     Worker(store, SETTINGS, "second", execute=explode, flush_every_s=0.05).run_once()
     done = repo.get_run(store, run.id)
     assert done.status == "failed" and "engine fell over" in (done.error or "")
-    assert done.best is not None and done.best["feasible"] and done.best["total_cost"] == 18
+    assert done.best is not None and done.best.feasible and done.best.total_cost == 18
 
 
 def test_a_run_abandoned_after_its_last_attempt_reports_its_best_stored_answer(store: Store) -> None:
@@ -79,4 +79,4 @@ def test_a_run_abandoned_after_its_last_attempt_reports_its_best_stored_answer(s
     assert _expire(store) == {run.id: "failed"}
     done = repo.get_run(store, run.id)
     assert "abandoned 2 times" in (done.error or "")
-    assert done.best is not None and done.best["total_cost"] == 14 and done.best["generator"] == "tsp"
+    assert done.best is not None and done.best.total_cost == 14 and done.best.generator == "tsp"

@@ -130,7 +130,7 @@ def test_a_run_is_processed_end_to_end(store: Store) -> None:
     assert _worker(store, brute_force).run_once() is True
     done = repo.get_run(store, run.id)
     assert done.status == "succeeded" and done.error is None
-    assert done.best["total_cost"] == 14.0 and done.best_cost == 14.0
+    assert done.best.total_cost == 14.0 and done.best_cost == 14.0
     assert done.candidates == 6 and done.elapsed_s > 0 and done.finished_at is not None
     assert done.cost_history[-1]["best_cost"] == 14.0 and done.problem["name"] == "square"
     candidates, _ = repo.list_candidates(store, run.id)
@@ -183,9 +183,7 @@ def test_the_outcome_s_notes_are_stored_with_its_result(store: Store) -> None:
     notes = ["I took D as the depot (start and end).", "The model's own claim, NOT verified mathematically: <ok>."]
 
     def noted(run_input: RunInput, problem: ProblemSpec | None, callbacks: SolveCallbacks, stop: StopFn) -> RunOutcome:
-        outcome = brute_force(run_input, problem, callbacks, stop)
-        outcome.notes = list(notes)
-        return outcome
+        return brute_force(run_input, problem, callbacks, stop).model_copy(update={"notes": list(notes)})
 
     _worker(store, noted).run_once()
     done = repo.get_run(store, run.id)
@@ -254,7 +252,7 @@ def test_cancel_stops_the_pipeline_and_keeps_the_best(store: Store) -> None:
     thread.join(10)
     assert not thread.is_alive()
     cancelled = repo.get_run(store, run.id)
-    assert cancelled.status == "cancelled" and cancelled.best["feasible"] is True
+    assert cancelled.status == "cancelled" and cancelled.best.feasible is True
     assert cancelled.candidates == len(repo.list_candidates(store, run.id, limit=10_000)[0]) > 0
 
 
@@ -285,7 +283,7 @@ def test_a_worker_that_lost_its_lease_does_not_overwrite_the_new_owner(store: St
     a.join(10)
     assert a_saw_stop == [True]
     final = repo.get_run(store, run.id)
-    assert (final.status, final.worker_id, final.attempts, final.best["total_cost"]) == ("succeeded", "B", 2, 14.0)
+    assert (final.status, final.worker_id, final.attempts, final.best.total_cost) == ("succeeded", "B", 2, 14.0)
     assert final.notes == []  # B's outcome had none; A's were fenced off with the rest of its result
     stored = repo.list_candidates(store, run.id)[0]
     assert len(stored) == 6 and {c.generator for c in stored} == {"brute"}
