@@ -23,6 +23,7 @@ from app.interpret.refusals import (
     looks_like_routing,
     strip_injection,
 )
+from app.interpret.tables import without_tables
 from app.interpret.types import Interpretation
 
 NAME = "builtin"
@@ -139,7 +140,7 @@ def read_message(text: str, settled: frozenset[str] = frozenset()) -> Interpreta
     if from_gazetteer and (len(reading.book) < 2 or not looks_like_routing(text)):
         return Interpretation(error=GIBBERISH_ERROR if not injected else INJECTION_ERROR)
     latlon = reading.coordinates == "latlon"
-    prose = "\n".join([text, *reading.extra_prose])
+    prose = "\n".join([without_tables(text), *reading.extra_prose])  # a table's rows are data, not sentences
     facts = read_facts(prose, reading.book, latlon)
     _apply_renames(reading.book, facts)
     _apply_day_column(reading.book, facts)

@@ -223,6 +223,7 @@ def read_locations(text: str) -> LocationReading:
         out.coordinates = structured.coordinates
         body = structured.remaining_text
     tables = read_tables(body)
+    out.extra_prose += tables.prose  # a notes column's "<name>: <note>" and a pickup table's pairs, as sentences
     for place in tables.places:
         out.book.add(place)
     out.coordinates = out.coordinates or tables.coordinates

@@ -148,7 +148,7 @@ _DROP_CELL = re.compile(r"\b(?:drop\w*|deliver\w*|unload\w*)\b", re.IGNORECASE)
 
 # True once app/interpret/locations.py adds TableReading.prose to the prose the constraint readers read:
 # then a pickup/drop table is named by its place column and its pairs reach them as sentences
-PAIRS_HANDED_ON = False
+PAIRS_HANDED_ON = True
 
 
 def _pairs_rows(roles: list[str | None], rows: list[list[str]]) -> bool:

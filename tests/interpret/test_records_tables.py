@@ -45,14 +45,16 @@ def test_a_name_column_that_repeats_gives_way_to_one_that_tells_rows_apart() -> 
     assert [label for label, _, _ in _rows(text)] == ["North gate", "South gate", "Main"]
 
 
-def test_a_table_that_pairs_pickups_with_drops_is_asked_about_not_planned_without_the_order() -> None:
+def test_a_table_that_pairs_pickups_with_drops_is_planned_with_the_order() -> None:
     text = (
         "Courier from the Depot and back, shortest total.\n\n"
         "order,kind,place,x,y\n-,depot,Depot,0,0\nK1,collect,Mill,1,5\nK1,deliver,Farm,8,2\n"
         "K2,collect,Shop,4,4\nK2,deliver,School,9,9\n"
     )
     result = interpret([text])
-    assert result.spec is None and result.question
+    assert result.spec is not None, result.question
+    rules = {(c.before, c.after) for c in result.spec.constraints if c.kind == "precedence"}
+    assert rules == {("Mill", "Farm"), ("Shop", "School")}
 
 
 def test_a_sheet_row_may_drop_its_empty_last_cells() -> None:
@@ -123,6 +125,7 @@ def test_pickup_and_drop_rows_become_sentences_once_tables_hand_prose_on(monkeyp
         "order|kind|place|x|y\n|---|---|---|---|---|\n|-|depot|Depot|0|0|\n|K1|collect|Mill 3|1|5|\n"
         "|K1|deliver|Farm|8|2|\n|K2|collect|Shop|4|4|\n|K2|deliver|School 9|9|9|\n"
     ).replace("order|kind|place|x|y", "|order|kind|place|x|y|")
+    monkeypatch.setattr(tables, "PAIRS_HANDED_ON", False)
     assert [p.label for p in read_tables(text).places][1:3] == ["K1", "K1"]  # asked about, not planned
     monkeypatch.setattr(tables, "PAIRS_HANDED_ON", True)
     reading = read_tables(text)
