@@ -65,6 +65,8 @@ _RESTATEMENTS = [
         r"[^.;!?]*",
         re.IGNORECASE,
     ),
+    # a note for the driver, not an order among stops ("C-15: call first", "ring ahead")
+    re.compile(r"\b(?:call|phone|ring|text|knock|ring\s+the\s+bell)\s+(?:ahead|first|before(?:hand)?|twice)\b", re.I),
     # waiting at a window
     re.compile(
         r"\b(?:if|when)\s+(?:i|we|you|he|she|they|the\s+\w+|a\s+\w+)\s+(?:arrives?|gets?\s+there|(?:is|are|am)\s+"

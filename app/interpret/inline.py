@@ -345,6 +345,7 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
             found_here.append((m.start(), m.end()))
             out.places.append(place)
             previous_end = m.end()
+        windows_declared = windows_declared or bool(_WINDOWS_LEGEND.search(line[previous_end:]))  # a legend after
         if found_here:
             tail = line[previous_end:]
             if re.match(r"\s*(?:,|\band\b)", tail):
