@@ -110,7 +110,7 @@ def read_fleet(text: str, facts: Facts) -> None:
             if any(s <= match.start() < e for s, e in upper_spans):
                 continue
             before = text[max(0, match.start() - 12) : match.start()].lower()
-            if re.search(r"(?:every|each|per|all)\s*$", before) or re.search(r"\bday\s*$|\bdays?\s+of\s*$", before):
+            if re.search(r"(?:every|each|per)\s*$", before) or re.search(r"\bday\s*$|\bdays?\s+of\s*$", before):
                 continue
             if re.search(r"\b(?:about|around|roughly|approximately|approx\.?|some|nearly|almost|~)\s*$", before):
                 continue  # "we have about 12 days": how long the trip is, not how many routes

@@ -114,6 +114,8 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
     segment = _strip_qualifiers(segment)
     segment = _IS_CONTRACTED.sub(r"\g<noun>", segment)
     pieces = [p for p in _SENTENCE.split(segment) if p and p.strip()]
+    while len(pieces) > 1 and not clean(_TRAILING.sub("", pieces[-1])):
+        pieces = pieces[:-1]  # "1. Mr. Nowak - point (10;12)": the piece after the dash is only a cue word
     segment = pieces[-1] if pieces else segment
     segment = _TRAILING.sub("", segment)
     if ":" in segment:

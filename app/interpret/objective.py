@@ -41,10 +41,11 @@ _MINIMISE = re.compile(
 
 
 _LAST_EARLY = re.compile(
-    r"\blast\s+(?:van|vehicle|truck|driver|crew|robot|technician|courier|car|team)\b[^.\n]{0,40}?\bas\s+(?:early|"
-    r"soon)\s+as\s+(?:possible|we\s+can|you\s+can)",
+    r"(?:\blast\s+(?:van|vehicle|truck|lorry|driver|crew|robot|technician|courier|car|team|bus|boat)\b|"
+    r"\b(?:gets?|comes?|is|arrives?)\s+back\s+last\b|\bback\s+last\b)[^.\n]{0,50}?\bas\s+(?:early|soon)\s+as\s+"
+    r"(?:possible|we\s+can|you\s+can)",
     re.IGNORECASE,
-)  # "finish the last van as early as possible": the longest route decides when the last one is back
+)  # "finish the last van as early as possible", "the lorry that gets back last should get back as early as possible"
 
 
 def read_objective(text: str) -> str | None:

@@ -22,7 +22,7 @@ from app.interpret.timing import read_timing
 from app.interpret.translate import to_english
 
 _REMOVE = re.compile(
-    r"\b(?:drop(?!\s+(?:\w+\s+)?off\s+(?:at|to|in)\b)|remove|skip|delete|exclude|forget(?:\s+about)?|leave\s+out|"
+    r"\b(?:drop(?!\s+(?:\w+\s+){0,2}?(?:off\s+)?(?:at|to|in|by)\b)|remove|skip|delete|exclude|forget(?:\s+about)?|leave\s+out|"
     r"cancel|take\s+out|no\s+longer\s+(?:visit|"
     r"need\s+to\s+visit|go\s+to)|don'?t\s+(?:visit|go\s+to|need\s+to\s+visit)|without|except(?:\s+for)?|excluding|"
     r"apart\s+from|but\s+not|other\s+than|no\s+need\s+to\s+(?:visit|go\s+to|see|stop\s+at))[^\S\n]+(?P<names>[^.;\n]+)",
@@ -43,9 +43,11 @@ _THEN_FOR_THAN = re.compile(
 )  # "not more then 75 km": the common slip
 _THOUSANDS = re.compile(r"(?<![\d.,])\d{1,3}(?:,\d{3})+(?=\s*[A-Za-z€$£])")
 _WEEKDAYS = ("monday", "tuesday", "wednesday", "thursday", "friday", "saturday", "sunday")
+_SHORT_DAY = r"(?i:mon|tues?|wed|thu(?:rs?)?|fri|sat|sun)"
 _WEEKDAY = re.compile(
-    r"\b(?:(?i:(?P<full>" + "|".join(_WEEKDAYS) + r"))s?|(?P<short>Mon|Tues?|Wed|Thu(?:rs?)?|Fri|Sat|Sun)\.?)\b"
-)  # "Monday", "mondays", and "Tue", "Thurs" (capitalised: "sun" and "wed" are words)
+    r"\b(?:(?i:(?P<full>" + "|".join(_WEEKDAYS) + r"))s?|(?P<short>Mon|Tues?|Wed|Thu(?:rs?)?|Fri|Sat|Sun)\.?|"
+    rf"(?P<slashed>{_SHORT_DAY}(?=\s*/\s*{_SHORT_DAY}\b)|(?<=/){_SHORT_DAY}))\b"
+)  # "Monday", "mondays", "Tue", "Thurs" (capitalised: "sun" and "wed" are words), and "mon/tue/wed"
 _RANGE = re.compile(
     r"(?P<a>\w+)\.?\s*(?:-|–|—|to|through|thru|until|till)\s*(?P<b>\w+)\.?", re.IGNORECASE
 )  # "Monday to Thursday", "Mon-Thu"
@@ -60,7 +62,8 @@ def _weekday(match: re.Match[str]) -> str:
     """The weekday a match names, as its full lowercase name."""
     if match.group("full"):
         return match.group("full").lower()
-    return next(day for day in _WEEKDAYS if day.startswith(match.group("short").lower()[:3]))
+    short = match.group("short") or match.group("slashed") or match.group(0)
+    return next(day for day in _WEEKDAYS if day.startswith(short.lower()[:3]))
 
 
 def _named_weekdays(text: str) -> list[str]:

@@ -98,7 +98,9 @@ def _run_end(tokens: list[tuple[str, int, int]], i: int) -> int:
 
 
 def _names_something(word: str) -> bool:
-    """A capitalised word that is no ordinary English word: part of a name."""
+    """A capitalised word that is no ordinary English word (nor "I'll", "We're"): part of a name."""
+    if re.match(r"(?:I|We|You|They|It|He|She|Let|That|There|What)['’]", word):
+        return False
     return word.lower().rstrip(".,;:") not in COMMON and word.lower() not in _CONNECTORS and len(word) > 2
 
 
@@ -159,6 +161,14 @@ def find_places(text: str, unknown: list[str] | None = None) -> list[Mention]:
                 i = run_end  # "Glenvarrow Springs": the run names one place, and not the town "Springs"
                 continue
         if best is None:
+            if unknown is not None and i == run_end - 1 and not any(m.start >= tokens[run_start][1] for m in found):
+                run = text[tokens[run_start][1] : tokens[run_end - 1][2]].rstrip(".,;:")
+                words = [w for w, _, _ in tokens[run_start:run_end]]
+                listed = re.search(r"(?:,|\band|\bor|:)\s*$", text[: tokens[run_start][1]]) or re.match(
+                    r"\s*(?:,|\band\b|\bor\b)", text[tokens[run_end - 1][2] :]
+                )
+                if listed and all(_names_something(w) or w.lower() in _CONNECTORS for w in words) and found:
+                    unknown.append(run)  # "Stuttgart, Nuremberg, Hintertupfingen, Leipzig": a listed town nobody knows
             i += 1
             continue
         name, end = best
