@@ -85,6 +85,7 @@ HELDOUT_FIRST_RUNS = [
     ("set_a", "tsp, several days from one depot, a depot per day, follow-ups", 30, 10, 16, 4),
     ("set_b", "length limits, capacity, time windows, makespan", 32, 3, 23, 6),
     ("set_c", "precedence and days, real places, bad input", 30, 13, 11, 6),
+    ("set_d", "all eleven categories, written after every fix to sets a-c", 44, 11, 21, 12),
 ]
 
 
