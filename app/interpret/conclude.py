@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from pydantic import ValidationError
 
+from app.interpret.accounting import unexplained_quantities
 from app.interpret.assemble import assemble
 from app.interpret.facts import Facts
 from app.interpret.gazetteer import City
@@ -14,7 +15,7 @@ from app.interpret.matching import pathway
 from app.interpret.places import PlaceBook
 from app.interpret.questions import ask, ask_speed
 from app.interpret.types import Interpretation
-from app.interpret.unread import ask_about, unread_sentences
+from app.interpret.unread import NOT_READ, ask_about, unread_sentences
 from app.verify import find_conflict
 
 
@@ -59,6 +60,21 @@ def conclude(
             "visit? Give each a name and coordinates, e.g. 'A (3, 4)', one per line or in a table.",
             notes=notes,
         )
+    asked_about = {u.sentence for u in unread}
+    quantities = [(q, s) for q, s in unexplained_quantities(text, spec) if s not in asked_about]
+    unused = [(q, s) for q, s in quantities if s not in settled]
+    if unused:
+        quoted = " and ".join(f'"{q}" in "{s}"' for q, s in unused[:3])
+        return Interpretation(
+            question=f"I did not use {quoted}: none of what I read says it. What should it change in the plan? "
+            "Please say it another way, for example 'each stop takes 15 minutes', or reply 'skip it' to plan "
+            "without it.",
+            notes=notes,
+            unread=[s for _, s in unused],
+        )  # a quantity no reader took: planning without it would answer another problem
+    notes += [
+        f'{NOT_READ} "{q}" in "{s}"; after I asked, the plan leaves it out.' for q, s in quantities if s in settled
+    ]
     way, template = pathway(spec)
     conflict = find_conflict(spec)
     if conflict:
