@@ -21,7 +21,7 @@ _START_AND_END = re.compile(
     r"\b(?:a\s+)?loop\s+from|\bfrom\s+and\s+back\s+to)\s+(?:at|in|from|to)?" + _THE,
     re.IGNORECASE,
 )
-_FLY_OUT = re.compile(r"\b(?:fly|flying|flight)\s+(?:out|home)\s+(?:of|from)" + _THE, re.IGNORECASE)
+_FLY_OUT = re.compile(r"\b(?:fly|flying|flight)\s+(?:home\s+)?(?:out|home)\s+(?:of|from)" + _THE, re.IGNORECASE)
 _START = re.compile(
     r"(?:\b(?:start(?:s|ing|ed)?|begin(?:s|ning)?|depart(?:s|ing)?|leav(?:e|es|ing)|set(?:s|ting)?\s+(?:off|out)|"
     r"head(?:s|ing)?\s+out|(?:fly|flying|flies)\s+in(?:to|\s+to|\s+at)?|arriv(?:e|ing)\s+in|land(?:ing)?\s+in)\s*"
@@ -216,7 +216,7 @@ def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts
             continue
         base = inside[0].place.label
         end: str | None = base
-        departs = re.search(r"\bfrom\s+(?:the\s+)?$", clause, re.IGNORECASE)
+        departs = re.search(r"\b(?:from|out\s+of|leav(?:e|es|ing))\s+(?:the\s+)?$", clause, re.IGNORECASE)
         for later in inside[1:]:
             finish = later.start in path_ends or _role_of(text, later) in ("end", "finish")
             between = text[inside[0].end : later.start]

@@ -103,6 +103,14 @@ def _names_with(introducer: re.Match[str], text: str) -> bool:
     )
 
 
+def _inner_of(text: str, match: re.Match[str]) -> bool:
+    """'Cathedral of San Pietro', 'Isle of Man': 'of' between two capitalised words is inside a name."""
+    if match.group(0).lower() != "of":
+        return False
+    before, after = text[: match.start()].split(), text[match.end() :].split()
+    return bool(before and after and before[-1][:1].isupper() and after[0][:1].isupper())
+
+
 def label_before(segment: str, at_line_start: bool) -> str | None:
     """The label that `segment` (the text before a coordinate) ends with, or None for an unnamed place."""
     quoted = list(_QUOTED_NAME.finditer(segment))
@@ -144,16 +152,14 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
     if copula and not rest[:1].isupper() and len(copula.group("name").split()) <= 4:
         # "The Depot is our starting point": the name comes before the verb (not "Our office is the Depot")
         text = clean(copula.group("name"))
+    introducers = [m for m in _INTRODUCER.finditer(text) if not _inner_of(text, m)]
     whole = (
         at_line_start
         and not _VERBISH.search(text)
         and len(text.split()) <= 4
-        and not any(
-            m.group(0).lower() != "and" and not _names_with(m, text[m.start() :]) for m in _INTRODUCER.finditer(text)
-        )
+        and not any(m.group(0).lower() != "and" and not _names_with(m, text[m.start() :]) for m in introducers)
     )
     if not whole:
-        introducers = list(_INTRODUCER.finditer(text))
         # the last introducer with a name after it: in "visit West End", End (a route's end) ends the name
         named = [m for m in introducers if clean(text[m.end() :])]
         last = named[-1] if named else (introducers[-1] if introducers else None)
