@@ -37,6 +37,8 @@ run: install vendor
 
 lint: install-test
 	$(VENV)/bin/ruff check app tests
+	$(VENV)/bin/ruff format --check app tests
+	$(VENV)/bin/mypy app
 
 test: install-test vendor browser lint
 	$(PY) -m pytest

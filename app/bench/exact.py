@@ -334,15 +334,15 @@ def run_case(case: str, seed: int, stops: int, limit: float) -> Record:
     started = time.perf_counter()
     outcome = solve_problem(spec, time_limit_s=limit)
     seconds = time.perf_counter() - started
-    best = outcome.best or {}
+    best = outcome.best
     return Record(
         case=case,
         seed=seed,
         status=outcome.status,
-        proven=bool(best.get("optimal")),
+        proven=bool(best and best.optimal),
         seconds=seconds,
-        generator=best.get("generator"),
-        cost=best.get("total_cost"),
+        generator=best.generator if best else None,
+        cost=best.total_cost if best else None,
     )
 
 

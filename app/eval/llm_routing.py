@@ -121,7 +121,10 @@ def _labels(route: list[object]) -> list[int] | None:
 
 def check(task: Task, routes: list[list[int]]) -> tuple[bool, float | None, str]:
     """(feasible, objective, message) of an answer under the task's rules."""
-    dist = lambda a, b: math.dist(task.coords[a], task.coords[b])  # noqa: E731
+
+    def dist(a: int, b: int) -> float:
+        return math.dist(task.coords[a], task.coords[b])
+
     multi = task.family in ("mTSP", "mTSP_MinMax", "mTSPMD", "mTSPMD_non_fix", "CVRP")
     if len(routes) != (task.robots if multi else 1):
         return False, None, f"{len(routes)} routes, expected {task.robots if multi else 1}"

@@ -57,9 +57,9 @@ def _routes(facts: Facts, depot: str | None, stops: int) -> RoutesSpec | str:
     """The routes block, or a description of what is missing."""
     if facts.per_route:
         numbers = sorted(facts.per_route)
-        count = max(max(numbers), facts.count or 0)
+        days = max(max(numbers), facts.count or 0)
         each = []
-        for n in range(1, count + 1):
+        for n in range(1, days + 1):
             base = facts.per_route.get(n)
             if base is None:
                 if depot is None:

@@ -310,9 +310,9 @@ def column_role(header: str, defined: dict[str, str] | None = None) -> str | Non
         for role, words in ROLE_WORDS.items():
             if text in words:
                 return role
-    words = re.split(r"[\s_]+", bare)
-    if len(words) == 2 and (words[0] in _POSITION_WORDS) != (words[1] in _POSITION_WORDS):
-        axis = words[1] if words[0] in _POSITION_WORDS else words[0]
+    parts = re.split(r"[\s_]+", bare)
+    if len(parts) == 2 and (parts[0] in _POSITION_WORDS) != (parts[1] in _POSITION_WORDS):
+        axis = parts[1] if parts[0] in _POSITION_WORDS else parts[0]
         if axis in _AXES:
             return column_role(axis)  # "Pos X", "grid_y", "x position", "coord lat"
     for role in ("service", "demand", "prize", "window", "earliest", "latest"):

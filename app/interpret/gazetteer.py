@@ -113,7 +113,10 @@ def index() -> Index:
         states[fold(raw["name"])] = code
         states[fold(code)] = code
         state_names[code] = raw["name"]
-    by_pop = lambda cities: tuple(sorted(cities, key=lambda c: -c.population))  # noqa: E731
+
+    def by_pop(cities: list[City]) -> tuple[City, ...]:
+        return tuple(sorted(cities, key=lambda c: -c.population))
+
     return Index(
         primary={k: by_pop(v) for k, v in primary.items()},
         alternate={k: by_pop(v) for k, v in alternate.items()},

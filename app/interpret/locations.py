@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
+from typing import Literal
 
 from app.interpret.columns import LOADS_MENTIONED, fill_cell
 from app.interpret.gazetteer import City, candidates, is_near, resolve
@@ -59,7 +60,7 @@ def _read_instance(text: str, out: LocationReading) -> bool:
     """A pasted TSPLIB / VRPLIB / Solomon file, read by the instance parser."""
     if not _INSTANCE.search(text):
         return False
-    fmt = (
+    fmt: Literal["tsplib", "vrplib", "solomon"] = (
         "solomon"
         if re.search(r"CUST(?:OMER)?\s+NO\.", text, re.IGNORECASE)
         else ("vrplib" if re.search(r"DEMAND_SECTION|CAPACITY\s*:", text) else "tsplib")

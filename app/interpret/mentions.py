@@ -101,11 +101,11 @@ def find_mentions(text: str, book: PlaceBook) -> list[Mention]:
         name = text[start:end]
         if name in _ARTICLE_LIKE and _reads_as_word(text, start, end):
             continue
-        place = places.get(key(name))
-        if place is None:
+        found_place = places.get(key(name))
+        if found_place is None:
             continue
         covered[start:end] = b"\x01" * (end - start)
-        found.append(Mention(place, start, end))
+        found.append(Mention(found_place, start, end))
     return sorted(found, key=lambda m: m.start)
 
 

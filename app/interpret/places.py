@@ -6,6 +6,7 @@ type column); later readers only fill what is still empty, so the first, most ex
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 FIELDS = ("x", "y", "lat", "lon", "demand", "service", "window", "prize", "role", "group", "day")
@@ -66,7 +67,7 @@ class PlaceBook:
     def __len__(self) -> int:
         return len(self.places)
 
-    def __iter__(self):  # type: ignore[no-untyped-def]
+    def __iter__(self) -> Iterator[Place]:
         return iter(self.places)
 
     def find(self, name: str) -> Place | None:

@@ -110,7 +110,8 @@ _FOLLOWS_IN_A_LIST = re.compile(r"\s*(?:[,;:)(/]|\band\b|\bor\b|\bto\b|\bthen\b|
 def unknown_names(text: str) -> list[str]:
     """Runs of capitalised words that look like a place's name but are no place the gazetteer knows, even in
     part ("Glenvarrow Springs": a town that is not in the gazetteer, not the Springs in South Africa)."""
-    find_places(text, unknown := [])
+    unknown: list[str] = []
+    find_places(text, unknown)
     return list(dict.fromkeys(unknown))
 
 

@@ -107,7 +107,7 @@ def parse_routes(text: str, problem: Compiled) -> list[list[str]]:
             continue
         labels = [part.strip().strip("'\"`*") for part in re.split(r"->|→|,", match.group(2)) if part.strip()]
         found[int(match.group(1))] = labels
-    routes = []
+    routes: list[list[str]] = []
     for number in sorted(found):
         labels = found[number]
         ends = problem.spec.routes.ends(min(len(routes), problem.spec.route_slots() - 1))

@@ -48,7 +48,8 @@ def test_a_long_coordinate_message_is_read_in_linear_time() -> None:
 
 def _flat_alternation(names: list[str], flags: int) -> re.Pattern[str]:
     """The finder's former pattern, longest name first: the reference the trie must agree with."""
-    bodies = [r"\s+".join(re.escape(part) for part in name.split()) for name in sorted(names, key=len, reverse=True)]
+    words = sorted((name.split() for name in names), key=lambda parts: len(" ".join(parts)), reverse=True)
+    bodies = [r"\s+".join(re.escape(part) for part in parts) for parts in words]  # longest as matched, not as typed
     return re.compile(rf"(?<![\w'’-])(?:{'|'.join(bodies)})(?![\w'’]|-\w)", flags)
 
 

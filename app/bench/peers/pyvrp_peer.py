@@ -68,8 +68,8 @@ def _data(p: BenchProblem) -> pyvrp.ProblemData:
         clients=clients,
         depots=depots,
         vehicle_types=vehicles,
-        distance_matrices=[p.int_matrix],
-        duration_matrices=[durations],
+        distance_matrices=[p.int_matrix],  # type: ignore[list-item]  # pyvrp's stub spells the shape `int`
+        duration_matrices=[durations],  # type: ignore[list-item]
     )
 
 

@@ -43,8 +43,8 @@ def run(spec: ProblemSpec, limit: float, seed: int) -> Answer:
     setup_at = time.perf_counter()
     compile_spec(spec)  # what solve_problem does before the portfolio's clock starts
     setup = time.perf_counter() - setup_at
-    best = outcome.best or {}
-    routes = [_stops(spec, number, r["stops"]) for number, r in enumerate(best.get("routes", []))]
+    best = outcome.best
+    routes = [_stops(spec, number, r.stops) for number, r in enumerate(best.routes if best else [])]
     return Answer(
         routes=[r for r in routes if r],
         first_feasible_s=_first_feasible(outcome.cost_history, max(0.0, offset) + setup),
@@ -53,11 +53,11 @@ def run(spec: ProblemSpec, limit: float, seed: int) -> Answer:
             "status": outcome.status,
             "seed_passed": "seed" in kwargs,
             "candidates": outcome.candidates,
-            "generator": best.get("generator"),
-            "optimal": best.get("optimal"),
-            "lower_bound": best.get("lower_bound"),
-            "claimed_cost": best.get("total_cost"),
-            "claimed_feasible": best.get("feasible"),
+            "generator": best.generator if best else None,
+            "optimal": best.optimal if best else None,
+            "lower_bound": best.lower_bound if best else None,
+            "claimed_cost": best.total_cost if best else None,
+            "claimed_feasible": best.feasible if best else None,
         },
     )
 
