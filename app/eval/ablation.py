@@ -31,10 +31,9 @@ from app.config import Settings, get_settings
 from app.eval.harness import read_cases, turns_of
 from app.interpret.builtin import interpret
 from app.interpret.types import Interpretation
-from app.solve.feasibility import infeasibility_reasons
 from app.solve.portfolio import solve
 from app.solve.types import Candidate, Generator, SolveCallbacks
-from app.verify import Compiled, compile_spec, verify
+from app.verify import Compiled, compile_spec, infeasibility_reasons, verify
 
 log = logging.getLogger("app.eval.ablation")
 SEED = 0  # the product's seed (pipeline.solve_problem)
@@ -107,8 +106,8 @@ def portfolio_arm(
 
 
 def construction_arm(problem: Compiled) -> Arm:
-    """The classical local search's first answer (app/solve/construct.py), before any descent or repair."""
-    from app.solve.construct import first_answer
+    """The classical local search's first answer (app/solve/local_search/construct.py), before any descent."""
+    from app.solve.local_search.construct import first_answer
 
     routes = first_answer(problem, SEED)
     verdict = verify(problem, routes)

@@ -266,8 +266,8 @@ def _how(study: Ablation) -> list[str]:
         return [
             "No model is configured, so this measures the built-in interpreter and the classical portfolio, not "
             "an LLM. *Without verification* is the construction heuristic of the local search "
-            "(`app/solve/construct.py`: nearest neighbour for a plain tour of more than 8 stops, else seeded "
-            "cheapest insertion) taken as it is and only judged by the verifier: there is no model to send the "
+            "(`app/solve/local_search/construct.py`: nearest neighbour for a plain tour of more than 8 stops, else "
+            "seeded cheapest insertion) taken as it is and only judged by the verifier: there is no model to send the "
             "violations back to, so the gap to *with verification* is how often a one-shot constructive answer "
             "breaks a rule that the portfolio's verified search then satisfies. *With verification* is the "
             "portfolio's answer (`app/solve/portfolio.py`), where every candidate is verified and only a "

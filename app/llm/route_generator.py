@@ -14,7 +14,7 @@ from collections.abc import Iterator, Sequence
 
 from app.llm.client import ChatClient
 from app.llm.errors import LlmError
-from app.solve.types import Budget, Candidate, Proposal
+from app.solve.types import Budget, Candidate, Proposal, Traits
 from app.verify import Compiled, verify
 
 MAX_STOPS = 60  # the matrix goes into the prompt; beyond this it stops being useful to a model
@@ -25,6 +25,7 @@ class LLMRouteGenerator:
     """Routes written by a model, repaired from the verifier's words, then improved by self-comparison."""
 
     name = "llm"
+    traits = Traits(share=0.5)  # half of the remaining time, as OR-Tools: the local search improves on it
 
     def __init__(self, client: ChatClient, repair_rounds: int = 3, improve_rounds: int = 2) -> None:
         self.client = client

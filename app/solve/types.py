@@ -87,17 +87,12 @@ class Traits:
     last_improves: bool = True  # the last generator (the local search) may improve on its answers
 
 
-# Generators outside app/solve that do not declare `traits` yet, by name: app/llm's route generator (half
-# of the remaining time, as OR-Tools: the local search improves on its answer). Remove once it declares.
-UNDECLARED = {"llm": Traits(share=0.5)}
-
-
 def traits_of(generator: Generator) -> Traits:
     """The generator's declared traits; the defaults when it declares none."""
     found = getattr(generator, "traits", None)
     if isinstance(found, Traits):
         return found
-    return UNDECLARED.get(generator.name, Traits())
+    return Traits()
 
 
 @dataclass
