@@ -65,11 +65,8 @@ def _read_instance(text: str, out: LocationReading) -> bool:
         if re.search(r"CUST(?:OMER)?\s+NO\.", text, re.IGNORECASE)
         else ("vrplib" if re.search(r"DEMAND_SECTION|CAPACITY\s*:", text) else "tsplib")
     )
-    try:
-        from app.problem.instances import parse_instance
-    except ImportError:
-        out.instance_error = "I recognised a pasted instance file, but the instance reader is not installed."
-        return True
+    from app.problem.instances import parse_instance
+
     start = re.search(r"^\s*(?:NAME|[A-Z0-9]+\s*$)", text, re.MULTILINE)
     body = text[start.start() :] if start else text
     try:

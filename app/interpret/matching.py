@@ -20,10 +20,8 @@ def _template_id(template: Any) -> str | None:
 
 def pathway(spec: ProblemSpec) -> tuple[Literal["matched", "formulated"], str | None]:
     """('matched', id) when a template fits exactly, else ('formulated', closest id or None)."""
-    try:
-        from app.library import match as library
-    except ImportError:
-        return "formulated", None
+    from app.library import match as library
+
     try:
         exact = library.match_template(spec)
     except Exception:  # a library bug must not fail the interpretation  # noqa: BLE001

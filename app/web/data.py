@@ -79,11 +79,9 @@ def reply_of(sessions: Sessions, run: repo.RunRecord) -> str | None:
 
 
 def templates() -> list[Any]:
-    """The template library, or nothing while it is not installed (the chat then shows no examples)."""
-    try:
-        from app.library.loader import load_templates
-    except ImportError:
-        return []
+    """The template library: the chat's examples and the history's titles."""
+    from app.library.loader import load_templates
+
     return list(load_templates())
 
 
