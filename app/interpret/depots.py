@@ -231,7 +231,11 @@ def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts
         facts.per_route = found
 
 
-_ON_TO = re.compile(r"\s*(?:\([^)]*\)\s*)?(?:on\s+)?(?:to|towards|into|until|till)\s+(?:the\s+)?", re.IGNORECASE)
+_ON_TO = re.compile(
+    r"\s*(?:\([^)]*\)\s*)?(?:[^.;:!?]{0,40}?\b(?:drive|ride|walk|go|head|travel|move|cycle|continue|fly|sail)\w*\s+)?"
+    r"(?:on\s+|over\s+|across\s+)?(?:to|towards|into|until|till)\s+(?:the\s+)?",
+    re.IGNORECASE,
+)  # "from home to the Red Lion Inn", "check out of Hotel Astoria in the morning and drive to Villa Rosa"
 _STAY_BEFORE = re.compile(
     r"\b(?:(?:stay\w*|sleep\w*|based|lodg\w*|overnight|be)\s+(?:in|at)|hotel|nights?\s+(?:at|in)|at|in)\s+(?:the\s+)?$",
     re.IGNORECASE,

@@ -10,7 +10,7 @@ import re
 from app.interpret.mentions import Mention
 
 _PICKUP = re.compile(
-    r"\b(?:pick(?:s|ing|ed)?\s+(?:\w+\s+){0,3}?up|collect(?:s|ing|ed)?|fetch(?:es|ing|ed)?|load(?:s|ing)?)\b"
+    r"\b(?:pick(?:s|ing|ed)?\s+(?:\w+\s+){0,3}?up|pick-?ups?|collect(?:s|ing|ed)?|fetch(?:es|ing|ed)?|load(?:s|ing)?)\b"
     r"[^.;!?\n]{0,40}$",
     re.IGNORECASE,
 )
