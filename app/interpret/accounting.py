@@ -17,7 +17,7 @@ from app.problem.spec import ProblemSpec
 
 _KINDS = {
     "time": r"minutes?|mins?|hours?|hrs?|h",
-    "length": r"km|kms|kilomet(?:er|re)s?|miles?|mi|km/h|kmh|mph",
+    "length": r"km|kms|kilomet(?:er|re)s?|miles?|mi|m|met(?:er|re)s?|nm|km/h|kmh|mph",
     "any": r"units?",  # a length, a load or a speed: whatever the text counts in units
     "count": r"vans?|vehicles?|trucks?|lorr(?:y|ies)|cars?|drivers?|technicians?|techs?|couriers?|robots?|drones?|"
     r"bikes?|crews?|teams?|days?|routes?|trips?|tours?|loops?|rounds?|runs?|shifts?|stops?|visits?",
@@ -33,6 +33,7 @@ _NOT_THERE = re.compile(
     re.IGNORECASE,
 )
 _NAMING = re.compile(r"(?:#|\bno\.?|\bnr\.?|\border|\bticket|\bref|\bbatch|\binvoice|\bunit|\bflat|\broom)\s*$", re.I)
+_NOTATION = re.compile(r"^\s*(?:clock|format|notation|time\s+format)\b", re.IGNORECASE)  # "a 24h clock"
 _SENTENCE = re.compile(r"[^.!?\n]*(?:[.!?]+|\n|$)")
 _FACTORS = (1.0, 60.0, 1 / 60.0, 1.609344, 1 / 1.609344, 1000.0, 0.001)
 
@@ -78,7 +79,8 @@ def unexplained_quantities(text: str, spec: ProblemSpec) -> list[tuple[str, str]
         for match in _QUANTITY.finditer(line):
             value = float(match.group("n"))
             kind = next(k for k in _KINDS if match.group(k))
-            if _NAMING.search(line[: match.start()]) or _NOT_THERE.match(line[match.end() :]):
+            after = line[match.end() :]
+            if _NAMING.search(line[: match.start()]) or _NOT_THERE.match(after) or _NOTATION.match(after):
                 continue
             if value in (0.0, 1.0) or _used(value, used[kind]):
                 continue  # "1 van", "at least 1 stop" restate what every plan is

@@ -65,6 +65,11 @@ _RESTATEMENTS = [
         r"[^.;!?]*",
         re.IGNORECASE,
     ),
+    # "has to land back on the Pad after every flight": each route returns to its base
+    re.compile(
+        r"\bback\s+(?:on|at|to|in)\s+(?:the\s+)?[\w' -]{1,30}?\s+(?:after|at\s+the\s+end\s+of)\s+(?:every|each)\s+\w+",
+        re.IGNORECASE,
+    ),
     # a note for the driver, not an order among stops ("C-15: call first", "ring ahead")
     re.compile(r"\b(?:call|phone|ring|text|knock|ring\s+the\s+bell)\s+(?:ahead|first|before(?:hand)?|twice)\b", re.I),
     # waiting at a window

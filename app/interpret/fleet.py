@@ -14,7 +14,7 @@ from app.interpret.clauses import sentence_around
 from app.interpret.facts import Facts
 
 NOUN = (
-    r"(?:days?|routes?|tours?|trips?|loops?|vehicles?|vans?|trucks?|lorries|lorry|cars?|robots?|drones?|"
+    r"(?:days?|routes?|tours?|trips?|loops?|rounds?|vehicles?|vans?|trucks?|lorries|lorry|cars?|robots?|drones?|"
     r"drivers?|couriers?|riders?|bikes?|technicians?|techs?|engineers?|salesm[ae]n|salespeople|salespersons?|"
     r"shifts?|agents?|teams?|crews?|nurses?|workers?|buses|bus|boats?|ships?|planes?|tours?|circuits?|"
     r"employees?|inspectors?|runs?|días?|dias?|jours?|tage?n?|giorni|giorno|vehículos?|véhicules?|fahrzeuge?|"
@@ -39,6 +39,10 @@ _UPPER = re.compile(
     rf"as\s+many\s+as|within|over\s+up\s+to|fewer\s+than|less\s+than|<=|≤)\s*(?P<n>\d+)\s*(?P<noun>{NOUN})\b",
     re.IGNORECASE,
 )
+_UPPER_AFTER = re.compile(
+    rf"(?<![\w.:,;/-])(?P<n>\d+)\s*(?P<noun>{NOUN})\s+(?:at\s+(?:the\s+)?most|max(?:imum)?\b|tops\b|or\s+(?:fewer|less))",
+    re.IGNORECASE,
+)  # "I only have time for 3 rounds at most"
 _FREE = re.compile(
     rf"\bas\s+many\s+(?:{NOUN}\s+)?as\s+(?:you\s+|we\s+|I\s+)?(?:need(?:ed)?|necessary|required|needed|"
     rf"want(?:ed)?|like|it\s+takes|possible)|"
@@ -99,7 +103,7 @@ def read_fleet(text: str, facts: Facts) -> None:
     """Fill count, max_count, free_count, empty_allowed and count_conflict from the text."""
     fixed: list[int] = []
     upper_spans: list[tuple[int, int]] = []
-    for match in _UPPER.finditer(text):
+    for match in [*_UPPER.finditer(text), *_UPPER_AFTER.finditer(text)]:
         facts.max_count = int(match.group("n"))
         upper_spans.append(match.span())
     reloads = bool(_RELOADS.search(text))

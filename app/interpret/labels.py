@@ -120,6 +120,9 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
     if called:
         return clean(called[-1].group(1))
     segment = _strip_qualifiers(segment)
+    unclosed = re.match(r"(?P<name>.*\S)\s*\((?P<inside>[^()]*)$", segment)
+    if unclosed and clean(unclosed.group("name")) and not _TRAILING.search(unclosed.group("inside").rstrip(", ")):
+        segment = unclosed.group("name") + " "  # "Unit 7 (our warehouse, x=30 y=70)": the name is before the bracket
     segment = _IS_CONTRACTED.sub(r"\g<noun>", segment)
     pieces = [p for p in _SENTENCE.split(segment) if p and p.strip()]
     while len(pieces) > 1 and not clean(_TRAILING.sub("", pieces[-1])):

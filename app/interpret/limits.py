@@ -17,7 +17,8 @@ from app.interpret.units import DISTANCE_UNIT, km_factor
 N = r"(?P<n>\d+(?:\.\d+)?)"
 U = rf"\s*(?P<unit>{DISTANCE_UNIT})?"
 SUBJECT = (
-    r"(?:day|route|trip|tour|vehicle|van|truck|robot|loop|driver|car|drone|technician|tech|courier|bike|sortie|"
+    r"(?:day|route|trip|tour|vehicle|van|truck|robot|loop|driver|car|drone|technician|tech|courier|bike|sortie|boat|"
+    r"ship|vessel|"
     r"journey|circuit|shift|hike|walk|ride|drive|round|one)s?(?:['’]s?\s+(?:hike|walk|ride|drive|driving|route|"
     r"trip|tour|journey|loop|round|distance|length|travel))?"
 )  # "no day's hike may be longer than 40 km": the possessive names what is limited
@@ -86,6 +87,12 @@ _LENGTH.append(
 _LENGTH.append(  # "must be back at HUB within 75 units": a distance to be back within is a route's limit
     re.compile(rf"\bback\s+(?:at|to|in|home)\s+(?:the\s+)?[\w' -]{{0,30}}?\s*within\s+{N}{U}", re.IGNORECASE)
 )
+_LENGTH.append(  # "one battery is good for 90 m of flying": what one charge is good for is a route's limit
+    re.compile(
+        rf"\b(?:battery|charge|tank|fill)\s+(?:is\s+|lasts\s+)?(?:good|enough)\s+for\s+(?:about\s+)?{N}{U}",
+        re.IGNORECASE,
+    )
+)
 _LENGTH.append(  # "the van only does 60 km on a full charge": a range per charge or tank is a route's limit
     re.compile(
         rf"\b(?:does|do|goes|go|covers?|manages?|runs?|drives?|lasts?|gets?|has\s+a\s+range\s+of)\s+(?:only\s+)?"
@@ -143,6 +150,11 @@ _CAPACITY = [
         re.IGNORECASE,
     ),
     re.compile(rf"\b(?:Q\s*[=:]|cap\s*[=:]|max(?:imum)?\s+load\s*(?:of|is|[=:])?)\s*{N}", re.IGNORECASE),
+    re.compile(  # "2 vans tomorrow, 20 boxes max in each": an amount with its bound after it, each vehicle's
+        rf"{N}\s*(?:units?|pallets?|boxes|parcels?|packages?|items?|crates?|cases?|bags?|kg|tons?)\s+(?:max(?:imum)?|at\s+most|"
+        rf"tops)\s+(?:in|per|for|on)\s+(?:each|every|a|one)\b",
+        re.IGNORECASE,
+    ),
     re.compile(  # "pallets_per_truck: 14", "kg per van = 800": a key naming what one vehicle takes
         rf"\b[a-z]+[ _]per[ _](?:truck|van|vehicle|lorry|car|bike|trailer)\s*[=:]\s*{N}", re.IGNORECASE
     ),
@@ -239,7 +251,7 @@ def read_limits(text: str, facts: Facts, metric_km: bool) -> None:
             if (
                 pattern is not _CAPACITY[0]
                 and pattern is not _CAPACITY[3]
-                and pattern is not _CAPACITY[4]
+                and pattern is not _CAPACITY[5]
                 and not re.search(
                     r"\b(?:vehicles?|vans?|trucks?|lorry|lorries|robots?|cars?|trailers?|each|every|couriers?|drones?|"
                     r"bikes?|capacit\w*)\b",

@@ -33,9 +33,11 @@ KM_PER = {
     "meter": 0.001,
     "metre": 0.001,
     "mi": 1.609344,
+    "nm": 1.852,
+    "nautical mile": 1.852,
     "mile": 1.609344,
 }
-DISTANCE_UNIT = r"(?:km|kilomet(?:er|re)s?|kms|met(?:er|re)s?|m\b|miles?|mi\b)"
+DISTANCE_UNIT = r"(?:km|kilomet(?:er|re)s?|kms|met(?:er|re)s?|m\b|miles?|mi\b|nm\b|nautical\s+miles?)"
 
 
 def clock_minutes(text: str) -> float | None:
