@@ -158,8 +158,3 @@ def parse_number(text: str) -> float | None:
         head, tail = raw.split(",", 1)
         raw = head + "." + tail if len(tail) != 3 else head + tail
     return float(raw)
-
-
-def as_int(value: float) -> int | None:
-    """An integer when the float is one."""
-    return int(value) if float(value).is_integer() else None

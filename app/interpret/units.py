@@ -94,10 +94,3 @@ def km_factor(unit: str | None) -> float | None:
         return None
     low = unit.lower().rstrip("s") if unit.lower() not in ("kms",) else "km"
     return KM_PER.get(low)
-
-
-def per_minute(value: float, unit: str | None) -> float:
-    """A speed in distance per minute: 'per hour'/'/h' divides by 60, 'per minute' keeps it."""
-    if unit and re.match(r"(?:min|m\b|minute)", unit.strip().lower()):
-        return value
-    return value / 60.0

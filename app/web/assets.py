@@ -44,13 +44,6 @@ def topojson_available() -> bool:
 
 
 @lru_cache(maxsize=1)
-def plotly_version() -> str:
-    head = PLOTLY_JS.read_text(encoding="utf-8", errors="replace")[:400]
-    found = re.search(r"plotly\.js v([\w.\-]+)", head)
-    return found.group(1) if found else plotly.__version__
-
-
-@lru_cache(maxsize=1)
 def plotly_css() -> str:
     """plotly.js's own style rules ("X" is the plot, "Y" the notifier), as a stylesheet file."""
     source = PLOTLY_JS.read_text(encoding="utf-8", errors="replace")
