@@ -329,12 +329,13 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
                 place.x, place.y = first, second
             next_start = matches[i + 1].start() if i + 1 < len(matches) else len(line)  # finditer: in order
             note = (m.group("pnote") or "").lstrip(" ;,")  # "(37, 35; 3 crates)": what the brackets add
+            opens_line = at_start and _opens_with(segment, place.label)
             rest_of_line = line[m.end() : next_start]
-            if not (at_start and _opens_with(segment, place.label)):
+            if not opens_line:
                 rest_of_line = re.split(r"(?<=[.!?])\s+(?=[A-Z])", rest_of_line, maxsplit=1)[0]  # its sentence only
             tail = note + " " + rest_of_line
             attributes(place, tail, extra, roles, windows_declared, units)
-            row = not found_here and at_start and _opens_with(segment, place.label)
+            row = opens_line and not found_here
             if row:
                 out.record_lines.append(number)
             if row and place.window is None and _TIMEISH.search(tail):
