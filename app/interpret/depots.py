@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import re
 
-from app.interpret.facts import Facts
+from app.interpret.facts import Facts, Prose
 from app.interpret.mentions import Mention, find_mentions
 from app.interpret.places import Place, PlaceBook
 
@@ -285,8 +285,9 @@ def depot_fallback(book: PlaceBook) -> Place | None:
     return named[0] if len(named) == 1 else None
 
 
-def read_depots(text: str, book: PlaceBook, facts: Facts) -> None:
-    """Fill start, end, open_end, per_route, renamed and the depot questions from the text."""
+def read_depots(prose: Prose) -> Facts:
+    """Start, end, open_end, per_route, renamed and the depot questions."""
+    text, book, facts = prose.text, prose.book, Facts()
     for match in _RENAME.finditer(text):
         old, new = match.group("old").strip(), match.group("new").strip()
         known = book.find(old)
@@ -328,3 +329,4 @@ def read_depots(text: str, book: PlaceBook, facts: Facts) -> None:
         only = next(iter(facts.per_route.values()))
         facts.start = facts.start or only[0]
         facts.per_route = None
+    return facts

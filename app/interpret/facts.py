@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
 
+from app.interpret.places import PlaceBook
+
 
 @dataclass
 class Facts:
@@ -39,11 +41,10 @@ class Facts:
     visit_exactly: int | None = None
     one_per_group: bool = False
     objective: str | None = None  # "total_distance" | "longest_route" | "longest_leg"
-    removed: list[str] = field(default_factory=list)  # follow-up: "drop F"
     renamed: dict[str, str] = field(default_factory=dict)  # "the depot is called Depot"
     ambiguous_depot: list[str] | None = None  # "the station" matches two places
     unknown_depot: str | None = None  # a start named but not located
-    notes: list[str] = field(default_factory=list)
+    place_values: dict[str, PlaceValues] = field(default_factory=dict)  # label -> what prose says of it
 
     def assign(self, label: str, route: int) -> None:
         """Fix a stop to a route (1-based); a second, different route for it is a conflict to ask about."""
@@ -56,3 +57,23 @@ class Facts:
         """Names of the fields this message states (for follow-ups: what it changes)."""
         empty = Facts()
         return [f.name for f in fields(self) if getattr(self, f.name) != getattr(empty, f.name)]
+
+
+@dataclass(frozen=True)
+class PlaceValues:
+    """What a sentence about one place says of it: "A needs 3 pallets", "B takes 20 minutes", "C is open 9-10"."""
+
+    demand: float | None = None
+    service: float | None = None
+    window: tuple[float, float] | None = None
+
+
+@dataclass(frozen=True)
+class Prose:
+    """What every fact reader reads: the prepared prose, the places it may name (read, never written) and
+    whether distances are in km (latitude/longitude places)."""
+
+    text: str
+    book: PlaceBook
+    metric_km: bool
+    raw: str = ""  # the text before preparation, for readers that need its own words (weekday names)

@@ -11,7 +11,8 @@ from __future__ import annotations
 import re
 
 from app.interpret.clauses import sentence_around
-from app.interpret.facts import Facts
+from app.interpret.facts import Facts, Prose
+from app.interpret.weekdays import named_weekdays
 
 NOUN = (
     r"(?:days?|routes?|tours?|trips?|loops?|rounds?|vehicles?|vans?|trucks?|lorries|lorry|cars?|robots?|drones?|"
@@ -99,8 +100,10 @@ _RELOADS = re.compile(
 )  # "it may have to come back to the farm to reload", "it can do several runs"
 
 
-def read_fleet(text: str, facts: Facts) -> None:
-    """Fill count, max_count, free_count, empty_allowed and count_conflict from the text."""
+def read_fleet(prose: Prose) -> Facts:
+    """Count, max_count, free_count, empty_allowed and count_conflict; a count of named weekdays ("deliveries
+    Monday and Tuesday") when no count is said."""
+    text, facts = prose.text, Facts()
     fixed: list[int] = []
     upper_spans: list[tuple[int, int]] = []
     for match in [*_UPPER.finditer(text), *_UPPER_AFTER.finditer(text)]:
@@ -150,3 +153,7 @@ def read_fleet(text: str, facts: Facts) -> None:
         facts.empty_allowed = True
     elif _EMPTY_NOT_OK.search(text) or _EMPTY_OK.search(text):
         facts.empty_allowed = False
+    days = len(named_weekdays(prose.raw))
+    if days >= 2 and facts.count is None and facts.max_count is None and not facts.free_count:
+        facts.count = days  # "deliveries Monday and Tuesday": one route a named day, in week order
+    return facts

@@ -8,7 +8,7 @@ from __future__ import annotations
 import re
 
 from app.interpret.conclude import safe_conclude
-from app.interpret.facts import Facts
+from app.interpret.fact_readers import merge
 from app.interpret.fresh import read_message, resolve_groups
 from app.interpret.gazetteer import resolve
 from app.interpret.locations import read_locations
@@ -20,73 +20,12 @@ from app.interpret.specfacts import NOTHING_CHANGED, book_from_spec, describe_ch
 from app.interpret.types import Interpretation
 from app.problem.spec import ProblemSpec
 
-_DEPOT_FIELDS = ("start", "end", "open_end", "per_route", "per_route_open")
-_COUNT_FIELDS = ("count", "max_count", "free_count")
-_SCALARS = (
-    "empty_allowed",
-    "capacity",
-    "max_stops",
-    "speed",
-    "start_time",
-    "end_by",
-    "service",
-    "visit_exactly",
-    "objective",
-    "count_conflict",
-    "capacity_conflict",
-    "ambiguous_depot",
-    "unknown_depot",
-)
-
 
 def _is_new_problem(previous: ProblemSpec, located: list[Place]) -> bool:
     """A message listing several places the previous problem never had is a new request, not an edit."""
     known = {loc.label.casefold() for loc in previous.locations}
     fresh = [p for p in located if p.label.casefold() not in known]
     return len(located) >= 3 and len(fresh) * 2 > len(located)
-
-
-def merge(old: Facts, new: Facts) -> Facts:
-    """Old facts with every fact the new message states put in their place."""
-    merged = Facts(**{k: v for k, v in vars(old).items()})
-    merged.precedence = list(old.precedence)
-    merged.assignments = dict(old.assignments)
-    stated = set(new.stated())
-    adds_days = new.per_route and (new.start is None or new.start in {s for s, _ in new.per_route.values()})
-    if "per_route" in stated and old.per_route and adds_days:
-        merged.per_route = {**old.per_route, **(new.per_route or {})}
-    elif "start" in stated or "per_route" in stated:
-        for name in _DEPOT_FIELDS:
-            setattr(merged, name, getattr(new, name))
-        if "start" in stated and "end" not in stated and old.end is not None and old.end != new.start:
-            merged.end = old.end
-        if "open_end" not in stated and new.start is not None:
-            merged.open_end = old.open_end
-    elif "open_end" in stated or "end" in stated:
-        merged.open_end, merged.end = new.open_end, new.end if new.end is not None else old.end
-        if new.open_end:
-            merged.end = new.end
-    if stated & set(_COUNT_FIELDS):
-        for name in _COUNT_FIELDS:
-            setattr(merged, name, getattr(new, name))
-        resized = new.count is not None and merged.per_route and new.count != len(merged.per_route)
-        if merged.per_route and resized and "per_route" not in stated:
-            bases = {s for s, _ in merged.per_route.values()}
-            if len(bases) == 1:
-                merged.start, merged.per_route = bases.pop(), None
-    for name in _SCALARS:
-        if name in stated:
-            setattr(merged, name, getattr(new, name))
-    if new.max_length is not None:
-        merged.max_length = new.max_length
-    elif new.remove_max_length:
-        merged.max_length = None
-    for rule in new.precedence:
-        if rule not in merged.precedence:
-            merged.precedence.append(rule)
-    merged.assignments.update(new.assignments)
-    merged.one_per_group = old.one_per_group or new.one_per_group
-    return merged
 
 
 def follow_up(

@@ -11,7 +11,7 @@ from __future__ import annotations
 import re
 
 from app.interpret.clauses import rule_sentences, sentence_around
-from app.interpret.facts import Facts
+from app.interpret.facts import Facts, Prose
 from app.interpret.units import DISTANCE_UNIT, km_factor
 
 N = r"(?P<n>\d+(?:\.\d+)?)"
@@ -220,8 +220,9 @@ def _capacity_clause(text: str) -> float | None:
     return None
 
 
-def read_limits(text: str, facts: Facts, metric_km: bool) -> None:
-    """Fill max_length (and remove_max_length) and capacity from the text."""
+def read_limits(prose: Prose) -> Facts:
+    """Max_length (and remove_max_length) and capacity, with a conflict when two capacities are said."""
+    text, metric_km, facts = prose.text, prose.metric_km, Facts()
     for pattern in _LENGTH:
         for match in pattern.finditer(text):
             value = float(match.group("n"))
@@ -268,3 +269,4 @@ def read_limits(text: str, facts: Facts, metric_km: bool) -> None:
         facts.capacity = distinct[0]
         if len(distinct) > 1:
             facts.capacity_conflict = (distinct[0], distinct[1])
+    return facts

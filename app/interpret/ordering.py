@@ -12,10 +12,9 @@ import bisect
 import functools
 import re
 
-from app.interpret.facts import Facts
+from app.interpret.facts import Facts, Prose
 from app.interpret.mentions import Mention, find_mentions
 from app.interpret.pickups import pickup_pairs
-from app.interpret.places import PlaceBook
 
 _FILLER = (
     r"(?:\s*\([^)]*\))?\s*,?\s*(?:(?:has|have|needs?|must|should|is|are|to|be|been|being|gets?|got|visited|served|"
@@ -102,8 +101,9 @@ def _pairs(text: str, mentions: list[Mention]) -> list[tuple[Mention, Mention, s
     return out
 
 
-def read_ordering(text: str, book: PlaceBook, facts: Facts) -> None:
-    """Fill precedence, assignments, visit_exactly and one_per_group from the text."""
+def read_ordering(prose: Prose) -> Facts:
+    """Precedence, assignments (a stop on a given route or day), visit_exactly and one_per_group."""
+    text, book, facts = prose.text, prose.book, Facts()
     mentions = find_mentions(text, book)
     sentences = _Sentences(text)
     zero_based = functools.cache(functools.partial(_zero_based, text))
@@ -155,6 +155,7 @@ def read_ordering(text: str, book: PlaceBook, facts: Facts) -> None:
         facts.visit_exactly = k - 1 if exactly.group("incl") else k
     if _GROUPS.search(text):
         facts.one_per_group = True
+    return facts
 
 
 class _Sentences:

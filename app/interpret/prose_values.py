@@ -6,11 +6,13 @@ They fill only what a table or list did not already say.
 
 from __future__ import annotations
 
+import functools
 import re
 
 from app.interpret.columns import parse_window
+from app.interpret.facts import Facts, PlaceValues, Prose
 from app.interpret.mentions import find_mentions
-from app.interpret.places import PlaceBook
+from app.interpret.places import Place
 from app.interpret.units import CLOCK, DURATION, clock_minutes, duration_minutes
 
 _DEMAND = re.compile(
@@ -53,32 +55,43 @@ _ELLIPTIC_DEMAND = re.compile(
 FAR = float("inf")
 
 
-def read_prose_values(text: str, book: PlaceBook) -> None:
-    """Fill demand, service and window of places from sentences about them."""
+def _unset(place: Place, said: dict[str, object], name: str) -> bool:
+    """Neither the table nor an earlier sentence gave the place this value: a later sentence may."""
+    return getattr(place, name) is None and name not in said
+
+
+def read_prose_values(prose: Prose) -> Facts:
+    """Demand, service and window of places from sentences about them, where the book has none yet."""
+    text, book = prose.text, prose.book
+    found: dict[str, dict[str, object]] = {}
     listing_from: int | None = None  # where the last "A wants 3 crates" ended, while its sentence goes on
     for m in find_mentions(text, book):
         place = m.place
+        said = found.setdefault(place.label, {})
+        unset = functools.partial(_unset, place, said)
         after = text[m.end : m.end + 80]
         if listing_from is not None and re.search(r"[.;!?\n]", text[listing_from : m.start]):
             listing_from = None
-        if place.demand is None and (d := _DEMAND.match(after)):
-            place.demand = float(d.group("n"))
+        if unset("demand") and (d := _DEMAND.match(after)):
+            said["demand"] = float(d.group("n"))
             listing_from = m.end + d.end()
-        elif place.demand is None and listing_from is not None and (e := _ELLIPTIC_DEMAND.match(after)):
-            place.demand = float(e.group("n"))  # "Mrs Ode wants 3 crates, Mr Falk 5, the Deli 4"
+        elif unset("demand") and listing_from is not None and (e := _ELLIPTIC_DEMAND.match(after)):
+            said["demand"] = float(e.group("n"))  # "Mrs Ode wants 3 crates, Mr Falk 5, the Deli 4"
             listing_from = m.end + e.end()
-        if place.service is None and (s := _SERVICE.match(after)):
-            place.service = duration_minutes(s.group("d"))
-        if place.window is None and (w := _OPEN.match(after) or _ANY_WINDOW.match(after)):
+        if unset("service") and (s := _SERVICE.match(after)):
+            said["service"] = duration_minutes(s.group("d"))
+        if unset("window") and (w := _OPEN.match(after) or _ANY_WINDOW.match(after)):
             window = parse_window(w.group("w"))
             clockish = re.search(r"\d[:h.]\d\d|[ap]\.?m|noon", w.group("w"), re.IGNORECASE)
             if window is not None and (clockish or re.search(r"window|open|available", w.group(0), re.I)):
-                place.window = window
-        if place.window is None and (b := _BY_AFTER.match(after)):
+                said["window"] = window
+        if unset("window") and (b := _BY_AFTER.match(after)):
             late = clock_minutes(b.group("t"))
             if late is not None and (_BY.search(text[max(0, m.start - 30) : m.start]) or b.group(0).strip()):
-                place.window = (0.0, late)
-        if place.window is None and (n := _NOT_BEFORE.match(after)):
+                said["window"] = (0.0, late)
+        if unset("window") and (n := _NOT_BEFORE.match(after)):
             early = clock_minutes(n.group("t") or n.group("u"))
             if early is not None:
-                place.window = (early, FAR)
+                said["window"] = (early, FAR)
+    values = {label: PlaceValues(**said) for label, said in found.items() if said}  # type: ignore[arg-type]
+    return Facts(place_values=values)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import re
 
 from app.interpret.clauses import rule_sentences
-from app.interpret.facts import Facts
+from app.interpret.facts import Facts, Prose
 
 _NOUN = (
     r"(?:stops?|visits?|deliveries|delivery|customers?|calls?|jobs?|drop(?:-?off)?s?|pick-?ups?|clients?|"
@@ -59,8 +59,9 @@ _CAPS = [
 ]
 
 
-def read_stop_caps(text: str, facts: Facts) -> None:
-    """Fill max_stops (the smallest cap stated) from the text."""
+def read_stop_caps(prose: Prose) -> Facts:
+    """Max_stops: the smallest cap stated."""
+    text, facts = prose.text, Facts()
     found: list[int] = []
     for pattern in _CAPS:
         for match in pattern.finditer(text):
@@ -74,6 +75,7 @@ def read_stop_caps(text: str, facts: Facts) -> None:
         found.append(clause)
     if found:
         facts.max_stops = min(found)
+    return facts
 
 
 _CAP_HOLDER = re.compile(

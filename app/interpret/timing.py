@@ -11,7 +11,7 @@ from __future__ import annotations
 import re
 from collections.abc import Callable
 
-from app.interpret.facts import Facts
+from app.interpret.facts import Facts, Prose
 from app.interpret.units import CLOCK, DURATION, MARK, clock_minutes, duration_minutes, km_factor, mark_minutes
 
 N = r"(?P<n>\d+(?:\.\d+)?)"
@@ -89,8 +89,9 @@ def _mark_or(raw: str, read: Callable[[str], float | None]) -> float | None:
     return mark if mark is not None else read(raw)
 
 
-def read_timing(text: str, facts: Facts, metric_km: bool) -> None:
-    """Fill start_time, end_by, speed, service and relative_times from the text."""
+def read_timing(prose: Prose) -> Facts:
+    """Start_time, end_by, speed, service and relative_times."""
+    text, metric_km, facts = prose.text, prose.metric_km, Facts()
     if _RELATIVE.search(text):
         facts.relative_times = True
         facts.start_time = 0.0
@@ -126,3 +127,4 @@ def read_timing(text: str, facts: Facts, metric_km: bool) -> None:
         if match:
             facts.service = duration_minutes(match.group("d"))
             break
+    return facts

@@ -103,7 +103,7 @@ def _reading(text: str, cue: str, book: PlaceBook, latlon: bool) -> tuple[tuple[
     """What the readers find in `text` alone that a clause with this cue could have stated."""
     blank = _blank_book(book)
     facts = read_facts(text, blank, latlon)
-    ignored = _NOT_LIMITS | {"notes"} if cue == "limit" else {"notes"}
+    ignored = _NOT_LIMITS | {"place_values"} if cue == "limit" else {"place_values"}  # values: below
     stated = tuple((name, repr(getattr(facts, name))) for name in facts.stated() if name not in ignored)
     values = tuple((p.label, p.demand, p.service, p.window) for p in blank if p.demand or p.service or p.window)
     removed = (*read_removals(text, book), *read_only(text, book)) if cue == "forbid" else ()

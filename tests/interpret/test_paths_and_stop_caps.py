@@ -7,7 +7,8 @@ from __future__ import annotations
 import pytest
 
 from app.interpret.builtin import interpret
-from app.interpret.facts import Facts
+from app.interpret.facts import Prose
+from app.interpret.places import PlaceBook
 from app.interpret.reading import prepare
 from app.interpret.stopcaps import read_stop_caps
 from app.interpret.types import Interpretation
@@ -137,8 +138,7 @@ def test_a_stop_cap_is_read(sentence: str, limit: int) -> None:
     ],
 )
 def test_near_misses_are_no_stop_cap(sentence: str, kinds: list[str]) -> None:
-    facts = Facts()
-    read_stop_caps(prepare(sentence), facts)
+    facts = read_stop_caps(Prose(prepare(sentence), PlaceBook(), False))
     assert facts.max_stops is None
     result = interpret([BASE + sentence + PLACES])
     if kinds == ["capacity"]:  # read as a capacity; with no stop's demand given, that is asked, not planned
@@ -151,8 +151,9 @@ def test_near_misses_are_no_stop_cap(sentence: str, kinds: list[str]) -> None:
 
 
 def test_the_smallest_cap_wins() -> None:
-    facts = Facts()
-    read_stop_caps(prepare("At most 4 stops per route, and never more than 3 stops a day."), facts)
+    facts = read_stop_caps(
+        Prose(prepare("At most 4 stops per route, and never more than 3 stops a day."), PlaceBook(), False)
+    )
     assert facts.max_stops == 3
 
 
