@@ -21,7 +21,8 @@ Block = Callable[[np.ndarray, np.ndarray], np.ndarray]  # (rows' x/y, every x/y)
 
 def _nint(values: np.ndarray) -> np.ndarray:
     """TSPLIB nint: (int)(x + 0.5)."""
-    return np.floor(values + 0.5)
+    rounded: np.ndarray = np.floor(values + 0.5)
+    return rounded
 
 
 def _deltas(rows: np.ndarray, cols: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
