@@ -10,7 +10,7 @@ from typing import Annotated, Literal, Self
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from app.problem.magnitudes import MAX_COUNT, Clock, PositiveAmount, Speed
+from app.problem.magnitudes import MAX_COUNT, Amount, Clock, PositiveAmount, Speed
 from app.problem.view import SolutionView, Violation
 
 EPS = 1e-9
@@ -306,8 +306,79 @@ class OnePerGroup(_Kind):
         return found
 
 
+class PickupDelivery(_Kind):
+    """A shipment: `amount` is loaded at `pickup` and unloaded at `delivery`, on the same vehicle, pickup
+    first; both are served or (where stops may be left unassigned) neither. Fleet problems only."""
+
+    kind: Literal["pickup_delivery"] = "pickup_delivery"
+    pickup: str
+    delivery: str
+    amount: list[Amount] | None = Field(default=None, max_length=100, description="per capacity dimension")
+
+    @model_validator(mode="after")
+    def _distinct(self) -> Self:
+        if self.pickup == self.delivery:
+            raise ValueError(f"pickup_delivery: {self.pickup!r} cannot be its own delivery")
+        return self
+
+    def labels(self) -> list[str]:
+        return [self.pickup, self.delivery]
+
+    def sentence(self) -> str:
+        what = f" {', '.join(_num(a) for a in self.amount)}" if self.amount else ""
+        return (
+            f"The shipment{what} picked up at {self.pickup} is delivered to {self.delivery} by the same vehicle, "
+            "pickup first."
+        )
+
+    def check(self, view: SolutionView) -> list[Violation]:
+        p, d = view.visited(self.pickup), view.visited(self.delivery)
+        if not p and not d:
+            return []
+        if p != d:
+            served, missed = (self.pickup, self.delivery) if p else (self.delivery, self.pickup)
+            return [
+                Violation(
+                    self.kind,
+                    f"{served} is served but {missed}, the other end of its shipment, is not; both or neither.",
+                    route=view.position[served][0],
+                    stop=missed,
+                )
+            ]
+        (rp, ip), (rd, id_) = view.position[self.pickup], view.position[self.delivery]
+        if rp != rd:
+            return [
+                Violation(
+                    self.kind,
+                    f"The pickup at {self.pickup} is on route {rp} and its delivery to {self.delivery} on route "
+                    f"{rd}; one vehicle must carry the shipment.",
+                    route=rd,
+                    stop=self.delivery,
+                )
+            ]
+        if ip < id_:
+            return []
+        return [
+            Violation(
+                self.kind,
+                f"Route {rd} delivers to {self.delivery} (stop {id_ + 1}) before picking up at {self.pickup} "
+                f"(stop {ip + 1}).",
+                route=rd,
+                stop=self.delivery,
+            )
+        ]
+
+
 Constraint = Annotated[
-    MaxRouteLength | MaxStopsPerRoute | Capacity | TimeWindows | Precedence | Assignment | VisitExactly | OnePerGroup,
+    MaxRouteLength
+    | MaxStopsPerRoute
+    | Capacity
+    | TimeWindows
+    | Precedence
+    | Assignment
+    | VisitExactly
+    | OnePerGroup
+    | PickupDelivery,
     Field(discriminator="kind"),
 ]
 
@@ -320,4 +391,6 @@ CONSTRAINT_KINDS: tuple[type[_Kind], ...] = (
     Assignment,
     VisitExactly,
     OnePerGroup,
+    PickupDelivery,
 )
+FLEET_ONLY_KINDS: tuple[type[_Kind], ...] = (PickupDelivery,)  # only with routes.vehicles (a fleet problem)

@@ -9,12 +9,13 @@ from __future__ import annotations
 
 import math
 from enum import StrEnum
-from typing import Annotated, Self
+from typing import Annotated, ClassVar, Self
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from app.problem.constraints import Constraint
+from app.problem.constraints import Constraint, PickupDelivery
 from app.problem.magnitudes import MAX_COORDINATE, MAX_COUNT, MAX_MAGNITUDE, Amount, Clock
+from app.problem.vehicles import Skill, Vehicle, Window, check_window
 
 MAX_LOCATIONS = 10_000  # the dense distance matrix is n x n float64: 10,000 locations are 800 MB
 
@@ -79,6 +80,20 @@ class Location(BaseModel):
         default=None,
         description="set for an optional stop: leaving it out adds this prize to the cost",
     )
+    # fleet problems (routes.vehicles) only:
+    windows: list[Window] | None = Field(
+        default=None, max_length=MAX_COUNT, description="several windows: service starts inside one of them"
+    )
+    delivery: list[Amount] | None = Field(
+        default=None, max_length=100, description="per capacity dimension, loaded at the vehicle's start"
+    )
+    pickup: list[Amount] | None = Field(
+        default=None, max_length=100, description="per capacity dimension, carried to the vehicle's end"
+    )
+    skills: list[Skill] | None = Field(default=None, max_length=1000, description="the vehicle must have all")
+    priority: int | None = Field(default=None, ge=0, le=100, description="served first when not all can be")
+
+    FLEET_FIELDS: ClassVar[tuple[str, ...]] = ("windows", "delivery", "pickup", "skills", "priority")
 
     @model_validator(mode="after")
     def _check_coordinates(self) -> Self:
@@ -96,7 +111,18 @@ class Location(BaseModel):
             early, late = self.window
             if not (math.isfinite(early) and math.isfinite(late)) or early > late:
                 raise ValueError(f"location {self.label!r}: window must be [earliest, latest] with earliest <= latest")
+        if self.windows is not None:
+            if self.window is not None:
+                raise ValueError(f"location {self.label!r}: give window or windows, not both")
+            for w in self.windows:
+                check_window(w, f"location {self.label!r} windows")
         return self
+
+    def all_windows(self) -> list[tuple[float, float]]:
+        """Every window of the stop, earliest first; [] when it is always open."""
+        if self.windows is not None:
+            return sorted((float(a), float(b)) for a, b in self.windows)
+        return [(float(self.window[0]), float(self.window[1]))] if self.window is not None else []
 
 
 class RouteEnds(BaseModel):
@@ -125,9 +151,22 @@ class RoutesSpec(BaseModel):
     end: str | None = None
     open_end: bool = Field(default=False, description="with no `each`: routes end at their last stop")
     each: list[RouteEnds] | None = None
+    vehicles: list[Vehicle] | None = Field(
+        default=None,
+        max_length=MAX_COUNT,
+        description="a fleet: route i is driven by vehicle i, each with its own ends, capacity, shift and costs",
+    )
+    allow_unassigned: bool | None = Field(
+        default=None,
+        description="stops no vehicle can serve are left unassigned with a reason (default: true with vehicles)",
+    )
 
     @model_validator(mode="after")
     def _check_shape(self) -> Self:
+        if self.vehicles is not None:
+            return self._check_fleet(self.vehicles)
+        if self.allow_unassigned:
+            raise ValueError("routes.allow_unassigned: leaving stops unassigned needs routes.vehicles")
         if self.open_end and self.end is not None:
             raise ValueError(f"routes: open_end means routes end at their last stop, but end {self.end!r} is given")
         if self.each is not None:
@@ -144,8 +183,34 @@ class RoutesSpec(BaseModel):
             raise ValueError(f"routes.min_count {self.min_count} exceeds routes.max_count {self.max_count}")
         return self
 
+    def _check_fleet(self, vehicles: list[Vehicle]) -> Self:
+        if not vehicles:
+            raise ValueError("routes.vehicles must list at least one vehicle")
+        for name in ("each", "start", "end"):
+            if getattr(self, name) is not None:
+                raise ValueError(f"routes.{name}: with routes.vehicles, each vehicle gives its own start and end")
+        if self.open_end:
+            raise ValueError("routes.open_end: with routes.vehicles, a vehicle with end null has an open end")
+        if "empty_allowed" in self.model_fields_set and not self.empty_allowed:
+            raise ValueError("routes.empty_allowed: a fleet may leave vehicles unused")
+        if "count" in self.model_fields_set and self.count != len(vehicles):
+            raise ValueError(f"routes.count is {self.count} but routes.vehicles lists {len(vehicles)} vehicles")
+        self.count = len(vehicles)
+        self.empty_allowed = True
+        return self
+
+    @property
+    def unassigned_allowed(self) -> bool:
+        """Stops may be left out (each with its reason); the default for fleet problems, as in VROOM."""
+        if self.allow_unassigned is not None:
+            return self.allow_unassigned
+        return self.vehicles is not None
+
     def ends(self, index: int) -> RouteEnds:
         """The ends of route `index` (0-based)."""
+        if self.vehicles is not None:
+            vehicle = self.vehicles[index]
+            return RouteEnds(start=vehicle.start, end=vehicle.end)
         if self.each is not None:
             return self.each[index]
         assert self.start is not None
@@ -155,7 +220,7 @@ class RoutesSpec(BaseModel):
     @property
     def route_order_matters(self) -> bool:
         """Route i is day i when routes differ in their ends (and for assignment/precedence constraints)."""
-        return self.each is not None
+        return self.each is not None or self.vehicles is not None
 
     @property
     def upper_count(self) -> int | None:
@@ -180,6 +245,15 @@ class ProblemSpec(BaseModel):
     metric: Metric = Metric.euclidean
     matrix: list[list[float]] | None = Field(
         default=None, description="with metric 'matrix': distances, rows and columns in location order"
+    )
+    durations: list[list[float]] | None = Field(
+        default=None,
+        description="fleet problems: travel times, rows in location order (else distance); divided by each "
+        "vehicle's speed_factor",
+    )
+    costs: list[list[float]] | None = Field(
+        default=None,
+        description="fleet problems: the cost of each leg, replacing the vehicles' time and distance costs",
     )
     routes: RoutesSpec
     constraints: list[Constraint] = Field(default_factory=list)
@@ -209,7 +283,77 @@ class ProblemSpec(BaseModel):
                         f"constraints: {constraint.kind} names depot {label!r}; constraints name stops, "
                         "and a depot is only a route's start or end"
                     )
+        if self.routes.vehicles is not None:
+            self._check_fleet(self.routes.vehicles)
+        else:
+            self._check_not_fleet()
         return self
+
+    def _check_not_fleet(self) -> None:
+        """Fleet-only fields need routes.vehicles; the engines of other specs do not read them."""
+        for name in ("durations", "costs"):
+            if getattr(self, name) is not None:
+                raise ValueError(f"{name}: a {name} matrix needs routes.vehicles")
+        for i, loc in enumerate(self.locations):
+            for name in Location.FLEET_FIELDS:
+                if getattr(loc, name) is not None:
+                    raise ValueError(f"locations[{i}].{name}: needs routes.vehicles (a fleet problem)")
+        for c in self.constraints:
+            if isinstance(c, PickupDelivery):
+                raise ValueError("constraints: pickup_delivery needs routes.vehicles (a fleet problem)")
+
+    def _check_fleet(self, vehicles: list[Vehicle]) -> None:
+        """A fleet problem: vehicles' fields and the stops' fleet fields, one set of capacity dimensions."""
+        if self.objective is not Objective.total_distance:
+            raise ValueError("objective: a fleet problem minimises its vehicles' costs (total_distance)")
+        for c in self.constraints:
+            if not isinstance(c, PickupDelivery):
+                raise ValueError(
+                    f"constraints: {c.kind} is not combined with routes.vehicles; give the vehicles' own "
+                    "capacity, shift and limits instead"
+                )
+        n = len(self.locations)
+        for name in ("durations", "costs"):
+            matrix = getattr(self, name)
+            if matrix is None:
+                continue
+            if len(matrix) != n or any(len(row) != n for row in matrix):
+                raise ValueError(f"{name}: needs an {n} x {n} matrix in location order")
+            for i, row in enumerate(matrix):
+                for j, v in enumerate(row):
+                    if not (0 <= v <= MAX_MAGNITUDE):
+                        raise ValueError(f"{name}[{i}][{j}]: {v:g} is not a value from 0 to {MAX_MAGNITUDE:g}")
+        dims = {len(v.capacity) for v in vehicles if v.capacity is not None}
+        if len(dims) > 1:
+            raise ValueError(f"routes.vehicles: capacities have different dimensions {sorted(dims)}")
+        dim = next(iter(dims), None)
+        amounts: list[tuple[str, list[float]]] = []
+        depots = set(self.depot_labels())
+        for i, loc in enumerate(self.locations):
+            if loc.demand:
+                raise ValueError(f"locations[{i}].demand: a fleet problem gives delivery or pickup amounts")
+            if loc.prize is not None:
+                raise ValueError(f"locations[{i}].prize: a fleet problem gives priorities instead")
+            for name in ("delivery", "pickup"):
+                value = getattr(loc, name)
+                if value is not None:
+                    amounts.append((f"locations[{i}].{name}", value))
+            if loc.label in depots and any(getattr(loc, f) is not None for f in Location.FLEET_FIELDS):
+                raise ValueError(f"locations[{i}]: depot {loc.label!r} is no stop: no amounts, windows or skills")
+        paired: set[str] = set()
+        for k, c in enumerate(self.constraints):
+            if isinstance(c, PickupDelivery):
+                for label in c.labels():
+                    if label in paired:
+                        raise ValueError(f"constraints[{k}]: {label!r} is already in another pickup_delivery")
+                    paired.add(label)
+                if c.amount is not None:
+                    amounts.append((f"constraints[{k}].amount", c.amount))
+        for where, value in amounts:
+            if dim is None and any(value):
+                raise ValueError(f"{where}: an amount needs every vehicle's capacity (routes.vehicles[].capacity)")
+            if dim is not None and len(value) != dim:
+                raise ValueError(f"{where}: has {len(value)} dimensions, the vehicles' capacity {dim}")
 
     def _check_metric(self) -> None:
         n = len(self.locations)
@@ -235,6 +379,8 @@ class ProblemSpec(BaseModel):
 
     def route_slots(self) -> int:
         """How many routes the spec describes individually (1 for a free count with shared ends)."""
+        if self.routes.vehicles is not None:
+            return len(self.routes.vehicles)
         if self.routes.each is not None:
             return len(self.routes.each)
         return 1

@@ -7,8 +7,12 @@ small pure function of the routes as they really are (depots added, legs measure
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:  # the timeline module reads the spec, which reads the constraints, which read this module
+    from app.problem.timeline import FleetData, Timeline
 
 
 @dataclass(frozen=True)
@@ -62,6 +66,8 @@ class SolutionView:
     service_time: np.ndarray
     windows: list[tuple[float, float] | None]
     position: dict[str, tuple[int, int]] = field(default_factory=dict)  # label -> (route number, index)
+    fleet: FleetData | None = None  # fleet problems: the vehicles' numbers
+    timelines: list[Timeline] = field(default_factory=list)  # fleet problems: one per route, in route order
 
     def visited(self, label: str) -> bool:
         return label in self.position

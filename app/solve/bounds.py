@@ -100,7 +100,7 @@ def _shape(problem: Compiled) -> tuple[str, bool] | None:
     """(depot, closed) when every route starts at one depot and all return to it or all end open; None for
     specs the bounds do not cover."""
     spec = problem.spec
-    if spec.objective is not Objective.total_distance or problem.optional:
+    if spec.objective is not Objective.total_distance or problem.optional or problem.fleet is not None:
         return None
     fleet = fleet_of(problem)
     starts, ends = set(fleet.starts), set(fleet.ends)

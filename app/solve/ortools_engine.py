@@ -37,7 +37,7 @@ from app.solve.pyvrp_engine import (
     single_window,
     up,
 )
-from app.solve.types import Budget, Candidate, Proposal, Traits
+from app.solve.types import FLEET_REASON, Budget, Candidate, Proposal, Traits
 from app.verify import Compiled
 from app.verify.rules import Rules, rules_of
 
@@ -49,8 +49,11 @@ Metaheuristic = routing_enums_pb2.LocalSearchMetaheuristic
 
 
 def why_not(problem: Compiled) -> str | None:
-    """What this engine cannot (or need not) model in the spec, or None when it can."""
+    """What this engine cannot (or need not) model in the spec, or None when it can (fleet problems are
+    app/solve/ortools_fleet.py's)."""
     spec = problem.spec
+    if problem.fleet is not None:
+        return FLEET_REASON
     if spec.objective is Objective.longest_leg:
         return "objective longest_leg"
     rules = rules_of(problem)

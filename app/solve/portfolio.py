@@ -20,7 +20,7 @@ from app.solve import bounds, parallel, registry
 from app.solve.registry import Role
 from app.solve.types import Budget, Candidate, Generator, Proposal, SolveCallbacks, traits_of
 from app.verify import Compiled, verify
-from app.verify.prover import infeasibility_reasons
+from app.verify.prover import infeasibility_reasons, unserved_reason
 
 registry.import_all()  # the engines load with the portfolio, not inside a solve's time
 
@@ -46,6 +46,8 @@ class SolveResult:
         problem = self.problem
         if problem is None or stop not in problem.index_of:
             return f"{stop} was not visited."
+        if problem.fleet is not None:
+            return unserved_reason(problem, stop)
         visited = set()
         if self.best is not None:
             visited = {s for route in self.best.routes for s in route}
@@ -252,7 +254,7 @@ class _Run:
         improved = False
         if verdict.feasible:
             self.incumbents.append(candidate)
-            if self.best_feasible is None or verdict.cost < self.best_feasible.verdict.cost - _tol(verdict.cost):
+            if self.best_feasible is None or verdict.better_than(self.best_feasible.verdict):
                 self.best_feasible = candidate
                 result.best = candidate
                 improved = True
@@ -267,7 +269,7 @@ class _Run:
             result.lower_bound = max(result.lower_bound or -math.inf, bound)
         if proven and self.best_feasible is not None:
             result.lower_bound = max(result.lower_bound or -math.inf, verdict.cost)
-            if math.isclose(verdict.cost, self.best_feasible.verdict.cost, rel_tol=1e-9, abs_tol=1e-9):
+            if not self.best_feasible.verdict.better_than(verdict):
                 result.optimal = True
                 if not improved:
                     result.best = self.best_feasible
@@ -283,12 +285,8 @@ class _Run:
         self.callbacks.on_progress(self.result.candidates, best, now)
 
 
-def _tol(cost: float) -> float:
-    return 1e-9 * max(1.0, abs(cost))
-
-
 def _less_broken(candidate: Candidate, incumbent: Candidate | None) -> bool:
     if incumbent is None:
         return True
     a, b = candidate.verdict, incumbent.verdict
-    return (len(a.violations), a.cost) < (len(b.violations), b.cost)
+    return (len(a.violations), *a.rank) < (len(b.violations), *b.rank)

@@ -36,7 +36,7 @@ from pyvrp.search import LocalSearch, PerturbationManager, compute_neighbours
 from app.problem.constraints import Capacity, MaxRouteLength, MaxStopsPerRoute, OnePerGroup, TimeWindows
 from app.problem.magnitudes import MAX_COUNT
 from app.problem.spec import Objective
-from app.solve.types import Budget, Candidate, Proposal, Traits, spaced
+from app.solve.types import FLEET_REASON, Budget, Candidate, Proposal, Traits, spaced
 from app.verify import Compiled
 from app.verify.rules import Rules, fleet_of, rules_of
 
@@ -89,7 +89,8 @@ def _whole(values: np.ndarray, scale: int) -> bool:
 
 def up(values: np.ndarray | float, scale: int) -> np.ndarray:
     """Scaled and rounded up (exact values stay exact): costs and times are never under-estimated."""
-    return np.ceil(np.asarray(values, dtype=float) * scale - TOL).astype(np.int64)
+    scaled: np.ndarray = np.ceil(np.asarray(values, dtype=float) * scale - TOL).astype(np.int64)
+    return scaled
 
 
 def down(value: float, scale: int) -> int:
@@ -205,6 +206,8 @@ def route_count_reason(problem: Compiled, rules: Rules) -> str | None:
 def why_not(problem: Compiled) -> str | None:
     """What PyVRP cannot represent in this spec, or None when it can."""
     spec = problem.spec
+    if problem.fleet is not None:
+        return FLEET_REASON
     if spec.objective is not Objective.total_distance:
         return f"objective {spec.objective.value}"
     other = sorted({c.kind for c in spec.constraints if type(c) not in SUPPORTED_KINDS})

@@ -66,6 +66,8 @@ class Generator(Protocol):
     def generate(self, problem: Compiled, budget: Budget, incumbents: Sequence[Candidate]) -> Iterator[Proposal]: ...
 
 
+FLEET_REASON = "vehicles of their own (routes.vehicles): only the fleet engine models them"
+
 FIRST_SHARE = 0.6  # at most this part of the remaining time for a generator that is not the last
 
 

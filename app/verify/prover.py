@@ -21,8 +21,9 @@ import numpy as np
 
 from app.problem.constraints import _num
 from app.problem.spec import ProblemSpec
+from app.problem.view import Violation
 from app.verify.rules import Fleet, Rules, exceeds, fleet_of, rules_of
-from app.verify.verifier import Compiled, Indexed, compile_spec, index_spec
+from app.verify.verifier import Compiled, Indexed, compile_spec, index_spec, verify
 
 
 def infeasibility_reasons(problem: Compiled) -> list[str]:
@@ -294,3 +295,69 @@ def _cycle(edges: list[tuple[str, str]], required: set[str]) -> list[str]:
                 path.append(nxt)
                 stack.append((nxt, iter(succ.get(nxt, []))))
     return []
+
+
+# --- fleet problems: why a stop is left unassigned --------------------------------------------------------
+
+
+def vehicle_misfits(problem: Compiled, stop: str) -> list[tuple[int, list[Violation]]]:
+    """For each vehicle, what breaks when it serves `stop` alone (with its shipment's other end), as the
+    verifier says it; an empty list for a vehicle that could take it."""
+    fleet = problem.fleet
+    assert fleet is not None
+    alone = [stop]
+    if stop in fleet.partner:
+        partner = fleet.partner[stop]
+        alone = [stop, partner] if fleet.shipment[stop][0] > 0 else [partner, stop]
+    out = []
+    for v in range(len(fleet.vehicles)):
+        routes: list[list[str]] = [[] for _ in range(v)] + [alone]
+        out.append((v, verify(problem, routes).violations))
+    return out
+
+
+def _misfit_words(problem: Compiled, stop: str, v: int, violation: Violation) -> str:
+    """One vehicle's reason for not taking a stop alone, in words that name the cause."""
+    assert problem.fleet is not None
+    vehicle = problem.fleet.vehicles[v]
+    name = vehicle.label(v)
+    kind = violation.kind
+    if kind == "skills":
+        missing = sorted(problem.fleet.skills[problem.index_of[stop]] - vehicle.skill_set)
+        return f"{name} lacks the skill {', '.join(missing)}"
+    if kind == "vehicle_capacity" and vehicle.capacity is not None:
+        return f"its amount exceeds the capacity of {name} ({', '.join(_num(c) for c in vehicle.capacity)})"
+    if kind == "stop_windows":
+        return f"{name} cannot arrive before its last time window closes"
+    if kind == "shift" and vehicle.shift is not None:
+        return f"the shift of {name} ({_num(vehicle.shift[0])}-{_num(vehicle.shift[1])}) is too short to serve it"
+    if kind == "max_tasks":
+        return f"{name} may serve at most {vehicle.max_tasks} stops"
+    if kind == "max_travel_time":
+        return f"serving it takes {name} over its max_travel_time"
+    if kind == "max_distance":
+        return f"serving it takes {name} over its max_distance"
+    return violation.message.rstrip(".")
+
+
+def unserved_reason(problem: Compiled, stop: str) -> str:
+    """Why a fleet problem's stop is left unassigned, in words: what excludes it from every vehicle (no
+    vehicle with the skill, the window closes before any vehicle can arrive, the amount exceeds every
+    capacity, the shift is too short), or, when some vehicle could serve it alone, that no route of the
+    answer had room for it."""
+    misfits = vehicle_misfits(problem, stop)
+    able = [v for v, found in misfits if not found]
+    assert problem.fleet is not None
+    vehicles = problem.fleet.vehicles
+    if able:
+        names = ", ".join(vehicles[v].label(v) for v in able[:3]) + (" and others" if len(able) > 3 else "")
+        return (
+            f"{stop} could be served alone by {names}, but the answer found has no room for it on any route "
+            "without breaking a capacity, time window, shift or limit, or leaving out stops of higher priority."
+        )
+    skills = problem.fleet.skills[problem.index_of[stop]]
+    nobody = sorted(skills - frozenset().union(*(v.skill_set for v in vehicles)))
+    if nobody:
+        return f"{stop} needs the skill {', '.join(nobody)}, which no vehicle has."
+    words = dict.fromkeys(_misfit_words(problem, stop, v, found[0]) for v, found in misfits)
+    return f"{stop} fits no vehicle: " + "; ".join(words) + "."

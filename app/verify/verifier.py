@@ -13,8 +13,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from app.problem.constraints import OnePerGroup, VisitExactly
+from app.problem.fleet_rules import FleetRule, fleet_rules
 from app.problem.metrics import distance_matrix, is_symmetric
 from app.problem.spec import Metric, Objective, ProblemSpec
+from app.problem.timeline import FleetData, Timeline, fleet_data
 from app.problem.view import RouteView, SolutionView, Violation
 
 
@@ -27,9 +29,24 @@ class Verdict:
     route_costs: list[float]
     violations: list[Violation]
     unassigned: list[str] = field(default_factory=list)
+    # fleet problems that may leave stops out: (priority of the unassigned stops, how many), ranked before cost
+    penalty: tuple[float, float] | None = None
 
     def messages(self) -> list[str]:
         return [v.message for v in self.violations]
+
+    @property
+    def rank(self) -> tuple[float, ...]:
+        """What 'better' means, smallest first: for a fleet problem VROOM's order (the most priority served,
+        then the most stops, then the least cost); else the cost alone."""
+        return (*self.penalty, self.cost) if self.penalty is not None else (self.cost,)
+
+    def better_than(self, other: Verdict) -> bool:
+        """Strictly better in rank, the cost compared with a relative tolerance of 1e-9."""
+        mine, theirs = self.rank, other.rank
+        if mine[:-1] != theirs[:-1]:
+            return mine[:-1] < theirs[:-1]
+        return mine[-1] < theirs[-1] - 1e-9 * max(1.0, abs(mine[-1]))
 
 
 @dataclass(frozen=True)
@@ -53,12 +70,16 @@ class Compiled(Indexed):
 
     matrix: np.ndarray
     symmetric: bool = True  # d(a, b) == d(b, a) for every pair: always so for coordinates
+    fleet: FleetData | None = None  # fleet problems (routes.vehicles): the vehicles' numbers
+    fleet_rules: tuple[FleetRule, ...] = ()  # the rules the vehicles' and stops' data imply
 
 
 def index_spec(spec: ProblemSpec) -> Indexed:
     """The spec's locations indexed, stops and optional stops named; no distances."""
     stops = spec.stop_labels()
     optional = {loc.label for loc in spec.locations if loc.prize is not None}
+    if spec.routes.unassigned_allowed:
+        optional.update(stops)
     for constraint in spec.constraints:
         if isinstance(constraint, VisitExactly):
             optional.update(stops)
@@ -92,6 +113,8 @@ def compile_spec(spec: ProblemSpec, matrix: np.ndarray | None = None) -> Compile
         windows=indexed.windows,
         matrix=matrix,
         symmetric=is_symmetric(matrix) if given or spec.metric is Metric.matrix else True,
+        fleet=fleet_data(spec, matrix),
+        fleet_rules=tuple(fleet_rules(spec)),
     )
 
 
@@ -103,6 +126,7 @@ def verify(spec: ProblemSpec | Compiled, routes: Sequence[Sequence[str]]) -> Ver
     position = _positions(views, violations)
     violations += _coverage(problem, position)
     violations += _route_count(problem, views)
+    timelines = _timelines(problem, views)
     view = SolutionView(
         routes=views,
         matrix=problem.matrix,
@@ -111,18 +135,44 @@ def verify(spec: ProblemSpec | Compiled, routes: Sequence[Sequence[str]]) -> Ver
         service_time=problem.service_time,
         windows=problem.windows,
         position=position,
+        fleet=problem.fleet,
+        timelines=timelines,
     )
     for constraint in problem.spec.constraints:
         violations += constraint.check(view)
-    route_costs = [r.length for r in views]
+    for rule in problem.fleet_rules:
+        violations += rule.check(view)
     unassigned = [s for s in problem.stops if s not in position]
+    if problem.fleet is not None:
+        route_costs = [t.cost for t in timelines]
+        cost = float(sum(route_costs))
+    else:
+        route_costs = [r.length for r in views]
+        cost = objective_value(problem, views, unassigned)
     return Verdict(
         feasible=not violations,
-        cost=objective_value(problem, views, unassigned),
+        cost=cost,
         route_costs=route_costs,
         violations=violations,
         unassigned=unassigned,
+        penalty=_penalty(problem, unassigned),
     )
+
+
+def _timelines(problem: Compiled, views: list[RouteView]) -> list[Timeline]:
+    """Fleet problems: each route laid over its vehicle's timeline (route i is vehicle i)."""
+    fleet = problem.fleet
+    if fleet is None:
+        return []
+    return [fleet.timeline(r.number - 1, r.stops) for r in views]
+
+
+def _penalty(problem: Compiled, unassigned: list[str]) -> tuple[float, float] | None:
+    """Fleet problems that may leave stops out: the unassigned stops' priority and count."""
+    if problem.fleet is None or not problem.spec.routes.unassigned_allowed:
+        return None
+    priority = sum((float(problem.fleet.priority[problem.index_of[s]]) for s in unassigned), 0.0)
+    return (priority, float(len(unassigned)))
 
 
 def objective_value(problem: Compiled, views: list[RouteView], unassigned: list[str]) -> float:

@@ -268,6 +268,11 @@ def constraint_ok(spec: ProblemSpec, c: Constraint, laid: list[Laid]) -> bool:
             if len([s for s in group if where(laid, s) is not None]) != 1:
                 return False
         return True
+    if isinstance(c, kinds.PickupDelivery):  # the order and the vehicle; loads are the fleet tests' business
+        first, second = where(laid, c.pickup), where(laid, c.delivery)
+        if first is None or second is None:
+            return first is None and second is None
+        return first[0] == second[0] and first < second
     raise AssertionError(f"the reference does not know constraint kind {c.kind!r}")
 
 

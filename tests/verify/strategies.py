@@ -9,13 +9,13 @@ from typing import Any
 
 from hypothesis import strategies as st
 
-from app.problem.constraints import CONSTRAINT_KINDS
+from app.problem.constraints import CONSTRAINT_KINDS, FLEET_ONLY_KINDS
 from app.problem.spec import Metric, Objective, ProblemSpec
 from tests.verify import reference
 
 POOL = ["A", "B", "C", "D", "E", "F", "G", "Depot", "Hotel 2", "St. Mary's"]
 UNKNOWN = "Nowhere"
-KINDS = [cls.model_fields["kind"].default for cls in CONSTRAINT_KINDS]
+KINDS = [cls.model_fields["kind"].default for cls in CONSTRAINT_KINDS if cls not in FLEET_ONLY_KINDS]
 # factors for a limit against what an answer reaches: well inside/outside, outside by more than rounding
 # noise (1e-6), and inside rounding noise (1e-12), which must never be a violation
 NEAR = st.sampled_from([0.9, 1.0 - 1e-6, 1.0 - 1e-12, 1.0, 1.0 + 1e-12, 1.0 + 1e-6, 1.1])

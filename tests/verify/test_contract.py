@@ -11,12 +11,17 @@ from typing import get_args
 
 import pytest
 
-from app.problem.constraints import CONSTRAINT_KINDS, Constraint
+from app.problem.constraints import CONSTRAINT_KINDS, FLEET_ONLY_KINDS, Constraint
 from app.problem.spec import ProblemSpec
 from app.problem.view import Violation
 from app.verify import verify
 from tests.verify import reference
-from tests.verify.problems import two_days
+from tests.verify.problems import line, two_days
+
+
+def _kind(cls: type) -> str:
+    return cls.model_fields["kind"].default  # type: ignore[attr-defined]
+
 
 EXAMPLES: dict[str, dict[str, object]] = {
     "max_route_length": {"limit": 10},
@@ -27,11 +32,17 @@ EXAMPLES: dict[str, dict[str, object]] = {
     "assignment": {"stop": "C", "route": 2},
     "visit_exactly": {"k": 3},
     "one_per_group": {"groups": [["A"], ["B"]]},
+    "pickup_delivery": {"pickup": "A", "delivery": "B"},
 }
+FLEET_ONLY = {_kind(cls) for cls in FLEET_ONLY_KINDS}  # kinds a spec may carry only with routes.vehicles
 
 
-def _kind(cls: type) -> str:
-    return cls.model_fields["kind"].default  # type: ignore[attr-defined]
+def _spec_with(kind: str, constraints: list[dict[str, object]]) -> ProblemSpec:
+    """`two_days`, or for a fleet-only kind the same line driven by two vehicles from D."""
+    if kind in FLEET_ONLY:
+        ends = {"start": "D", "end": "D"}
+        return line(routes={"vehicles": [ends, ends]}, constraints=constraints)
+    return two_days(constraints=constraints)
 
 
 KINDS = [_kind(cls) for cls in CONSTRAINT_KINDS]
@@ -56,7 +67,7 @@ def test_kind_has_check_and_sentence(cls: type) -> None:
     sentence = constraint.sentence()
     assert isinstance(sentence, str) and sentence.strip() and sentence.endswith(".")
     assert "{" not in sentence.replace("{A}", "").replace("{B}", "")  # no unformatted placeholders
-    spec = two_days(constraints=[constraint.model_dump()])
+    spec = _spec_with(_kind(cls), [constraint.model_dump()])
     verdict = verify(spec, [["A", "B"], ["C"]])
     assert verdict.feasible, verdict.messages()
     assert reference.reference_check(spec, [["A", "B"], ["C"]])[0]
@@ -76,7 +87,8 @@ def test_kind_is_in_the_spec_schema(kind: str) -> None:
 
 def test_spec_round_trips_through_json() -> None:
     """A spec holding every kind survives JSON, as it must between the interpreter and the worker."""
-    constraints = [{"kind": kind, **params} for kind, params in EXAMPLES.items()]
-    spec = two_days(constraints=constraints)
-    again = ProblemSpec.model_validate_json(json.dumps(spec.model_dump(mode="json")))
-    assert again == spec
+    for fleet in (False, True):
+        constraints = [{"kind": kind, **params} for kind, params in EXAMPLES.items() if (kind in FLEET_ONLY) == fleet]
+        spec = _spec_with(next(iter(FLEET_ONLY)) if fleet else "capacity", constraints)
+        again = ProblemSpec.model_validate_json(json.dumps(spec.model_dump(mode="json")))
+        assert again == spec

@@ -43,7 +43,9 @@ class ExactPlan:
 
 
 def plan(problem: Compiled) -> ExactPlan | None:
-    """The DP's plan for this problem, or None when it is too big."""
+    """The DP's plan for this problem, or None when it is too big (or a fleet problem, which it does not model)."""
+    if problem.fleet is not None:
+        return None
     rules, fleet = rules_of(problem), fleet_of(problem)
     n = len(problem.stops)
     slots = _slot_count(rules, fleet, n)

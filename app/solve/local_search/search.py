@@ -34,7 +34,7 @@ class LocalSearchGenerator:
         self.seed = seed
 
     def supports(self, problem: Compiled) -> bool:
-        return True
+        return problem.fleet is None  # every kind but the vehicles of a fleet problem
 
     def generate(self, problem: Compiled, budget: Budget, incumbents: Sequence[Candidate]) -> Iterator[Proposal]:
         yield from Engine(problem, budget, random.Random(self.seed)).run(incumbents)

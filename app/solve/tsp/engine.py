@@ -26,7 +26,7 @@ import numpy as np
 
 import app.solve.tsp.tour_native as tour_native
 from app.problem.spec import Objective
-from app.solve.types import Budget, Candidate, Proposal, Traits, spaced
+from app.solve.types import FLEET_REASON, Budget, Candidate, Proposal, Traits, spaced
 from app.verify import Compiled
 
 NEIGHBOURS = 8
@@ -43,6 +43,8 @@ SEGMENTS = ((0, 0), (0, 1), (-1, 0), (0, 2), (-2, 0))  # Or-opt: offsets of a se
 def why_not(problem: Compiled) -> str | None:
     """What makes this spec more than one plain tour, or None when it is one."""
     spec = problem.spec
+    if problem.fleet is not None:
+        return FLEET_REASON
     if spec.objective is not Objective.total_distance:
         return f"objective {spec.objective.value}"
     if spec.constraints:

@@ -1,0 +1,225 @@
+"""What a fleet problem's routes really do: each vehicle's timeline (arrival, waiting, service), its loads
+after every step, and its travel time, distance and cost.
+
+`FleetData` is read once from a spec (and its distance matrix); `FleetData.timeline(v, stops)` lays one
+route of vehicle `v` over it. The rule checks (app/problem/fleet_rules.py), the verifier's cost and the
+VROOM output (app/vroom/) all read the same timelines, so what is checked is what is reported.
+
+Timing, as VROOM defines it: the vehicle leaves its start at its shift's start (0 without a shift); travel
+is the duration matrix (else the distance) divided by the vehicle's speed factor; a stop's service begins at
+arrival, or at the start of its first window still open at arrival (waiting until then); windows are
+inclusive at both ends; service may run past a window's end. An open route finishes when its last service
+ends. Loads: the deliveries of the route's single stops are on board at the start; a stop's delivery is
+unloaded and its pickup loaded; a shipment's amount is loaded at its pickup and unloaded at its delivery.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from app.problem.constraints import EPS, PickupDelivery
+from app.problem.spec import ProblemSpec
+from app.problem.vehicles import Vehicle
+
+
+def late(value: float, limit: float) -> bool:
+    """The verifier's tolerance: after `limit` by more than rounding noise."""
+    return value > limit + EPS * max(1.0, abs(limit))
+
+
+@dataclass(frozen=True)
+class Step:
+    """One step of a timeline: the start, a stop, or the end (label is the depot's for start and end)."""
+
+    label: str
+    node: int
+    arrival: float
+    begin: float  # service start (arrival plus waiting)
+    waiting: float
+    service: float
+    travel: float  # travel time so far, at arrival
+    distance: float  # distance so far, at arrival
+    load: tuple[float, ...]  # on board after the step
+    window: tuple[float, float] | None = None  # the window service began in (None: no window)
+    missed: bool = False  # no window of the stop was still open at arrival
+
+
+@dataclass(frozen=True)
+class Timeline:
+    """One vehicle's route: its start, its stops, its end (None for an open or unused route) and totals."""
+
+    vehicle: int  # 0-based
+    start: Step
+    stops: list[Step]
+    end: Step | None
+    travel: float
+    distance: float
+    cost: float  # fixed cost plus the legs' cost; 0 for an unused vehicle
+
+    @property
+    def steps(self) -> list[Step]:
+        return [self.start, *self.stops, *([self.end] if self.end is not None else [])]
+
+    @property
+    def finish(self) -> float:
+        """When the route is done: arrival at its end, or the end of its last service."""
+        if self.end is not None:
+            return self.end.arrival
+        last = self.stops[-1] if self.stops else self.start
+        return last.begin + last.service
+
+    @property
+    def waiting(self) -> float:
+        return sum(s.waiting for s in self.stops)
+
+    @property
+    def service(self) -> float:
+        return sum(s.service for s in self.stops)
+
+
+@dataclass(frozen=True)
+class FleetData:
+    """A fleet problem's numbers, read once: vehicles, matrices, windows, amounts, skills, priorities."""
+
+    vehicles: tuple[Vehicle, ...]
+    labels: list[str]
+    index_of: dict[str, int]
+    distance: np.ndarray
+    durations: np.ndarray
+    costs: np.ndarray | None
+    service: np.ndarray
+    windows: list[list[tuple[float, float]]]
+    delivery: np.ndarray  # (n, dims)
+    pickup: np.ndarray  # (n, dims)
+    shipment: dict[str, tuple[int, tuple[float, ...]]]  # label -> (+1 at the pickup, -1 at the delivery; amount)
+    partner: dict[str, str]  # a shipment's pickup <-> delivery
+    skills: list[frozenset[str]]
+    priority: np.ndarray  # (n,)
+    dims: int
+
+    def travel_time(self, v: int, a: int, b: int) -> float:
+        return float(self.durations[a, b]) / self.vehicles[v].speed_factor
+
+    def leg_cost(self, v: int, a: int, b: int) -> float:
+        if self.costs is not None:
+            return float(self.costs[a, b])
+        vehicle = self.vehicles[v]
+        cost = 0.0
+        if vehicle.cost_per_time:
+            cost += vehicle.cost_per_time * self.travel_time(v, a, b)
+        if vehicle.cost_per_distance:
+            cost += vehicle.cost_per_distance * float(self.distance[a, b])
+        return cost
+
+    def single_deliveries(self, stops: Sequence[str]) -> np.ndarray:
+        """What the vehicle loads at its start: the deliveries of the route's stops."""
+        total = np.zeros(self.dims)
+        for s in stops:
+            total += self.delivery[self.index_of[s]]
+        return total
+
+    def timeline(self, v: int, stops: Sequence[str]) -> Timeline:
+        """Vehicle `v` driving `stops` in order from its start to its end (see the module docstring)."""
+        vehicle = self.vehicles[v]
+        start = self.index_of[vehicle.start]
+        clock = float(vehicle.shift[0]) if vehicle.shift is not None else 0.0
+        load = self.single_deliveries(stops)
+        first = Step(vehicle.start, start, clock, clock, 0.0, 0.0, 0.0, 0.0, tuple(float(x) for x in load))
+        if not stops:
+            return Timeline(v, first, [], None, 0.0, 0.0, 0.0)
+        steps: list[Step] = []
+        travel = distance = 0.0
+        cost = vehicle.fixed_cost
+        prev = start
+        for label in stops:
+            node = self.index_of[label]
+            leg = self.travel_time(v, prev, node)
+            travel += leg
+            distance += float(self.distance[prev, node])
+            cost += self.leg_cost(v, prev, node)
+            arrival = clock + leg
+            begin, window, missed = arrival, None, False
+            wins = self.windows[node]
+            if wins:
+                open_ = next((w for w in wins if not late(arrival, w[1])), None)
+                if open_ is None:
+                    missed, window = True, wins[-1]
+                else:
+                    begin, window = max(arrival, open_[0]), open_
+            load = load - self.delivery[node] + self.pickup[node]
+            if label in self.shipment:
+                sign, amount = self.shipment[label]
+                load = load + sign * np.asarray(amount, dtype=float)
+            service = float(self.service[node])
+            steps.append(
+                Step(
+                    label,
+                    node,
+                    arrival,
+                    begin,
+                    begin - arrival,
+                    service,
+                    travel - leg,
+                    distance - float(self.distance[prev, node]),
+                    tuple(float(x) for x in load),
+                    window,
+                    missed,
+                )
+            )
+            clock = begin + service
+            prev = node
+        last: Step | None = None
+        if vehicle.end is not None:
+            end = self.index_of[vehicle.end]
+            leg = self.travel_time(v, prev, end)
+            travel += leg
+            distance += float(self.distance[prev, end])
+            cost += self.leg_cost(v, prev, end)
+            arrival = clock + leg
+            last = Step(vehicle.end, end, arrival, arrival, 0.0, 0.0, travel, distance, tuple(float(x) for x in load))
+        return Timeline(v, first, steps, last, travel, distance, cost)
+
+
+def fleet_data(spec: ProblemSpec, distance: np.ndarray) -> FleetData | None:
+    """The fleet numbers of a spec with routes.vehicles (None for any other spec)."""
+    vehicles = spec.routes.vehicles
+    if vehicles is None:
+        return None
+    n = len(spec.locations)
+    dims = next((len(v.capacity) for v in vehicles if v.capacity is not None), 0)
+    delivery = np.zeros((n, dims))
+    pickup = np.zeros((n, dims))
+    for i, loc in enumerate(spec.locations):
+        if loc.delivery is not None and dims:
+            delivery[i] = loc.delivery
+        if loc.pickup is not None and dims:
+            pickup[i] = loc.pickup
+    shipment: dict[str, tuple[int, tuple[float, ...]]] = {}
+    partner: dict[str, str] = {}
+    for c in spec.constraints:
+        if isinstance(c, PickupDelivery):
+            amount = tuple(float(a) for a in c.amount) if c.amount is not None and dims else (0.0,) * dims
+            shipment[c.pickup] = (1, amount)
+            shipment[c.delivery] = (-1, amount)
+            partner[c.pickup], partner[c.delivery] = c.delivery, c.pickup
+    durations = np.asarray(spec.durations, dtype=float) if spec.durations is not None else distance
+    return FleetData(
+        vehicles=tuple(vehicles),
+        labels=[loc.label for loc in spec.locations],
+        index_of={loc.label: i for i, loc in enumerate(spec.locations)},
+        distance=distance,
+        durations=durations,
+        costs=np.asarray(spec.costs, dtype=float) if spec.costs is not None else None,
+        service=np.array([loc.service_time for loc in spec.locations], dtype=float),
+        windows=[loc.all_windows() for loc in spec.locations],
+        delivery=delivery,
+        pickup=pickup,
+        shipment=shipment,
+        partner=partner,
+        skills=[frozenset(loc.skills or ()) for loc in spec.locations],
+        priority=np.array([loc.priority or 0 for loc in spec.locations], dtype=float),
+        dims=dims,
+    )
