@@ -65,6 +65,12 @@ def _ortools(seed: int, twinned: bool) -> Generator:
     return ORToolsGenerator()
 
 
+def _ortools_fleet(seed: int, twinned: bool) -> Generator:
+    from app.solve.ortools_fleet import ORToolsFleetGenerator
+
+    return ORToolsFleetGenerator()
+
+
 def _milp(seed: int, twinned: bool) -> Generator:
     from app.solve.milp_tsp import MilpTSPGenerator
 
@@ -79,6 +85,7 @@ def _local_search(seed: int, twinned: bool) -> Generator:
 
 ENTRIES: tuple[Entry, ...] = (
     Entry("exact", Role.FIRST, "app.solve.exact", _exact),
+    Entry("ortools_fleet", Role.ENGINE, "app.solve.ortools_fleet", _ortools_fleet),  # fleet problems only
     Entry("tsp", Role.ENGINE, "app.solve.tsp", _tsp),
     Entry("pyvrp", Role.ENGINE, "app.solve.pyvrp_engine", _pyvrp),
     Entry("ortools", Role.ENGINE, "app.solve.ortools_engine", _ortools),

@@ -1,0 +1,428 @@
+"""OR-Tools routing for fleet problems (`routes.vehicles`): every vehicle with its own ends, capacity
+dimensions, shift, skills, limits, speed and costs; stops with several windows, amounts, skills and
+priorities; pickup-and-delivery pairs; stops left out at a price that keeps VROOM's order.
+
+The model, vehicle by vehicle: an arc cost per vehicle (its time and distance costs, or the spec's costs
+matrix) and its fixed cost; a time dimension (service plus the vehicle's own travel times, waiting allowed)
+with the shift on each vehicle's start and end and each stop's windows (the gaps between them removed); a
+travel-time, a distance and a count dimension with per-vehicle caps (max_travel_time, max_distance,
+max_tasks; the count also orders each shipment's pickup before its delivery); one load dimension per
+capacity dimension; skills as the vehicles allowed at each stop; shipments as pickup-and-delivery pairs
+on one vehicle, active together. Every stop is optional: leaving it out costs M + priority x M', with M
+above any answer's whole cost and M' above M times the number of stops, so the search ranks answers as
+VROOM does (priority served, then stops served, then cost).
+
+Loads follow VROOM's convention (a route's deliveries are aboard at its start): where a dimension has both
+single deliveries and anything picked up, the load's start is tied to the route's total delivery through a
+second dimension that counts it, so the load after every step is the verifier's. Every number is scaled to
+integers as in pyvrp_engine (costs and times up, limits down); the verifier judges what comes out.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from ortools.constraint_solver import pywrapcp, routing_enums_pb2
+from ortools.util.optional_boolean_pb2 import BOOL_TRUE
+
+from app.problem.timeline import FleetData
+from app.solve.pyvrp_engine import SAFE_INT, down, power_scale, up
+from app.solve.types import Budget, Candidate, Proposal, Traits
+from app.verify import Compiled
+
+MAX_LOCATIONS = 2000
+FIRST_ROUND_S = 1.0
+FirstSolution = routing_enums_pb2.FirstSolutionStrategy
+Metaheuristic = routing_enums_pb2.LocalSearchMetaheuristic
+
+
+def why_not(problem: Compiled) -> str | None:
+    """What this engine cannot model, or None when it can: it takes fleet problems, and only those."""
+    if problem.fleet is None:
+        return "not a fleet problem (no routes.vehicles)"
+    if len(problem.spec.locations) > MAX_LOCATIONS:
+        return f"more than {MAX_LOCATIONS} locations"
+    return None
+
+
+@dataclass
+class FleetModel:
+    """A closed routing model and how to read answers off it."""
+
+    manager: pywrapcp.RoutingIndexManager
+    routing: pywrapcp.RoutingModel
+    labels: list[str]  # node -> label
+    stop_node: dict[str, int]
+
+    def routes(self, solution: pywrapcp.Assignment) -> list[list[str]]:
+        """Stop labels per vehicle, in vehicle order, trailing unused vehicles dropped."""
+        out = []
+        for v in range(self.routing.vehicles()):
+            index = solution.Value(self.routing.NextVar(self.routing.Start(v)))
+            route = []
+            while not self.routing.IsEnd(index):
+                route.append(self.labels[self.manager.IndexToNode(index)])
+                index = solution.Value(self.routing.NextVar(index))
+            out.append(route)
+        while out and not out[-1]:
+            out.pop()
+        return out
+
+    def assignment(self, routes: Sequence[Sequence[str]]) -> pywrapcp.Assignment | None:
+        """An incumbent as an assignment, or None when it does not fit this model."""
+        vehicles = self.routing.vehicles()
+        if len(routes) > vehicles or any(s not in self.stop_node for r in routes for s in r):
+            return None
+        rows = [[self.manager.NodeToIndex(self.stop_node[s]) for s in r] for r in routes]
+        rows += [[] for _ in range(vehicles - len(rows))]
+        return self.routing.ReadAssignmentFromRoutes(rows, True)
+
+
+@dataclass(frozen=True)
+class _Scales:
+    time: int
+    distance: int
+    cost: int
+
+
+def _travel(fleet: FleetData, v: int) -> np.ndarray:
+    travel: np.ndarray = fleet.durations / fleet.vehicles[v].speed_factor
+    return travel
+
+
+def _leg_costs(fleet: FleetData, v: int) -> np.ndarray:
+    if fleet.costs is not None:
+        return fleet.costs
+    vehicle = fleet.vehicles[v]
+    out = np.zeros_like(fleet.distance)
+    if vehicle.cost_per_time:
+        out = out + vehicle.cost_per_time * _travel(fleet, v)
+    if vehicle.cost_per_distance:
+        out = out + vehicle.cost_per_distance * fleet.distance
+    return out
+
+
+def _clocks(fleet: FleetData) -> list[float]:
+    found = [c for w in fleet.windows for pair in w for c in pair]
+    found += [c for v in fleet.vehicles if v.shift is not None for c in v.shift]
+    return found
+
+
+def _scales(fleet: FleetData) -> _Scales:
+    vehicles = range(len(fleet.vehicles))
+    limits = [v.max_travel_time for v in fleet.vehicles if v.max_travel_time is not None]
+    time = power_scale(*(_travel(fleet, v) for v in vehicles), fleet.service, np.array(_clocks(fleet) + limits))
+    dist_limits = [v.max_distance for v in fleet.vehicles if v.max_distance is not None]
+    distance = power_scale(fleet.distance, np.array(dist_limits))
+    cost = power_scale(*(_leg_costs(fleet, v) for v in vehicles), np.array([v.fixed_cost for v in fleet.vehicles]))
+    return _Scales(time, distance, cost)
+
+
+def _padded(matrix: np.ndarray, size: int) -> list[list[int]]:
+    out = np.zeros((size, size), dtype=np.int64)
+    out[: len(matrix), : len(matrix)] = matrix
+    np.fill_diagonal(out, 0)
+    return [[int(x) for x in row] for row in out]
+
+
+def build_model(problem: Compiled) -> FleetModel:
+    fleet = problem.fleet
+    assert fleet is not None
+    spec = problem.spec
+    n = len(spec.locations)
+    vehicles = fleet.vehicles
+    count = len(vehicles)
+    dummy = n if any(v.end is None for v in vehicles) else None
+    size = n + (1 if dummy is not None else 0)
+    starts = [problem.index_of[v.start] for v in vehicles]
+    ends = [problem.index_of[v.end] if v.end is not None else n for v in vehicles]
+    manager = pywrapcp.RoutingIndexManager(size, count, starts, ends)
+    routing = pywrapcp.RoutingModel(manager)
+    scales = _scales(fleet)
+    labels = [loc.label for loc in spec.locations] + (["<end>"] if dummy is not None else [])
+    stop_node = {s: problem.index_of[s] for s in problem.stops}
+    stop_index = {s: manager.NodeToIndex(node) for s, node in stop_node.items()}
+
+    # arc costs per vehicle (vehicles alike in cost share one callback) and fixed costs
+    cost_cbs: dict[bytes, int] = {}
+    largest_arc = 0
+    for v in range(count):
+        matrix = up(_leg_costs(fleet, v), scales.cost)
+        largest_arc = max(largest_arc, int(matrix.max(initial=0)))
+        key = matrix.tobytes()
+        if key not in cost_cbs:
+            cost_cbs[key] = routing.RegisterTransitMatrix(_padded(matrix, size))
+        routing.SetArcCostEvaluatorOfVehicle(cost_cbs[key], v)
+        routing.SetFixedCostOfVehicle(int(up(vehicles[v].fixed_cost, scales.cost)), v)
+
+    travel = [up(_travel(fleet, v), scales.time) for v in range(count)]
+    _time_dimension(problem, fleet, routing, manager, travel, scales, stop_index, size, dummy)
+    _limit_dimensions(fleet, routing, travel, scales, size, is_stop=_is_stop(stop_node, size))
+    _load_dimensions(problem, fleet, routing, size)
+    _skills(problem, fleet, routing, stop_index)
+    _shipments(fleet, routing, stop_index)
+    fixed = sum(int(up(v.fixed_cost, scales.cost)) for v in vehicles)
+    _penalties(problem, fleet, routing, stop_index, largest_arc * (len(stop_index) + count) + fixed + 1)
+    return FleetModel(manager, routing, labels, stop_node)
+
+
+def _is_stop(stop_node: dict[str, int], size: int) -> list[int]:
+    out = [0] * size
+    for node in stop_node.values():
+        out[node] = 1
+    return out
+
+
+def _time_dimension(
+    problem: Compiled,
+    fleet: FleetData,
+    routing: pywrapcp.RoutingModel,
+    manager: pywrapcp.RoutingIndexManager,
+    travel: list[np.ndarray],
+    scales: _Scales,
+    stop_index: dict[str, int],
+    size: int,
+    dummy: int | None,
+) -> None:
+    """Service start times: the vehicle's travel plus the service at the origin, waiting allowed; shifts on
+    the vehicles' starts and ends, windows on the stops. Clocks are shifted so the earliest is 0."""
+    vehicles = fleet.vehicles
+    if not any(fleet.windows) and all(v.shift is None for v in vehicles):
+        return
+    n = len(fleet.labels)
+    offset = min([0.0, *_clocks(fleet)])
+    service = up(fleet.service, scales.time)
+    service[[problem.index_of[d] for d in problem.depots]] = 0
+    clocks = [up(c - offset, scales.time) for c in _clocks(fleet)]
+    horizon = int(max([0, *map(int, clocks)])) + int(service.sum()) + (n + 1) * int(max(t.max() for t in travel)) + 1
+    callbacks: list[int] = []
+    seen: dict[bytes, int] = {}
+    for t in travel:
+        transit = np.zeros((size, size), dtype=np.int64)
+        transit[:n, :n] = t + service[:, None]
+        if dummy is not None:
+            transit[:n, dummy] = service
+        key = transit.tobytes()
+        if key not in seen:
+            seen[key] = routing.RegisterTransitMatrix(_padded(transit, size))
+        callbacks.append(seen[key])
+    routing.AddDimensionWithVehicleTransits(callbacks, horizon, horizon, False, "Time")
+    dim = routing.GetDimensionOrDie("Time")
+    zero = int(up(-offset, scales.time))
+    for v, vehicle in enumerate(vehicles):
+        if vehicle.shift is not None:
+            early = int(up(vehicle.shift[0] - offset, scales.time))
+            late = down(vehicle.shift[1] - offset, scales.time)
+            dim.CumulVar(routing.Start(v)).SetRange(early, max(early, late))
+            dim.CumulVar(routing.End(v)).SetMax(max(early, late))
+        else:
+            dim.CumulVar(routing.Start(v)).SetRange(zero, zero)
+    for index in stop_index.values():
+        wins = fleet.windows[manager.IndexToNode(index)]
+        if not wins:
+            continue
+        scaled = [(int(up(a - offset, scales.time)), down(b - offset, scales.time)) for a, b in wins]
+        scaled = [(a, b) for a, b in scaled if a <= b]
+        if not scaled:
+            routing.ActiveVar(index).SetValue(0)  # no whole time unit inside any window: left out
+            continue
+        cumul = dim.CumulVar(index)
+        cumul.SetRange(scaled[0][0], max(b for _, b in scaled))
+        for (_, b1), (a2, _) in zip(scaled, scaled[1:], strict=False):
+            if a2 - 1 >= b1 + 1:
+                cumul.RemoveInterval(b1 + 1, a2 - 1)
+
+
+def _limit_dimensions(
+    fleet: FleetData,
+    routing: pywrapcp.RoutingModel,
+    travel: list[np.ndarray],
+    scales: _Scales,
+    size: int,
+    is_stop: list[int],
+) -> None:
+    """Travel time, distance and stop count, each capped per vehicle where a limit is set."""
+    vehicles = fleet.vehicles
+    big = int(SAFE_INT // 4)
+    if any(v.max_travel_time is not None for v in vehicles):
+        cbs = [routing.RegisterTransitMatrix(_padded(t, size)) for t in travel]
+        caps = [down(v.max_travel_time, scales.time) if v.max_travel_time is not None else big for v in vehicles]
+        routing.AddDimensionWithVehicleTransitAndCapacity(cbs, 0, caps, True, "Travel")
+    if any(v.max_distance is not None for v in vehicles):
+        cb = routing.RegisterTransitMatrix(_padded(up(fleet.distance, scales.distance), size))
+        caps = [down(v.max_distance, scales.distance) if v.max_distance is not None else big for v in vehicles]
+        routing.AddDimensionWithVehicleCapacity(cb, 0, caps, True, "Distance")
+    cb = routing.RegisterUnaryTransitVector(is_stop)
+    caps = [v.max_tasks if v.max_tasks is not None else size + 1 for v in vehicles]
+    routing.AddDimensionWithVehicleCapacity(cb, 0, caps, True, "Count")
+
+
+def _load_dimensions(problem: Compiled, fleet: FleetData, routing: pywrapcp.RoutingModel, size: int) -> None:
+    """One load dimension per capacity dimension, the load after every step as the verifier counts it."""
+    vehicles = fleet.vehicles
+    if not fleet.dims or all(v.capacity is None for v in vehicles):
+        return
+    n = len(fleet.labels)
+    shipped = np.zeros((n, fleet.dims))
+    for label, (sign, amount) in fleet.shipment.items():
+        shipped[problem.index_of[label]] = sign * np.asarray(amount)
+    solver = routing.solver()
+    for d in range(fleet.dims):
+        caps_f = [v.capacity[d] if v.capacity is not None else np.inf for v in vehicles]
+        finite = [c for c in caps_f if np.isfinite(c)]
+        scale = power_scale(fleet.delivery[:, d], fleet.pickup[:, d], np.abs(shipped[:, d]), np.array(finite))
+        delivery = up(fleet.delivery[:, d], scale)
+        change = up(fleet.pickup[:, d], scale) - delivery + np.sign(shipped[:, d]) * up(np.abs(shipped[:, d]), scale)
+        total = int(np.abs(change).sum() + delivery.sum()) + 1
+        caps = [down(c, scale) if np.isfinite(c) else total for c in caps_f]
+        picks = bool((change > 0).any())
+        delivers = bool(delivery.any())
+        if delivers and not picks:  # the load only falls: what leaves the start is the route's total
+            vector = [int(x) for x in delivery] + [0] * (size - n)
+            routing.AddDimensionWithVehicleCapacity(routing.RegisterUnaryTransitVector(vector), 0, caps, True, f"L{d}")
+            continue
+        vector = [int(x) for x in change] + [0] * (size - n)
+        cb = routing.RegisterUnaryTransitVector(vector)
+        routing.AddDimensionWithVehicleCapacity(cb, 0, caps, not delivers, f"L{d}")
+        if not delivers:
+            continue
+        counted = [int(x) for x in delivery] + [0] * (size - n)
+        routing.AddDimension(routing.RegisterUnaryTransitVector(counted), 0, total, True, f"D{d}")
+        load, sent = routing.GetDimensionOrDie(f"L{d}"), routing.GetDimensionOrDie(f"D{d}")
+        for v in range(len(vehicles)):  # aboard at the start: every delivery of the route
+            solver.Add(load.CumulVar(routing.Start(v)) == sent.CumulVar(routing.End(v)))
+
+
+def _skills(problem: Compiled, fleet: FleetData, routing: pywrapcp.RoutingModel, stop_index: dict[str, int]) -> None:
+    """A stop goes only on a vehicle with every skill it needs (else it stays out)."""
+    for label, index in stop_index.items():
+        needs = fleet.skills[problem.index_of[label]]
+        if not needs:
+            continue
+        allowed = [v for v, vehicle in enumerate(fleet.vehicles) if needs <= vehicle.skill_set]
+        if len(allowed) < len(fleet.vehicles):
+            routing.VehicleVar(index).SetValues([*allowed, -1])
+
+
+def _shipments(fleet: FleetData, routing: pywrapcp.RoutingModel, stop_index: dict[str, int]) -> None:
+    """Each shipment on one vehicle, pickup first, both served or neither."""
+    solver = routing.solver()
+    count = routing.GetDimensionOrDie("Count")
+    for label, (sign, _) in fleet.shipment.items():
+        if sign < 0:
+            continue
+        p, d = stop_index[label], stop_index[fleet.partner[label]]
+        routing.AddPickupAndDelivery(p, d)
+        solver.Add(routing.ActiveVar(p) == routing.ActiveVar(d))
+        solver.Add(routing.VehicleVar(p) == routing.VehicleVar(d))
+        solver.Add(count.CumulVar(p) < count.CumulVar(d))
+
+
+def _penalties(
+    problem: Compiled, fleet: FleetData, routing: pywrapcp.RoutingModel, stop_index: dict[str, int], per_stop: int
+) -> None:
+    """Every stop optional (where the spec allows it): M per stop left out plus M' per priority point."""
+    if not problem.spec.routes.unassigned_allowed:
+        return
+    per_priority = per_stop * (len(stop_index) + 1)
+    top = per_stop + 100 * per_priority
+    if top * (len(stop_index) + 1) > SAFE_INT:
+        raise ValueError("costs too large to rank priorities exactly in int64")
+    for label, index in stop_index.items():
+        priority = int(fleet.priority[problem.index_of[label]])
+        routing.AddDisjunction([index], per_stop + priority * per_priority)
+
+
+def _params(seconds: float, strategy: int | None = None, first_only: bool = False) -> object:
+    params = pywrapcp.DefaultRoutingSearchParameters()
+    if strategy is not None:
+        params.first_solution_strategy = strategy
+    params.local_search_metaheuristic = Metaheuristic.GUIDED_LOCAL_SEARCH
+    if first_only:
+        params.solution_limit = 1
+    operators = params.local_search_operators
+    for name in EXTRA_OPERATORS:
+        setattr(operators, f"use_{name}", BOOL_TRUE)
+    params.time_limit.FromMilliseconds(max(1, int(seconds * 1000)))
+    return params
+
+
+# Moves that bring left-out stops back in (off by default): with every stop optional they decide how many
+# are served, the first thing VROOM's order ranks.
+EXTRA_OPERATORS = (
+    "extended_swap_active",
+    "relocate_and_make_active",
+    "exchange_and_make_active",
+    "node_pair_swap_active",
+    "inactive_lns",
+    "cross_exchange",
+    "relocate_neighbors",
+    "global_cheapest_insertion_close_nodes_lns",
+    "local_cheapest_insertion_close_nodes_lns",
+    "global_cheapest_insertion_expensive_chain_lns",
+    "local_cheapest_insertion_expensive_chain_lns",
+)
+
+
+STRATEGIES = (
+    FirstSolution.PARALLEL_CHEAPEST_INSERTION,
+    FirstSolution.LOCAL_CHEAPEST_INSERTION,
+    FirstSolution.PATH_CHEAPEST_ARC,
+)
+
+
+def best_of(incumbents: Sequence[Candidate]) -> Candidate | None:
+    """The best feasible incumbent in VROOM's order, if any."""
+    best: Candidate | None = None
+    for c in incumbents:
+        if c.verdict.feasible and (best is None or c.verdict.better_than(best.verdict)):
+            best = c
+    return best
+
+
+# The only engine for fleet problems, so it is the last generator and takes the whole limit.
+TRAITS = Traits(share=1.0)
+
+
+class ORToolsFleetGenerator:
+    """OR-Tools routing with guided local search on fleet problems."""
+
+    name = "ortools_fleet"
+    traits = TRAITS
+
+    def supports(self, problem: Compiled) -> bool:
+        return why_not(problem) is None
+
+    def generate(self, problem: Compiled, budget: Budget, incumbents: Sequence[Candidate]) -> Iterator[Proposal]:
+        if problem.spec.routes.unassigned_allowed:
+            yield Proposal(routes=[], generator=self.name)  # nothing served: feasible, the floor to beat
+        model = build_model(problem)
+        solver = model.routing.solver()
+        model.routing.AddAtSolutionCallback(lambda: budget.should_stop() and solver.FinishCurrentSearch())
+        best = None
+        start = best_of(incumbents)
+        if start is not None:
+            best = model.assignment(start.routes)
+        for i, strategy in enumerate(STRATEGIES):
+            if best is not None or budget.expired():
+                break
+            share = budget.remaining() / (len(STRATEGIES) - i)
+            best = model.routing.SolveWithParameters(_params(share, strategy, first_only=True))
+        if best is None:
+            return
+        value = best.ObjectiveValue()
+        rounds = 0
+        yield Proposal(routes=model.routes(best), generator=self.name, iteration=rounds)
+        length = FIRST_ROUND_S
+        while not budget.expired():
+            rounds += 1
+            seconds = budget.remaining()
+            if seconds > 2 * length:
+                seconds = length
+            found = model.routing.SolveFromAssignmentWithParameters(best, _params(seconds))
+            length *= 2
+            if found is not None and found.ObjectiveValue() < value:
+                best, value = found, found.ObjectiveValue()
+                yield Proposal(routes=model.routes(best), generator=self.name, iteration=rounds)
