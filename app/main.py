@@ -8,14 +8,14 @@ from typing import Any
 
 from fastapi import FastAPI
 
-from app.api import meta, runs
+from app.api import chat, meta, runs
+from app.api.apidocs import install_api_docs
 from app.api.errors import install_error_handlers
 from app.api.guards import LOOPBACK_NAMES, ApiKey, BodyLimit, HostCheck, RateLimit
 from app.config import Settings, get_settings
 from app.store.db import make_engine, session_factory
 from app.store.sweeper import Sweeper
-from app.web import install_web
-from app.web.apidocs import install_api_docs
+from app.web import api_docs_page, install_web
 
 DESCRIPTION = """Routewright plans verified routes. POST a ProblemSpec, a TSPLIB/VRPLIB/Solomon file's text
 or a plain-language message to `/api/v1/runs`; a worker solves it, and `/api/v1/runs/{id}` shows progress
@@ -49,7 +49,7 @@ def create_app(settings: Settings | None = None, workers: int = 0) -> FastAPI:
             sweeper.stop()
             engine.dispose()
 
-    # FastAPI's /docs would load Swagger UI from a CDN: app/web/apidocs.py serves it from a package instead
+    # FastAPI's /docs would load Swagger UI from a CDN: app/api/apidocs.py serves it from a package instead
     app = FastAPI(
         title="Routewright", version="0.1.0", description=DESCRIPTION, lifespan=lifespan, docs_url=None, redoc_url=None
     )
@@ -63,8 +63,9 @@ def create_app(settings: Settings | None = None, workers: int = 0) -> FastAPI:
     install_error_handlers(app)
     app.include_router(meta.router)
     app.include_router(runs.router)
+    app.include_router(chat.router)
     install_web(app)
-    install_api_docs(app)
+    install_api_docs(app, api_docs_page)
     install_guards(app, settings)
     return app
 

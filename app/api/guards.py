@@ -15,6 +15,8 @@ from collections.abc import Awaitable, Callable, MutableMapping
 from http.cookies import CookieError, SimpleCookie
 from typing import Any
 
+from app.api.auth import COOKIE, session_valid
+
 Scope = MutableMapping[str, Any]
 Message = MutableMapping[str, Any]
 Receive = Callable[[], Awaitable[Message]]
@@ -23,7 +25,7 @@ ASGIApp = Callable[[Scope, Receive, Send], Awaitable[None]]
 
 OPEN_PATHS = ("/healthz", "/livez", "/readyz")
 LOOPBACK_NAMES = ("127.0.0.1", "localhost", "::1")
-KEYED_PREFIXES = ("/api/", "/openapi.json")  # the pages check the login cookie themselves (app/web/auth.py)
+KEYED_PREFIXES = ("/api/", "/openapi.json")  # the pages check the login cookie themselves (require_key)
 
 
 async def send_problem(send: Send, status: int, title: str, detail: str, headers: dict[str, str] | None = None) -> None:
@@ -131,8 +133,6 @@ class ApiKey:
         self.expected = f"Bearer {key}".encode()
 
     def _cookie_ok(self, raw: bytes | None) -> bool:
-        from app.web.auth import COOKIE, session_valid
-
         if not raw:
             return False
         jar = SimpleCookie()

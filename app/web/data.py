@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from datetime import datetime
 from typing import Any
 
 from app.api.deps import Sessions
@@ -29,41 +27,6 @@ def candidate_page(
         return repo.list_candidates(sessions, run_id, cursor=cursor, limit=limit)
     except ValueError:
         return repo.list_candidates(sessions, run_id, cursor=None, limit=limit)
-
-
-@dataclass(frozen=True)
-class ConversationSummary:
-    """A conversation as the chat's sidebar lists it: its title and its newest run."""
-
-    id: str
-    title: str
-    updated_at: datetime
-    status: str
-    runs: int
-
-
-def recent_conversations(sessions: Sessions, limit: int = 30) -> list[ConversationSummary]:
-    """Conversations with runs, most recently active first (the store's listing reads no run's answer)."""
-    return [
-        ConversationSummary(c.id, (c.title or c.request_text or "Conversation")[:80], c.updated_at, c.status, c.runs)
-        for c in repo.recent_conversations(sessions, limit)
-    ]
-
-
-def conversation(sessions: Sessions, conversation_id: str) -> dict[str, Any] | None:
-    """A conversation with its messages, oldest first; None if there is none with this id."""
-    found = repo.get_conversation(sessions, conversation_id)
-    if found is None:
-        return None
-    return {
-        "id": found.id,
-        "title": found.title,
-        "created_at": found.created_at.isoformat(),
-        "messages": [
-            {"id": m.id, "role": m.role, "text": m.text, "run_id": m.run_id, "created_at": m.created_at.isoformat()}
-            for m in repo.list_messages(sessions, conversation_id)
-        ],
-    }
 
 
 def reply_of(sessions: Sessions, run: repo.RunRecord) -> str | None:

@@ -16,6 +16,8 @@ from fastapi.responses import HTMLResponse, JSONResponse, RedirectResponse, Resp
 from fastapi.staticfiles import StaticFiles
 from starlette.concurrency import run_in_threadpool
 
+from app.api.auth import LoginRequired, require_key
+from app.api.chat import ConversationSummary, conversation, recent_conversations
 from app.api.deps import sessions_of
 from app.api.errors import ApiProblem
 from app.api.serialize import candidate_item, document_of
@@ -23,7 +25,7 @@ from app.documents import RunDocument
 from app.pipeline import RunOptions, RunRequest
 from app.problem.spec import ProblemSpec
 from app.result import RunStatus
-from app.web import assets, auth, chat_api, data, downloads
+from app.web import assets, auth, data, downloads
 from app.web.figures import run_view
 from app.web.geometry import parse_spec
 from app.web.history import HistoryQuery, HistoryRow, history_page
@@ -45,7 +47,7 @@ class Example:
 
 @dataclass(frozen=True)
 class ChatPage:
-    conversations: list[data.ConversationSummary]
+    conversations: list[ConversationSummary]
     examples: list[Example]
     interpreter: bool
     conversation_id: str | None
@@ -86,10 +88,10 @@ def _examples() -> list[Example]:
 def chat(request: Request, c: str | None = None) -> Response:
     sessions = sessions_of(request)
     page = ChatPage(
-        conversations=data.recent_conversations(sessions),
+        conversations=recent_conversations(sessions),
         examples=_examples(),
         interpreter=data.interpreter_available(),
-        conversation_id=c if c and data.conversation(sessions, c) is not None else None,
+        conversation_id=c if c and conversation(sessions, c) is not None else None,
         time_limit_s=request.app.state.settings.default_time_limit_s,
     )
     return render(request, "chat.html", page, title="Chat")
@@ -118,9 +120,7 @@ def run_detail(request: Request, run_id: str, candidates: str | None = None) -> 
         return render(request, "not_found.html", {"what": f"run {run_id}"}, title="Not found", status_code=404)
     spec = parse_spec(run.problem)
     items, cursor = data.candidate_page(sessions, run.id, candidates, CANDIDATES_PER_PAGE)
-    messages = (
-        (data.conversation(sessions, run.conversation_id) or {}).get("messages", []) if run.conversation_id else []
-    )
+    messages = (conversation(sessions, run.conversation_id) or {}).get("messages", []) if run.conversation_id else []
     titles = {t.id: t.title for t in data.templates()}
     document = document_of(run)
     page = RunPage(
@@ -166,15 +166,19 @@ def view_json(request: Request, run_id: str) -> JSONResponse:
     return JSONResponse(view, headers={"Cache-Control": "no-store"})
 
 
-def install_web(app: FastAPI) -> None:
-    """Mount the pages, their JSON helpers, downloads, vendored assets and /static on `app`.
+def api_docs_page(request: Request, assets_url: str) -> Response:
+    """The /docs page (app.api.apidocs routes it): Swagger UI's files from `assets_url`, under the pages' CSP."""
+    return render(request, "apidocs.html", {"assets": assets_url}, title="API")
 
-    Everything that shows runs needs the API key's cookie when a key is configured (see app.web.auth);
-    the vendored assets and /static hold no data and stay open."""
-    signed_in = [Depends(auth.require_key)]
-    app.add_exception_handler(auth.LoginRequired, auth.on_login_required)
+
+def install_web(app: FastAPI) -> None:
+    """Mount the pages, downloads, vendored assets and /static on `app`.
+
+    Everything that shows runs needs the API key's cookie when a key is configured (app.api.auth.require_key;
+    the login form is app.web.auth's); the vendored assets and /static hold no data and stay open."""
+    signed_in = [Depends(require_key)]
+    app.add_exception_handler(LoginRequired, auth.on_login_required)
     app.include_router(auth.router)
-    app.include_router(chat_api.router, dependencies=signed_in)
     app.include_router(assets.router)
     app.include_router(downloads.router, dependencies=signed_in)
     app.include_router(router, dependencies=signed_in)

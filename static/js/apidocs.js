@@ -1,4 +1,4 @@
-// Swagger UI for /docs, started from a file so the page needs no inline script (see app/web/apidocs.py).
+// Swagger UI for /docs, started from a file so the page needs no inline script (see app/api/apidocs.py).
 "use strict";
 (function () {
   const root = document.getElementById("swagger-ui");

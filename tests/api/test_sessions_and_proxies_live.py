@@ -9,7 +9,7 @@ from pathlib import Path
 import httpx
 import pytest
 
-from app.web.auth import COOKIE, issue_session, session_valid
+from app.api.auth import COOKIE, issue_session, session_valid
 from tests.api.conftest import LiveServer, serving
 
 KEY = "s3cret-key-for-tests"

@@ -7,10 +7,10 @@ from pathlib import Path
 
 import pytest
 
+from app.api.auth import COOKIE
 from app.config import Settings
 from app.main import create_app
 from app.store.db import migrate
-from app.web.auth import COOKIE
 from tests.loopback import LOOPBACK
 from tests.web.conftest import TestClient
 

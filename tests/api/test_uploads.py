@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from app.web.uploads import UploadError, read_csv, read_upload
+from app.api.uploads import UploadError, read_csv, read_upload
 
 TSP = "NAME : t3\nTYPE : TSP\nDIMENSION : 3\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 3 4\n3 6 0\nEOF\n"
 

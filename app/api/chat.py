@@ -1,20 +1,59 @@
 """JSON the chat page needs beyond the runs API: conversations with their messages, and reading an attached
-file. Kept apart from app/api (the lead's) so it can be reviewed and moved there as one piece."""
+file. The chat page's sidebar and the run page read conversations through the same two functions."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from datetime import datetime
 from typing import Any
 
-from fastapi import APIRouter, Query, Request
+from fastapi import APIRouter, Depends, Query, Request
 from pydantic import BaseModel, Field
 
-from app.api.deps import sessions_of
+from app.api.auth import require_key
+from app.api.deps import Sessions, sessions_of
 from app.api.errors import ApiProblem
+from app.api.uploads import UploadError, read_upload
 from app.pipeline import MAX_INSTANCE_CHARS
-from app.web import data
-from app.web.uploads import UploadError, read_upload
+from app.store import repository as repo
 
-router = APIRouter(prefix="/api/v1", tags=["chat"])
+# the chat page's own calls: the login cookie when a key is configured, as the pages need
+router = APIRouter(prefix="/api/v1", tags=["chat"], dependencies=[Depends(require_key)])
+
+
+@dataclass(frozen=True)
+class ConversationSummary:
+    """A conversation as the chat's sidebar lists it: its title and its newest run."""
+
+    id: str
+    title: str
+    updated_at: datetime
+    status: str
+    runs: int
+
+
+def recent_conversations(sessions: Sessions, limit: int = 30) -> list[ConversationSummary]:
+    """Conversations with runs, most recently active first (the store's listing reads no run's answer)."""
+    return [
+        ConversationSummary(c.id, (c.title or c.request_text or "Conversation")[:80], c.updated_at, c.status, c.runs)
+        for c in repo.recent_conversations(sessions, limit)
+    ]
+
+
+def conversation(sessions: Sessions, conversation_id: str) -> dict[str, Any] | None:
+    """A conversation with its messages, oldest first; None if there is none with this id."""
+    found = repo.get_conversation(sessions, conversation_id)
+    if found is None:
+        return None
+    return {
+        "id": found.id,
+        "title": found.title,
+        "created_at": found.created_at.isoformat(),
+        "messages": [
+            {"id": m.id, "role": m.role, "text": m.text, "run_id": m.run_id, "created_at": m.created_at.isoformat()}
+            for m in repo.list_messages(sessions, conversation_id)
+        ],
+    }
 
 
 class MessagePublic(BaseModel):
@@ -58,7 +97,7 @@ class FileReading(BaseModel):
 
 @router.get("/conversations", response_model=ConversationPage, summary="Recent conversations, most recent first")
 def list_conversations(request: Request, limit: int = Query(default=30, ge=1, le=100)) -> dict[str, Any]:
-    found = data.recent_conversations(sessions_of(request), limit)
+    found = recent_conversations(sessions_of(request), limit)
     items = [
         {"id": c.id, "title": c.title, "updated_at": c.updated_at.isoformat(), "status": c.status, "runs": c.runs}
         for c in found
@@ -68,7 +107,7 @@ def list_conversations(request: Request, limit: int = Query(default=30, ge=1, le
 
 @router.get("/conversations/{conversation_id}", response_model=ConversationPublic, summary="One conversation")
 def get_conversation(conversation_id: str, request: Request) -> dict[str, Any]:
-    found = data.conversation(sessions_of(request), conversation_id)
+    found = conversation(sessions_of(request), conversation_id)
     if found is None:
         raise ApiProblem(404, "Not found", f"no conversation {conversation_id!r}", field="conversation_id")
     return found
