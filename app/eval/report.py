@@ -86,6 +86,7 @@ HELDOUT_FIRST_RUNS = [
     ("set_b", "length limits, capacity, time windows, makespan", 32, 3, 23, 6),
     ("set_c", "precedence and days, real places, bad input", 30, 13, 11, 6),
     ("set_d", "all eleven categories, written after every fix to sets a-c", 44, 11, 21, 12),
+    ("set_e", "all eleven categories, written after every fix to sets a-d", 44, 21, 19, 4),
 ]
 
 

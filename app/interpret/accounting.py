@@ -1,10 +1,11 @@
 """Every quantity the request states is in the plan, or the plan waits: "15 minutes of unloading at every
-stop", "3 vans", "no more than 40 km", "7:30" written in words no reader took.
+stop", "3 vans", "no more than 40 km", "the bank lets me in between 9 and 9:45": what no reader took.
 
 A quantity here is a number with a word of routing after it (minutes, km, vans, days, boxes ...). When its
 value appears nowhere in the spec (a coordinate, an amount, a window, a limit, a speed, a count, a day; in
 the units the readers convert between), no reader took it, and planning would drop what it says. The
 check is a safety net under all the readers: it knows nothing of phrasings, only of what the spec holds.
+Every clock time ("9:45", "11am") is a time of the plan too: a start, a deadline or a window's bound.
 Numbers that count what is not there ("3 drivers on holiday") or name things (order and unit numbers)
 are not quantities of the plan.
 """
@@ -12,7 +13,11 @@ are not quantities of the plan.
 from __future__ import annotations
 
 import re
+from collections.abc import Iterator
 
+from app.interpret.inline import COORD, coordinate_pair
+from app.interpret.locations import without_examples
+from app.interpret.units import clock_minutes
 from app.problem.spec import ProblemSpec
 
 _KINDS = {
@@ -36,6 +41,11 @@ _NAMING = re.compile(r"(?:#|\bno\.?|\bnr\.?|\border|\bticket|\bref|\bbatch|\binv
 _NOTATION = re.compile(r"^\s*(?:clock|format|notation|time\s+format)\b", re.IGNORECASE)  # "a 24h clock"
 _SENTENCE = re.compile(r"[^.!?\n]*(?:[.!?]+|\n|$)")
 _FACTORS = (1.0, 60.0, 1 / 60.0, 1.609344, 1 / 1.609344, 1000.0, 0.001)
+_CLOCK = re.compile(
+    r"(?<![\w.:/,-])(?:(?:[01]?\d|2[0-3])(?::|h)[0-5]\d(?:\s*[ap]\.?m\b\.?)?|(?:1[0-2]|0?\d)\s*[ap]\.?m\b\.?|noon|midday)"
+    r"(?![\w:/])",
+    re.IGNORECASE,
+)  # "8:30", "08h00", "11:15am", "10am", "noon"; not "14.05." (a date) nor "4:3" (a ratio)
 
 
 def _used_values(spec: ProblemSpec) -> dict[str, set[float]]:
@@ -51,6 +61,11 @@ def _used_values(spec: ProblemSpec) -> dict[str, set[float]]:
     counts = {float(len(spec.stop_labels())), float(len(spec.locations)), float(len(spec.depot_labels()))}
     counts.update(float(v) for v in (spec.routes.count, spec.routes.max_count) if v is not None)
     numbers: set[float] = set()
+    starts = {0.0}  # times counted from the start: "9:00" is a window's 60 when the day starts at 8:00
+    for constraint in spec.constraints:
+        start = constraint.model_dump().get("start_time")
+        if isinstance(start, (int, float)) and not isinstance(start, bool):
+            starts.add(float(start))
     for constraint in spec.constraints:
         for value in constraint.model_dump().values():
             if isinstance(value, (int, float)) and not isinstance(value, bool):
@@ -63,6 +78,7 @@ def _used_values(spec: ProblemSpec) -> dict[str, set[float]]:
         "length": numbers,
         "count": counts | numbers,
         "load": loads | numbers,
+        "clock": {t + start for t in times | numbers for start in starts},
     }
 
 
@@ -70,9 +86,55 @@ def _used(value: float, used: set[float]) -> bool:
     return any(abs(u * f - value) <= 1e-6 * max(1.0, abs(value)) for u in used for f in _FACTORS)
 
 
-def unexplained_quantities(text: str, spec: ProblemSpec) -> list[tuple[str, str]]:
-    """(quantity, its sentence) for each quantity of routing the spec does not hold."""
+def _positions(spec: ProblemSpec) -> set[tuple[float, float]]:
+    """Every pair the places hold as written: x, y or latitude, longitude (either way round), and windows."""
+    pairs: set[tuple[float, float]] = set()
+    for loc in spec.locations:
+        for a, b in ((loc.x, loc.y), (loc.lat, loc.lon), loc.window or (None, None)):  # "A (10, 0) [10, 30]"
+            if a is not None and b is not None:
+                pairs |= {(round(a, 6), round(b, 6)), (round(b, 6), round(a, 6))}
+    return pairs
+
+
+_NOT_A_POSITION = re.compile(
+    r"\b(?:groups?|clusters?|sets?|indices|indexes|ids?|nodes|cities|windows?|times?|between|from|range)\b"
+    r"[^()\[\]]{0,12}$",
+    re.IGNORECASE,
+)  # "Group 1: [2, 3]" lists members, "window [10, 30]" is a time
+
+
+def _strong_pairs(line: str) -> Iterator[tuple[str, float, float]]:
+    """Coordinate pairs no one writes for anything else: in brackets, "x=.. y=..", "lat .. lon ..", a grid
+    reference, or two decimals side by side ("9.0, 9.5"); not "488 20" (a phone number) nor "3, 4 boxes"."""
+    for match in COORD.finditer(line):
+        if _NOT_A_POSITION.search(line[max(0, match.start() - 40) : match.start()]):
+            continue
+        kind, first, second, _ = coordinate_pair(match)
+        decimals = kind == "bare" and "." in match.group("b1") and "." in match.group("b2")
+        if kind in ("paren", "xy", "latlon", "compass") or decimals:
+            yield match.group(0), first, second
+
+
+def unplaced_pairs(text: str, spec: ProblemSpec, set_aside: list[tuple[float, float]]) -> list[tuple[str, str]]:
+    """(pair, its line) for each coordinate pair in the prose that is no place's, nor one the request set
+    aside (left out as asked, or corrected): a place whose name the readers lost ("Standing Stones 9.0, 9.5"
+    run into the line before) would otherwise vanish from the plan."""
+    positions = _positions(spec) | {(round(a, 6), round(b, 6)) for a, b in set_aside}
+    positions |= {(b, a) for a, b in positions}
+    found: list[tuple[str, str]] = []
+    for line in without_examples(text).splitlines():  # lines: a decimal point ends no sentence here
+        for written, first, second in _strong_pairs(line):
+            if (round(first, 6), round(second, 6)) not in positions:
+                found.append((written.strip(), " ".join(line.split())))
+    return found
+
+
+def unexplained_quantities(text: str, spec: ProblemSpec, speed_said: bool = False) -> list[tuple[str, str]]:
+    """(quantity, its sentence) for each quantity of routing the spec does not hold. Clock times count when
+    the plan can keep times (it has time windows, or the text says how fast the vehicles go): without a speed
+    "I have clinic there from 2pm" cannot change a route."""
     used = _used_values(spec)
+    timed = speed_said or any(c.kind == "time_windows" for c in spec.constraints)
     found: list[tuple[str, str]] = []
     for sentence in _SENTENCE.finditer(text):
         line = sentence.group(0)
@@ -85,4 +147,8 @@ def unexplained_quantities(text: str, spec: ProblemSpec) -> list[tuple[str, str]
             if value in (0.0, 1.0) or _used(value, used[kind]):
                 continue  # "1 van", "at least 1 stop" restate what every plan is
             found.append((match.group(0), " ".join(line.split())))
+        for match in _CLOCK.finditer(line) if timed else ():
+            minutes = clock_minutes(match.group(0))
+            if minutes is not None and not any(abs(minutes - u) < 1e-6 for u in used["time"] | used["clock"]):
+                found.append((match.group(0), " ".join(line.split())))
     return found

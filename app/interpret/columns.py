@@ -277,6 +277,7 @@ _PAIRED = re.compile(r"\s*[,/]\s*[A-Za-z]\b(?!\s*(?:=|is\b|are\b|means\b))")
 
 _POSITION_WORDS = {"pos", "position", "coord", "coords", "coordinate", "grid", "map", "loc", "location", "plan", "gps"}
 _AXES = {"x", "y", "lat", "lon", "lng", "latitude", "longitude", "east", "north", "easting", "northing"}
+_UNIT_SUFFIXES = {"km", "m", "mi", "miles", "min", "mins", "minutes", "h", "hrs", "hours", "kg", "t", "deg", "units"}
 _DEFINABLE = ("x", "y", "lat", "lon", "demand", "service", "prize")
 
 
@@ -311,6 +312,8 @@ def column_role(header: str, defined: dict[str, str] | None = None) -> str | Non
             if text in words:
                 return role
     parts = re.split(r"[\s_]+", bare)
+    if len(parts) == 2 and parts[1] in _UNIT_SUFFIXES and parts[0] != bare:
+        return column_role(parts[0], defined)  # "x_km", "demand kg", "service_min": a column and its unit
     if len(parts) == 2 and (parts[0] in _POSITION_WORDS) != (parts[1] in _POSITION_WORDS):
         axis = parts[1] if parts[0] in _POSITION_WORDS else parts[0]
         if axis in _AXES:

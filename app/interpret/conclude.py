@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from pydantic import ValidationError
 
-from app.interpret.accounting import unexplained_quantities
+from app.interpret.accounting import unexplained_quantities, unplaced_pairs
 from app.interpret.assemble import assemble
 from app.interpret.facts import Facts
 from app.interpret.gazetteer import City
@@ -61,10 +61,23 @@ def conclude(
             notes=notes,
         )
     asked_about = {u.sentence for u in unread}
-    quantities = [(q, s) for q, s in unexplained_quantities(text, spec) if s not in asked_about]
+    pairs = [(q, s) for q, s in unplaced_pairs(text, spec, book.set_aside) if s not in settled]
+    if pairs:
+        quoted = " and ".join(f'"{q}" in "{s}"' for q, s in pairs[:3])
+        return Interpretation(
+            question=f"I could not tell which place is at {quoted}. Please name it, for example 'Mill "
+            f"({pairs[0][0].strip('()[] ')})', or reply 'skip it' to plan without it.",
+            notes=notes,
+            unread=[s for _, s in pairs],
+        )  # a pair that is no place's: its place was lost, and planning would leave it out
+    unexplained = unexplained_quantities(text, spec, facts.speed is not None)
+    quantities = [(q, s) for q, s in unexplained if s not in asked_about]
     unused = [(q, s) for q, s in quantities if s not in settled]
     if unused:
-        quoted = " and ".join(f'"{q}" in "{s}"' for q, s in unused[:3])
+        by_sentence: dict[str, list[str]] = {}
+        for q, s in unused:
+            by_sentence.setdefault(s, []).append(f'"{q}"')
+        quoted = " and ".join(f'{_and(qs)} in "{s}"' for s, qs in list(by_sentence.items())[:3])
         return Interpretation(
             question=f"I did not use {quoted}: none of what I read says it. What should it change in the plan? "
             "Please say it another way, for example 'each stop takes 15 minutes', or reply 'skip it' to plan "
@@ -82,6 +95,10 @@ def conclude(
             spec=spec, error=f"This cannot be done: {conflict}", notes=notes, pathway=way, template=template
         )
     return Interpretation(spec=spec, pathway=way, template=template, notes=notes)
+
+
+def _and(items: list[str]) -> str:
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
 
 
 def safe_conclude(*args: object, **kwargs: object) -> Interpretation:

@@ -33,8 +33,9 @@ _START = re.compile(
     re.IGNORECASE,
 )
 _FINISH = re.compile(
-    r"\b(?:end(?:s|ing)?|finish(?:es|ing)?|terminat\w+|wrap(?:s|ping)?\s+up|stop(?:s|ping)?)\s+(?:at|in|up\s+(?:at|in))"
-    + _THE,
+    r"\b(?:end(?:s|ing)?|finish(?:es|ing)?|terminat\w+|wrap(?:s|ping)?\s+up|stop(?:s|ping)?)\s+"
+    r"(?:(?:the|my|our|their|his|her|today'?s|each|every)\s+(?:day|round|route|tour|trip|shift|walk|run|loop)\s+)?"
+    r"(?:at|in|up\s+(?:at|in))" + _THE,
     re.IGNORECASE,
 )
 _END = re.compile(

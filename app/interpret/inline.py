@@ -20,7 +20,9 @@ from app.interpret.tables import hint_roles
 from app.interpret.units import CLOCK, DURATION, clock_minutes, duration_minutes
 
 V = r"[-+]?\d+(?:\.\d+)?"
+DECIMAL_COMMA = r"[-+]?\d+,\d+"
 _PAREN = (
+    rf"\(\s*(?P<e1>{DECIMAL_COMMA})\s*[;|]\s*(?P<e2>{DECIMAL_COMMA})\s*\)|"  # "(5,0; 6,5)": decimal commas
     rf"\(\s*(?P<p1>{V})\s*[,;]\s*(?P<p2>{V})(?P<pmore>(?:\s*[,;]\s*{V})*)(?P<pnote>\s*[;,]\s*[A-Za-z0-9][^()\n]*)?\s*\)"
     rf"|\[\s*(?P<q1>{V})\s*[,;]\s*(?P<q2>{V})\s*\]"
     rf"|\(\s*(?P<r1>{V})(?:\s*\|\s*|\s+)(?P<r2>{V})\s*\)"
@@ -111,8 +113,11 @@ class InlineReading:
     unread: list[str] = field(default_factory=list)  # rows whose time words no window took ("only in the morning")
 
 
-def _pair(match: re.Match[str]) -> tuple[str, float, float, list[float]]:
+def coordinate_pair(match: re.Match[str]) -> tuple[str, float, float, list[float]]:
     """(kind, first, second, extra numbers) of one coordinate match."""
+    if match.group("e1") is not None:
+        first, second = (float(match.group(k).replace(",", ".")) for k in ("e1", "e2"))
+        return "paren", first, second, []
     for kind, a, b, more in (
         ("paren", "p1", "p2", "pmore"),
         ("paren", "q1", "q2", None),
@@ -242,7 +247,24 @@ def _listed_names(gap: str) -> list[str]:
     return names
 
 
-_PIPE = re.compile(r"\s+\|\s+")
+_PIPE = re.compile(r"\s+[|\-–—•·]\s+")  # "Site 1 (3, 9) | Site 2 (7, 1)", "Ford 9.0, 9.5 - Barn 2.0, 10.0"
+
+
+_SENTENCE_CUT = re.compile(
+    r"(?<=[.!?])(?<!\bDr\.)(?<!\bMr\.)(?<!\bMrs\.)(?<!\bMs\.)(?<!\bSt\.)(?<!\bMt\.)(?<!\bNo\.)\s+(?=[A-Z])"
+)  # "The Plough is at 6.0, 6.0 (km). Standing Stones 9.0, 9.5": each sentence holding a pair is a record
+
+
+def _outside_brackets(separator: re.Pattern[str], line: str) -> list[str]:
+    """The line split at each separator that no bracket encloses: "(4,5 | 7,0)" is one pair."""
+    pieces, begin, depth = [], 0, 0
+    cuts = {m.start(): m.end() for m in separator.finditer(line)}
+    for index, char in enumerate(line):
+        depth += (char in "([") - (char in ")]")
+        if depth <= 0 and index in cuts and index >= begin:
+            pieces.append(line[begin:index])
+            begin = cuts[index]
+    return [*pieces, line[begin:]]
 
 
 def _records(lines: list[str], skip_lines: set[int]) -> Iterator[tuple[int, str]]:
@@ -251,10 +273,16 @@ def _records(lines: list[str], skip_lines: set[int]) -> Iterator[tuple[int, str]
     for number, line in enumerate(lines):
         if number in skip_lines:
             continue
-        pieces = _PIPE.split(line)
+        pieces = [p for s in _outside_brackets(_SENTENCE_CUT, line) for p in _outside_brackets(_PIPE, s)]
         if len(pieces) > 1 and sum(1 for piece in pieces if COORD.search(piece)) >= 2:
+            records: list[str] = []
             for piece in pieces:
-                yield number, piece
+                if records and not COORD.search(piece):
+                    records[-1] += " " + piece  # "A (3, 4). Needs 2 boxes. B (5, 6)": the sentence is A's
+                else:
+                    records.append(piece)
+            for record in records:
+                yield number, record
         else:
             yield number, line
 
@@ -287,7 +315,7 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
         previous_end = 0
         found_here: list[tuple[int, int]] = []
         for i, m in enumerate(matches):
-            kind, first, second, extra = _pair(m)
+            kind, first, second, extra = coordinate_pair(m)
             # what precedes the pair since the last place, at most LABEL_CONTEXT characters: skipped pairs do not
             # move previous_end, and rereading the whole stretch before each pair was quadratic in the line
             at_start = previous_end == 0 and m.start() <= LABEL_CONTEXT

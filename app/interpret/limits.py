@@ -190,7 +190,11 @@ def _length_clause(text: str, metric_km: bool) -> float | None:
     exactly one number, and nothing about loads, stops or time ("The maximum length of a route is 167",
     "Keep every route under 91 in length", "150 is the most any single route may cover")."""
     for sentence in rule_sentences(text, _NOT_DISTANCE, _ROUTE_NOUN, _LENGTH_WORD, _BOUND):
-        numbers = [n for n in _CLAUSE_NUMBER.finditer(sentence) if not _COUNTS_ROUTES.match(sentence, n.end())]
+        numbers = [
+            n
+            for n in _CLAUSE_NUMBER.finditer(sentence)
+            if n.group("unit") or not _COUNTS_ROUTES.match(sentence, n.end())
+        ]  # "20 km a day" is a length; "of the 2 cars" counts routes
         numbers = [n for n in numbers if n.group("unit") or not _counts_something(sentence[n.end() :])]
         if len(numbers) != 1:
             continue

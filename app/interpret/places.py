@@ -57,6 +57,9 @@ class PlaceBook:
 
     def __init__(self, places: list[Place] | None = None) -> None:
         self.places: list[Place] = []
+        # positions read and deliberately not planned: a place removed as asked ("all except W"), or where a
+        # place was before a correction moved it ("sorry, I mean: B is at (4, 4)")
+        self.set_aside: list[tuple[float, float]] = []
         self._index: dict[str, Place] = {}
         # a label given two different positions: (label, first, second). A reading that lost or merged words
         # of a name ("New York" read as "York") shows up here, and is asked about rather than merged
@@ -92,6 +95,9 @@ class PlaceBook:
         if place is None:
             return None
         self.places.remove(place)
+        for a, b in ((place.x, place.y), (place.lat, place.lon)):
+            if a is not None and b is not None:
+                self.set_aside.append((a, b))
         self._index = {}
         for other in self.places:
             self._reindex(other)

@@ -229,6 +229,8 @@ def apply_corrections(text: str, book: PlaceBook) -> list[str]:
             place.x, place.y = second
         else:
             place.lat, place.lon = second
+        if _first[0] is not None and _first[1] is not None:
+            book.set_aside.append((_first[0], _first[1]))
         book.clashes.remove((label, _first, second))
         notes.append(f"I took {label} at {_shown(second)}, as you corrected.")
     return notes

@@ -214,7 +214,7 @@ def _pair_column_roles(
 
 def _positional_roles(rows: list[list[str]], hint: list[str] | None) -> list[str | None]:
     """Roles for a table without a header: label column, then x, y, then what the hint says. A coordinate
-    is never read from a cell with words in it ("12 portions")."""
+    or an amount is never read from a cell with words in it ("12 portions", "08h00-09h00")."""
     width = len(rows[0])
     label_col = next((i for i in range(width) if not all(_is_number(r[i]) for r in rows)), None)
     numeric = [i for i in range(width) if i != label_col]
@@ -226,9 +226,9 @@ def _positional_roles(rows: list[list[str]], hint: list[str] | None) -> list[str
     wanted = [r for r in (hint or ["x", "y", "demand", "service"]) if r != "label"]
     for col, role in zip(numeric, wanted, strict=False):
         roles[col] = role
-    placing = [i for i, r in enumerate(roles) if r in ("x", "y", "lat", "lon")]
-    if any(not _is_number(r[i]) and r[i].strip() not in ("", "-") for r in rows for i in placing if i < len(r)):
-        return [None] * width
+    numbers = [i for i, r in enumerate(roles) if r in ("x", "y", "lat", "lon", "demand", "prize", "service")]
+    if any(not _is_number(r[i]) and r[i].strip() not in ("", "-") for r in rows for i in numbers if i < len(r)):
+        return [None] * width  # "08h00-09h00" under no header is no demand: a guess would answer another problem
     return roles
 
 
@@ -294,6 +294,15 @@ def _split(line: str, delimiter: str) -> list[str]:
     return [c.strip() for c in next(csv.reader([line], delimiter=delimiter, skipinitialspace=True))]
 
 
+_DECIMAL_COMMA = re.compile(r"\s*[-+]?\d+,(?:\d{1,2}|\d{4,})\s*")
+
+
+def _decimal_point(cell: str) -> str:
+    """'41,5' in a semicolon or tab sheet is 41.5 (a comma cannot separate its cells); '1,200' stays, as it
+    may be a thousand and two hundred."""
+    return cell.replace(",", ".") if _DECIMAL_COMMA.fullmatch(cell) else cell
+
+
 def _delimiter(line: str) -> str | None:
     """The separator of a CSV-like line: tab, semicolon or comma, with at least three fields."""
     for delimiter in ("\t", ";", ","):
@@ -337,6 +346,8 @@ def read_delimited(lines: list[str], out: TableReading, defined: dict[str, str] 
             j += 1
         rows = [_split(lines[k], delimiter) for k in range(i, j)]
         rows = [r + [""] * (width - len(r)) for r in rows]
+        if delimiter != ",":
+            rows = [[_decimal_point(c) for c in r] for r in rows]
         roles = _header_roles(rows[0], defined) if rows else None
         data = rows[1:] if roles is not None else rows
         if data and all(_clean_row(r, roles) for r in data) and (len(data) >= 2 or roles is not None):
