@@ -71,15 +71,6 @@ def _check_message(body: RunRequest) -> None:
         return
     if not body.message.strip():
         raise ApiProblem(422, "Empty message", "message: write what you want routed", field="message")
-    try:
-        import app.interpret.builtin  # noqa: F401
-    except ImportError as exc:
-        raise ApiProblem(
-            422,
-            "Plain language not available",
-            "message: this build has no interpreter for plain language yet; send 'problem' or 'instance'",
-            field="message",
-        ) from exc
 
 
 def create_run_record(

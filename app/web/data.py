@@ -46,12 +46,3 @@ def templates() -> list[Any]:
     from app.library.loader import load_templates
 
     return list(load_templates())
-
-
-def interpreter_available() -> bool:
-    """Whether plain-language messages can be answered (the API says 422 otherwise)."""
-    try:
-        import app.interpret.builtin  # noqa: F401
-    except ImportError:
-        return False
-    return True

@@ -49,7 +49,6 @@ class Example:
 class ChatPage:
     conversations: list[ConversationSummary]
     examples: list[Example]
-    interpreter: bool
     conversation_id: str | None
     time_limit_s: float
 
@@ -90,7 +89,6 @@ def chat(request: Request, c: str | None = None) -> Response:
     page = ChatPage(
         conversations=recent_conversations(sessions),
         examples=_examples(),
-        interpreter=data.interpreter_available(),
         conversation_id=c if c and conversation(sessions, c) is not None else None,
         time_limit_s=request.app.state.settings.default_time_limit_s,
     )

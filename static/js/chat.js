@@ -6,7 +6,7 @@
   var el = RW.el;
   var MAX_FILE_BYTES = 1900000; // the server takes request bodies up to 2 MB, and the text travels as JSON
   var root, messages, form, box, fileInput, attachment, limitInput, sendButton, list, welcome;
-  var state = {conversationId: null, interpreter: false, file: null, templates: null, busy: false};
+  var state = {conversationId: null, file: null, busy: false};
 
   function scrollDown() { messages.scrollTop = messages.scrollHeight; }
 
@@ -135,7 +135,7 @@
       ready = RW.json("/api/v1/files/read", {method: "POST", body: {filename: file.name, text: file.text}})
         .then(function (reading) {
           if (reading.kind === "instance") return {instance: {format: reading.format, text: file.text}};
-          if (state.interpreter && text) return {message: text + "\n\n" + file.text};
+          if (text) return {message: text + "\n\n" + file.text};
           return {problem: reading.problem};
         });
     }
@@ -152,26 +152,11 @@
     });
   }
 
-  function templates() {
-    if (!state.templates) {
-      state.templates = RW.json("/api/v1/templates?limit=200").then(function (page) { return page.items; });
-    }
-    return state.templates;
-  }
-
-  /** One click asks the example: in words when they can be read, else as the template's own problem. */
+  /** One click asks the example, in words, as if it had been typed. */
   function useExample(button) {
-    if (state.interpreter) {
-      setFile(null);
-      box.value = button.dataset.request;
-      send();
-      return;
-    }
-    templates().then(function (items) {
-      var t = items.filter(function (x) { return x.id === button.dataset.templateId; })[0];
-      if (!t) throw new Error("that example is no longer in the library");
-      return submitRun({problem: t.example_spec}, t.example_request, null);
-    }).catch(failed);
+    setFile(null);
+    box.value = button.dataset.request;
+    send();
   }
 
   function init() {
@@ -186,7 +171,6 @@
     sendButton = document.getElementById("send");
     list = document.getElementById("conversation-list");
     welcome = document.getElementById("welcome");
-    state.interpreter = root.dataset.interpreter === "1";
 
     Array.prototype.forEach.call(document.querySelectorAll("button.example"), function (b) {
       RW.templateTitles[b.dataset.templateId] = b.querySelector("strong").textContent;

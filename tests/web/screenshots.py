@@ -22,20 +22,13 @@ REQUEST = (
     "Two vans leave the depot D at (0,0). Visit A (3,4), B (6,0), C (-2,5), E (-4,-1), F (2,-3) and G (7,5). "
     "No van may drive more than 30."
 )
-CSV = (
-    "label,x,y\nDepot,50,50\n" + "\n".join(f"S{i},{(37 * i) % 100},{(61 * i + 17) % 100}" for i in range(1, 25)) + "\n"
-)
 
 
-def _ask(page: Any, interpreter: bool) -> None:
-    """One request through the chat, by words when the interpreter is there, else as an attached CSV."""
+def _ask(page: Any) -> None:
+    """One request through the chat, in words."""
     page.fill("#time-limit", "3")
-    if interpreter:
-        page.fill("#message", REQUEST)
-    else:
-        page.set_input_files("#file", files=[{"name": "stops.csv", "mimeType": "text/csv", "buffer": CSV.encode()}])
-        page.get_by_text("Attached: stops.csv").wait_for()
-    page.keyboard.press("Enter") if interpreter else page.click("#send")
+    page.fill("#message", REQUEST)
+    page.keyboard.press("Enter")
     page.locator(".run-card .answer, .run-card .question").last.wait_for(timeout=60_000)
     page.locator(".run-card").last.locator("svg.main-svg").first.wait_for()
     page.wait_for_timeout(800)
@@ -61,8 +54,7 @@ def take(out: Path) -> list[Path]:
             context.route("**/*", guard.handle)
             page = context.new_page()
             page.goto(server.url + "/")
-            interpreter = page.get_attribute("#chat", "data-interpreter") == "1"
-            _ask(page, interpreter)
+            _ask(page)
             saved.append(_shot(page, out / "chat.png"))
             run_link = page.locator(".run-card .details-link").last.get_attribute("href")
             page.goto(server.url + "/runs")

@@ -52,12 +52,6 @@ def _script_violations(tab: Any) -> list[dict[str, Any]]:
     return [v for v in tab.evaluate("window.__csp") if v["directive"].startswith("script-src")]
 
 
-def _interpreter(server: LiveServer) -> bool:
-    """Whether this build reads plain language (the chat page says so in a data attribute)."""
-    with _api(server) as client:
-        return 'data-interpreter="1"' in client.get("/").text
-
-
 def _random_csv(n: int, seed: int = 3) -> str:
     rng = random.Random(seed)
     rows = ["label,x,y", "Depot,500,500"] + [f"S{i},{rng.randint(0, 1000)},{rng.randint(0, 1000)}" for i in range(n)]
@@ -162,19 +156,17 @@ def test_xss_payload_is_shown_as_text_and_runs_nothing(page: Any, server: LiveSe
         assert page.evaluate("window.__xss") is None
         assert page.locator("img[src='x']").count() == 0
     page.locator("#routes-figure svg.main-svg").first.wait_for()
-    if _interpreter(server):
-        page.goto(server.url + "/")
-        page.fill("#message", XSS)
-        page.keyboard.press("Enter")
-        page.locator(".msg.user .text", has_text="onerror").wait_for()
-    else:
-        page.goto(server.url + "/")
-        upload = f'label,x,y\nD,0,0\n"{XSS.replace(chr(34), chr(34) * 2)}",3,4\nB,6,0\n'
-        page.set_input_files("#file", files=[{"name": "xss.csv", "mimeType": "text/csv", "buffer": upload.encode()}])
-        page.get_by_text("Attached: xss.csv").wait_for()
-        page.click("#send")
-        page.locator(".run-card[data-status='succeeded']").wait_for()
-        page.locator(".run-card .route-list", has_text="onerror").wait_for()
+    page.goto(server.url + "/")  # typed
+    page.fill("#message", XSS)
+    page.keyboard.press("Enter")
+    page.locator(".msg.user .text", has_text="onerror").wait_for()
+    page.goto(server.url + "/")  # and in an attached file's label
+    upload = f'label,x,y\nD,0,0\n"{XSS.replace(chr(34), chr(34) * 2)}",3,4\nB,6,0\n'
+    page.set_input_files("#file", files=[{"name": "xss.csv", "mimeType": "text/csv", "buffer": upload.encode()}])
+    page.get_by_text("Attached: xss.csv").wait_for()
+    page.click("#send")
+    page.locator(".run-card[data-status='succeeded']").wait_for()
+    page.locator(".run-card .route-list", has_text="onerror").wait_for()
     page.wait_for_timeout(300)
     assert page.evaluate("window.__xss") is None
     assert page.locator("img[src='x']").count() == 0
@@ -257,8 +249,6 @@ def test_an_example_is_one_click_away(page: Any, server: LiveServer) -> None:
 
 def test_a_follow_up_continues_the_same_conversation(page: Any, server: LiveServer) -> None:
     """Two messages, one conversation: the second run is asked in the first one's conversation."""
-    if not _interpreter(server):
-        pytest.skip("app.interpret.builtin has not landed: plain-language messages are answered with 422")
     page.goto(server.url + "/")
     page.fill("#time-limit", "2")
     page.fill("#message", "Visit A (3,4), B (6,0) and C (2,7), starting and ending at the depot D (0,0).")
