@@ -121,11 +121,12 @@ class FleetData:
             total += self.delivery[self.index_of[s]]
         return total
 
-    def timeline(self, v: int, stops: Sequence[str]) -> Timeline:
-        """Vehicle `v` driving `stops` in order from its start to its end (see the module docstring)."""
+    def timeline(self, v: int, stops: Sequence[str], delay: float = 0.0) -> Timeline:
+        """Vehicle `v` driving `stops` in order from its start to its end (see the module docstring),
+        leaving `delay` after its shift starts (0: as the verifier times it)."""
         vehicle = self.vehicles[v]
         start = self.index_of[vehicle.start]
-        clock = float(vehicle.shift[0]) if vehicle.shift is not None else 0.0
+        clock = (float(vehicle.shift[0]) if vehicle.shift is not None else 0.0) + delay
         load = self.single_deliveries(stops)
         first = Step(vehicle.start, start, clock, clock, 0.0, 0.0, 0.0, 0.0, tuple(float(x) for x in load))
         if not stops:
@@ -162,8 +163,8 @@ class FleetData:
                     begin,
                     begin - arrival,
                     service,
-                    travel - leg,
-                    distance - float(self.distance[prev, node]),
+                    travel,
+                    distance,
                     tuple(float(x) for x in load),
                     window,
                     missed,
@@ -181,6 +182,20 @@ class FleetData:
             arrival = clock + leg
             last = Step(vehicle.end, end, arrival, arrival, 0.0, 0.0, travel, distance, tuple(float(x) for x in load))
         return Timeline(v, first, steps, last, travel, distance, cost)
+
+
+def latest_delay(timeline: Timeline) -> float:
+    """How much later than the verifier's timing the vehicle may leave, every service still beginning inside
+    its window and the route done no later (as VROOM reports it: waiting absorbed by a later start). Leaving
+    d later moves stop k's service by d minus the waiting up to and at k, when positive: so d is at most that
+    waiting plus what is left of k's window, for every k, and at most the route's whole waiting."""
+    most = timeline.waiting
+    waited = 0.0
+    for step in timeline.stops:
+        waited += step.waiting
+        if step.window is not None:
+            most = min(most, waited + max(0.0, step.window[1] - step.begin))
+    return max(0.0, most)
 
 
 def fleet_data(spec: ProblemSpec, distance: np.ndarray) -> FleetData | None:

@@ -32,7 +32,9 @@ class Vehicle(BaseModel):
 
     name: str | None = Field(default=None, max_length=200, description="how the request names the vehicle")
     start: str
-    end: str | None = Field(description="the end depot; null: the route ends at its last stop")
+    end: str | None = Field(
+        default=None, description="the end depot; null or left out (as in VROOM): the route ends at its last stop"
+    )
     capacity: list[Amount] | None = Field(
         default=None, max_length=100, description="per dimension (weight, volume, ...); null: unlimited"
     )

@@ -231,3 +231,14 @@ def test_unassigned_reasons_name_the_cause() -> None:
     assert "shift" in unserved_reason(problem, "F")
     fine = depot_line(vehicles=[van(name="van")])
     assert "could be served alone by van" in unserved_reason(compile_spec(fine), "A")
+
+
+def test_a_fleet_spec_survives_the_stored_form() -> None:
+    """Runs store their input without nulls: an open-ended vehicle and every fleet field come back the same."""
+    spec = depot_line(
+        vehicles=[{"start": "D", "capacity": [2], "shift": [0, 9], "skills": ["x"]}, van(max_tasks=1)],
+        locations={"A": {"windows": [[0, 1], [3, 4]], "delivery": [1], "skills": ["x"], "priority": 2}},
+        constraints=[{"kind": "pickup_delivery", "pickup": "B", "delivery": "C", "amount": [1]}],
+    )
+    again = ProblemSpec.model_validate(spec.model_dump(mode="json", exclude_none=True))
+    assert again == spec and again.routes.vehicles is not None and again.routes.vehicles[0].end is None
