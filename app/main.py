@@ -8,7 +8,7 @@ from typing import Any
 
 from fastapi import FastAPI
 
-from app.api import chat, meta, runs
+from app.api import chat, meta, runs, vroom
 from app.api.apidocs import install_api_docs
 from app.api.errors import install_error_handlers
 from app.api.guards import LOOPBACK_NAMES, ApiKey, BodyLimit, HostCheck, RateLimit
@@ -64,6 +64,7 @@ def create_app(settings: Settings | None = None, workers: int = 0) -> FastAPI:
     app.include_router(meta.router)
     app.include_router(runs.router)
     app.include_router(chat.router)
+    app.include_router(vroom.router)
     install_web(app)
     install_api_docs(app, api_docs_page)
     install_guards(app, settings)
