@@ -421,6 +421,16 @@ def list_messages(db: Db, conversation_id: str) -> list[MessageRecord]:
         return [_message_record(row) for row in rows]
 
 
+def run_reply(db: Db, run_id: str) -> str | None:
+    """The assistant's latest message about this run (its answer in words), or None while it has none."""
+    conversation = select(RunRow.conversation_id).where(RunRow.id == run_id).scalar_subquery()
+    with _reading(db) as session:  # through the run's conversation, whose messages are indexed
+        query = select(MessageRow.text).where(
+            MessageRow.conversation_id == conversation, MessageRow.run_id == run_id, MessageRow.role == "assistant"
+        )
+        return session.scalar(query.order_by(MessageRow.created_at.desc(), MessageRow.id.desc()).limit(1))
+
+
 # --- runs: create, read, list -----------------------------------------------------------------------------
 
 

@@ -29,18 +29,6 @@ def candidate_page(
         return repo.list_candidates(sessions, run_id, cursor=None, limit=limit)
 
 
-def reply_of(sessions: Sessions, run: repo.RunRecord) -> str | None:
-    """The assistant's message about this run, if the run is part of a conversation and has one yet."""
-    if run.conversation_id is None:
-        return None
-    replies = [
-        m.text
-        for m in repo.list_messages(sessions, run.conversation_id)
-        if m.run_id == run.id and m.role == "assistant"
-    ]
-    return replies[-1] if replies else None
-
-
 def templates() -> list[Any]:
     """The template library: the chat's examples and the history's titles."""
     from app.library.loader import load_templates

@@ -25,6 +25,7 @@ from app.documents import RunDocument
 from app.pipeline import RunOptions, RunRequest
 from app.problem.spec import ProblemSpec
 from app.result import RunStatus
+from app.store import repository as repo
 from app.web import assets, auth, data, downloads
 from app.web.figures import run_view
 from app.web.geometry import parse_spec
@@ -160,7 +161,7 @@ def view_json(request: Request, run_id: str) -> JSONResponse:
     run = data.get_run(sessions, run_id)
     if run is None:
         raise ApiProblem(404, "Not found", f"no run {run_id!r}", field="id")
-    view = run_view(run, data.candidate_points(sessions, run.id), data.reply_of(sessions, run))
+    view = run_view(run, data.candidate_points(sessions, run.id), repo.run_reply(sessions, run.id))
     return JSONResponse(view, headers={"Cache-Control": "no-store"})
 
 

@@ -75,3 +75,18 @@ def test_json_is_stored_without_separator_spaces(store: Store) -> None:
         ).scalar()
     assert raw == '[["A","B"],["C"]]'
     assert repo.list_candidates(store, run.id)[0][0].routes == [["A", "B"], ["C"]]
+
+
+def test_a_runs_reply_is_the_latest_assistant_message_about_it(store: Store) -> None:
+    """What the run card shows in words: the assistant's newest message pointing at this run, nothing else."""
+    conversation = repo.create_conversation(store)
+    first, second = _run(store, 3, conversation.id), _run(store, 2, conversation.id)
+    alone = _run(store, 1)
+    assert repo.run_reply(store, first) is None  # no answer in words yet
+    repo.add_message(store, conversation.id, "user", "plan it", first)
+    repo.add_message(store, conversation.id, "assistant", "Here is the plan.", first)
+    repo.add_message(store, conversation.id, "assistant", "About the other run.", second)
+    repo.add_message(store, conversation.id, "assistant", "Here is the plan, again.", first)
+    assert repo.run_reply(store, first) == "Here is the plan, again."
+    assert repo.run_reply(store, second) == "About the other run."
+    assert repo.run_reply(store, alone) is None and repo.run_reply(store, "no-such-run") is None
