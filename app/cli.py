@@ -176,7 +176,7 @@ def _solve(args: argparse.Namespace) -> int:
 
 
 def _eval(args: argparse.Namespace) -> int:
-    from app.eval.harness import main as eval_main
+    from app.eval.cli import main as eval_main
 
     return eval_main(list(args.rest))
 

@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import Any
 
 from app.config import Settings, get_settings
-from app.eval.harness import read_cases, turns_of
+from app.eval.cases import read_cases, turns_of
 from app.interpret.builtin import interpret
 from app.interpret.types import Interpretation
 from app.solve.portfolio import solve

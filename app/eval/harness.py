@@ -1,7 +1,4 @@
-"""`python -m app eval CASES.jsonl --out ANSWERS.jsonl [--time-limit S]`: answer natural-language cases.
-
-`python -m app eval CASES.jsonl --ablation [--doc docs/evaluation.md] [--out RECORDS.jsonl]` runs the
-paper's ablation instead (app/eval/ablation.py) and writes its section of the doc.
+"""Answering natural-language cases, one answer line each (`python -m app eval`, app/eval/cli.py).
 
 Each input line is {"id", "text"} or {"id", "turns": [...]} (other fields are ignored; only the final
 turn is answered). Each output line is {"id", "outcome": "solved"|"error"|"clarify", "routes", "total_cost",
@@ -13,15 +10,14 @@ figures are the configured interpreter's; each line then also names the "interpr
 
 from __future__ import annotations
 
-import argparse
 import json
 import logging
-import sys
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from app.eval.cases import read_cases, turns_of
 from app.interpret.builtin import interpret
 from app.interpret.types import Interpretation
 from app.problem.spec import ProblemSpec
@@ -35,27 +31,6 @@ def _default_solver(spec: ProblemSpec, time_limit_s: float) -> RunOutcome:
     from app.pipeline import solve_problem
 
     return solve_problem(spec, time_limit_s)
-
-
-def read_cases(path: Path) -> Iterator[dict[str, Any]]:
-    """Case objects from a JSONL file; unreadable lines become cases with an empty text."""
-    for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
-        if not line.strip():
-            continue
-        try:
-            case = json.loads(line)
-        except ValueError:
-            case = {"id": f"line-{number}", "text": ""}
-        yield case if isinstance(case, dict) else {"id": f"line-{number}", "text": ""}
-
-
-def turns_of(case: dict[str, Any]) -> list[str]:
-    """The user's messages, oldest first."""
-    turns = case.get("turns")
-    if isinstance(turns, list) and turns:
-        return [t if isinstance(t, str) else "" for t in turns]
-    text = case.get("text")
-    return [text if isinstance(text, str) else ""]
 
 
 def blank_line(case: dict[str, Any]) -> dict[str, Any]:
@@ -154,27 +129,3 @@ def run_cases(path: str | Path, out: str | Path, time_limit_s: float = 2.0, solv
             count += 1
             log.info("%s: %s (%.1f s so far)", line["id"], line["outcome"], time.monotonic() - started)
     return count
-
-
-def main(argv: list[str]) -> int:
-    """The `eval` command; 0 once every case has an answer."""
-    parser = argparse.ArgumentParser(prog="python -m app eval", description=__doc__.splitlines()[0])
-    parser.add_argument("cases", type=Path)
-    parser.add_argument("--out", type=Path, default=None, help="answers (with --ablation: one record per case)")
-    parser.add_argument("--time-limit", type=float, default=2.0, dest="time_limit", help="seconds per solve")
-    parser.add_argument("--ablation", action="store_true", help="the paper's ablation: Table 1 and validity")
-    parser.add_argument("--doc", type=Path, default=Path("docs/evaluation.md"), help="where --ablation writes")
-    args = parser.parse_args(argv)
-    if not args.cases.exists():
-        print(f"error: {args.cases} does not exist", file=sys.stderr)
-        return 2
-    if args.ablation:
-        from app.eval.report import write_ablation
-
-        write_ablation(args.cases, args.doc, args.time_limit, args.out)
-        return 0
-    if args.out is None:
-        parser.error("--out is required (or give --ablation)")
-    count = run_cases(args.cases, args.out, args.time_limit)
-    print(f"answered {count} cases into {args.out}", file=sys.stderr)
-    return 0

@@ -105,7 +105,7 @@ def test_splice_replaces_only_the_section(tmp_path: Path) -> None:
 
 def test_eval_needs_out_unless_it_is_the_ablation(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     from app.config import get_settings
-    from app.eval.harness import main as eval_main
+    from app.eval.cli import main as eval_main
 
     monkeypatch.delenv("ROUTEWRIGHT_LLM_BASE_URL", raising=False)  # the built-in setup, whatever the env says
     get_settings.cache_clear()

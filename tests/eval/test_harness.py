@@ -9,7 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from app.eval.harness import answer, main, run_cases, turns_of
+from app.eval.cases import turns_of
+from app.eval.cli import main
+from app.eval.harness import answer, run_cases
 from app.problem.spec import ProblemSpec
 from app.result import BestAnswer, RouteResult, RunOutcome, RunStatus
 

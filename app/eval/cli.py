@@ -1,0 +1,41 @@
+"""`python -m app eval CASES.jsonl --out ANSWERS.jsonl [--time-limit S]`: answer natural-language cases.
+
+`python -m app eval CASES.jsonl --ablation [--doc docs/evaluation.md] [--out RECORDS.jsonl]` runs the
+paper's ablation instead (app/eval/ablation.py) and writes its section of the doc (app/eval/report.py).
+
+The one entry point of the command (app/cli.py hands it the arguments). Data flows one way: cases
+(app/eval/cases.py) -> answers (harness) or records (ablation) -> the doc (report) -> here.
+Each output line is {"id", "outcome": "solved"|"error"|"clarify", "routes", "total_cost", "pathway",
+"template"}; the exit code is 0 once every case has an answer (see app/eval/harness.py).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from app.eval.harness import run_cases
+from app.eval.report import write_ablation
+
+
+def main(argv: list[str]) -> int:
+    """The `eval` command; 0 once every case has an answer."""
+    parser = argparse.ArgumentParser(prog="python -m app eval", description=__doc__.splitlines()[0])
+    parser.add_argument("cases", type=Path)
+    parser.add_argument("--out", type=Path, default=None, help="answers (with --ablation: one record per case)")
+    parser.add_argument("--time-limit", type=float, default=2.0, dest="time_limit", help="seconds per solve")
+    parser.add_argument("--ablation", action="store_true", help="the paper's ablation: Table 1 and validity")
+    parser.add_argument("--doc", type=Path, default=Path("docs/evaluation.md"), help="where --ablation writes")
+    args = parser.parse_args(argv)
+    if not args.cases.exists():
+        print(f"error: {args.cases} does not exist", file=sys.stderr)
+        return 2
+    if args.ablation:
+        write_ablation(args.cases, args.doc, args.time_limit, args.out)
+        return 0
+    if args.out is None:
+        parser.error("--out is required (or give --ablation)")
+    count = run_cases(args.cases, args.out, args.time_limit)
+    print(f"answered {count} cases into {args.out}", file=sys.stderr)
+    return 0
