@@ -6,10 +6,13 @@ Everything tunable lives here so the API, the worker and the CLI agree on one se
 
 from __future__ import annotations
 
+import logging
 from functools import lru_cache
 
 from pydantic import Field, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
+
+log = logging.getLogger("app.config")
 
 
 class Settings(BaseSettings):
@@ -69,6 +72,11 @@ class Settings(BaseSettings):
         default=None,
         description="where the offline maps' topojson files are; unset: vendor/ as the Makefile installs it",
     )
+    solver_processes: int | None = Field(
+        default=None,
+        description="searches at once per run: 2 runs a second seed of PyVRP or the TSP engine in a child process "
+        "(app/solve/parallel.py), 1 turns that off; unset: the cores this process may use, at most 2",
+    )
     web_webgl: bool = Field(
         default=False,
         description="pages allow eval for Plotly's WebGL traces, drawn for runs of 1,000+ stops (1, true or yes)",
@@ -79,6 +87,22 @@ class Settings(BaseSettings):
     def _flag(cls, value: object) -> object:
         """As it was read before it lived here: on for exactly 1, true or yes; any other text is off."""
         return value in ("1", "true", "yes") if isinstance(value, str) else value
+
+    @field_validator("solver_processes", mode="before")
+    @classmethod
+    def _processes(cls, value: object) -> object:
+        """As it was read before it lived here: blank is unset, below 1 is 1, and text that is not a whole
+        number is 1 with a warning (the process still starts)."""
+        if isinstance(value, str):
+            value = value.strip()
+            if not value:
+                return None
+            try:
+                value = int(value)
+            except ValueError:
+                log.warning("ROUTEWRIGHT_SOLVER_PROCESSES=%r is not a whole number; using 1", value)
+                return 1
+        return max(1, value) if isinstance(value, int) else value
 
 
 @lru_cache(maxsize=1)

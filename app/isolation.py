@@ -69,6 +69,7 @@ def warm() -> None:
 
 
 def _settings_environment() -> dict[str, str]:
+    """The ROUTEWRIGHT_ variables Settings reads: handed to the child, not read as settings here."""
     return {name: value for name, value in os.environ.items() if name.startswith(ENV_PREFIX)}
 
 

@@ -60,6 +60,7 @@ def run_system(prepared: Prepared, spec_path: Path, system: str, limit: float, s
         err_path = Path(tmp) / "stderr.txt"
         module = SYSTEMS[system].module
         cmd = [sys.executable, "-m", "app.bench.worker", module, str(spec_path), repr(limit), str(seed), str(out)]
+        # the worker's import path, not a setting of ours: it must find this checkout's app/ first
         path = os.pathsep.join(filter(None, [str(REPO_ROOT), os.environ.get("PYTHONPATH")]))
         env = {**os.environ, "PYTHONPATH": path}
         started = time.perf_counter()

@@ -29,27 +29,22 @@ import time
 from collections.abc import Iterator, Sequence
 from typing import IO
 
+from app.config import get_settings
 from app.problem.spec import ProblemSpec
 from app.solve import registry
 from app.solve.types import Budget, Generator, Proposal, traits_of
 
 log = logging.getLogger("app.solve")
 
-ENV = "ROUTEWRIGHT_SOLVER_PROCESSES"
+ENV = "ROUTEWRIGHT_SOLVER_PROCESSES"  # Settings.solver_processes; a child is told through its environment
 MIN_SECONDS = 0.5  # below this a child's start-up eats what it could search
 WAIT_PAST_LIMIT_S = 0.15  # for the child's last answer, which it sends as its budget ends
 
 
 def processes() -> int:
-    """How many searches may run at once: the environment's setting, else the usable cores (at most 2)."""
-    raw = os.environ.get(ENV, "").strip()
-    if raw:
-        try:
-            return max(1, int(raw))
-        except ValueError:
-            log.warning("%s=%r is not a whole number; using 1", ENV, raw)
-            return 1
-    return max(1, min(2, len(os.sched_getaffinity(0))))
+    """How many searches may run at once: the setting, else the usable cores (at most 2)."""
+    configured = get_settings().solver_processes
+    return configured if configured is not None else max(1, min(2, len(os.sched_getaffinity(0))))
 
 
 def _engine(name: str, seed: int) -> Generator:
@@ -99,7 +94,7 @@ def _spawn(engines: Sequence[str]) -> subprocess.Popen[str]:
         stdout=subprocess.PIPE,
         stderr=subprocess.DEVNULL,
         text=True,
-        env={**os.environ, ENV: "1"},
+        env={**os.environ, ENV: "1"},  # the child's Settings come from its environment: it never twins itself
     )
 
 

@@ -12,11 +12,20 @@ from typing import Any
 import numpy as np
 import pytest
 
+from app.config import get_settings
 from app.problem.spec import ProblemSpec
 from app.solve import parallel
 from app.solve.portfolio import solve
 from app.solve.types import Budget, Proposal, SolveCallbacks
 from app.verify import compile_spec, verify
+
+
+@pytest.fixture(autouse=True)
+def _settings_from_this_tests_env() -> Iterator[None]:
+    """parallel.processes() reads the process's Settings, parsed once: each test's environment counts."""
+    get_settings.cache_clear()
+    yield
+    get_settings.cache_clear()
 
 
 def tour_spec(n: int, seed: int = 5) -> ProblemSpec:
@@ -167,3 +176,13 @@ def test_a_warm_child_ends_quietly_when_its_parent_never_asks() -> None:
     )
     assert child.returncode == 0
     assert child.stdout.strip() == '{"ready": true}'
+
+
+@pytest.mark.parametrize(("raw", "expected"), [("2", 2), (" 3 ", 3), ("-1", 1), ("", None), ("many", 1)])
+def test_the_setting_is_read_by_settings(monkeypatch: pytest.MonkeyPatch, raw: str, expected: int | None) -> None:
+    """ROUTEWRIGHT_SOLVER_PROCESSES is a field of Settings; a value that is no number does not stop a start."""
+    from app.config import Settings
+
+    monkeypatch.setenv(parallel.ENV, raw)
+    assert Settings().solver_processes == expected
+    assert Settings(solver_processes=0).solver_processes == 1

@@ -22,9 +22,12 @@ from app.verify import compile_spec
 def run_one_process(spec: ProblemSpec, limit: float, seed: int) -> Answer:
     """Routewright with one search at a time (ROUTEWRIGHT_SOLVER_PROCESSES=1, no twin on the other core),
     to show what the second core is worth and to compare like with like against single-threaded peers."""
+    from app.config import get_settings
     from app.solve import parallel
 
-    os.environ[parallel.ENV] = "1"  # the harness runs each run in its own worker process
+    # the harness runs each run in its own worker process, whose Settings are read again from its environment
+    os.environ[parallel.ENV] = "1"
+    get_settings.cache_clear()
     return run(spec, limit, seed)
 
 
