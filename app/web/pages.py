@@ -31,7 +31,7 @@ from app.web.figures import run_view
 from app.web.geometry import parse_spec
 from app.web.history import HistoryQuery, HistoryRow, history_page
 from app.web.rendering import render
-from app.web.summary import location_rows, summarise
+from app.web.summary import instance_title, location_rows, summarise
 
 router = APIRouter(include_in_schema=False)
 CANDIDATES_PER_PAGE = 100
@@ -67,6 +67,7 @@ class HistoryPage:
 class RunPage:
     run: RunDocument
     request_text: str | None
+    instance_title: str | None  # a run of an uploaded instance file is titled by it, not by the file's first lines
     summary: dict[str, Any] | None
     locations: list[dict[str, Any]]
     more_locations: int
@@ -122,9 +123,11 @@ def run_detail(request: Request, run_id: str, candidates: str | None = None) -> 
     messages = (conversation(sessions, run.conversation_id) or {}).get("messages", []) if run.conversation_id else []
     titles = {t.id: t.title for t in data.templates()}
     document = document_of(run)
+    title = instance_title(spec) if spec is not None and run.input.get("instance") is not None else None
     page = RunPage(
         run=document,
         request_text=run.request_text,
+        instance_title=title,
         summary=summarise(spec) if spec is not None else None,
         locations=location_rows(spec) if spec is not None else [],
         more_locations=max(0, len(spec.locations) - len(location_rows(spec))) if spec is not None else 0,
@@ -137,7 +140,7 @@ def run_detail(request: Request, run_id: str, candidates: str | None = None) -> 
         can_rerun=spec is not None,
         terminal=run.terminal,
     )
-    return render(request, "run.html", page, title=f"Run {run.id[:8]}")
+    return render(request, "run.html", page, title=title or f"Run {run.id[:8]}")
 
 
 @router.post("/runs/{run_id}/rerun")

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
+from app.problem.constraints import Capacity, TimeWindows
 from app.problem.spec import Metric, Objective, ProblemSpec
 from app.web.geometry import coords_of
 
@@ -67,6 +70,27 @@ def summarise(spec: ProblemSpec) -> dict[str, Any]:
         "rules": rules,
         "constraints": [{"kind": c.kind, "sentence": c.sentence()} for c in spec.constraints],
     }
+
+
+def problem_type(spec: ProblemSpec) -> str:
+    """The benchmark family a spec is, as instance files name it: VRPTW, CVRP, TSP, ATSP, else VRP."""
+    if any(isinstance(c, TimeWindows) for c in spec.constraints):
+        return "VRPTW"
+    if any(isinstance(c, Capacity) for c in spec.constraints):
+        return "CVRP"
+    if spec.routes.count == 1 and spec.routes.each is None:
+        if spec.metric is Metric.matrix and spec.matrix is not None:
+            matrix = np.asarray(spec.matrix, dtype=float)
+            return "TSP" if np.array_equal(matrix, matrix.T) else "ATSP"
+        return "TSP"
+    return "VRP"
+
+
+def instance_title(spec: ProblemSpec) -> str:
+    """How a run of an instance file is titled: its name, type and size ("X-n101-k25 · CVRP · 100 stops")."""
+    stops = len(spec.stop_labels())
+    size = f"{stops} stop" + ("" if stops == 1 else "s")
+    return " · ".join((spec.name or "Unnamed instance", problem_type(spec), size))
 
 
 def location_rows(spec: ProblemSpec, limit: int = LOCATION_ROWS) -> list[dict[str, Any]]:

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
+import pytest
 from markupsafe import escape
 from starlette.testclient import TestClient
 
@@ -13,6 +15,7 @@ from app.web.pages import ChatPage, HistoryPage, RunPage
 from tests.web.fixtures import XSS, store_finished_run, two_routes
 
 Web = tuple[TestClient, SessionFactory]
+DATA = Path(__file__).resolve().parents[1] / "data"
 GOOD = [["A", "B"], ["C", "E"]]
 OVER = [["A", "B", "C", "E"], []]  # one van carries 7 > 5 and the other stays empty: infeasible
 
@@ -92,6 +95,53 @@ def test_run_detail_shows_spec_in_words_candidates_with_violations_and_downloads
     assert 'action="/runs/' + run_id + '/rerun"' in html
     missing = client.get("/runs/does-not-exist")
     assert missing.status_code == 404 and "There is no run" in missing.text
+
+
+@pytest.mark.parametrize(
+    ("file", "fmt", "title"),
+    [
+        ("A-n32-k5.vrp", "vrplib", "A-n32-k5 · CVRP · 31 stops"),
+        ("C101.txt", "solomon", "C101 · VRPTW · 100 stops"),
+        ("berlin52.tsp", "tsplib", "berlin52 · TSP · 51 stops"),
+        ("gr17.tsp", "tsplib", "gr17 · TSP · 16 stops"),  # an explicit (symmetric) matrix
+    ],
+)
+def test_an_uploaded_instance_titles_its_run_by_name_type_and_size(web: Web, file: str, fmt: str, title: str) -> None:
+    """Not by the file's first lines (its NAME and COMMENT), which are what the run keeps as its request."""
+    client, _ = web
+    text = (DATA / file).read_text(encoding="utf-8")
+    created = client.post("/api/v1/runs", json={"instance": {"format": fmt, "text": text}})
+    assert created.status_code == 202, created.text
+    response = client.get(f"/runs/{created.json()['id']}")
+    page = response.context["page"]
+    assert isinstance(page, RunPage) and page.instance_title == title
+    html = response.text
+    assert f"<title>{escape(title)} · Routewright</title>" in html
+    assert re.search(r'id="instance-title">' + re.escape(str(escape(title))) + "</p>", html)
+    first_line = text.strip().splitlines()[0]
+    head = html[html.index('class="run-head"') : html.index("</header>")]
+    assert first_line not in head and "COMMENT" not in head
+
+
+def test_a_typed_problem_keeps_its_request_as_the_heading(web: Web) -> None:
+    client, sessions = web
+    run_id = store_finished_run(sessions, two_routes(), [GOOD], request_text="Two vans from D, please")
+    response = client.get(f"/runs/{run_id}")
+    assert response.context["page"].instance_title is None
+    assert '<p class="request">Two vans from D, please</p>' in response.text
+    assert f"<title>Run {run_id[:8]} · Routewright</title>" in response.text
+
+
+def test_problem_types_as_instance_files_name_them() -> None:
+    from app.problem.spec import ProblemSpec
+    from app.web.summary import problem_type
+
+    three = [{"label": "D", "x": 0, "y": 0}, {"label": "A", "x": 1, "y": 0}, {"label": "B", "x": 0, "y": 1}]
+    asymmetric = [[0, 1, 2], [3, 0, 1], [1, 2, 0]]
+    tour = ProblemSpec.model_validate({"locations": three, "routes": {"count": 1, "start": "D"}})
+    atsp = ProblemSpec.model_validate({**tour.model_dump(mode="json"), "metric": "matrix", "matrix": asymmetric})
+    fleet = ProblemSpec.model_validate({"locations": three, "routes": {"count": 2, "start": "D"}})
+    assert (problem_type(tour), problem_type(atsp), problem_type(fleet)) == ("TSP", "ATSP", "VRP")
 
 
 def test_user_text_is_escaped_in_every_page(web: Web) -> None:
