@@ -156,7 +156,7 @@ def render(
         f"- Limits: {', '.join(f'{x:g} s' for x in limits)}; seeds {', '.join(map(str, seeds))}"
         + (f" ({', '.join(unseeded)} do not take a seed and run once per instance and limit)" if unseeded else ""),
         "",
-        "| package | version | licence (from its installed metadata) |",
+        "| package | version | licence (ours from pyproject.toml, the others' from their installed metadata) |",
         "|---|---|---|",
         *[f"| {p} | {env.versions[p]} | {env.licences[p]} |" for p in env.versions],
         "",

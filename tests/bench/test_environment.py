@@ -27,3 +27,14 @@ def test_own_licence_from_a_licence_file(tmp_path: Path) -> None:
 
 def test_a_missing_package_is_said_so() -> None:
     assert licence("no-such-package-routewright-test") == "not installed"
+
+
+def test_the_report_lists_our_licence_as_we_declare_it() -> None:
+    """The benchmark document's package table, from a real capture of this checkout."""
+    from app.bench.environment import REPO_ROOT, capture
+    from app.bench.report import render
+
+    document = render(capture(["solvers"], REPO_ROOT), [], [], [1.0], [1], [], [], [])
+    rows = [line for line in document.splitlines() if line.startswith(f"| {OURS} |")]
+    assert len(rows) == 1 and rows[0].endswith("| MIT |"), rows
+    assert "licence (ours from pyproject.toml" in document
