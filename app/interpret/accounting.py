@@ -25,13 +25,19 @@ _KINDS = {
     "length": r"km|kms|kilomet(?:er|re)s?|miles?|mi|m|met(?:er|re)s?|nm|km/h|kmh|mph",
     "any": r"units?",  # a length, a load or a speed: whatever the text counts in units
     "count": r"vans?|vehicles?|trucks?|lorr(?:y|ies)|cars?|drivers?|technicians?|techs?|couriers?|robots?|drones?|"
-    r"bikes?|crews?|teams?|days?|routes?|trips?|tours?|loops?|rounds?|runs?|shifts?|stops?|visits?",
+    r"bikes?|crews?|teams?|days?|routes?|trips?|tours?|loops?|rounds?|runs?|shifts?|stops?|visits?|flights?|sorties",
     "load": r"boxes|crates|pallets?|parcels?|kg|tons?|tonnes?|bags?|items?|cases?|seats?",
 }
 _QUANTITY = re.compile(
     r"(?<![\w.,:/#-])(?P<n>\d+(?:\.\d+)?)\s*(?:" + "|".join(f"(?P<{k}>{v})" for k, v in _KINDS.items()) + r")\b",
     re.IGNORECASE,
 )
+_KEYED_COUNT = re.compile(
+    r"(?:^|\bmax(?:imum)?\.?\s+|\bnumber\s+of\s+|[\"'{,]\s*)(?P<noun>" + _KINDS["count"] + r")"
+    r"(?:\s+[a-z]+){0,2}[\"']?\s*[:=]\s*"
+    r"(?P<n>\d+(?:\.\d+)?)(?![\w.:,/]|\.\d)",
+    re.IGNORECASE | re.MULTILINE,
+)  # "trucks available: 3", "max flights: 4": a count said as a key and its value; not "Mrs van der Berg: 55"
 _NOT_THERE = re.compile(
     r"^\s*(?:\w+\s+){0,2}(?:are\s+|is\s+|will\s+be\s+)?(?:on\s+holiday|on\s+vacation|on\s+leave|off\s+sick|away|"
     r"unavailable|not\s+available|sick|in\s+(?:the\s+)?(?:shop|garage|repair))\b",
@@ -147,6 +153,10 @@ def unexplained_quantities(text: str, spec: ProblemSpec, speed_said: bool = Fals
             if value in (0.0, 1.0) or _used(value, used[kind]):
                 continue  # "1 van", "at least 1 stop" restate what every plan is
             found.append((match.group(0), " ".join(line.split())))
+        for match in _KEYED_COUNT.finditer(line):
+            value = float(match.group("n"))
+            if value not in (0.0, 1.0) and not _used(value, used["count"]):
+                found.append((match.group(0), " ".join(line.split())))
         for match in _CLOCK.finditer(line) if timed else ():
             minutes = clock_minutes(match.group(0))
             if minutes is not None and not any(abs(minutes - u) < 1e-6 for u in used["time"] | used["clock"]):

@@ -115,6 +115,9 @@ DEPOT_WORDS = re.compile(
     r"lodge|inn|hostel|distribution\s+cent(?:er|re)|shop)\b",
     re.IGNORECASE,
 )
+_STRONG_DEPOT_WORDS = re.compile(
+    r"\b(?:depot|hq|headquarters|warehouse|dc|hub|distribution\s+cent(?:er|re))\b", re.IGNORECASE
+)  # words that name nothing but a base; "shop", "office", "home" may be customers too
 _CUE_NAME = re.compile(r"^\s*([A-Za-z][\w'.-]*(?:\s+[A-Z][\w'.-]*){0,2})")
 
 
@@ -215,6 +218,8 @@ def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts
         clause = text[start : inside[0].start]
         if re.search(r"\b(?:visit|see|must|before|after|include|cover)\b", clause, re.IGNORECASE):
             continue
+        if not (_BASE_CUE.search(clause) or re.fullmatch(r"\W*", clause)):
+            continue  # "Church is day 1 only and Forge ...": no word makes Forge day 1's base
         base = inside[0].place.label
         end: str | None = base
         departs = re.search(r"\b(?:from|out\s+of|leav(?:e|es|ing))\s+(?:the\s+)?$", clause, re.IGNORECASE)
@@ -232,6 +237,11 @@ def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts
         facts.per_route = found
 
 
+_BASE_CUE = re.compile(
+    r"\b(?:based|base|from|out\s+of|start\w*|leav\w*|depart\w*|stay\w*|sleep\w*|hotel|at|in|begin\w*|"
+    r"overnight|lodg\w*|nights?|ends?|return\w*|back|home)\b|[:=]",
+    re.IGNORECASE,
+)  # what makes the place after "day 1" its base: "day 1 based at X", "Day 2: X", "robot 0 starts at X"
 _ON_TO = re.compile(
     r"\s*(?:\([^)]*\)\s*)?(?:[^.;:!?]{0,40}?\b(?:drive|ride|walk|go|head|travel|move|cycle|continue|fly|sail)\w*\s+)?"
     r"(?:on\s+|over\s+|across\s+)?(?:to|towards|into|until|till)\s+(?:the\s+)?",
@@ -282,8 +292,11 @@ def depot_fallback(book: PlaceBook) -> Place | None:
         return roles[0]
     if roles:
         return None
-    named = [p for p in book if any(DEPOT_WORDS.search(name) for name in (p.label, *p.aliases))]
-    return named[0] if len(named) == 1 else None
+    for words in (_STRONG_DEPOT_WORDS, DEPOT_WORDS):  # "Depot" beside "Corner Shop": the depot is the Depot
+        named = [p for p in book if any(words.search(name) for name in (p.label, *p.aliases))]
+        if named:
+            return named[0] if len(named) == 1 else None
+    return None
 
 
 def read_depots(prose: Prose) -> Facts:

@@ -19,7 +19,7 @@ NOUN = (
     r"drivers?|couriers?|riders?|bikes?|technicians?|techs?|engineers?|salesm[ae]n|salespeople|salespersons?|"
     r"shifts?|agents?|teams?|crews?|nurses?|workers?|buses|bus|boats?|ships?|planes?|tours?|circuits?|"
     r"employees?|inspectors?|runs?|días?|dias?|jours?|tage?n?|giorni|giorno|vehículos?|véhicules?|fahrzeuge?|"
-    r"camiones|camions?|lkws?|robots?)"
+    r"camiones|camions?|lkws?|robots?|flights?|sorties|minibus(?:es)?)"
 )
 _NOT_ADJECTIVE = (
     r"of|for|in|on|at|per|to|from|and|or|with|a|an|the|each|every|more|than|km|kms|miles?|units?|stops?|"
@@ -34,7 +34,10 @@ _FIXED = re.compile(
     rf"(?P<noun>{NOUN})\b",
     re.IGNORECASE,
 )  # "3 volunteer drivers", "2 refrigerated vans": a word or two may describe what is counted
-_KEYED = re.compile(rf"\b(?:number\s+of\s+)?(?P<noun>{NOUN})\s*(?:count|number)?\s*[:=]\s*(?P<n>\d+)\b", re.IGNORECASE)
+_KEYED = re.compile(
+    rf"\b(?:number\s+of\s+)?(?P<noun>{NOUN})\s*(?:count|number|available|in\s+use)?\s*[:=]\s*(?P<n>\d+)\b",
+    re.IGNORECASE,
+)
 _UPPER = re.compile(
     rf"\b(?:up\s+to|at\s+most|no\s+more\s+than|not\s+more\s+than|a\s+maximum\s+of|maximum\s+of|max(?:imum)?\.?|"
     rf"as\s+many\s+as|within|over\s+up\s+to|fewer\s+than|less\s+than|<=|≤)\s*(?P<n>\d+)\s*(?P<noun>{NOUN})\b",
@@ -44,6 +47,12 @@ _UPPER_AFTER = re.compile(
     rf"(?<![\w.:,;/-])(?P<n>\d+)\s*(?P<noun>{NOUN})\s+(?:at\s+(?:the\s+)?most|max(?:imum)?\b|tops\b|or\s+(?:fewer|less))",
     re.IGNORECASE,
 )  # "I only have time for 3 rounds at most"
+_UPPER_KEYED = re.compile(
+    rf"\b(?:max(?:imum)?\.?\s+(?:number\s+of\s+)?(?P<noun>{NOUN})|(?P<noun2>{NOUN})\s+(?:max(?:imum)?|"
+    rf"at\s+most|limit))\s*[:=]\s*(?P<n>\d+)\b",
+    re.IGNORECASE,
+)  # "max flights: 4", "vans max: 3"; "trucks available: 3" is a count (_KEYED), whose use "not every truck
+# has to be used" may loosen
 _FREE = re.compile(
     rf"\bas\s+many\s+(?:{NOUN}\s+)?as\s+(?:you\s+|we\s+|I\s+)?(?:need(?:ed)?|necessary|required|needed|"
     rf"want(?:ed)?|like|it\s+takes|possible)|"
@@ -106,7 +115,7 @@ def read_fleet(prose: Prose) -> Facts:
     text, facts = prose.text, Facts()
     fixed: list[int] = []
     upper_spans: list[tuple[int, int]] = []
-    for match in [*_UPPER.finditer(text), *_UPPER_AFTER.finditer(text)]:
+    for match in [*_UPPER.finditer(text), *_UPPER_AFTER.finditer(text), *_UPPER_KEYED.finditer(text)]:
         facts.max_count = int(match.group("n"))
         upper_spans.append(match.span())
     reloads = bool(_RELOADS.search(text))

@@ -143,15 +143,21 @@ _NOT_A_NAME_BEFORE_DATE = re.compile(
 )
 
 
+_CONNECTOR = re.compile(
+    r"(?:[:=@—–>-]|\b(?:at|is|sits|located|coordinates|coords|position|pos|grid(?:\s+ref\w*)?|ref))$", re.IGNORECASE
+)
+_NAMED_COMMA = re.compile(r"\b([A-Z][\w'’.-]*),$")
+
+
 def _bare_allowed(segment: str, at_start: bool, kind: str = "bare") -> bool:
     """A bare '3,4' or '3 4' counts only right after a label and a connector ('A: 3,4', 'A sits at 3,4'); a
     slash pair also right after a name and a comma ('Port Ellis Marina, 77/15'), not after a day or a month
     ('Friday, 14/3' is a date)."""
     stripped = segment.rstrip()
-    connector = r"(?:[:=@—–>-]|\b(?:at|is|sits|located|coordinates|coords|position|pos|grid(?:\s+ref\w*)?|ref))$"
-    if re.search(connector, stripped, re.IGNORECASE):
+    tail = stripped[-60:]  # both patterns end at the pair: searching the whole segment for each pair was slow
+    if _CONNECTOR.search(tail):
         return True
-    named = re.search(r"\b([A-Z][\w'’.-]*),$", stripped)
+    named = _NAMED_COMMA.search(tail)
     if kind == "slash" and named and not _NOT_A_NAME_BEFORE_DATE.fullmatch(named.group(1)):
         return True
     local = re.split(r"[;:\n]", segment)[-1]
@@ -238,7 +244,7 @@ def attributes(
 
 def _listed_names(gap: str) -> list[str]:
     """Names in an enumeration gap such as ', C, and ' (between two located places)."""
-    gap = re.split(r"(?<!\bSt)(?<!\bMt)(?<!\bDr)[.!?](?:\s|$)|[;:]", gap)[0]
+    gap = re.split(r"(?<!\bSt)(?<!\bMt)(?<!\bDr)(?<!\bMrs)(?<!\bMr)(?<!\bMs)(?<!\bNo)[.!?](?:\s|$)|[;:]", gap)[0]
     names = []
     for part in re.split(r"\s*,\s*|\s+\band\b\s+|\s+\bor\b\s+", gap):
         name = clean(re.sub(r"^(?:and|or|then|also|plus)\s+", "", part.strip(), flags=re.IGNORECASE))
@@ -360,7 +366,7 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
             opens_line = at_start and _opens_with(segment, place.label)
             rest_of_line = line[m.end() : next_start]
             if not opens_line:
-                rest_of_line = re.split(r"(?<=[.!?])\s+(?=[A-Z])", rest_of_line, maxsplit=1)[0]  # its sentence only
+                rest_of_line = _SENTENCE_CUT.split(rest_of_line, maxsplit=1)[0]  # its sentence only
             tail = note + " " + rest_of_line
             attributes(place, tail, extra, roles, windows_declared, units)
             row = opens_line and not found_here

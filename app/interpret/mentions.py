@@ -1,7 +1,8 @@
 """Where known places are named in prose, longest name first and never overlapping.
 
 One-letter and two-letter labels ("A", "P1") match case-sensitively, so the article "a" or the word "I"
-is not taken for a place called "A" or "I"; longer names match regardless of case.
+is not taken for a place called "A" or "I"; longer names match regardless of case. A possessive "'s" ends a
+name ("at Mrs. Chen's"); any other letter after an apostrophe continues the word ("O'Brien" is not "O").
 """
 
 from __future__ import annotations
@@ -36,10 +37,10 @@ def _alternation(names: list[str], flags: int) -> re.Pattern[str] | None:
         root.add(name, ignore_case=bool(flags & re.IGNORECASE))
     try:
         body = root.render()
-        return re.compile(rf"(?<![\w'’-])(?:{body})(?![\w'’]|-\w)", flags)
+        return re.compile(rf"(?<![\w'’-])(?:{body})(?!\w|['’](?!s\b)\w|-\w)", flags)
     except (RecursionError, re.error):  # names nested hundreds deep: the plain alternation still works
         bodies = [r"\s+".join(re.escape(p) for p in name.split()) for name in sorted(names, key=len, reverse=True)]
-        return re.compile(rf"(?<![\w'’-])(?:{'|'.join(bodies)})(?![\w'’]|-\w)", flags)
+        return re.compile(rf"(?<![\w'’-])(?:{'|'.join(bodies)})(?!\w|['’](?!s\b)\w|-\w)", flags)
 
 
 _SPACE = " "  # the token for the white space between the words of a name, matched as \s+

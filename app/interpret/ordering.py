@@ -21,16 +21,25 @@ _FILLER = (
     r"done|seen|reached|handled|picked\s+up|come|comes|go|goes|always|only|strictly|first|also|the|stop|"
     r"[a-z]+ed|i|we|you|he|she|they|can|could|may|will|shall|visit|do|see)\s+)*"
 )
+_CLAUSE = (
+    r"(?:(?:(?:i|we|you|he|she|they)(?:'ve|'ll|'m|'d)?\s+)?(?:(?:can|could|may|will|would|must|have\s+to|has\s+to|"
+    r"need\s+to|needs\s+to|get\s+to|am\s+able\s+to|have|has|had|go\s+and)\s+)?(?:(?:the|a|an|my|our)\s+)?"
+    r"(?!(?:and|or|but|then|so|because|also)\b)[a-z]+\s+(?:(?:her|him|them|it|the|my|our|his|their)\s+)?"
+    r"(?:(?:[a-z]+\s+)?(?:at|to|in|into|from|with|on|by|for|of)\s+)?)?"
+)  # "before I can show", "after I've shown", "before I drop her at", "before the repair at"
 _BEFORE = re.compile(
-    rf"^{_FILLER}(?:before|ahead\s+of|prior\s+to|earlier\s+than|precede[sd]?)\s+(?:(?:visiting|"
-    r"serving|going\s+to|reaching|we\s+visit|you\s+visit|i\s+visit|the\s+visit\s+to|stop)\s+)?(?:the\s+)?$",
+    rf"^{_FILLER}(?:happen\s+|take\s+place\s+|be\s+done\s+|come\s+)?(?:before|ahead\s+of|prior\s+to|"
+    rf"earlier\s+than|precede[sd]?)\s+(?:(?:visiting|serving|going\s+to|reaching|we\s+visit|you\s+visit|"
+    rf"i\s+visit|the\s+visit\s+to|stop)\s+|{_CLAUSE})(?:the\s+)?$",
     re.IGNORECASE,
 )
 _AFTER = re.compile(
-    rf"^{_FILLER}(?:after|later\s+than|following)\s+(?:(?:visiting|serving|going\s+to|reaching|"
-    r"we\s+visit|you\s+visit|i\s+visit|the\s+visit\s+to|stop)\s+)?(?:the\s+)?$",
+    rf"^{_FILLER}(?:happen\s+|take\s+place\s+|be\s+done\s+|come\s+)?(?:after|later\s+than|following)\s+"
+    rf"(?:(?:visiting|serving|going\s+to|reaching|we\s+visit|you\s+visit|i\s+visit|the\s+visit\s+to|stop)\s+|"
+    rf"{_CLAUSE})(?:the\s+)?$",
     re.IGNORECASE,
 )
+_ALSO = re.compile(r"^\s*(?:,\s*)?(?:or|and|,|and\s+also|as\s+well\s+as|&)\s*(?:the\s+)?$", re.IGNORECASE)
 _THEN = re.compile(
     r"^\s*(?:first\s*)?,?\s*(?:and\s+)?(?:only\s+)?then\s+(?:visit\s+|go\s+to\s+)?$", re.IGNORECASE
 )  # "A first, then B", "Go to A first, and only then B"
@@ -52,10 +61,11 @@ _ONLY_ON = re.compile(
     re.IGNORECASE,
 )  # "Brandt & Söhne only has someone in on Tuesday" (weekdays became days)
 _TO_BE_ON = re.compile(
-    r"^\s*(?:\([^)]*\)\s*)?[:,–—-]?\s*(?:note\s*:\s*)?(?:has|have|needs?|must|should|is)\s+(?:to\s+)?be\s+"
+    r"^\s*(?:\([^)]*\)\s*)?[:,–—-]?\s*(?:note\s*:\s*)?(?:(?:has|have|needs?|must|should|is)\s+(?:to\s+)?be\s+|"
+    r"(?:is|are)\s+(?=(?:only\s+)?(?:on\s+)?(?:the\s+)?day\s*#?\s*\d+\s*(?:only|exclusively)\b|only\s+))(?:only\s+)?"
     r"(?:(?:on|in|during)\s+)?(?:the\s+)?(?P<noun>day)\s*#?\s*(?P<n>\d+)\b(?!\s*(?:and|or|,|-|–|to)\s*\d)",
     re.IGNORECASE,
-)  # "Kim Dental Practice: has to be Monday" (weekdays became days)
+)  # "Kim Dental Practice: has to be Monday", "Greenhouse Farm is Wednesday only" (weekdays became days)
 _ROUTE_HAS = re.compile(
     r"(?P<noun>day|route|trip|tour|vehicle|van|truck|robot|driver)\s*#?\s*(?P<n>\d+)\s+(?:must|should|has\s+to|needs\s+to|"
     r"will)?\s*(?:include|includes|contain|contains|cover|covers|visit|visits|serve|serves|do|does|handle|handles|"
@@ -90,12 +100,15 @@ def _zero_based(text: str, noun: str) -> bool:
     return bool(re.search(rf"\b{noun}\s*#?\s*0\b|\b{noun}\s+ids?\s+starts?\s+(?:from|at)\s+0", text, re.IGNORECASE))
 
 
+_SENTENCE_END = re.compile(r"[;!?\n]|(?<!\bMrs)(?<!\bMr)(?<!\bMs)(?<!\bDr)(?<!\bSt)(?<!\bMt)(?<!\bNo)\.")
+
+
 def _pairs(text: str, mentions: list[Mention]) -> list[tuple[Mention, Mention, str]]:
     """Consecutive mentions within a sentence, with the words between them."""
     out = []
     for a, b in zip(mentions, mentions[1:], strict=False):
-        between = text[a.end : b.start]
-        if re.search(r"[.;!?\n]", between) or len(between) > 80:
+        between = re.sub(r"^['’]s\b", "", text[a.end : b.start])  # "Dr. Lind's before the Pharmacy"
+        if _SENTENCE_END.search(between) or len(between) > 80:
             continue
         out.append((a, b, between))
     return out
@@ -123,6 +136,13 @@ def read_ordering(prose: Prose) -> Facts:
             facts.precedence.append((b.place.label, a.place.label, same))
         elif _THEN.match(between) and re.search(r"\bfirst\b", text[max(0, a.start - 20) : b.start], re.I):
             facts.precedence.append((a.place.label, b.place.label, same))
+    for (a, b, _), (c, d, between) in zip(pairs, pairs[1:], strict=False):
+        if c is b and _ALSO.match(between):  # "the keys before Flat 9 or Flat 19": both come after the keys
+            for before, after, same in list(facts.precedence):
+                if after == b.place.label and before == a.place.label:
+                    facts.precedence.append((before, d.place.label, same))
+                elif before == b.place.label and after == a.place.label:
+                    facts.precedence.append((d.place.label, after, same))
     facts.precedence = list(dict.fromkeys(facts.precedence))  # a rule said twice (a note and a sentence) is one
     for a, b in pickup_pairs(text, pairs):
         if not any(r[:2] == (a.place.label, b.place.label) for r in facts.precedence):

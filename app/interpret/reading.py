@@ -33,6 +33,7 @@ _NOT_A_LIST = re.compile(
 )
 
 
+_ORDER_WORD = re.compile(r"\b(?:before|after|until|once|when|then|first)\b", re.IGNORECASE)
 _THEN_FOR_THAN = re.compile(
     r"\b(more|less|longer|shorter|further|farther|greater|fewer|higher|bigger|later|earlier)\s+then\b", re.I
 )  # "not more then 75 km": the common slip
@@ -104,6 +105,8 @@ def read_removals(text: str, book: PlaceBook) -> list[str]:
 def read_only(text: str, book: PlaceBook) -> list[str]:
     """Labels a request limits the visit to: 'only visit A, C and E' (empty when it does not)."""
     for match in _ONLY.finditer(prepare(text, book)):
+        if _ORDER_WORD.search(match.group("names")):
+            continue  # "I can only go to the Notary after I've shown Flat Ten": an order, not a short list
         names = _NOT_A_LIST.split(match.group("names"))[0]
         labels = [m.place.label for m in find_mentions(names, book)]
         if labels:

@@ -300,15 +300,16 @@ class _Walker:
                 in_depot = depot or _depot_key(key) or name.strip().lower() in DEPOT_ROLE_WORDS
             else:
                 in_depot = depot or _depot_key(name) or (beside and k in singles)
+            tokens = _tokens(name)
+            prefix = " ".join(tokens[:-1]) if len(tokens) > 1 and _pair_key(name) else None
+            if prefix is not None and (_pair(v, self.defined) is not None or _is_record(v, self.defined)):
+                # "base_xy: [40, 40]" or "base_position: {x: 50, y: 50}" beside "base: Launch Pad"
+                sibling = scalars.get(prefix) or scalars.get(prefix.replace(" ", "_"))
+                name = sibling.strip() if sibling else prefix
+                in_depot = in_depot or _depot_key(prefix)
             if _is_record(v, self.defined):
                 self.record(v, [(1 if members else 3, name)], in_depot)
             elif _pair(v, self.defined) is not None and not isinstance(v, str):
-                tokens = _tokens(name)
-                prefix = " ".join(tokens[:-1]) if len(tokens) > 1 and _pair_key(name) else None
-                if prefix is not None:  # "base_xy: [40, 40]" beside "base: Workshop"
-                    sibling = scalars.get(prefix) or scalars.get(prefix.replace(" ", "_"))
-                    name = sibling.strip() if sibling else prefix
-                    in_depot = in_depot or _depot_key(prefix)
                 self.pair(name, v, in_depot)
             elif key and set(_tokens(name)) <= _COUNT_WORDS and _is_number(v):
                 self.out.prose.append(prose_line(key, v))  # "vehicles: {count: 2}" says "vehicles: 2"

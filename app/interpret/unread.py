@@ -19,6 +19,7 @@ from app.interpret.locations import without_examples
 from app.interpret.mentions import find_mentions
 from app.interpret.places import PlaceBook
 from app.interpret.reading import prepare, read_facts, read_only, read_removals
+from app.interpret.weekdays import weekdays_as_days
 
 MAX_NOTES = 3
 MAX_CHECKS = 20  # sentences re-read per message, so a long message costs a bounded amount of work
@@ -30,19 +31,20 @@ _ANY_CUE = re.compile(
     r"capacit\w*|day|(?:mon|tues|wednes|thurs|fri|satur|sun)day)\b",
     re.IGNORECASE,
 )  # a cheap first look at the raw sentence: one of these words, or no cue can follow
-_SPLIT = re.compile(r"(?<=[.!?])(?<!\bSt\.)(?<!\bMt\.)(?<!\bDr\.)\s+|\n+")
+_SPLIT = re.compile(r"(?<=[.!?])(?<!\bSt\.)(?<!\bMt\.)(?<!\bDr\.)(?<!\bMr\.)(?<!\bMrs\.)(?<!\bMs\.)(?<!\bNo\.)\s+|\n+")
 _LIMIT = re.compile(
     r"\b(?:more\s+than|less\s+than|fewer\s+than|at\s+(?:most|least)|up\s+to|maxim(?:um|al)|max|minim(?:um|al)|"
     r"limit\w*|capped|exceed\w*|(?:longer|shorter|further|farther|greater|higher)\s+than|above|"
-    r"over(?!\s+(?:the|\d+\s+(?:days?|nights?|weeks?)))|under|below|"
+    r"over(?!\s+(?:the|\d+\s+(?:days?|nights?|weeks?)|days?\s*\d))|under|below|"
     r"beyond|within|top)\b[^.!?\d]{0,25}\d|"
     r"\d[^.!?]{0,25}\b(?:or\s+(?:less|fewer|under|below)|tops|at\s+(?:the\s+)?most|max(?:imum)?|the\s+most|limit)\b|"
     r"\bcapacit\w*\b[^.!?\d]{0,25}\d",
     re.IGNORECASE,
 )  # a limit word next to a number: "never more than 3 stops", "250 km is the most I can drive"
-_ORDER = re.compile(
+_ORDER = re.compile(  # a weekday too: read alone, "X is Wednesday only" keeps its weekday
     r"\b(?:before|after|first|last|prior\s+to|ahead\s+of|earlier\s+than|later\s+than|followed\s+by|precede\w*|"
-    r"same\s+(?:day|route|van|vehicle|trip)|together|separate\w*|day\s*#?\s*\d+)\b",
+    r"same\s+(?:day|route|van|vehicle|trip)|together|separate\w*|day\s*#?\s*\d+|"
+    r"(?:mon|tues|wednes|thurs|fri|satur|sun)day)\b",
     re.IGNORECASE,
 )  # a rule only when it names a place: "after completing their deliveries" describes, "B first" rules
 _FORBID = re.compile(
@@ -179,17 +181,21 @@ def unread_sentences(text: str, book: PlaceBook, latlon: bool) -> list[Unread]:
     """Each sentence (at most MAX_NOTES) that states a constraint nobody read."""
     found_all: list[Unread] = []
     checks = 0
-    for sentence in _sentences(text):
+    said = _sentences(text)
+    as_days = _sentences(weekdays_as_days(text))  # "C is Wednesday only" read alone keeps the plan's day 3
+    readable = as_days if len(as_days) == len(said) else said
+    for sentence, reading in zip(said, readable, strict=True):
         if len(sentence) > MAX_SENTENCE or not _ANY_CUE.search(sentence):
             continue
         checks += 1
         if checks > MAX_CHECKS:
             break
-        found = _unread_clause(sentence, _local_book(sentence, book), latlon)
+        found = _unread_clause(reading, _local_book(reading, book), latlon)
         if found is None:
             continue
         clause, cue = found
-        where = f'"{sentence}"' if clause.rstrip(".!?") == sentence.rstrip(".!?") else f'"{clause}" in "{sentence}"'
+        whole = clause.rstrip(".!?") == reading.rstrip(".!?")
+        where = f'"{sentence}"' if whole else f'"{clause}" in "{sentence}"'
         found_all.append(Unread(sentence, where, cue))
         if len(found_all) == MAX_NOTES:
             break
