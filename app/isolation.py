@@ -131,10 +131,11 @@ class _Seen:
 
     def candidate(self, candidate: Candidate) -> None:
         self.count += 1
-        best = self.best
-        rank = (not candidate.verdict.feasible, candidate.verdict.cost)
-        if best is None or rank < (not best.verdict.feasible, best.verdict.cost):
+        best, verdict = self.best, candidate.verdict
+        if best is None or (verdict.feasible and not best.verdict.feasible):
             self.best = candidate
+        elif verdict.feasible == best.verdict.feasible and verdict.better_than(best.verdict):
+            self.best = candidate  # the verifier's rank: a fleet answer serving more stops beats a cheaper one
 
     def interpreted(self, reading: dict[str, Any]) -> None:
         from app.problem.spec import ProblemSpec
