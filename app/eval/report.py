@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import io
+import json
 import re
 import subprocess
 import sys
@@ -80,14 +81,13 @@ def nl_section(cases: Path, time_limit_s: float, work: Path) -> list[str]:
 
 
 HELDOUT = Path(__file__).parent / "heldout"
-# Each set's first run, before any reader was changed for it: (set, what it holds, cases, right, asked, wrong).
-HELDOUT_FIRST_RUNS = [
-    ("set_a", "tsp, several days from one depot, a depot per day, follow-ups", 30, 10, 16, 4),
-    ("set_b", "length limits, capacity, time windows, makespan", 32, 3, 23, 6),
-    ("set_c", "precedence and days, real places, bad input", 30, 13, 11, 6),
-    ("set_d", "all eleven categories, written after every fix to sets a-c", 44, 11, 21, 12),
-    ("set_e", "all eleven categories, written after every fix to sets a-d", 44, 21, 19, 4),
-]
+
+
+def heldout_first_runs() -> list[tuple[str, str, int, int, int, int]]:
+    """Each set's first run, before any reader was changed for it: (set, what it holds, cases, right, asked,
+    wrong), from app/eval/heldout/first_runs.json (a new set adds its row there, written once)."""
+    rows = json.loads((HELDOUT / "first_runs.json").read_text())
+    return [(r["set"], r["holds"], r["cases"], r["right"], r["asked"], r["wrong"]) for r in rows]
 
 
 def score_answers(cases: Path, answers: Path, checker: Path) -> tuple[int, int, int, int, list[str]]:
@@ -116,7 +116,7 @@ def heldout_section(checker: Path, time_limit_s: float, work: Path) -> list[str]
         "|---|---|---|---|---|---|",
     ]
     failures: list[str] = []
-    for name, holds, *_ in HELDOUT_FIRST_RUNS:
+    for name, holds, *_ in heldout_first_runs():
         cases = HELDOUT / f"{name}.jsonl"
         if not cases.exists():
             continue
@@ -132,7 +132,7 @@ def heldout_section(checker: Path, time_limit_s: float, work: Path) -> list[str]
         "| first run of | cases | right | asked | wrong answers |",
         "|---|---|---|---|---|",
     ]
-    for name, _, total, right, asked, wrong in HELDOUT_FIRST_RUNS:
+    for name, _, total, right, asked, wrong in heldout_first_runs():
         lines.append(f"| {name} | {total} | {right} ({100 * right / total:.1f} %) | {asked} | {wrong} |")
     lines.append("")
     if failures:
