@@ -281,10 +281,24 @@ _UNIT_SUFFIXES = {"km", "m", "mi", "miles", "min", "mins", "minutes", "h", "hrs"
 _DEFINABLE = ("x", "y", "lat", "lon", "demand", "service", "prize")
 
 
+IGNORED = "ignored"  # a column the text says to ignore: "the hours column is just for us, ignore it"
+_IGNORED_COLUMN = re.compile(
+    r"\b(?:ignore|disregard|skip)\s+(?:the\s+)?[\"'`*]?(?P<a>[\w ]{1,25}?)[\"'`*]?\s+column\b|"
+    r"\b(?:the\s+)?[\"'`*]?(?P<b>[\w ]{1,25}?)[\"'`*]?\s+column\s+(?:is|are)\s+(?:just\s+|only\s+|purely\s+)?"
+    r"(?:for\s+(?:us|me|reference|info\w*|our\s+\w+)|informational|irrelevant|not\s+(?:used|needed|relevant)|"
+    r"to\s+be\s+ignored|ignored)\b",
+    re.IGNORECASE,
+)
+
+
 def defined_roles(text: str) -> dict[str, str]:
     """Headers the text defines: "e = x, n = y", "Easting = x and Northing = y", "q_i is the demand of
-    customer i" -> {"e": "x", "n": "y", "easting": "x", "northing": "y", "q_i": "demand"}."""
+    customer i" -> {"e": "x", "n": "y", "easting": "x", "northing": "y", "q_i": "demand"}; a header the
+    text says to ignore maps to IGNORED."""
     found: dict[str, str] = {}
+    for match in _IGNORED_COLUMN.finditer(text):
+        header = (match.group("a") or match.group("b")).strip().lower()
+        found[re.sub(r"^(?:the|this|that)\s+", "", header)] = IGNORED
     for match in _DEFINED.finditer(text):
         if _PAIRED.match(text, match.end()):
             continue
@@ -304,7 +318,7 @@ def column_role(header: str, defined: dict[str, str] | None = None) -> str | Non
     """'Pallets' -> 'demand', 'Service (min)' -> 'service', 'Y' -> 'y'; None for an unknown header. A header
     the text defines ('e = x') means what it says."""
     if defined and (meant := defined.get(header.strip().strip("*_`\"'").lower())) is not None:
-        return meant
+        return None if meant == IGNORED else meant
     low = re.sub(r"\s+", " ", header.strip().strip("*_`").lower())
     bare = re.sub(r"\s*[(\[].*?[)\]]\s*", " ", low).strip().replace("-", " ")
     for text in (low, bare, bare.replace("_", " ")):

@@ -239,7 +239,7 @@ def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts
 
 _BASE_CUE = re.compile(
     r"\b(?:based|base|from|out\s+of|start\w*|leav\w*|depart\w*|stay\w*|sleep\w*|hotel|at|in|begin\w*|"
-    r"overnight|lodg\w*|nights?|ends?|return\w*|back|home)\b|[:=]",
+    r"overnight|lodg\w*|nights?|ends?|return\w*|back|home|mov(?:e|es|ed|ing)\s+(?:on\s+)?to|relocat\w*|switch\w*\s+to)\b|[:=]",
     re.IGNORECASE,
 )  # what makes the place after "day 1" its base: "day 1 based at X", "Day 2: X", "robot 0 starts at X"
 _ON_TO = re.compile(

@@ -147,6 +147,7 @@ _CONNECTOR = re.compile(
     r"(?:[:=@—–>-]|\b(?:at|is|sits|located|coordinates|coords|position|pos|grid(?:\s+ref\w*)?|ref))$", re.IGNORECASE
 )
 _NAMED_COMMA = re.compile(r"\b([A-Z][\w'’.-]*),$")
+_LAST_WORD = re.compile(r"\b([A-Za-z]+)\.?,?$")
 
 
 def _bare_allowed(segment: str, at_start: bool, kind: str = "bare") -> bool:
@@ -155,6 +156,9 @@ def _bare_allowed(segment: str, at_start: bool, kind: str = "bare") -> bool:
     ('Friday, 14/3' is a date)."""
     stripped = segment.rstrip()
     tail = stripped[-60:]  # both patterns end at the pair: searching the whole segment for each pair was slow
+    last_word = _LAST_WORD.search(tail)
+    if kind == "slash" and last_word and _NOT_A_NAME_BEFORE_DATE.fullmatch(last_word.group(1)):
+        return False  # "Subject: Thursday 6/6", "due March 3/4": a date, whatever connector came before
     if _CONNECTOR.search(tail):
         return True
     named = _NAMED_COMMA.search(tail)

@@ -166,6 +166,8 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
         # the last introducer with a name after it: in "visit West End", End (a route's end) ends the name
         named = [m for m in introducers if clean(text[m.end() :])]
         last = named[-1] if named else (introducers[-1] if introducers else None)
+        if last is not None and _adjective_of_name(text[: last.start()], last):
+            last = None  # "Old Town Hall", "Great Barn Site": capitalised words before a noun name one place
         if last is not None:
             tail = clean(text[last.end() :])
             if tail and (
@@ -190,6 +192,21 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
     if re.match(r"(?:i|we|you)\s+\w", text, re.IGNORECASE) or text.lower() in _NOT_NAMES:
         return None
     return text
+
+
+def _adjective_of_name(prefix: str, introducer: re.Match[str]) -> bool:
+    """Whether `prefix` (the words before a noun such as 'Town' or 'Site') is one or two capitalised words
+    that belong to the name: 'Old' in 'Old Town Hall'; not 'Visit' or 'From'."""
+    words = prefix.split()
+    while words and words[0].lower() in {"the", "a", "an", "my", "our", "your", "their", "and", "or", "then"}:
+        words = words[1:]
+    return (
+        bool(_NOUN.fullmatch(introducer.group(0)))
+        and introducer.group(0)[:1].isupper()
+        and 1 <= len(words) <= 2
+        and all(re.fullmatch(r"[A-Z][\w'’.-]*", w) for w in words)
+        and not any(_VERBISH.fullmatch(w) or _INTRODUCER.fullmatch(w) for w in words)
+    )
 
 
 _CODED = re.compile(

@@ -27,7 +27,8 @@ _DEPART_KEYED = re.compile(rf"\b(?:departure|start)\s*(?:time)?\s*(?:is|=|:)\s*(
 _BACK_BY = re.compile(
     rf"\b(?:back|return(?:s|ed|ing)?|home|finish(?:ed)?|done|close[sd]?|closing|shift\s+ends?|end|locks?\s+up)\b"
     rf"[^.\n;]{{0,40}}?\b(?:by|before|until|no\s+later\s+than|at|latest)\s+"
-    rf"(?P<t>{CLOCK}|{MARK}|\d+\s*(?:min(?:utes)?)?)(?![\d:])(?!\s*[,/]\s*\d)",  # not a pair: "End lies at 37, 38"
+    rf"(?P<t>{CLOCK}|{MARK}|\d+\s*(?:min(?:utes)?\b|(?!\s*[A-Za-z])))(?![\d:])(?!\s*[,/]\s*\d)",
+    # not a pair ("End lies at 37, 38"), nor a count: "each job is done once, by one van"
     re.IGNORECASE,
 )
 _DEADLINE_KEYED = re.compile(

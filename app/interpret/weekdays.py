@@ -59,4 +59,8 @@ def weekdays_as_days(text: str) -> str:
         name = _weekday(match)
         return f"day {named.index(name) + 1}" if name in named else match.group(0)
 
+    text = _NUMBERED_WEEKDAY.sub(lambda m: f"day {m.group('n')}", text)  # "Tuesday (day 1)" says its number
     return _WEEKDAY.sub(day, text)
+
+
+_NUMBERED_WEEKDAY = re.compile(_WEEKDAY.pattern + r"\s*[(\[]\s*day\s*#?\s*(?P<n>\d+)\s*[)\]]", re.IGNORECASE)
