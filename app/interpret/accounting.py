@@ -26,7 +26,8 @@ _KINDS = {
     "any": r"units?",  # a length, a load or a speed: whatever the text counts in units
     "count": r"vans?|vehicles?|trucks?|lorr(?:y|ies)|cars?|drivers?|technicians?|techs?|couriers?|robots?|drones?|"
     r"bikes?|crews?|teams?|days?|routes?|trips?|tours?|loops?|rounds?|runs?|shifts?|stops?|visits?|flights?|sorties",
-    "load": r"boxes|crates|pallets?|parcels?|kg|tons?|tonnes?|bags?|items?|cases?|seats?",
+    "load": r"boxes|crates|pallets?|parcels?|kg|tons?|tonnes?|bags?|items?|cases?|seats?|litres?|liters?|gallons?",
+    # not "2 people", "3 kids": in prose those are mostly the party travelling, not a load nobody read
 }
 _QUANTITY = re.compile(
     r"(?<![\w.,:/#-])(?P<n>\d+(?:\.\d+)?)\s*(?:" + "|".join(f"(?P<{k}>{v})" for k, v in _KINDS.items()) + r")\b",

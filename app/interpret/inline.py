@@ -52,7 +52,8 @@ LABEL_CONTEXT = 200  # characters before a coordinate pair where its label and c
 
 _DEMAND = re.compile(
     rf"\b(?:demand|load|needs?|wants?|orders?|qty|quantity|weight|size|requires?)\b\s*(?:of|=|:|is)?\s*(?P<v>{V})"
-    rf"|(?P<w>{V})\s*(?:units?|pallets?|boxes|parcels?|packages?|items?|kg|crates?|cases?|bags?|tons?|pcs)\b",
+    rf"|(?P<w>{V})\s*(?:units?|pallets?|boxes|parcels?|packages?|items?|kg|crates?|cases?|bags?|tons?|pcs|"
+    rf"tonnes?|litres?|liters?|gallons?|passengers?|pupils?|child(?:ren)?|kids?|people|persons?|riders?|guests?)\b",
     re.IGNORECASE,
 )
 _SERVICE = re.compile(
@@ -144,8 +145,10 @@ _NOT_A_NAME_BEFORE_DATE = re.compile(
 
 
 _CONNECTOR = re.compile(
-    r"(?:[:=@—–>-]|\b(?:at|is|sits|located|coordinates|coords|position|pos|grid(?:\s+ref\w*)?|ref))$", re.IGNORECASE
-)
+    r"(?:[:=@—–>-]|\b(?:at|is|sits|located|coordinates|coords|position|pos|grid(?:\s+ref\w*)?|ref)|"
+    r"\(\s*(?:that'?s|that\s+is|i\.?e\.?|which\s+is|it'?s))$",
+    re.IGNORECASE,
+)  # "the depot on Canal St (that's 10/10 on our grid)": the bracket says where the place before it is
 _NAMED_COMMA = re.compile(r"\b([A-Z][\w'’.-]*),$")
 _LAST_WORD = re.compile(r"\b([A-Za-z]+)\.?,?$")
 

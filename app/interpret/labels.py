@@ -191,7 +191,13 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
         return None
     if re.match(r"(?:i|we|you)\s+\w", text, re.IGNORECASE) or text.lower() in _NOT_NAMES:
         return None
-    return text
+    located = _NOUN_ON_STREET.fullmatch(text)
+    return located.group("noun") if located else text
+
+
+_NOUN_ON_STREET = re.compile(
+    r"(?P<noun>[a-z]{3,})\s+(?:on|in|off|along)\s+(?:the\s+)?[A-Z][\w'.]*(?:\s+[A-Z][\w'.]*){0,3}"
+)  # "the depot on Canal St": the place is the depot, the street only says where it is
 
 
 def _adjective_of_name(prefix: str, introducer: re.Match[str]) -> bool:

@@ -18,7 +18,7 @@ N = r"(?P<n>\d+(?:\.\d+)?)"
 U = rf"\s*(?P<unit>{DISTANCE_UNIT})?"
 SUBJECT = (
     r"(?:day|route|trip|tour|vehicle|van|truck|robot|loop|driver|car|drone|technician|tech|courier|bike|sortie|boat|"
-    r"ship|vessel|"
+    r"ship|vessel|flight|"
     r"journey|circuit|shift|hike|walk|ride|drive|round|one)s?(?:['’]s?\s+(?:hike|walk|ride|drive|driving|route|"
     r"trip|tour|journey|loop|round|distance|length|travel))?"
 )  # "no day's hike may be longer than 40 km": the possessive names what is limited
@@ -51,7 +51,7 @@ _LENGTH = [
         re.IGNORECASE,
     ),
     re.compile(
-        rf"\b(?:max(?:imum)?|limit|max\.)\s*(?:route|day|daily|trip|tour)?\s*(?:length|distance|range)\s*"
+        rf"\b(?:max(?:imum)?|limit|max\.)\s*(?:{SUBJECT}|daily)?\s*(?:length|distance|range)\s*"
         rf"(?:per\s+\w+\s*)?(?:of|is|=|:)?\s*{N}{U}",
         re.IGNORECASE,
     ),
@@ -153,6 +153,11 @@ _CAPACITY = [
     re.compile(  # "2 vans tomorrow, 20 boxes max in each": an amount with its bound after it, each vehicle's
         rf"{N}\s*(?:units?|pallets?|boxes|parcels?|packages?|items?|crates?|cases?|bags?|kg|tons?)\s+(?:max(?:imum)?|at\s+most|"
         rf"tops)\s+(?:in|per|for|on)\s+(?:each|every|a|one)\b",
+        re.IGNORECASE,
+    ),
+    re.compile(  # "the minibus has 8 seats", "a van with room for 6 places": seats are what a vehicle holds
+        rf"\b(?:has|have|with|offers?)\s+(?:room\s+for\s+|space\s+for\s+)?(?:only\s+|just\s+)?{N}\s*"
+        rf"(?:passenger\s+|free\s+)?(?:seats|places|spaces|spots)\b",
         re.IGNORECASE,
     ),
     re.compile(  # "pallets_per_truck: 14", "kg per van = 800": a key naming what one vehicle takes

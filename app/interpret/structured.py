@@ -311,6 +311,8 @@ class _Walker:
                 self.record(v, [(1 if members else 3, name)], in_depot)
             elif _pair(v, self.defined) is not None and not isinstance(v, str):
                 self.pair(name, v, in_depot)
+            elif isinstance(v, str) and (named := _NAMED_PAIR.fullmatch(v)) and not _is_number(named.group("name")):
+                self.pair(named.group("name"), [float(named.group("a")), float(named.group("b"))], in_depot)
             elif key and set(_tokens(name)) <= _COUNT_WORDS and _is_number(v):
                 self.out.prose.append(prose_line(key, v))  # "vehicles: {count: 2}" says "vehicles: 2"
             elif members and isinstance(v, dict) and self.alike(v, data) and self.unplaced({"name": name, **v}):
@@ -388,6 +390,12 @@ class _Walker:
         if len(named) == 1:
             for p in stops:
                 p.demand = self.numbers[id(p)][named[0]]
+
+
+_NAMED_PAIR = re.compile(
+    r"\s*(?P<name>[A-Za-z][^\d()\[\]{}:]{0,40}?)\s*[(\[]\s*(?P<a>-?\d+(?:\.\d+)?)\s*[,;/]\s*"
+    r"(?P<b>-?\d+(?:\.\d+)?)\s*[)\]]\s*"
+)  # "base: Pad (50, 50)": a string value that names a place and gives its position
 
 
 def read_structured(text: str) -> StructuredReading | None:

@@ -50,7 +50,7 @@ def _flat_alternation(names: list[str], flags: int) -> re.Pattern[str]:
     """The finder's former pattern, longest name first: the reference the trie must agree with."""
     words = sorted((name.split() for name in names), key=lambda parts: len(" ".join(parts)), reverse=True)
     bodies = [r"\s+".join(re.escape(part) for part in parts) for parts in words]  # longest as matched, not as typed
-    return re.compile(rf"(?<![\w'’-])(?:{'|'.join(bodies)})(?![\w'’]|-\w)", flags)
+    return re.compile(rf"(?<![\w'’-])(?:{'|'.join(bodies)})(?!\w|['’](?!s\b)\w|-\w)", flags)  # the finder's boundary
 
 
 _NAME = st.text(alphabet="abAB1 -'", min_size=1, max_size=6).filter(lambda s: s.strip() != "")
