@@ -1,0 +1,4 @@
+"""The study of issue 17: the paper's four problem types at 15 to 100 stops, where refinement can matter.
+
+`problems.py` makes the requests from seeds, `reference.py` their best known answers (kept in `set.jsonl`).
+"""
