@@ -48,7 +48,10 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
-    args = _parser().parse_args(argv)
+    words = list(sys.argv[1:] if argv is None else argv)
+    if words[:1] == ["eval"]:  # its own parser takes every word: REMAINDER drops a leading option (--study)
+        return _eval(argparse.Namespace(command="eval", rest=words[1:]))
+    args = _parser().parse_args(words)
     handler = {
         "serve": _serve,
         "worker": _worker,

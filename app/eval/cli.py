@@ -3,8 +3,10 @@
 `python -m app eval CASES.jsonl --ablation [--doc docs/evaluation.md] [--out RECORDS.jsonl]` runs the
 paper's ablation instead (app/eval/ablation.py) and writes its section of the doc (app/eval/report.py).
 
-`python -m app eval --study-set [--seconds S]` computes the best known answers of the study set of issue 17
-(app/eval/study/) anew (CPU heavy: run it under `nice -n 10`).
+`python -m app eval --study [--time-limit S] [--doc docs/evaluation.md] [--out RECORDS.jsonl]` runs the
+study of issue 17 (app/eval/study/) on its set file and writes its section of the doc;
+`python -m app eval --study-set [--seconds S]` computes that set's best known answers anew (CPU heavy:
+run it under `nice -n 10`).
 
 The one entry point of the command (app/cli.py hands it the arguments). Data flows one way: cases
 (app/eval/cases.py) -> answers (harness) or records (ablation, study) -> the doc (report) -> here.
@@ -20,7 +22,7 @@ import sys
 from pathlib import Path
 
 from app.eval.harness import run_cases
-from app.eval.report import write_ablation
+from app.eval.report import write_ablation, write_study
 from app.eval.study.problems import SIZES
 from app.eval.study.reference import SECONDS_AT_100, SET_FILE, write_set
 
@@ -32,6 +34,7 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--out", type=Path, default=None, help="answers (with --ablation/--study: records)")
     parser.add_argument("--time-limit", type=float, default=2.0, dest="time_limit", help="seconds per solve")
     parser.add_argument("--ablation", action="store_true", help="the paper's ablation: Table 1 and validity")
+    parser.add_argument("--study", action="store_true", help="the study set's Table 1 and figures (issue 17)")
     parser.add_argument("--study-set", action="store_true", dest="study_set", help="compute the best known answers")
     parser.add_argument("--set", type=Path, default=SET_FILE, dest="set_file", help="the study's set file")
     parser.add_argument("--seconds", type=float, default=SECONDS_AT_100, help="--study-set: seconds at 100 stops")
@@ -47,8 +50,11 @@ def main(argv: list[str]) -> int:
         proven = sum(1 for r in found if r.proven)
         print(f"wrote {len(found)} best known answers ({proven} proven) into {args.set_file}", file=sys.stderr)
         return 0
+    if args.study:
+        write_study(args.set_file, args.doc, args.time_limit, args.out)
+        return 0
     if args.cases is None:
-        parser.error("give CASES.jsonl (or --study-set)")
+        parser.error("give CASES.jsonl (or --study / --study-set)")
     if not args.cases.exists():
         print(f"error: {args.cases} does not exist", file=sys.stderr)
         return 2

@@ -6,7 +6,9 @@ the paper's ablation (app/eval/ablation.py) in a delimited section of its own.
         --out docs/evaluation.md [--time-limit 2] [--ablation]
 
 Without --ablation an ablation section already in the file is kept as it is, so regenerating the pass rates
-does not drop it; `python -m app eval CASES --ablation` rewrites that section alone.
+does not drop it; `python -m app eval CASES --ablation` rewrites that section alone. --ablation also runs
+the study of issue 17 (app/eval/study/) on its set file and writes its section and figures; without it, a
+study section already in the file is kept too (`python -m app eval --study` rewrites it alone).
 """
 
 from __future__ import annotations
@@ -37,6 +39,10 @@ from app.eval.ablation import (
 )
 from app.eval.harness import run_cases
 from app.eval.llm_routing import FAMILIES, convert, score
+from app.eval.study import section as study_section
+from app.eval.study.reference import SET_FILE
+from app.eval.study.run import Study, run_study
+from app.eval.study.run import write_records as write_study_records
 from app.solve.exact import MAX_MULTI, MAX_SINGLE
 
 ABLATION_START = "<!-- ablation:start (written by `python -m app eval CASES --ablation`; edits here are lost) -->"
@@ -413,6 +419,21 @@ def write_ablation(cases: Path, doc: Path, time_limit_s: float, records_out: Pat
     return study
 
 
+def write_study(set_file: Path, doc: Path, time_limit_s: float, records_out: Path | None = None) -> Study:
+    """Run the study (app/eval/study/) on `set_file` and rewrite its section of `doc` and its figures."""
+    study = run_study(set_file, time_limit_s)
+    doc.parent.mkdir(parents=True, exist_ok=True)
+    current = doc.read_text(encoding="utf-8") if doc.exists() else ""
+    doc.write_text(study_section.splice(current, study_section.section(study, doc.parent)), encoding="utf-8")
+    if records_out is not None:
+        write_study_records(study, records_out)
+    print(
+        f"study of {set_file.name}: {len(study.records)} requests in {study.elapsed_s:.0f} s; wrote {doc}",
+        file=sys.stderr,
+    )
+    return study
+
+
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(prog="python -m app.eval.report", description=__doc__.splitlines()[0])
     parser.add_argument("--cases", type=Path, default=None)
@@ -422,6 +443,9 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--ablation", action="store_true", help="also run the ablation on --cases")
     parser.add_argument("--generated", type=int, default=0, help="score this many generated requests per choice set")
     parser.add_argument("--heldout", action="store_true", help="score app/eval/heldout's sets with --cases' check.py")
+    parser.add_argument(
+        "--study-set", type=Path, default=SET_FILE, dest="study_set", help="with --ablation: the study's set file"
+    )
     args = parser.parse_args(argv)
     lines = [
         "# Evaluation",
@@ -431,6 +455,7 @@ def main(argv: list[str]) -> int:
         "",
     ]
     kept = existing_section(args.out)
+    kept_study = study_section.existing(args.out)
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
         if args.cases is not None and args.cases.exists():
@@ -444,9 +469,12 @@ def main(argv: list[str]) -> int:
         lines += generated_section(args.generated)
     if args.ablation and args.cases is not None and args.cases.exists():
         kept = ablation_section(ablation.run_ablation(args.cases, args.time_limit))
+    if args.ablation and args.study_set.exists():  # the study goes with the ablation, so `make eval` runs it
+        kept_study = study_section.section(run_study(args.study_set, args.time_limit), args.out.parent)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     text = "\n".join(lines).rstrip() + "\n"
-    args.out.write_text(splice(text, kept) if kept else text, encoding="utf-8")
+    text = splice(text, kept) if kept else text
+    args.out.write_text(study_section.splice(text, kept_study) if kept_study else text, encoding="utf-8")
     print(f"wrote {args.out}")
     return 0
 
