@@ -120,6 +120,27 @@ def _constraints(facts: Facts, book: PlaceBook, depots: set[str], notes: list[st
     return found
 
 
+def _days_left(facts: Facts, count: int | None) -> dict[str, int] | str:
+    """Each stop said not to be on some days, put on the one day left ("can't be on Monday" of a two-day
+    plan is Tuesday); a question when more than one day, or none, is left, or the count is not fixed."""
+    found: dict[str, int] = {}
+    for stop, days in facts.excluded_days.items():
+        said = ", ".join(f"day {d}" for d in days)
+        fixed = facts.assignments.get(stop)
+        if fixed is not None:
+            if fixed in days:
+                return f"which day {stop} is on: it is put on day {fixed} but also said not to be on {said}"
+            continue
+        if count is None:
+            return f"which day {stop} should be on: it can't be on {said}, and the number of days is not fixed"
+        left = [d for d in range(1, count + 1) if d not in days]
+        if len(left) != 1:
+            options = " or ".join(f"day {d}" for d in left) or "no day at all"
+            return f"which day {stop} should be on: it can't be on {said}, which leaves {options}"
+        found[stop] = left[0]
+    return found
+
+
 def assemble(book: PlaceBook, facts: Facts, latlon: bool, groups: list[list[str]] | None = None) -> Assembly:
     """Build the ProblemSpec; `missing` says what a question must ask when one cannot be built."""
     out = Assembly()
@@ -145,6 +166,12 @@ def assemble(book: PlaceBook, facts: Facts, latlon: bool, groups: list[list[str]
             place.service = None if place.service == facts.service else place.service
             place.demand = None if not place.demand else place.demand
     constraints = _constraints(facts, book, spec_depots, out.notes)
+    count = len(routes.each) if routes.each is not None else routes.count
+    left = _days_left(facts, count)
+    if isinstance(left, str):
+        out.missing = left
+        return out
+    constraints += [Assignment(stop=stop, route=day) for stop, day in left.items() if stop not in spec_depots]
     if facts.one_per_group and groups:
         constraints.append(OnePerGroup(groups=groups))
     objective = Objective(facts.objective) if facts.objective else Objective.total_distance

@@ -115,7 +115,7 @@ DEPOT_WORDS = re.compile(
     r"lodge|inn|hostel|distribution\s+cent(?:er|re)|shop)\b",
     re.IGNORECASE,
 )
-_STRONG_DEPOT_WORDS = re.compile(
+STRONG_DEPOT_WORDS = re.compile(
     r"\b(?:depot|hq|headquarters|warehouse|dc|hub|distribution\s+cent(?:er|re))\b", re.IGNORECASE
 )  # words that name nothing but a base; "shop", "office", "home" may be customers too
 _CUE_NAME = re.compile(r"^\s*([A-Za-z][\w'.-]*(?:\s+[A-Z][\w'.-]*){0,2})")
@@ -292,7 +292,7 @@ def depot_fallback(book: PlaceBook) -> Place | None:
         return roles[0]
     if roles:
         return None
-    for words in (_STRONG_DEPOT_WORDS, DEPOT_WORDS):  # "Depot" beside "Corner Shop": the depot is the Depot
+    for words in (STRONG_DEPOT_WORDS, DEPOT_WORDS):  # "Depot" beside "Corner Shop": the depot is the Depot
         named = [p for p in book if any(words.search(name) for name in (p.label, *p.aliases))]
         if named:
             return named[0] if len(named) == 1 else None

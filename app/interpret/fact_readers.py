@@ -111,6 +111,7 @@ def _merge_ordering(old: Facts, new: Facts, merged: Facts) -> None:
         if rule not in merged.precedence:
             merged.precedence.append(rule)
     merged.assignments = {**old.assignments, **new.assignments}
+    merged.excluded_days = {**old.excluded_days, **new.excluded_days}
     merged.one_per_group = old.one_per_group or new.one_per_group
     replace_stated(frozenset({"visit_exactly", "assignment_conflict"}))(old, new, merged)
 
@@ -153,7 +154,9 @@ READERS: tuple[FactReader, ...] = (
     FactReader("timing", frozenset({"start_time", "end_by", "speed", "service", "relative_times"}), read_timing),
     FactReader(
         "ordering",
-        frozenset({"precedence", "assignments", "assignment_conflict", "visit_exactly", "one_per_group"}),
+        frozenset(
+            {"precedence", "assignments", "assignment_conflict", "excluded_days", "visit_exactly", "one_per_group"}
+        ),
         read_ordering,
         _merge_ordering,
     ),

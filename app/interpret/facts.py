@@ -38,6 +38,7 @@ class Facts:
     precedence: list[tuple[str, str, bool]] = field(default_factory=list)  # (before, after, same_route)
     assignments: dict[str, int] = field(default_factory=dict)
     assignment_conflict: tuple[str, int, int] | None = None  # one stop put on two different days
+    excluded_days: dict[str, list[int]] = field(default_factory=dict)  # "X can't be on day 1"
     visit_exactly: int | None = None
     one_per_group: bool = False
     objective: str | None = None  # "total_distance" | "longest_route" | "longest_leg"

@@ -66,6 +66,13 @@ _TO_BE_ON = re.compile(
     r"(?:(?:on|in|during)\s+)?(?:the\s+)?(?P<noun>day)\s*#?\s*(?P<n>\d+)\b(?!\s*(?:and|or|,|-|–|to)\s*\d)",
     re.IGNORECASE,
 )  # "Kim Dental Practice: has to be Monday", "Greenhouse Farm is Wednesday only" (weekdays became days)
+_NOT_ON = re.compile(
+    r"^\s*(?:\([^)]*\)\s*)?[:,–—-]?\s*(?:[a-z]+\s+){0,2}?(?:can'?t|cannot|can\s+not|must\s+not|mustn'?t|"
+    r"shouldn'?t|won'?t|(?:is|are)\s+not|isn'?t|aren'?t|may\s+not|never)\s+(?:be\s+|happen\s+|go\s+|"
+    r"take\s+place\s+|be\s+(?:visited|done|served|scheduled)\s+)?(?:on|in|during)\s+(?:the\s+)?"
+    r"(?P<noun>day)\s*#?\s*(?P<n>\d+)\b(?!\s*(?:and|or|,|-|–|to)\s*\d)",
+    re.IGNORECASE,
+)  # "The Town Hall meeting can't be on Monday" (weekdays became days): any day but that one
 _ROUTE_HAS = re.compile(
     r"(?P<noun>day|route|trip|tour|vehicle|van|truck|robot|driver)\s*#?\s*(?P<n>\d+)\s+(?:must|should|has\s+to|needs\s+to|"
     r"will)?\s*(?:include|includes|contain|contains|cover|covers|visit|visits|serve|serves|do|does|handle|handles|"
@@ -153,6 +160,11 @@ def read_ordering(prose: Prose) -> Facts:
         if on:
             number = int(on.group("n")) + (1 if zero_based(on.group("noun").lower()) else 0)
             facts.assign(m.place.label, number)
+            continue
+        if off := _NOT_ON.match(after):
+            number = int(off.group("n")) + (1 if zero_based(off.group("noun").lower()) else 0)
+            days = facts.excluded_days.setdefault(m.place.label, [])
+            days.extend(d for d in [number] if d not in days)
             continue
         has = _ROUTE_HAS.search(text[max(0, m.start - 60) : m.start])
         if has:

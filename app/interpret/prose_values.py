@@ -10,6 +10,7 @@ import functools
 import re
 
 from app.interpret.columns import parse_window
+from app.interpret.depots import STRONG_DEPOT_WORDS
 from app.interpret.facts import Facts, PlaceValues, Prose
 from app.interpret.mentions import find_mentions
 from app.interpret.places import Place
@@ -49,6 +50,15 @@ _ANY_WINDOW = re.compile(
     rf"(?:{CLOCK}|\d{{1,2}}(?:\s*[ap]\.?m\.?)?))",
     re.IGNORECASE,
 )
+_SAID_BETWEEN = re.compile(
+    rf"^\s*(?:\([^)]*\)\s*)?(?:[a-z][a-z']*\s+){{1,6}}?(?:between|from)\s+"
+    rf"(?P<w>(?:{CLOCK}|\d{{1,2}})\s*(?:-|–|—|to|until|till|and)\s*(?:{CLOCK}|\d{{1,2}}(?:\s*[ap]\.?m\.?)?))"
+)  # "the bank only lets me in between 9 and 9:45", "the pharmacy pickup is between 10:30 and 11:15am"
+_CLOSES = re.compile(
+    rf"^\s*(?:\([^)]*\)\s*)?(?:[a-z][a-z']*\s+){{0,3}}?(?:closes|shuts|closing\s+time\s+is|is\s+closed\s+from)"
+    rf"\s+(?:at\s+)?(?P<t>{CLOCK})",
+    re.IGNORECASE,
+)  # "the post office counter closes at 10am": arrive by then
 _ELLIPTIC_DEMAND = re.compile(
     r"^\s*(?:\([^)]*\)\s*)?(?:only\s+|just\s+)?(?P<n>\d+(?:\.\d+)?)\b(?!\s*(?:min|minutes|hours?|h|am|pm|[:.]\d))"
 )
@@ -85,6 +95,21 @@ def read_prose_values(prose: Prose) -> Facts:
             clockish = re.search(r"\d[:h.]\d\d|[ap]\.?m|noon", w.group("w"), re.IGNORECASE)
             if window is not None and (clockish or re.search(r"window|open|available", w.group(0), re.I)):
                 said["window"] = window
+        if (
+            unset("window")
+            and (w := _SAID_BETWEEN.match(after))
+            and re.search(r"\d[:h.]\d\d|[ap]\.?m|noon", w.group("w"), re.IGNORECASE)
+        ):
+            if (between := parse_window(w.group("w"))) is not None:
+                said["window"] = between
+        if (
+            unset("window")
+            and place.role != "depot"
+            and not STRONG_DEPOT_WORDS.search(place.label)  # "the depot closes at 14:00" ends every route
+            and (c := _CLOSES.match(after))
+            and (late := clock_minutes(c.group("t"))) is not None
+        ):
+            said["window"] = (0.0, late)
         if unset("window") and (b := _BY_AFTER.match(after)):
             late = clock_minutes(b.group("t"))
             if late is not None and (_BY.search(text[max(0, m.start - 30) : m.start]) or b.group(0).strip()):

@@ -15,7 +15,7 @@ from app.problem.spec import ProblemSpec
 PLACES = "\n\nHQ 10,10\nMill 14,20\nFarm 3,16\nDock 18,8\nSchool 6,4\n"
 TIMED = "I leave HQ at 8:30 and drive at 30 km/h; each stop takes 10 minutes. I must be back at HQ by 13:00. "
 UNREAD_WINDOWS = [
-    "The Mill only lets me in between 9 and 9:45.",
+    "The Mill people usually head off around 9:45, I think.",
     "Farm: come round sometime 10:30 to 11:15am if you can, that's when they're in.",
     "Dock closes its gate at 10am, so I have to be there earlier.",
     "School wants me after lunch, around 1:15pm or so.",
