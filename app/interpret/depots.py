@@ -230,16 +230,22 @@ def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts
             finish = finish or bool(departs and _ON_TO.fullmatch(between))
             if finish and later.place.label != base:
                 end = later.place.label
+        overnight = bool(_NIGHT_OF.match(clause))  # "Saturday night we move to X": X is the next day's base
         for n in numbers:
-            found[n + 1 if noun in zero_based else n] = (base, end)
+            day = (n + 1 if noun in zero_based else n) + (1 if overnight else 0)
+            if day in found and found[day][0] != base and facts.ambiguous_depot is None:
+                facts.ambiguous_depot = [found[day][0], base]  # two bases said for one day: ask, never pick
+            found[day] = (base, end)
     found.update(_bases_named_before_day(text, mentions))
     if found:
         facts.per_route = found
 
 
+_NIGHT_OF = re.compile(r"^\s*(?:'s\s+)?(?:night|evening)\b", re.IGNORECASE)
 _BASE_CUE = re.compile(
     r"\b(?:based|base|from|out\s+of|start\w*|leav\w*|depart\w*|stay\w*|sleep\w*|hotel|at|in|begin\w*|"
-    r"overnight|lodg\w*|nights?|ends?|return\w*|back|home|mov(?:e|es|ed|ing)\s+(?:on\s+)?to|relocat\w*|switch\w*\s+to)\b|[:=]",
+    r"overnight|lodg\w*|nights?|ends?|return\w*|back|home|mov(?:e|es|ed|ing)\s+(?:on\s+)?to|relocat\w*|"
+    r"switch\w*\s+to)\b|[:=]",
     re.IGNORECASE,
 )  # what makes the place after "day 1" its base: "day 1 based at X", "Day 2: X", "robot 0 starts at X"
 _ON_TO = re.compile(

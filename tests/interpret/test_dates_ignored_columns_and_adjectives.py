@@ -90,3 +90,32 @@ def test_each_days_base_said_with_its_number_or_a_move(days: str) -> None:
     routes = result.spec.routes
     assert routes.each is not None
     assert [ends.start for ends in routes.each] == ["Field Station", "Camp Beta"]
+
+
+@pytest.mark.parametrize(
+    "days",
+    [
+        "Saturday we're based at the Field Station. Saturday night we move to Camp Beta, and on Sunday we loop "
+        "from Camp Beta and back.",
+        "Day 1 from the Field Station and back. Day 1 evening we relocate to Camp Beta; day 2 starts there.",
+    ],
+)
+def test_the_night_of_a_day_moves_the_base_of_the_next(days: str) -> None:
+    text = (
+        f"Two days. {days} All traps once, something each day.\n\n"
+        "Field Station: 12, 40\nCamp Beta: 60, 35\nT1: 20, 55\nT2: 5, 22\nT3: 48, 50\nT4: 70, 15\n"
+    )
+    result = interpret([text])
+    assert result.spec is not None, result.question
+    assert result.spec.routes.each is not None
+    assert [ends.start for ends in result.spec.routes.each] == ["Field Station", "Camp Beta"]
+
+
+def test_two_bases_said_for_one_day_are_asked_about() -> None:
+    text = (
+        "Two days. Day 1 we're based at the Field Station. Day 1 we stay at Camp Beta. Day 2 from Camp Beta. "
+        "All traps once.\n\nField Station: 12, 40\nCamp Beta: 60, 35\nT1: 20, 55\nT2: 5, 22\nT3: 48, 50\n"
+    )
+    result = interpret([text])
+    assert result.spec is None
+    assert result.question is not None and "Field Station" in result.question and "Camp Beta" in result.question
