@@ -178,8 +178,10 @@ class _RunState:
         completion_tokens: int | None,
         latency_s: float,
         error: str | None,
+        temperature: float | None = None,
     ) -> None:
-        """Every model call of the run is stored in llm_calls, successes and failures alike."""
+        """Every model call of the run is stored in llm_calls, successes and failures alike, with the
+        temperature of a call that set one."""
         repo.record_llm_call(
             self.factory,
             run_id=self.claim.run_id,
@@ -191,6 +193,7 @@ class _RunState:
             completion_tokens=completion_tokens,
             latency_s=latency_s,
             error=error,
+            temperature=temperature,
         )
 
     def on_interpreted(self, reading: dict[str, Any]) -> None:

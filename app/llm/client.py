@@ -47,6 +47,7 @@ class CallLogger(Protocol):
         completion_tokens: int | None,
         latency_s: float,
         error: str | None,
+        temperature: float | None = None,
     ) -> None: ...
 
 
@@ -115,6 +116,7 @@ class ChatClient:
         self.backoff_s = backoff_s
         self.supports_json_schema = True  # until the server says otherwise
         self._last_retry_after: str | None = None
+        self._temperature: float | None = None  # the current call's, for its payload and its log entry
         headers = {"Authorization": f"Bearer {api_key}"} if api_key else {}
         self._http = httpx.Client(headers=headers, transport=transport, follow_redirects=False)
 
@@ -130,9 +132,14 @@ class ChatClient:
     # --- the one public call ------------------------------------------------------------------------------
 
     def complete(
-        self, messages: list[dict[str, str]], schema: dict[str, Any] | None = None, purpose: str = "chat"
+        self,
+        messages: list[dict[str, str]],
+        schema: dict[str, Any] | None = None,
+        purpose: str = "chat",
+        temperature: float | None = None,
     ) -> ChatResult:
-        """Send `messages`; with `schema`, ask for a JSON object that validates against it.
+        """Send `messages`; with `schema`, ask for a JSON object that validates against it; with `temperature`,
+        sample at it (else the server's default), and the call log gets it with the prompt.
 
         Raises an LlmError subclass: BudgetSpent, BreakerOpen, DeadlineExceeded, Unavailable or Rejected.
         """
@@ -140,6 +147,7 @@ class ChatClient:
         if not self.breaker.allow():
             raise BreakerOpen(f"the circuit breaker for {self.base_url} is open after repeated failures")
         deadline = time.monotonic() + min(self.timeout_s, self.budget.remaining_s())
+        self._temperature = temperature
         try:
             result = self._with_retries(messages, schema, purpose, deadline)
         except (Unavailable, Rejected):
@@ -178,6 +186,8 @@ class ChatClient:
         structured = schema is not None and self.supports_json_schema
         sent = messages if schema is None or structured else _with_json_instructions(messages, schema)
         payload: dict[str, Any] = {"model": self.model, "messages": sent}
+        if self._temperature is not None:
+            payload["temperature"] = self._temperature
         if self.max_tokens_per_call is not None:
             payload["max_tokens"] = self.max_tokens_per_call
         if structured:
@@ -267,9 +277,11 @@ class ChatClient:
         latency: float,
         error: str | None,
     ) -> None:
-        """Hand one attempt to the logger; a broken logger must not turn an answer into a failure."""
+        """Hand one attempt to the logger; a broken logger must not turn an answer into a failure. A call with a
+        temperature hands it on as a ninth argument (loggers of calls without one keep their eight)."""
+        extra = () if self._temperature is None else (self._temperature,)
         try:
-            self.logger(purpose, self.model, sent, response, prompt_tokens, completion_tokens, latency, error)
+            self.logger(purpose, self.model, sent, response, prompt_tokens, completion_tokens, latency, error, *extra)
         except Exception:  # noqa: BLE001
             _log.exception("the LLM call logger failed")
 

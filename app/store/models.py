@@ -199,6 +199,7 @@ class LlmCallRow(Base):
     completion_tokens: Mapped[int | None] = mapped_column(Integer)
     latency_s: Mapped[float | None] = mapped_column(Float)
     error: Mapped[str | None] = mapped_column(Text)
+    temperature: Mapped[float | None] = mapped_column(Float)  # None: the server's default was used
     created_at: Mapped[datetime] = mapped_column(default=utcnow)
 
 

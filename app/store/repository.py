@@ -972,8 +972,10 @@ def record_llm_call(
     completion_tokens: int | None = None,
     latency_s: float | None = None,
     error: str | None = None,
+    temperature: float | None = None,
 ) -> int:
-    """Log one language-model call (prompt, response, tokens, latency); returns its id."""
+    """Log one language-model call (prompt, response, tokens, latency, the temperature it was sampled at when
+    the caller set one); returns its id."""
     row = LlmCallRow(
         run_id=run_id,
         purpose=purpose,
@@ -984,6 +986,7 @@ def record_llm_call(
         completion_tokens=completion_tokens,
         latency_s=latency_s,
         error=error,
+        temperature=temperature,
         created_at=utcnow(),
     )
     with _writing(db) as session:

@@ -153,3 +153,17 @@ def test_llm_calls_are_logged(store: Store) -> None:
     )
     second = repo.record_llm_call(store, purpose="improve", messages=[], error="timeout")
     assert second > first
+
+
+def test_an_llm_calls_temperature_is_stored_with_its_prompt(store: Store) -> None:
+    """The population refinement samples at a temperature; the call log keeps it (None: the server's own)."""
+    from app.store.models import LlmCallRow
+
+    sampled = repo.record_llm_call(
+        store, purpose="generate.population", messages=[{"role": "user", "content": "p"}], temperature=0.7
+    )
+    plain = repo.record_llm_call(store, purpose="interpret", messages=[])
+    with store() as session:
+        rows = {row.id: row for row in session.query(LlmCallRow).filter(LlmCallRow.id.in_([sampled, plain]))}
+    assert rows[sampled].temperature == 0.7 and rows[sampled].messages == [{"role": "user", "content": "p"}]
+    assert rows[plain].temperature is None
