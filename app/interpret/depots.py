@@ -218,8 +218,10 @@ def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts
         clause = text[start : inside[0].start]
         if re.search(r"\b(?:visit|see|must|before|after|include|cover)\b", clause, re.IGNORECASE):
             continue
-        if not (_BASE_CUE.search(clause) or re.fullmatch(r"\W*", clause)):
-            continue  # "Church is day 1 only and Forge ...": no word makes Forge day 1's base
+        if not (_BASE_CUE.search(clause) or re.fullmatch(r"\s*(?:\([^)]*\))?\s*[^\w\s]?\s*", clause)):
+            continue  # "Church is day 1 only and Forge ...", "Van 2 has the tail-lift: Builders Yard ...": no base
+        if _PUT_ON.match(text, inside[0].end):
+            continue  # "Builders Yard has to go on van 2": a stop put on the route, not its base
         base = inside[0].place.label
         end: str | None = base
         departs = re.search(r"\b(?:from|out\s+of|leav(?:e|es|ing))\s+(?:the\s+)?$", clause, re.IGNORECASE)
@@ -241,11 +243,15 @@ def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts
         facts.per_route = found
 
 
+_PUT_ON = re.compile(
+    r"\s*(?:has\s+to|must|should|needs?\s+to|is\s+to|will|can\s+only)\s+(?:go|be|ride|travel)\s+(?:on|in|with)\s+",
+    re.IGNORECASE,
+)
 _NIGHT_OF = re.compile(r"^\s*(?:'s\s+)?(?:night|evening)\b", re.IGNORECASE)
 _BASE_CUE = re.compile(
     r"\b(?:based|base|from|out\s+of|start\w*|leav\w*|depart\w*|stay\w*|sleep\w*|hotel|at|in|begin\w*|"
     r"overnight|lodg\w*|nights?|ends?|return\w*|back|home|mov(?:e|es|ed|ing)\s+(?:on\s+)?to|relocat\w*|"
-    r"switch\w*\s+to)\b|[:=]",
+    r"switch\w*\s+to)\b",
     re.IGNORECASE,
 )  # what makes the place after "day 1" its base: "day 1 based at X", "Day 2: X", "robot 0 starts at X"
 _ON_TO = re.compile(

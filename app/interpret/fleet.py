@@ -69,10 +69,13 @@ _ONE = re.compile(
 )
 _EMPTY_OK = re.compile(
     r"\bempty\s+(?:day|route|trip|van|truck|vehicle)s?\s+(?:is|are)?\s*(?:allowed|fine|ok|okay|acceptable|permitted)|"
-    r"\b(?:may|can|could|is\s+allowed\s+to|are\s+allowed\s+to)\s+(?:be\s+|stay\s+|remain\s+)?(?:empty|unused|idle)|"
+    r"\b(?:may|can|could|is\s+allowed\s+to|are\s+allowed\s+to)\s+(?:be\s+|stay\s+|remain\s+)?(?:empty|unused|idle|"
+    r"free\b(?!\s+(?:of|from|for|to))|off\b|a\s+(?:free\s+)?day\s+off)|"
     r"\b(?:don'?t|do\s+not|doesn'?t|does\s+not|needn'?t)\s+(?:have|need)\s+to\s+(?:use|be\s+used|visit)|"
     r"\bnot\s+(?:every|all|each)\s+\w+\s+(?:has|have|needs?|must)\s+to\s+be\s+used|"
-    r"\bif\s+(?:it\s+is\s+)?(?:shorter|better|cheaper)\s+to\s+do\s+everything\s+in\s+(?:1|one)|"
+    r"\bif\s+(?:it\s+)?(?:is\s+|works\s+out\s+|turns\s+out\s+|comes\s+out\s+)?(?:\w+\s+)?(?:shorter|better|"
+    r"cheaper|quicker)\s+to\s+do\s+(?:everything|the\s+lot|it\s+all|them\s+all|all\s+of\s+(?:it|them))\s+"
+    r"(?:in|on)\s+(?:1\b|one\b|a\s+single\b|day\s*\d)|"
     r"\bunused\s+\w+\s+(?:is|are)\s+(?:fine|ok|allowed)|\b(?:leave|keep)\s+\w+\s+(?:unused|idle|empty)\b|"
     r"\ban?\s+empty\s+(?:day|route)\s+is\s+allowed",
     re.IGNORECASE,

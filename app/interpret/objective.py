@@ -25,14 +25,18 @@ _ROUTE = re.compile(
     r"done)\s+)?(?:of|among|by|for)?\s*(?:any|all|each|a|one)\b|\b(?:even|fair|equal)\w*\s+(?:split|spread|workload|distribution|days|routes)|"
     r"\bspread\s+(?:the\s+)?(?:work|load|stops)\s+evenly|"
     r"\b(?:the\s+)?last\s+(?:\w+\s+)?(?:van|vehicle|truck|driver|car|crew|team|courier|one|route|tour|trip|robot|"
-    r"technician|salesman|person)s?\s+(?:to\s+)?(?:get(?:s|ting)?\s+back|return\w*|com(?:e|es|ing)\s+back|"
-    r"finish\w*|arriv\w+|be\s+back|back|home)|\b(?:everyone|everybody|all\s+(?:of\s+)?(?:the\s+)?\w+)\s+"
+    r"technician|salesman|person|drone|boat|bus|bike|rider|nurse|engineer|plane|ship|walker|[a-z]+er)s?\s+"
+    r"(?:to\s+)?(?:get(?:s|ting)?\s+back|return\w*|com(?:e|es|ing)\s+back|"
+    r"finish\w*|arriv\w+|be\s+back|back|home|land\w*|dock\w*|touch\w*\s+down)|"
+    r"\b(?:whole|entire)\s+(?:\w+\s+){1,2}?(?:is\s+|be\s+)?(?:finished|done|over|complete[sd]?|wrapped\s+up)\s+"
+    r"as\s+(?:early|soon|quickly)\s+as|\b(?:everyone|everybody|all\s+(?:of\s+)?(?:the\s+)?\w+)\s+"
     r"(?:is\s+|are\s+|get\s+|gets\s+)?(?:back|home|finished|done)\s+as\s+(?:early|soon)\s+as",
     re.IGNORECASE,
 )
 _TOTAL = re.compile(r"\b(?:total|overall|combined|sum|shortest)\b", re.IGNORECASE)
 _MINIMISE = re.compile(
-    r"\b(?:minimi[sz](?:e|es|ed|ing)|as\s+(?:short|early|soon)\s+as\s+possible|shortest|smallest|earliest|"
+    r"\b(?:minimi[sz](?:e|es|ed|ing)|as\s+(?:short|early|soon)\s+as\s+(?:possible|(?:it|they|we|you|i)\s+can)|"
+    r"shortest|smallest|earliest|"
     r"reduc(?:e|es|ed|ing)|"
     r"keep(?:s|ing)?|mak(?:e|es|ing)|balanc(?:e|es|ed|ing)|lowest|least|goals?|objectives?|want(?:s|ed)?|"
     r"fair(?:ly|ness)?|even(?:ly)?|primary)\b",

@@ -66,6 +66,7 @@ _TO_BE_ON = re.compile(
     r"(?:(?:on|in|during)\s+)?(?:the\s+)?(?P<noun>day)\s*#?\s*(?P<n>\d+)\b(?!\s*(?:and|or|,|-|–|to)\s*\d)",
     re.IGNORECASE,
 )  # "Kim Dental Practice: has to be Monday", "Greenhouse Farm is Wednesday only" (weekdays became days)
+_LISTED = re.compile(r"^\s*(?:,\s*)?(?:and|&|as\s+well\s+as|plus|,)\s*(?:also\s+)?(?:the\s+)?$", re.IGNORECASE)
 _NOT_ON = re.compile(
     r"^\s*(?:\([^)]*\)\s*)?[:,–—-]?\s*(?:[a-z]+\s+){0,2}?(?:can'?t|cannot|can\s+not|must\s+not|mustn'?t|"
     r"shouldn'?t|won'?t|(?:is|are)\s+not|isn'?t|aren'?t|may\s+not|never)\s+(?:be\s+|happen\s+|go\s+|"
@@ -170,6 +171,9 @@ def read_ordering(prose: Prose) -> Facts:
         if has:
             number = int(has.group("n")) + (1 if zero_based(has.group("noun").lower()) else 0)
             facts.assign(m.place.label, number)
+    for a, b, between in reversed(pairs):  # "the Hospital and the Fishmonger MUST be on van 1": both are
+        if b.place.label in facts.assignments and a.place.label not in facts.assignments and _LISTED.match(between):
+            facts.assign(a.place.label, facts.assignments[b.place.label])
     exactly = next(
         (
             m
