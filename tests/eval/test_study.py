@@ -57,9 +57,9 @@ def test_the_doc_keeps_its_text_and_gains_the_table(run: dict[str, Any]) -> None
     header = next(line for line in doc.splitlines() if line.startswith("| generator | problem type | stops |"))
     assert "average cost reduction" in header and "gap to best known" in header
     rows = [line for line in doc.splitlines() if re.match(r"^\| [^|]+ \| [^|]+ \| 6 \|", line)]
-    assert len(rows) == 4 * 4  # generator x problem type at one size
-    llm = [row for row in rows if row.startswith("| LLM route generator |")]
-    assert len(llm) == 4 and all("not measured" in row for row in llm)
+    assert len(rows) == 6 * 4  # generator x problem type at one size
+    llm = [row for row in rows if row.startswith(("| LLM ", "| portfolio, then LLM population"))]
+    assert len(llm) == 3 * 4 and all("not measured" in row for row in llm)
     assert all("- (one shot)" in row for row in rows if row.startswith("| construction heuristic |"))
     assert "| portfolio as shipped | TSP | 6 | 2 | 2/2 (100%) | 2/2 (100%) |" in doc
 
@@ -181,8 +181,13 @@ def test_the_llm_rows_measure_first_answer_repair_and_self_comparison(
         get_settings.cache_clear()
         runner = LlmRunner(get_settings())
         record = run_request(reference, 1.0, runner)
-    attempt = record.attempts["llm"]
-    assert attempt.status == "run" and attempt.model_calls == len(model.requests) >= 3
+    attempt = record.attempts["llm"]  # it runs first: the first requests are its own
+    assert attempt.status == "run" and attempt.model_calls >= 3
+    sampled = [r for r in model.requests if r.body.get("temperature") == 0.7]
+    population, hybrid = record.attempts["llm_population"], record.attempts["llm_hybrid"]
+    assert len(model.requests) == attempt.model_calls + len(sampled)  # the product's generator sets none
+    assert population.model_calls == len(sampled) > 0 and population.final and population.final.feasible
+    assert hybrid.model_calls == 0 and hybrid.model_improved is None  # the DP's proof ended it first
     assert attempt.first is not None and not attempt.first.feasible  # the first answer misses a stop
     assert "never visited" in model.requests[1].body["messages"][-1]["content"]  # violations went back in words
     problem = compile_spec(problem_of(reference).spec)
@@ -190,3 +195,24 @@ def test_the_llm_rows_measure_first_answer_repair_and_self_comparison(
     assert attempt.first_feasible is not None and attempt.first_feasible.cost == pytest.approx(listed)
     assert attempt.final is not None and attempt.final.cost == pytest.approx(reference.best_cost)
     assert measure([(attempt, reference.best_cost)]).improved == (1 if listed > reference.best_cost + 1e-9 else 0)
+
+
+def test_the_hybrid_counts_a_model_candidate_only_when_it_beats_the_solvers() -> None:
+    from app.eval.study.run import model_improved
+    from app.solve.types import Candidate
+
+    problem = compile_spec(problem_of(read_set(SET_FILE)[0]).spec)
+    stops = list(problem.stops)
+    good, poor = [stops], [list(reversed(stops[:2])) + stops[2:]]
+    ordered = sorted((good, poor), key=lambda routes: verify(problem, routes).cost)
+
+    def candidate(generator: str, routes: list[list[str]]) -> Candidate:
+        return Candidate(
+            routes=routes, generator=generator, iteration=0, elapsed_s=0.0, verdict=verify(problem, routes)
+        )
+
+    cheap, dear = ordered
+    assert verify(problem, cheap).cost < verify(problem, dear).cost
+    assert model_improved([candidate("tsp", dear), candidate("llm_population", cheap)]) is True
+    assert model_improved([candidate("tsp", cheap), candidate("llm_population", dear)]) is False
+    assert model_improved([candidate("llm_population", cheap), candidate("tsp", dear)]) is None  # never after

@@ -39,12 +39,15 @@ from app.verify import Compiled, compile_spec
 
 log = logging.getLogger("app.eval.study")
 
-GENERATORS = ("construction", "portfolio_no_dp", "portfolio", "llm")
+GENERATORS = ("construction", "portfolio_no_dp", "portfolio", "llm", "llm_population", "llm_hybrid")
+LLM_GENERATORS = ("llm", "llm_population", "llm_hybrid")
 GENERATOR_NAMES = {
     "construction": "construction heuristic",
     "portfolio_no_dp": "portfolio without the exact DP",
     "portfolio": "portfolio as shipped",
     "llm": "LLM route generator",
+    "llm_population": "LLM population refinement",
+    "llm_hybrid": "portfolio, then LLM population from its incumbent",
 }
 
 
@@ -73,6 +76,8 @@ class Attempt:
     model_calls: int = 0
     shared: str | None = None
     note: str | None = None
+    # the hybrid: did a model's candidate ever beat the best the solvers had found before it?
+    model_improved: bool | None = None
 
 
 @dataclass
@@ -115,7 +120,24 @@ def run_attempt(
         first_feasible=_answer(next((c for c in seen if c.verdict.feasible), None)),
         final=_answer(result.best),
         candidates=result.candidates,
+        model_improved=model_improved(seen) if name == "llm_hybrid" else None,
     )
+
+
+def model_improved(seen: list[Candidate], model: str = "llm_population") -> bool | None:
+    """Whether a `model` candidate beat every feasible candidate before it that another generator proposed
+    (None when the model proposed nothing after one): whether the hybrid ever helps."""
+    best: Candidate | None = None
+    asked = False
+    for candidate in seen:
+        if candidate.generator == model and best is not None:
+            asked = True
+            if candidate.verdict.feasible and candidate.verdict.better_than(best.verdict):
+                return True
+        if candidate.verdict.feasible and candidate.generator != model:
+            if best is None or candidate.verdict.better_than(best.verdict):
+                best = candidate
+    return False if asked else None
 
 
 def construction_attempt(problem: Compiled) -> Attempt:
@@ -132,21 +154,35 @@ def construction_attempt(problem: Compiled) -> Attempt:
     )
 
 
-class LlmRunner:
-    """The LLM route generator alone, with the product's rounds, a client (and budget) of its own per run."""
+@dataclass(frozen=True)
+class PopulationSettings:
+    """The population refinement's parameters, as the study ran it (stated in the doc)."""
 
-    def __init__(self, settings: Settings) -> None:
+    population: int = 4
+    rounds: int = 3
+    shown: int = 3
+    temperature: float = 0.7
+
+
+class LlmRunner:
+    """The model's rows: the LLM route generator alone with the product's rounds; the population refinement
+    alone; and the hybrid, the portfolio as shipped followed by the population bred from its incumbent. Each
+    run has a client (and LLM budget) of its own."""
+
+    def __init__(self, settings: Settings, population: PopulationSettings | None = None) -> None:
         from app.llm.route_generator import LLMRouteGenerator
 
         product = LLMRouteGenerator(None)  # type: ignore[arg-type]  # only to read the product's rounds
         self.settings = settings
         self.rounds = (product.repair_rounds, product.improve_rounds)
+        self.population = population or PopulationSettings()
         self.model = settings.llm_model
         self.calls = 0
 
     @contextmanager
-    def _generator(self) -> Iterator[Generator]:
+    def _generator(self, kind: str) -> Iterator[Generator]:
         from app.llm.client import make_client
+        from app.llm.population import LLMPopulationGenerator
         from app.llm.route_generator import LLMRouteGenerator
 
         def count(*args: Any) -> None:
@@ -154,15 +190,26 @@ class LlmRunner:
 
         client = make_client(self.settings, logger=count)
         assert client is not None, "LlmRunner needs ROUTEWRIGHT_LLM_BASE_URL and ROUTEWRIGHT_LLM_MODEL"
+        p = self.population
         with client:
-            yield LLMRouteGenerator(client, *self.rounds)
+            if kind == "llm":
+                yield LLMRouteGenerator(client, *self.rounds)
+            else:
+                yield LLMPopulationGenerator(
+                    client, p.population, p.rounds, p.shown, p.temperature, from_incumbent=kind == "llm_hybrid"
+                )
 
-    def attempt(self, problem: Compiled, time_limit_s: float) -> Attempt:
+    def attempt(self, problem: Compiled, time_limit_s: float, kind: str = "llm") -> Attempt:
         before = self.calls
-        with self._generator() as generator:
+        with self._generator(kind) as generator:
             if not generator.supports(problem):
-                return Attempt("llm", status="unsupported", note="more stops than the generator takes")
-            attempt = run_attempt("llm", problem, time_limit_s, [generator], twins=False)
+                return Attempt(kind, status="unsupported", note="more stops than the generator takes")
+            if kind == "llm_hybrid":
+                twins = parallel.processes() >= 2
+                chosen = [*default_generators(problem, SEED, twinned=twins), generator]
+                attempt = run_attempt(kind, problem, time_limit_s, chosen, twins)
+            else:
+                attempt = run_attempt(kind, problem, time_limit_s, [generator], twins=False)
         attempt.model_calls = self.calls - before
         return attempt
 
@@ -187,10 +234,11 @@ def run_request(reference: Reference, time_limit_s: float, llm: LlmRunner | None
         attempts["portfolio"] = shared
     else:
         attempts["portfolio"] = run_attempt("portfolio", problem, time_limit_s, None, twins)
-    if llm is None:
-        attempts["llm"] = Attempt("llm", status="not measured", note="no model is configured")
-    else:
-        attempts["llm"] = llm.attempt(problem, time_limit_s)
+    for kind in LLM_GENERATORS:
+        if llm is None:
+            attempts[kind] = Attempt(kind, status="not measured", note="no model is configured")
+        else:
+            attempts[kind] = llm.attempt(problem, time_limit_s, kind)
     return StudyRecord(
         id=reference.id,
         kind=reference.kind,
@@ -221,6 +269,7 @@ class Study:
     records: list[StudyRecord]
     model: str | None = None
     rounds: tuple[int, int] | None = None
+    population: PopulationSettings | None = None
     references: list[Reference] = field(default_factory=list)
 
 
@@ -242,6 +291,7 @@ def run_study(
         records=records,
         model=llm.model if llm is not None else None,
         rounds=llm.rounds if llm is not None else None,
+        population=llm.population if llm is not None else None,
         references=references,
     )
 

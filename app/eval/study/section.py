@@ -15,7 +15,14 @@ from app.eval.study.run import GENERATOR_NAMES, GENERATORS, Measures, Study, by_
 START = "<!-- study:start (written by `python -m app eval --study`; edits here are lost) -->"
 END = "<!-- study:end -->"
 VALIDITY_SVG, GAP_SVG = "study-validity.svg", "study-gap.svg"
-COLOURS = {"construction": "#d62728", "portfolio_no_dp": "#1f77b4", "portfolio": "#2ca02c", "llm": "#9467bd"}
+COLOURS = {
+    "construction": "#d62728",
+    "portfolio_no_dp": "#1f77b4",
+    "portfolio": "#2ca02c",
+    "llm": "#9467bd",
+    "llm_population": "#ff7f0e",
+    "llm_hybrid": "#8c564b",
+}
 
 
 def _share(part: int, whole: int) -> str:
@@ -146,7 +153,17 @@ def _headline(study: Study) -> list[str]:
             )
         lines.append(text)
     if study.model is None:
-        lines.append("- **LLM route generator**: not measured (no model is configured here).")
+        lines.append(
+            "- **LLM route generator**, **LLM population refinement** and the **hybrid** (the portfolio, then the "
+            "population from its incumbent): not measured (no model is configured here)."
+        )
+    else:
+        hybrid = [r.attempts["llm_hybrid"].model_improved for r in study.records]
+        asked = [h for h in hybrid if h is not None]
+        lines.append(
+            f"- **hybrid**: a model's candidate beat the solvers' best in {sum(asked)} of the {len(asked)} runs "
+            "where the model was asked after the solvers (elsewhere the solvers' proof ended the run first)."
+        )
     return lines
 
 
@@ -185,12 +202,18 @@ def _dp_part(study: Study) -> str:
 
 
 def _how(study: Study) -> list[str]:
+    p = study.population
     llm = (
         f"the LLM route generator alone ({study.model}, {study.rounds[0]} repair and {study.rounds[1]} "
-        "self-comparison rounds, a client and budget of its own per run)"
-        if study.model is not None and study.rounds is not None
-        else "the LLM route generator: **not measured**, as no model is configured (a scripted model in the "
-        "tests only proves the plumbing; its numbers are never shown as a model's)"
+        f"self-comparison rounds); the LLM population refinement alone (`app/llm/population.py`: "
+        f"{p.population} members, {p.rounds} rounds, the best {p.shown} shown, temperature {p.temperature:g}); "
+        "and the hybrid, the portfolio as shipped followed by that population bred from the solvers' "
+        "incumbent, each with a client and budget of its own per run"
+        if study.model is not None and study.rounds is not None and p is not None
+        else "the LLM route generator, the LLM population refinement (`app/llm/population.py`) and the hybrid "
+        "(the portfolio, then the population bred from its incumbent): **not measured**, as no model is "
+        "configured (a scripted model in the tests only proves the plumbing; its numbers are never shown as "
+        "a model's)"
     )
     return [
         "The generators, each run once per request with the time limit, its stream of verified candidates "
