@@ -1,5 +1,5 @@
 # Routewright: API and worker from one image; the command picks the role (docker-compose.yml runs both).
-FROM python:3.11-slim
+FROM python:3.12-slim
 WORKDIR /app
 ENV PYTHONDONTWRITEBYTECODE=1 PYTHONUNBUFFERED=1
 # gcc builds the TSP engine's C inner loop (setup.py; without it the engine falls back to pure Python);
