@@ -17,8 +17,9 @@ from collections.abc import Iterator
 
 from app.interpret.inline import COORD, coordinate_pair
 from app.interpret.locations import without_examples
+from app.interpret.scale import SCALES, unit_km
 from app.interpret.units import clock_minutes
-from app.problem.spec import ProblemSpec
+from app.problem.spec import Metric, ProblemSpec
 
 _KINDS = {
     "time": r"minutes?|mins?|hours?|hrs?|h",
@@ -46,7 +47,7 @@ _NOT_THERE = re.compile(
 )
 _NAMING = re.compile(r"(?:#|\bno\.?|\bnr\.?|\border|\bticket|\bref|\bbatch|\binvoice|\bunit|\bflat|\broom)\s*$", re.I)
 _NOTATION = re.compile(r"^\s*(?:clock|format|notation|time\s+format)\b", re.IGNORECASE)  # "a 24h clock"
-_SENTENCE = re.compile(r"[^.!?\n]*(?:[.!?]+|\n|$)")
+_SENTENCE = re.compile(r"(?:[^.!?\n]|(?<=\d)\.(?=\d))*(?:[.!?]+|\n|$)")  # "4.5 km" is one number, not two sentences
 _FACTORS = (1.0, 60.0, 1 / 60.0, 1.609344, 1 / 1.609344, 1000.0, 0.001)
 _CLOCK = re.compile(
     r"(?<![\w.:/,-])(?:(?:[01]?\d|2[0-3])(?::|h)[0-5]\d(?:\s*[ap]\.?m\b\.?)?|(?:1[0-2]|0?\d)\s*[ap]\.?m\b\.?|noon|midday)"
@@ -143,6 +144,10 @@ def unexplained_quantities(text: str, spec: ProblemSpec, speed_said: bool = Fals
     used = _used_values(spec)
     timed = speed_said or any(c.kind == "time_windows" for c in spec.constraints)
     found: list[tuple[str, str]] = []
+    scale = unit_km(without_examples(text)) if spec.metric == Metric.euclidean else None
+    if scale is not None:  # "no round over 3 km" on a grid of 100 m squares is a limit of 30 units
+        used["length"] |= {u * scale for u in used["length"]}
+    scale_spans = [m.span() for p in SCALES for m in p.finditer(text)] if scale is not None else []
     for sentence in _SENTENCE.finditer(text):
         line = sentence.group(0)
         for match in _QUANTITY.finditer(line):
@@ -151,6 +156,9 @@ def unexplained_quantities(text: str, spec: ProblemSpec, speed_said: bool = Fals
             after = line[match.end() :]
             if _NAMING.search(line[: match.start()]) or _NOT_THERE.match(after) or _NOTATION.match(after):
                 continue
+            at = sentence.start() + match.start()
+            if kind == "length" and any(a <= at < b for a, b in scale_spans):
+                continue  # "1 unit = 100 m": the scale, read and applied to every length said in km or miles
             if value in (0.0, 1.0) or _used(value, used[kind]):
                 continue  # "1 van", "at least 1 stop" restate what every plan is
             found.append((match.group(0), " ".join(line.split())))

@@ -159,7 +159,10 @@ def assemble(book: PlaceBook, facts: Facts, latlon: bool, groups: list[list[str]
     for place in book:
         if place.role == "depot" and place.label not in spec_depots:
             out.notes.append(f"{place.label} is listed as a depot but no route uses it, so it is left out.")
-            continue
+            book.set_aside += [
+                (a, b) for a, b in ((place.x, place.y), (place.lat, place.lon)) if a is not None and b is not None
+            ]
+            continue  # its position is accounted for: left out, and said so
         kept.append(place)
     for place in kept:
         if place.label in spec_depots:

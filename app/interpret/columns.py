@@ -258,7 +258,8 @@ DEPOT_ROLE_WORDS = (
     "garage",
 )
 _WINDOW = re.compile(
-    rf"\[?\s*({CLOCK}|-?\d+(?:\.\d+)?h?)\s*(?:-|–|—|\.\.|to|until|till|and|,)\s*({CLOCK}|-?\d+(?:\.\d+)?h?)\s*\]?",
+    rf"\[?\s*({CLOCK}|-?\d+(?:\.\d+)?h?)\s*(?:-|–|—|\.\.|to|until|till|and|,|,?\s*(?:but\s+|and\s+)?(?:until|till|"
+    rf"before|by))\s*({CLOCK}|-?\d+(?:\.\d+)?h?)\s*\]?",
     re.IGNORECASE,
 )
 
@@ -364,7 +365,9 @@ def column_role(header: str, defined: dict[str, str] | None = None) -> str | Non
 
 def parse_window(text: str) -> tuple[float, float] | None:
     """'9:00-10:00' -> (540, 600), '[30, 60]' -> (30, 60), 'between 9am and 11am' -> (540, 660)."""
-    cleaned = re.sub(r"\b(?:between|from)\b", " ", text, flags=re.IGNORECASE).strip()
+    cleaned = re.sub(
+        r"\b(?:between|from|after|not\s+before|no\s+earlier\s+than)\b", " ", text, flags=re.IGNORECASE
+    ).strip()  # "after 3pm, till 5pm" is 15:00-17:00
     match = _WINDOW.search(cleaned)
     if match is None:
         return None

@@ -15,7 +15,10 @@ from app.interpret.facts import Facts, Prose
 from app.interpret.mentions import Mention, find_mentions
 from app.interpret.places import Place, PlaceBook
 
-_THE = r"\s*(?:the\s+|my\s+|our\s+|hotel\s+|depot\s+)?$"
+_THE = (
+    r"\s*(?:the\s+|my\s+|our\s+|hotel\s+|depot\s+)?(?:[a-z][\w'’]*(?:\s+[a-z][\w'’]*)?\s*\(\s*(?:the\s+|i\.?e\.?\s+|"
+    r"aka\s+)?)?$"
+)  # "start at my halls (Fenwick Hall)": the name in brackets after a description is the place
 _START_AND_END = re.compile(
     r"(?:\b(?:start|begin)\w*\s+and\s+(?:end|finish|return|come\s+back)\w*|\bround\s*trip\s+from|"
     r"\b(?:a\s+)?loop\s+from|\bfrom\s+and\s+back\s+to)\s+(?:at|in|from|to)?" + _THE,

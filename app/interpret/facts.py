@@ -78,3 +78,4 @@ class Prose:
     book: PlaceBook
     metric_km: bool
     raw: str = ""  # the text before preparation, for readers that need its own words (weekday names)
+    unit_km: float | None = None  # km per coordinate unit, when the text states the map's scale

@@ -260,7 +260,11 @@ def _listed_names(gap: str) -> list[str]:
     return names
 
 
-_PIPE = re.compile(r"\s+[|\-–—•·]\s+")  # "Site 1 (3, 9) | Site 2 (7, 1)", "Ford 9.0, 9.5 - Barn 2.0, 10.0"
+_OWNED_ROW = re.compile(
+    r"\s*(?:[-*•]\s+)?(?P<owner>my|our|your|their)\s+(?P<noun>[a-z][\w'-]*(?:\s+[a-z][\w'-]*)?)\s*[:=]?\s*"
+)
+_PIPE = re.compile(r"\s+[|/\-–—•·]\s+")
+# "Site 1 (3, 9) | Site 2 (7, 1)", "Ford 9.0, 9.5 - Barn 2.0, 10.0", "library 4,7 / canteen 3,1"
 
 
 _SENTENCE_CUT = re.compile(
@@ -362,6 +366,9 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
                 continue
             else:
                 label, described = coded(label)
+                owned = _OWNED_ROW.fullmatch(segment)
+                if owned and owned.group("noun") == label:  # a row "my house 50,50" is named "my house"
+                    label, described = f"{owned.group('owner')} {label}", described or label
                 place = Place(label=label, aliases={described} if described else set())
             if kind == "latlon":
                 place.lat, place.lon = first, second

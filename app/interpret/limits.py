@@ -12,6 +12,7 @@ import re
 
 from app.interpret.clauses import rule_sentences, sentence_around
 from app.interpret.facts import Facts, Prose
+from app.interpret.scale import to_units
 from app.interpret.units import DISTANCE_UNIT, km_factor
 
 N = r"(?P<n>\d+(?:\.\d+)?)"
@@ -160,6 +161,11 @@ _CAPACITY = [
         rf"(?:passenger\s+|free\s+)?(?:seats|places|spaces|spots)\b",
         re.IGNORECASE,
     ),
+    re.compile(  # "2 minibuses, 16 seats each": seats with "each" or "per bus" are one vehicle's
+        rf"(?<![\w.]){N}\s*(?:passenger\s+)?(?:seats|places)\s+(?:each|apiece|per\s+(?:bus|minibus|van|vehicle|car|"
+        rf"coach|boat|trip|run))\b",
+        re.IGNORECASE,
+    ),
     re.compile(  # "pallets_per_truck: 14", "kg per van = 800": a key naming what one vehicle takes
         rf"\b[a-z]+[ _]per[ _](?:truck|van|vehicle|lorry|car|bike|trailer)\s*[=:]\s*{N}", re.IGNORECASE
     ),
@@ -190,7 +196,7 @@ def _counts_something(after: str) -> bool:
     return bool(following) and not _LENGTH_FOLLOWER.fullmatch(following.group(1))  # type: ignore[union-attr]
 
 
-def _length_clause(text: str, metric_km: bool) -> float | None:
+def _length_clause(text: str, metric_km: bool, per_unit_km: float | None = None) -> float | None:
     """A length limit said in any order within one sentence: a route noun, a length word, a bound word and
     exactly one number, and nothing about loads, stops or time ("The maximum length of a route is 167",
     "Keep every route under 91 in length", "150 is the most any single route may cover")."""
@@ -204,7 +210,9 @@ def _length_clause(text: str, metric_km: bool) -> float | None:
         if len(numbers) != 1:
             continue
         unit = numbers[0].group("unit")
-        factor = km_factor(unit) if metric_km and unit else None
+        if not metric_km:
+            return to_units(float(numbers[0].group("n")), unit, per_unit_km)
+        factor = km_factor(unit) if unit else None
         return float(numbers[0].group("n")) * (factor or 1.0)
     return None
 
@@ -244,12 +252,12 @@ def read_limits(prose: Prose) -> Facts:
             if unit is None and _NOT_DISTANCE.search(local) and not _DISTANCE_WORDS.search(local):
                 continue
             factor = km_factor(unit) if metric_km else None
-            facts.max_length = value * (factor or 1.0)
+            facts.max_length = value * (factor or 1.0) if metric_km else to_units(value, unit, prose.unit_km)
             break
         if facts.max_length is not None:
             break
     if facts.max_length is None:
-        facts.max_length = _length_clause(text, metric_km)
+        facts.max_length = _length_clause(text, metric_km, prose.unit_km)
     if facts.max_length is None and _REMOVE_LIMIT.search(text):
         facts.remove_max_length = True
     found: list[float] = []

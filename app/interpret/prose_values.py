@@ -46,7 +46,8 @@ _NOT_BEFORE = re.compile(
 )
 _ANY_WINDOW = re.compile(
     rf"^\s*(?:\([^)]*\)\s*)?(?:[:=\-–]\s*|(?:'s)?\s*(?:time\s+)?window\s*(?:is|:|=)?\s*|is\s+(?:only\s+)?open\s+|"
-    rf"open\s+|available\s+)?(?P<w>(?:from\s+|between\s+)?(?:{CLOCK}|\d{{1,2}})\s*(?:-|–|—|to|until|and)\s*"
+    rf"open\s+|available\s+)?(?P<w>(?:from\s+|between\s+|after\s+)?(?:{CLOCK}|\d{{1,2}})\s*(?:-|–|—|to|until|and|"
+    rf",?\s*(?:but\s+)?(?:till|until|before))\s*"
     rf"(?:{CLOCK}|\d{{1,2}}(?:\s*[ap]\.?m\.?)?))",
     re.IGNORECASE,
 )

@@ -13,6 +13,7 @@ from app.interpret.locations import without_examples
 from app.interpret.mentions import find_mentions
 from app.interpret.numbers import digitize
 from app.interpret.places import PlaceBook
+from app.interpret.scale import unit_km
 from app.interpret.translate import to_english
 from app.interpret.weekdays import weekdays_as_days
 
@@ -62,7 +63,8 @@ def read_facts(text: str, book: PlaceBook, metric_km: bool) -> Facts:
     """Everything the message states about routes, limits, times, order and the objective: each registered
     reader's part, merged. What the prose says of places is written into `book` here, and only here, where
     no table or list gave it already."""
-    prose = Prose(prepare(text, book), book, metric_km, raw=without_examples(text))
+    raw = without_examples(text)
+    prose = Prose(prepare(text, book), book, metric_km, raw=raw, unit_km=None if metric_km else unit_km(raw))
     facts = Facts()
     for reader in READERS:
         part = reader.read(prose)
@@ -80,9 +82,10 @@ def read_facts(text: str, book: PlaceBook, metric_km: bool) -> Facts:
 
 
 _CANCELLED = re.compile(
-    r"(?P<names>[^.;!?\n]{1,80}?)\s+(?:has\s+|have\s+|just\s+|has\s+just\s+)?(?:cancell?ed|dropped\s+out|pulled\s+out|"
-    r"called\s+off)\b|\btake\s+(?P<obj>[^.;!?\n]{1,60}?)\s+off\s+(?:the\s+|my\s+|our\s+)?(?:plan|list|route|"
-    r"schedule|round|run)\b",
+    r"(?P<names>[^.;!?\n]{1,80}?)\s+(?:has\s+|have\s+|just\s+|has\s+just\s+|(?:is|are|was|were|has\s+been|have\s+been)"
+    r"\s+)?(?:cancell?ed|dropped\s+out|pulled\s+out|called\s+off|postponed|put\s+off|rescheduled)\b|"
+    r"\b(?:take|cross|strike|knock|scratch|leave)\s+(?P<obj>[^.;!?\n]{1,60}?)\s+(?:off|out)\b(?:\s+(?:the\s+|my\s+|our\s+)?"
+    r"(?:plan|list|route|schedule|round|run)\b)?",
     re.IGNORECASE,
 )  # "Kingsmead Academy just cancelled on us, please take them off the plan"
 

@@ -291,6 +291,8 @@ def _around(lines: list[str], start: int, end: int) -> str:
 
 
 def _split(line: str, delimiter: str) -> list[str]:
+    if len(delimiter) > 1:  # " / ": no quoting to honour
+        return [c.strip() for c in line.split(delimiter)]
     return [c.strip() for c in next(csv.reader([line], delimiter=delimiter, skipinitialspace=True))]
 
 
@@ -304,8 +306,9 @@ def _decimal_point(cell: str) -> str:
 
 
 def _delimiter(line: str) -> str | None:
-    """The separator of a CSV-like line: tab, semicolon or comma, with at least three fields."""
-    for delimiter in ("\t", ";", ","):
+    """The separator of a CSV-like line: tab, semicolon, a spaced slash ("Oak Avenue / 5 / (2.0, 3.0)") or comma,
+    with at least three fields."""
+    for delimiter in ("\t", ";", " / ", ","):
         if line.count(delimiter) >= 2:
             return delimiter
     return None
@@ -317,9 +320,10 @@ _PLACING = ("label", "x", "y", "lat", "lon", "coords", "latlon")
 def _clean_row(cells: list[str], roles: list[str | None] | None = None) -> bool:
     """A data row: at least two numbers, and no cell that looks like prose or an inline coordinate. Under a
     header, only the cells of known columns are judged: a phone "(555) 201-3341" is no coordinate."""
-    numbers = sum(1 for c in cells if _is_number(c))
+    pairs = [c for c, r in zip(cells, roles or [], strict=False) if r == "coords" and _PAIR_CELL.fullmatch(c)]
+    numbers = sum(1 for c in cells if _is_number(c)) + 2 * len(pairs)  # "(2.0, 3.0)" under "position": both
     judged = cells if roles is None else [c for c, r in zip(cells, roles, strict=False) if r is not None]
-    bad = any(re.search(r"[:=()\[\]]", c) and not TIMEISH.match(c) for c in judged)
+    bad = any(re.search(r"[:=()\[\]]", c) and not TIMEISH.match(c) and c not in pairs for c in judged)
     return numbers >= 2 and not bad and all(len(c) <= 60 for c in judged)
 
 

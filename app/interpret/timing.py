@@ -12,6 +12,7 @@ import re
 from collections.abc import Callable
 
 from app.interpret.facts import Facts, Prose
+from app.interpret.scale import to_units
 from app.interpret.units import CLOCK, DURATION, MARK, clock_minutes, duration_minutes, km_factor, mark_minutes
 
 N = r"(?P<n>\d+(?:\.\d+)?)"
@@ -72,7 +73,7 @@ _SERVICE = [
     re.compile(  # "every intervention take 30 minute", "each inspection lasts 20 min": any visit noun but a route's
         rf"\b(?:every|each|all|per)\s+(?!(?:day|route|trip|tour|van|vehicle|truck|shift|drive|leg|loop|journey|"
         rf"night|week)s?\b)(?:[a-z]+\s+){{1,2}}?(?:takes?|needs?|lasts?|requires?)\s+(?:(?:him|her|them|us|me|you)\s+)?"
-        rf"(?:about\s+|around\s+)?"
+        rf"(?:about\s+|around\s+|roughly\s+|approx(?:imately|\.)?\s+|some\s+|circa\s+|~\s*)?"
         rf"(?P<d>{DURATION})",
         re.IGNORECASE,
     ),
@@ -114,11 +115,12 @@ def read_timing(prose: Prose) -> Facts:
         unit = match.group("unit") or match.group("unit2")
         factor = km_factor(unit) if metric_km and unit else None
         per_hour = not match.group("per").lower().startswith("min")
-        facts.speed = value * (factor or 1.0) / (60.0 if per_hour else 1.0)
+        distance = value * (factor or 1.0) if metric_km else to_units(value, unit, prose.unit_km)
+        facts.speed = distance / (60.0 if per_hour else 1.0)
     elif (bare := _SPEED_BARE.search(text)) and re.search(r"/h|mph|kmh|kph", bare.group(0), re.I):
         unit = bare.group("unit").lower()
-        value = float(bare.group("n")) * (1.609344 if unit == "mph" else 1.0)
-        facts.speed = value / 60.0
+        value = float(bare.group("n")) * (1.609344 if unit == "mph" else 1.0)  # km/h
+        facts.speed = (value if metric_km or prose.unit_km is None else value / prose.unit_km) / 60.0
     elif (minutes := _MINUTES_PER_UNIT.search(text)) and float(minutes.group("n")) > 0:
         facts.speed = 1.0 / float(minutes.group("n"))
     elif _UNIT_MINUTE.search(text):
