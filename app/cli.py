@@ -1,4 +1,4 @@
-"""`python -m app ...`: serve, worker, migrate, solve, eval and bench."""
+"""`python -m app ...`: serve, worker, migrate, solve, eval, bench and roads."""
 
 from __future__ import annotations
 
@@ -43,6 +43,12 @@ def _parser() -> argparse.ArgumentParser:
 
     bench = sub.add_parser("bench", help="benchmarks against the peers")
     bench.add_argument("rest", nargs=argparse.REMAINDER)
+
+    roads = sub.add_parser("roads", help="the road engine's data (app/roads)")
+    roads_sub = roads.add_subparsers(dest="roads_command", required=True)
+    build = roads_sub.add_parser("build", help="build routing tiles from an OpenStreetMap extract (.osm.pbf)")
+    build.add_argument("extract", type=Path, metavar="FILE.osm.pbf")
+    build.add_argument("--out", type=Path, required=True, metavar="DIR", help="the tile folder (created)")
     return parser
 
 
@@ -60,6 +66,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "solve": _solve,
         "eval": _eval,
         "bench": _bench,
+        "roads": _roads,
     }[args.command]
     return handler(args)
 
@@ -188,6 +195,12 @@ def _bench(args: argparse.Namespace) -> int:
     from app.bench.cli import main as bench_main
 
     return bench_main(list(args.rest))
+
+
+def _roads(args: argparse.Namespace) -> int:
+    from app.roads.tiles import build_command
+
+    return build_command(args.extract, args.out)
 
 
 def _redacted(url: str) -> str:

@@ -77,6 +77,17 @@ class Settings(BaseSettings):
         description="searches at once per run: 2 runs a second seed of PyVRP or the TSP engine in a child process "
         "(app/solve/parallel.py), 1 turns that off; unset: the cores this process may use, at most 2",
     )
+    roads_tiles: str | None = Field(
+        default=None,
+        description="a folder of Valhalla routing tiles (`python -m app roads build`, or valhalla_build_tiles' "
+        "folder or tar): the embedded road engine for specs with metric 'road'; unset: no embedded engine",
+    )
+    roads_fallback_kmh: float = Field(
+        default=40.0,
+        gt=0,
+        le=200,
+        description="with no road engine answering, metric 'road' is great-circle km driven at this speed (noted)",
+    )
     web_webgl: bool = Field(
         default=False,
         description="pages allow eval for Plotly's WebGL traces, drawn for runs of 1,000+ stops (1, true or yes)",

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Literal, Self
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from app.problem.spec import ProblemSpec
+from app.problem.spec import Metric, ProblemSpec
 from app.result import BestAnswer, RouteResult, RunOutcome, RunStatus, UnassignedStop, ViolationResult
 
 if TYPE_CHECKING:
@@ -157,8 +157,12 @@ def execute(
         client = _model_client(run_input, callbacks, stack)
         lead = _llm_route_generators(run_input, client)
         if problem is not None:
+            problem, road_notes, road_error = _with_roads(problem, callbacks)
+            if road_error is not None:
+                return RunOutcome(status=RunStatus.failed, problem=problem, error=road_error, reply=road_error)
             outcome = solve_problem(problem, time_limit, callbacks, should_stop, lead=lead)
-            return outcome.model_copy(update={"reply": describe(outcome)})
+            outcome = outcome.model_copy(update={"notes": [*road_notes, *outcome.notes]})
+            return outcome.model_copy(update={"reply": describe(outcome, notes=road_notes)})
         return _interpret_and_solve(run_input, callbacks, should_stop, client, lead)
 
 
@@ -220,14 +224,37 @@ def _interpret_and_solve(
     if reading.question or reading.spec is None:
         question = reading.question or "Which places should the route visit, and where does it start?"
         return read.model_copy(update={"status": RunStatus.needs_input, "question": question, "reply": question})
+    spec, road_notes, road_error = _with_roads(reading.spec)
+    if road_error is not None:
+        return read.model_copy(update={"problem": spec, "error": road_error, "reply": road_error})
+    reading = reading.model_copy(update={"spec": spec, "notes": [*reading.notes, *road_notes]})
     common = {"template": reading.template, "pathway": reading.pathway, "interpreter": reading.interpreter}
-    callbacks.on_interpreted({"problem": reading.spec.model_dump(mode="json"), **common})
-    solved = solve_problem(reading.spec, run_input.options.time_limit_s, callbacks, should_stop, lead=lead)
+    callbacks.on_interpreted({"problem": spec.model_dump(mode="json"), **common})
+    solved = solve_problem(spec, run_input.options.time_limit_s, callbacks, should_stop, lead=lead)
     outcome = solved.model_copy(update=common)
     claims = _self_check(client, conversation, unverified, outcome)
     read_notes = [*([_cut_note(cut, run_input.previous_problem)] if cut else []), *reading.changes, *reading.notes]
     notes = [*read_notes, *claims]
     return outcome.model_copy(update={"notes": notes, "reply": describe(outcome, notes=read_notes, after=claims)})
+
+
+def _with_roads(
+    problem: ProblemSpec, callbacks: SolveCallbacks | None = None
+) -> tuple[ProblemSpec, list[str], str | None]:
+    """A spec of metric 'road' with the road engine's numbers put in (app/roads/resolve.py), the notes on
+    where they came from, or the error naming the places off the roads. The resolved spec is stored as the
+    run's problem at once (`callbacks`), so an answer judged again later reads the same numbers."""
+    if problem.metric is not Metric.road:
+        return problem, [], None
+    from app.roads.resolve import RoadsError, resolve_roads
+
+    try:
+        resolved, notes = resolve_roads(problem)
+    except RoadsError as exc:
+        return problem, [], str(exc)
+    if callbacks is not None:
+        callbacks.on_interpreted({"problem": resolved.model_dump(mode="json")})
+    return resolved, notes, None
 
 
 def recent_turns(turns: list[str]) -> tuple[list[str], int]:

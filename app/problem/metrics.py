@@ -67,6 +67,10 @@ def distance_matrix(spec: ProblemSpec) -> np.ndarray:
     if spec.metric is Metric.matrix:
         assert spec.matrix is not None
         return np.asarray(spec.matrix, dtype=float)
+    if spec.metric is Metric.road:
+        if spec.matrix is None:
+            raise ValueError("metric 'road' has no distances until the road engine answers (app/roads/resolve.py)")
+        return np.asarray(spec.matrix, dtype=float)
     if spec.metric is Metric.haversine_km:
         return _haversine(np.array([[loc.lat, loc.lon] for loc in spec.locations], dtype=float))
     xy = np.array([[loc.x, loc.y] for loc in spec.locations], dtype=float)

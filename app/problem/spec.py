@@ -28,6 +28,7 @@ class Metric(StrEnum):
     euclidean_trunc1 = "euclidean_trunc1"  # DIMACS/Solomon: floor(10 d) / 10
     haversine_km = "haversine_km"  # great circle on a sphere of radius 6371.0 km
     matrix = "matrix"  # an explicit matrix in ProblemSpec.matrix, rows in location order
+    road = "road"  # lat/lon; the road engine's km (app/roads) put into ProblemSpec.matrix (and seconds into durations)
     # TSPLIB's other coordinate types from x/y, with their integer rounding (app/problem/tsplib_metrics.py)
     tsplib_att = "tsplib_att"  # pseudo-Euclidean ATT
     tsplib_geo = "tsplib_geo"  # TSPLIB's GEO: x = latitude, y = longitude in DDD.MM, on its idealised sphere
@@ -46,6 +47,12 @@ class Metric(StrEnum):
         1): no route is shortened by a detour, so a leg is its own shortest path. Explicit matrices and
         TSPLIB's coarser roundings make no such promise."""
         return self in (Metric.euclidean, Metric.euc_2d, Metric.euclidean_trunc1, Metric.haversine_km)
+
+    @property
+    def tabled(self) -> bool:
+        """Distances read from ProblemSpec.matrix, not computed from coordinates: an explicit matrix, or the
+        road engine's once app/roads has resolved the spec."""
+        return self in (Metric.matrix, Metric.road)
 
     @property
     def integral(self) -> bool:
@@ -292,6 +299,8 @@ class ProblemSpec(BaseModel):
     def _check_not_fleet(self) -> None:
         """Fleet-only fields need routes.vehicles; the engines of other specs do not read them."""
         for name in ("durations", "costs"):
+            if name == "durations" and self.metric is Metric.road:
+                continue  # the road engine's seconds, kept beside its km (fleet problems travel by them)
             if getattr(self, name) is not None:
                 raise ValueError(f"{name}: a {name} matrix needs routes.vehicles")
         for i, loc in enumerate(self.locations):
@@ -365,7 +374,9 @@ class ProblemSpec(BaseModel):
                     if not (0 <= v <= MAX_MAGNITUDE):  # also false for NaN
                         raise ValueError(f"matrix[{i}][{j}]: {v:g} is not a distance from 0 to {MAX_MAGNITUDE:g}")
             return
-        if self.metric is Metric.haversine_km:
+        if self.metric is Metric.road:
+            self._check_road(n)
+        if self.metric in (Metric.haversine_km, Metric.road):
             missing = [loc.label for loc in self.locations if loc.lat is None]
             what = "lat/lon"
         else:
@@ -374,6 +385,19 @@ class ProblemSpec(BaseModel):
         if missing:
             shown = ", ".join(repr(m) for m in missing[:5])
             raise ValueError(f"locations: metric {self.metric.value!r} needs {what} for {shown}")
+
+    def _check_road(self, n: int) -> None:
+        """The road engine's numbers, once app/roads has put them in: n x n, finite, within the bounds."""
+        for name in ("matrix", "durations"):
+            table = getattr(self, name)
+            if table is None:
+                continue
+            if len(table) != n or any(len(row) != n for row in table):
+                raise ValueError(f"{name}: metric 'road' has an {n} x {n} {name} in location order, or none")
+            for i, row in enumerate(table):
+                for j, v in enumerate(row):
+                    if not (0 <= v <= MAX_MAGNITUDE):
+                        raise ValueError(f"{name}[{i}][{j}]: {v:g} is not a value from 0 to {MAX_MAGNITUDE:g}")
 
     # --- derived facts, used by the verifier and the solvers -------------------------------------------
 

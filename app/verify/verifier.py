@@ -15,7 +15,7 @@ import numpy as np
 from app.problem.constraints import OnePerGroup, VisitExactly
 from app.problem.fleet_rules import FleetRule, fleet_rules
 from app.problem.metrics import distance_matrix, is_symmetric
-from app.problem.spec import Metric, Objective, ProblemSpec
+from app.problem.spec import Objective, ProblemSpec
 from app.problem.timeline import FleetData, Timeline, fleet_data
 from app.problem.view import RouteView, SolutionView, Violation
 
@@ -112,7 +112,7 @@ def compile_spec(spec: ProblemSpec, matrix: np.ndarray | None = None) -> Compile
         service_time=indexed.service_time,
         windows=indexed.windows,
         matrix=matrix,
-        symmetric=is_symmetric(matrix) if given or spec.metric is Metric.matrix else True,
+        symmetric=is_symmetric(matrix) if given or spec.metric.tabled else True,
         fleet=fleet_data(spec, matrix),
         fleet_rules=tuple(fleet_rules(spec)),
     )

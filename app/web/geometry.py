@@ -54,7 +54,7 @@ def coords_of(spec: ProblemSpec) -> Coords:
     """Geographic when the metric is, or when only lat/lon are given; planar when every place has x/y."""
     has_geo = all(loc.lat is not None for loc in spec.locations)
     has_xy = all(loc.x is not None for loc in spec.locations)
-    if has_geo and (spec.metric is Metric.haversine_km or not has_xy):
+    if has_geo and (spec.metric in (Metric.haversine_km, Metric.road) or not has_xy):
         return "geo"
     return "xy" if has_xy else "none"
 
@@ -70,8 +70,7 @@ def position(loc: Location, coords: Coords) -> tuple[float | None, float | None]
 
 def leg_length(spec: ProblemSpec, index: dict[str, int], a: str, b: str) -> float:
     """The distance from a to b under the spec's metric."""
-    if spec.metric is Metric.matrix:
-        assert spec.matrix is not None
+    if spec.metric.tabled and spec.matrix is not None:
         return float(spec.matrix[index[a]][index[b]])
     p, q = spec.locations[index[a]], spec.locations[index[b]]
     if (kind := spec.metric.tsplib_type) is not None:

@@ -16,6 +16,7 @@ METRICS = {
     Metric.euclidean_trunc1: "euclidean distance truncated to one decimal (Solomon/DIMACS)",
     Metric.haversine_km: "great-circle distance in kilometres",
     Metric.matrix: "the given distance matrix",
+    Metric.road: "road distance in kilometres, from the road engine",
     Metric.tsplib_att: "TSPLIB's pseudo-Euclidean distance (ATT)",
     Metric.tsplib_geo: "TSPLIB's great-circle distance on its idealised Earth (GEO)",
     Metric.tsplib_ceil_2d: "euclidean distance rounded up (TSPLIB CEIL_2D)",

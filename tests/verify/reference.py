@@ -55,7 +55,7 @@ def distance(spec: ProblemSpec, a: str, b: str) -> float:
     labels = [loc.label for loc in spec.locations]
     i, j = labels.index(a), labels.index(b)
     metric = spec.metric.value
-    if metric == "matrix":
+    if metric in ("matrix", "road"):  # road: the engine's km, put in by app/roads/resolve.py
         assert spec.matrix is not None
         return float(spec.matrix[i][j])
     p, q = spec.locations[i], spec.locations[j]

@@ -44,7 +44,7 @@ def _location(draw: st.DrawFn, label: str, metric: Metric) -> dict[str, Any]:
         loc["x"], loc["y"] = draw(PLANE), draw(PLANE)
     elif metric in (Metric.euc_2d, Metric.euclidean_trunc1):
         loc["x"], loc["y"] = draw(HALVES), draw(HALVES)
-    elif metric is Metric.haversine_km:
+    elif metric in (Metric.haversine_km, Metric.road):  # road: as the road engine's numbers left it (app/roads)
         loc["lat"], loc["lon"] = draw(LATITUDE), draw(LONGITUDE)
     elif metric is Metric.tsplib_geo:  # DDD.MM latitude and longitude
         loc["x"], loc["y"] = draw(LATITUDE), draw(LONGITUDE)
@@ -141,7 +141,7 @@ def specs(draw: st.DrawFn, fewest: int = 2) -> ProblemSpec:
         "routes": draw(_routes(labels)),
         "objective": draw(st.sampled_from(list(Objective))).value,
     }
-    if metric is Metric.matrix:
+    if metric in (Metric.matrix, Metric.road):
         data["matrix"] = _matrix(draw, n)
     bare = ProblemSpec.model_validate(data)
     scale = _scale(bare)
