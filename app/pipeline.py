@@ -43,10 +43,13 @@ class RunOptions(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     time_limit_s: float = Field(default=10.0, gt=0, le=3600, allow_inf_nan=False)
-    generators: list[Literal["llm"]] | None = Field(
+    generators: list[Literal["llm", "llm_population"]] | None = Field(
         default=None,
-        description="generators to add to the portfolio: 'llm' is the paper's method (needs a configured model)",
+        description="generators to add to the portfolio (each needs a configured model): 'llm' is the paper's "
+        "method, 'llm_population' its refinement over a population of verified candidates",
     )
+    population_size: int = Field(default=4, ge=1, le=20, description="'llm_population': candidates kept")
+    population_rounds: int = Field(default=3, ge=0, le=20, description="'llm_population': breeding rounds")
 
 
 class RunRequest(BaseModel):
@@ -169,7 +172,7 @@ def execute(
 def _model_client(run_input: RunInput, callbacks: SolveCallbacks, stack: ExitStack) -> ChatClient | None:
     """One client per run, when a model is configured and the run has use for it, so interpreting and
     generating share one budget (ROUTEWRIGHT_LLM_BUDGET_S) and one log."""
-    if run_input.message is None and "llm" not in (run_input.options.generators or []):
+    if run_input.message is None and not run_input.options.generators:
         return None
     from app.config import get_settings
     from app.llm.client import make_client
@@ -179,12 +182,21 @@ def _model_client(run_input: RunInput, callbacks: SolveCallbacks, stack: ExitSta
 
 
 def _llm_route_generators(run_input: RunInput, client: ChatClient | None) -> list[Generator]:
-    """The paper's LLM route generator, only when asked for (options.generators) and a model is configured."""
-    if client is None or "llm" not in (run_input.options.generators or []):
+    """The model's generators asked for (options.generators), in that order, when a model is configured: the
+    paper's LLM route generator, and its population refinement (app/llm/population.py)."""
+    options = run_input.options
+    if client is None or not options.generators:
         return []
+    from app.llm.population import LLMPopulationGenerator
     from app.llm.route_generator import LLMRouteGenerator
 
-    return [LLMRouteGenerator(client)]
+    made: list[Generator] = []
+    for name in dict.fromkeys(options.generators):
+        if name == "llm":
+            made.append(LLMRouteGenerator(client))
+        else:
+            made.append(LLMPopulationGenerator(client, options.population_size, options.population_rounds))
+    return made
 
 
 def _interpret_and_solve(

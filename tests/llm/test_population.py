@@ -114,3 +114,41 @@ def test_breeding_alternates_improve_and_combine() -> None:
     assert all(t.startswith("Improve") for t in tasks(3, 1))  # one member: nothing to combine
     broken = Member([["A"]], verify(compile_spec(SPEC), [["A"]]))
     assert broken.rank[0] == 1.0
+
+
+def test_through_a_real_server_every_call_is_stored_with_its_temperature(tmp_path: Any) -> None:
+    """options.generators ["llm_population"] on a live server: the population's candidates are stored beside the
+    solvers', and llm_calls keeps each call's purpose, prompt and temperature (sent from the run's child)."""
+    import httpx
+    from sqlalchemy import create_engine, text
+
+    from tests.api.conftest import wait_for
+    from tests.llm.test_pipeline_live import _server
+
+    with ScriptedServer(Breeder()) as model:
+        server = _server(tmp_path, model.url, budget_s=20)
+        try:
+            with httpx.Client(base_url=server.url, timeout=30) as client:
+                options = {"time_limit_s": 5, "generators": ["llm_population"], "population_size": 2}
+                body = {
+                    "problem": SPEC.model_dump(mode="json", exclude_none=True),
+                    "options": options | {"population_rounds": 1},
+                }
+                run_id = client.post("/api/v1/runs", json=body).json()["id"]
+                document = wait_for(client, run_id)
+                candidates = client.get(f"/api/v1/runs/{run_id}/candidates").json()["items"]
+        finally:
+            server.stop()
+    assert document["status"] == "succeeded" and document["best"]["total_cost"] == 16.0
+    ours = [c for c in candidates if c["generator"] == "llm_population"]
+    assert len(ours) == 4 and [c["feasible"] for c in ours] == [False, True, True, False]
+    engine = create_engine(f"sqlite:///{tmp_path / 'llm.db'}")
+    try:
+        with engine.connect() as connection:
+            rows = connection.execute(text("SELECT run_id, purpose, temperature, messages FROM llm_calls ORDER BY id"))
+            calls = [dict(row._mapping) for row in rows]
+    finally:
+        engine.dispose()
+    assert [c["purpose"] for c in calls] == ["generate.population.seed"] * 2 + ["generate.population"] * 2
+    assert all(c["run_id"] == run_id and c["temperature"] == 0.7 for c in calls)
+    assert "C is never visited" in calls[2]["messages"]  # the stored prompt carries the violations in words
