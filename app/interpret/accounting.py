@@ -26,7 +26,8 @@ _KINDS = {
     "length": r"km|kms|kilomet(?:er|re)s?|miles?|mi|m|met(?:er|re)s?|nm|km/h|kmh|mph",
     "any": r"units?",  # a length, a load or a speed: whatever the text counts in units
     "count": r"vans?|vehicles?|trucks?|lorr(?:y|ies)|cars?|drivers?|technicians?|techs?|couriers?|robots?|drones?|"
-    r"bikes?|crews?|teams?|days?|routes?|trips?|tours?|loops?|rounds?|runs?|shifts?|stops?|visits?|flights?|sorties",
+    r"bikes?|crews?|teams?|days?|routes?|trips?|tours?|loops?|rounds?|runs?|shifts?|stops?|visits?|flights?|sorties|"
+    r"tankers?|minibus(?:es)?|coaches|ambulances?|taxis?|volunteers?|guards?",
     "load": r"boxes|crates|pallets?|parcels?|kg|tons?|tonnes?|bags?|items?|cases?|seats?|litres?|liters?|gallons?",
     # not "2 people", "3 kids": in prose those are mostly the party travelling, not a load nobody read
 }

@@ -31,7 +31,8 @@ _START = re.compile(
     r"(?:from|at|in|out\s+of)?|"
     r"\bfrom|\bout\s+of|\b(?:based|stationed|parked|located|living|live|lives|staying|sleeping|stay|sleep|reside|"
     r"residing)\s+(?:at|in|out\s+of)|\bhome\s+is\s+(?:at|in)|"
-    r"\b(?:home\s+base|depot|base|hq|starting\s+point|start\s+point|origin|start)\s*(?:is|=|:)\s*(?:at|in)?|"
+    r"\b(?:home\s+base|depot|base|hq|starting\s+point|start\s+point|origin|start|launch\s+(?:pad|site|point)|"
+    r"take-?off\s+(?:point|site)|landing\s+pad)\s*(?:is|=|:)\s*(?:at|in)?|"
     r"\b(?:my|our)\s+(?:base|depot|start)\s+(?:is\s+)?(?:at|in)?)" + _THE,
     re.IGNORECASE,
 )
@@ -59,7 +60,7 @@ _AFTER_DEPOT = re.compile(
 )
 _STARTS_THERE = re.compile(
     r"^\s*(?::\s*)?(?:(?:(?:is|are|sits|lies|stands)\s+)?(?:at|located\s+at)?\s*,?\s*(?:\([^)]*\)|\d[\d\s.,/|;]*\d))?\s*,?\s*(?:"
-    r"(?:is|are)\s+where\s+(?:we|i|you|they|the\s+\w+|all\s+(?:the\s+)?\w+|every\s+\w+|each\s+\w+|\w+s)\s+"
+    r"(?:(?:is|are)\s+)?where\s+(?:we|i|you|they|the\s+\w+|all\s+(?:the\s+)?\w+|every\s+\w+|each\s+\w+|\w+s)\s+"
     r"(?:begin|start|set\s+off|set\s+out|leave|depart)s?\b|"
     r"and\s+(?:(?:every|each|all|the|our|my)\s+)?(?:\w+\s+)?(?:start|begin|leave|depart)s?\s+(?:there|here|from\s+(?:it|there))\b|"
     r"(?:and\s+)?(?:that|this|it)(?:\s+is|['’]s)\s+where\s+(?:the\s+|our\s+|my\s+)?\w+(?:\s+will|['’]ll)?\s+"
@@ -254,7 +255,7 @@ _NIGHT_OF = re.compile(r"^\s*(?:'s\s+)?(?:night|evening)\b", re.IGNORECASE)
 _BASE_CUE = re.compile(
     r"\b(?:based|base|from|out\s+of|start\w*|leav\w*|depart\w*|stay\w*|sleep\w*|hotel|at|in|begin\w*|"
     r"overnight|lodg\w*|nights?|ends?|return\w*|back|home|mov(?:e|es|ed|ing)\s+(?:on\s+)?to|relocat\w*|"
-    r"switch\w*\s+to)\b",
+    r"switch\w*\s+to|chang\w*\s+(?:hotels?\s+)?to|transfer\w*\s+to)\b",
     re.IGNORECASE,
 )  # what makes the place after "day 1" its base: "day 1 based at X", "Day 2: X", "robot 0 starts at X"
 _ON_TO = re.compile(

@@ -19,7 +19,8 @@ NOUN = (
     r"drivers?|couriers?|riders?|bikes?|technicians?|techs?|engineers?|salesm[ae]n|salespeople|salespersons?|"
     r"shifts?|agents?|teams?|crews?|nurses?|workers?|buses|bus|boats?|ships?|planes?|tours?|circuits?|"
     r"employees?|inspectors?|runs?|días?|dias?|jours?|tage?n?|giorni|giorno|vehículos?|véhicules?|fahrzeuge?|"
-    r"camiones|camions?|lkws?|robots?|flights?|sorties|minibus(?:es)?)"
+    r"camiones|camions?|lkws?|robots?|flights?|sorties|minibus(?:es)?|tankers?|coaches|minivans?|ambulances?|"
+    r"taxis?|scooters?|motorbikes?|cyclists?|volunteers?|guards?|pilots?|paramedics?)"
 )
 _NOT_ADJECTIVE = (
     r"of|for|in|on|at|per|to|from|and|or|with|a|an|the|each|every|more|than|km|kms|miles?|units?|stops?|"
@@ -133,6 +134,10 @@ def read_fleet(prose: Prose) -> Facts:
                 continue
             if re.search(r"\b(?:about|around|roughly|approximately|approx\.?|some|nearly|almost|~)\s*$", before):
                 continue  # "we have about 12 days": how long the trip is, not how many routes
+            if re.search(
+                r"\b(?:those|these|the\s+(?:other|last|first|remaining|next|following)|both\s+of\s+the)\s*$", before
+            ):
+                continue  # "Friday and Saturday ... so those two days": some of the routes, not their count
             if _UNAVAILABLE.match(text, match.end()):
                 continue  # "3 drivers on holiday": a count of what is not there
             if _NO_SPLIT.search(sentence_around(text, match.start(), match.end())):

@@ -260,6 +260,10 @@ def _listed_names(gap: str) -> list[str]:
     return names
 
 
+_ATTRIBUTE_START = re.compile(
+    r"\s*(?:[-–—,;:]\s*)?\b(?:needs?|wants?|requires?|orders?|ordered|demand|qty|quantity|takes?|service)\b\s*[:=]?\s*\d",
+    re.IGNORECASE,
+)  # "shop3 needs 2 boxes": the name ends where what it needs begins
 _OWNED_ROW = re.compile(
     r"\s*(?:[-*•]\s+)?(?P<owner>my|our|your|their)\s+(?P<noun>[a-z][\w'-]*(?:\s+[a-z][\w'-]*)?)\s*[:=]?\s*"
 )
@@ -350,6 +354,11 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
                 continue
             numbered = _NUMBERED.match(segment) if at_start else None
             label = None if numbered else label_before(segment, at_start)
+            said_before = ""  # "Village Ada - needs 3500 L - at 6,8": what the row says before its pair
+            if label is not None and (said := _ATTRIBUTE_START.search(label)) and said.start() > 0:
+                label, said_before = label[: said.start()].strip(" -–—,;:"), label[said.start() :]
+            elif label is not None and (at := segment.rfind(label)) >= 0 and _ATTRIBUTE_START.search(segment, at):
+                said_before = segment[at + len(label) :]
             if label is None:
                 if numbered is None and not (at_start and _BULLET_ONLY.match(segment or "-")):
                     if kind in ("bare", "slash"):
@@ -381,7 +390,7 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
             rest_of_line = line[m.end() : next_start]
             if not opens_line:
                 rest_of_line = _SENTENCE_CUT.split(rest_of_line, maxsplit=1)[0]  # its sentence only
-            tail = note + " " + rest_of_line
+            tail = note + " " + rest_of_line + (" " + said_before if said_before else "")
             attributes(place, tail, extra, roles, windows_declared, units)
             row = opens_line and not found_here
             if row:

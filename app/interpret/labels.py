@@ -55,6 +55,12 @@ _SENTENCE = re.compile(
     r"(?<!\bGen)(?<!\bSgt)(?<!\bLt)(?<!\bDott)(?<!\bIng)(?<!\bSt)(?<!\b[A-Z])[.!?]\s+|[;\n]|\s[-–—]\s"
 )  # titles with a full stop ("Ms. Lee") do not end a sentence
 MAX_WORDS = 6
+_NEEDS_INSIDE = re.compile(
+    r"\s(?:needs?|wants?|requires?|orders?|ordered|demand|qty|quantity)\b\s*[:=]?\s*\d", re.IGNORECASE
+)
+ATTRIBUTE_PIECE = re.compile(
+    r"\s*(?:needs?|wants?|requires?|orders?|ordered|demand|qty|quantity|takes?|service)\b\s*[:=]?\s*\d", re.IGNORECASE
+)  # a piece of a row that says what the place needs, not its name
 
 
 def _trailing_symbols(text: str) -> str:
@@ -120,13 +126,15 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
     if called:
         return clean(called[-1].group(1))
     segment = _strip_qualifiers(segment)
+    if (needs := _NEEDS_INSIDE.search(segment)) and clean(segment[: needs.start()]):
+        segment = segment[: needs.start()] + " "  # "- Village Ada needs 3500 litres, at": the name ends at "needs"
     unclosed = re.match(r"(?P<name>.*\S)\s*\((?P<inside>[^()]*)$", segment)
     if unclosed and clean(unclosed.group("name")) and not _TRAILING.search(unclosed.group("inside").rstrip(", ")):
         segment = unclosed.group("name") + " "  # "Unit 7 (our warehouse, x=30 y=70)": the name is before the bracket
     segment = _IS_CONTRACTED.sub(r"\g<noun>", segment)
     pieces = [p for p in _SENTENCE.split(segment) if p and p.strip()]
-    while len(pieces) > 1 and not clean(_TRAILING.sub("", pieces[-1])):
-        pieces = pieces[:-1]  # "1. Mr. Nowak - point (10;12)": the piece after the dash is only a cue word
+    while len(pieces) > 1 and (not clean(_TRAILING.sub("", pieces[-1])) or ATTRIBUTE_PIECE.match(pieces[-1])):
+        pieces = pieces[:-1]  # "1. Mr. Nowak - point (10;12)", "Village Ada - needs 3500 L - at 6,8": no name
     segment = pieces[-1] if pieces else segment
     segment = _TRAILING.sub("", segment)
     if ":" in segment:
@@ -192,9 +200,11 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
     if re.match(r"(?:i|we|you)\s+\w", text, re.IGNORECASE) or text.lower() in _NOT_NAMES:
         return None
     located = _NOUN_ON_STREET.fullmatch(text)
-    return located.group("noun") if located else text
+    defined = _DEFINED_AS.fullmatch(text)  # "launch pad = Pad": a description, then the place's name
+    return located.group("noun") if located else defined.group("name") if defined else text
 
 
+_DEFINED_AS = re.compile(r"[a-z][a-z ]{1,30}?\s*(?:=|:=|is\s+called|called|named)\s*(?P<name>[A-Z][\w'’ .-]{0,40})")
 _NOUN_ON_STREET = re.compile(
     r"(?P<noun>[a-z]{3,})\s+(?:on|in|off|along)\s+(?:the\s+)?[A-Z][\w'.]*(?:\s+[A-Z][\w'.]*){0,3}"
 )  # "the depot on Canal St": the place is the depot, the street only says where it is

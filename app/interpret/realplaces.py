@@ -104,6 +104,14 @@ def _names_something(word: str) -> bool:
     return word.lower().rstrip(".,;:") not in COMMON and word.lower() not in _CONNECTORS and len(word) > 2
 
 
+_CALENDAR = {
+    *("monday", "tuesday", "wednesday", "thursday", "friday", "saturday", "sunday"),
+    *("mon", "tue", "tues", "wed", "thu", "thur", "thurs", "fri", "sat", "sun"),
+    *("january", "february", "march", "april", "may", "june", "july", "august", "september", "october"),
+    *("november", "december", "jan", "feb", "mar", "apr", "jun", "jul", "aug", "sep", "sept", "oct", "nov", "dec"),
+}  # "two day trips (Mon + Tue)": a day, not the town of Mon in India
+
+
 _FOLLOWS_IN_A_LIST = re.compile(r"\s*(?:[,;:)(/]|\band\b|\bor\b|\bto\b|\bthen\b|\bvia\b|$|\.\s|\n)")
 
 
@@ -112,7 +120,8 @@ def unknown_names(text: str) -> list[str]:
     part ("Glenvarrow Springs": a town that is not in the gazetteer, not the Springs in South Africa)."""
     unknown: list[str] = []
     find_places(text, unknown)
-    return list(dict.fromkeys(unknown))
+    calendar = [n for n in unknown if all(w.lower() in _CALENDAR | _CONNECTORS for w in re.findall(r"[\w']+", n))]
+    return [n for n in dict.fromkeys(unknown) if n not in calendar]  # "on Sat and Sun" names days
 
 
 def find_places(text: str, unknown: list[str] | None = None) -> list[Mention]:
@@ -144,7 +153,7 @@ def find_places(text: str, unknown: list[str] | None = None) -> list[Mention]:
             if length == 1 and (name.lower() in COMMON or len(name) < 3 or (name.isupper() and len(name) <= 3)):
                 if _sentence_start(text, start) or name.lower() in COMMON or name.isupper():
                     continue
-            if re.match(r"(?:I|We|You|They|It|Let)['’]", name):
+            if re.match(r"(?:I|We|You|They|It|Let)['’]", name) or (length == 1 and name.lower() in _CALENDAR):
                 continue
             if length == 1 and _sentence_start(text, start) and not _FOLLOWS_IN_A_LIST.match(text, span[-1][2]):
                 if not any(fold(c.name) == fold(name) and c.population >= 100_000 for c, _ in candidates(name)):

@@ -44,7 +44,7 @@ _LIMIT = re.compile(
 _ORDER = re.compile(  # a weekday too: read alone, "X is Wednesday only" keeps its weekday
     r"\b(?:before|after|first|last|prior\s+to|ahead\s+of|earlier\s+than|later\s+than|followed\s+by|precede\w*|"
     r"same\s+(?:day|route|van|vehicle|trip)|together|separate\w*|day\s*#?\s*\d+|"
-    r"(?:mon|tues|wednes|thurs|fri|satur|sun)day)\b",
+    r"(?<!\bfor\s)(?<!\bthis\s)(?<!\bnext\s)(?:mon|tues|wednes|thurs|fri|satur|sun)day)\b",
     re.IGNORECASE,
 )  # a rule only when it names a place: "after completing their deliveries" describes, "B first" rules
 _FORBID = re.compile(
