@@ -138,11 +138,15 @@ def unplaced_pairs(text: str, spec: ProblemSpec, set_aside: list[tuple[float, fl
     return found
 
 
-def unexplained_quantities(text: str, spec: ProblemSpec, speed_said: bool = False) -> list[tuple[str, str]]:
+def unexplained_quantities(
+    text: str, spec: ProblemSpec, speed_said: bool = False, also_used: dict[str, set[float]] | None = None
+) -> list[tuple[str, str]]:
     """(quantity, its sentence) for each quantity of routing the spec does not hold. Clock times count when
     the plan can keep times (it has time windows, or the text says how fast the vehicles go): without a speed
     "I have clinic there from 2pm" cannot change a route."""
     used = _used_values(spec)
+    for kind, values in (also_used or {}).items():  # "at most 30 minutes of walking at 5 km/h": a length limit
+        used[kind] |= values
     timed = speed_said or any(c.kind == "time_windows" for c in spec.constraints)
     found: list[tuple[str, str]] = []
     scale = unit_km(without_examples(text)) if spec.metric == Metric.euclidean else None

@@ -6,7 +6,7 @@ without one; every route visits at least one stop unless an empty route is allow
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from app.interpret.facts import Facts
 from app.interpret.places import Place, PlaceBook
@@ -144,6 +144,21 @@ def _days_left(facts: Facts, count: int | None) -> dict[str, int] | str:
 def assemble(book: PlaceBook, facts: Facts, latlon: bool, groups: list[list[str]] | None = None) -> Assembly:
     """Build the ProblemSpec; `missing` says what a question must ask when one cannot be built."""
     out = Assembly()
+    timed = any(p.window is not None for p in book) or facts.end_by is not None
+    if facts.max_duration is not None and facts.max_length is None:
+        if facts.speed is None:
+            out.missing = (
+                f"how fast the routes travel, so that a limit of {facts.max_duration:g} minutes becomes a distance "
+                "(for example '5 km/h')"
+            )
+            return out
+        if timed or facts.service is not None or any(p.service for p in book):
+            out.missing = (
+                f"whether the {facts.max_duration:g}-minute limit on a route counts the time at the stops and any "
+                "waiting, or only the travel (say it as a distance, for example 'no route over 2.5 km')"
+            )
+            return out
+        facts = replace(facts, max_length=facts.max_duration * facts.speed)  # travel time at speed
     depot = facts.start
     if facts.service is not None:
         for place in book:

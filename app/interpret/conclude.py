@@ -70,7 +70,12 @@ def conclude(
             notes=notes,
             unread=[s for _, s in pairs],
         )  # a pair that is no place's: its place was lost, and planning would leave it out
-    unexplained = unexplained_quantities(text, spec, facts.speed is not None)
+    converted = (
+        {"time": {facts.max_duration}, "length": {facts.speed, facts.speed * 60}}
+        if facts.max_duration is not None and facts.speed is not None
+        else {}
+    )  # the limit said in minutes and the speed that made it a distance
+    unexplained = unexplained_quantities(text, spec, facts.speed is not None, converted)
     quantities = [(q, s) for q, s in unexplained if s not in asked_about]
     unused = [(q, s) for q, s in quantities if s not in settled]
     if unused:

@@ -98,9 +98,11 @@ def _merge_fleet(old: Facts, new: Facts, merged: Facts) -> None:
 def _merge_limits(old: Facts, new: Facts, merged: Facts) -> None:
     """A new length replaces the old; "no limit on length" removes it; capacity as usual."""
     if new.max_length is not None:
-        merged.max_length = new.max_length
+        merged.max_length, merged.max_duration = new.max_length, None
+    elif new.max_duration is not None:
+        merged.max_length, merged.max_duration = None, new.max_duration
     elif new.remove_max_length:
-        merged.max_length = None
+        merged.max_length = merged.max_duration = None
     replace_stated(frozenset({"capacity", "capacity_conflict"}))(old, new, merged)
 
 
@@ -146,7 +148,7 @@ READERS: tuple[FactReader, ...] = (
     ),
     FactReader(
         "limits",
-        frozenset({"max_length", "remove_max_length", "capacity", "capacity_conflict"}),
+        frozenset({"max_length", "max_duration", "remove_max_length", "capacity", "capacity_conflict"}),
         read_limits,
         _merge_limits,
     ),

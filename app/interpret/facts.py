@@ -26,6 +26,7 @@ class Facts:
     per_route: dict[int, tuple[str, str | None]] | None = None  # route number (1-based) -> (start, end)
     per_route_open: bool = False
     max_length: float | None = None
+    max_duration: float | None = None  # minutes of travel a route may take: "a round may take at most 30 minutes"
     remove_max_length: bool = False
     capacity: float | None = None
     capacity_conflict: tuple[float, float] | None = None

@@ -129,7 +129,9 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
     if (needs := _NEEDS_INSIDE.search(segment)) and clean(segment[: needs.start()]):
         segment = segment[: needs.start()] + " "  # "- Village Ada needs 3500 litres, at": the name ends at "needs"
     unclosed = re.match(r"(?P<name>.*\S)\s*\((?P<inside>[^()]*)$", segment)
-    if unclosed and clean(unclosed.group("name")) and not _TRAILING.search(unclosed.group("inside").rstrip(", ")):
+    if unclosed and (keyed := re.fullmatch(r"\s*([A-Za-z][\w'’ .-]{0,40}?)\s*[=:]\s*", unclosed.group("inside"))):
+        segment = keyed.group(1) + " "  # "from the Gatehouse (gatehouse = 0,0)": the bracket names the place
+    elif unclosed and clean(unclosed.group("name")) and not _TRAILING.search(unclosed.group("inside").rstrip(", ")):
         segment = unclosed.group("name") + " "  # "Unit 7 (our warehouse, x=30 y=70)": the name is before the bracket
     segment = _IS_CONTRACTED.sub(r"\g<noun>", segment)
     pieces = [p for p in _SENTENCE.split(segment) if p and p.strip()]

@@ -13,7 +13,8 @@ import re
 from app.interpret.clauses import rule_sentences, sentence_around
 from app.interpret.facts import Facts, Prose
 from app.interpret.scale import to_units
-from app.interpret.units import DISTANCE_UNIT, km_factor
+from app.interpret.units import DISTANCE_UNIT, duration_minutes, km_factor
+from app.interpret.units import DURATION as DURATION_WORDS
 
 N = r"(?P<n>\d+(?:\.\d+)?)"
 U = rf"\s*(?P<unit>{DISTANCE_UNIT})?"
@@ -126,6 +127,24 @@ _DISTANCE_WORDS = re.compile(
     r"trip|tour|walk\w*|ride|cover|far|further|farther|loop|units?)\b",
     re.IGNORECASE,
 )
+_TRAVEL = r"(?:of\s+)?(?:walking|driving|flying|riding|cycling|travel(?:l?ing)?|travel\s+time|time\s+on\s+the\s+road)"
+_DURATION_LIMIT = [
+    re.compile(
+        rf"\b{SUBJECT}\s+(?:may|can|should|must|is\s+allowed\s+to)\s+(?:only\s+)?(?:take|last)\s+(?:at\s+most|up\s+to|"
+        rf"no\s+more\s+than|a\s+maximum\s+of|max(?:imum)?)\s*(?P<d>{DURATION_WORDS})(?:\s+{_TRAVEL})?",
+        re.IGNORECASE,
+    ),
+    re.compile(
+        rf"\bno\s+{SUBJECT}\s+(?:may\s+|should\s+|can\s+|must\s+)?(?:takes?|lasts?|be)\s+(?:longer|more)\s+than\s+"
+        rf"(?P<d>{DURATION_WORDS})",
+        re.IGNORECASE,
+    ),
+    re.compile(
+        rf"\b(?:at\s+most|no\s+more\s+than|max(?:imum)?|up\s+to)\s+(?P<d>{DURATION_WORDS})\s+{_TRAVEL}\s+(?:per|a|each|in\s+any)\s+"
+        rf"{SUBJECT}",
+        re.IGNORECASE,
+    ),
+]  # "a round may take at most 30 minutes of walking": a length limit once the speed is known
 _REMOVE_LIMIT = re.compile(
     r"\b(?:no|without\s+(?:a|the|any))\s+(?:length\s+|distance\s+|daily\s+)?limit\b|\b(?:remove|drop|lift|forget|"
     r"ignore)\s+(?:the\s+)?(?:length\s+|distance\s+|daily\s+|km\s+)?(?:limit|cap|restriction|maximum)",
@@ -170,6 +189,13 @@ _CAPACITY = [
         rf"\b[a-z]+[ _]per[ _](?:truck|van|vehicle|lorry|car|bike|trailer)\s*[=:]\s*{N}", re.IGNORECASE
     ),
 ]
+_SAYS_ITS_VEHICLE = (_CAPACITY[0], _CAPACITY[3], _CAPACITY[-1])  # "capacity 20", "Q = 20", "kg per van = 800"
+_CARRIER = re.compile(
+    r"\b(?:vehicles?|vans?|trucks?|lorry|lorries|robots?|cars?|trailers?|each|every|couriers?|drones?|bikes?|"
+    r"capacit\w*|tankers?|minibus(?:es)?|bus(?:es)?|coaches|boats?|ships?|shuttles?|wagons?|carts?|planes?|"
+    r"scooters?|motorbikes?|taxis?|ambulances?)\b",
+    re.IGNORECASE,
+)
 _CAPACITY_CONTEXT = re.compile(r"\b(?:minutes?|hours?|km|miles?|long|distance|drive|per\s+hour|speed)\b", re.IGNORECASE)
 
 
@@ -258,7 +284,10 @@ def read_limits(prose: Prose) -> Facts:
             break
     if facts.max_length is None:
         facts.max_length = _length_clause(text, metric_km, prose.unit_km)
-    if facts.max_length is None and _REMOVE_LIMIT.search(text):
+    if facts.max_length is None:
+        said = next((m for pattern in _DURATION_LIMIT if (m := pattern.search(text))), None)
+        facts.max_duration = duration_minutes(said.group("d")) if said else None
+    if facts.max_length is None and facts.max_duration is None and _REMOVE_LIMIT.search(text):
         facts.remove_max_length = True
     found: list[float] = []
     for pattern in _CAPACITY:
@@ -266,18 +295,10 @@ def read_limits(prose: Prose) -> Facts:
             after = text[match.end() : match.end() + 14]
             if _CAPACITY_CONTEXT.match(after.strip()) or re.match(r"\s*(?:minutes?|hours?|km|miles?|min)\b", after):
                 continue
-            if (
-                pattern is not _CAPACITY[0]
-                and pattern is not _CAPACITY[3]
-                and pattern is not _CAPACITY[5]
-                and not re.search(
-                    r"\b(?:vehicles?|vans?|trucks?|lorry|lorries|robots?|cars?|trailers?|each|every|couriers?|drones?|"
-                    r"bikes?|capacit\w*)\b",
-                    sentence_around(text, match.start(), match.end()),
-                    re.IGNORECASE,
-                )
+            if pattern not in _SAYS_ITS_VEHICLE and not _CARRIER.search(
+                sentence_around(text, match.start(), match.end())
             ):
-                continue
+                continue  # "holds 12" about something that is no vehicle
             found.append(float(match.group("n")))
     if not found and (clause := _capacity_clause(text)) is not None:
         found.append(clause)

@@ -151,6 +151,7 @@ def read_ordering(prose: Prose) -> Facts:
                     facts.precedence.append((before, d.place.label, same))
                 elif before == b.place.label and after == a.place.label:
                     facts.precedence.append((d.place.label, after, same))
+    facts.precedence += _rules_about_references(text, mentions, sentences)
     facts.precedence = list(dict.fromkeys(facts.precedence))  # a rule said twice (a note and a sentence) is one
     for a, b in pickup_pairs(text, pairs):
         if not any(r[:2] == (a.place.label, b.place.label) for r in facts.precedence):
@@ -192,6 +193,59 @@ def read_ordering(prose: Prose) -> Facts:
     if _GROUPS.search(text):
         facts.one_per_group = True
     return facts
+
+
+_COUNT_WORDS = {"both": 2, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6}
+_REFERENCE = (
+    r"(?P<ref>(?:all|both)\s+of\s+them|them\s+all|both|(?:those|these|the|all)\s+(?P<k>two|three|four|five|six|\d)"
+    r"(?:\s+(?:places|stops|of\s+them|[a-z]+s))?|them|those|these)"
+)
+_WHOLE_SENTENCE_END = re.compile(r"[!?\n]|(?<!\bMrs)(?<!\bMr)(?<!\bMs)(?<!\bDr)(?<!\bSt)(?<!\bMt)(?<!\bNo)\.")
+_VERB = (
+    r"\s+(?:(?:must|should|have\s+to|has\s+to|need\s+to|needs\s+to|all|will|only|can\s+only)\s+)*"
+    r"(?:come|go|be(?:\s+visited|\s+done)?)?\s*"
+)
+_REFERENCE_FIRST = re.compile(rf"\b{_REFERENCE}{_VERB}(?P<dir>before|after)\s+(?:the\s+)?$", re.IGNORECASE)
+_REFERENCE_AFTER = re.compile(rf"{_VERB}(?P<dir>before|after)\s+{_REFERENCE}\b", re.IGNORECASE)
+
+
+def _referred(text: str, mentions: list[Mention], anchor: Mention, ref: re.Match[str], ref_start: int) -> list[str]:
+    """The places 'those three' / 'both of them' refer to: the last mentions before the reference in its
+    sentence (the anchor excluded), as many as the words count, else the list that ends just before it."""
+    begin = max((m.end() for m in _WHOLE_SENTENCE_END.finditer(text, 0, ref_start)), default=0)
+    earlier = [m for m in mentions if begin <= m.start < ref_start and m.place is not anchor.place]
+    number = ref.group("k")
+    wanted = (int(number) if number.isdigit() else _COUNT_WORDS[number.lower()]) if number else None
+    if wanted is None and ref.group("ref").lower().startswith("both"):
+        wanted = 2
+    if wanted is None:  # "them": the list just before, its members joined by commas, "and", "for"
+        run = earlier[-1:]
+        for previous, current in zip(reversed(earlier[:-1]), reversed(earlier[1:]), strict=False):
+            if not re.fullmatch(r"\s*(?:,|and|&|or)?\s*(?:for\s+|the\s+)?", text[previous.end : current.start]):
+                break
+            run.insert(0, previous)
+        return [m.place.label for m in run] if len(run) >= 2 else []
+    chosen = earlier[-wanted:]
+    return [m.place.label for m in chosen] if len(chosen) == wanted else []
+
+
+def _rules_about_references(text: str, mentions: list[Mention], sentences: _Sentences) -> list[tuple[str, str, bool]]:
+    """'so those three come BEFORE the Lab', 'the Pharmacy must come before both of them'."""
+    rules: list[tuple[str, str, bool]] = []
+    for anchor in mentions:
+        same = sentences.says_same_route(anchor.start)
+        before = text[max(0, anchor.start - 90) : anchor.start]
+        if (first := _REFERENCE_FIRST.search(before)) is not None:
+            start = anchor.start - len(before) + first.start()
+            ahead = first.group("dir").lower() == "before"  # "those three come BEFORE the Lab"
+            for label in _referred(text, mentions, anchor, first, start):
+                rules.append((label, anchor.place.label, same) if ahead else (anchor.place.label, label, same))
+        after = _REFERENCE_AFTER.match(text, anchor.end)
+        if after is not None:
+            ahead = after.group("dir").lower() == "before"  # "the Pharmacy must come before both of them"
+            for label in _referred(text, mentions, anchor, after, anchor.start):
+                rules.append((anchor.place.label, label, same) if ahead else (label, anchor.place.label, same))
+    return rules
 
 
 class _Sentences:

@@ -16,6 +16,7 @@ from app.interpret.mentions import find_mentions
 from app.interpret.places import Place
 from app.interpret.units import CLOCK, DURATION, clock_minutes, duration_minutes
 
+_ROW_NOTE = r"(?:[-–—:]\s*[a-z][\w '-]{0,30}?,\s*)?"  # "Mr Kowalski - insulin, needs to be seen before 10:00"
 _DEMAND = re.compile(
     r"^\s*(?:\([^)]*\)\s*)?(?:needs|wants|requires|orders|ordered|gets|receives|takes\s+delivery\s+of|has\s+a\s+demand"
     r"\s+of|has\s+demand|demands?|demand\s+(?:is|of|=|:))\s*(?P<n>\d+(?:\.\d+)?)\s*(?!\s*(?:min|minutes|hours?|h)\b)",
@@ -34,18 +35,19 @@ _OPEN = re.compile(
 )
 _BY = re.compile(r"\b(?:deliver(?:y|ed)?\s+to|reach|visit|be\s+at|arrive\s+at|get\s+to|serve)\s+$", re.IGNORECASE)
 _BY_AFTER = re.compile(
-    rf"^\s*(?:\([^)]*\)\s*)?(?:must\s+be\s+(?:visited|served|reached)\s+|only\s+)?"
+    rf"^\s*(?:\([^)]*\)\s*)?{_ROW_NOTE}(?:(?:must|needs?\s+to|has\s+to|should)\s+be\s+(?:visited|served|reached|seen|"
+    rf"there)\s+|only\s+)?"
     rf"(?:by|before|no\s+later\s+than)\s+(?P<t>{CLOCK})",
     re.IGNORECASE,
 )
 _NOT_BEFORE = re.compile(
-    rf"^\s*(?:\([^)]*\)\s*)?(?:can'?t|cannot|can\s+not|must\s+not|mustn'?t|shouldn'?t)\s+be\s+"
-    rf"(?:visited|served|reached)\s+(?:before|until)\s+(?P<t>{CLOCK})|^\s*(?:only\s+)?"
+    rf"^\s*(?:\([^)]*\)\s*)?{_ROW_NOTE}(?:can'?t|cannot|can\s+not|must\s+not|mustn'?t|shouldn'?t)\s+be\s+"
+    rf"(?:visited|served|reached)\s+(?:before|until)\s+(?P<t>{CLOCK})|^\s*{_ROW_NOTE}(?:only\s+)?"
     rf"(?:after|not\s+before|from)\s+(?P<u>{CLOCK})\b(?!\s*(?:-|–|to|until))",
     re.IGNORECASE,
 )
 _ANY_WINDOW = re.compile(
-    rf"^\s*(?:\([^)]*\)\s*)?(?:[:=\-–]\s*|(?:'s)?\s*(?:time\s+)?window\s*(?:is|:|=)?\s*|is\s+(?:only\s+)?open\s+|"
+    rf"^\s*(?:\([^)]*\)\s*)?{_ROW_NOTE}(?:[:=\-–]\s*|(?:'s)?\s*(?:time\s+)?window\s*(?:is|:|=)?\s*|is\s+(?:only\s+)?open\s+|"
     rf"open\s+|available\s+)?(?P<w>(?:from\s+|between\s+|after\s+)?(?:{CLOCK}|\d{{1,2}})\s*(?:-|–|—|to|until|and|"
     rf",?\s*(?:but\s+)?(?:till|until|before))\s*"
     rf"(?:{CLOCK}|\d{{1,2}}(?:\s*[ap]\.?m\.?)?))",
@@ -64,6 +66,41 @@ _ELLIPTIC_DEMAND = re.compile(
     r"^\s*(?:\([^)]*\)\s*)?(?:only\s+|just\s+)?(?P<n>\d+(?:\.\d+)?)\b(?!\s*(?:min|minutes|hours?|h|am|pm|[:.]\d))"
 )
 FAR = float("inf")
+
+
+_EXCEPT_SERVICE = re.compile(
+    rf"\bexcept\s+(?:for\s+)?(?:the\s+)?(?:(?P<k>two|three|four|five|\d+)\s+)?(?P<word>[a-z][a-z-]+)\s+"
+    rf"(?:ones|visits|stops|jobs|calls|patients|customers)\s*,?\s*(?:which|that|who)?\s*(?:are|take|last|need)\s+"
+    rf"(?:only\s+)?(?P<d>{DURATION})",
+    re.IGNORECASE,
+)
+_COUNT = {"two": 2, "three": 3, "four": 4, "five": 5}
+
+
+def _service_exceptions(text: str, prose: Prose) -> dict[str, float]:
+    """'each visit 25 min, except the two insulin ones which are 15 min': the places whose own line says
+    'insulin' take 15 minutes; nothing when the lines do not hold as many as the text counts."""
+    found: dict[str, float] = {}
+    for match in _EXCEPT_SERVICE.finditer(text):
+        word, minutes = match.group("word").lower(), duration_minutes(match.group("d"))
+        if minutes is None:
+            continue
+        lines = [line for line in text.splitlines() if re.search(rf"\b{re.escape(word)}\b", line, re.IGNORECASE)]
+        labels = list(
+            dict.fromkeys(
+                m.place.label for line in lines if line is not match.string for m in find_mentions(line, prose.book)
+            )
+        )
+        labels = [label for label in labels if not re.search(rf"\b{re.escape(word)}\b", label, re.IGNORECASE)]
+        said = match.group("k")
+        wanted = (int(said) if said.isdigit() else _COUNT[said.lower()]) if said else None
+        sentence_line = next((line for line in lines if match.group(0) in line), "")
+        labels = [
+            label for label in labels if not find_mentions(sentence_line, prose.book) or label not in sentence_line
+        ]
+        if labels and (wanted is None or wanted == len(labels)):
+            found.update({label: minutes for label in labels})
+    return found
 
 
 def _unset(place: Place, said: dict[str, object], name: str) -> bool:
@@ -119,5 +156,7 @@ def read_prose_values(prose: Prose) -> Facts:
             early = clock_minutes(n.group("t") or n.group("u"))
             if early is not None:
                 said["window"] = (early, FAR)
+    for label, minutes in _service_exceptions(text, prose).items():
+        found.setdefault(label, {})["service"] = minutes
     values = {label: PlaceValues(**said) for label, said in found.items() if said}  # type: ignore[arg-type]
     return Facts(place_values=values)

@@ -38,7 +38,12 @@ _ORDER_WORD = re.compile(r"\b(?:before|after|until|once|when|then|first)\b", re.
 _THEN_FOR_THAN = re.compile(
     r"\b(more|less|longer|shorter|further|farther|greater|fewer|higher|bigger|later|earlier)\s+then\b", re.I
 )  # "not more then 75 km": the common slip
-_THOUSANDS = re.compile(r"(?<![\d.,])\d{1,3}(?:,\d{3})+(?=\s*[A-Za-z€$£])")
+_THOUSANDS = re.compile(
+    r"(?<![\d.,])\d{1,3}(?:,\d{3})+(?=\s*[A-Za-z€$£])|"
+    r"(?<![\d.,]\s)(?<![\d.,])\d{1,3}(?:[ \u00a0\u202f]\d{3})+(?=\s*(?:litres?|liters?|l\b|kg|kilos?|tons?|tonnes?|"
+    r"units?|gallons?|boxes|crates|pallets|parcels|items|bottles|bags))",
+    re.IGNORECASE,
+)  # "a payload of 1,000 kg", "carries 10 000 litres": one number
 
 
 def prepare(text: str, book: PlaceBook | None = None) -> str:
@@ -53,7 +58,7 @@ def prepare(text: str, book: PlaceBook | None = None) -> str:
             if count:
                 protected[token] = name
     text = _THEN_FOR_THAN.sub(r"\1 than", weekdays_as_days(digitize(text)))
-    text = _THOUSANDS.sub(lambda m: m.group(0).replace(",", ""), text)  # "a payload of 1,000 kg": one number
+    text = _THOUSANDS.sub(lambda m: re.sub(r"[,\s]", "", m.group(0)), text)
     for token, name in protected.items():
         text = text.replace(token, name)
     return text
