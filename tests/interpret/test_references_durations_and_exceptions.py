@@ -29,8 +29,11 @@ def test_a_rule_about_those_three(rule: str) -> None:
 
 
 def test_a_rule_about_both_of_them_in_a_follow_up() -> None:
-    first = "Home visits, start and end at the Surgery.\nSurgery 5 5\nMr Lee 9 12\nMrs Adams 1 10\nPharmacy 5 12\nMr Costa 11 6"
-    second = "I pick up prescriptions at the Pharmacy for Mr Lee and for Mrs Adams, so the Pharmacy must come before both of them."
+    first = "Home visits, start and end at the Surgery.\nSurgery 5 5\nMr Lee 9 12\nMrs Adams 1 10\nPharmacy 5 12\n"
+    second = (
+        "I pick up prescriptions at the Pharmacy for Mr Lee and for Mrs Adams, so the Pharmacy must come before "
+        "both of them."
+    )
     result = interpret([first, second])
     assert result.spec is not None, result.question
     found = {(c.before, c.after) for c in result.spec.constraints if c.kind == "precedence"}
