@@ -41,12 +41,14 @@ def main(argv: list[str]) -> int:
     parser.add_argument(
         "--sizes", type=str, default=",".join(map(str, SIZES)), help="--study-set: stops, comma-separated"
     )
+    parser.add_argument("--ids", type=str, default=None, help="--study-set: only these requests, comma-separated")
     parser.add_argument("--doc", type=Path, default=Path("docs/evaluation.md"), help="where --ablation writes")
     args = parser.parse_args(argv)
     if args.study_set:
         logging.basicConfig(level=logging.INFO, format="%(message)s")
         sizes = tuple(int(s) for s in args.sizes.split(",") if s.strip())
-        found = write_set(args.set_file, args.seconds, sizes=sizes)
+        ids = {i.strip() for i in args.ids.split(",") if i.strip()} if args.ids else None
+        found = write_set(args.set_file, args.seconds, ids=ids, sizes=sizes)
         proven = sum(1 for r in found if r.proven)
         print(f"wrote {len(found)} best known answers ({proven} proven) into {args.set_file}", file=sys.stderr)
         return 0

@@ -7,6 +7,7 @@ from app.eval.study.problems import SEEDS, SIZES, TYPES, days_for, digest, every
 from app.eval.study.reference import SET_FILE, best_known, problem_of, prove_one_depot, read_set
 from app.problem.constraints import Capacity, Precedence
 from app.solve.exact import solve_exact
+from app.solve.types import Budget
 from app.verify import compile_spec, infeasibility_reasons, verify
 
 
@@ -82,3 +83,22 @@ def test_best_known_is_proven_for_a_small_tour_and_stated_as_such() -> None:
     assert reference.proven and reference.how == "optimal, proven by the portfolio's exact DP"
     assert reference.lower_bound == reference.best_cost
     assert abs(verify(compile_spec(problem.spec), reference.routes).cost - reference.best_cost) < 1e-5
+
+
+def test_the_depot_each_day_milp_proves_what_the_exact_dp_proves() -> None:
+    """Its cuts forbid only what no day may do (a cycle of stops alone, a path between two depots): on small
+    requests it reaches the DP's proven optimum from a poor start, a lone-stop day included."""
+    from app.eval.study.depots_milp import _Model, prove_depot_each_day
+
+    model = _Model(compile_spec(make("depot_each_day", 9, 1).spec))
+    assert all(model.edge(int(a), int(b)) == c for c, (a, b) in enumerate(zip(model.ei, model.ej, strict=True)))
+    for stops in (8, 11):
+        problem = compile_spec(make("depot_each_day", stops, 1).spec)
+        exact = solve_exact(problem)
+        assert exact is not None and exact[2]
+        start = [[s] for s in problem.stops[:2]] + [list(problem.stops[2:])]
+        found = prove_depot_each_day(problem, start, Budget(time_limit_s=20.0))
+        assert found.proven and found.routes is not None, stops
+        assert verify(problem, found.routes).feasible
+        assert abs(found.cost - exact[1]) < 1e-6 and abs(found.lower_bound - exact[1]) < 1e-6
+    assert any(len(route) == 1 for route in solve_exact(compile_spec(make("depot_each_day", 8, 1).spec))[0])

@@ -1,10 +1,12 @@
 """The study set's best known answers, and the file that keeps them (`set.jsonl`, one line per request).
 
 Proven where a proof finishes: the portfolio's own (the exact DP up to 17 stops on one route, the MILP for
-plain tours), and for several days from one depot the same MILP on the classic transformation (the depot
+plain tours); for several days from one depot the same MILP on the classic transformation (the depot
 copied once per day, copy-to-copy edges priced out of any tour: a tour of that graph is exactly a set of
-non-empty days). Elsewhere the best of long portfolio runs, stated as such, with a lower bound where
-app/solve/bounds.py has one. The routes are kept, so anyone can verify each best known cost.
+non-empty days); for a depot each day a MILP of its own (app/eval/study/depots_milp.py). Elsewhere the best
+of long portfolio runs (and of earlier reference runs of the same request), stated as such, with a lower
+bound from the MILP or app/solve/bounds.py where one has it. The routes are kept, so anyone can verify each
+best known cost.
 
     python -m app eval --study-set [--seconds S]   # S: seconds for a 100-stop request (others pro rata)
 
@@ -15,12 +17,14 @@ from __future__ import annotations
 
 import json
 import logging
+import math
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
+from app.eval.study.depots_milp import prove_depot_each_day
 from app.eval.study.problems import SIZES, Problem, digest, every_problem, make
 from app.solve import bounds
 from app.solve.milp_tsp import prove_tour
@@ -55,15 +59,19 @@ def seconds_for(stops: int, at_100: float = SECONDS_AT_100) -> float:
     return round(at_100 * max(0.2, stops / 100.0), 1)
 
 
-def best_known(problem: Problem, seconds: float) -> Reference:
-    """The best answer two portfolio runs (seeds 0 and 1, half the time each) find, then a proof if one
-    finishes in what is left (the transformation MILP for several days from one depot)."""
+PROVEN_BY_MILP = ("one_depot", "depot_each_day")  # the kinds with a MILP of their own here
+
+
+def best_known(problem: Problem, seconds: float, known: Reference | None = None) -> Reference:
+    """The best answer two portfolio runs (seeds 0 and 1) find, or `known`'s routes (an earlier reference of
+    the same request) when they are better, then a proof if one finishes in what is left: the transformation
+    MILP for several days from one depot, the depot-each-day MILP (app/eval/study/depots_milp.py)."""
     started = time.monotonic()
     compiled = compile_spec(problem.spec)
     best_cost, best_routes, proven, how, lower = float("inf"), [], False, "", None
     runs = 2
-    # several days from one depot keep half the time for the transformation's proof
-    each = seconds / runs / (2 if problem.kind == "one_depot" else 1)
+    # the kinds with a MILP keep half the time for its proof
+    each = seconds / runs / (2 if problem.kind in PROVEN_BY_MILP else 1)
     for seed in range(runs):
         result = solve(compiled, each, SolveCallbacks(), lambda: False, None, seed, twins=False)
         if result.best is None or not result.best.verdict.feasible:
@@ -76,9 +84,22 @@ def best_known(problem: Problem, seconds: float) -> Reference:
             prover = "exact DP" if result.best.generator == "exact" else "MILP"
             proven, how = True, f"optimal, proven by the portfolio's {prover}"
             break
+    earlier = False
+    if known is not None and known.digest == digest(problem.spec) and known.best_cost < best_cost - 1e-9:
+        verdict = verify(compiled, known.routes)
+        if verdict.feasible and not proven:
+            best_cost, best_routes, earlier = verdict.cost, [list(r) for r in known.routes], True
     if not best_routes:
         raise RuntimeError(f"{problem.id}: no feasible answer in {seconds} s")
     left = max(1.0, seconds - (time.monotonic() - started))
+    if not proven and problem.kind == "depot_each_day":
+        outcome = prove_depot_each_day(compiled, best_routes, Budget(time_limit_s=left))
+        if outcome.routes is not None and outcome.cost < best_cost - 1e-9:
+            best_cost, best_routes = outcome.cost, outcome.routes
+        if math.isfinite(outcome.lower_bound):
+            lower = max(lower or 0.0, min(outcome.lower_bound, best_cost))
+        if outcome.proven:
+            proven, how = True, "optimal, proven by the depot-each-day MILP"
     if not proven and problem.kind == "one_depot":
         proof = prove_one_depot(compiled, best_routes, left)
         if proof is not None:
@@ -89,7 +110,10 @@ def best_known(problem: Problem, seconds: float) -> Reference:
             if is_proven:
                 proven, how = True, "optimal, proven by the MILP on the depot copied once per day"
     if not proven:
-        how = f"best of {runs} portfolio runs (seeds 0 and 1, {each:.1f} s each), not proven"
+        how = f"best of {runs} portfolio runs (seeds 0 and 1, {each:.1f} s each)"
+        how += " and an earlier reference run, not proven" if earlier else ", not proven"
+        if problem.kind in PROVEN_BY_MILP and lower is not None:
+            how += "; the lower bound is the MILP's"
         if lower is None and bounds.applies(compiled):
             lower = bounds.lower_bound(compiled, min(2.0, left))
     if proven:
@@ -147,15 +171,15 @@ def write_set(
     sizes: tuple[int, ...] = SIZES,
 ) -> list[Reference]:
     """Compute every request's best known answer and write the set file, one JSON line each (as each is
-    found, so a stopped run keeps what it had); with `ids`, only those are recomputed and the other lines
-    are kept as they are."""
-    kept = {r.id: r for r in read_set(path)} if ids is not None and path.exists() else {}
+    found, so a stopped run keeps what it had), an earlier line's routes the incumbent to beat; with `ids`,
+    only those are recomputed and the other lines are kept as they are."""
+    kept = {r.id: r for r in read_set(path)} if path.exists() else {}
     found = []
     for problem in every_problem(sizes):
         if ids is not None and problem.id not in ids and problem.id in kept:
             found.append(kept[problem.id])
             continue
-        reference = best_known(problem, seconds_for(problem.stops, at_100))
+        reference = best_known(problem, seconds_for(problem.stops, at_100), kept.get(problem.id))
         log.info("%s: %.2f (%s, %.1f s)", reference.id, reference.best_cost, reference.how, reference.seconds)
         found.append(reference)
         path.write_text("".join(json.dumps(asdict(r)) + "\n" for r in found), encoding="utf-8")

@@ -172,9 +172,10 @@ def _references(study: Study) -> list[str]:
     proven = [r for r in refs if r.proven]
     lines = [
         f"Best known answers ({study.set_file}, made by `python -m app eval --study-set`): {len(proven)} of "
-        f"{len(refs)} proven optimal, the rest the best of long portfolio runs (stated per request below, with a "
-        "lower bound where app/solve/bounds.py has one). Each line keeps the routes, verified again when the "
-        "study reads it.",
+        f"{len(refs)} proven optimal (by the portfolio's DP or MILP, the MILP on the depot copied once per day, or "
+        "the depot-each-day MILP of app/eval/study/depots_milp.py), the rest the best of long portfolio runs, "
+        "stated per request below with a lower bound where a MILP or app/solve/bounds.py has one. Each line keeps "
+        "the routes, verified again when the study reads it.",
         "",
         "| request | best known | how | lower bound | gap of the study's best run to it |",
         "|---|---|---|---|---|",
