@@ -123,6 +123,13 @@ def solve_problem(
     left = max(time_limit_s - (time.monotonic() - started), MIN_SEARCH_SHARE * time_limit_s)
     result = solve(compiled, left, callbacks or SolveCallbacks(), should_stop, generators=generators, seed=seed)
     best = best_answer(problem, result)
+    road_notes: list[str] = []
+    if best is not None and problem.metric is Metric.road:  # each route drawn along the roads
+        from app.roads.geometry import road_lines
+
+        lines, road_notes = road_lines(problem, [route.stops for route in best.routes])
+        drawn = [route.model_copy(update={"road": line}) for route, line in zip(best.routes, lines, strict=True)]
+        best = best.model_copy(update={"routes": drawn})
     error: str | None = None
     if result.cancelled:
         status = RunStatus.cancelled
@@ -139,6 +146,7 @@ def solve_problem(
         cost_history=result.cost_history,
         candidates=result.candidates,
         elapsed_s=time.monotonic() - started,
+        notes=road_notes,
     )
 
 
@@ -246,7 +254,7 @@ def _interpret_and_solve(
     outcome = solved.model_copy(update=common)
     claims = _self_check(client, conversation, unverified, outcome)
     read_notes = [*([_cut_note(cut, run_input.previous_problem)] if cut else []), *reading.changes, *reading.notes]
-    notes = [*read_notes, *claims]
+    notes = [*read_notes, *solved.notes, *claims]
     return outcome.model_copy(update={"notes": notes, "reply": describe(outcome, notes=read_notes, after=claims)})
 
 

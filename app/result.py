@@ -69,6 +69,9 @@ class RouteResult(_ReadByKey):
 
     stops: list[str]
     cost: float
+    road: list[list[float]] | None = Field(
+        default=None, description="metric 'road': the route along the roads, [lon, lat] points from start to end"
+    )
 
 
 class UnassignedStop(_ReadByKey):

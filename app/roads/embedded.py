@@ -74,6 +74,22 @@ class EmbeddedEngine:
             raise RoadsUnavailable(f"Valhalla's matrix is a {type(answer).__name__}, not an object")
         return matrix_from_answer(answer, points, lambda i, j: self._pair(points[i], points[j], costing))
 
+    def shape(self, points: Sequence[Point], costing: str = DEFAULT_COSTING) -> list[Point]:
+        from app.roads.geometry import decode_polyline
+
+        request = {
+            "locations": [{"lat": lat, "lon": lon} for lat, lon in points],
+            "costing": costing,
+            "directions_type": "none",
+        }
+        try:
+            legs = self._call("route", request)["trip"]["legs"]
+            return [point for leg in legs for point in decode_polyline(leg["shape"])]
+        except _Refused as exc:
+            raise RoadsUnavailable(f"Valhalla found no route through the stops: {exc}") from exc
+        except (KeyError, TypeError, IndexError) as exc:
+            raise RoadsUnavailable(f"Valhalla's route has no shape ({exc!r})") from exc
+
     def _pair(self, a: Point, b: Point, costing: str) -> tuple[float, float] | None:
         """One pair as a route (the many-to-many search gives up on some pairs a route finds, such as those
         that need a U-turn); None when there is no road from a to b."""

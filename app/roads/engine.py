@@ -47,3 +47,8 @@ class RoadEngine(Protocol):
     def matrix(self, points: Sequence[Point], costing: str = DEFAULT_COSTING) -> RoadMatrix:
         """Every pair's road km and seconds; raises OffRoad or RoadsUnavailable."""
         ...
+
+    def shape(self, points: Sequence[Point], costing: str = DEFAULT_COSTING) -> list[Point]:
+        """The road from the first point through the others in order, as (lat, lon) points; raises
+        RoadsUnavailable when the engine gives none."""
+        ...

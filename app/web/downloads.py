@@ -80,10 +80,13 @@ def result_geojson(run: RunRecord) -> dict[str, Any]:
     if spec is not None and run.best is not None and coords != "none":
         routes = run.best.routes
         for points in route_points(spec, [route.stops for route in routes]):
-            line = [[p.px, p.py] for p in points]
             number = points[0].route if points else 0
             cost = routes[number - 1].cost if points else None
-            features.append(_feature("LineString", line, route=number, cost=cost, stops=[p.label for p in points]))
+            road = routes[number - 1].road if points and coords == "geo" else None  # metric 'road': along the roads
+            line: list[Any] = road or [[p.px, p.py] for p in points]
+            features.append(
+                _feature("LineString", line, route=number, cost=cost, stops=[p.label for p in points], road=bool(road))
+            )
             features += [
                 _feature(
                     "Point",
