@@ -20,6 +20,7 @@ integers as in pyvrp_engine (costs and times up, limits down); the verifier judg
 
 from __future__ import annotations
 
+import time
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
@@ -28,6 +29,8 @@ from ortools.constraint_solver import pywrapcp, routing_enums_pb2
 from ortools.util.optional_boolean_pb2 import BOOL_TRUE
 
 from app.problem.timeline import FleetData
+from app.problem.vehicles import Vehicle
+from app.solve import fleet_search
 from app.solve.pyvrp_engine import SAFE_INT, down, power_scale, up
 from app.solve.types import Budget, Candidate, Proposal, Traits
 from app.verify import Compiled
@@ -47,14 +50,43 @@ def why_not(problem: Compiled) -> str | None:
     return None
 
 
+@dataclass(frozen=True)
+class Nodes:
+    """The model's nodes: the spec's locations (0..n-1), the open routes' dummy end, and one loading node per
+    job whose delivery rides from the start (VROOM's convention) where some dimension also picks up: the
+    job's delivery is loaded there, at the start of whichever vehicle serves it, and unloaded at the job,
+    so every load dimension counts forward from 0 with OR-Tools' own filters (tying a dimension's start to
+    the route's total delivery with a constraint made each move go through the CP solver: 440 branches in
+    5 s on 60 tasks against 300,000 without it)."""
+
+    n: int
+    dummy: int | None
+    loading: dict[int, int]  # loading node -> the job's node
+
+    @property
+    def size(self) -> int:
+        return self.n + (1 if self.dummy is not None else 0) + len(self.loading)
+
+    def places(self, start: int) -> np.ndarray:
+        """The location each node stands for on a vehicle starting at `start` (the dummy stands anywhere:
+        its legs are zeroed)."""
+        out = np.arange(self.size)
+        if self.dummy is not None:
+            out[self.dummy] = start
+        for node in self.loading:
+            out[node] = start
+        return out
+
+
 @dataclass
 class FleetModel:
     """A closed routing model and how to read answers off it."""
 
     manager: pywrapcp.RoutingIndexManager
     routing: pywrapcp.RoutingModel
-    labels: list[str]  # node -> label
+    labels: list[str]  # spec node -> label
     stop_node: dict[str, int]
+    nodes: Nodes
 
     def routes(self, solution: pywrapcp.Assignment) -> list[list[str]]:
         """Stop labels per vehicle, in vehicle order, trailing unused vehicles dropped."""
@@ -63,7 +95,9 @@ class FleetModel:
             index = solution.Value(self.routing.NextVar(self.routing.Start(v)))
             route = []
             while not self.routing.IsEnd(index):
-                route.append(self.labels[self.manager.IndexToNode(index)])
+                node = self.manager.IndexToNode(index)
+                if node < self.nodes.n:
+                    route.append(self.labels[node])
                 index = solution.Value(self.routing.NextVar(index))
             out.append(route)
         while out and not out[-1]:
@@ -71,11 +105,16 @@ class FleetModel:
         return out
 
     def assignment(self, routes: Sequence[Sequence[str]]) -> pywrapcp.Assignment | None:
-        """An incumbent as an assignment, or None when it does not fit this model."""
+        """An incumbent as an assignment (loading nodes first on each route), or None when it does not fit."""
         vehicles = self.routing.vehicles()
         if len(routes) > vehicles or any(s not in self.stop_node for r in routes for s in r):
             return None
-        rows = [[self.manager.NodeToIndex(self.stop_node[s]) for s in r] for r in routes]
+        load_of = {job: node for node, job in self.nodes.loading.items()}
+        rows = []
+        for r in routes:
+            jobs = [self.stop_node[s] for s in r]
+            row = [load_of[j] for j in jobs if j in load_of] + jobs
+            rows.append([self.manager.NodeToIndex(x) for x in row])
         rows += [[] for _ in range(vehicles - len(rows))]
         return self.routing.ReadAssignmentFromRoutes(rows, True)
 
@@ -120,52 +159,91 @@ def _scales(fleet: FleetData) -> _Scales:
     return _Scales(time, distance, cost)
 
 
-def _padded(matrix: np.ndarray, size: int) -> list[list[int]]:
-    out = np.zeros((size, size), dtype=np.int64)
-    out[: len(matrix), : len(matrix)] = matrix
-    np.fill_diagonal(out, 0)
-    return [[int(x) for x in row] for row in out]
+class _Callbacks:
+    """Per-vehicle transit matrices over the model's nodes, registered once per distinct matrix."""
+
+    def __init__(self, routing: pywrapcp.RoutingModel, nodes: Nodes, starts: list[int]) -> None:
+        self.routing, self.nodes, self.starts = routing, nodes, starts
+        self.seen: dict[bytes, int] = {}
+        self._places = [nodes.places(s) for s in starts]
+
+    def expand(self, matrix: np.ndarray, v: int) -> np.ndarray:
+        """An n x n matrix over locations as size x size over nodes for vehicle v; the dummy's legs 0."""
+        at = self._places[v]
+        out: np.ndarray = np.asarray(matrix, dtype=np.int64)[np.ix_(at, at)]
+        if self.nodes.dummy is not None:
+            out[self.nodes.dummy, :] = 0
+            out[:, self.nodes.dummy] = 0
+        np.fill_diagonal(out, 0)
+        return out
+
+    def register(self, matrix: np.ndarray) -> int:
+        key = matrix.tobytes()
+        if key not in self.seen:
+            self.seen[key] = self.routing.RegisterTransitMatrix([[int(x) for x in row] for row in matrix])
+        return self.seen[key]
+
+
+def _nodes(problem: Compiled, fleet: FleetData) -> Nodes:
+    n = len(fleet.labels)
+    dummy = n if any(v.end is None for v in fleet.vehicles) else None
+    first = n + (1 if dummy is not None else 0)
+    mixed = [d for d in range(fleet.dims) if _picks(problem, fleet, d) and fleet.delivery[:, d].any()]
+    loading: dict[int, int] = {}
+    if mixed and any(v.capacity is not None for v in fleet.vehicles):
+        for s in problem.stops:
+            node = problem.index_of[s]
+            if fleet.delivery[node, mixed].any() and s not in fleet.partner:
+                loading[first + len(loading)] = node
+    return Nodes(n, dummy, loading)
+
+
+def _picks(problem: Compiled, fleet: FleetData, d: int) -> bool:
+    """Something is loaded on the way in dimension d: a pickup, or a shipment."""
+    return bool(fleet.pickup[:, d].any()) or any(sign > 0 and amount[d] > 0 for sign, amount in fleet.shipment.values())
 
 
 def build_model(problem: Compiled) -> FleetModel:
     fleet = problem.fleet
     assert fleet is not None
     spec = problem.spec
-    n = len(spec.locations)
+    nodes = _nodes(problem, fleet)
+    n = nodes.n
     vehicles = fleet.vehicles
     count = len(vehicles)
-    dummy = n if any(v.end is None for v in vehicles) else None
-    size = n + (1 if dummy is not None else 0)
     starts = [problem.index_of[v.start] for v in vehicles]
     ends = [problem.index_of[v.end] if v.end is not None else n for v in vehicles]
-    manager = pywrapcp.RoutingIndexManager(size, count, starts, ends)
+    manager = pywrapcp.RoutingIndexManager(nodes.size, count, starts, ends)
     routing = pywrapcp.RoutingModel(manager)
     scales = _scales(fleet)
-    labels = [loc.label for loc in spec.locations] + (["<end>"] if dummy is not None else [])
+    labels = [loc.label for loc in spec.locations]
     stop_node = {s: problem.index_of[s] for s in problem.stops}
     stop_index = {s: manager.NodeToIndex(node) for s, node in stop_node.items()}
+    cbs = _Callbacks(routing, nodes, starts)
 
     # arc costs per vehicle (vehicles alike in cost share one callback) and fixed costs
-    cost_cbs: dict[bytes, int] = {}
     largest_arc = 0
     for v in range(count):
-        matrix = up(_leg_costs(fleet, v), scales.cost)
+        matrix = cbs.expand(up(_leg_costs(fleet, v), scales.cost), v)
         largest_arc = max(largest_arc, int(matrix.max(initial=0)))
-        key = matrix.tobytes()
-        if key not in cost_cbs:
-            cost_cbs[key] = routing.RegisterTransitMatrix(_padded(matrix, size))
-        routing.SetArcCostEvaluatorOfVehicle(cost_cbs[key], v)
+        routing.SetArcCostEvaluatorOfVehicle(cbs.register(matrix), v)
         routing.SetFixedCostOfVehicle(int(up(vehicles[v].fixed_cost, scales.cost)), v)
 
     travel = [up(_travel(fleet, v), scales.time) for v in range(count)]
-    _time_dimension(problem, fleet, routing, manager, travel, scales, stop_index, size, dummy)
-    _limit_dimensions(fleet, routing, travel, scales, size, is_stop=_is_stop(stop_node, size))
-    _load_dimensions(problem, fleet, routing, size)
+    _time_dimension(problem, fleet, routing, manager, travel, scales, stop_index, cbs)
+    _limit_dimensions(fleet, routing, travel, scales, cbs, is_stop=_is_stop(stop_node, nodes.size))
+    _load_dimensions(problem, fleet, routing, nodes)
     _skills(problem, fleet, routing, stop_index)
     _shipments(fleet, routing, stop_index)
+    counted = routing.GetDimensionOrDie("Count")
+    for node, job in nodes.loading.items():  # a job's loading node goes with it, on its vehicle, before any stop
+        index = manager.NodeToIndex(node)
+        routing.AddPickupAndDelivery(index, manager.NodeToIndex(job))
+        routing.AddDisjunction([index], 0)
+        counted.CumulVar(index).SetMax(0)
     fixed = sum(int(up(v.fixed_cost, scales.cost)) for v in vehicles)
-    _penalties(problem, fleet, routing, stop_index, largest_arc * (len(stop_index) + count) + fixed + 1)
-    return FleetModel(manager, routing, labels, stop_node)
+    _penalties(problem, fleet, routing, stop_index, largest_arc * (2 * len(stop_index) + count) + fixed + 1)
+    return FleetModel(manager, routing, labels, stop_node, nodes)
 
 
 def _is_stop(stop_node: dict[str, int], size: int) -> list[int]:
@@ -183,8 +261,7 @@ def _time_dimension(
     travel: list[np.ndarray],
     scales: _Scales,
     stop_index: dict[str, int],
-    size: int,
-    dummy: int | None,
+    cbs: _Callbacks,
 ) -> None:
     """Service start times: the vehicle's travel plus the service at the origin, waiting allowed; shifts on
     the vehicles' starts and ends, windows on the stops. Clocks are shifted so the earliest is 0."""
@@ -198,16 +275,14 @@ def _time_dimension(
     clocks = [up(c - offset, scales.time) for c in _clocks(fleet)]
     horizon = int(max([0, *map(int, clocks)])) + int(service.sum()) + (n + 1) * int(max(t.max() for t in travel)) + 1
     callbacks: list[int] = []
-    seen: dict[bytes, int] = {}
-    for t in travel:
-        transit = np.zeros((size, size), dtype=np.int64)
-        transit[:n, :n] = t + service[:, None]
-        if dummy is not None:
-            transit[:n, dummy] = service
-        key = transit.tobytes()
-        if key not in seen:
-            seen[key] = routing.RegisterTransitMatrix(_padded(transit, size))
-        callbacks.append(seen[key])
+    for v, t in enumerate(travel):
+        transit = cbs.expand(t + service[:, None], v)
+        transit[n:, :] -= service[cbs._places[v][n:], None]  # the dummy and loading nodes serve nothing
+        np.maximum(transit, 0, out=transit)
+        if cbs.nodes.dummy is not None:
+            transit[:n, cbs.nodes.dummy] = service
+        np.fill_diagonal(transit, 0)
+        callbacks.append(cbs.register(transit))
     routing.AddDimensionWithVehicleTransits(callbacks, horizon, horizon, False, "Time")
     dim = routing.GetDimensionOrDie("Time")
     zero = int(up(-offset, scales.time))
@@ -240,59 +315,88 @@ def _limit_dimensions(
     routing: pywrapcp.RoutingModel,
     travel: list[np.ndarray],
     scales: _Scales,
-    size: int,
+    cbs: _Callbacks,
     is_stop: list[int],
 ) -> None:
     """Travel time, distance and stop count, each capped per vehicle where a limit is set."""
     vehicles = fleet.vehicles
     big = int(SAFE_INT // 4)
+    size = cbs.nodes.size
     if any(v.max_travel_time is not None for v in vehicles):
-        cbs = [routing.RegisterTransitMatrix(_padded(t, size)) for t in travel]
+        callbacks = [cbs.register(cbs.expand(t, v)) for v, t in enumerate(travel)]
         caps = [down(v.max_travel_time, scales.time) if v.max_travel_time is not None else big for v in vehicles]
-        routing.AddDimensionWithVehicleTransitAndCapacity(cbs, 0, caps, True, "Travel")
+        routing.AddDimensionWithVehicleTransitAndCapacity(callbacks, 0, caps, True, "Travel")
     if any(v.max_distance is not None for v in vehicles):
-        cb = routing.RegisterTransitMatrix(_padded(up(fleet.distance, scales.distance), size))
+        scaled = up(fleet.distance, scales.distance)
+        callbacks = [cbs.register(cbs.expand(scaled, v)) for v in range(len(vehicles))]
         caps = [down(v.max_distance, scales.distance) if v.max_distance is not None else big for v in vehicles]
-        routing.AddDimensionWithVehicleCapacity(cb, 0, caps, True, "Distance")
+        routing.AddDimensionWithVehicleTransitAndCapacity(callbacks, 0, caps, True, "Distance")
     cb = routing.RegisterUnaryTransitVector(is_stop)
     caps = [v.max_tasks if v.max_tasks is not None else size + 1 for v in vehicles]
     routing.AddDimensionWithVehicleCapacity(cb, 0, caps, True, "Count")
 
 
-def _load_dimensions(problem: Compiled, fleet: FleetData, routing: pywrapcp.RoutingModel, size: int) -> None:
-    """One load dimension per capacity dimension, the load after every step as the verifier counts it."""
+def _load_dimensions(problem: Compiled, fleet: FleetData, routing: pywrapcp.RoutingModel, nodes: Nodes) -> None:
+    """One load dimension per capacity dimension, the load after every step as the verifier counts it,
+    counted forward from 0: where loads only fall, the deliveries themselves (what leaves the start is the
+    route's total, the peak); else a job's delivery is loaded at its loading node (see `Nodes`)."""
     vehicles = fleet.vehicles
     if not fleet.dims or all(v.capacity is None for v in vehicles):
         return
-    n = len(fleet.labels)
+    n = nodes.n
     shipped = np.zeros((n, fleet.dims))
     for label, (sign, amount) in fleet.shipment.items():
         shipped[problem.index_of[label]] = sign * np.asarray(amount)
-    solver = routing.solver()
     for d in range(fleet.dims):
         caps_f = [v.capacity[d] if v.capacity is not None else np.inf for v in vehicles]
         finite = [c for c in caps_f if np.isfinite(c)]
         scale = power_scale(fleet.delivery[:, d], fleet.pickup[:, d], np.abs(shipped[:, d]), np.array(finite))
         delivery = up(fleet.delivery[:, d], scale)
-        change = up(fleet.pickup[:, d], scale) - delivery + np.sign(shipped[:, d]) * up(np.abs(shipped[:, d]), scale)
-        total = int(np.abs(change).sum() + delivery.sum()) + 1
+        ship = np.sign(shipped[:, d]) * up(np.abs(shipped[:, d]), scale)
+        picks = bool((up(fleet.pickup[:, d], scale) > 0).any() or (ship > 0).any())
+        vector = np.zeros(nodes.size, dtype=np.int64)
+        loaded = np.zeros(n, dtype=np.int64)  # what loading nodes carry
+        for node, job in nodes.loading.items():
+            vector[node] = loaded[job] = delivery[job]
+        if picks and delivery.any() and (delivery != loaded).any():
+            _tied_start(
+                routing, vehicles, nodes, d, up(fleet.pickup[:, d], scale) - delivery + ship, delivery, caps_f, scale
+            )
+            continue
+        if picks and delivery.any():
+            vector[:n] = up(fleet.pickup[:, d], scale) - delivery + ship
+        elif delivery.any():  # the load only falls: what leaves the start is the route's total
+            vector[:n] = delivery
+        else:
+            vector[:n] = up(fleet.pickup[:, d], scale) + ship
+        total = int(np.abs(vector).sum()) + 1
         caps = [down(c, scale) if np.isfinite(c) else total for c in caps_f]
-        picks = bool((change > 0).any())
-        delivers = bool(delivery.any())
-        if delivers and not picks:  # the load only falls: what leaves the start is the route's total
-            vector = [int(x) for x in delivery] + [0] * (size - n)
-            routing.AddDimensionWithVehicleCapacity(routing.RegisterUnaryTransitVector(vector), 0, caps, True, f"L{d}")
-            continue
-        vector = [int(x) for x in change] + [0] * (size - n)
-        cb = routing.RegisterUnaryTransitVector(vector)
-        routing.AddDimensionWithVehicleCapacity(cb, 0, caps, not delivers, f"L{d}")
-        if not delivers:
-            continue
-        counted = [int(x) for x in delivery] + [0] * (size - n)
-        routing.AddDimension(routing.RegisterUnaryTransitVector(counted), 0, total, True, f"D{d}")
-        load, sent = routing.GetDimensionOrDie(f"L{d}"), routing.GetDimensionOrDie(f"D{d}")
-        for v in range(len(vehicles)):  # aboard at the start: every delivery of the route
-            solver.Add(load.CumulVar(routing.Start(v)) == sent.CumulVar(routing.End(v)))
+        cb = routing.RegisterUnaryTransitVector([int(x) for x in vector])
+        routing.AddDimensionWithVehicleCapacity(cb, 0, caps, True, f"L{d}")
+
+
+def _tied_start(
+    routing: pywrapcp.RoutingModel,
+    vehicles: Sequence[Vehicle],
+    nodes: Nodes,
+    d: int,
+    change: np.ndarray,
+    delivery: np.ndarray,
+    caps_f: list[float],
+    scale: int,
+) -> None:
+    """Dimension d where a shipment's end delivers a job's amount too (no loading node: OR-Tools takes a node
+    in one pair only): the load's start tied to the route's total delivery by a constraint, which is exact
+    but slow (every move goes through the CP solver)."""
+    pad = [0] * (nodes.size - nodes.n)
+    total = int(np.abs(change).sum() + delivery.sum()) + 1
+    caps = [down(c, scale) if np.isfinite(c) else total for c in caps_f]
+    cb = routing.RegisterUnaryTransitVector([int(x) for x in change] + pad)
+    routing.AddDimensionWithVehicleCapacity(cb, 0, caps, False, f"L{d}")
+    routing.AddDimension(routing.RegisterUnaryTransitVector([int(x) for x in delivery] + pad), 0, total, True, f"D{d}")
+    load, sent = routing.GetDimensionOrDie(f"L{d}"), routing.GetDimensionOrDie(f"D{d}")
+    for v in range(len(vehicles)):  # aboard at the start: every delivery of the route
+        routing.solver().Add(load.CumulVar(routing.Start(v)) == sent.CumulVar(routing.End(v)))
 
 
 def _skills(problem: Compiled, fleet: FleetData, routing: pywrapcp.RoutingModel, stop_index: dict[str, int]) -> None:
@@ -307,17 +411,14 @@ def _skills(problem: Compiled, fleet: FleetData, routing: pywrapcp.RoutingModel,
 
 
 def _shipments(fleet: FleetData, routing: pywrapcp.RoutingModel, stop_index: dict[str, int]) -> None:
-    """Each shipment on one vehicle, pickup first, both served or neither."""
+    """Each shipment on one vehicle, pickup first (OR-Tools' pickup-and-delivery pair), both served or neither
+    (the pair alone lets a pickup be served without its delivery)."""
     solver = routing.solver()
-    count = routing.GetDimensionOrDie("Count")
     for label, (sign, _) in fleet.shipment.items():
-        if sign < 0:
-            continue
-        p, d = stop_index[label], stop_index[fleet.partner[label]]
-        routing.AddPickupAndDelivery(p, d)
-        solver.Add(routing.ActiveVar(p) == routing.ActiveVar(d))
-        solver.Add(routing.VehicleVar(p) == routing.VehicleVar(d))
-        solver.Add(count.CumulVar(p) < count.CumulVar(d))
+        if sign > 0:
+            p, d = stop_index[label], stop_index[fleet.partner[label]]
+            routing.AddPickupAndDelivery(p, d)
+            solver.Add(routing.ActiveVar(p) == routing.ActiveVar(d))
 
 
 def _penalties(
@@ -382,15 +483,20 @@ def best_of(incumbents: Sequence[Candidate]) -> Candidate | None:
     return best
 
 
-# The only engine for fleet problems, so it is the last generator and takes the whole limit.
-TRAITS = Traits(share=1.0)
+# The only engine for fleet problems, so it is the last generator and takes the whole limit; a second seed
+# of our own search on the other core gives the better of two draws.
+TRAITS = Traits(share=1.0, twin=True)
+SEARCH_SHARE = 0.85  # of the limit for our own search (app/solve/fleet_search.py); OR-Tools polishes after
 
 
 class ORToolsFleetGenerator:
-    """OR-Tools routing with guided local search on fleet problems."""
+    """Our insertion and ruin-and-recreate search, then OR-Tools' guided local search from its best."""
 
     name = "ortools_fleet"
     traits = TRAITS
+
+    def __init__(self, seed: int = 0) -> None:
+        self.seed = seed
 
     def supports(self, problem: Compiled) -> bool:
         return why_not(problem) is None
@@ -398,12 +504,26 @@ class ORToolsFleetGenerator:
     def generate(self, problem: Compiled, budget: Budget, incumbents: Sequence[Candidate]) -> Iterator[Proposal]:
         if problem.spec.routes.unassigned_allowed:
             yield Proposal(routes=[], generator=self.name)  # nothing served: feasible, the floor to beat
+        found: list[list[list[str]]] = []
+        if fleet_search.searchable(problem):
+            deadline = time.monotonic() + budget.remaining() * SEARCH_SHARE
+            for routes in fleet_search.improving(problem, deadline, self.seed, budget.should_stop):
+                found.append(routes)
+                yield Proposal(routes=routes, generator=self.name, iteration=len(found))
+        yield from self._polish(problem, budget, [*incumbents], found[-1] if found else None, len(found))
+
+    def _polish(
+        self, problem: Compiled, budget: Budget, incumbents: list[Candidate], ours: list[list[str]] | None, done: int
+    ) -> Iterator[Proposal]:
+        """OR-Tools' guided local search from the best answer so far (or from its own first solution)."""
+        if budget.expired():
+            return
         model = build_model(problem)
         solver = model.routing.solver()
         model.routing.AddAtSolutionCallback(lambda: budget.should_stop() and solver.FinishCurrentSearch())
-        best = None
+        best = model.assignment(ours) if ours is not None else None
         start = best_of(incumbents)
-        if start is not None:
+        if best is None and start is not None:
             best = model.assignment(start.routes)
         for i, strategy in enumerate(STRATEGIES):
             if best is not None or budget.expired():
@@ -413,8 +533,9 @@ class ORToolsFleetGenerator:
         if best is None:
             return
         value = best.ObjectiveValue()
-        rounds = 0
-        yield Proposal(routes=model.routes(best), generator=self.name, iteration=rounds)
+        rounds = done
+        if ours is None:
+            yield Proposal(routes=model.routes(best), generator=self.name, iteration=rounds)
         length = FIRST_ROUND_S
         while not budget.expired():
             rounds += 1

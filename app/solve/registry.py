@@ -68,7 +68,7 @@ def _ortools(seed: int, twinned: bool) -> Generator:
 def _ortools_fleet(seed: int, twinned: bool) -> Generator:
     from app.solve.ortools_fleet import ORToolsFleetGenerator
 
-    return ORToolsFleetGenerator()
+    return ORToolsFleetGenerator(seed=seed)
 
 
 def _milp(seed: int, twinned: bool) -> Generator:

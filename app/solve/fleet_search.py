@@ -1,0 +1,639 @@
+"""Our own search for fleet problems: cheapest insertion that respects every rule, then ruin and recreate.
+
+OR-Tools' local search on a fleet model crawls (on 60 generated VROOM tasks it explored 4 million neighbours
+in 5 s and accepted 32, ending 25 % above VROOM), yet from a good answer it holds its ground. So answers are
+built here the way VROOM builds them: tasks (a job, or a shipment's two ends together) inserted where they
+cost least, higher priority first, each insertion checked in O(1) per position against what the route
+already knows (the departure from every step, the latest arrival at every step that keeps the rest of the
+route on time, the highest load before and after every step), then improved by ruin and recreate (remove
+a cluster or a string of nearby tasks, insert them back, keep the result when VROOM's order allows). The
+routes' rules are the verifier's (app/problem/timeline.py): the same windows, shifts, loads with a route's
+deliveries aboard at its start, limits and skills; the portfolio still judges every answer.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from app.problem.timeline import FleetData
+from app.problem.vehicles import Vehicle
+from app.solve.types import YIELD_GAP_S
+from app.verify import Compiled
+
+INF = math.inf
+TEMPERATURE = 1.0  # simulated annealing's start, as a share of the cost per task; it falls to 0 at the deadline
+MOST_REMOVED = 30  # tasks one ruin removes at most (and a third of them at most, but FEWEST_REMOVED)
+FEWEST_REMOVED = 6
+ROUTE_RUIN = 0.05  # the chance a ruin empties one route
+BLINK = 0.01  # the chance a recreate skips a place, so equal searches drift apart
+
+
+TOL = 1e-7  # a little stricter than the verifier's relative 1e-9 on the magnitudes of a plan
+
+
+def _ok(value: float, limit: float) -> bool:
+    """Within `limit` (with TOL, so what passes here passes the verifier)."""
+    return value <= limit + TOL
+
+
+@dataclass(frozen=True)
+class Task:
+    """What is inserted as one: a job, or a shipment (pickup node first, then its delivery)."""
+
+    nodes: tuple[int, ...]
+    priority: float
+    delivery: tuple[float, ...]  # a job's delivery, aboard from the start
+    pickup: tuple[float, ...]  # a job's pickup, or a shipment's amount
+    vehicles: tuple[int, ...]  # the vehicles with every skill it needs
+
+    @property
+    def delivers(self) -> bool:
+        return any(self.delivery)
+
+    @property
+    def picks(self) -> bool:
+        return any(self.pickup)
+
+
+@dataclass
+class Instance:
+    """The fleet's numbers as plain lists (indexing numpy element by element is slow in a Python loop)."""
+
+    fleet: FleetData
+    n: int
+    dims: int
+    starts: list[int]
+    ends: list[int]  # the end node, or `n` for an open end (a virtual node: every leg to it is 0)
+    travel: list[list[list[float]]]  # per vehicle, (n + 1) x (n + 1)
+    cost: list[list[list[float]]]
+    distance: list[list[float]]
+    service: list[float]
+    windows: list[list[tuple[float, float]]]
+    shift: list[tuple[float, float]]
+    capacity: list[tuple[float, ...] | None]
+    max_tasks: list[int]
+    max_travel: list[float]
+    max_distance: list[float]
+    fixed: list[float]
+    tasks: list[Task]
+    task_of: dict[int, int]  # node -> task index
+    near: list[list[int]]  # task -> other tasks by distance, nearest first
+    kind: list[int]  # vehicles alike in every field share a kind
+
+
+def _square(matrix: np.ndarray, n: int) -> list[list[float]]:
+    out = np.zeros((n + 1, n + 1))
+    out[:n, :n] = matrix
+    return [[float(x) for x in row] for row in out]
+
+
+def instance(problem: Compiled) -> Instance:
+    fleet = problem.fleet
+    assert fleet is not None
+    n = len(fleet.labels)
+    vehicles = fleet.vehicles
+    travel_by: dict[float, list[list[float]]] = {}
+    cost_by: dict[bytes, list[list[float]]] = {}
+    travel, cost = [], []
+    for v, vehicle in enumerate(vehicles):
+        if vehicle.speed_factor not in travel_by:
+            travel_by[vehicle.speed_factor] = _square(fleet.durations / vehicle.speed_factor, n)
+        travel.append(travel_by[vehicle.speed_factor])
+        legs = _leg_matrix(fleet, v)
+        key = legs.tobytes()
+        if key not in cost_by:
+            cost_by[key] = _square(legs, n)
+        cost.append(cost_by[key])
+    tasks: list[Task] = []
+    task_of: dict[int, int] = {}
+    dims = fleet.dims
+    for label in problem.stops:
+        node = problem.index_of[label]
+        if node in task_of:
+            continue
+        needs = fleet.skills[node]
+        allowed = tuple(v for v, vehicle in enumerate(vehicles) if needs <= vehicle.skill_set)
+        if label in fleet.partner:
+            sign, amount = fleet.shipment[label]
+            pickup, delivery = (label, fleet.partner[label]) if sign > 0 else (fleet.partner[label], label)
+            p, d = problem.index_of[pickup], problem.index_of[delivery]
+            needs_d = fleet.skills[d]
+            allowed = tuple(v for v in allowed if needs_d <= vehicles[v].skill_set)
+            extra = tuple(float(fleet.pickup[p, k] - fleet.delivery[p, k]) for k in range(dims))
+            if any(extra) or fleet.delivery[d].any() or fleet.pickup[d].any():
+                raise ValueError("a shipment end with a job's own amounts is not searched here")
+            task = Task((p, d), float(fleet.priority[p] + fleet.priority[d]), (0.0,) * dims, amount, allowed)
+            task_of[p] = task_of[d] = len(tasks)
+        else:
+            task = Task(
+                (node,),
+                float(fleet.priority[node]),
+                tuple(float(x) for x in fleet.delivery[node]),
+                tuple(float(x) for x in fleet.pickup[node]),
+                allowed,
+            )
+            task_of[node] = len(tasks)
+        tasks.append(task)
+    first = np.array([t.nodes[0] for t in tasks], dtype=int)
+    dist = fleet.distance[np.ix_(first, first)] if len(tasks) else np.zeros((0, 0))
+    near = [[int(j) for j in np.argsort(row, kind="stable") if j != i] for i, row in enumerate(dist)]
+    return Instance(
+        fleet=fleet,
+        n=n,
+        dims=dims,
+        starts=[problem.index_of[v.start] for v in vehicles],
+        ends=[problem.index_of[v.end] if v.end is not None else n for v in vehicles],
+        travel=travel,
+        cost=cost,
+        distance=_square(fleet.distance, n),
+        service=[float(x) for x in fleet.service] + [0.0],
+        windows=[list(w) for w in fleet.windows] + [[]],
+        shift=[(float(v.shift[0]), float(v.shift[1])) if v.shift is not None else (0.0, INF) for v in vehicles],
+        capacity=[tuple(float(c) for c in v.capacity) if v.capacity is not None else None for v in vehicles],
+        max_tasks=[v.max_tasks if v.max_tasks is not None else 1 << 30 for v in vehicles],
+        max_travel=[float(v.max_travel_time) if v.max_travel_time is not None else INF for v in vehicles],
+        max_distance=[float(v.max_distance) if v.max_distance is not None else INF for v in vehicles],
+        fixed=[float(v.fixed_cost) for v in vehicles],
+        tasks=tasks,
+        task_of=task_of,
+        near=near,
+        kind=_kinds(vehicles, travel, cost),
+    )
+
+
+def _kinds(vehicles: Sequence[Vehicle], travel: list[list[list[float]]], cost: list[list[list[float]]]) -> list[int]:
+    seen: dict[tuple[object, ...], int] = {}
+    out = []
+    for v, vehicle in enumerate(vehicles):
+        fields = vehicle.model_dump(exclude={"name"})
+        key = (repr(sorted(fields.items())), id(travel[v]), id(cost[v]))
+        out.append(seen.setdefault(key, len(seen)))
+    return out
+
+
+def _leg_matrix(fleet: FleetData, v: int) -> np.ndarray:
+    if fleet.costs is not None:
+        return fleet.costs
+    vehicle = fleet.vehicles[v]
+    out = np.zeros_like(fleet.distance)
+    if vehicle.cost_per_time:
+        out = out + vehicle.cost_per_time * (fleet.durations / vehicle.speed_factor)
+    if vehicle.cost_per_distance:
+        out = out + vehicle.cost_per_distance * fleet.distance
+    return out
+
+
+def begin_at(windows: list[tuple[float, float]], arrival: float) -> float:
+    """When service begins for a vehicle arriving at `arrival`: in the first window still open (INF: none)."""
+    for a, b in windows:
+        if arrival <= b + TOL:
+            return arrival if arrival > a else a
+    return INF if windows else arrival
+
+
+@dataclass
+class Route:
+    """One vehicle's stops with what insertions are checked against (see the module docstring)."""
+
+    v: int
+    stops: list[int] = field(default_factory=list)
+    dep: list[float] = field(default_factory=list)  # departure from step k (0: the start)
+    latest: list[float] = field(default_factory=list)  # latest arrival at step k (1..len+1) keeping the rest
+    load: list[tuple[float, ...]] = field(default_factory=list)  # after step k (0: leaving the start)
+    fmax: list[tuple[float, ...]] = field(default_factory=list)  # highest load at steps 0..k
+    bmax: list[tuple[float, ...]] = field(default_factory=list)  # highest load at steps k..len
+    travel: float = 0.0
+    distance: float = 0.0
+    cost: float = 0.0
+    feasible: bool = True
+
+
+def evaluate(inst: Instance, route: Route) -> None:
+    """Lay the route over its vehicle's timeline and fill its checks (route.feasible: every rule holds)."""
+    v, stops = route.v, route.stops
+    tt, cc, dd = inst.travel[v], inst.cost[v], inst.distance
+    start, end = inst.starts[v], inst.ends[v]
+    shift0, shift1 = inst.shift[v]
+    path = [start, *stops, end]
+    dims = inst.dims
+    load = [0.0] * dims
+    for node in stops:
+        task = inst.tasks[inst.task_of[node]]
+        if len(task.nodes) == 1:
+            for k in range(dims):
+                load[k] += task.delivery[k]
+    loads = [tuple(load)]
+    dep = [shift0]
+    clock = shift0
+    ok = True
+    travel = distance = 0.0
+    cost = inst.fixed[v] if stops else 0.0
+    prev = start
+    for node in stops:
+        leg = tt[prev][node]
+        travel += leg
+        distance += dd[prev][node]
+        cost += cc[prev][node]
+        begin = begin_at(inst.windows[node], clock + leg)
+        if begin == INF:
+            ok = False
+            begin = clock + leg
+        clock = begin + inst.service[node]
+        dep.append(clock)
+        task = inst.tasks[inst.task_of[node]]
+        if len(task.nodes) == 1:
+            load = [load[k] - task.delivery[k] + task.pickup[k] for k in range(dims)]
+        else:
+            sign = 1.0 if node == task.nodes[0] else -1.0
+            load = [load[k] + sign * task.pickup[k] for k in range(dims)]
+        loads.append(tuple(load))
+        prev = node
+    if stops:
+        travel += tt[prev][end]
+        distance += dd[prev][end]
+        cost += cc[prev][end]
+        ok = ok and _ok(clock + tt[prev][end], shift1)
+    latest = [INF] * (len(path))
+    latest[-1] = shift1
+    for k in range(len(path) - 2, 0, -1):
+        node = path[k]
+        limit = latest[k + 1] - tt[node][path[k + 1]] - inst.service[node]
+        best = -INF
+        wins = inst.windows[node]
+        if not wins:
+            best = limit
+        else:
+            for a, b in wins:
+                if _ok(a, limit):
+                    best = max(best, min(b, limit))
+        latest[k] = best
+    route.dep, route.latest, route.load = dep, latest, loads
+    cap = inst.capacity[v]
+    if dims:
+        fmax, running = [], loads[0]
+        for x in loads:
+            running = tuple(max(a, b) for a, b in zip(running, x, strict=True))
+            fmax.append(running)
+        bmax, running = [loads[-1]] * len(loads), loads[-1]
+        for k in range(len(loads) - 1, -1, -1):
+            running = tuple(max(a, b) for a, b in zip(running, loads[k], strict=True))
+            bmax[k] = running
+        route.fmax, route.bmax = fmax, bmax
+        if cap is not None and any(m > c + TOL for m, c in zip(fmax[-1], cap, strict=True)):
+            ok = False
+    route.travel, route.distance, route.cost = travel, distance, cost
+    ok = ok and len(stops) <= inst.max_tasks[v] and _ok(travel, inst.max_travel[v])
+    ok = ok and _ok(distance, inst.max_distance[v])
+    route.feasible = ok
+
+
+@dataclass(frozen=True)
+class Insertion:
+    delta: float
+    route: int
+    at: tuple[int, ...]  # positions in the route's stops the task's nodes go to (in the new route)
+
+
+def _fits_load(cap: tuple[float, ...] | None, a: tuple[float, ...], extra: tuple[float, ...]) -> bool:
+    if cap is None:
+        return True
+    for i in range(len(cap)):
+        if a[i] + extra[i] > cap[i] + TOL:
+            return False
+    return True
+
+
+def best_insertion(
+    inst: Instance, route: Route, r: int, task: Task, rng: random.Random | None = None, blink: float = 0.0
+) -> Insertion | None:
+    """The cheapest feasible place for `task` on `route` (None: nowhere), every rule checked in O(1) per
+    position (a shipment: per pair of positions, scanning forward from the pickup)."""
+    v = route.v
+    if v not in task.vehicles or len(route.stops) + len(task.nodes) > inst.max_tasks[v]:
+        return None
+    tt, cc, dd = inst.travel[v], inst.cost[v], inst.distance
+    path = [inst.starts[v], *route.stops, inst.ends[v]]
+    cap = inst.capacity[v]
+    fixed = inst.fixed[v] if not route.stops else 0.0
+    room_t = inst.max_travel[v] - route.travel
+    room_d = inst.max_distance[v] - route.distance
+    best: Insertion | None = None
+    if len(task.nodes) == 1:
+        j = task.nodes[0]
+        wins, svc = inst.windows[j], inst.service[j]
+        for k in range(len(path) - 1):
+            a, b = path[k], path[k + 1]
+            delta = cc[a][j] + cc[j][b] - cc[a][b] + fixed
+            if best is not None and delta >= best.delta:
+                continue
+            if blink and rng is not None and rng.random() < blink:
+                continue
+            begin = begin_at(wins, route.dep[k] + tt[a][j])
+            if begin == INF or begin + svc + tt[j][b] > route.latest[k + 1] + TOL:
+                continue
+            if tt[a][j] + tt[j][b] - tt[a][b] > room_t + TOL or dd[a][j] + dd[j][b] - dd[a][b] > room_d + TOL:
+                continue
+            if cap is not None:
+                if task.delivers and not _fits_load(cap, route.fmax[k], task.delivery):
+                    continue
+                if task.picks and not _fits_load(cap, route.load[k], task.pickup):
+                    continue
+                if task.picks and k + 1 < len(route.load) and not _fits_load(cap, route.bmax[k + 1], task.pickup):
+                    continue
+            best = Insertion(delta, 0, (k,))
+        return best
+    p, d = task.nodes
+    amount = task.pickup
+    last = len(path) - 1
+    for k in range(last):
+        a, b = path[k], path[k + 1]
+        dp_cost = cc[a][p] + cc[p][b] - cc[a][b] + fixed
+        if best is not None and dp_cost >= best.delta:
+            continue
+        begin_p = begin_at(inst.windows[p], route.dep[k] + tt[a][p])
+        if begin_p == INF:
+            continue
+        dep_p = begin_p + inst.service[p]
+        if inst.dims and cap is not None and not _fits_load(cap, route.load[k], amount):
+            continue
+        # the delivery right after the pickup
+        begin_d = begin_at(inst.windows[d], dep_p + tt[p][d])
+        if begin_d != INF and _ok(begin_d + inst.service[d] + tt[d][b], route.latest[k + 1]):
+            delta = cc[a][p] + cc[p][d] + cc[d][b] - cc[a][b] + fixed
+            if (best is None or delta < best.delta) and _ok(tt[a][p] + tt[p][d] + tt[d][b] - tt[a][b], room_t):
+                if _ok(dd[a][p] + dd[p][d] + dd[d][b] - dd[a][b], room_d):
+                    best = Insertion(delta, 0, (k, k))
+        # the delivery later: walk the route with the pickup's delay
+        t_p = tt[a][p] + tt[p][b] - tt[a][b]
+        d_p = dd[a][p] + dd[p][b] - dd[a][b]
+        clock = dep_p
+        prev = p
+        for m in range(k + 1, last):
+            node = path[m]
+            arrival = clock + tt[prev][node]
+            if arrival > route.latest[m] + TOL:
+                break
+            begin = begin_at(inst.windows[node], arrival)
+            if begin == INF:
+                break
+            clock = begin + inst.service[node]
+            if inst.dims and cap is not None and not _fits_load(cap, route.load[m], amount):
+                break
+            prev = node
+            nxt = path[m + 1]
+            delta = dp_cost + cc[node][d] + cc[d][nxt] - cc[node][nxt]
+            if best is not None and delta >= best.delta:
+                continue
+            begin_d = begin_at(inst.windows[d], clock + tt[node][d])
+            if begin_d == INF or begin_d + inst.service[d] + tt[d][nxt] > route.latest[m + 1] + TOL:
+                continue
+            if t_p + tt[node][d] + tt[d][nxt] - tt[node][nxt] > room_t + TOL:
+                continue
+            if d_p + dd[node][d] + dd[d][nxt] - dd[node][nxt] > room_d + TOL:
+                continue
+            best = Insertion(delta, 0, (k, m))
+    return best
+
+
+def insert(inst: Instance, route: Route, task: Task, at: tuple[int, ...]) -> None:
+    """Put the task's nodes at `at` (positions in the route before the insertion; a shipment's delivery after
+    its pickup) and re-read the route."""
+    stops = route.stops
+    if len(at) == 1:
+        stops.insert(at[0], task.nodes[0])
+    else:
+        k, m = at
+        stops.insert(m, task.nodes[1])
+        stops.insert(k, task.nodes[0])
+    evaluate(inst, route)
+
+
+@dataclass
+class Solution:
+    routes: list[Route]
+    unassigned: set[int]  # task indices
+
+    def rank(self, inst: Instance) -> tuple[float, float, float]:
+        return (
+            sum(inst.tasks[t].priority for t in self.unassigned),
+            float(sum(len(inst.tasks[t].nodes) for t in self.unassigned)),
+            sum(r.cost for r in self.routes),
+        )
+
+    def copy(self) -> Solution:
+        routes = []
+        for r in self.routes:
+            c = Route(r.v, list(r.stops), r.dep, r.latest, r.load, r.fmax, r.bmax, r.travel, r.distance, r.cost)
+            routes.append(c)
+        return Solution(routes, set(self.unassigned))
+
+    def labels(self, inst: Instance) -> list[list[str]]:
+        out = [[inst.fleet.labels[s] for s in r.stops] for r in self.routes]
+        while out and not out[-1]:
+            out.pop()
+        return out
+
+
+def _order(inst: Instance, pool: Sequence[int], rng: random.Random, how: int) -> list[int]:
+    """Which tasks go in first: priority first always; then at random, the farthest, or the most demanding."""
+    tasks = inst.tasks
+    if how == 0:
+        key: Callable[[int], float] = lambda t: rng.random()  # noqa: E731
+    elif how == 1:
+        key = lambda t: -max(inst.distance[s][tasks[t].nodes[0]] for s in set(inst.starts))  # noqa: E731
+    else:
+        key = lambda t: -sum(tasks[t].delivery) - sum(tasks[t].pickup)  # noqa: E731
+    return sorted(pool, key=lambda t: (-tasks[t].priority, -len(tasks[t].nodes), key(t)))
+
+
+NEAR_ROUTES = 12  # a task goes to a route serving one of its this many nearest tasks (or an empty one)
+
+
+def recreate(
+    inst: Instance, sol: Solution, pool: Sequence[int], rng: random.Random, how: int, blink: float = 0.0
+) -> None:
+    """Insert the tasks of `pool` one by one where each costs least (what fits nowhere stays unassigned); with
+    many vehicles only the routes near the task are tried, and one empty vehicle of each kind."""
+    where: dict[int, int] = {}
+    for r, route in enumerate(sol.routes):
+        for s in route.stops:
+            where[inst.task_of[s]] = r
+    every = len(sol.routes) <= 6
+    for t in _order(inst, pool, rng, how):
+        task = inst.tasks[t]
+        best: Insertion | None = None
+        tried: set[int] = set()
+        if every:
+            candidates: Sequence[int] = range(len(sol.routes))
+        else:
+            near = {where[u] for u in inst.near[t][:NEAR_ROUTES] if u in where}
+            candidates = sorted(near | {r for r, route in enumerate(sol.routes) if not route.stops})
+        for r in candidates:
+            route = sol.routes[r]
+            if not route.stops:  # of empty vehicles alike in every field, one is enough to try
+                if inst.kind[route.v] in tried:
+                    continue
+                tried.add(inst.kind[route.v])
+            found = best_insertion(inst, route, r, task, rng, blink)
+            if found is not None and (best is None or found.delta < best.delta):
+                best = Insertion(found.delta, r, found.at)
+        if best is None and not every:  # nothing near: every route
+            for r, route in enumerate(sol.routes):
+                if r not in candidates:
+                    found = best_insertion(inst, route, r, task, rng, blink)
+                    if found is not None and (best is None or found.delta < best.delta):
+                        best = Insertion(found.delta, r, found.at)
+        if best is None:
+            sol.unassigned.add(t)
+        else:
+            insert(inst, sol.routes[best.route], task, best.at)
+            sol.unassigned.discard(t)
+            where[t] = best.route
+
+
+def regret_construction(inst: Instance, sol: Solution, pool: Sequence[int]) -> None:
+    """VROOM-like regret insertion: of the tasks of the highest priority left, the one whose second-best
+    vehicle costs most more than its best goes in first, at its best place; a route that changed is re-read
+    for every task."""
+    left = set(pool)
+    table: dict[int, list[Insertion | None]] = {
+        t: [best_insertion(inst, route, r, inst.tasks[t]) for r, route in enumerate(sol.routes)] for t in left
+    }
+    while left:
+        top = max(inst.tasks[t].priority for t in left)
+        choice: tuple[int, int] | None = None
+        choice_key = -INF
+        for t in left:
+            if inst.tasks[t].priority < top:
+                continue
+            found = sorted((i.delta, r) for r, i in enumerate(table[t]) if i is not None)
+            if not found:
+                continue
+            second = found[1][0] if len(found) > 1 else found[0][0] * 3 + 1e6
+            key = second - found[0][0]
+            if choice is None or key > choice_key:
+                choice, choice_key = (t, found[0][1]), key
+        if choice is None:  # no task of this priority fits anywhere: they stay out
+            left -= {t for t in left if inst.tasks[t].priority >= top}
+            continue
+        t, r = choice
+        found_at = table[t][r]
+        assert found_at is not None
+        insert(inst, sol.routes[r], inst.tasks[t], found_at.at)
+        left.discard(t)
+        sol.unassigned.discard(t)
+        for u in left:
+            table[u][r] = best_insertion(inst, sol.routes[r], r, inst.tasks[u])
+
+
+def ruin(inst: Instance, sol: Solution, rng: random.Random, most: int) -> list[int]:
+    """Remove a cluster of nearby served tasks (or strings of them from the routes they are on)."""
+    served = [t for t in range(len(inst.tasks)) if t not in sol.unassigned]
+    if not served:
+        return []
+    size = rng.randint(1, max(1, most))
+    seed = rng.choice(served)
+    removed: list[int] = []
+    where = {}
+    for r, route in enumerate(sol.routes):
+        for s in route.stops:
+            where[inst.task_of[s]] = r
+    used = [r for r, route in enumerate(sol.routes) if route.stops]
+    if rng.random() < ROUTE_RUIN and len(used) > 1:  # a whole route: its vehicle may stay home
+        r = rng.choice(used)
+        removed = list(dict.fromkeys(inst.task_of[s] for s in sol.routes[r].stops))
+    elif rng.random() < 0.5:  # the seed's nearest served neighbours
+        removed = [seed]
+        for t in inst.near[seed]:
+            if len(removed) >= size:
+                break
+            if t in where:
+                removed.append(t)
+    else:  # strings: a run of consecutive tasks on the routes of the seed's neighbours
+        routes_done: set[int] = set()
+        for t in [seed, *inst.near[seed]]:
+            if len(removed) >= size or len(routes_done) >= 3:
+                break
+            on = where.get(t)
+            if on is None or on in routes_done:
+                continue
+            routes_done.add(on)
+            stops = sol.routes[on].stops
+            tasks_on = list(dict.fromkeys(inst.task_of[s] for s in stops))
+            at = tasks_on.index(t)
+            length = rng.randint(1, max(1, min(len(tasks_on), size - len(removed), 10)))
+            begin = max(0, min(at - rng.randint(0, length - 1), len(tasks_on) - length))
+            removed += tasks_on[begin : begin + length]
+    gone = {n for t in removed for n in inst.tasks[t].nodes}
+    touched = {where[t] for t in removed}
+    for r in touched:
+        route = sol.routes[r]
+        route.stops = [s for s in route.stops if s not in gone]
+        evaluate(inst, route)
+    return removed
+
+
+def searchable(problem: Compiled) -> bool:
+    """Everything this search models: fleet problems whose shipment ends carry no job amounts of their own."""
+    fleet = problem.fleet
+    if fleet is None or not problem.spec.routes.unassigned_allowed:
+        return False
+    ends = [problem.index_of[s] for s in fleet.partner]
+    return not (fleet.delivery[ends].any() or fleet.pickup[ends].any())
+
+
+def improving(
+    problem: Compiled, deadline: float, seed: int = 0, should_stop: Callable[[], bool] = lambda: False
+) -> Iterator[list[list[str]]]:
+    """Better and better routes until `deadline` (time.monotonic()): the construction's, then ruin and recreate's
+    improvements at most one per YIELD_GAP_S (each is verified and stored), and the best at the end."""
+    inst = instance(problem)
+    rng = random.Random(seed)
+    vehicles = len(inst.fleet.vehicles)
+    allowed = [t for t, task in enumerate(inst.tasks) if task.vehicles]
+
+    def empty() -> Solution:
+        routes = [Route(v) for v in range(vehicles)]
+        for r in routes:
+            evaluate(inst, r)
+        return Solution(routes, set(range(len(inst.tasks))))
+
+    best = empty()
+    regret_construction(inst, best, allowed)
+    for how in (0, 1, 2):
+        trial = empty()
+        recreate(inst, trial, allowed, rng, how)
+        if trial.rank(inst) < best.rank(inst):
+            best = trial
+    yield best.labels(inst)
+    shown, last = best.rank(inst), time.monotonic()
+    current = best.copy()
+    total = max(1, len(allowed))
+    most = max(FEWEST_REMOVED, min(MOST_REMOVED, total // 3))
+    temperature = TEMPERATURE * current.rank(inst)[2] / total
+    begun = time.monotonic()
+    span = max(1e-3, deadline - begun)
+    while (now := time.monotonic()) < deadline and not should_stop():
+        trial = current.copy()
+        removed = ruin(inst, trial, rng, most)
+        pool = sorted(set(removed) | (trial.unassigned & set(allowed)))
+        recreate(inst, trial, pool, rng, rng.randint(0, 2), blink=BLINK)
+        mine, theirs = trial.rank(inst), current.rank(inst)
+        heat = temperature * max(0.0, 1.0 - (now - begun) / span)
+        if mine[:2] < theirs[:2] or (
+            mine[:2] == theirs[:2] and mine[2] < theirs[2] - heat * math.log(max(1e-12, rng.random()))
+        ):
+            current = trial
+            if mine < best.rank(inst):
+                best = current.copy()
+                if now - last >= YIELD_GAP_S:
+                    shown, last = best.rank(inst), now
+                    yield best.labels(inst)
+    if best.rank(inst) != shown:
+        yield best.labels(inst)
