@@ -302,6 +302,10 @@ _UNIT_SUFFIXES = {"km", "m", "mi", "miles", "min", "mins", "minutes", "h", "hrs"
 _DEFINABLE = ("x", "y", "lat", "lon", "demand", "service", "prize")
 
 
+_DEFINED_PAIR = re.compile(
+    r"(?<![\w.])(?P<a>[A-Za-z]\w{0,9})\s*/\s*(?P<b>[A-Za-z]\w{0,9})\s+(?:are|=|is|mean|means|stand\s+for)\s+"
+    r"(?:the\s+)?(?:grid\s+|map\s+)?(?P<wa>[A-Za-z]+)\s*/\s*(?P<wb>[A-Za-z]+)"
+)
 IGNORED = "ignored"  # a column the text says to ignore: "the hours column is just for us, ignore it"
 _IGNORED_COLUMN = re.compile(
     r"\b(?:ignore|disregard|skip)\s+(?:the\s+)?[\"'`*]?(?P<a>[\w ]{1,25}?)[\"'`*]?\s+column\b|"
@@ -317,6 +321,11 @@ def defined_roles(text: str) -> dict[str, str]:
     customer i" -> {"e": "x", "n": "y", "easting": "x", "northing": "y", "q_i": "demand"}; a header the
     text says to ignore maps to IGNORED."""
     found: dict[str, str] = {}
+    for match in _DEFINED_PAIR.finditer(text):  # "e/n are grid east/north": two headers at once
+        for head, word in ((match.group("a"), match.group("wa")), (match.group("b"), match.group("wb"))):
+            role = next((r for r in _DEFINABLE if word.lower() in ROLE_WORDS[r]), None)
+            if role is not None:
+                found.setdefault(head.lower(), role)
     for match in _IGNORED_COLUMN.finditer(text):
         header = (match.group("a") or match.group("b")).strip().lower()
         found[re.sub(r"^(?:the|this|that)\s+", "", header)] = IGNORED

@@ -222,7 +222,7 @@ def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts
         clause = text[start : inside[0].start]
         if re.search(r"\b(?:visit|see|must|before|after|include|cover)\b", clause, re.IGNORECASE):
             continue
-        if not (_BASE_CUE.search(clause) or re.fullmatch(r"\s*(?:\([^)]*\))?\s*[^\w\s]?\s*", clause)):
+        if not (_BASE_CUE.search(clause) or re.fullmatch(r"\s*(?:\([^)]*\))?\s*[^\w\s]?\s*(?:the\s+)?", clause, re.I)):
             continue  # "Church is day 1 only and Forge ...", "Van 2 has the tail-lift: Builders Yard ...": no base
         if _PUT_ON.match(text, inside[0].end):
             continue  # "Builders Yard has to go on van 2": a stop put on the route, not its base
@@ -239,7 +239,8 @@ def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts
         overnight = bool(_NIGHT_OF.match(clause))  # "Saturday night we move to X": X is the next day's base
         for n in numbers:
             day = (n + 1 if noun in zero_based else n) + (1 if overnight else 0)
-            if day in found and found[day][0] != base and facts.ambiguous_depot is None:
+            corrects = _CORRECTION.search(text, max(0, ref_start - 40), stop)
+            if day in found and found[day][0] != base and facts.ambiguous_depot is None and not corrects:
                 facts.ambiguous_depot = [found[day][0], base]  # two bases said for one day: ask, never pick
             found[day] = (base, end)
     found.update(_bases_named_before_day(text, mentions))
@@ -251,9 +252,14 @@ _PUT_ON = re.compile(
     r"\s*(?:has\s+to|must|should|needs?\s+to|is\s+to|will|can\s+only)\s+(?:go|be|ride|travel)\s+(?:on|in|with)\s+",
     re.IGNORECASE,
 )
+_CORRECTION = re.compile(
+    r"\b(?:correction|sorry|actually|instead|not\s+(?:the|at)\b|rather\s+than|change\s+of\s+plans?|i\s+mean)\b",
+    re.IGNORECASE,
+)  # "oh sorry correction - Wednesday I'm at The Grand as well, not the Plaza": the later base replaces the first
 _NIGHT_OF = re.compile(r"^\s*(?:'s\s+)?(?:night|evening)\b", re.IGNORECASE)
 _BASE_CUE = re.compile(
-    r"\b(?:based|base|from|out\s+of|start\w*|leav\w*|depart\w*|stay\w*|sleep\w*|hotel|at|in|begin\w*|"
+    r"\b(?:based|base|from|out\s+of|start\w*|leav\w*|depart\w*|stay\w*|sleep\w*|hotel|at|in|begin\w*|camp\w*|"
+    r"accommodation|depot|hq|yard|hostel|lodge|"
     r"overnight|lodg\w*|nights?|ends?|return\w*|back|home|mov(?:e|es|ed|ing)\s+(?:on\s+)?to|relocat\w*|"
     r"switch\w*\s+to|chang\w*\s+(?:hotels?\s+)?to|transfer\w*\s+to)\b",
     re.IGNORECASE,
