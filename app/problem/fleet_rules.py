@@ -228,8 +228,46 @@ class MaxDistance:
         ]
 
 
-FleetRule = VehicleCapacity | StopWindows | Shift | Skills | MaxTasks | MaxTravelTime | MaxDistance
+@dataclass(frozen=True)
+class Breaks:
+    """Each used vehicle takes each of its breaks once, in order, each beginning inside one of its windows,
+    between steps or inside a leg but never during a service, and its route still on time (the timeline
+    places them: app/problem/timeline.py, place_breaks)."""
+
+    kind: ClassVar[str] = "breaks"
+    breaks: tuple[tuple[str, int], ...]  # vehicle name, how many breaks
+
+    def sentence(self) -> str:
+        shown = "; ".join(f"{name} {count}" for name, count in self.breaks)
+        return (
+            "Each vehicle that is used takes each of its breaks once, starting within one of the break's "
+            f"windows, with every stop still on time and within its shift ({shown})."
+        )
+
+    def check(self, view: SolutionView) -> list[Violation]:
+        found = []
+        for r, t, vehicle, name in _routes(view):
+            if not t.breaks_missed:
+                continue
+            late_stop = any(step.missed for step in t.stops)
+            off_shift = vehicle.shift is not None and late(t.finish, vehicle.shift[1])
+            if late_stop or off_shift:
+                continue  # the stop's window or the shift is reported on its own
+            labels = ", ".join(b.label(i) for i, b in enumerate(vehicle.breaks or []))
+            found.append(
+                Violation(
+                    self.kind,
+                    f"Route {r.number} ({name}) cannot take its breaks ({labels}) within their windows and "
+                    "still serve every stop in its window and finish within its shift.",
+                    route=r.number,
+                )
+            )
+        return found
+
+
+FleetRule = VehicleCapacity | StopWindows | Shift | Skills | MaxTasks | MaxTravelTime | MaxDistance | Breaks
 FLEET_RULE_KINDS: tuple[type[FleetRule], ...] = (
+    Breaks,
     VehicleCapacity,
     StopWindows,
     Shift,
@@ -264,4 +302,7 @@ def fleet_rules(spec: ProblemSpec) -> list[FleetRule]:
         found.append(MaxTravelTime())
     if any(v.max_distance is not None for v in vehicles):
         found.append(MaxDistance())
+    breaks = tuple((name, len(v.breaks)) for name, v in named if v.breaks)
+    if breaks:
+        found.append(Breaks(breaks))
     return found

@@ -48,6 +48,22 @@ class Step:
 
 
 @dataclass(frozen=True)
+class BreakStep:
+    """A break as taken: where in the route (after how many stops), when it begins, how long it lasts."""
+
+    label: str
+    after: int  # stops served before it
+    arrival: float  # when the vehicle stops driving (or arrives) for it
+    begin: float
+    waiting: float
+    service: float
+    travel: float  # travel so far, the part of the leg driven before it included
+    distance: float
+    load: tuple[float, ...]
+    window: tuple[float, float] | None = None
+
+
+@dataclass(frozen=True)
 class Timeline:
     """One vehicle's route: its start, its stops, its end (None for an open or unused route) and totals."""
 
@@ -58,6 +74,9 @@ class Timeline:
     travel: float
     distance: float
     cost: float  # fixed cost plus the legs' cost; 0 for an unused vehicle
+    breaks: tuple[BreakStep, ...] = ()
+    breaks_missed: bool = False  # the vehicle has breaks and no placement keeps them (and the route) on time
+    tail: float = 0.0  # an open route: when breaks after its last stop end
 
     @property
     def steps(self) -> list[Step]:
@@ -69,7 +88,7 @@ class Timeline:
         if self.end is not None:
             return self.end.arrival
         last = self.stops[-1] if self.stops else self.start
-        return last.begin + last.service
+        return max(last.begin + last.service, self.tail)
 
     @property
     def waiting(self) -> float:
@@ -78,6 +97,91 @@ class Timeline:
     @property
     def service(self) -> float:
         return sum(s.service for s in self.stops)
+
+    @property
+    def break_service(self) -> float:
+        return sum(b.service for b in self.breaks)
+
+    @property
+    def break_waiting(self) -> float:
+        return sum(b.waiting for b in self.breaks)
+
+
+BreakData = tuple[list[tuple[float, float]], float]  # a break's windows (sorted) and duration
+
+
+def begin_within(windows: Sequence[tuple[float, float]], arrival: float) -> tuple[float, tuple[float, float] | None]:
+    """When service (or a break) begins for an arrival: in the first window still open; (inf, None) when
+    every window has closed; at once when there are none."""
+    for w in windows:
+        if not late(arrival, w[1]):
+            return max(arrival, w[0]), w
+    return (float("inf"), None) if windows else (arrival, None)
+
+
+def drive_leg(clock: float, travel: float, breaks: Sequence[BreakData]) -> list[tuple[float, float, float]] | None:
+    """A leg of `travel` from `clock` with `breaks` taken on it, in order, each as early as its windows allow
+    (the vehicle drives until it begins, the rest after; arriving first, it waits there): for each break
+    (stopped driving at, begins at, driven before it), then the arrival as a last (arrival, arrival, travel).
+    None when a break's windows have all closed."""
+    out = []
+    left = travel
+    for windows, duration in breaks:
+        begin, _ = begin_within(windows, clock)
+        if begin == float("inf"):
+            return None
+        driven = min(left, begin - clock)
+        out.append((clock + driven, begin, travel - left + driven))
+        left -= driven
+        clock = begin + duration
+    out.append((clock + left, clock + left, travel))
+    return out
+
+
+def place_breaks(
+    start: float,
+    legs: Sequence[float],
+    windows: Sequence[Sequence[tuple[float, float]]],
+    service: Sequence[float],
+    breaks: Sequence[BreakData],
+    shift_end: float,
+) -> list[int] | None:
+    """How many breaks to take on each leg (legs[k] leads to stop k; the last to the end, 0 for an open
+    route) so every stop's service begins in a window and the route is done by `shift_end`; None when no
+    placement does. Exact: the earliest departure from each stop with b breaks taken dominates (later never
+    helps), so the dynamic programme over (stop, breaks taken) keeps one time per state."""
+    count = len(breaks)
+    inf = float("inf")
+    times = [[inf] * (count + 1) for _ in range(len(legs) + 1)]
+    came: list[list[int]] = [[0] * (count + 1) for _ in range(len(legs) + 1)]
+    times[0][0] = start
+    for k, leg in enumerate(legs):
+        for b in range(count + 1):
+            clock = times[k][b]
+            if clock == inf:
+                continue
+            for j in range(count - b + 1):
+                driven = drive_leg(clock, leg, breaks[b : b + j])
+                if driven is None:
+                    break
+                arrival = driven[-1][0]
+                if k < len(service):
+                    begin, _ = begin_within(windows[k], arrival)
+                    if begin == inf:
+                        continue
+                    done = begin + service[k]
+                else:
+                    done = arrival
+                if done < times[k + 1][b + j]:
+                    times[k + 1][b + j], came[k + 1][b + j] = done, j
+    if late(times[-1][count], shift_end):
+        return None
+    counts = [0] * len(legs)
+    b = count
+    for k in range(len(legs), 0, -1):
+        counts[k - 1] = came[k][b]
+        b -= came[k][b]
+    return counts
 
 
 @dataclass(frozen=True)
@@ -121,9 +225,13 @@ class FleetData:
             total += self.delivery[self.index_of[s]]
         return total
 
+    def breaks_of(self, v: int) -> list[BreakData]:
+        return [(b.all_windows(), float(b.duration)) for b in self.vehicles[v].breaks or []]
+
     def timeline(self, v: int, stops: Sequence[str], delay: float = 0.0) -> Timeline:
         """Vehicle `v` driving `stops` in order from its start to its end (see the module docstring),
-        leaving `delay` after its shift starts (0: as the verifier times it)."""
+        leaving `delay` after its shift starts (0: as the verifier times it), its breaks where
+        `place_breaks` puts them."""
         vehicle = self.vehicles[v]
         start = self.index_of[vehicle.start]
         clock = (float(vehicle.shift[0]) if vehicle.shift is not None else 0.0) + delay
@@ -131,17 +239,63 @@ class FleetData:
         first = Step(vehicle.start, start, clock, clock, 0.0, 0.0, 0.0, 0.0, tuple(float(x) for x in load))
         if not stops:
             return Timeline(v, first, [], None, 0.0, 0.0, 0.0)
+        nodes = [start, *(self.index_of[label] for label in stops)]
+        end = self.index_of[vehicle.end] if vehicle.end is not None else None
+        legs = [self.travel_time(v, a, b) for a, b in zip(nodes, nodes[1:], strict=False)]
+        legs.append(self.travel_time(v, nodes[-1], end) if end is not None else 0.0)
+        breaks = self.breaks_of(v)
+        counts: list[int] | None = [0] * len(legs)
+        if breaks:
+            counts = place_breaks(
+                clock,
+                legs,
+                [self.windows[n] for n in nodes[1:]],
+                [float(self.service[n]) for n in nodes[1:]],
+                breaks,
+                float(vehicle.shift[1]) if vehicle.shift is not None else float("inf"),
+            )
+        missed_breaks = counts is None
+        taken = counts if counts is not None else [0] * len(legs)
+        names = [b.label(i) for i, b in enumerate(vehicle.breaks or [])]
         steps: list[Step] = []
+        pauses: list[BreakStep] = []
         travel = distance = 0.0
         cost = vehicle.fixed_cost
         prev = start
-        for label in stops:
-            node = self.index_of[label]
-            leg = self.travel_time(v, prev, node)
+        used = 0
+        for k, leg in enumerate(legs):
+            node = nodes[k + 1] if k < len(stops) else end
+            leg_distance = float(self.distance[prev, node]) if node is not None else 0.0
+            driven = drive_leg(clock, leg, breaks[used : used + taken[k]])
+            assert driven is not None  # place_breaks found this placement
+            for i, (stopped, begin, so_far) in enumerate(driven[:-1]):
+                windows, duration = breaks[used + i]
+                share = so_far / leg if leg > 0 else 0.0
+                pauses.append(
+                    BreakStep(
+                        names[used + i],
+                        len(steps),
+                        stopped,
+                        begin,
+                        begin - stopped,
+                        duration,
+                        travel + so_far,
+                        distance + share * leg_distance,
+                        tuple(float(x) for x in load),
+                        begin_within(windows, stopped)[1],
+                    )
+                )
+            used += taken[k]
+            arrival = driven[-1][0]
             travel += leg
-            distance += float(self.distance[prev, node])
-            cost += self.leg_cost(v, prev, node)
-            arrival = clock + leg
+            distance += leg_distance
+            if node is not None:
+                cost += self.leg_cost(v, prev, node)
+            if k == len(stops):
+                clock = arrival
+                break
+            assert node is not None
+            label = stops[k]
             begin, window, missed = arrival, None, False
             wins = self.windows[node]
             if wins:
@@ -173,22 +327,22 @@ class FleetData:
             clock = begin + service
             prev = node
         last: Step | None = None
-        if vehicle.end is not None:
-            end = self.index_of[vehicle.end]
-            leg = self.travel_time(v, prev, end)
-            travel += leg
-            distance += float(self.distance[prev, end])
-            cost += self.leg_cost(v, prev, end)
-            arrival = clock + leg
-            last = Step(vehicle.end, end, arrival, arrival, 0.0, 0.0, travel, distance, tuple(float(x) for x in load))
-        return Timeline(v, first, steps, last, travel, distance, cost)
+        tail = 0.0
+        if end is not None and vehicle.end is not None:
+            last = Step(vehicle.end, end, clock, clock, 0.0, 0.0, travel, distance, tuple(float(x) for x in load))
+        else:
+            tail = clock
+        return Timeline(v, first, steps, last, travel, distance, cost, tuple(pauses), missed_breaks, tail)
 
 
 def latest_delay(timeline: Timeline) -> float:
     """How much later than the verifier's timing the vehicle may leave, every service still beginning inside
     its window and the route done no later (as VROOM reports it: waiting absorbed by a later start). Leaving
     d later moves stop k's service by d minus the waiting up to and at k, when positive: so d is at most that
-    waiting plus what is left of k's window, for every k, and at most the route's whole waiting."""
+    waiting plus what is left of k's window, for every k, and at most the route's whole waiting. A route with
+    breaks leaves on time (its breaks' windows would bound the delay too)."""
+    if timeline.breaks or timeline.breaks_missed:
+        return 0.0
     most = timeline.waiting
     waited = 0.0
     for step in timeline.stops:

@@ -25,6 +25,30 @@ def check_window(window: Window, where: str) -> None:
         raise ValueError(f"{where}: window must be [earliest, latest] with earliest <= latest")
 
 
+class Break(BaseModel):
+    """A driver's break: how long, and the windows it may start in (none: any time of the shift). A used
+    vehicle takes each of its breaks exactly once, in the order listed, between two steps of its route or
+    inside a leg (the vehicle drives part of the way, stops, drives on), never during a service."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    name: str | None = Field(default=None, max_length=200)
+    duration: Amount = 0.0
+    windows: list[Window] | None = Field(default=None, max_length=MAX_COUNT)
+
+    @model_validator(mode="after")
+    def _check_windows(self) -> Self:
+        for w in self.windows or []:
+            check_window(w, f"break {self.name or ''} windows".replace("  ", " "))
+        return self
+
+    def label(self, index: int) -> str:
+        return self.name if self.name else f"break {index + 1}"
+
+    def all_windows(self) -> list[tuple[float, float]]:
+        return sorted((float(a), float(b)) for a, b in self.windows or [])
+
+
 class Vehicle(BaseModel):
     """One vehicle (or driver): where it starts and ends, what it carries, when it works, what it may do."""
 
@@ -40,6 +64,7 @@ class Vehicle(BaseModel):
     )
     shift: Window | None = Field(default=None, description="leaves its start at shift[0], back by shift[1]")
     skills: list[Skill] | None = Field(default=None, max_length=1000)
+    breaks: list[Break] | None = Field(default=None, max_length=100, description="taken once each when used")
     max_tasks: int | None = Field(default=None, ge=0, le=MAX_COUNT)
     max_travel_time: Amount | None = None
     max_distance: Amount | None = None

@@ -17,11 +17,12 @@ import math
 import random
 import time
 from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from app.problem.timeline import FleetData
+from app.problem.timeline import BreakData, FleetData, place_breaks
 from app.problem.vehicles import Vehicle
 from app.solve.types import YIELD_GAP_S
 from app.verify import Compiled
@@ -85,6 +86,7 @@ class Instance:
     task_of: dict[int, int]  # node -> task index
     near: list[list[int]]  # task -> other tasks by distance, nearest first
     kind: list[int]  # vehicles alike in every field share a kind
+    breaks: list[list[BreakData]]  # per vehicle: its breaks, checked exactly on every route that changes
 
 
 def _square(matrix: np.ndarray, n: int) -> list[list[float]]:
@@ -164,6 +166,7 @@ def instance(problem: Compiled) -> Instance:
         task_of=task_of,
         near=near,
         kind=_kinds(vehicles, travel, cost),
+        breaks=[fleet.breaks_of(v) for v in range(len(vehicles))],
     )
 
 
@@ -288,6 +291,13 @@ def evaluate(inst: Instance, route: Route) -> None:
         if cap is not None and any(m > c + TOL for m, c in zip(fmax[-1], cap, strict=True)):
             ok = False
     route.travel, route.distance, route.cost = travel, distance, cost
+    if ok and stops and inst.breaks[v]:  # the checks above without breaks; with them, the timeline's placement
+        legs = [tt[a][b] for a, b in zip(path, path[1:], strict=False)]
+        inner = path[1:-1]
+        where = place_breaks(
+            shift0, legs, [inst.windows[x] for x in inner], [inst.service[x] for x in inner], inst.breaks[v], shift1
+        )
+        ok = where is not None
     ok = ok and len(stops) <= inst.max_tasks[v] and _ok(travel, inst.max_travel[v])
     ok = ok and _ok(distance, inst.max_distance[v])
     route.feasible = ok
@@ -310,7 +320,13 @@ def _fits_load(cap: tuple[float, ...] | None, a: tuple[float, ...], extra: tuple
 
 
 def best_insertion(
-    inst: Instance, route: Route, r: int, task: Task, rng: random.Random | None = None, blink: float = 0.0
+    inst: Instance,
+    route: Route,
+    r: int,
+    task: Task,
+    rng: random.Random | None = None,
+    blink: float = 0.0,
+    banned: AbstractSet[tuple[int, ...]] = frozenset(),
 ) -> Insertion | None:
     """The cheapest feasible place for `task` on `route` (None: nowhere), every rule checked in O(1) per
     position (a shipment: per pair of positions, scanning forward from the pickup)."""
@@ -323,6 +339,8 @@ def best_insertion(
     fixed = inst.fixed[v] if not route.stops else 0.0
     room_t = inst.max_travel[v] - route.travel
     room_d = inst.max_distance[v] - route.distance
+    if inst.breaks[v]:
+        return _with_breaks(inst, route, task, rng, blink)
     best: Insertion | None = None
     if len(task.nodes) == 1:
         j = task.nodes[0]
@@ -346,7 +364,8 @@ def best_insertion(
                     continue
                 if task.picks and k + 1 < len(route.load) and not _fits_load(cap, route.bmax[k + 1], task.pickup):
                     continue
-            best = Insertion(delta, 0, (k,))
+            if (k,) not in banned:
+                best = Insertion(delta, 0, (k,))
         return best
     p, d = task.nodes
     amount = task.pickup
@@ -368,7 +387,8 @@ def best_insertion(
             delta = cc[a][p] + cc[p][d] + cc[d][b] - cc[a][b] + fixed
             if (best is None or delta < best.delta) and _ok(tt[a][p] + tt[p][d] + tt[d][b] - tt[a][b], room_t):
                 if _ok(dd[a][p] + dd[p][d] + dd[d][b] - dd[a][b], room_d):
-                    best = Insertion(delta, 0, (k, k))
+                    if (k, k) not in banned:
+                        best = Insertion(delta, 0, (k, k))
         # the delivery later: walk the route with the pickup's delay
         t_p = tt[a][p] + tt[p][b] - tt[a][b]
         d_p = dd[a][p] + dd[p][b] - dd[a][b]
@@ -397,8 +417,50 @@ def best_insertion(
                 continue
             if d_p + dd[node][d] + dd[d][nxt] - dd[node][nxt] > room_d + TOL:
                 continue
-            best = Insertion(delta, 0, (k, m))
+            if (k, m) not in banned:
+                best = Insertion(delta, 0, (k, m))
     return best
+
+
+BREAK_TRIES = 4  # places checked with the breaks, cheapest first, before a route with breaks is given up
+
+
+def _with_breaks(inst: Instance, route: Route, task: Task, rng: random.Random | None, blink: float) -> Insertion | None:
+    """A vehicle with breaks: the cheapest places by the O(1) checks (which leave breaks out, so they only
+    ever pass too much), each then laid out with its breaks until one holds."""
+    saved = inst.breaks[route.v]
+    inst.breaks[route.v] = []
+    try:
+        places = _all_places(inst, route, task, rng, blink)
+    finally:
+        inst.breaks[route.v] = saved
+    for delta, at in sorted(places)[:BREAK_TRIES]:
+        trial = Route(route.v, list(route.stops))
+        insert(inst, trial, task, at)
+        if trial.feasible:
+            return Insertion(delta, 0, at)
+    return None
+
+
+def _all_places(
+    inst: Instance, route: Route, task: Task, rng: random.Random | None, blink: float
+) -> list[tuple[float, tuple[int, ...]]]:
+    """Every place that passes the O(1) checks, with its cost (at most a handful per route, cheapest kept)."""
+    found: list[tuple[float, tuple[int, ...]]] = []
+    banned: set[tuple[int, ...]] = set()
+    for _ in range(BREAK_TRIES):
+        best = _best_not(inst, route, task, rng, blink, banned)
+        if best is None:
+            break
+        found.append((best.delta, best.at))
+        banned.add(best.at)
+    return found
+
+
+def _best_not(
+    inst: Instance, route: Route, task: Task, rng: random.Random | None, blink: float, banned: set[tuple[int, ...]]
+) -> Insertion | None:
+    return best_insertion(inst, route, 0, task, rng, blink, banned)
 
 
 def insert(inst: Instance, route: Route, task: Task, at: tuple[int, ...]) -> None:

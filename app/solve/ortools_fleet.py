@@ -146,13 +146,17 @@ def _leg_costs(fleet: FleetData, v: int) -> np.ndarray:
 def _clocks(fleet: FleetData) -> list[float]:
     found = [c for w in fleet.windows for pair in w for c in pair]
     found += [c for v in fleet.vehicles if v.shift is not None for c in v.shift]
+    found += [c for v in fleet.vehicles for b in v.breaks or [] for w in b.all_windows() for c in w]
     return found
 
 
 def _scales(fleet: FleetData) -> _Scales:
     vehicles = range(len(fleet.vehicles))
     limits = [v.max_travel_time for v in fleet.vehicles if v.max_travel_time is not None]
-    time = power_scale(*(_travel(fleet, v) for v in vehicles), fleet.service, np.array(_clocks(fleet) + limits))
+    pauses = [float(b.duration) for v in fleet.vehicles for b in v.breaks or []]
+    time = power_scale(
+        *(_travel(fleet, v) for v in vehicles), fleet.service, np.array(_clocks(fleet) + limits + pauses)
+    )
     dist_limits = [v.max_distance for v in fleet.vehicles if v.max_distance is not None]
     distance = power_scale(fleet.distance, np.array(dist_limits))
     cost = power_scale(*(_leg_costs(fleet, v) for v in vehicles), np.array([v.fixed_cost for v in fleet.vehicles]))
@@ -266,7 +270,7 @@ def _time_dimension(
     """Service start times: the vehicle's travel plus the service at the origin, waiting allowed; shifts on
     the vehicles' starts and ends, windows on the stops. Clocks are shifted so the earliest is 0."""
     vehicles = fleet.vehicles
-    if not any(fleet.windows) and all(v.shift is None for v in vehicles):
+    if not any(fleet.windows) and all(v.shift is None and not v.breaks for v in vehicles):
         return
     n = len(fleet.labels)
     offset = min([0.0, *_clocks(fleet)])
@@ -294,6 +298,7 @@ def _time_dimension(
             dim.CumulVar(routing.End(v)).SetMax(max(early, late))
         else:
             dim.CumulVar(routing.Start(v)).SetRange(zero, zero)
+    _breaks(fleet, routing, dim, scales, offset, service, horizon, cbs.nodes)
     for index in stop_index.values():
         wins = fleet.windows[manager.IndexToNode(index)]
         if not wins:
@@ -308,6 +313,34 @@ def _time_dimension(
         for (_, b1), (a2, _) in zip(scaled, scaled[1:], strict=False):
             if a2 - 1 >= b1 + 1:
                 cumul.RemoveInterval(b1 + 1, a2 - 1)
+
+
+def _breaks(
+    fleet: FleetData,
+    routing: pywrapcp.RoutingModel,
+    dim: pywrapcp.RoutingDimension,
+    scales: _Scales,
+    offset: float,
+    service: np.ndarray,
+    horizon: int,
+    nodes: Nodes,
+) -> None:
+    """Each vehicle's breaks as OR-Tools' break intervals (never during a service; during travel or waiting),
+    each starting between its earliest window's start and its latest window's end: the gaps between a
+    break's windows, and where the verifier places it, are left to the verifier."""
+    solver = routing.solver()
+    visits = [int(x) for x in service] + [0] * (nodes.size - nodes.n)
+    for v, vehicle in enumerate(fleet.vehicles):
+        if not vehicle.breaks:
+            continue
+        intervals = []
+        for k, pause in enumerate(vehicle.breaks):
+            wins = pause.all_windows()
+            early = int(up(wins[0][0] - offset, scales.time)) if wins else 0
+            late = down(max(b for _, b in wins) - offset, scales.time) if wins else horizon
+            duration = int(up(pause.duration, scales.time))
+            intervals.append(solver.FixedDurationIntervalVar(early, max(early, late), duration, False, f"b{v}.{k}"))
+        dim.SetBreakIntervalsOfVehicle(intervals, v, visits)
 
 
 def _limit_dimensions(

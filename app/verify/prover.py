@@ -337,6 +337,8 @@ def _misfit_words(problem: Compiled, stop: str, v: int, violation: Violation) ->
         return f"serving it takes {name} over its max_travel_time"
     if kind == "max_distance":
         return f"serving it takes {name} over its max_distance"
+    if kind == "breaks":
+        return f"{name} cannot take its breaks within their windows and still serve it in time"
     return violation.message.rstrip(".")
 
 

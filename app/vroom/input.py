@@ -7,7 +7,8 @@ distances are the `distances` matrix (the durations where none is given, with no
 Costs follow VROOM: `per_hour` (default 3600) per hour of travel and `per_km` per km, so with the defaults
 the cost is the travel time in seconds; a `costs` matrix replaces both.
 
-What this module does not model yet is refused with the field named (`VroomInputError`): breaks, setup
+Breaks become the vehicle's breaks (a break's `max_load` is refused). What this module does not model yet is
+refused with the field named (`VroomInputError`): setup
 times, per-type durations, several profiles, a vehicle without a start, coordinates without matrices.
 """
 
@@ -76,6 +77,14 @@ class Costs(_Model):
     per_km: Uint = 0
 
 
+class VehicleBreak(_Model):
+    id: Id
+    time_windows: list[TimeWindow] | None = None
+    service: Uint = 0
+    description: str | None = None
+    max_load: list[Uint] | None = None
+
+
 class Vehicle(_Model):
     id: Id
     profile: str = "car"
@@ -89,7 +98,7 @@ class Vehicle(_Model):
     skills: list[Uint] | None = None
     type: str | None = None
     time_window: TimeWindow | None = None
-    breaks: list[dict[str, Any]] | None = None
+    breaks: list[VehicleBreak] | None = None
     speed_factor: float = Field(default=1.0, gt=0, le=5)
     max_tasks: Uint | None = None
     max_travel_time: Uint | None = None
@@ -220,8 +229,22 @@ def read_vroom(data: VroomInput) -> VroomProblem:
         if v.start_index is None:
             what = "start_index" if v.start is None else "start"
             raise VroomInputError(f"{field}.{what}", "a vehicle needs a start_index (open starts are not modelled)")
-        if v.breaks:
-            raise VroomInputError(f"{field}.breaks", "breaks are not modelled yet")
+        breaks = []
+        for k, pause in enumerate(v.breaks or []):
+            if pause.max_load is not None:
+                raise VroomInputError(f"{field}.breaks[{k}].max_load", "a break's max_load is not modelled yet")
+            for w, (a, b) in enumerate(pause.time_windows or []):
+                if a > b:
+                    raise VroomInputError(
+                        f"{field}.breaks[{k}].time_windows[{w}]", "must be [start, end] with start <= end"
+                    )
+            breaks.append(
+                {
+                    "name": f"break {pause.id}",
+                    "duration": pause.service,
+                    "windows": [list(w) for w in pause.time_windows] if pause.time_windows else None,
+                }
+            )
         if v.costs.per_task_hour:
             raise VroomInputError(f"{field}.costs.per_task_hour", "a cost per task hour is not modelled yet")
         if costs is not None and v.costs.per_hour != 3600:
@@ -239,6 +262,7 @@ def read_vroom(data: VroomInput) -> VroomProblem:
             "capacity": capacity,
             "shift": list(v.time_window) if v.time_window is not None else None,
             "skills": [str(s) for s in v.skills] if v.skills else None,
+            "breaks": breaks or None,
             "max_tasks": v.max_tasks,
             "max_travel_time": v.max_travel_time,
             "max_distance": v.max_distance,

@@ -1,7 +1,9 @@
 """Routes of a VROOM problem written in VROOM's output format (docs/API.md of VROOM 1.15), as its own
 answers write it, so a client can swap us in.
 
-The rules: `summary.duration` and a route's `duration` are travel seconds only; a step's `duration` is the
+The rules: `summary.duration` and a route's `duration` are travel seconds only; breaks are steps of type
+`break` (no location; a break inside a leg reports the travel driven before it) whose service counts in
+`service`; a step's `duration` is the
 travel so far at its arrival; a step's `load` is the load after the step, on every step (start and end
 too), the start carrying every delivery of the route's jobs; a shipment's priority counts at its pickup and
 at its delivery; every task on no route is in `unassigned` (a shipment as a `pickup` and a `delivery`
@@ -16,7 +18,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from app.problem.timeline import FleetData, Step, Timeline, latest_delay
+from app.problem.timeline import BreakStep, FleetData, Step, Timeline, latest_delay
 from app.verify import compile_spec
 from app.vroom.input import Task, VroomProblem
 
@@ -71,12 +73,36 @@ def _step(problem: VroomProblem, step: Step, kind: str, task: Task | None) -> di
     return out
 
 
+def _break_step(problem: VroomProblem, pause: BreakStep, vroom_id: int) -> dict[str, Any]:
+    """A break as VROOM writes it: no location, its service, the load aboard, the travel so far."""
+    out: dict[str, Any] = {
+        "type": "break",
+        "id": vroom_id,
+        "setup": 0,
+        "service": _int(pause.service),
+        "waiting_time": _int(pause.waiting),
+    }
+    if problem.dims:
+        out["load"] = [_int(x) for x in pause.load]
+    out["arrival"] = _int(pause.arrival)
+    out["duration"] = _int(pause.travel)
+    if problem.has_distances:
+        out["distance"] = _int(pause.distance)
+    out["violations"] = []
+    return out
+
+
 def _route(problem: VroomProblem, fleet: FleetData, v: int, stops: Sequence[str]) -> dict[str, Any]:
     early = fleet.timeline(v, stops)
     timeline = fleet.timeline(v, stops, delay=latest_delay(early))
     tasks = [problem.tasks[s] for s in stops]
+    ids = {f"break {b.id}": b.id for b in problem.vehicles[v].breaks or []}
+    pauses = {k: [b for b in timeline.breaks if b.after == k] for k in range(len(stops) + 1)}
     steps = [_step(problem, timeline.start, "start", None)]
-    steps += [_step(problem, s, t.type, t) for s, t in zip(timeline.stops, tasks, strict=True)]
+    steps += [_break_step(problem, b, ids[b.label]) for b in pauses[0]]
+    for k, (s, t) in enumerate(zip(timeline.stops, tasks, strict=True)):
+        steps.append(_step(problem, s, t.type, t))
+        steps += [_break_step(problem, b, ids[b.label]) for b in pauses[k + 1]]
     if timeline.end is not None:
         steps.append(_step(problem, timeline.end, "end", None))
     vehicle = problem.vehicles[v]
@@ -88,9 +114,9 @@ def _route(problem: VroomProblem, fleet: FleetData, v: int, stops: Sequence[str]
     route.update(
         {
             "setup": 0,
-            "service": _int(timeline.service),
+            "service": _int(timeline.service + timeline.break_service),
             "duration": _int(timeline.travel),
-            "waiting_time": _int(timeline.waiting),
+            "waiting_time": _int(timeline.waiting + timeline.break_waiting),
             "priority": sum(t.priority for t in tasks),
         }
     )

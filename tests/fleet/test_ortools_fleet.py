@@ -176,3 +176,18 @@ def test_tiny_mixed_problems_match_trying_everything(seed: int) -> None:
     got = found.best.verdict
     assert got.rank[:2] == best.rank[:2]
     assert got.cost == pytest.approx(best.cost, rel=1e-9), (found.best.routes, got.rank, best.rank)
+
+
+def test_breaks_are_taken_where_the_route_stays_on_time() -> None:
+    """Lunch (2 units, start 3-5) and a shift of 0-12 leave room for A, B and C on the line (6 of driving):
+    the engine serves all three and the verifier places the lunch; a lunch that fills the shift leaves
+    stops out instead of breaking a rule."""
+    lunch = {"name": "lunch", "duration": 2, "windows": [[3, 5]]}
+    result = run(depot_line(vehicles=[van(shift=[0, 12], breaks=[lunch])]))
+    assert result.best is not None and not result.best.verdict.unassigned
+    problem = compile_spec(depot_line(vehicles=[van(shift=[0, 12], breaks=[lunch])]))
+    timeline = problem.fleet.timeline(0, result.best.routes[0])  # type: ignore[union-attr]
+    assert len(timeline.breaks) == 1 and 3 <= timeline.breaks[0].begin <= 5
+    long = {"duration": 9, "windows": [[0, 1]]}
+    result = run(depot_line(vehicles=[van(shift=[0, 12], breaks=[long])]))
+    assert result.best is not None and result.best.routes == [["A"]]  # 9 of break leave 3 units: A only

@@ -169,7 +169,16 @@ def test_a_spec_without_vehicles_is_judged_as_before() -> None:
 def test_each_fleet_rule_applies_with_its_data_and_says_it() -> None:
     """Every kind is listed when the spec's data asks for it, and its sentence is one sentence in words."""
     spec = depot_line(
-        vehicles=[van(capacity=[5], shift=[0, 100], max_tasks=3, max_travel_time=50, max_distance=50)],
+        vehicles=[
+            van(
+                capacity=[5],
+                shift=[0, 100],
+                max_tasks=3,
+                max_travel_time=50,
+                max_distance=50,
+                breaks=[{"duration": 1, "windows": [[2, 3]]}],
+            )
+        ],
         locations={"A": {"windows": [[0, 5], [8, 9]], "skills": []}, "B": {"skills": ["x"]}},
     )
     rules = fleet_rules(spec)
@@ -242,3 +251,37 @@ def test_a_fleet_spec_survives_the_stored_form() -> None:
     )
     again = ProblemSpec.model_validate(spec.model_dump(mode="json", exclude_none=True))
     assert again == spec and again.routes.vehicles is not None and again.routes.vehicles[0].end is None
+
+
+def test_a_break_inside_a_leg_and_one_that_cannot_be_taken() -> None:
+    """A 2-unit lunch that may start at 0.5-0.9 is taken half-way to A (the van drives 0.5, stops, drives on):
+    A is reached at 3, B at 4, home at 6. With A open only until 2.5 the lunch fits nowhere: before A it is
+    late for A's window, after A its own window has closed; caught as the break's violation."""
+    lunch = {"name": "lunch", "duration": 2, "windows": [[0.5, 0.9]]}
+    spec = depot_line(vehicles=[van(shift=[0, 10], breaks=[lunch])])
+    good = verify(spec, [["A", "B"]])
+    assert good.feasible, good.messages()
+    timeline = compile_spec(spec).fleet.timeline(0, ["A", "B"])  # type: ignore[union-attr]
+    (pause,) = timeline.breaks
+    assert (pause.after, pause.arrival, pause.begin, pause.travel) == (0, 0.5, 0.5, 0.5)
+    assert [s.arrival for s in timeline.stops] == [3, 4] and timeline.finish == 6
+    assert good.cost == 4  # breaks cost time, not distance
+    tight = depot_line(vehicles=[van(shift=[0, 10], breaks=[lunch])], locations={"A": {"windows": [[0, 2.5]]}})
+    bad = verify(tight, [["A", "B"]])
+    assert kinds(tight, [["A", "B"]]) == ["breaks"] and "lunch" in bad.violations[0].message
+    assert verify(tight, []).feasible  # an unused vehicle takes no break
+
+
+def test_a_break_waits_for_its_window_where_waiting_costs_nothing() -> None:
+    """The verifier places breaks where they keep the route on time: B opens at 20, so the lunch (window
+    5-30) goes after A, during the wait, not before A, which closes at 2."""
+    lunch = {"duration": 10, "windows": [[5, 30]]}
+    spec = depot_line(
+        vehicles=[van(shift=[0, 40], breaks=[lunch])],
+        locations={"A": {"windows": [[0, 2]]}, "B": {"windows": [[20, 25]]}},
+    )
+    verdict = verify(spec, [["A", "B"]])
+    assert verdict.feasible, verdict.messages()
+    timeline = compile_spec(spec).fleet.timeline(0, ["A", "B"])  # type: ignore[union-attr]
+    assert timeline.breaks[0].after == 1 and timeline.breaks[0].begin == 5
+    assert timeline.stops[1].begin == 20

@@ -55,7 +55,9 @@ def routes_of(problem: VroomProblem, solution: dict[str, Any]) -> list[list[str]
     at = {v.id: i for i, v in enumerate(problem.vehicles)}
     routes: list[list[str]] = [[] for _ in problem.vehicles]
     for route in solution["routes"]:
-        routes[at[route["vehicle"]]] = [f"{s['type']} {s['id']}" for s in route["steps"] if "id" in s]
+        routes[at[route["vehicle"]]] = [
+            f"{s['type']} {s['id']}" for s in route["steps"] if "id" in s and s["type"] != "break"
+        ]
     return routes
 
 
@@ -147,7 +149,7 @@ def test_an_unassigned_shipment_is_listed_twice() -> None:
     [
         (lambda d: d["jobs"][0].update(location_index=9), "jobs[0].location_index"),
         (lambda d: d["vehicles"][0].update(end_index=4), "vehicles[0].end_index"),
-        (lambda d: d["vehicles"][0].update(breaks=[{"id": 1, "service": 60}]), "vehicles[0].breaks"),
+        (lambda d: d["vehicles"][0].update(breaks=[{"id": 1, "max_load": [1]}]), "vehicles[0].breaks[0].max_load"),
         (lambda d: d["jobs"][1].update(setup=5), "jobs[1].setup"),
         (lambda d: d["jobs"][1].update(delivery=[1, 2]), "jobs[1].delivery"),
         (lambda d: d["vehicles"][1].update(profile="bike"), "vehicles[].profile"),
@@ -162,3 +164,36 @@ def test_malformed_input_names_the_field(change: Any, field: str) -> None:
     with pytest.raises(VroomInputError) as caught:
         read_vroom(VroomInput.model_validate(data))
     assert caught.value.field == field
+
+
+BREAK_IN_A_LEG: dict[str, Any] = {  # the lunch window opens half-way to the job
+    "vehicles": [
+        {
+            "id": 1,
+            "start_index": 0,
+            "end_index": 0,
+            "time_window": [0, 100000],
+            "breaks": [{"id": 7, "time_windows": [[500, 600]], "service": 300}],
+        }
+    ],
+    "jobs": [{"id": 1, "location_index": 1, "service": 10}],
+    "matrices": {"car": {"durations": [[0, 1000], [1000, 0]]}},
+}
+
+
+def test_a_break_inside_a_leg_is_reported_as_vroom_reports_it() -> None:
+    """VROOM drives 500 s, breaks at 500 for 300 s, drives on: the same steps, arrivals and travel here, the
+    break's service in the summary's."""
+    reference = pyvroom_solution(BREAK_IN_A_LEG)
+    problem, mine = ours(BREAK_IN_A_LEG)
+
+    def steps(solution: dict[str, Any]) -> list[tuple[Any, ...]]:
+        return [(s["type"], s.get("id"), s["arrival"], s["duration"]) for s in solution["routes"][0]["steps"]]
+
+    assert (
+        steps(mine)
+        == steps(reference)
+        == [("start", None, 0, 0), ("break", 7, 500, 500), ("job", 1, 1300, 1000), ("end", None, 2310, 2000)]
+    )
+    assert mine["summary"]["service"] == reference["summary"]["service"] == 310
+    assert vroom_rank(mine, problem) == vroom_rank(reference, problem)

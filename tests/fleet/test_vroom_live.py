@@ -54,12 +54,25 @@ def test_shipments_windows_and_a_skill_nobody_has(server: LiveServer) -> None:
     assert 500 <= job10["arrival"] + job10["waiting_time"] <= 600
 
 
+def test_breaks_come_back_as_break_steps(server: LiveServer) -> None:
+    """A driver's break is a step of type break, taken once, within its window, its service counted."""
+    data = copy.deepcopy(MIXED)
+    data["vehicles"][0]["breaks"] = [{"id": 3, "time_windows": [[0, 400]], "service": 50}]
+    response = post(server, data)
+    assert response.status_code == 200, response.text
+    body = response.json()
+    route = next(r for r in body["routes"] if r["vehicle"] == 1)
+    breaks = [s for s in route["steps"] if s["type"] == "break"]
+    assert [b["id"] for b in breaks] == [3] and 0 <= breaks[0]["arrival"] + breaks[0]["waiting_time"] <= 400
+    assert route["service"] == 50 + sum(s["service"] for s in route["steps"] if s["type"] != "break")
+
+
 @pytest.mark.parametrize(
     ("change", "field"),
     [
         (lambda d: d["jobs"][0].update(location_index=3), "jobs[0].location_index"),
         (lambda d: d["jobs"][0].update(priority=101), "jobs[0].priority"),
-        (lambda d: d["vehicles"][0].update(breaks=[{"id": 1, "service": 60}]), "vehicles[0].breaks"),
+        (lambda d: d["vehicles"][0].update(breaks=[{"id": 1, "max_load": [2]}]), "vehicles[0].breaks[0].max_load"),
         (lambda d: d.pop("vehicles"), "vehicles"),
     ],
 )
