@@ -261,7 +261,9 @@ def _listed_names(gap: str) -> list[str]:
 
 
 _ATTRIBUTE_START = re.compile(
-    r"\s*(?:[-–—,;:]\s*)?\b(?:needs?|wants?|requires?|orders?|ordered|demand|qty|quantity|takes?|service)\b\s*[:=]?\s*\d",
+    r"\s*(?:[-–—,;:]\s*)?\b(?:needs?|wants?|requires?|orders?|ordered|demand|qty|quantity|takes?|service)\b\s*[:=]?\s*\d|"
+    r"[:,–—-]\s*\d+(?:[.,]\d+)?\s*(?:units?|pallets?|boxes|parcels?|packages?|items?|kg|crates?|cases?|bags?|tons?|pcs|"
+    r"tonnes?|litres?|liters?|gallons?|passengers?|pupils?|child(?:ren)?|kids?|people|persons?|riders?|guests?)\b",
     re.IGNORECASE,
 )  # "shop3 needs 2 boxes": the name ends where what it needs begins
 _OWNED_ROW = re.compile(

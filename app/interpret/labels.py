@@ -58,6 +58,12 @@ MAX_WORDS = 6
 _NEEDS_INSIDE = re.compile(
     r"\s(?:needs?|wants?|requires?|orders?|ordered|demand|qty|quantity)\b\s*[:=]?\s*\d", re.IGNORECASE
 )
+AMOUNT_PIECE = re.compile(
+    r"\s*\d+(?:[.,]\d+)?\s*(?:units?|pallets?|boxes|parcels?|packages?|items?|kg|crates?|cases?|bags?|tons?|pcs|"
+    r"tonnes?|litres?|liters?|gallons?|passengers?|pupils?|child(?:ren)?|kids?|people|persons?|riders?|guests?)"
+    r"\s*[,;]?\s*",
+    re.IGNORECASE,
+)  # what a place needs, said where its name could be
 ATTRIBUTE_PIECE = re.compile(
     r"\s*(?:needs?|wants?|requires?|orders?|ordered|demand|qty|quantity|takes?|service)\b\s*[:=]?\s*\d", re.IGNORECASE
 )  # a piece of a row that says what the place needs, not its name
@@ -141,7 +147,8 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
     segment = _TRAILING.sub("", segment)
     if ":" in segment:
         head, tail = segment.rsplit(":", 1)
-        segment = tail if clean(tail) else head
+        amount = AMOUNT_PIECE.fullmatch(_TRAILING.sub("", tail))  # "Maple Ave & 3rd: 6 kids, at (12, 20)"
+        segment = tail if clean(tail) and not (amount and clean(head)) else head
         at_line_start = at_line_start and not clean(tail)
     if "," in segment:
         head, tail = segment.rsplit(",", 1)

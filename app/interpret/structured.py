@@ -175,11 +175,21 @@ def _position(
     return a_, b_, latlon or bool(_LATLON_PAIR.search(str(key))), {key}
 
 
+_RECIPIENT_KEYS = {"to", "recipient", "deliver to", "deliver_to", "addressee", "for", "consignee", "ship to", "ship_to"}
+
+
 def _name_fields(data: dict[Any, Any]) -> list[tuple[int, str, Any]]:
     """(rank, value, key) of the fields that could name the record, most name-like first."""
     found = []
     for index, (k, v) in enumerate(data.items()):
         rank = label_rank(str(k))
+        if (
+            rank is None
+            and str(k).strip().lower() in _RECIPIENT_KEYS
+            and isinstance(v, str)
+            and not re.search(r"\d:\d", v)
+        ):
+            rank = 1  # {"to": "Apt 1A", "pos": "20,20"}: a drop named by whom it goes to
         if rank is not None and (isinstance(v, str) and v.strip() or _is_number(v)):
             found.append((rank, index, str(v).strip(), k))
     return [(rank, value, k) for rank, _, value, k in sorted(found)]

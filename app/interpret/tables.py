@@ -308,7 +308,7 @@ def _decimal_point(cell: str) -> str:
 def _delimiter(line: str) -> str | None:
     """The separator of a CSV-like line: tab, semicolon, a spaced slash ("Oak Avenue / 5 / (2.0, 3.0)") or comma,
     with at least three fields."""
-    for delimiter in ("\t", ";", " / ", ","):
+    for delimiter in ("\t", ";", " / ", " - ", ","):
         if line.count(delimiter) >= 2:
             return delimiter
     return None
@@ -325,6 +325,23 @@ def _clean_row(cells: list[str], roles: list[str | None] | None = None) -> bool:
     judged = cells if roles is None else [c for c, r in zip(cells, roles, strict=False) if r is not None]
     bad = any(re.search(r"[:=()\[\]]", c) and not TIMEISH.match(c) and c not in pairs for c in judged)
     return numbers >= 2 and not bad and all(len(c) <= 60 for c in judged)
+
+
+def _pairs_split(rows: list[list[str]]) -> list[list[str]]:
+    """Rows without a header whose one column holds a coordinate pair in every row ("15,85", "(2, 3)"): that
+    column as two, so a hint like "(units, x, y)" reads each number."""
+    width = len(rows[0]) if rows else 0
+    pairs = [
+        i for i in range(width) if all(i < len(r) and _PAIR_CELL.fullmatch(r[i]) and not _is_number(r[i]) for r in rows)
+    ]
+    if len(pairs) != 1:
+        return rows
+    at = pairs[0]
+    split = []
+    for row in rows:
+        numbers = re.findall(r"[-+]?\d+(?:\.\d+)?", row[at])
+        split.append([*row[:at], *numbers[:2], *row[at + 1 :]])
+    return split
 
 
 def read_delimited(lines: list[str], out: TableReading, defined: dict[str, str] | None = None) -> None:
@@ -350,6 +367,8 @@ def read_delimited(lines: list[str], out: TableReading, defined: dict[str, str] 
             j += 1
         rows = [_split(lines[k], delimiter) for k in range(i, j)]
         rows = [r + [""] * (width - len(r)) for r in rows]
+        if delimiter in (" / ", " - ") and _header_roles(rows[0], defined) is None:
+            rows = _pairs_split(rows)  # "Abbott & Sons - 4 - 15,85": a pair, not a decimal comma
         if delimiter != ",":
             rows = [[_decimal_point(c) for c in r] for r in rows]
         roles = _header_roles(rows[0], defined) if rows else None
