@@ -1,4 +1,5 @@
-"""`python -m app bench solvers ...`: Routewright and the peers side by side, written to docs/benchmarks.md.
+"""`python -m app bench solvers ...`: Routewright and the peers side by side, written to docs/benchmarks.md
+(`bench fleet`: against VROOM on generated fleet inputs, app/bench/fleet.py).
 
 Runs go instance by instance, and within an instance limit by limit, seed by seed, system by system,
 so a change in the machine's load hits every system alike. The report is rewritten after each instance,
@@ -18,6 +19,8 @@ from pathlib import Path
 from app.bench.catalog import NAMED_SETS, CatalogError, Instance, default_data_dir, discover, select
 from app.bench.convention import Prepared, prepare
 from app.bench.environment import capture
+from app.bench.fleet import read_section as read_fleet_section
+from app.bench.fleet import write_section as write_fleet_section
 from app.bench.harness import REPO_ROOT, RunRecord, run_system
 from app.bench.load import read_section, write_section
 from app.bench.peers.base import SYSTEMS
@@ -54,6 +57,10 @@ def main(argv: list[str], loader: Loader = load_spec) -> int:
         from app.bench.load import main as load_main
 
         return load_main(list(argv[1:]))
+    if list(argv[:1]) == ["fleet"]:
+        from app.bench.fleet import main as fleet_main
+
+        return fleet_main(list(argv[1:]))
     if list(argv[:1]) == ["exact"]:
         from app.bench.exact import main as exact_main
 
@@ -106,6 +113,7 @@ def run_benchmark(options: Options, instances: Sequence[Instance], argv: list[st
     unseeded = [s for s in options.systems if not SYSTEMS[s].seeded and len(options.seeds) > 1]
     jobs = planned_jobs(instances, options)
     load_section = read_section(options.out)  # written by `bench load`; this report keeps it
+    fleet_section = read_fleet_section(options.out)  # and `bench fleet`'s
 
     def write(complete: bool) -> None:
         text = render(
@@ -115,6 +123,8 @@ def run_benchmark(options: Options, instances: Sequence[Instance], argv: list[st
         options.out.write_text(text)
         if load_section is not None:
             write_section(options.out, load_section)
+        if fleet_section is not None:
+            write_fleet_section(options.out, fleet_section)
 
     with tempfile.TemporaryDirectory(prefix="rw-bench-specs-") as tmp:
         for inst in instances:
