@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import logging
 from functools import lru_cache
+from typing import Literal
 
 from pydantic import Field, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
@@ -82,6 +83,16 @@ class Settings(BaseSettings):
         description="a folder of Valhalla routing tiles (`python -m app roads build`, or valhalla_build_tiles' "
         "folder or tar): the embedded road engine for specs with metric 'road'; unset: no embedded engine",
     )
+    roads_url: str | None = Field(
+        default=None,
+        description="a routing server's base URL (Valhalla or OSRM, ROUTEWRIGHT_ROADS_ENGINE) for metric 'road'; "
+        "when set it is asked instead of the embedded tiles",
+    )
+    roads_engine: Literal["valhalla", "osrm"] = Field(default="valhalla", description="what serves roads_url")
+    roads_timeout_s: float = Field(
+        default=10.0, gt=0, le=300, description="most seconds one road question may take, retries included"
+    )
+    roads_retries: int = Field(default=2, ge=0, le=10, description="retries of a road question that got no answer")
     roads_fallback_kmh: float = Field(
         default=40.0,
         gt=0,

@@ -24,6 +24,11 @@ class RoadsError(ValueError):
 def configured_engine(settings: Settings) -> RoadEngine | None:
     """The road engine the settings name, or None when none is configured; RoadsUnavailable when it is
     configured but cannot be loaded."""
+    if settings.roads_url:
+        from app.roads.server import server_engine
+
+        s = settings
+        return server_engine(s.roads_url or "", s.roads_engine, s.roads_timeout_s, s.roads_retries)
     if settings.roads_tiles:
         from app.roads.embedded import embedded_engine
 
@@ -43,7 +48,8 @@ def resolve_roads(
     try:
         engine = engine or configured_engine(settings)
         if engine is None:
-            return _fallback(spec, settings, "no road engine is configured (ROUTEWRIGHT_ROADS_TILES)")
+            unset = "no road engine is configured (ROUTEWRIGHT_ROADS_TILES or ROUTEWRIGHT_ROADS_URL)"
+            return _fallback(spec, settings, unset)
         table = engine.matrix(points, DEFAULT_COSTING)
     except RoadsUnavailable as exc:
         name = getattr(engine, "name", None) if engine is not None else None

@@ -3,6 +3,7 @@ the GeoJSON download has them as LineStrings, and a server whose tiles are gone 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 import httpx
@@ -11,7 +12,8 @@ import pytest
 
 from app.roads.embedded import great_circle_km
 from tests.api.conftest import serving
-from tests.roads.conftest import HELSINKI, road_spec
+from tests.roads.conftest import HELSINKI, road_spec, stop, valhalla_serving
+from tests.roads.test_server import garbage, hang_up, loopback
 
 
 def _solve(url: str, spec: dict[str, object]) -> dict[str, object]:
@@ -64,3 +66,35 @@ def test_a_server_whose_tiles_are_gone_answers_with_the_fallback_named(tmp_path:
     assert any("no routing tiles at" in n and "great-circle kilometres" in n for n in notes)
     lines = [f for f in document["geojson"]["features"] if f["geometry"]["type"] == "LineString"]  # type: ignore[index]
     assert lines and lines[0]["properties"]["road"] is False
+
+
+def test_by_road_through_a_routing_server_and_after_it_stopped(tmp_path: Path, helsinki_tiles: Path) -> None:
+    places = dict(list(HELSINKI.items())[:6])
+    (tmp_path / "service").mkdir()
+    with valhalla_serving(helsinki_tiles, tmp_path / "service") as (engine_url, process):
+        env = {"ROUTEWRIGHT_ROADS_URL": engine_url, "ROUTEWRIGHT_ROADS_TIMEOUT_S": "3"}
+        with serving(tmp_path / "rw.db", env=env) as server:
+            by_road = _solve(server.url, road_spec(places))
+            stop(process)
+            after = _solve(server.url, road_spec(places))
+    assert by_road["status"] == "succeeded" and by_road["problem"]["metric"] == "road"  # type: ignore[index]
+    assert any(f"Valhalla at {engine_url}" in n for n in by_road["notes"])  # type: ignore[union-attr]
+    lines = [f for f in by_road["geojson"]["features"] if f["geometry"]["type"] == "LineString"]  # type: ignore[index]
+    assert lines[0]["properties"]["road"] is True and len(lines[0]["geometry"]["coordinates"]) >= 3 * 6
+    assert after["status"] == "succeeded" and after["problem"]["metric"] == "haversine_km"  # type: ignore[index]
+    named = [n for n in after["notes"] if f"Valhalla at {engine_url}" in n]  # type: ignore[union-attr]
+    assert named and "gave no answer" in named[0] and "great-circle kilometres" in named[0]
+
+
+@pytest.mark.parametrize("answer", [hang_up, garbage], ids=["hangs-up-mid-question", "answers-garbage"])
+def test_an_engine_that_fails_mid_run_gives_a_finished_run_naming_the_fallback(
+    tmp_path: Path, answer: Callable[..., None]
+) -> None:
+    with loopback(answer) as engine_url:
+        env = {"ROUTEWRIGHT_ROADS_URL": engine_url, "ROUTEWRIGHT_ROADS_TIMEOUT_S": "3"}
+        with serving(tmp_path / "rw.db", env=env) as server:
+            document = _solve(server.url, road_spec(dict(list(HELSINKI.items())[:5])))
+    assert document["status"] == "succeeded"
+    assert document["problem"]["metric"] == "haversine_km"  # type: ignore[index]
+    named = [n for n in document["notes"] if f"Valhalla at {engine_url}" in n]  # type: ignore[union-attr]
+    assert named and "great-circle kilometres" in named[0]
