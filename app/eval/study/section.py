@@ -183,7 +183,7 @@ def _references(study: Study) -> list[str]:
     for ref, record in zip(refs, study.records, strict=True):
         finals = [a.final.cost for a in record.attempts.values() if a.final is not None and a.final.cost is not None]
         best_run = min(finals, default=None)
-        gap = f"{100.0 * (best_run - ref.best_cost) / ref.best_cost:.2f}%" if best_run is not None else "-"
+        gap = _pct((best_run - ref.best_cost) / ref.best_cost) if best_run is not None else "-"
         lower = "=" if ref.proven else (_cost(ref.lower_bound) if ref.lower_bound is not None else "-")
         lines.append(f"| {ref.id} | {ref.best_cost:.2f} | {ref.how} | {lower} | {gap} |")
     return lines
