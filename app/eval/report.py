@@ -444,7 +444,7 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--generated", type=int, default=0, help="score this many generated requests per choice set")
     parser.add_argument("--heldout", action="store_true", help="score app/eval/heldout's sets with --cases' check.py")
     parser.add_argument(
-        "--study-set", type=Path, default=SET_FILE, dest="study_set", help="with --ablation: the study's set file"
+        "--study-file", type=Path, default=SET_FILE, dest="study_file", help="with --ablation: the study's set file"
     )
     args = parser.parse_args(argv)
     lines = [
@@ -469,8 +469,8 @@ def main(argv: list[str]) -> int:
         lines += generated_section(args.generated)
     if args.ablation and args.cases is not None and args.cases.exists():
         kept = ablation_section(ablation.run_ablation(args.cases, args.time_limit))
-    if args.ablation and args.study_set.exists():  # the study goes with the ablation, so `make eval` runs it
-        kept_study = study_section.section(run_study(args.study_set, args.time_limit), args.out.parent)
+    if args.ablation and args.study_file.exists():  # the study goes with the ablation, so `make eval` runs it
+        kept_study = study_section.section(run_study(args.study_file, args.time_limit), args.out.parent)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     text = "\n".join(lines).rstrip() + "\n"
     text = splice(text, kept) if kept else text

@@ -125,7 +125,7 @@ def test_a_chart_draws_a_marker_per_value_and_skips_missing_ones() -> None:
 def test_make_evals_report_runs_the_study_and_keeps_the_ablation(tiny_set: Path, tmp_path: Path) -> None:
     doc = tmp_path / "evaluation.md"
     doc.write_text(f"# Evaluation\n\n{ABLATION_START}\nkept ablation\n{ABLATION_END}\n", encoding="utf-8")
-    argv = ["--out", str(doc), "--ablation", "--study-set", str(tiny_set), "--time-limit", "0.2"]
+    argv = ["--out", str(doc), "--ablation", "--study-file", str(tiny_set), "--time-limit", "0.2"]
     assert report_main(argv) == 0
     text = doc.read_text(encoding="utf-8")
     assert "kept ablation" in text and text.index(ABLATION_END) < text.index(START) < text.index(END)
@@ -216,3 +216,10 @@ def test_the_hybrid_counts_a_model_candidate_only_when_it_beats_the_solvers() ->
     assert model_improved([candidate("tsp", dear), candidate("llm_population", cheap)]) is True
     assert model_improved([candidate("tsp", cheap), candidate("llm_population", dear)]) is False
     assert model_improved([candidate("llm_population", cheap), candidate("tsp", dear)]) is None  # never after
+
+
+def test_a_missing_set_file_is_an_error_not_an_empty_study(tmp_path: Path) -> None:
+    from app.eval.study.run import run_study
+
+    with pytest.raises(FileNotFoundError, match="--study-set"):
+        run_study(tmp_path / "absent.jsonl", 0.1)

@@ -279,6 +279,8 @@ def run_study(
     """Every request of the set file through every generator; the LLM's when a model is configured."""
     llm = llm if llm is not None else configured_llm(settings)
     references = read_set(set_file)
+    if not references:
+        raise FileNotFoundError(f"{set_file} holds no study set: make it with `python -m app eval --study-set`")
     started = time.monotonic()
     records = []
     for reference in references:
