@@ -375,8 +375,11 @@ def column_role(header: str, defined: dict[str, str] | None = None) -> str | Non
 def parse_window(text: str) -> tuple[float, float] | None:
     """'9:00-10:00' -> (540, 600), '[30, 60]' -> (30, 60), 'between 9am and 11am' -> (540, 660)."""
     cleaned = re.sub(
-        r"\b(?:between|from|after|not\s+before|no\s+earlier\s+than)\b", " ", text, flags=re.IGNORECASE
-    ).strip()  # "after 3pm, till 5pm" is 15:00-17:00
+        r"\b(?:between|from|after|not\s+before|no\s+earlier\s+than)\b|(?<=\d)\s*\((?=\s*(?:till|until|to|but)\b)",
+        " ",
+        text,
+        flags=re.IGNORECASE,
+    ).strip()  # "after 3pm, till 5pm" and "from 15:00 (till 16:30 at the latest)" are windows
     match = _WINDOW.search(cleaned)
     if match is None:
         return None

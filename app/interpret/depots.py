@@ -21,7 +21,7 @@ _THE = (
 )  # "start at my halls (Fenwick Hall)": the name in brackets after a description is the place
 _START_AND_END = re.compile(
     r"(?:\b(?:start|begin)\w*\s+and\s+(?:end|finish|return|come\s+back)\w*|\bround\s*trip\s+from|"
-    r"\b(?:a\s+)?loop\s+from|\bfrom\s+and\s+back\s+to)\s+(?:at|in|from|to)?" + _THE,
+    r"\b(?:a\s+)?loop\s+from|\bfrom\s+and\s+back\s+to)(?:\s+|\s*(?=[:=]))(?:at|in|from|to|is|are|=|:)?" + _THE,
     re.IGNORECASE,
 )
 _FLY_OUT = re.compile(r"\b(?:fly|flying|flight)\s+(?:home\s+)?(?:out|home)\s+(?:of|from)" + _THE, re.IGNORECASE)

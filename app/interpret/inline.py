@@ -23,7 +23,7 @@ V = r"[-+]?\d+(?:\.\d+)?"
 DECIMAL_COMMA = r"[-+]?\d+,\d+"
 _PAREN = (
     rf"\(\s*(?P<e1>{DECIMAL_COMMA})\s*[;|]\s*(?P<e2>{DECIMAL_COMMA})\s*\)|"  # "(5,0; 6,5)": decimal commas
-    rf"\(\s*(?P<p1>{V})\s*[,;]\s*(?P<p2>{V})(?P<pmore>(?:\s*[,;]\s*{V})*)(?P<pnote>\s*[;,]\s*[A-Za-z0-9][^()\n]*)?\s*\)"
+    rf"\(\s*(?P<p1>{V})\s*(?:[,;]|/(?!\d{{4}}))\s*(?P<p2>{V})(?P<pmore>(?:\s*[,;]\s*{V})*)(?P<pnote>\s*[;,]\s*[A-Za-z0-9][^()\n]*)?\s*\)"
     rf"|\[\s*(?P<q1>{V})\s*[,;]\s*(?P<q2>{V})\s*\]"
     rf"|\(\s*(?P<r1>{V})(?:\s*\|\s*|\s+)(?P<r2>{V})\s*\)"
 )  # "(3, 4)", "[3, 4]", and "(3|4)" or "(64 54)": two numbers alone in brackets
@@ -34,7 +34,7 @@ _LATLON = (
 )
 _BARE = (
     rf"(?<![\w.:/+-])(?!0\d)(?P<b1>{V})\s*(?:,\s*|\s+;\s+|\s+)(?!0\d)(?P<b2>{V})(?P<bmore>(?:\s*,\s*{V})*)"
-    rf"(?!\.\d|[\w:/]|\s*(?:am|pm|%|€|\$|£|kg|km|tons?|tonnes?|units|pallets|boxes|crates|parcels|items|cages|"
+    rf"(?!\.\d|[\w/]|:\d|\s*(?:am|pm|%|€|\$|£|kg|km|tons?|tonnes?|units|pallets|boxes|crates|parcels|items|cages|"
     rf"bags|pcs|pieces)\b)"
 )
 # "@ 30/24", "=> 30 / 24", after a connector
@@ -44,7 +44,7 @@ _AND = (  # "coordinates 23 and 35", "position: 4 and 9": a pair joined by a wor
     rf"(?P<a2>{V})(?![\w.:]|\.\d)"
 )
 _COMPASS = (  # "40 east 22 north", "50 east, 50 north", "(E 30, N 20)": a grid reference, east first
-    rf"(?P<c1>{V})\s*(?:east|e)\b\s*[,;/]?\s*(?:and\s+)?(?P<c2>{V})\s*(?:north|n)\b"
+    rf"(?P<c1>{V})\s*(?:east|e|across|along|right)\b\s*[,;/]?\s*(?:and\s+)?(?P<c2>{V})\s*(?:north|n|up)\b"
     rf"|\bE\s*(?P<d1>{V})\s*[,;/]?\s*N\s*(?P<d2>{V})\b"
 )
 COORD = re.compile(f"{_PAREN}|{_XY}|{_LATLON}|{_COMPASS}|{_AND}|{_SLASH}|{_BARE}", re.IGNORECASE)
@@ -171,7 +171,10 @@ def _bare_allowed(segment: str, at_start: bool, kind: str = "bare") -> bool:
     return (
         (at_start or local != segment)
         and bool(
-            re.fullmatch(r"\s*(?:[-*•]\s+)?[A-Z][\w'.-]*(?:\s[A-Za-z0-9][\w'.-]*){0,3}\s*|\s*[a-z]\d*\s*", local)
+            re.fullmatch(
+                r"\s*(?:[-*•]\s+)?(?:#?\d+[.):]?\s+)?[A-Z][\w'.&-]*(?:\s+[A-Za-z0-9&][\w'.-]*){0,3}\s*|\s*[a-z]\d*\s*",
+                local,
+            )  # "- #5512  Greenfield Nursery       15 / 72": a row's code, its name, then spaces
             or (local != segment and re.fullmatch(r"\s*[a-z][a-z'-]{2,}\s*", local))  # "...: practice 57, 73;"
         )
         or (
@@ -237,12 +240,13 @@ def attributes(
             if window is not None and (clockish or declared or _WINDOW_WORD.search(text[: m.start()])):
                 place.window = window
                 break
-    if place.window is None and (m := _UNTIL.search(text)):
-        late = clock_minutes(m.group("t"))
-        place.window = (0.0, late) if late is not None else None  # "need him there by 10am at the latest"
-    if place.window is None and (m := _FROM.search(text)):
-        early = clock_minutes(m.group("t"))
-        place.window = (early, FAR) if early is not None else None  # "after 2pm", "not before 1pm"
+    if place.window is None:  # "by 10am at the latest", "after 2pm", "from 15:00 (till 16:30 at the latest)"
+        until, since = _UNTIL.search(text), _FROM.search(text)
+        late = clock_minutes(until.group("t")) if until else None
+        early = clock_minutes(since.group("t")) if since else None
+        if early is not None or late is not None:
+            window = (early if early is not None else 0.0, late if late is not None else FAR)
+            place.window = window if window[0] <= window[1] else None
     if place.prize is None and (m := _PRIZE.search(text)):
         place.prize = parse_number(m.group("v"))
     if place.day is None and (m := _DAY.search(text)):
@@ -346,6 +350,14 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
             windows_declared = windows_declared or bool(_WINDOWS_LEGEND.search(segment))
             if kind in ("bare", "slash") and not _bare_allowed(segment, at_start, kind):
                 continue
+            last_word = _LAST_WORD.search(segment.rstrip()[-60:])
+            if (
+                kind == "paren"
+                and "/" in m.group(0)
+                and last_word
+                and _NOT_A_NAME_BEFORE_DATE.fullmatch(last_word.group(1))
+            ):
+                continue  # "Friday (14/3)" is a date; "Ferris Dental (10/10)" a place
             after_place = bool(out.places and found_here) and not segment.strip(" ,;") and first <= second
             if after_place and kind == "paren" and (windows_declared or m.group(0)[:1] != line[found_here[-1][0]]):
                 # "A (10, 0) [10, 30]": a pair in other brackets right after a place (or any pair, once a
@@ -380,6 +392,8 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
                 owned = _OWNED_ROW.fullmatch(segment)
                 if owned and owned.group("noun") == label:  # a row "my house 50,50" is named "my house"
                     label, described = f"{owned.group('owner')} {label}", described or label
+                if ticket := re.fullmatch(r"(#\d+[A-Za-z]?)\s+([A-Za-z].*)", label):  # "#5512 Greenfield Nursery"
+                    label, described = ticket.group(2), described or ticket.group(1)
                 place = Place(label=label, aliases={described} if described else set())
             if kind == "latlon":
                 place.lat, place.lon = first, second

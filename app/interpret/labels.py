@@ -152,6 +152,8 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
         at_line_start = at_line_start and not clean(tail)
     if "," in segment:
         head, tail = segment.rsplit(",", 1)
+        if _WHERE_IT_IS.match(tail) and clean(head):  # "Lighthouse Café, next to the ferry pier: 18 across"
+            tail = ""
         if clean(tail) or not clean(head):
             segment = tail
             at_line_start = False
@@ -213,6 +215,11 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
     return located.group("noun") if located else defined.group("name") if defined else text
 
 
+_WHERE_IT_IS = re.compile(
+    r"\s*(?:next\s+to|near|nearby|opposite|behind|beside|by\s+the|across\s+from|close\s+to|in\s+front\s+of|"
+    r"at\s+the\s+back\s+of|round\s+the\s+corner\s+from|just\s+off|off)\b",
+    re.IGNORECASE,
+)  # a clause after the name that only says where it is
 _DEFINED_AS = re.compile(r"[a-z][a-z ]{1,30}?\s*(?:=|:=|is\s+called|called|named)\s*(?P<name>[A-Z][\w'’ .-]{0,40})")
 _NOUN_ON_STREET = re.compile(
     r"(?P<noun>[a-z]{3,})\s+(?:on|in|off|along)\s+(?:the\s+)?[A-Z][\w'.]*(?:\s+[A-Z][\w'.]*){0,3}"

@@ -29,7 +29,8 @@ class StructuredReading:
 
 
 _COORD_KEY_LINE = re.compile(
-    r"(?:^|[{,])[ \t]*(?:-[ \t]+)?[\"']?(?:x|y|lat|lon|lng|latitude|longitude)[\"']?[ \t]*:|"
+    r"(?:^|[{,])[ \t]*(?:-[ \t]+)?[\"']?(?:x|y|lat|lon|lng|latitude|longitude|east|north|easting|northing)[\"']?"
+    r"[ \t]*:|"
     r"(?:^|[{,])[ \t]*(?:-[ \t]+)?[\"']?(?:\w+[_ ])?(?:pos|position|at|xy|coords?|coordinates|location|point)[\"']?"
     r"[ \t]*:[ \t]*\[[ \t]*[-+]?\d",
     re.M | re.I,
