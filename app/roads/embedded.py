@@ -17,7 +17,7 @@ import numpy as np
 from app.roads.engine import DEFAULT_COSTING, OffRoad, Point, RoadMatrix, RoadsUnavailable
 from app.roads.tiles import TilesError, engine_config
 
-MAX_SNAP_KM = 0.5  # a point further than this from the road it was put on is not on the map's roads
+MAX_SNAP_KM = 0.25  # a point further than this from the road it was put on is not on the map's roads
 EARTH_RADIUS_KM = 6371.0
 
 

@@ -30,12 +30,18 @@ def locations_layer(spec: ProblemSpec) -> list[dict[str, Any]]:
 
 
 def routes_layer(spec: ProblemSpec, best: BestAnswer | None) -> list[dict[str, Any]]:
-    """The best answer's routes, stop by stop, with each route's cost."""
+    """The best answer's routes, stop by stop, with each route's cost and, by road, its line along the roads."""
     if best is None:
         return []
     stops = [route.stops for route in best.routes]
+    geo = coords_of(spec) == "geo"
     return [
-        {"number": n, "cost": route.cost, "points": [p.as_dict() for p in points]}
+        {
+            "number": n,
+            "cost": route.cost,
+            "points": [p.as_dict() for p in points],
+            "road": route.road if geo else None,  # metric 'road': [lon, lat] along the roads, drawn as the route
+        }
         for n, (route, points) in enumerate(zip(best.routes, route_points(spec, stops), strict=True), start=1)
     ]
 

@@ -51,9 +51,19 @@ window.RW = window.RW || {};
       var pts = route.points.filter(function (p) { return p.px !== null && p.py !== null; });
       pts.forEach(function (p) { visited[p.label] = true; });
       var color = PALETTE[i % PALETTE.length];
+      var road = route.road && route.road.length > 1;
+      if (road) {  // by road: the line follows the roads, the stops are drawn on it
+        traces.push(trace(view, route.road.map(function (q) { return q[0]; }),
+                          route.road.map(function (q) { return q[1]; }), {
+          name: "Route " + route.number + " · " + RW.num(route.cost) + " by road",
+          mode: "lines", hoverinfo: "skip", line: {color: color, width: 3}, meta: {route: route.number, road: true}
+        }));
+      }
       traces.push(trace(view, pts.map(function (p) { return p.px; }), pts.map(function (p) { return p.py; }), {
         name: "Route " + route.number + " · " + RW.num(route.cost),
-        mode: view.large ? (view.locations.length > HUGE ? "lines" : "lines+markers") : "lines+markers+text",
+        showlegend: !road,
+        mode: road ? (view.large ? "markers" : "markers+text") :
+              view.large ? (view.locations.length > HUGE ? "lines" : "lines+markers") : "lines+markers+text",
         text: pts.map(function (p) {
           if (p.depot) return "";
           return view.locations.length <= 25 ? p.order + " " + esc(p.label) : String(p.order);
@@ -94,11 +104,12 @@ window.RW = window.RW || {};
   }
 
   /** Map ranges around the places with a margin, so the route does not touch the frame. */
-  function bounds(locations) {
+  function bounds(locations, streets) {
     var lons = locations.map(function (l) { return l.px; }), lats = locations.map(function (l) { return l.py; });
     var lo = [Math.min.apply(null, lons), Math.max.apply(null, lons)];
     var la = [Math.min.apply(null, lats), Math.max.apply(null, lats)];
-    var pad = Math.max(0.5, 0.2 * Math.max(lo[1] - lo[0], la[1] - la[0]));
+    // a run by road is at street scale: a margin of a few hundred metres, not half a degree
+    var pad = Math.max(streets ? 0.003 : 0.5, 0.2 * Math.max(lo[1] - lo[0], la[1] - la[0]));
     return {lonaxis: {range: [Math.max(-180, lo[0] - 2 * pad), Math.min(180, lo[1] + 2 * pad)]},
             lataxis: {range: [Math.max(-85, la[0] - pad), Math.min(85, la[1] + pad)]}};
   }
@@ -114,7 +125,10 @@ window.RW = window.RW || {};
     node.hidden = false;
     var layout = baseLayout(node.clientWidth < 500 ? 340 : 440);
     if (geoMap(view)) {
-      layout.geo = Object.assign(bounds(view.locations), {resolution: 50, showland: true, landcolor: "#f3f1ea",
+      var streets = view.routes.some(function (r) { return r.road && r.road.length > 1; });
+      var framed = view.locations.slice();  // by road, the frame holds the roads driven as well as the places
+      view.routes.forEach(function (r) { (r.road || []).forEach(function (q) { framed.push({px: q[0], py: q[1]}); }); });
+      layout.geo = Object.assign(bounds(framed, streets), {resolution: 50, showland: true, landcolor: "#f3f1ea",
                     showcountries: true, countrycolor: "#bbb", showsubunits: true, subunitcolor: "#ddd",
                     showlakes: true, lakecolor: "#dbe9f6",
                     showocean: true, oceancolor: "#e8f1fa", projection: {type: "mercator"},

@@ -19,21 +19,22 @@ from app.roads.tiles import build
 
 EXTRACT = Path(__file__).resolve().parents[2] / "vendor" / "osm" / "Helsinki.osm.pbf"
 
-# Ten places of central Helsinki, each on a road every other one can be driven to and from.
+# Ten places of central Helsinki (the extract's roads cover about 1.5 x 1.1 km around the railway station),
+# each within 50 m of a road that every other one can be driven to and from.
 HELSINKI = {
     "Railway station": (60.1699, 24.9384),
     "Kaivokatu": (60.1710, 24.9430),
-    "Kamppi": (60.1688, 24.9320),
     "Esplanadi": (60.1675, 24.9480),
     "Senate Square": (60.1695, 24.9525),
-    "Hietalahti": (60.1620, 24.9290),
-    "Punavuori": (60.1600, 24.9400),
     "Kaartinkaupunki": (60.1650, 24.9500),
     "Kluuvi": (60.1720, 24.9470),
-    "Kruununhaka": (60.1730, 24.9560),
+    "Aleksanterinkatu": (60.1685, 24.9460),
+    "Erottaja": (60.1665, 24.9435),
+    "Hallituskatu": (60.1710, 24.9505),
+    "Mannerheimintie": (60.1680, 24.9395),
 }
 FAR_FROM_ROADS = (60.1565, 24.9380)  # Eira: beyond the extract's roads, over 0.5 km from the nearest
-CUT_OFF = (60.1760, 24.9280)  # Töölö: on a road at the extract's edge that leads nowhere inside it
+CUT_OFF = (60.1720, 24.9400)  # the railway yard: on a road that leads to none of the others
 
 
 @pytest.fixture(scope="session")

@@ -33,7 +33,7 @@ def test_road_km_and_seconds_for_every_pair(helsinki_engine: EmbeddedEngine) -> 
 
 
 def test_the_matrix_agrees_with_a_route_between_two_places(helsinki_engine: EmbeddedEngine) -> None:
-    a, b = HELSINKI["Railway station"], HELSINKI["Punavuori"]
+    a, b = HELSINKI["Railway station"], HELSINKI["Kaartinkaupunki"]
     table = helsinki_engine.matrix([a, b])
     route = helsinki_engine._pair(a, b, "auto")
     assert route is not None
@@ -57,7 +57,7 @@ def test_a_place_no_road_leads_from_is_named(helsinki_engine: EmbeddedEngine) ->
 def test_a_place_outside_the_tiles_altogether_is_named(helsinki_engine: EmbeddedEngine) -> None:
     tampere = (61.4978, 23.7610)
     with pytest.raises(OffRoad) as raised:
-        helsinki_engine.matrix([HELSINKI["Kamppi"], tampere, HELSINKI["Kluuvi"]])
+        helsinki_engine.matrix([HELSINKI["Erottaja"], tampere, HELSINKI["Kluuvi"]])
     assert raised.value.where == [1]
 
 

@@ -107,6 +107,6 @@ def test_a_place_off_the_roads_fails_the_run_naming_it(roads_env: Path) -> None:
 
 
 def test_resolving_raises_for_a_cut_off_place(helsinki_tiles: Path) -> None:
-    places = {**dict(list(HELSINKI.items())[:3]), "Töölö corner": CUT_OFF}
-    with pytest.raises(RoadsError, match="'Töölö corner'"):
+    places = {**dict(list(HELSINKI.items())[:3]), "railway yard": CUT_OFF}
+    with pytest.raises(RoadsError, match="'railway yard'"):
         resolve_roads(ProblemSpec.model_validate(road_spec(places)), Settings(roads_tiles=str(helsinki_tiles)))
