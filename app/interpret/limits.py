@@ -86,6 +86,19 @@ _LENGTH.append(
         re.IGNORECASE,
     )
 )
+_NOT_A_LENGTH_UNIT = r"(?!\s*(?:min|minutes|hours?|h|stops?|parcels|boxes|crates|pallets|kg)\b)"
+_LENGTH += [  # "Keep each trip within 131.", "every route must stay under 90 km"
+    re.compile(
+        rf"\b(?:keep|hold)\s+(?:each|every|all|any|the)\s+(?:single\s+)?{SUBJECT}\s+(?:with)?(?:in|under|below|to)\s+"
+        rf"(?:at\s+most\s+)?{N}{U}{_NOT_A_LENGTH_UNIT}",
+        re.IGNORECASE,
+    ),
+    re.compile(
+        rf"\b(?:each|every|all|any)\s+{SUBJECT}\s+(?:must|should|has\s+to|have\s+to|needs?\s+to)\s+(?:stay|remain|be|keep)"
+        rf"\s+(?:with)?(?:in|under|below)\s+{N}{U}{_NOT_A_LENGTH_UNIT}",
+        re.IGNORECASE,
+    ),
+]
 _LENGTH.append(  # "must be back at HUB within 75 units": a distance to be back within is a route's limit
     re.compile(rf"\bback\s+(?:at|to|in|home)\s+(?:the\s+)?[\w' -]{{0,30}}?\s*within\s+{N}{U}", re.IGNORECASE)
 )
@@ -183,6 +196,12 @@ _CAPACITY = [
     re.compile(  # "2 minibuses, 16 seats each": seats with "each" or "per bus" are one vehicle's
         rf"(?<![\w.]){N}\s*(?:passenger\s+)?(?:seats|places)\s+(?:each|apiece|per\s+(?:bus|minibus|van|vehicle|car|"
         rf"coach|boat|trip|run))\b",
+        re.IGNORECASE,
+    ),
+    re.compile(  # "Vans are limited to 13 parcels", "trucks are capped at 800 kg"
+        rf"\b(?:vehicles?|vans?|trucks?|lorr(?:y|ies)|cars?|trailers?|tankers?|bikes?|drones?|robots?|buses|minibus(?:es)?)\s+"
+        rf"(?:are|is)\s+(?:limited|capped|restricted)\s+(?:to|at)\s+(?:at\s+most\s+)?{N}\s*(?:units?|pallets?|boxes|"
+        rf"parcels?|packages?|items?|crates?|cases?|bags?|kg|tons?|tonnes?|litres?|liters?|seats|passengers)\b",
         re.IGNORECASE,
     ),
     re.compile(  # "pallets_per_truck: 14", "kg per van = 800": a key naming what one vehicle takes

@@ -8,6 +8,7 @@ are returned so the prose readers do not read the same numbers again.
 from __future__ import annotations
 
 import csv
+import functools
 import re
 from dataclasses import dataclass, field
 
@@ -391,6 +392,18 @@ def read_delimited(lines: list[str], out: TableReading, defined: dict[str, str] 
         i += 1
 
 
+def _spaced_cells(line: str, width: int, named_first: bool) -> list[str] | None:
+    """A spaced row's cells: as many as the header has, the first (a name under "name") taking the words
+    beyond them ("Unit 3A 8 32" under "name x y")."""
+    cells = line.split()
+    if len(cells) == width:
+        return cells
+    extra = len(cells) - width
+    if named_first and extra > 0 and not _is_number(cells[0]) and all(_is_number(c) for c in cells[extra + 1 :]):
+        return [" ".join(cells[: extra + 1]), *cells[extra + 1 :]]
+    return None
+
+
 def read_spaced(lines: list[str], out: TableReading, defined: dict[str, str] | None = None) -> None:
     """A header of single words ("i x y q_i") over rows with as many space-separated cells ("0 74 27 -"): a
     table typed with spaces, whose labels may be numbers."""
@@ -402,16 +415,17 @@ def read_spaced(lines: list[str], out: TableReading, defined: dict[str, str] | N
             i += 1
             continue
         placing = [k for k, r in enumerate(roles) if r in ("x", "y", "lat", "lon")]
+        fit = functools.partial(_spaced_cells, width=len(header), named_first=roles[0] == "label")
         j = i + 1
         while (
             j < len(lines)
             and j not in out.used_lines
-            and len(cells := lines[j].split()) == len(header)
+            and (cells := fit(lines[j])) is not None
             and all(_is_number(cells[k]) for k in placing)
         ):
             j += 1
         if j - i - 1 >= 2 and len(placing) >= 2:
-            rows = [lines[k].split() for k in range(i + 1, j)]
+            rows = [cells for k in range(i + 1, j) if (cells := fit(lines[k])) is not None]
             places = rows_to_places(rows, _one_label(header, roles, rows))
             if len(places) == len(rows):
                 out.places += places
