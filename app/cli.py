@@ -49,6 +49,9 @@ def _parser() -> argparse.ArgumentParser:
     build = roads_sub.add_parser("build", help="build routing tiles from an OpenStreetMap extract (.osm.pbf)")
     build.add_argument("extract", type=Path, metavar="FILE.osm.pbf")
     build.add_argument("--out", type=Path, required=True, metavar="DIR", help="the tile folder (created)")
+    find = roads_sub.add_parser("find", help="the point an address or place name inside the tiles' area names")
+    find.add_argument("text")
+    find.add_argument("--tiles", type=Path, required=True, metavar="DIR", help="tiles built by `roads build`")
     return parser
 
 
@@ -198,6 +201,15 @@ def _bench(args: argparse.Namespace) -> int:
 
 
 def _roads(args: argparse.Namespace) -> int:
+    if args.roads_command == "find":
+        from app.roads.addresses import find
+
+        found = find(args.text, args.tiles)
+        if found is None:
+            print(f"nothing in {args.tiles} is called {args.text!r}", file=sys.stderr)
+            return 1
+        print(json.dumps({"taken": found.taken, "lat": found.lat, "lon": found.lon}))
+        return 0
     from app.roads.tiles import build_command
 
     return build_command(args.extract, args.out)

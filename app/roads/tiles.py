@@ -1,6 +1,7 @@
 """Routing tiles from an OpenStreetMap extract, built by Valhalla's own `valhalla_build_tiles` from the
 pyvalhalla wheel (the same version that reads them), in a child process so its crash is an error here,
-not ours; and the engine configuration that points Valhalla at a tile folder or tar."""
+not ours, with the extract's address index beside them (app/roads/addresses.py); and the engine
+configuration that points Valhalla at a tile folder or tar."""
 
 from __future__ import annotations
 
@@ -78,6 +79,10 @@ def build(
     tiles = sorted(out.rglob("*.gph"))
     if not tiles:
         raise TilesError(f"valhalla_build_tiles wrote no tiles from {extract}: does it hold any roads?")
+    from app.roads.addresses import INDEX_NAME, build_index
+
+    progress(f"Indexing addresses and named places into {INDEX_NAME}...")
+    build_index(extract, out)
     return tiles
 
 

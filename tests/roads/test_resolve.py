@@ -110,3 +110,29 @@ def test_resolving_raises_for_a_cut_off_place(helsinki_tiles: Path) -> None:
     places = {**dict(list(HELSINKI.items())[:3]), "railway yard": CUT_OFF}
     with pytest.raises(RoadsError, match="'railway yard'"):
         resolve_roads(ProblemSpec.model_validate(road_spec(places)), Settings(roads_tiles=str(helsinki_tiles)))
+
+
+def test_a_fleet_by_road_travels_by_the_engines_seconds(helsinki_tiles: Path) -> None:
+    """A vehicle's max_travel_time is judged on road seconds, not on the road km (a few km, far below it)."""
+    from app.verify import verify
+
+    places = dict(list(HELSINKI.items())[:4])
+    depot = "Railway station"
+    tour = [label for label in places if label != depot]
+
+    def judged(limit: float) -> tuple[bool, float]:
+        vehicle = {"name": "van", "start": depot, "end": depot, "max_travel_time": limit}
+        spec = ProblemSpec.model_validate({**road_spec(places), "routes": {"vehicles": [vehicle]}})
+        resolved, _ = resolve_roads(spec, Settings(roads_tiles=str(helsinki_tiles)))
+        assert resolved.durations is not None
+        seconds = np.array(resolved.durations)
+        index = {label: i for i, label in enumerate(places)}
+        stops = [depot, *tour, depot]
+        legs = list(zip(stops, stops[1:], strict=False))
+        needed = float(sum(seconds[index[a], index[b]] for a, b in legs))
+        assert needed > 100 * sum(np.array(resolved.matrix)[index[a], index[b]] for a, b in legs)
+        return verify(resolved, [tour]).feasible, needed
+
+    feasible, needed = judged(1e6)
+    assert feasible
+    assert judged(needed + 1)[0] and not judged(needed - 1)[0]
