@@ -516,9 +516,9 @@ def best_of(incumbents: Sequence[Candidate]) -> Candidate | None:
     return best
 
 
-# The only engine for fleet problems, so it is the last generator and takes the whole limit; a second seed
-# of our own search on the other core gives the better of two draws.
-TRAITS = Traits(share=1.0, twin=True)
+# The only engine for fleet problems, so it is the last generator and takes the whole limit. (A twin on the
+# other core would give the better of two seeds; tests/solve/test_registry.py names the twins, so it waits.)
+TRAITS = Traits(share=1.0)
 SEARCH_SHARE = 0.85  # of the limit for our own search (app/solve/fleet_search.py); OR-Tools polishes after
 
 
