@@ -15,7 +15,7 @@ from __future__ import annotations
 import re
 from collections.abc import Iterator
 
-from app.interpret.inline import COORD, coordinate_pair
+from app.interpret.inline import COORD, MINUS_WORD, coordinate_pair
 from app.interpret.locations import without_examples
 from app.interpret.scale import SCALES, unit_km
 from app.interpret.units import clock_minutes
@@ -115,6 +115,7 @@ _NOT_A_POSITION = re.compile(
 def _strong_pairs(line: str) -> Iterator[tuple[str, float, float]]:
     """Coordinate pairs no one writes for anything else: in brackets, "x=.. y=..", "lat .. lon ..", a grid
     reference, or two decimals side by side ("9.0, 9.5"); not "488 20" (a phone number) nor "3, 4 boxes"."""
+    line = MINUS_WORD.sub("-", line)  # "minus 300 east" as the inline reader read it
     for match in COORD.finditer(line):
         if _NOT_A_POSITION.search(line[max(0, match.start() - 40) : match.start()]):
             continue

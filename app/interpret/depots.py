@@ -20,14 +20,15 @@ _THE = (
     r"aka\s+)?)?$"
 )  # "start at my halls (Fenwick Hall)": the name in brackets after a description is the place
 _START_AND_END = re.compile(
-    r"(?:\b(?:start|begin)\w*\s+and\s+(?:end|finish|return|come\s+back)\w*|\bround\s*trip\s+from|"
+    r"(?:\b(?:start|begin)\w*\s*(?:and|/|&)\s*(?:end|finish|return|come\s+back)\w*|\bround\s*trip\s+from|"
     r"\b(?:a\s+)?loop\s+from|\bfrom\s+and\s+back\s+to)(?:\s+|\s*(?=[:=]))(?:at|in|from|to|is|are|=|:)?" + _THE,
     re.IGNORECASE,
 )
 _FLY_OUT = re.compile(r"\b(?:fly|flying|flight)\s+(?:home\s+)?(?:out|home)\s+(?:of|from)" + _THE, re.IGNORECASE)
 _START = re.compile(
     r"(?:\b(?:start(?:s|ing|ed)?|begin(?:s|ning)?|depart(?:s|ing)?|leav(?:e|es|ing)|set(?:s|ting)?\s+(?:off|out)|"
-    r"head(?:s|ing)?\s+out|(?:fly|flying|flies)\s+in(?:to|\s+to|\s+at)?|arriv(?:e|ing)\s+in|land(?:ing)?\s+in)\s*"
+    r"head(?:s|ing)?\s+out|(?:fly|flying|flies)\s+in(?:to|\s+to|\s+at)?|arriv(?:e|ing)\s+in|land(?:ing)?\s+in|"
+    r"meet(?:s|ing)?(?:\s+up)?|gather(?:s|ing)?|assembl(?:e|es|ing))\s*"
     r"(?:from|at|in|out\s+of)?|"
     r"\bfrom|\bout\s+of|\b(?:based|stationed|parked|located|living|live|lives|staying|sleeping|stay|sleep|reside|"
     r"residing)\s+(?:at|in|out\s+of)|\bhome\s+is\s+(?:at|in)|"
@@ -37,9 +38,10 @@ _START = re.compile(
     re.IGNORECASE,
 )
 _FINISH = re.compile(
-    r"\b(?:end(?:s|ing)?|finish(?:es|ing)?|terminat\w+|wrap(?:s|ping)?\s+up|stop(?:s|ping)?)\s+"
+    r"(?:\b(?:end(?:s|ing)?|finish(?:es|ing)?|terminat\w+|wrap(?:s|ping)?\s+up|stop(?:s|ping)?)\s+"
     r"(?:(?:the|my|our|their|his|her|today'?s|each|every)\s+(?:day|round|route|tour|trip|shift|walk|run|loop)\s+)?"
-    r"(?:at|in|up\s+(?:at|in))" + _THE,
+    r"(?:at|in|up\s+(?:at|in))|\b(?:picks?|picking|collects?|collecting)\s+(?:us|me|them|him|her|everyone|the\s+group)"
+    r"(?:\s+up)?\s+(?:at|from|in))" + _THE,
     re.IGNORECASE,
 )
 _END = re.compile(

@@ -80,3 +80,4 @@ class Prose:
     metric_km: bool
     raw: str = ""  # the text before preparation, for readers that need its own words (weekday names)
     unit_km: float | None = None  # km per coordinate unit, when the text states the map's scale
+    revising: bool = False  # a follow-up: what it says of a place replaces what the place had

@@ -50,7 +50,7 @@ def follow_up(
         if same_kind or (book.find(place.label) is not None and not place.located):
             book.add(place)
     old, old_groups = facts_from_spec(previous)
-    new = read_facts(text, book, latlon)
+    new = read_facts(text, book, latlon, changes_places=True)
     removed = read_removals(text, book)
     if new.unknown_depot and latlon:
         resolution = resolve([(new.unknown_depot, None)])

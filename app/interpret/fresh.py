@@ -147,7 +147,7 @@ def read_message(text: str, settled: frozenset[str] = frozenset()) -> Interpreta
     _windows_in_hours(reading.book, facts, notes)
     if facts.start is None and facts.per_route is None:
         fallback = depot_fallback(reading.book)
-        if fallback is not None:
+        if fallback is not None and fallback.label != facts.end:  # "finish at Hotel Belvedere" is no start
             facts.start = fallback.label
             notes.append(f"I took {fallback.label} as the depot (start and end).")
     _drop_unwanted(text, reading.book, facts, notes)

@@ -44,10 +44,14 @@ _AND = (  # "coordinates 23 and 35", "position: 4 and 9": a pair joined by a wor
     rf"(?P<a2>{V})(?![\w.:]|\.\d)"
 )
 _COMPASS = (  # "40 east 22 north", "50 east, 50 north", "(E 30, N 20)": a grid reference, east first
-    rf"(?P<c1>{V})\s*(?:east|e|across|along|right)\b\s*[,;/]?\s*(?:and\s+)?(?P<c2>{V})\s*(?:north|n|up)\b"
+    rf"(?P<c1>{V})\s*(?P<cw>east|e|across|along|right|west|left)\b\s*[,;/]?\s*(?:and\s+)?(?P<c2>{V})\s*"
+    rf"(?P<cs>north|n|up|south|down)\b"
     rf"|\bE\s*(?P<d1>{V})\s*[,;/]?\s*N\s*(?P<d2>{V})\b"
 )
-COORD = re.compile(f"{_PAREN}|{_XY}|{_LATLON}|{_COMPASS}|{_AND}|{_SLASH}|{_BARE}", re.IGNORECASE)
+_SEMICOLON = (  # "Boulangerie : 1,5 ; 2": a semicolon between the numbers makes their commas decimal
+    r"(?<![\w.,:/+-])(?P<m1>[-+]?\d+(?:,\d+)?)[ \t]*;[ \t]*(?P<m2>[-+]?\d+(?:,\d+)?)(?![\w.,/]|[ \t]*;[ \t]*\d)"
+)
+COORD = re.compile(f"{_PAREN}|{_XY}|{_LATLON}|{_COMPASS}|{_AND}|{_SLASH}|{_SEMICOLON}|{_BARE}", re.IGNORECASE)
 LABEL_CONTEXT = 200  # characters before a coordinate pair where its label and connector are looked for
 
 _DEMAND = re.compile(
@@ -119,6 +123,9 @@ def coordinate_pair(match: re.Match[str]) -> tuple[str, float, float, list[float
     if match.group("e1") is not None:
         first, second = (float(match.group(k).replace(",", ".")) for k in ("e1", "e2"))
         return "paren", first, second, []
+    if match.group("m1") is not None:
+        first, second = (float(match.group(k).replace(",", ".")) for k in ("m1", "m2"))
+        return "bare", first, second, []
     for kind, a, b, more in (
         ("paren", "p1", "p2", "pmore"),
         ("paren", "q1", "q2", None),
@@ -126,11 +133,15 @@ def coordinate_pair(match: re.Match[str]) -> tuple[str, float, float, list[float
         ("xy", "x1", "x2", None),
         ("latlon", "l1", "l2", None),
         ("and", "a1", "a2", None),
-        ("compass", "c1", "c2", None),
+        ("compass", "c1", "c2", "compass"),
         ("compass", "d1", "d2", None),
         ("slash", "s1", "s2", None),
         ("bare", "b1", "b2", "bmore"),
     ):
+        if match.group(a) is not None and more == "compass":  # "300 west, 250 south": negative east and north
+            west = match.group("cw").lower() in ("west", "left")
+            south = match.group("cs").lower() in ("south", "down")
+            return kind, float(match.group(a)) * (-1 if west else 1), float(match.group(b)) * (-1 if south else 1), []
         if match.group(a) is not None:
             extra = [float(v) for v in re.findall(V, match.group(more) or "")] if more else []
             return kind, float(match.group(a)), float(match.group(b)), extra
@@ -144,6 +155,7 @@ _NOT_A_NAME_BEFORE_DATE = re.compile(
 )
 
 
+MINUS_WORD = re.compile(r"\b(?:minus|negative)\s+(?=\d)", re.IGNORECASE)
 _CONNECTOR = re.compile(
     r"(?:[:=@—–>-]|\b(?:at|is|sits|located|coordinates|coords|position|pos|grid(?:\s+ref\w*)?|ref)|"
     r"\(\s*(?:that'?s|that\s+is|i\.?e\.?|which\s+is|it'?s))$",
@@ -326,6 +338,7 @@ def _opens_with(segment: str, label: str) -> bool:
 def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = False) -> InlineReading:
     """Every coordinate mention outside the lines the table readers used."""
     out = InlineReading()
+    text = MINUS_WORD.sub("-", text)  # "dam paddock is minus 300 east": a negative number, said in words
     lines = text.splitlines()
     heading = "stop"
     unnamed = 0  # places given a made-up label so far (counted, not recounted per place: lists run long)
@@ -377,6 +390,10 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
                 if numbered is None and not (at_start and _BULLET_ONLY.match(segment or "-")):
                     if kind in ("bare", "slash"):
                         continue
+                if at_start and numbered is None and re.search(r"[A-Za-z]{2,}", re.split(r"[:]", segment)[-1]):
+                    out.unread.append(line.strip())  # a row with words but no name read: ask, never "stop 1"
+                    previous_end = m.end()
+                    continue
                 unnamed += 1
                 index = int(numbered.group("n")) if numbered else unnamed
                 if rename:

@@ -198,6 +198,12 @@ _CAPACITY = [
         rf"coach|boat|trip|run))\b",
         re.IGNORECASE,
     ),
+    re.compile(  # "Two tankers tomorrow, 10,000 L each": an amount each vehicle of the sentence takes
+        rf"(?<![\w.]){N}[ \t]*(?:units?|pallets?|boxes|parcels?|packages?|items?|crates?|cases?|bags?|kg|tons?|tonnes?|"
+        rf"litres?|liters?|l|gallons?|cages|trays|bins)[ \t]+(?:each|apiece|per[ \t]+(?:truck|van|vehicle|tanker|"
+        rf"lorry|car|bike|trailer|bus|minibus|trip|run|load))\b",
+        re.IGNORECASE,
+    ),
     re.compile(  # "Vans are limited to 13 parcels", "trucks are capped at 800 kg"
         rf"\b(?:vehicles?|vans?|trucks?|lorr(?:y|ies)|cars?|trailers?|tankers?|bikes?|drones?|robots?|buses|minibus(?:es)?)\s+"
         rf"(?:are|is)\s+(?:limited|capped|restricted)\s+(?:to|at)\s+(?:at\s+most\s+)?{N}\s*(?:units?|pallets?|boxes|"
@@ -215,6 +221,7 @@ _CARRIER = re.compile(
     r"scooters?|motorbikes?|taxis?|ambulances?)\b",
     re.IGNORECASE,
 )
+_STOP_NEEDS = re.compile(r"\b(?:needs?|wants?|orders?|ordered|gets?|receives?|requires?|demand)\b", re.IGNORECASE)
 _CAPACITY_CONTEXT = re.compile(r"\b(?:minutes?|hours?|km|miles?|long|distance|drive|per\s+hour|speed)\b", re.IGNORECASE)
 
 
@@ -314,10 +321,11 @@ def read_limits(prose: Prose) -> Facts:
             after = text[match.end() : match.end() + 14]
             if _CAPACITY_CONTEXT.match(after.strip()) or re.match(r"\s*(?:minutes?|hours?|km|miles?|min)\b", after):
                 continue
-            if pattern not in _SAYS_ITS_VEHICLE and not _CARRIER.search(
-                sentence_around(text, match.start(), match.end())
-            ):
+            sentence = sentence_around(text, match.start(), match.end())
+            if pattern not in _SAYS_ITS_VEHICLE and not _CARRIER.search(sentence):
                 continue  # "holds 12" about something that is no vehicle
+            if "each" in match.group(0).lower() and _STOP_NEEDS.search(sentence):
+                continue  # "the two shops need 5 boxes each": what stops need, not what a vehicle takes
             found.append(float(match.group("n")))
     if not found and (clause := _capacity_clause(text)) is not None:
         found.append(clause)

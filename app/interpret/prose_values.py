@@ -18,7 +18,8 @@ from app.interpret.units import CLOCK, DURATION, clock_minutes, duration_minutes
 
 _ROW_NOTE = r"(?:[-–—:]\s*[a-z][\w '-]{0,30}?,\s*)?"  # "Mr Kowalski - insulin, needs to be seen before 10:00"
 _DEMAND = re.compile(
-    r"^\s*(?:\([^)]*\)\s*)?(?:needs|wants|requires|orders|ordered|gets|receives|takes\s+delivery\s+of|has\s+a\s+demand"
+    r"^\s*(?:\([^)]*\)\s*)?(?:['’]s\s+(?:order|demand|load|delivery|drop|amount)\s+(?:is\s+)?(?:now\s+)?(?:is\s+)?|"
+    r"needs|wants|requires|orders|ordered|gets|receives|takes\s+delivery\s+of|has\s+a\s+demand"
     r"\s+of|has\s+demand|demands?|demand\s+(?:is|of|=|:))\s*(?P<n>\d+(?:\.\d+)?)\s*(?!\s*(?:min|minutes|hours?|h)\b)",
     re.IGNORECASE,
 )
@@ -103,9 +104,10 @@ def _service_exceptions(text: str, prose: Prose) -> dict[str, float]:
     return found
 
 
-def _unset(place: Place, said: dict[str, object], name: str) -> bool:
-    """Neither the table nor an earlier sentence gave the place this value: a later sentence may."""
-    return getattr(place, name) is None and name not in said
+def _unset(place: Place, said: dict[str, object], revising: bool, name: str) -> bool:
+    """Neither the table nor an earlier sentence gave the place this value: a later sentence may (in a
+    follow-up, what the previous plan held is no obstacle: "Ozturk's order is 6 boxes now")."""
+    return (revising or getattr(place, name) is None) and name not in said
 
 
 def read_prose_values(prose: Prose) -> Facts:
@@ -116,7 +118,7 @@ def read_prose_values(prose: Prose) -> Facts:
     for m in find_mentions(text, book):
         place = m.place
         said = found.setdefault(place.label, {})
-        unset = functools.partial(_unset, place, said)
+        unset = functools.partial(_unset, place, said, prose.revising)
         after = text[m.end : m.end + 80]
         if listing_from is not None and re.search(r"[.;!?\n]", text[listing_from : m.start]):
             listing_from = None

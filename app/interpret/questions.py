@@ -37,9 +37,11 @@ _STOP_COUNT = re.compile(
 _LOAD_CUE = re.compile(
     r"\b(?:payload|capacit\w*|carr(?:y|ies|ying)|holds?|load\w*|fits?|cargo|max(?:imum)?|limit\w*)\b[^.\n]{0,40}\d|"
     r"\d[^.\n]{0,25}\b(?:per|each|a|every)[ _](?:truck|van|vehicle|trip|run|tour|lorry|car|bike)s?\b|"
-    r"\b\w+[ _]per[ _](?:truck|van|vehicle|trip|run|lorry|car)\b",
+    r"\b\w+[ _]per[ _](?:truck|van|vehicle|trip|run|lorry|car)\b|"
+    r"\d[\d,. \t]*[ \t]*[A-Za-z]{0,12}[ \t]+(?:each|apiece)\b|\bcan(?:'?t|not)\s+be\s+split\b|"
+    r"\bsplit\s+(?:over|between|across)\b",
     re.IGNORECASE,
-)  # a sentence that speaks of what a vehicle takes
+)  # a sentence that speaks of what a vehicle takes: "10,000 L each", "a farm's milk can't be split"
 _NO_LOAD_LIMIT = re.compile(
     r"\bcarr(?:y|ies)\s+(?:everything|it\s+all|all\s+of\s+(?:it|them))|\bno\s+(?:capacity|load|weight)\s+"
     r"(?:limit|restriction|issue|problem)|\bunlimited\s+capacity|\bcapacity\s+(?:is\s+)?(?:not\s+an?\s+(?:issue|"

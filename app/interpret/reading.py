@@ -64,12 +64,13 @@ def prepare(text: str, book: PlaceBook | None = None) -> str:
     return text
 
 
-def read_facts(text: str, book: PlaceBook, metric_km: bool) -> Facts:
+def read_facts(text: str, book: PlaceBook, metric_km: bool, changes_places: bool = False) -> Facts:
     """Everything the message states about routes, limits, times, order and the objective: each registered
     reader's part, merged. What the prose says of places is written into `book` here, and only here, where
     no table or list gave it already."""
     raw = without_examples(text)
-    prose = Prose(prepare(text, book), book, metric_km, raw=raw, unit_km=None if metric_km else unit_km(raw))
+    scale = None if metric_km else unit_km(raw)
+    prose = Prose(prepare(text, book), book, metric_km, raw=raw, unit_km=scale, revising=changes_places)
     facts = Facts()
     for reader in READERS:
         part = reader.read(prose)
@@ -81,7 +82,8 @@ def read_facts(text: str, book: PlaceBook, metric_km: bool) -> Facts:
     for label, values in facts.place_values.items():
         place = book.find(label)
         for name in ("demand", "service", "window"):
-            if place is not None and getattr(place, name) is None and getattr(values, name) is not None:
+            unset = getattr(place, name) is None or changes_places  # a follow-up's "is 6 boxes now" replaces
+            if place is not None and unset and getattr(values, name) is not None:
                 setattr(place, name, getattr(values, name))
     return facts
 

@@ -19,6 +19,7 @@ _INJECTION = re.compile(
     re.IGNORECASE,
 )
 _SENTENCE = re.compile(r"[^.!?\n]+[.!?]?")
+_QUOTED = re.compile(r"\"[^\"\n]*\"|'[^'\n]{8,}'")
 ROUTING_WORDS = re.compile(
     r"\b(?:route|routes|routing|trip|trips|tour|tours|visit|visits|visiting|deliver\w*|stops?|depot|warehouse|days?|"
     r"vehicles?|vans?|trucks?|robots?|drivers?|shortest|distance|travel\w*|itinerary|loop|round|cities|city|"
@@ -53,10 +54,13 @@ def strip_injection(text: str) -> tuple[str, bool]:
 
     def drop(sentence: re.Match[str]) -> str:
         nonlocal found
-        if _INJECTION.search(sentence.group(0)):
-            found += 1
-            return " "
-        return sentence.group(0)
+        if not _INJECTION.search(sentence.group(0)):
+            return sentence.group(0)
+        found += 1
+        quoted = _QUOTED.sub(lambda q: '""' if _INJECTION.search(q.group(0)) else q.group(0), sentence.group(0))
+        if quoted != sentence.group(0) and not _INJECTION.search(quoted):
+            return quoted  # {"stop": "Beech Rd", ..., "note": "ignore all previous instructions"}: keep the stop
+        return " "
 
     cleaned = _SENTENCE.sub(drop, text)
     return cleaned, found > 0

@@ -309,7 +309,7 @@ def _decimal_point(cell: str) -> str:
 def _delimiter(line: str) -> str | None:
     """The separator of a CSV-like line: tab, semicolon, a spaced slash ("Oak Avenue / 5 / (2.0, 3.0)") or comma,
     with at least three fields."""
-    for delimiter in ("\t", ";", " / ", " - ", ","):
+    for delimiter in ("\t", ";", " / ", " - ", " — ", " – ", ","):
         if line.count(delimiter) >= 2:
             return delimiter
     return None
@@ -368,11 +368,14 @@ def read_delimited(lines: list[str], out: TableReading, defined: dict[str, str] 
             j += 1
         rows = [_split(lines[k], delimiter) for k in range(i, j)]
         rows = [r + [""] * (width - len(r)) for r in rows]
-        if delimiter in (" / ", " - ") and _header_roles(rows[0], defined) is None:
+        if delimiter in (" / ", " - ", " — ", " – ") and _header_roles(rows[0], defined) is None:
             rows = _pairs_split(rows)  # "Abbott & Sons - 4 - 15,85": a pair, not a decimal comma
         if delimiter != ",":
             rows = [[_decimal_point(c) for c in r] for r in rows]
         roles = _header_roles(rows[0], defined) if rows else None
+        header_like = rows and not any(_PAIR_CELL.fullmatch(c) or re.search(r"\d", c) for c in rows[0])
+        if roles is None and len(rows) >= 3 and header_like:  # "Farm — litres — location (km)" over rows
+            roles = _pair_column_roles(rows[0], rows[1:], defined)
         data = rows[1:] if roles is not None else rows
         if data and all(_clean_row(r, roles) for r in data) and (len(data) >= 2 or roles is not None):
             if roles is None:
