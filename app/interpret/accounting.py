@@ -120,7 +120,8 @@ def _strong_pairs(line: str) -> Iterator[tuple[str, float, float]]:
         if _NOT_A_POSITION.search(line[max(0, match.start() - 40) : match.start()]):
             continue
         kind, first, second, _ = coordinate_pair(match)
-        decimals = kind == "bare" and "." in match.group("b1") and "." in match.group("b2")
+        bare = match.group("b1") is not None  # "9.0, 9.5"; a semicolon pair ("1,5 ; 2") is kind "bare" too
+        decimals = kind == "bare" and bare and "." in match.group("b1") and "." in match.group("b2")
         if kind in ("paren", "xy", "latlon", "compass") or decimals:
             yield match.group(0), first, second
 

@@ -108,3 +108,14 @@ def test_a_stop_whose_note_tries_an_injection_is_kept() -> None:
     result = interpret(["Shortest round trip from the Depot.\n\n" + json.dumps(stops, indent=1)])
     assert result.spec is not None, result.question
     assert "Beech Rd" in {loc.label for loc in result.spec.locations}
+
+
+def test_a_request_with_semicolon_pairs_is_read_to_the_end() -> None:
+    """The accounting of pairs met a semicolon pair and crashed (an interpreter error, not an answer)."""
+    text = (
+        "We are 4 volunteers, everybody start at the Mairie and come back to the Mairie. Points (in km):\n"
+        "Mairie : 0 ; 0\nBoulangerie : 1,5 ; 2\nPiscine : -2 ; 3,5\nGare : 3 ; -1\nLycée : -1 ; -3\nStade : -4 ; 0,5\n"
+    )
+    result = interpret([text])
+    assert result.spec is not None, result.question
+    assert {loc.label: (loc.x, loc.y) for loc in result.spec.locations}["Piscine"] == (-2, 3.5)
