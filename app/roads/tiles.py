@@ -83,6 +83,10 @@ def build(
 
     progress(f"Indexing addresses and named places into {INDEX_NAME}...")
     build_index(extract, out)
+    from app.roads.streets import STREETS_NAME, build_streets
+
+    progress(f"Writing the streets for the map into {STREETS_NAME}...")
+    build_streets(extract, out)
     return tiles
 
 

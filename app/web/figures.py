@@ -9,6 +9,7 @@ from __future__ import annotations
 from typing import Any
 
 from app.api.serialize import document_of
+from app.config import get_settings
 from app.problem.spec import ProblemSpec
 from app.result import BestAnswer
 from app.store.repository import CandidatePoint, RunRecord
@@ -86,4 +87,22 @@ def run_view(run: RunRecord, candidates: list[CandidatePoint], reply: str | None
         "history": history_layer(run, candidates),
     }
     view["large"] = len(view["locations"]) >= LARGE
+    view["streets"] = _streets(view["routes"])
     return view
+
+
+def _streets(routes: list[dict[str, Any]]) -> list[list[list[float]]]:
+    """By road, the area's streets around the routes from the extract the tiles were built from, drawn under
+    them (app/roads/streets.py); none for other runs, or when no tiles are configured."""
+    points = [q for route in routes for q in route.get("road") or []]
+    tiles = get_settings().roads_tiles
+    if not points or not tiles:
+        return []
+    from pathlib import Path
+
+    from app.roads.streets import streets_in
+
+    lons, lats = [q[0] for q in points], [q[1] for q in points]
+    margin = 0.004  # a few hundred metres around the roads driven, as the map frames them
+    box = (min(lons) - margin, min(lats) - margin, max(lons) + margin, max(lats) + margin)
+    return streets_in(Path(tiles).expanduser(), box)

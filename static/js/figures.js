@@ -44,8 +44,19 @@ window.RW = window.RW || {};
     return Object.assign(base, extra);
   }
 
+  /** By road: the area's streets from the extract, one grey trace (ways joined by gaps) under the routes. */
+  function streetTrace(view) {
+    var xs = [], ys = [];
+    (view.streets || []).forEach(function (way) {
+      way.forEach(function (q) { xs.push(q[0]); ys.push(q[1]); });
+      xs.push(null); ys.push(null);
+    });
+    return trace(view, xs, ys, {name: "Streets", mode: "lines", hoverinfo: "skip", showlegend: false,
+                                connectgaps: false, line: {color: "#c8c3b8", width: 1}, meta: {streets: true}});
+  }
+
   function routeTraces(view) {
-    var traces = [];
+    var traces = view.streets && view.streets.length ? [streetTrace(view)] : [];
     var visited = {};
     view.routes.forEach(function (route, i) {
       var pts = route.points.filter(function (p) { return p.px !== null && p.py !== null; });

@@ -26,6 +26,7 @@ def test_the_command_builds_tiles_into_a_folder_it_creates(tmp_path: Path) -> No
     stages = [line for line in done.stderr.splitlines() if line.startswith("roads build: ")]
     assert any("parsing ways" in line for line in stages), done.stderr[-2000:]
     assert any("indexing addresses" in line for line in stages) and (out / "addresses.sqlite").is_file()
+    assert any("writing the streets" in line for line in stages) and (out / "streets.json").is_file()
     assert f"built {len(tiles)} routing tiles" in done.stdout
     assert f"ROUTEWRIGHT_ROADS_TILES={out}" in done.stdout
 

@@ -1,5 +1,6 @@
 """The run page of a run by road, in Debian's chromium: each route is drawn along the roads (the engine's
-line, not the stop-to-stop legs), at street scale, with nothing asked of any other host."""
+line, not the stop-to-stop legs) over the area's streets from the extract, at street scale, with nothing
+asked of any other host."""
 
 from __future__ import annotations
 
@@ -45,6 +46,11 @@ def test_the_run_page_draws_the_routes_along_the_roads(page: Any, server: LiveSe
     )
     lines = [t for t in drawn if t["road"]]
     assert len(lines) == 1 and lines[0]["n"] == len(road) and lines[0]["mode"] == "lines"
+    # under it, the area's streets from the extract: the first trace, grey, far more points than the route
+    streets = figure.evaluate(
+        "gd => ({first: !!(gd.data[0].meta && gd.data[0].meta.streets), n: (gd.data[0].lon || gd.data[0].x).length})"
+    )
+    assert streets["first"] and streets["n"] > 5 * len(road)
     assert len(road) > 3 * 10  # many more points than the eleven stops: it bends with the streets
     if page.evaluate("document.body.dataset.topojson") == "1":  # on the offline map, zoomed to the streets
         span = figure.evaluate("gd => gd.layout.geo.lonaxis.range[1] - gd.layout.geo.lonaxis.range[0]")
