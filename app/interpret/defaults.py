@@ -54,7 +54,8 @@ _RESTATEMENTS = [
     # one vehicle per order
     re.compile(
         r"\b(?:can(?:no|')?t|cannot|can\s+not|never|must\s+not|mustn'?t|shouldn'?t|should\s+not|may\s+not|don'?t|"
-        r"do\s+not|won'?t|not\s+to|no)\s+(?:be\s+)?split\w*[^.;!?]*|\bno\s+splitting\b|\bwithout\s+splitting\b|"
+        r"do\s+not|won'?t|not\s+to|no)\s+(?:be\s+|get\s+|have\s+|receive\s+)?split\w*[^.;!?]*|\bno\s+splitting\b|"
+        r"\bwithout\s+splitting\b|\bno\s+(?:split|partial)\s+(?:deliver|load|order|drop|pickup)\w*|"
         r"\b(?:goes|go|travels?|fits?)\s+(?:on|in)\s+(?:a\s+single|one)\s+(?:run|trip|van|vehicle|truck|tour|route)\b",
         re.IGNORECASE,
     ),

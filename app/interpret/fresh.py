@@ -25,6 +25,7 @@ from app.interpret.refusals import (
 )
 from app.interpret.tables import without_tables
 from app.interpret.types import Interpretation
+from app.interpret.units import CLOCK_RE
 
 NAME = "builtin"
 
@@ -118,9 +119,13 @@ def read_message(text: str, settled: frozenset[str] = frozenset()) -> Interpreta
     rows = [row for row in reading.unread_rows if row not in settled]
     if rows:
         quoted = " and ".join(f'"{row}"' for row in rows[:3])
+        timely = all(CLOCK_RE.search(row) for row in rows)
         return Interpretation(
             question=f"I could not read the time in {quoted}. When can the visit start, for example "
-            "'9:00-11:00', 'by 10:00' or 'after 14:00'? Or reply 'skip it' to plan without it.",
+            "'9:00-11:00', 'by 10:00' or 'after 14:00'? Or reply 'skip it' to plan without it."
+            if timely
+            else f"I could not read {quoted}. Please say what it means for the plan, or reply 'skip it' to plan "
+            "without it.",
             unread=rows,
             notes=notes,
         )  # a stop's time said in words that no window took: planning without it would drop it

@@ -259,7 +259,8 @@ def _length_clause(text: str, metric_km: bool, per_unit_km: float | None = None)
             if n.group("unit") or not _COUNTS_ROUTES.match(sentence, n.end())
         ]  # "20 km a day" is a length; "of the 2 cars" counts routes
         numbers = [n for n in numbers if n.group("unit") or not _counts_something(sentence[n.end() :])]
-        if len(numbers) != 1:
+        said = {(float(n.group("n")), (n.group("unit") or "").lower()) for n in numbers}
+        if len(said) != 1:  # "does 16 km on one battery ... can't be more than 16 km": one number said twice
             continue
         unit = numbers[0].group("unit")
         if not metric_km:

@@ -207,6 +207,43 @@ def _gazetteer(text: str, out: LocationReading, names: list[str] | None = None) 
     out.coordinates = "latlon"
 
 
+_ORIGIN = re.compile(
+    r"\b(?:relative\s+to|(?:east|north|west|south)\s+of|measured\s+from|counted\s+from)\s+(?:the\s+|my\s+|our\s+)?"
+    r"(?P<name>[a-z][a-z-]{1,20}(?:\s+[a-z][a-z-]{1,20})?)\b\s*(?=[(,:;.)\n]|$)",
+    re.IGNORECASE,
+)
+_NOT_AN_ORIGIN = re.compile(
+    r"^(?:it|them|here|there)$|\b(?:left|right|top|bottom|edge|corner|map|pdf|sheet|plan|excel|gis|app|file|table|"
+    r"list|grid|chart|atlas|drawing|page|origin|centre|center|zero)\b",
+    re.IGNORECASE,
+)  # "relative to the left edge", "north of the map's origin": no place
+_POSITIONS_LEGEND = re.compile(
+    r"\b(?:positions?|coordinates|coords|points|waypoints|metres|meters|miles|km|units|grid|east|north)\b",
+    re.IGNORECASE,
+)
+
+
+def _origin_place(body: str, out: LocationReading) -> None:
+    """ "Waypoints, metres relative to the pad (E, N)", "miles east, miles north of the yard": the positions
+    are measured from a place the list does not hold, so that place is at (0, 0)."""
+    if out.coordinates != "xy" or any(p.x == 0 and p.y == 0 for p in out.book):
+        return
+    for line in body.splitlines():
+        if not _POSITIONS_LEGEND.search(line):
+            continue
+        for match in _ORIGIN.finditer(line):
+            name = match.group("name").strip()
+            if out.book.find(name) is None and not _NOT_AN_ORIGIN.search(name):
+                elsewhere = body.replace(line, " ")
+                based = re.search(
+                    rf"\b(?:from|at|to|off)\s+(?:the\s+|my\s+|our\s+)?(?:\w+\s+)?{re.escape(name)}\b", elsewhere, re.I
+                )
+                # "takes off from and lands at the launch pad": where the routes go from, too
+                out.book.add(Place(label=name, x=0.0, y=0.0, role="depot" if based else None))
+                out.notes.append(f"The positions are measured from {name}, so I put {name} at (0, 0).")
+                return
+
+
 def read_locations(text: str) -> LocationReading:
     """Every place in the message, with the coordinate kind and what could not be located."""
     out = LocationReading()
@@ -226,7 +263,7 @@ def read_locations(text: str) -> LocationReading:
         out.book.add(place)
     out.coordinates = out.coordinates or tables.coordinates
     inline = read_inline(body, tables.used_lines, LOADS_MENTIONED.search(text) is not None)
-    out.unread_rows = inline.unread
+    out.unread_rows = [*tables.unread, *inline.unread]
     _orient(body, out, inline.places)
     for place in inline.places:
         out.book.add(place)
@@ -234,6 +271,7 @@ def read_locations(text: str) -> LocationReading:
         out.coordinates = "latlon"
     out.coordinates = out.coordinates or ("xy" if len(out.book) else None)
     _apply_lists(body, out)
+    _origin_place(body, out)
     _relabel_indexed(text, out)
     _alias_numbers(out)
     _merge_same_place(out)

@@ -30,6 +30,9 @@ class TableReading:
     used_lines: set[int] = field(default_factory=set)
     coordinates: str | None = None  # "xy" or "latlon" when a header said so
     prose: list[str] = field(default_factory=list)  # what a notes column says, as "<name>: <note>"
+    unread: list[str] = field(
+        default_factory=list
+    )  # "Fenwick Rd slot_a: 08:00": a cell its column's role could not read
 
 
 def hint_roles(text: str) -> list[str] | None:
@@ -63,6 +66,9 @@ def _header_roles(cells: list[str], defined: dict[str, str] | None = None) -> li
     if any(_is_number(c) for c in cells):
         return None
     roles = [column_role(c, defined) for c in cells]
+    letters = [c.strip().strip("*_`").lower() for c in cells]
+    if not {"x", "y"} & set(roles) and "e" in letters and "n" in letters:  # "| # | Spot | E | N |": east, north
+        roles = ["x" if c == "e" else "y" if c == "n" else r for c, r in zip(letters, roles, strict=True)]
     found = set(roles)
     if {"x", "y"} <= found or {"lat", "lon"} <= found or found & {"coords", "latlon"}:
         if "label" not in found and roles and roles[0] is None:
@@ -122,9 +128,17 @@ def _notes(header: list[str], roles: list[str | None], rows: list[list[str]], pl
     """The cells of a notes column as sentences about their place ("Hollis Garage: closes at 5"), so the
     constraint readers read or ask about them without reading the row itself as a sentence."""
     label = next((i for i, r in enumerate(roles) if r == "label"), None)
+    timed = [
+        i
+        for i, r in enumerate(roles)
+        if r is None
+        and sum(bool(TIMEISH.match(row[i].strip())) for row in rows if i < len(row)) >= max(1, len(rows) // 2)
+    ]
     notes = (
-        [i for i, h in enumerate(header) if roles[i] is None and _NOTE_HEADER.search(h)] if label is not None else []
-    )
+        [i for i, h in enumerate(header) if roles[i] is None and (_NOTE_HEADER.search(h) or i in timed)]
+        if label is not None
+        else []
+    )  # a column of clock times nobody read is said as "Name window_x: 08:00", so the readers take it or ask
     found = {p.label for p in places}
     lines = []
     for row in rows:
@@ -132,7 +146,7 @@ def _notes(header: list[str], roles: list[str | None], rows: list[list[str]], pl
         for i in notes:
             cell = row[i].strip() if i < len(row) else ""
             if name in found and cell and cell not in ("-", "–", "—"):
-                lines.append(f"{name}: {cell}")
+                lines.append(f"{name}: {cell}" if i not in timed else f"{name} {clean(header[i])}: {cell}")
     return lines
 
 
@@ -233,16 +247,34 @@ def _positional_roles(rows: list[list[str]], hint: list[str] | None) -> list[str
     return roles
 
 
-def rows_to_places(rows: list[list[str]], roles: list[str | None], start_number: int = 1) -> list[Place]:
-    """One Place per row; a row without a label column is named by its position ('1', '2', ...)."""
+_SAYS_NOTHING = re.compile(
+    r"|[-–—]|n/?a|none|null|no|nil|any(?:\s*time)?|anytime|all\s+day|flexible|open|whenever|free",
+    re.IGNORECASE,
+)  # cells that give no value: no window, no amount
+
+
+def rows_to_places(
+    rows: list[list[str]],
+    roles: list[str | None],
+    start_number: int = 1,
+    unread: list[str] | None = None,
+    header: list[str] | None = None,
+) -> list[Place]:
+    """One Place per row; a row without a label column is named by its position ('1', '2', ...). A cell its
+    column's role cannot read ("08:00" under a "window" column) goes to `unread`, to be asked about."""
     places = []
     for number, row in enumerate(rows, start=start_number):
         label_cells = [c for c, r in zip(row, roles, strict=False) if r == "label"]
         label = clean(label_cells[0]) if label_cells and clean(label_cells[0]) else str(number)
         place = Place(label=label)
-        for cell, role in zip(row, roles, strict=False):
+        for index, (cell, role) in enumerate(zip(row, roles, strict=False)):
             if role is not None and role != "label":
+                before = dict(vars(place))
                 fill_cell(place, role, cell)
+                said = not _SAYS_NOTHING.fullmatch(cell.strip().strip("\"'`"))
+                if said and vars(place) == before and unread is not None and role not in ("x", "y", "lat", "lon"):
+                    column = clean(header[index]) if header and index < len(header) else role
+                    unread.append(f"{label} {column}: {cell.strip()}")
         if place.located:
             places.append(place)
     return places
@@ -276,8 +308,10 @@ def read_markdown(lines: list[str], out: TableReading, defined: dict[str, str] |
                 roles = _one_label(rows[0], roles, data)
             width = len(roles)
             data = [r + [""] * (width - len(r)) for r in data]
-            places = rows_to_places(data, roles)
+            skipped: list[str] = []
+            places = rows_to_places(data, roles, unread=skipped, header=rows[0] if len(data) < len(rows) else None)
             if places:
+                out.unread += skipped  # only from a block taken as a table
                 out.places += places
                 out.prose += _notes(rows[0], roles, data, places) if header is not None else []
                 out.prose += pickup_sentences(rows[0], roles, data) if header is not None and PAIRS_HANDED_ON else []
@@ -377,13 +411,18 @@ def read_delimited(lines: list[str], out: TableReading, defined: dict[str, str] 
         if roles is None and len(rows) >= 3 and header_like:  # "Farm — litres — location (km)" over rows
             roles = _pair_column_roles(rows[0], rows[1:], defined)
         data = rows[1:] if roles is not None else rows
+        if roles is None and len(rows) >= 3 and (second := _header_roles(rows[1], defined)) is not None:
+            rows, roles = [rows[1], rows[0], *rows[2:]], second  # "depot,20,20,,," above "job,x_km,y_km,...": a row
+            data = rows[1:]  # written before the header it belongs to
         if data and all(_clean_row(r, roles) for r in data) and (len(data) >= 2 or roles is not None):
             if roles is None:
                 roles = _positional_roles(data, hint_roles(_around(lines, i, j)))
             else:
                 roles = _one_label(rows[0], roles, data)
-            places = rows_to_places(data, roles)
+            skipped: list[str] = []
+            places = rows_to_places(data, roles, unread=skipped, header=rows[0] if len(data) < len(rows) else None)
             if places:
+                out.unread += skipped  # only from a block taken as a table
                 out.places += places
                 out.prose += _notes(rows[0], roles, data, places) if len(data) < len(rows) else []
                 handed = len(data) < len(rows) and PAIRS_HANDED_ON
@@ -429,9 +468,11 @@ def read_spaced(lines: list[str], out: TableReading, defined: dict[str, str] | N
             j += 1
         if j - i - 1 >= 2 and len(placing) >= 2:
             rows = [cells for k in range(i + 1, j) if (cells := fit(lines[k])) is not None]
-            places = rows_to_places(rows, _one_label(header, roles, rows))
+            unread: list[str] = []
+            places = rows_to_places(rows, _one_label(header, roles, rows), unread=unread, header=header)
             if len(places) == len(rows):
                 out.places += places
+                out.unread += unread
                 out.used_lines.update(range(i, j))
                 out.coordinates = out.coordinates or _coordinates(roles)
                 i = j

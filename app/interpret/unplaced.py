@@ -13,6 +13,7 @@ import re
 
 from app.interpret.labels import clean
 from app.interpret.places import PlaceBook
+from app.interpret.realplaces import COMMON
 
 _NAME = re.compile(
     r"(?:[A-Z][\w'’.&-]*|Mrs?\.?|Ms\.?|Dr\.?)(?:\s+(?:[A-Z0-9][\w'’.&-]*|of|on|upon|de|la|le|van|der))*$"
@@ -78,6 +79,8 @@ def unplaced_in_prose(text: str, book: PlaceBook) -> list[str]:
         name = clean(match.group("name"))
         if not name or _NOT_PLACE_WORDS.match(name) or _known(book, name):
             continue
+        if name.isupper() and all(w.lower() in COMMON for w in name.split()):
+            continue  # "the visit has to START inside the window": a word said loudly, not a place
         if re.search(r"\d", name):
             continue  # "at 8:00", "to 12 stops" are no places
         found.append(name)
