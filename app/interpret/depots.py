@@ -24,7 +24,10 @@ _START_AND_END = re.compile(
     r"\b(?:a\s+)?loop\s+from|\bfrom\s+and\s+back\s+to)(?:\s+|\s*(?=[:=]))(?:at|in|from|to|is|are|=|:)?" + _THE,
     re.IGNORECASE,
 )
-_FLY_OUT = re.compile(r"\b(?:fly|flying|flight)\s+(?:home\s+)?(?:out|home)\s+(?:of|from)" + _THE, re.IGNORECASE)
+_FLY_OUT = re.compile(
+    r"\b(?:fly|flying|flight)\s+(?:home\s+)?(?:out|home)\s+(?:(?:leaves|departs|goes|is)\s+)?(?:of|from)" + _THE,
+    re.IGNORECASE,
+)  # "fly home from Rome", "our flight home leaves from Milan"
 _START = re.compile(
     r"(?:\b(?:start(?:s|ing|ed)?|begin(?:s|ning)?|depart(?:s|ing)?|leav(?:e|es|ing)|set(?:s|ting)?\s+(?:off|out)|"
     r"head(?:s|ing)?\s+out|(?:fly|flying|flies)\s+in(?:to|\s+to|\s+at)?|arriv(?:e|ing)\s+in|land(?:ing)?\s+in|"

@@ -16,7 +16,7 @@ from app.interpret.gazetteer import City, candidates, is_near, resolve
 from app.interpret.inline import read_inline
 from app.interpret.lists import read_groups, read_value_lists
 from app.interpret.places import Place, PlaceBook
-from app.interpret.realplaces import find_places, unknown_names
+from app.interpret.realplaces import find_places, unknown_names, without_sign_off
 from app.interpret.structured import read_structured
 from app.interpret.tables import hint_roles, read_tables
 from app.interpret.unplaced import unplaced_in_list, unplaced_in_prose
@@ -186,7 +186,7 @@ def _orient(text: str, out: LocationReading, inline_places: list[Place]) -> None
 
 def _gazetteer(text: str, out: LocationReading, names: list[str] | None = None) -> None:
     """Real places for the names in the text (or the given names) that have no coordinates."""
-    mentions = find_places(text)
+    mentions = find_places(without_sign_off(text))  # "Kind regards, Gord & Linda": no town named Linda
     wanted = [(m.name, m.qualifier) for m in mentions if names is None or m.name in names]
     seen: dict[str, str | None] = {}
     for name, qualifier in wanted:

@@ -87,11 +87,16 @@ def _sentence_start(text: str, position: int) -> bool:
     return not before or before[-1] in ".!?:\n"
 
 
+_ABBREVIATIONS = {"st.", "mt.", "ft.", "dr.", "pt.", "s.", "n.", "e.", "w.", "ste.", "st-", "sta."}
+
+
 def _run_end(tokens: list[tuple[str, int, int]], i: int) -> int:
     """The index after the run of capitalised words (and name connectors) that starts at token i."""
     j = i
     while j < len(tokens) and (tokens[j][0][0].isupper() or (j > i and tokens[j][0].lower() in _CONNECTORS)):
         j += 1
+        if tokens[j - 1][0].endswith(".") and tokens[j - 1][0].lower() not in _ABBREVIATIONS:
+            break  # "Manchester. Split the cities": a sentence ends the name
     while j > i + 1 and not tokens[j - 1][0][0].isupper():
         j -= 1
     return j
@@ -112,16 +117,33 @@ _CALENDAR = {
 }  # "two day trips (Mon + Tue)": a day, not the town of Mon in India
 
 
+_IMPERATIVE_OBJECT = re.compile(r"\s+(?:the|a|an|my|our|your|this|these|those|it|them|all|each|every|me|us)\b", re.I)
 _FOLLOWS_IN_A_LIST = re.compile(r"\s*(?:[,;:)(/]|\band\b|\bor\b|\bto\b|\bthen\b|\bvia\b|$|\.\s|\n)")
+
+
+_SIGN_OFF = re.compile(
+    r"(?:^|[\n.!?]\s*|,\s*)(?:cheers|thanks(?:\s+a\s+lot)?|thank\s+you(?:\s+(?:so|very)\s+much)?|many\s+thanks|"
+    r"(?:kind\s+|best\s+|warm\s+)?regards|best(?:\s+wishes)?|viele\s+grü(?:ß|ss)e|liebe\s+grü(?:ß|ss)e|grü(?:ß|ss)e|"
+    r"saludos|merci(?:\s+beaucoup)?|cordialement|ta|love|bye|tschüss|ciao|obrigad[oa]|gracias|greetings)\b[\s,!.:)]*"
+    r"[^\n]{0,60}(?:\n[^\n]{0,60}){0,2}\s*$",
+    re.IGNORECASE,
+)  # "Cheers, Gareth", "Viele Grüße\nSabine Krüger, Marketing": who wrote it, not where to go
+
+
+def without_sign_off(text: str) -> str:
+    """The message without its closing greeting and signature (at most three short lines at its end)."""
+    match = _SIGN_OFF.search(text, max(0, len(text) - 200))
+    return text[: match.start()] if match else text
 
 
 def unknown_names(text: str) -> list[str]:
     """Runs of capitalised words that look like a place's name but are no place the gazetteer knows, even in
     part ("Glenvarrow Springs": a town that is not in the gazetteer, not the Springs in South Africa)."""
     unknown: list[str] = []
-    find_places(text, unknown)
+    find_places(without_sign_off(text), unknown)
     calendar = [n for n in unknown if all(w.lower() in _CALENDAR | _CONNECTORS for w in re.findall(r"[\w']+", n))]
-    return [n for n in dict.fromkeys(unknown) if n not in calendar]  # "on Sat and Sun" names days
+    codes = [n for n in unknown if re.search(r"\d", n)]  # "flight numbers are EZY2511 and FR 9043": codes
+    return [n for n in dict.fromkeys(unknown) if n not in calendar and n not in codes]  # "on Sat and Sun": days
 
 
 def find_places(text: str, unknown: list[str] | None = None) -> list[Mention]:
@@ -155,6 +177,8 @@ def find_places(text: str, unknown: list[str] | None = None) -> list[Mention]:
                     continue
             if re.match(r"(?:I|We|You|They|It|Let)['’]", name) or (length == 1 and name.lower() in _CALENDAR):
                 continue
+            if length == 1 and _sentence_start(text, start) and _IMPERATIVE_OBJECT.match(text, span[-1][2]):
+                continue  # "Split the cities over two days": a verb opening the sentence, not Split in Croatia
             if length == 1 and _sentence_start(text, start) and not _FOLLOWS_IN_A_LIST.match(text, span[-1][2]):
                 if not any(fold(c.name) == fold(name) and c.population >= 100_000 for c, _ in candidates(name)):
                     continue  # "Pub quiz argument, ...": a sentence's first word, not a small town's name
