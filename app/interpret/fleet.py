@@ -58,16 +58,20 @@ _FREE = re.compile(
     rf"\bas\s+many\s+(?:{NOUN}\s+)?as\s+(?:you\s+|we\s+|I\s+)?(?:need(?:ed)?|necessary|required|needed|"
     rf"want(?:ed)?|like|it\s+takes|possible)|"
     rf"\b(?<!\bon\s)(?<!\bin\s)(?<!\bfor\s)(?<!\bof\s)(?:any|unlimited|an\s+unlimited)\s+(?:number\s+of\s+)?{NOUN}\b|"
-    rf"\b(?:unlimited|plenty\s+of)\s+{NOUN}|\bfleet\s+size\s+is\s+free|\bhowever\s+many\s+{NOUN}",
+    rf"\b(?:unlimited|plenty\s+of)\s+{NOUN}|\bfleet\s+size\s+is\s+free|\bhowever\s+many\s+{NOUN}|"
+    rf"\b(?:we\s+have|there\s+are|got)\s+(?:enough|plenty(?:\s+of)?|lots\s+of)\s+{NOUN}|\bhow\s+many\s+{NOUN}\s+"
+    rf"(?:do\s+)?(?:we|i|you)\s+(?:need|should\s+(?:use|send))",
     re.IGNORECASE,
 )
 _ONE = re.compile(
     r"\b(?:(?:a|an)\s+(?:single\s+)?(?:delivery\s+|service\s+)?(?P<vehicle>vehicle|van|truck|car|robot|drone|driver|"
     r"courier|rider|technician|tech|salesman|bike)|(?:one|single|1|only\s+one|just\s+one|there\s+is\s+one)\s+"
     r"(?:single\s+)?(?:delivery\s+|service\s+)?(?P<noun>vehicles?|van|truck|car|robot|drone|driver|courier|rider|"
-    r"technician|tech|salesman|day|route|tour|trip|loop|bike))\b(?!\s+(?:from|of|per|can|may|must|should|is|has))",
+    r"technician|tech|salesman|day|route|tour|trip|loop|bike))\b(?!\s+(?:from|of|per|can|may|must|should|is|has|"
+    r"takes?|carr(?:y|ies)|holds?|fits?|loads?))",
     re.IGNORECASE,
 )
+_ONE_TAKES = re.compile(r"\s+(?:can\s+|could\s+)?(?:takes?|carr(?:y|ies)|holds?|fits?|loads?)\b", re.IGNORECASE)
 _EMPTY_OK = re.compile(
     r"\bempty\s+(?:day|route|trip|van|truck|vehicle)s?\s+(?:is|are)?\s*(?:allowed|fine|ok|okay|acceptable|permitted)|"
     r"\b(?:may|can|could|is\s+allowed\s+to|are\s+allowed\s+to)\s+(?:be\s+|stay\s+|remain\s+)?(?:empty|unused|idle|"
@@ -148,6 +152,8 @@ def read_fleet(prose: Prose) -> Facts:
             singular = not match.group("noun").lower().endswith("s")
             if value == 1 and singular and re.search(r"\b(?:by|in|per|on|a|within|exactly|only)\s*$", before):
                 continue
+            if value == 1 and singular and _ONE_TAKES.match(text, match.end()):
+                continue  # "one van take maximum 40 crates": what a van carries, not how many there are
             if 1 <= value <= 500:
                 fixed.append(value)
     if not fixed and facts.max_count is None and not facts.free_count:

@@ -25,6 +25,11 @@ SCALES = [
         re.IGNORECASE,
     ),
     re.compile(rf"\[\s*x\s*,\s*y\s*\]\s+in\s+(?:{_N}\s*)?{_UNIT}", re.IGNORECASE),
+    re.compile(  # "Waypoints, metres relative to the pad", "Positions: miles east and north of the yard"
+        r"\b(?:waypoints|positions?|coordinates|coords|points|locations)\s*[,:(]?\s*(?:in\s+)?"
+        r"(?P<unit>km|kilomet(?:er|re)s|met(?:er|re)s|miles)\s+(?:relative\s+to|from|east|north|west|south)\b",
+        re.IGNORECASE,
+    ),
     re.compile(rf"\b(?:positions?|coordinates|coords|grid|x\s*/\s*y)\s*\(\s*{_UNIT}\s*\)", re.IGNORECASE),
     re.compile(
         r"\bin\s+(?P<many>tens|hundreds|thousands)\s+of\s+(?P<unit>met(?:er|re)s|m|kilomet(?:er|re)s|km|miles)\b",

@@ -89,3 +89,24 @@ def test_a_word_in_capitals_is_no_place() -> None:
     )
     result = interpret([text])
     assert result.spec is not None, result.question
+
+
+def test_one_van_that_takes_a_load_is_no_count_and_enough_vans_is_free() -> None:
+    text = (
+        "our bakery deliver bread every morning. one van take maximum 40 crates. the vans start at the Bakery and "
+        "come back to Bakery. how many vans do we need? we have enough vans.\n\n"
+        "Bakery (50, 50)\nCafe Luna (58, 61) 22 crates\nBistro (35, 52) 25 crates\nHotel Adler (62, 40) 18 crates\n"
+    )
+    result = interpret([text])
+    assert result.spec is not None, result.question
+    assert result.spec.routes.count is None  # as many vans as the 65 crates need
+
+
+def test_waypoints_in_metres_make_a_limit_in_km_metres() -> None:
+    text = (
+        "Every flight takes off from and lands at the launch pad. Max flight distance is 5.5 km per battery.\n"
+        "Waypoints, metres relative to the pad (E, N):\nWP1 (600, 800)\nWP2 (1100, 200)\nWP3 (-400, 1300)\n"
+    )
+    result = interpret([text])
+    assert result.spec is not None, result.question
+    assert [c.limit for c in result.spec.constraints if c.kind == "max_route_length"] == [5500]
