@@ -38,7 +38,7 @@ _QUANTITY = re.compile(
 _KEYED_COUNT = re.compile(
     r"(?:^|\bmax(?:imum)?\.?\s+|\bnumber\s+of\s+|[\"'{,]\s*)(?P<noun>" + _KINDS["count"] + r")"
     r"(?:\s+[a-z]+){0,2}[\"']?\s*[:=]\s*"
-    r"(?P<n>\d+(?:\.\d+)?)(?![\w.:,/]|\.\d)",
+    r"(?P<n>\d+(?:\.\d+)?)(?![\w.:,/-]|\.\d)",
     re.IGNORECASE | re.MULTILINE,
 )  # "trucks available: 3", "max flights: 4": a count said as a key and its value; not "Mrs van der Berg: 55"
 _NOT_THERE = re.compile(

@@ -204,6 +204,12 @@ _CAPACITY = [
         rf"lorry|car|bike|trailer|bus|minibus|trip|run|load))\b",
         re.IGNORECASE,
     ),
+    re.compile(  # "the trucks are actually 15 pallets, not 12": a vehicle said to be an amount
+        rf"\b(?:vehicles?|vans?|trucks?|lorr(?:y|ies)|trailers?|tankers?|minibus(?:es)?)\s+(?:are|is)\s+"
+        rf"(?:actually\s+|really\s+|now\s+|only\s+)?{N}\s*(?:units?|pallets?|boxes|parcels?|crates?|cases?|bags?|kg|tons?|"
+        rf"tonnes?|litres?|liters?|seats|cages)\b",
+        re.IGNORECASE,
+    ),
     re.compile(  # "Vans are limited to 13 parcels", "trucks are capped at 800 kg"
         rf"\b(?:vehicles?|vans?|trucks?|lorr(?:y|ies)|cars?|trailers?|tankers?|bikes?|drones?|robots?|buses|minibus(?:es)?)\s+"
         rf"(?:are|is)\s+(?:limited|capped|restricted)\s+(?:to|at)\s+(?:at\s+most\s+)?{N}\s*(?:units?|pallets?|boxes|"

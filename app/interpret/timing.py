@@ -65,7 +65,8 @@ _SERVICE = [
     ),
     re.compile(rf"\bservice\s*(?:time|duration)?\s*(?:of|is|=|:|takes|lasts)?\s*(?P<d>{DURATION})", re.IGNORECASE),
     re.compile(
-        rf"(?P<d>{DURATION})\s*(?:of\s+)?(?:service|on\s+site|at\s+(?:each|every)|per\s+(?:stop|visit|"
+        rf"(?P<d>{DURATION})\s*(?:of\s+)?(?:(?:unloading|loading|handling|work|dwell|stop\s+time)\s+)?(?:service|on\s+site|"
+        rf"at\s+(?:each|every)|per\s+(?:stop|visit|"
         rf"customer|job))",
         re.IGNORECASE,
     ),
