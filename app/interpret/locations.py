@@ -235,8 +235,12 @@ def _origin_place(body: str, out: LocationReading) -> None:
             name = match.group("name").strip()
             if out.book.find(name) is None and not _NOT_AN_ORIGIN.search(name):
                 elsewhere = body.replace(line, " ")
+                if not re.search(rf"{re.escape(name)}\b", elsewhere, re.I):
+                    return  # "km north of the airport", never to be visited: only the frame of the positions
                 based = re.search(
-                    rf"\b(?:from|at|to|off)\s+(?:the\s+|my\s+|our\s+)?(?:\w+\s+)?{re.escape(name)}\b", elsewhere, re.I
+                    rf"\b(?:from|at|to|off)\s+(?:the\s+|my\s+|our\s+)?(?:\w+\s+)?\w*{re.escape(name)}\b",
+                    elsewhere,
+                    re.I,
                 )
                 # "takes off from and lands at the launch pad": where the routes go from, too
                 out.book.add(Place(label=name, x=0.0, y=0.0, role="depot" if based else None))

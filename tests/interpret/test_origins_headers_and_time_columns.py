@@ -110,3 +110,14 @@ def test_waypoints_in_metres_make_a_limit_in_km_metres() -> None:
     result = interpret([text])
     assert result.spec is not None, result.question
     assert [c.limit for c in result.spec.constraints if c.kind == "max_route_length"] == [5500]
+
+
+def test_an_origin_the_request_never_goes_to_is_no_stop() -> None:
+    """"km east / km north of the airport": the airport frames the positions; nobody asked to drive there."""
+    text = (
+        "Two days from Hotel Astoria and back, every sight once. Positions in km east / km north of the airport:\n"
+        "Hotel Astoria: 20 E, 30 N\nRoman Bridge: 8 E, 12 N\nRosa Gorge: 35 E, 5 N\nHill Fort: 5 E, 55 N\n"
+    )
+    result = interpret([text])
+    assert result.spec is not None, result.question
+    assert "airport" not in {loc.label for loc in result.spec.locations}
