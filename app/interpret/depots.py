@@ -238,7 +238,7 @@ def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts
             finish = later.start in path_ends or _role_of(text, later) in ("end", "finish")
             between = text[inside[0].end : later.start]
             # "ride from home to the Red Lion Inn, sleep there": a day from one base to another
-            finish = finish or bool(departs and _ON_TO.fullmatch(between))
+            finish = finish or bool(departs and (_ON_TO.fullmatch(between) or _SLEEP_AT.search(between)))
             if finish and later.place.label != base:
                 end = later.place.label
         overnight = bool(_NIGHT_OF.match(clause))  # "Saturday night we move to X": X is the next day's base
@@ -261,6 +261,11 @@ _CORRECTION = re.compile(
     r"\b(?:correction|sorry|actually|instead|not\s+(?:the|at)\b|rather\s+than|change\s+of\s+plans?|i\s+mean)\b",
     re.IGNORECASE,
 )  # "oh sorry correction - Wednesday I'm at The Grand as well, not the Plaza": the later base replaces the first
+_SLEEP_AT = re.compile(
+    r"\b(?:sleep|stay|overnight|spend\s+the\s+night|check(?:ing)?\s+in|end\s+(?:the\s+day\s+)?)\w*\s+(?:in|at)\s+"
+    r"(?:the\s+)?$",
+    re.IGNORECASE,
+)  # "Day 1: I leave the Hostal Luna and I sleep in Hostal Sol": the day ends where we sleep
 _NIGHT_OF = re.compile(r"^\s*(?:'s\s+)?(?:night|evening)\b", re.IGNORECASE)
 _BASE_CUE = re.compile(
     r"\b(?:based|base|from|out\s+of|start\w*|leav\w*|depart\w*|stay\w*|sleep\w*|hotel|at|in|begin\w*|camp\w*|"
@@ -293,6 +298,13 @@ def _bases_named_before_day(text: str, mentions: list[Mention]) -> dict[int, tup
     return found
 
 
+_NOT_A_START_NAME = {
+    *("the", "a", "my", "our", "each", "every", "there", "here", "once", "dawn", "noon", "midday", "night"),
+    *("morning", "evening", "same", "one", "any", "all", "least", "most", "different", "point", "that", "this"),
+    *("it", "which", "what", "whichever", "wherever", "where", "first", "last", "random"),
+}
+
+
 def _cue_without_mention(text: str, book: PlaceBook, facts: Facts) -> None:
     """'start at the station' when two places are stations; 'start from Denver' when Denver is unknown."""
     for match in re.finditer(r"\b(?:start|begin|leave|depart)\w*\s+(?:from|at|in)\s+(?:the\s+)?", text, re.IGNORECASE):
@@ -308,8 +320,8 @@ def _cue_without_mention(text: str, book: PlaceBook, facts: Facts) -> None:
             facts.ambiguous_depot = hits
         elif len(hits) == 1:
             facts.start = facts.start or hits[0]
-        elif word[:1].isupper() and word.lower() not in ("the", "a", "my", "our", "each", "every", "there"):
-            facts.unknown_depot = word
+        elif (word[:1].isupper() or re.fullmatch(r"[a-z][a-z'-]{2,}", word)) and word.lower() not in _NOT_A_START_NAME:
+            facts.unknown_depot = word  # "we both start at school" with no school listed: ask where, never guess
 
 
 def depot_fallback(book: PlaceBook) -> Place | None:

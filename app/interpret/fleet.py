@@ -72,6 +72,10 @@ _ONE = re.compile(
     re.IGNORECASE,
 )
 _ONE_TAKES = re.compile(r"\s+(?:can\s+|could\s+)?(?:takes?|carr(?:y|ies)|holds?|fits?|loads?)\b", re.IGNORECASE)
+_TWO_OF_US = re.compile(
+    r"\b(?:we\s+both|both\s+of\s+us|the\s+two\s+of\s+us|(?:me|i)\s+and\s+(?:my\s+)?[a-z]+\s+(?:are|r|will|both))\b",
+    re.IGNORECASE,
+)  # "me and jake r putting up posters ... we both start at school": two people, two routes
 _EMPTY_OK = re.compile(
     r"\bempty\s+(?:day|route|trip|van|truck|vehicle)s?\s+(?:is|are)?\s*(?:allowed|fine|ok|okay|acceptable|permitted)|"
     r"\b(?:may|can|could|is\s+allowed\s+to|are\s+allowed\s+to)\s+(?:be\s+|stay\s+|remain\s+)?(?:empty|unused|idle|"
@@ -156,6 +160,8 @@ def read_fleet(prose: Prose) -> Facts:
                 continue  # "one van take maximum 40 crates": what a van carries, not how many there are
             if 1 <= value <= 500:
                 fixed.append(value)
+    if not fixed and facts.max_count is None and not facts.free_count and _TWO_OF_US.search(text):
+        fixed.append(2)
     if not fixed and facts.max_count is None and not facts.free_count:
         one = _ONE.search(text)
         if one:

@@ -135,7 +135,11 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
     if (needs := _NEEDS_INSIDE.search(segment)) and clean(segment[: needs.start()]):
         segment = segment[: needs.start()] + " "  # "- Village Ada needs 3500 litres, at": the name ends at "needs"
     unclosed = re.match(r"(?P<name>.*\S)\s*\((?P<inside>[^()]*)$", segment)
-    if unclosed and (keyed := re.fullmatch(r"\s*([A-Za-z][\w'’ .-]{0,40}?)\s*[=:]\s*", unclosed.group("inside"))):
+    if unclosed and re.fullmatch(
+        r"\s*(?:we'?re|we\s+are|i'?m|it'?s|it\s+is|that'?s|which\s+is)\s+at\s*", unclosed.group("inside")
+    ):
+        segment = unclosed.group("name") + " "  # "same Depot each day (we're at 20,20)"
+    elif unclosed and (keyed := re.fullmatch(r"\s*([A-Za-z][\w'’ .-]{0,40}?)\s*[=:]\s*", unclosed.group("inside"))):
         segment = keyed.group(1) + " "  # "from the Gatehouse (gatehouse = 0,0)": the bracket names the place
     elif unclosed and clean(unclosed.group("name")) and not _TRAILING.search(unclosed.group("inside").rstrip(", ")):
         segment = unclosed.group("name") + " "  # "Unit 7 (our warehouse, x=30 y=70)": the name is before the bracket
@@ -143,7 +147,15 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
     pieces = [p for p in _SENTENCE.split(segment) if p and p.strip()]
     while len(pieces) > 1 and (not clean(_TRAILING.sub("", pieces[-1])) or ATTRIBUTE_PIECE.match(pieces[-1])):
         pieces = pieces[:-1]  # "1. Mr. Nowak - point (10;12)", "Village Ada - needs 3500 L - at 6,8": no name
-    segment = pieces[-1] if pieces else segment
+    numbered = bool(pieces) and re.fullmatch(r"\s*\d{1,3}\s*", pieces[0]) is not None  # "1. Kowalski" split at "1."
+    if numbered:
+        pieces = pieces[1:]
+    first = _ROW_START.sub("", pieces[0]) if pieces else ""
+    opens_row = numbered or (bool(pieces) and _ROW_START.match(pieces[0]) is not None)
+    if at_line_start and len(pieces) >= 2 and opens_row and clean(first):
+        segment = first  # "1. Kowalski – 22 Elm Rd, flat 3B – grid 12, 4": a numbered row opens with its name
+    else:
+        segment = pieces[-1] if pieces else segment
     segment = _TRAILING.sub("", segment)
     if ":" in segment:
         head, tail = segment.rsplit(":", 1)
@@ -187,6 +199,15 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
         last = named[-1] if named else (introducers[-1] if introducers else None)
         if last is not None and _adjective_of_name(text[: last.start()], last):
             last = None  # "Old Town Hall", "Great Barn Site": capitalised words before a noun name one place
+        if (
+            last is not None
+            and last.start() == 0
+            and _NOUN.fullmatch(last.group(0))
+            and last.group(0)[:1].isupper()
+            and len(text.split()) <= 3
+            and not _VERBISH.search(text)
+        ):
+            last = None  # "Town hall", "Shop front": a name that opens with a noun
         if last is not None:
             tail = clean(text[last.end() :])
             if tail and (
@@ -206,6 +227,7 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
         r"^(?:(?:and|or|then|also|plus|finally|lastly|next|after\s+that)\s+)+(?=\w)", "", text, flags=re.IGNORECASE
     )
     text = clean(re.sub(r"^(?:the|an?|my|our|your|their)\s+(?=\w)", "", text, flags=re.IGNORECASE))
+    text = clean(_EVERY_DAY.sub("", text))  # "same Depot each day": the Depot
     if not text or len(text.split()) > MAX_WORDS or not re.search(r"[\w]", text):
         return None
     if re.match(r"(?:i|we|you)\s+\w", text, re.IGNORECASE) or text.lower() in _NOT_NAMES:
@@ -215,6 +237,12 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
     return located.group("noun") if located else defined.group("name") if defined else text
 
 
+_EVERY_DAY = re.compile(
+    r"^(?:the\s+)?(?:same|usual)\s+(?=\w)|\s+(?:each|every)\s+(?:day|morning|evening|time|trip|route)$|\s+both\s+days$|"
+    r"\s+daily$",
+    re.IGNORECASE,
+)
+_ROW_START = re.compile(r"^\s*(?:[-*•]\s+|\d{1,3}[.)]\s+)")
 _WHERE_IT_IS = re.compile(
     r"\s*(?:next\s+to|near|nearby|opposite|behind|beside|by\s+the|across\s+from|close\s+to|in\s+front\s+of|"
     r"at\s+the\s+back\s+of|round\s+the\s+corner\s+from|just\s+off|off)\b",

@@ -146,10 +146,11 @@ def read_ordering(prose: Prose) -> Facts:
             facts.precedence.append((a.place.label, b.place.label, same))
     for (a, b, _), (c, d, between) in zip(pairs, pairs[1:], strict=False):
         if c is b and _ALSO.match(between):  # "the keys before Flat 9 or Flat 19": both come after the keys
-            for before, after, same in list(facts.precedence):
-                if after == b.place.label and before == a.place.label:
+            for before, after, same in list(facts.precedence):  # and on down the list: "X, Y or the Z"
+                listed = before == a.place.label or after == a.place.label or _ALSO.match(text[a.end : b.start])
+                if after == b.place.label and listed and before != d.place.label:
                     facts.precedence.append((before, d.place.label, same))
-                elif before == b.place.label and after == a.place.label:
+                elif before == b.place.label and listed and after != d.place.label:
                     facts.precedence.append((d.place.label, after, same))
     facts.precedence += _rules_about_references(text, mentions, sentences)
     facts.precedence = list(dict.fromkeys(facts.precedence))  # a rule said twice (a note and a sentence) is one

@@ -24,6 +24,9 @@ _REMOVE = re.compile(
     r"apart\s+from|but\s+not|other\s+than|no\s+need\s+to\s+(?:visit|go\s+to|see|stop\s+at))[^\S\n]+(?P<names>[^.;\n]+)",
     re.IGNORECASE,
 )
+_ADDING = re.compile(
+    r"\b(?:and\s+)?(?:please\s+)?(?:add|adding|include|including|insert|put\s+in|plus|instead\s+of)\b", re.I
+)
 _ONLY = re.compile(
     r"\b(?:only\s+(?:visit|need\s+to\s+visit|go\s+to|see|serve|deliver\s+to)|(?:visit|see|serve)\s+only)[^\S\n]+"
     r"(?P<names>[^.;\n]+)",
@@ -104,7 +107,7 @@ def read_removals(text: str, book: PlaceBook) -> list[str]:
         names = match.group("names") or match.group("obj")
         found += [m.place.label for m in find_mentions(names, book)]
     for match in _REMOVE.finditer(prepare(text, book)):
-        names = match.group("names")
+        names = _ADDING.split(match.group("names"))[0]  # "drop the Zoo, and add the Castle at 38,12": only the Zoo
         if _NOT_A_LIST.search(names):
             continue
         for mention in find_mentions(names, book):

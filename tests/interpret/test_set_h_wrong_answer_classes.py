@@ -1,0 +1,61 @@
+"""Wrong answers of set_h's first run, as classes with variants: a numbered row opens with its name
+("1. Kowalski – 22 Elm Rd, flat 3B – grid 12, 4"), a name that opens with a noun ("Town hall"), "same Depot
+each day (we're at 20,20)", "drop the Zoo, and add the Castle" removes only the Zoo, "me and jake ... we
+both" are two routes, a start the list does not hold is asked about ("we both start at school" beside a
+"corner shop"), "(km, from the school)" puts the school at (0, 0), and an order rule over "X, Y or the Z"."""
+
+from __future__ import annotations
+
+import pytest
+
+from app.interpret.builtin import interpret
+from app.interpret.locations import read_locations
+
+
+def test_a_numbered_row_opens_with_its_name() -> None:
+    text = "1. Kowalski – 22 Elm Rd, flat 3B – grid 12, 4 – lockout\n2. Baker St office – grid 3, 9\n"
+    text += "3. Greene – grid 8, 15"
+    assert {p.label for p in read_locations(text).book} == {"Kowalski", "Baker St office", "Greene"}
+
+
+@pytest.mark.parametrize("name", ["Town hall", "Shop front", "Village green"])
+def test_a_name_that_opens_with_a_noun(name: str) -> None:
+    text = f"1. Café Nube (4, 3) — between 15 and 30\n2. {name} (6, 8) — 30 to 50\n3. Mrs Ruiz (9, -2)"
+    assert name in {p.label for p in read_locations(text).book}
+
+
+def test_the_same_depot_each_day() -> None:
+    first = "School trip bus, two days, same Depot each day (we're at 20,20). Visit each once, at least one a day.\n"
+    first += "Zoo 35,28 / Aquarium 8,30 / Botanic garden 28,5 / Science centre 12,9 / Planetarium 30,34"
+    result = interpret([first, "Change of plan — drop the Zoo (closed), and add the Castle at 38,12 instead."])
+    assert result.spec is not None, result.question
+    labels = {loc.label for loc in result.spec.locations}
+    assert "Depot" in labels and "Castle" in labels and "Zoo" not in labels
+
+
+@pytest.mark.parametrize("people", ["me and jake r putting up posters", "both of us are putting up posters"])
+def test_two_people_are_two_routes(people: str) -> None:
+    text = (
+        f"{people} after class. we both start at school and come back to school.\nplaces (km, from the school):\n"
+        "corner shop 3,2\nchurch hall -2,4\nleisure centre 5,-3\npark cafe -4,-2\n"
+    )
+    result = interpret([text])
+    assert result.spec is not None, result.question
+    assert result.spec.routes.count == 2 and result.spec.routes.start == "school"
+
+
+def test_a_start_the_list_does_not_hold_is_asked_about() -> None:
+    text = "I start at school and come back there.\ncorner shop 3,2\nchurch hall -2,4\nleisure centre 5,-3\n"
+    result = interpret([text])
+    assert result.spec is None and result.question is not None and "school" in result.question
+
+
+def test_an_order_rule_over_a_list_with_or() -> None:
+    text = (
+        "A round from the office and back. I have to get the keys from the key safe before I can go into Flat 2A, "
+        "Flat 7C or the boiler room.\n\noffice 10,10\nkey safe 2,4\nFlat 2A 14,3\nFlat 7C 16,15\nboiler room 5,16\n"
+    )
+    result = interpret([text])
+    assert result.spec is not None, result.question
+    found = {(c.before, c.after) for c in result.spec.constraints if c.kind == "precedence"}
+    assert found == {("key safe", "Flat 2A"), ("key safe", "Flat 7C"), ("key safe", "boiler room")}
