@@ -59,13 +59,16 @@ def _routes(facts: Facts, depot: str | None, stops: int) -> RoutesSpec | str:
         numbers = sorted(facts.per_route)
         days = max(max(numbers), facts.count or 0)
         each = []
+        moves = any(e is not None and e != s for s, e in facts.per_route.values())  # a day from one base to another
+        open_days = facts.per_route_open or (facts.open_end and not moves)  # "no return to Luna" is that move's
         for n in range(1, days + 1):
             base = facts.per_route.get(n)
             if base is None:
                 if depot is None:
                     return f"which base route {n} starts from"
                 base = (depot, depot)
-            end = None if facts.per_route_open or facts.open_end else base[1]
+            elsewhere = base[1] is not None and base[1] != base[0]  # "I sleep in Hostal Sol (no return to Luna)"
+            end = base[1] if elsewhere else None if open_days else base[1]
             each.append(RouteEnds(start=base[0], end=end))
         return RoutesSpec(count=None, each=each, empty_allowed=bool(facts.empty_allowed))
     if depot is None:

@@ -113,7 +113,7 @@ def test_waypoints_in_metres_make_a_limit_in_km_metres() -> None:
 
 
 def test_an_origin_the_request_never_goes_to_is_no_stop() -> None:
-    """"km east / km north of the airport": the airport frames the positions; nobody asked to drive there."""
+    """ "km east / km north of the airport": the airport frames the positions; nobody asked to drive there."""
     text = (
         "Two days from Hotel Astoria and back, every sight once. Positions in km east / km north of the airport:\n"
         "Hotel Astoria: 20 E, 30 N\nRoman Bridge: 8 E, 12 N\nRosa Gorge: 35 E, 5 N\nHill Fort: 5 E, 55 N\n"

@@ -59,3 +59,19 @@ def test_an_order_rule_over_a_list_with_or() -> None:
     assert result.spec is not None, result.question
     found = {(c.before, c.after) for c in result.spec.constraints if c.kind == "precedence"}
     assert found == {("key safe", "Flat 2A"), ("key safe", "Flat 7C"), ("key safe", "boiler room")}
+
+
+def test_a_day_that_ends_where_we_sleep_despite_no_return() -> None:
+    text = (
+        "Road trip of 3 days, every place once.\nDay 1: I leave the Hostal Luna and I sleep in Hostal Sol (no return "
+        "to Luna).\nDay 2: I leave Hostal Sol and I sleep in Hostal Mar.\nDay 3: from Hostal Mar a small loop and back "
+        "to Hostal Mar.\n\nHostal Luna 0 0\nHostal Sol 30 10\nHostal Mar 52 4\nMirador 8 9\nCueva 14 -6\nErmita 22 15\n"
+    )
+    result = interpret([text])
+    assert result.spec is not None, result.question
+    assert result.spec.routes.each is not None
+    assert [(e.start, e.end) for e in result.spec.routes.each] == [
+        ("Hostal Luna", "Hostal Sol"),
+        ("Hostal Sol", "Hostal Mar"),
+        ("Hostal Mar", "Hostal Mar"),
+    ]
