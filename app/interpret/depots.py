@@ -307,7 +307,8 @@ _NOT_A_START_NAME = {
 
 def _cue_without_mention(text: str, book: PlaceBook, facts: Facts) -> None:
     """'start at the station' when two places are stations; 'start from Denver' when Denver is unknown."""
-    for match in re.finditer(r"\b(?:start|begin|leave|depart)\w*\s+(?:from|at|in)\s+(?:the\s+)?", text, re.IGNORECASE):
+    cue = r"\b(?:start|begin|leave|depart)\w*\s+(?:(?:from|at|in)\s+(?:the\s+)?|(?:the|my|our)\s+)"
+    for match in re.finditer(cue, text, re.IGNORECASE):  # "start at school", "I leave the kitchen at t=0"
         name = _CUE_NAME.match(text[match.end() :])
         if name is None:
             continue

@@ -208,7 +208,8 @@ def _gazetteer(text: str, out: LocationReading, names: list[str] | None = None) 
 
 
 _ORIGIN = re.compile(
-    r"(?:\b(?:relative\s+to|(?:east|north|west|south)\s+of|measured\s+from|counted\s+from)|\((?=[^()]*\b(?:km|kms|m|metres|meters|miles|mi|units|squares)\b[^()]*\))[^()]*?\bfrom)"
+    r"(?:\b(?:relative\s+to|(?:east|north|west|south)\s+of|measured\s+from|counted\s+from)|\((?=[^()]*\b(?:km|kms|m|metres|meters|miles|mi|units|squares)\b[^()]*\))[^()]*?\bfrom|"
+    r"\b(?:coordinates|positions|coords)\b[^.\n()]{0,25}?\b(?:km|kms|metres|meters|miles|units)\s+from)"
     r"\s+(?:the\s+|my\s+|our\s+)?"
     r"(?P<name>[a-z][a-z-]{1,20}(?:\s+[a-z][a-z-]{1,20})?)\b\s*(?=[(,:;.)\n]|$)",
     re.IGNORECASE,

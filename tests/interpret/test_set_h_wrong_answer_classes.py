@@ -75,3 +75,24 @@ def test_a_day_that_ends_where_we_sleep_despite_no_return() -> None:
         ("Hostal Sol", "Hostal Mar"),
         ("Hostal Mar", "Hostal Mar"),
     ]
+
+
+def test_positions_from_the_kitchen_and_leaving_it() -> None:
+    """ "I leave the kitchen at t=0 ... coordinates in km from the kitchen": the kitchen is the start, at (0, 0),
+    not the "Hotel Prado" a depot-like name made the fallback take."""
+    text = (
+        "I leave the kitchen at t=0 and all times below are minutes after I leave. Van does 36 km/h on average, "
+        "about 10 min at each drop. Shortest distance that still hits the windows:\n"
+        "1. Café Nube (4, 3) — between 15 and 30\n2. Hotel Prado (-3, 6) — anytime\n3. Town hall (6, 8) — 30 to 50\n"
+        "coordinates in km from the kitchen. ta!"
+    )
+    result = interpret([text])
+    assert result.spec is not None, result.question
+    assert result.spec.routes.start == "kitchen"
+    assert {loc.label: loc.service_time for loc in result.spec.locations}["Hotel Prado"] == 10
+
+
+def test_leaving_a_place_nobody_located_is_asked_about() -> None:
+    text = "I leave the bakery at 7:00 and come back.\nHotel Roma (1, 2)\nMill (3, 4)\nQuay (5, 1)\n"
+    result = interpret([text])
+    assert result.spec is None and result.question is not None and "bakery" in result.question
