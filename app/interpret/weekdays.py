@@ -9,7 +9,9 @@ _WEEKDAYS = ("monday", "tuesday", "wednesday", "thursday", "friday", "saturday",
 _SHORT_DAY = r"(?i:mon|tues?|wed|thu(?:rs?)?|fri|sat|sun)"
 _WEEKDAY = re.compile(
     r"\b(?:(?i:(?P<full>" + "|".join(_WEEKDAYS) + r"))s?|(?P<short>Mon|Tues?|Wed|Thu(?:rs?)?|Fri|Sat|Sun)\.?|"
-    rf"(?P<slashed>{_SHORT_DAY}(?=\s*/\s*{_SHORT_DAY}\b)|(?<=/){_SHORT_DAY}))\b"
+    rf"(?P<slashed>{_SHORT_DAY}(?=\s*/\s*{_SHORT_DAY}\b)|(?<=/){_SHORT_DAY})|"
+    r"(?P<lower>(?<=\bon\s)(?:mon|tues?|wed|thu(?:rs?)?|fri|sat|sun)(?!\s+(?:the|a|an|my|our)\b)|"
+    r"(?:mon|tues?|wed|thu(?:rs?)?|fri|sat|sun)(?=\s*[=:]\s*\S)))\b"
 )  # "Monday", "mondays", "Tue", "Thurs" (capitalised: "sun" and "wed" are words), and "mon/tue/wed"
 _RANGE = re.compile(
     r"(?P<a>\w+)\.?\s*(?:-|–|—|to|through|thru|until|till)\s*(?P<b>\w+)\.?", re.IGNORECASE
@@ -25,7 +27,7 @@ def _weekday(match: re.Match[str]) -> str:
     """The weekday a match names, as its full lowercase name."""
     if match.group("full"):
         return match.group("full").lower()
-    short = match.group("short") or match.group("slashed") or match.group(0)
+    short = match.group("short") or match.group("slashed") or match.group("lower") or match.group(0)
     return next(day for day in _WEEKDAYS if day.startswith(short.lower()[:3]))
 
 

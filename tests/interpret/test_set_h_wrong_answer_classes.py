@@ -10,6 +10,7 @@ import pytest
 
 from app.interpret.builtin import interpret
 from app.interpret.locations import read_locations
+from app.interpret.weekdays import weekdays_as_days
 
 
 def test_a_numbered_row_opens_with_its_name() -> None:
@@ -96,3 +97,18 @@ def test_leaving_a_place_nobody_located_is_asked_about() -> None:
     text = "I leave the bakery at 7:00 and come back.\nHotel Roma (1, 2)\nMill (3, 4)\nQuay (5, 1)\n"
     result = interpret([text])
     assert result.spec is None and result.question is not None and "bakery" in result.question
+
+
+def test_weekday_abbreviations_in_lower_case_when_they_are_days() -> None:
+    """ "at my aunts on sat and my dads on sun ... sat = from aunts": two days; "I sat on the sun deck" is none."""
+    text = (
+        "this weekend im at my aunts on sat and my dads on sun\nsat = from aunts and back there, sun = from dads "
+        "and back there. each day at least 1 place\naunts: 3,3\ndads: 11,12\nskate park 5,7\nmusic shop 1,9\n"
+        "youth club 9,4\n"
+    )
+    result = interpret([text])
+    assert result.spec is not None, result.question
+    assert result.spec.routes.each is not None
+    assert [e.start for e in result.spec.routes.each] == ["aunts", "dads"]
+    read = weekdays_as_days("I sat on the sun deck, then we sat down on Monday and Friday.")
+    assert read.startswith("I sat on the sun deck, then we sat down on day 1")
