@@ -272,7 +272,7 @@ DEPOT_ROLE_WORDS = (
     "garage",
 )
 _WINDOW = re.compile(
-    rf"\[?\s*({CLOCK}|-?\d+(?:\.\d+)?h?)\s*(?:-|–|—|\.\.|to|until|till|and|,|,?\s*(?:but\s+|and\s+)?(?:until|till|"
+    rf"\[?\s*({CLOCK}|-?\d+(?:\.\d+)?h?)\s*(?:-|–|—|〜|~|\.\.|to|until|till|and|,|,?\s*(?:but\s+|and\s+)?(?:until|till|"
     rf"before|by))\s*({CLOCK}|-?\d+(?:\.\d+)?h?)\s*\]?",
     re.IGNORECASE,
 )

@@ -66,7 +66,7 @@ _SERVICE = re.compile(
     re.IGNORECASE,
 )
 _WINDOW = re.compile(
-    rf"(?P<v>(?:between\s+|from\s+)?(?:{CLOCK}|\d+h?)\s*(?:-|–|—|\.\.|to|until|till|and)\s*(?:{CLOCK}|\d+h?))(?![\w:])",
+    rf"(?P<v>(?:between\s+|from\s+)?(?:{CLOCK}|\d+h?)\s*(?:-|–|—|〜|~|\.\.|to|until|till|and)\s*(?:{CLOCK}|\d+h?))(?![\w:])",
     re.IGNORECASE,
 )  # "9:00-10:30", "13h-15h", "14h30-16h30", "t = 40..85"
 _WINDOWS_LEGEND = re.compile(r"\b(?:time\s+)?(?:windows?|slots?)\b", re.IGNORECASE)

@@ -141,7 +141,16 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
         segment = unclosed.group("name") + " "  # "same Depot each day (we're at 20,20)"
     elif unclosed and (keyed := re.fullmatch(r"\s*([A-Za-z][\w'’ .-]{0,40}?)\s*[=:]\s*", unclosed.group("inside"))):
         segment = keyed.group(1) + " "  # "from the Gatehouse (gatehouse = 0,0)": the bracket names the place
-    elif unclosed and clean(unclosed.group("name")) and not _TRAILING.search(unclosed.group("inside").rstrip(", ")):
+    elif (
+        unclosed
+        and clean(unclosed.group("name"))
+        and (
+            not _TRAILING.search(unclosed.group("inside").rstrip(", "))
+            or re.fullmatch(
+                r"\s*[a-z][a-z ]{1,30},\s*(?:at|@|=|:)?\s*", unclosed.group("inside")
+            )  # "(warehouse, at 0,0)"
+        )
+    ):
         segment = unclosed.group("name") + " "  # "Unit 7 (our warehouse, x=30 y=70)": the name is before the bracket
     segment = _IS_CONTRACTED.sub(r"\g<noun>", segment)
     pieces = [p for p in _SENTENCE.split(segment) if p and p.strip()]
@@ -232,6 +241,8 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
         return None
     if re.match(r"(?:i|we|you)\s+\w", text, re.IGNORECASE) or text.lower() in _NOT_NAMES:
         return None
+    if "(" in text and ")" not in text and clean(text.split("(")[0]):
+        text = clean(text.split("(")[0])  # a bracket the name never closes belongs to what follows, not the name
     located = _NOUN_ON_STREET.fullmatch(text)
     defined = _DEFINED_AS.fullmatch(text)  # "launch pad = Pad": a description, then the place's name
     return located.group("noun") if located else defined.group("name") if defined else text

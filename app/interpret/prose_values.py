@@ -19,6 +19,8 @@ from app.interpret.units import CLOCK, DURATION, clock_minutes, duration_minutes
 _ROW_NOTE = r"(?:[-–—:]\s*[a-z][\w '-]{0,30}?,\s*)?"  # "Mr Kowalski - insulin, needs to be seen before 10:00"
 _DEMAND = re.compile(
     r"^\s*(?:\([^)]*\)\s*)?(?:['’]s\s+(?:order|demand|load|delivery|drop|amount)\s+(?:is\s+)?(?:now\s+)?(?:is\s+)?|"
+    r"(?:is|are)\s+(?:now\s+|only\s+|actually\s+)*(?=\d+(?:\.\d+)?\s*(?:boxes|crates|pallets?|parcels?|bags?|cases?|"
+    r"items?|units?|kg|litres?|liters?)\b)|"
     r"needs|wants|requires|orders|ordered|gets|receives|takes\s+delivery\s+of|has\s+a\s+demand"
     r"\s+of|has\s+demand|demands?|demand\s+(?:is|of|=|:))\s*(?P<n>\d+(?:\.\d+)?)\s*(?!\s*(?:min|minutes|hours?|h)\b)",
     re.IGNORECASE,

@@ -124,7 +124,9 @@ _FOLLOWS_IN_A_LIST = re.compile(r"\s*(?:[,;:)(/]|\band\b|\bor\b|\bto\b|\bthen\b|
 _SIGN_OFF = re.compile(
     r"(?:^|[\n.!?]\s*|,\s*)(?:cheers|thanks(?:\s+a\s+lot)?|thank\s+you(?:\s+(?:so|very)\s+much)?|many\s+thanks|"
     r"(?:kind\s+|best\s+|warm\s+)?regards|best(?:\s+wishes)?|viele\s+grü(?:ß|ss)e|liebe\s+grü(?:ß|ss)e|grü(?:ß|ss)e|"
-    r"saludos|merci(?:\s+beaucoup)?|cordialement|ta|love|bye|tschüss|ciao|obrigad[oa]|gracias|greetings)\b[\s,!.:)]*"
+    r"saludos|merci(?:\s+beaucoup)?|cordialement|ta|love|bye|tschüss|ciao|obrigad[oa]|gracias|greetings|gru(?:ß|ss)|"
+    r"warmly|warm\s+wishes|all\s+the\s+best|sincerely|yours(?:\s+truly)?|pozdrawiam|dziękuję|arigato|dhanyavaad|danke)\b"
+    r"[\s,!.:)]*"
     r"[^\n]{0,60}(?:\n[^\n]{0,60}){0,2}\s*$",
     re.IGNORECASE,
 )  # "Cheers, Gareth", "Viele Grüße\nSabine Krüger, Marketing": who wrote it, not where to go

@@ -112,6 +112,12 @@ def describe_changes(old: ProblemSpec, new: ProblemSpec) -> list[str]:
         changes.append(f"Added {', '.join(added)}.")
     if dropped:
         changes.append(f"Dropped {', '.join(dropped)}.")
+    before = {loc.label: loc for loc in old.locations}
+    for loc in new.locations:  # "Nowa Huta is 7 boxes, not 4": a stop's own values
+        was = before.get(loc.label)
+        for name, said in (("demand", "needs"), ("service_time", "takes"), ("window", "window")):
+            if was is not None and getattr(was, name) != getattr(loc, name):
+                changes.append(f"{loc.label} {said}: {getattr(was, name)} -> {getattr(loc, name)}.")
     old_c = {c.sentence() for c in old.constraints}
     new_c = {c.sentence() for c in new.constraints}
     changes += [f"New rule: {s}" for s in sorted(new_c - old_c)]

@@ -112,3 +112,23 @@ def test_weekday_abbreviations_in_lower_case_when_they_are_days() -> None:
     assert [e.start for e in result.spec.routes.each] == ["aunts", "dads"]
     read = weekdays_as_days("I sat on the sun deck, then we sat down on Monday and Friday.")
     assert read.startswith("I sat on the sun deck, then we sat down on day 1")
+
+
+def test_a_window_with_a_wave_dash_and_a_follow_up_amount() -> None:
+    book = {
+        p.label: p.window for p in read_locations("Tanaka-san: (2, 3), 13:30〜14:00\nSuzuki: (4, -2), 13:00~17:00").book
+    }
+    assert book == {"Tanaka-san": (810, 840), "Suzuki": (780, 1020)}
+    first = "Van carries 20 boxes, from the Depot (0, 0) and back, as many trips as needed.\n"
+    first += "Nowa Huta (3, 4) 4 boxes\nKazimierz (6, 1) 5 boxes\nPodgórze (2, 7) 6 boxes\n"
+    result = interpret([first, "Sorry, a correction: Nowa Huta is 7 boxes, not 4."])
+    assert result.spec is not None, result.question
+    assert {loc.label: loc.demand for loc in result.spec.locations}["Nowa Huta"] == 7
+
+
+@pytest.mark.parametrize("said", ["our Magazyn (warehouse, at 0,0)", "the Yard (our depot, at 0,0)"])
+def test_a_place_described_in_the_bracket_that_holds_its_position(said: str) -> None:
+    text = f"Deliveries from {said}, back there each time.\nNowa Huta: (9, 3)\nKazimierz: (2, -2)\nPodgórze: (3, -5)\n"
+    result = interpret([text])
+    assert result.spec is not None, result.question
+    assert result.spec.routes.start in ("Magazyn", "Yard")

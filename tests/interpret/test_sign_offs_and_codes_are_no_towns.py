@@ -55,3 +55,12 @@ def test_the_flight_home_ends_the_trip(leave: str) -> None:
     result = interpret([text])
     assert result.spec is not None, result.question
     assert (result.spec.routes.start, result.spec.routes.end) == ("Rome", "Milan")
+
+
+@pytest.mark.parametrize(
+    "sign_off", ["\nDanke und Gruß, Florian (Tel. 0171 2233445)", "\nWarmly,\nBarbara", "\nPozdrawiam, Kasia"]
+)
+def test_more_sign_offs(sign_off: str) -> None:
+    result = interpret([TRIP + sign_off])
+    assert result.spec is not None, result.question
+    assert len(result.spec.locations) == 6
