@@ -13,7 +13,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 from app.interpret.columns import parse_window
-from app.interpret.labels import clean, coded, label_before
+from app.interpret.labels import ATTRIBUTE_WORD, LOAD_UNIT, clean, coded, label_before
 from app.interpret.numbers import parse_number
 from app.interpret.places import Place
 from app.interpret.tables import hint_roles
@@ -56,8 +56,7 @@ LABEL_CONTEXT = 200  # characters before a coordinate pair where its label and c
 
 _DEMAND = re.compile(
     rf"\b(?:demand|load|needs?|wants?|orders?|qty|quantity|weight|size|requires?)\b\s*(?:of|=|:|is)?\s*(?P<v>{V})"
-    rf"|(?P<w>{V})\s*(?:units?|pallets?|boxes|parcels?|packages?|items?|kg|crates?|cases?|bags?|tons?|pcs|"
-    rf"tonnes?|litres?|liters?|gallons?|passengers?|pupils?|child(?:ren)?|kids?|people|persons?|riders?|guests?)\b",
+    rf"|(?P<w>{V})\s*{LOAD_UNIT}\b",
     re.IGNORECASE,
 )
 _SERVICE = re.compile(
@@ -165,14 +164,19 @@ _NAMED_COMMA = re.compile(r"\b([A-Z][\w'’.-]*),$")
 _LAST_WORD = re.compile(r"\b([A-Za-z]+)\.?,?$")
 
 
+def _after_a_date_word(segment: str) -> bool:
+    """Whether the text before a slash pair ends with a weekday or month ("Friday (14/3)", "Thursday 6/6")."""
+    last_word = _LAST_WORD.search(segment.rstrip()[-60:])
+    return last_word is not None and _NOT_A_NAME_BEFORE_DATE.fullmatch(last_word.group(1)) is not None
+
+
 def _bare_allowed(segment: str, at_start: bool, kind: str = "bare") -> bool:
     """A bare '3,4' or '3 4' counts only right after a label and a connector ('A: 3,4', 'A sits at 3,4'); a
     slash pair also right after a name and a comma ('Port Ellis Marina, 77/15'), not after a day or a month
     ('Friday, 14/3' is a date)."""
     stripped = segment.rstrip()
     tail = stripped[-60:]  # both patterns end at the pair: searching the whole segment for each pair was slow
-    last_word = _LAST_WORD.search(tail)
-    if kind == "slash" and last_word and _NOT_A_NAME_BEFORE_DATE.fullmatch(last_word.group(1)):
+    if kind == "slash" and _after_a_date_word(tail):
         return False  # "Subject: Thursday 6/6", "due March 3/4": a date, whatever connector came before
     if _CONNECTOR.search(tail):
         return True
@@ -277,9 +281,7 @@ def _listed_names(gap: str) -> list[str]:
 
 
 _ATTRIBUTE_START = re.compile(
-    r"\s*(?:[-–—,;:]\s*)?\b(?:needs?|wants?|requires?|orders?|ordered|demand|qty|quantity|takes?|service)\b\s*[:=]?\s*\d|"
-    r"[:,–—-]\s*\d+(?:[.,]\d+)?\s*(?:units?|pallets?|boxes|parcels?|packages?|items?|kg|crates?|cases?|bags?|tons?|pcs|"
-    r"tonnes?|litres?|liters?|gallons?|passengers?|pupils?|child(?:ren)?|kids?|people|persons?|riders?|guests?)\b",
+    rf"\s*(?:[-–—,;:]\s*)?\b{ATTRIBUTE_WORD}\b\s*[:=]?\s*\d|[:,–—-]\s*\d+(?:[.,]\d+)?\s*{LOAD_UNIT}\b",
     re.IGNORECASE,
 )  # "shop3 needs 2 boxes": the name ends where what it needs begins
 _OWNED_ROW = re.compile(
@@ -363,13 +365,7 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
             windows_declared = windows_declared or bool(_WINDOWS_LEGEND.search(segment))
             if kind in ("bare", "slash") and not _bare_allowed(segment, at_start, kind):
                 continue
-            last_word = _LAST_WORD.search(segment.rstrip()[-60:])
-            if (
-                kind == "paren"
-                and "/" in m.group(0)
-                and last_word
-                and _NOT_A_NAME_BEFORE_DATE.fullmatch(last_word.group(1))
-            ):
+            if kind == "paren" and "/" in m.group(0) and _after_a_date_word(segment):
                 continue  # "Friday (14/3)" is a date; "Ferris Dental (10/10)" a place
             after_place = bool(out.places and found_here) and not segment.strip(" ,;") and first <= second
             if after_place and kind == "paren" and (windows_declared or m.group(0)[:1] != line[found_here[-1][0]]):

@@ -55,17 +55,19 @@ _SENTENCE = re.compile(
     r"(?<!\bGen)(?<!\bSgt)(?<!\bLt)(?<!\bDott)(?<!\bIng)(?<!\bSt)(?<!\b[A-Z])[.!?]\s+|[;\n]|\s[-–—]\s"
 )  # titles with a full stop ("Ms. Lee") do not end a sentence
 MAX_WORDS = 6
-_NEEDS_INSIDE = re.compile(
-    r"\s(?:needs?|wants?|requires?|orders?|ordered|demand|qty|quantity)\b\s*[:=]?\s*\d", re.IGNORECASE
+# the words a place's amount is counted in, and the verbs a row says what it needs with (shared with inline.py)
+LOAD_UNIT = (
+    r"(?:units?|pallets?|boxes|parcels?|packages?|items?|kg|crates?|cases?|bags?|tons?|pcs|tonnes?|litres?|liters?|"
+    r"gallons?|passengers?|pupils?|child(?:ren)?|kids?|people|persons?|riders?|guests?)"
 )
+NEEDS_WORD = r"(?:needs?|wants?|requires?|orders?|ordered|demand|qty|quantity)"
+ATTRIBUTE_WORD = rf"(?:{NEEDS_WORD}|takes?|service)"
+_NEEDS_INSIDE = re.compile(rf"\s{NEEDS_WORD}\b\s*[:=]?\s*\d", re.IGNORECASE)
 AMOUNT_PIECE = re.compile(
-    r"\s*\d+(?:[.,]\d+)?\s*(?:units?|pallets?|boxes|parcels?|packages?|items?|kg|crates?|cases?|bags?|tons?|pcs|"
-    r"tonnes?|litres?|liters?|gallons?|passengers?|pupils?|child(?:ren)?|kids?|people|persons?|riders?|guests?)"
-    r"\s*[,;]?\s*",
-    re.IGNORECASE,
+    rf"\s*\d+(?:[.,]\d+)?\s*{LOAD_UNIT}\s*[,;]?\s*", re.IGNORECASE
 )  # what a place needs, said where its name could be
 ATTRIBUTE_PIECE = re.compile(
-    r"\s*(?:needs?|wants?|requires?|orders?|ordered|demand|qty|quantity|takes?|service)\b\s*[:=]?\s*\d", re.IGNORECASE
+    rf"\s*{ATTRIBUTE_WORD}\b\s*[:=]?\s*\d", re.IGNORECASE
 )  # a piece of a row that says what the place needs, not its name
 
 

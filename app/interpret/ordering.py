@@ -108,7 +108,8 @@ def _zero_based(text: str, noun: str) -> bool:
     return bool(re.search(rf"\b{noun}\s*#?\s*0\b|\b{noun}\s+ids?\s+starts?\s+(?:from|at)\s+0", text, re.IGNORECASE))
 
 
-_SENTENCE_END = re.compile(r"[;!?\n]|(?<!\bMrs)(?<!\bMr)(?<!\bMs)(?<!\bDr)(?<!\bSt)(?<!\bMt)(?<!\bNo)\.")
+_FULL_STOP = r"(?<!\bMrs)(?<!\bMr)(?<!\bMs)(?<!\bDr)(?<!\bSt)(?<!\bMt)(?<!\bNo)\."  # "Mrs. Chen" goes on
+_SENTENCE_END = re.compile(rf"[;!?\n]|{_FULL_STOP}")  # a clause: two places in one rule are never split by it
 
 
 def _pairs(text: str, mentions: list[Mention]) -> list[tuple[Mention, Mention, str]]:
@@ -201,7 +202,7 @@ _REFERENCE = (
     r"(?P<ref>(?:all|both)\s+of\s+them|them\s+all|both|(?:those|these|the|all)\s+(?P<k>two|three|four|five|six|\d)"
     r"(?:\s+(?:places|stops|of\s+them|[a-z]+s))?|them|those|these)"
 )
-_WHOLE_SENTENCE_END = re.compile(r"[!?\n]|(?<!\bMrs)(?<!\bMr)(?<!\bMs)(?<!\bDr)(?<!\bSt)(?<!\bMt)(?<!\bNo)\.")
+_WHOLE_SENTENCE_END = re.compile(rf"[!?\n]|{_FULL_STOP}")  # a sentence: "...; all three must come before"
 _VERB = (
     r"\s+(?:(?:must|should|have\s+to|has\s+to|need\s+to|needs\s+to|all|will|only|can\s+only)\s+)*"
     r"(?:come|go|be(?:\s+visited|\s+done)?)?\s*"

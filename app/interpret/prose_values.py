@@ -88,19 +88,14 @@ def _service_exceptions(text: str, prose: Prose) -> dict[str, float]:
         word, minutes = match.group("word").lower(), duration_minutes(match.group("d"))
         if minutes is None:
             continue
-        lines = [line for line in text.splitlines() if re.search(rf"\b{re.escape(word)}\b", line, re.IGNORECASE)]
-        labels = list(
-            dict.fromkeys(
-                m.place.label for line in lines if line is not match.string for m in find_mentions(line, prose.book)
-            )
-        )
-        labels = [label for label in labels if not re.search(rf"\b{re.escape(word)}\b", label, re.IGNORECASE)]
+        word_said = re.compile(rf"\b{re.escape(word)}\b", re.IGNORECASE)
+        lines = [line for line in text.splitlines() if word_said.search(line)]
+        rule_line = next((line for line in lines if match.group(0) in line), "")
+        in_rule = bool(find_mentions(rule_line, prose.book))  # a place the rule's own line names is no exception
+        named = dict.fromkeys(m.place.label for line in lines for m in find_mentions(line, prose.book))
+        labels = [n for n in named if not word_said.search(n) and not (in_rule and n in rule_line)]
         said = match.group("k")
         wanted = (int(said) if said.isdigit() else _COUNT[said.lower()]) if said else None
-        sentence_line = next((line for line in lines if match.group(0) in line), "")
-        labels = [
-            label for label in labels if not find_mentions(sentence_line, prose.book) or label not in sentence_line
-        ]
         if labels and (wanted is None or wanted == len(labels)):
             found.update({label: minutes for label in labels})
     return found
