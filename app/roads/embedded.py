@@ -111,19 +111,26 @@ class EmbeddedEngine:
             raise RoadsUnavailable(f"Valhalla refused the matrix ({why}) and the lookup of its points ({exc})") from exc
         if not isinstance(found, list) or len(found) != len(points):
             raise RoadsUnavailable(f"Valhalla refused the matrix ({why}); its lookup answered no list of points")
-        far = []
-        for i, (point, spot) in enumerate(zip(points, found, strict=True)):
-            edges = spot.get("edges") if isinstance(spot, dict) else None
-            near = [
-                great_circle_km(point, (e["correlated_lat"], e["correlated_lon"]))
-                for e in edges or []
-                if isinstance(e, dict) and "correlated_lat" in e and "correlated_lon" in e
-            ]
-            if not near or min(near) > MAX_SNAP_KM:
-                far.append(i)
+        far = far_from_roads(points, found)
         if not far:
             raise RoadsUnavailable(f"Valhalla refused the matrix: {why}")
         return far, "no road near it in the tiles' area"
+
+
+def far_from_roads(points: Sequence[Point], found: list[Any]) -> list[int]:
+    """The indexes of the points Valhalla's /locate answer puts on no road within MAX_SNAP_KM (for the embedded
+    engine and a routing server alike)."""
+    far = []
+    for i, (point, spot) in enumerate(zip(points, found, strict=False)):
+        edges = spot.get("edges") if isinstance(spot, dict) else None
+        near = [
+            great_circle_km(point, (e["correlated_lat"], e["correlated_lon"]))
+            for e in edges or []
+            if isinstance(e, dict) and "correlated_lat" in e and "correlated_lon" in e
+        ]
+        if not near or min(near) > MAX_SNAP_KM:
+            far.append(i)
+    return far
 
 
 class _Refused(Exception):

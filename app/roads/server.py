@@ -14,7 +14,7 @@ from typing import Any
 import httpx
 import numpy as np
 
-from app.roads.embedded import MAX_SNAP_KM, great_circle_km, matrix_from_answer
+from app.roads.embedded import MAX_SNAP_KM, far_from_roads, matrix_from_answer
 from app.roads.engine import DEFAULT_COSTING, OffRoad, Point, RoadMatrix, RoadsUnavailable
 from app.roads.geometry import decode_polyline
 
@@ -139,16 +139,7 @@ class ValhallaServer:
             found = self.http.ask("POST", "/locate", {"locations": locations, "costing": costing})
         except _Refused as exc:
             raise RoadsUnavailable(f"{self.name} refused the matrix ({refusal}) and the lookup ({exc})") from exc
-        far = []
-        for i, (point, spot) in enumerate(zip(points, found if isinstance(found, list) else [], strict=False)):
-            edges = spot.get("edges") if isinstance(spot, dict) else None
-            near = [
-                great_circle_km(point, (e["correlated_lat"], e["correlated_lon"]))
-                for e in edges or []
-                if isinstance(e, dict) and "correlated_lat" in e and "correlated_lon" in e
-            ]
-            if not near or min(near) > MAX_SNAP_KM:
-                far.append(i)
+        far = far_from_roads(points, found if isinstance(found, list) else [])
         if not far:
             raise RoadsUnavailable(f"{self.name} refused the matrix: {refusal}")
         return far, "no road near it in the routing server's area"
