@@ -19,8 +19,9 @@ heuristic, and every better one at the end of a round (the budget's stop flag is
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from ortools.constraint_solver import pywrapcp, routing_enums_pb2
@@ -333,7 +334,8 @@ def _strategies(rules: Rules, fleet: FleetPlan) -> list[int]:
 # --- the search ----------------------------------------------------------------------------------------
 
 
-def _params(seconds: float, strategy: int | None = None, first_only: bool = False) -> object:
+def search_parameters(seconds: float, strategy: int | None = None, first_only: bool = False) -> Any:
+    """Guided local search for `seconds`, after `strategy` when given (one solution only with `first_only`)."""
     params = pywrapcp.DefaultRoutingSearchParameters()
     if strategy is not None:
         params.first_solution_strategy = strategy
@@ -342,6 +344,25 @@ def _params(seconds: float, strategy: int | None = None, first_only: bool = Fals
         params.solution_limit = 1
     params.time_limit.FromMilliseconds(max(1, int(seconds * 1000)))
     return params
+
+
+def search_in_rounds(
+    model: Any, best: Any, parameters: Callable[[float], Any], budget: Budget, name: str, rounds: int
+) -> Iterator[Proposal]:
+    """Guided local search from `best` in rounds of 1 s, 2 s, 4 s, ... until the budget ends (the last round
+    takes what is left), each better answer proposed; `model` has `routing` and `routes(assignment)`."""
+    value = best.ObjectiveValue()
+    length = FIRST_ROUND_S
+    while not budget.expired():
+        rounds += 1
+        seconds = budget.remaining()
+        if seconds > 2 * length:
+            seconds = length
+        found = model.routing.SolveFromAssignmentWithParameters(best, parameters(seconds))
+        length *= 2
+        if found is not None and found.ObjectiveValue() < value:
+            best, value = found, found.ObjectiveValue()
+            yield Proposal(routes=model.routes(best), generator=name, iteration=rounds)
 
 
 def first_solution(model: ORModel, budget: Budget, start: Candidate | None) -> pywrapcp.Assignment | None:
@@ -356,7 +377,7 @@ def first_solution(model: ORModel, budget: Budget, start: Candidate | None) -> p
         if remaining <= 0 or budget.should_stop():
             return None
         share = remaining / (len(strategies) - i)  # a failing heuristic usually gives up well before
-        found = model.routing.SolveWithParameters(_params(share, strategy, first_only=True))
+        found = model.routing.SolveWithParameters(search_parameters(share, strategy, first_only=True))
         if found is not None:
             return found
     return None
@@ -385,17 +406,5 @@ class ORToolsGenerator:
         best = first_solution(model, budget, best_incumbent(incumbents))
         if best is None:
             return
-        value = best.ObjectiveValue()
-        rounds = 0
-        yield Proposal(routes=model.routes(best), generator=self.name, iteration=rounds)
-        length = FIRST_ROUND_S
-        while not budget.expired():
-            rounds += 1
-            seconds = budget.remaining()
-            if seconds > 2 * length:
-                seconds = length
-            found = model.routing.SolveFromAssignmentWithParameters(best, _params(seconds))
-            length *= 2
-            if found is not None and found.ObjectiveValue() < value:
-                best, value = found, found.ObjectiveValue()
-                yield Proposal(routes=model.routes(best), generator=self.name, iteration=rounds)
+        yield Proposal(routes=model.routes(best), generator=self.name, iteration=0)
+        yield from search_in_rounds(model, best, search_parameters, budget, self.name, 0)

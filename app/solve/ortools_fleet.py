@@ -23,6 +23,7 @@ from __future__ import annotations
 import time
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from ortools.constraint_solver import pywrapcp, routing_enums_pb2
@@ -31,14 +32,13 @@ from ortools.util.optional_boolean_pb2 import BOOL_TRUE
 from app.problem.timeline import FleetData
 from app.problem.vehicles import Vehicle
 from app.solve import fleet_search
+from app.solve.ortools_engine import search_in_rounds, search_parameters
 from app.solve.pyvrp_engine import SAFE_INT, down, power_scale, up
 from app.solve.types import Budget, Candidate, Proposal, Traits
 from app.verify import Compiled
 
 MAX_LOCATIONS = 2000
-FIRST_ROUND_S = 1.0
 FirstSolution = routing_enums_pb2.FirstSolutionStrategy
-Metaheuristic = routing_enums_pb2.LocalSearchMetaheuristic
 
 
 def why_not(problem: Compiled) -> str | None:
@@ -469,17 +469,12 @@ def _penalties(
         routing.AddDisjunction([index], per_stop + priority * per_priority)
 
 
-def _params(seconds: float, strategy: int | None = None, first_only: bool = False) -> object:
-    params = pywrapcp.DefaultRoutingSearchParameters()
-    if strategy is not None:
-        params.first_solution_strategy = strategy
-    params.local_search_metaheuristic = Metaheuristic.GUIDED_LOCAL_SEARCH
-    if first_only:
-        params.solution_limit = 1
+def _params(seconds: float, strategy: int | None = None, first_only: bool = False) -> Any:
+    """The single-vehicle engine's search, with the moves that bring left-out stops back in."""
+    params = search_parameters(seconds, strategy, first_only)
     operators = params.local_search_operators
     for name in EXTRA_OPERATORS:
         setattr(operators, f"use_{name}", BOOL_TRUE)
-    params.time_limit.FromMilliseconds(max(1, int(seconds * 1000)))
     return params
 
 
@@ -565,18 +560,6 @@ class ORToolsFleetGenerator:
             best = model.routing.SolveWithParameters(_params(share, strategy, first_only=True))
         if best is None:
             return
-        value = best.ObjectiveValue()
-        rounds = done
         if ours is None:
-            yield Proposal(routes=model.routes(best), generator=self.name, iteration=rounds)
-        length = FIRST_ROUND_S
-        while not budget.expired():
-            rounds += 1
-            seconds = budget.remaining()
-            if seconds > 2 * length:
-                seconds = length
-            found = model.routing.SolveFromAssignmentWithParameters(best, _params(seconds))
-            length *= 2
-            if found is not None and found.ObjectiveValue() < value:
-                best, value = found, found.ObjectiveValue()
-                yield Proposal(routes=model.routes(best), generator=self.name, iteration=rounds)
+            yield Proposal(routes=model.routes(best), generator=self.name, iteration=done)
+        yield from search_in_rounds(model, best, _params, budget, self.name, done)
