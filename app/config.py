@@ -104,6 +104,10 @@ class Settings(BaseSettings):
         description="pages allow eval for Plotly's WebGL traces, drawn for runs of 1,000+ stops (1, true or yes)",
     )
 
+    def model_configured(self) -> bool:
+        """A model can be asked: base URL and model both set (what app.llm.client.make_client needs)."""
+        return bool(self.llm_base_url and self.llm_model)
+
     @field_validator("web_webgl", mode="before")
     @classmethod
     def _flag(cls, value: object) -> object:

@@ -73,15 +73,34 @@ def _check_message(body: RunRequest) -> None:
         raise ApiProblem(422, "Empty message", "message: write what you want routed", field="message")
 
 
+def check_generators(body: RunRequest, settings: Settings) -> None:
+    """options.generators names the model's generators; with no model configured they could not run, and
+    dropping them silently would answer a question the client did not ask, so it is a 422 naming the field."""
+    asked = body.options.generators
+    if asked and not settings.model_configured():
+        names = ", ".join(repr(name) for name in dict.fromkeys(asked))
+        raise ApiProblem(
+            422,
+            "No model configured",
+            f"options.generators: {names} need a language model, and this server has none "
+            "(ROUTEWRIGHT_LLM_BASE_URL and ROUTEWRIGHT_LLM_MODEL); leave the field out to use the classical solvers",
+            field="options.generators",
+        )
+
+
 def create_run_record(
     sessions: Sessions,
     body: RunRequest,
     idempotency_key: str | None = None,
     takeover_s: float = DEFAULT_TAKEOVER_S,
+    settings: Settings | None = None,
 ) -> RunDocument:
     """Validate, snapshot the conversation, store the run queued; the worker does the rest. With an
-    Idempotency-Key, at most one run is ever made for the key (app/api/idempotency.py)."""
+    Idempotency-Key, at most one run is ever made for the key (app/api/idempotency.py). `settings`: the
+    server's, whose model the model's generators need (check_generators)."""
     _check_message(body)
+    if settings is not None:
+        check_generators(body, settings)
     problem = _prepare(body)
     store = functools.partial(_store, sessions, body, problem, idempotency_key)
     if idempotency_key is None:
@@ -138,8 +157,8 @@ def create_run(
     """Queue a ProblemSpec, an instance file or a message; answers at once with the queued run.
     The same Idempotency-Key with the same body returns the same run; another body with it is a 422, and
     while the first request with the key is still creating its run, 409 with Retry-After."""
-    takeover_s = request.app.state.settings.idempotency_takeover_s
-    document = create_run_record(sessions_of(request), body, idempotency_key, takeover_s)
+    settings = request.app.state.settings
+    document = create_run_record(sessions_of(request), body, idempotency_key, settings.idempotency_takeover_s, settings)
     return JSONResponse(document.as_json(), status_code=202, headers={"Location": f"/api/v1/runs/{document.id}"})
 
 
@@ -282,7 +301,8 @@ async def solve_now(body: RunRequest, request: Request) -> JSONResponse:
     """For services that want one call: waits up to the time limit plus 30 s (or ROUTEWRIGHT_SOLVE_WAIT_S,
     if shorter) for a worker, then answers 200 with the finished run, or 202 with the run so far."""
     sessions = sessions_of(request)
-    document = await run_in_threadpool(create_run_record, sessions, body)
+    settings = request.app.state.settings
+    document = await run_in_threadpool(create_run_record, sessions, body, None, DEFAULT_TAKEOVER_S, settings)
     assert document.id is not None
     run_id = document.id
     wait_s = body.options.time_limit_s + SOLVE_GRACE_S

@@ -262,6 +262,19 @@ def candidate_points(db: Db, run_id: str, limit: int) -> list[CandidatePoint]:
         return [CandidatePoint(*row) for row in session.execute(query)]
 
 
+def first_feasible_candidate(db: Db, run_id: str) -> CandidateRecord | None:
+    """The run's first feasible candidate in the order found (the "before" of the before/after figure)."""
+    query = (
+        select(CandidateRow)
+        .where(CandidateRow.run_id == run_id, CandidateRow.feasible.is_(True))
+        .order_by(CandidateRow.seq)
+        .limit(1)
+    )
+    with _reading(db) as session:
+        row = session.scalars(query).first()
+    return _candidate_record(row) if row is not None else None
+
+
 def _candidate_record(row: CandidateRow) -> CandidateRecord:
     return CandidateRecord(
         run_id=row.run_id,

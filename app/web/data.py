@@ -19,6 +19,11 @@ def candidate_points(sessions: Sessions, run_id: str, cap: int = CANDIDATE_CAP) 
     return repo.candidate_points(sessions, run_id, cap)
 
 
+def first_feasible(sessions: Sessions, run_id: str) -> repo.CandidateRecord | None:
+    """The run's first feasible candidate, with its routes: the "before" of the before/after figure."""
+    return repo.first_feasible_candidate(sessions, run_id)
+
+
 def candidate_page(
     sessions: Sessions, run_id: str, cursor: str | None, limit: int
 ) -> tuple[list[repo.CandidateRecord], str | None]:

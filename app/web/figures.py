@@ -12,7 +12,7 @@ from app.api.serialize import document_of
 from app.config import get_settings
 from app.problem.spec import ProblemSpec
 from app.result import BestAnswer
-from app.store.repository import CandidatePoint, RunRecord
+from app.store.repository import CandidatePoint, CandidateRecord, RunRecord
 from app.web.geometry import coords_of, parse_spec, position, route_points
 from app.web.summary import summarise
 
@@ -47,8 +47,34 @@ def routes_layer(spec: ProblemSpec, best: BestAnswer | None) -> list[dict[str, A
     ]
 
 
+def generator_histories(run: RunRecord, candidates: list[CandidatePoint]) -> list[dict[str, Any]]:
+    """Each generator's own best feasible cost over time (a point wherever it beat itself), in the order the
+    generators first proposed, so the page draws one line per generator in its own colour beside the run's
+    best: where the model's routes led, and where the solvers took over."""
+    order: list[str] = []
+    points: dict[str, list[dict[str, Any]]] = {}
+    counts: dict[str, int] = {}
+    for c in candidates:
+        if c.generator not in counts:
+            order.append(c.generator)
+            counts[c.generator], points[c.generator] = 0, []
+        counts[c.generator] += 1
+        own = points[c.generator]
+        if c.feasible and (not own or c.cost < own[-1]["cost"]):
+            own.append({"t": c.elapsed_s, "cost": c.cost, "seq": c.seq, "iteration": c.iteration})
+    end = max([run.elapsed_s, *(c.elapsed_s for c in candidates)])
+    histories = []
+    for name in order:
+        own = points[name]
+        if own and end > own[-1]["t"]:  # the line goes on to the end of the search at the cost it reached
+            own = [*own, {"t": end, "cost": own[-1]["cost"], "seq": None, "iteration": None}]
+        histories.append({"generator": name, "candidates": counts[name], "points": own})
+    return histories
+
+
 def history_layer(run: RunRecord, candidates: list[CandidatePoint]) -> dict[str, Any]:
-    """Best feasible cost over time, every candidate as a point, and the final answer."""
+    """Best feasible cost over time, each generator's own best over time, every candidate as a point, and the
+    final answer."""
     best = run.best
     final = None
     if best is not None and best.feasible:
@@ -69,12 +95,68 @@ def history_layer(run: RunRecord, candidates: list[CandidatePoint]) -> dict[str,
             }
             for c in candidates
         ],
+        "generators": generator_histories(run, candidates),
         "final": final,
     }
 
 
-def run_view(run: RunRecord, candidates: list[CandidatePoint], reply: str | None) -> dict[str, Any]:
-    """Everything the chat's run card and the run page draw: the document, the spec in words, the figures."""
+def answer_stops(spec: ProblemSpec, routes: list[list[str]]) -> list[list[str]]:
+    """A candidate's routes (stops only, as generators propose them) with each route's own depots at its
+    ends, as the best answer lists them (app/pipeline.py best_answer)."""
+    full = []
+    for number, stops in enumerate(routes):
+        ends = spec.routes.ends(min(number, spec.route_slots() - 1))
+        full.append([ends.start, *stops] + ([ends.end] if ends.end is not None else []))
+    return full
+
+
+def improved(first_cost: float, final_cost: float) -> bool:
+    """The final answer is cheaper than the first feasible one by more than rounding."""
+    return first_cost - final_cost > 1e-9 * max(1.0, abs(first_cost))
+
+
+def may_have_improved(run: RunRecord, candidates: list[CandidatePoint]) -> bool:
+    """Whether the first feasible candidate is worth reading (with its routes) for the before/after figure:
+    the answer is feasible, and the first feasible point in `candidates` (if the cap reached it) costs more."""
+    best = run.best
+    if best is None or not best.feasible:
+        return False
+    first = next((c for c in candidates if c.feasible), None)
+    return first is None or improved(first.cost, best.total_cost)
+
+
+def before_after_layer(
+    spec: ProblemSpec, run: RunRecord, first: CandidateRecord | None, routes: list[dict[str, Any]]
+) -> dict[str, Any] | None:
+    """The paper's before/after figure: the run's first feasible answer beside its final one, each with its
+    verified cost; None unless the run's answer improved on its first feasible one. `routes` is the final
+    answer's routes layer (already laid out for the map)."""
+    best = run.best
+    if first is None or best is None or not best.feasible or not improved(first.cost, best.total_cost):
+        return None
+    laid = route_points(spec, answer_stops(spec, first.routes))
+    return {
+        "first": {
+            "cost": first.cost,
+            "generator": first.generator,
+            "iteration": first.iteration,
+            "t": first.elapsed_s,
+            "seq": first.seq,
+            "routes": [
+                {"number": n, "cost": None, "points": [p.as_dict() for p in points], "road": None}
+                for n, points in enumerate(laid, start=1)
+            ],
+        },
+        "final": {"cost": best.total_cost, "generator": best.generator, "routes": routes},
+        "reduction_pct": 100.0 * (first.cost - best.total_cost) / abs(first.cost) if first.cost else None,
+    }
+
+
+def run_view(
+    run: RunRecord, candidates: list[CandidatePoint], reply: str | None, first: CandidateRecord | None = None
+) -> dict[str, Any]:
+    """Everything the chat's run card and the run page draw: the document, the spec in words, the figures;
+    `first` is the run's first feasible candidate, for the before/after figure."""
     spec = parse_spec(run.problem)
     view: dict[str, Any] = {
         "run": document_of(run).as_json(),
@@ -86,6 +168,7 @@ def run_view(run: RunRecord, candidates: list[CandidatePoint], reply: str | None
         "routes": routes_layer(spec, run.best) if spec is not None else [],
         "history": history_layer(run, candidates),
     }
+    view["before_after"] = before_after_layer(spec, run, first, view["routes"]) if spec is not None else None
     view["large"] = len(view["locations"]) >= LARGE
     view["streets"] = _streets(view["routes"])
     return view

@@ -14,6 +14,7 @@ from urllib.parse import urlencode
 from fastapi import APIRouter, Depends, FastAPI, Form, Request
 from fastapi.responses import HTMLResponse, JSONResponse, RedirectResponse, Response
 from fastapi.staticfiles import StaticFiles
+from pydantic import ValidationError
 from starlette.concurrency import run_in_threadpool
 
 from app.api.auth import LoginRequired, require_key
@@ -27,7 +28,7 @@ from app.problem.spec import ProblemSpec
 from app.result import RunStatus
 from app.store import repository as repo
 from app.web import assets, auth, data, downloads
-from app.web.figures import run_view
+from app.web.figures import may_have_improved, run_view
 from app.web.geometry import parse_spec
 from app.web.history import HistoryQuery, HistoryRow, history_page
 from app.web.rendering import render
@@ -52,6 +53,7 @@ class ChatPage:
     examples: list[Example]
     conversation_id: str | None
     time_limit_s: float
+    model: str | None  # the configured model's name: the composer then offers its routes (None: no model)
 
 
 @dataclass(frozen=True)
@@ -79,6 +81,7 @@ class RunPage:
     time_limit_s: float
     can_rerun: bool
     terminal: bool
+    generators: list[str]  # the model's generators the run was asked for ("let the model propose routes too")
 
 
 def _examples() -> list[Example]:
@@ -93,8 +96,20 @@ def chat(request: Request, c: str | None = None) -> Response:
         examples=_examples(),
         conversation_id=c if c and conversation(sessions, c) is not None else None,
         time_limit_s=request.app.state.settings.default_time_limit_s,
+        model=_model_name(request),
     )
     return render(request, "chat.html", page, title="Chat")
+
+
+def _model_name(request: Request) -> str | None:
+    settings = request.app.state.settings
+    return str(settings.llm_model) if settings.model_configured() else None
+
+
+def asked_generators(run_input: dict[str, Any]) -> list[str]:
+    """The model's generators a run was asked for (options.generators, as stored with its input)."""
+    options = run_input.get("options") or {}
+    return [str(name) for name in options.get("generators") or []]
 
 
 @router.get("/runs", response_class=HTMLResponse)
@@ -139,20 +154,28 @@ def run_detail(request: Request, run_id: str, candidates: str | None = None) -> 
         time_limit_s=document.progress.time_limit_s or request.app.state.settings.default_time_limit_s,
         can_rerun=spec is not None,
         terminal=run.terminal,
+        generators=asked_generators(run.input),
     )
     return render(request, "run.html", page, title=title or f"Run {run.id[:8]}")
 
 
 @router.post("/runs/{run_id}/rerun")
 async def rerun(request: Request, run_id: str, time_limit_s: float = Form(gt=0, le=3600)) -> Response:
-    """Solve the same problem again with another time limit; answers with the new run's page."""
+    """Solve the same problem again with another time limit; answers with the new run's page. The model's
+    generators the run was asked for are asked again while a model is configured."""
     sessions = sessions_of(request)
     run = await run_in_threadpool(data.get_run, sessions, run_id)
     if run is None or run.problem is None:
         raise ApiProblem(404, "Not found", f"no run {run_id!r} with a problem to solve again", field="id")
     from app.api.runs import create_run_record
 
-    body = RunRequest(problem=ProblemSpec.model_validate(run.problem), options=RunOptions(time_limit_s=time_limit_s))
+    options = RunOptions(time_limit_s=time_limit_s)
+    if request.app.state.settings.model_configured():
+        try:  # the stored options as they were asked (a run stored under an older schema: the time limit only)
+            options = RunOptions.model_validate({**(run.input.get("options") or {}), "time_limit_s": time_limit_s})
+        except ValidationError:
+            pass
+    body = RunRequest(problem=ProblemSpec.model_validate(run.problem), options=options)
     created = await run_in_threadpool(create_run_record, sessions, body)
     return RedirectResponse(f"/runs/{created.id}", status_code=303)
 
@@ -164,7 +187,9 @@ def view_json(request: Request, run_id: str) -> JSONResponse:
     run = data.get_run(sessions, run_id)
     if run is None:
         raise ApiProblem(404, "Not found", f"no run {run_id!r}", field="id")
-    view = run_view(run, data.candidate_points(sessions, run.id), repo.run_reply(sessions, run.id))
+    points = data.candidate_points(sessions, run.id)
+    first = data.first_feasible(sessions, run.id) if may_have_improved(run, points) else None
+    view = run_view(run, points, repo.run_reply(sessions, run.id), first)
     return JSONResponse(view, headers={"Cache-Control": "no-store"})
 
 

@@ -5,7 +5,7 @@
 (function (RW) {
   var el = RW.el;
   var MAX_FILE_BYTES = 1900000; // the server takes request bodies up to 2 MB, and the text travels as JSON
-  var root, messages, form, box, fileInput, attachment, limitInput, sendButton, list, welcome;
+  var root, messages, form, box, fileInput, attachment, limitInput, sendButton, list, welcome, modelRoutes;
   var state = {conversationId: null, file: null, busy: false};
 
   function scrollDown() { messages.scrollTop = messages.scrollHeight; }
@@ -108,6 +108,8 @@
     hideWelcome();
     bubble("user", shownText, fileName ? [el("span", {class: "file-note", text: "📎 " + fileName})] : []);
     body.options = {time_limit_s: timeLimit()};
+    // offered only when a model is configured (the server answers 422 naming the field otherwise)
+    if (modelRoutes && modelRoutes.checked) body.options.generators = ["llm_population"];
     if (state.conversationId) body.conversation_id = state.conversationId;
     return RW.json("/api/v1/runs", {method: "POST", body: body}).then(function (doc) {
       if (doc.conversation_id && doc.conversation_id !== state.conversationId) {
@@ -168,6 +170,7 @@
     fileInput = document.getElementById("file");
     attachment = document.getElementById("attachment");
     limitInput = document.getElementById("time-limit");
+    modelRoutes = document.getElementById("model-routes");
     sendButton = document.getElementById("send");
     list = document.getElementById("conversation-list");
     welcome = document.getElementById("welcome");

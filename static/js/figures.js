@@ -152,7 +152,31 @@ window.RW = window.RW || {};
     return Plotly.react(node, routeTraces(view), layout, config());
   };
 
-  /** Best feasible cost over time, every candidate coloured by generator, infeasible ones crossed. */
+  /** The paper's before/after figure: the first feasible answer (`which` "first") or the final one ("final")
+      drawn small into `node` from view.before_after; the caption (cost, generator) is the page's. */
+  RW.drawAnswerAt = function (node, view, which) {
+    var pair = view.before_after;
+    if (!window.Plotly || !pair || view.coords === "none") { node.hidden = true; return null; }
+    node.hidden = false;
+    var shown = Object.assign({}, view, {routes: pair[which].routes, streets: which === "final" ? view.streets : []});
+    var traces = routeTraces(shown);
+    var layout = baseLayout(260);
+    layout.showlegend = false;
+    layout.margin = {l: 36, r: 8, t: 28, b: 28};
+    layout.title = {text: (which === "first" ? "First feasible" : "Final") + " · cost " + RW.num(pair[which].cost),
+                    font: {size: 13}};
+    if (geoMap(view)) {
+      layout.geo = Object.assign(bounds(view.locations, false), {resolution: 50, showland: true, landcolor: "#f3f1ea",
+                    showcountries: true, countrycolor: "#bbb", projection: {type: "mercator"}, showframe: false});
+    } else {
+      layout.xaxis = {zeroline: false};
+      layout.yaxis = {zeroline: false, scaleanchor: "x", scaleratio: 1};
+    }
+    return Plotly.react(node, traces, layout, Object.assign(config(), {displayModeBar: false}));
+  };
+
+  /** Best feasible cost over time, each generator's own best in its colour, every candidate coloured by
+      generator, infeasible ones crossed. */
   RW.drawHistory = function (node, view) {
     var h = view.history;
     if (!window.Plotly || (!h.candidates.length && !h.best.length)) { node.hidden = true; return null; }
@@ -164,14 +188,28 @@ window.RW = window.RW || {};
                    name: "Best feasible", x: h.best.map(function (p) { return p.t; }),
                    y: h.best.map(function (p) { return p.cost; })});
     }
-    var generators = [];
+    var generators = (h.generators || []).map(function (own) { return own.generator; });
     h.candidates.forEach(function (c) { if (generators.indexOf(c.generator) < 0) generators.push(c.generator); });
     var type = h.candidates.length > 2000 && RW.webgl() ? "scattergl" : "scatter";
+    // each generator's own best feasible cost over time, a line in its colour named by the generator
+    (h.generators || []).forEach(function (own) {
+      if (!own.points.length) return;
+      var color = PALETTE[generators.indexOf(own.generator) % PALETTE.length];
+      traces.push({type: "scatter", mode: "lines", legendgroup: own.generator, name: esc(own.generator),
+                   line: {shape: "hv", color: color, width: 2}, hoverinfo: "text",
+                   x: own.points.map(function (p) { return p.t; }), y: own.points.map(function (p) { return p.cost; }),
+                   hovertext: own.points.map(function (p) {
+                     return esc(own.generator) + ": its best " + RW.num(p.cost) + " at " + RW.num(p.t, 3) + " s";
+                   }),
+                   meta: {generator: own.generator, history: true}});
+    });
+    var drawn = {};
+    (h.generators || []).forEach(function (own) { if (own.points.length) drawn[own.generator] = true; });
     generators.forEach(function (g, i) {
       [true, false].forEach(function (feasible) {
         var pts = h.candidates.filter(function (c) { return c.generator === g && c.feasible === feasible; });
         if (!pts.length) return;
-        traces.push({type: type, mode: "markers", legendgroup: g,
+        traces.push({type: type, mode: "markers", legendgroup: g, showlegend: !(feasible && drawn[g]),
                      name: esc(g) + (feasible ? "" : " (infeasible)"),
                      x: pts.map(function (c) { return c.t; }), y: pts.map(function (c) { return c.cost; }),
                      hovertext: pts.map(function (c) {

@@ -14,8 +14,33 @@
       return RW.json("/runs/" + encodeURIComponent(id) + "/view.json").then(function (view) {
         RW.drawRoutes(routes, view);
         RW.drawHistory(history, view);
+        drawBeforeAfter(view);
         return view;
       });
+    }
+    var pair = document.getElementById("before-after");
+    /** The first feasible answer beside the final one, for a run whose answer improved on its first. */
+    function drawBeforeAfter(view) {
+      var ba = view.before_after;
+      pair.hidden = !ba;
+      if (!ba) return;
+      var first = ba.first, final = ba.final;
+      document.getElementById("first-caption").textContent = "First feasible answer: cost " + RW.num(first.cost) +
+        ", by " + first.generator + " at " + RW.num(first.t, 3) + " s";
+      document.getElementById("final-caption").textContent = "Final answer: cost " + RW.num(final.cost) +
+        (final.generator ? ", by " + final.generator : "") +
+        (ba.reduction_pct !== null ? " (" + RW.num(ba.reduction_pct, 3) + " % cheaper)" : "");
+      ["first", "final"].forEach(function (which) {  // the routes in words too, where they are short
+        var list = document.getElementById(which + "-routes");
+        RW.clear(list);
+        if (view.locations.length > 25) return;
+        ba[which].routes.forEach(function (r) {
+          list.appendChild(RW.el("li", {text: "Route " + r.number + ": " +
+                                               r.points.map(function (p) { return p.label; }).join(" → ")}));
+        });
+      });
+      RW.drawAnswerAt(document.getElementById("first-figure"), view, "first");
+      RW.drawAnswerAt(document.getElementById("final-figure"), view, "final");
     }
     var redraw = RW.throttle(draw, 1500);
     draw().then(function (view) {

@@ -54,11 +54,14 @@ def store_finished_run(
     template: str | None = None,
     reply: str | None = None,
     notes: list[str] | None = None,
+    options: dict[str, Any] | None = None,
 ) -> str:
     """Queue a run, claim it and finish it with the given candidate routes (the last feasible one is best),
     exactly as a worker would: every candidate verified and stored, then the result."""
     spec = ProblemSpec.model_validate(problem)
-    run_input = RunInput(problem=spec, conversation_id=conversation_id)
+    run_input = RunInput.model_validate(
+        {"problem": spec, "conversation_id": conversation_id, **({"options": options} if options else {})}
+    )
     run = repo.create_run(
         sessions,
         input=run_input.model_dump(mode="json", exclude_none=True),
