@@ -162,15 +162,18 @@ window.RW = window.RW || {};
     var traces = routeTraces(shown);
     var layout = baseLayout(260);
     layout.showlegend = false;
-    layout.margin = {l: 36, r: 8, t: 28, b: 28};
+    layout.margin = {l: 36, r: 8, t: 40, b: 28};
     layout.title = {text: (which === "first" ? "First feasible" : "Final") + " · cost " + RW.num(pair[which].cost),
                     font: {size: 13}};
     if (geoMap(view)) {
       layout.geo = Object.assign(bounds(view.locations, false), {resolution: 50, showland: true, landcolor: "#f3f1ea",
                     showcountries: true, countrycolor: "#bbb", projection: {type: "mercator"}, showframe: false});
     } else {
+      var ys = view.locations.map(function (l) { return l.py; }).filter(function (y) { return y !== null; });
+      var low = Math.min.apply(null, ys), high = Math.max.apply(null, ys), pad = 0.12 * (high - low || 1);
       layout.xaxis = {zeroline: false};
-      layout.yaxis = {zeroline: false, scaleanchor: "x", scaleratio: 1};
+      // room above the top stop for its label, which a small figure would otherwise cut
+      layout.yaxis = {zeroline: false, scaleanchor: "x", scaleratio: 1, range: [low - 1.6 * pad, high + pad]};
     }
     return Plotly.react(node, traces, layout, Object.assign(config(), {displayModeBar: false}));
   };
@@ -184,7 +187,9 @@ window.RW = window.RW || {};
     var traces = [];
     if (h.best.length) {
       traces.push({type: "scatter", mode: h.best.length > 1 ? "lines" : "lines+markers",
-                   line: {shape: "hv", color: "#111", width: 2}, marker: {color: "#111", size: 6},
+                   // wide and pale: each generator's own line is drawn over it where that generator led
+                   line: {shape: "hv", color: h.generators && h.generators.length ? "rgba(17,17,17,0.3)" : "#111",
+                          width: h.generators && h.generators.length ? 6 : 2}, marker: {color: "#111", size: 6},
                    name: "Best feasible", x: h.best.map(function (p) { return p.t; }),
                    y: h.best.map(function (p) { return p.cost; })});
     }
