@@ -92,7 +92,8 @@ def bench_problem(spec: ProblemSpec) -> BenchProblem:
             (max(0.0, w[0] - start), w[1] - start) if w is not None else (0.0, np.inf)
             for w in (loc.window for loc in spec.locations)
         ]
-    travel_f = matrix / speed
+    seconds = np.asarray(spec.durations, dtype=float) if spec.durations is not None else None
+    travel_f = tw.travel(matrix, seconds) if tw is not None else matrix / speed
     finite_windows = [v for w in windows_f or [] for v in w if np.isfinite(v)]
     scale = _scale([matrix, travel_f, service_f, np.array(finite_windows + [horizon_f or 0.0])])
 

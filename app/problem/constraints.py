@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal, Self
 
+import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from app.problem.magnitudes import MAX_COUNT, Amount, Clock, PositiveAmount, Speed
@@ -110,23 +111,43 @@ class Capacity(_Kind):
 class TimeWindows(_Kind):
     """Service at each stop starts inside its window; early arrivals wait.
 
-    Travel time is distance / `speed`; every route leaves its start at `start_time`; `end_by` is the
-    latest arrival back at the end depot. Windows and service times live on the locations.
+    Travel time is distance / `speed`, or with metric 'road' and `time_unit_s` the road engine's seconds
+    (the spec's `durations`) divided by `time_unit_s`; every route leaves its start at `start_time`;
+    `end_by` is the latest arrival back at the end depot. Windows and service times live on the locations.
     """
 
     kind: Literal["time_windows"] = "time_windows"
     speed: Speed = 1.0
     start_time: Clock = 0.0
     end_by: Clock | None = None
+    time_unit_s: PositiveAmount | None = Field(
+        default=None,
+        description="metric 'road': seconds in one unit of the windows' clock (60 when it counts minutes); travel "
+        "times are then the road engine's seconds divided by it and `speed` is not read. Left out on a road spec, "
+        "the road engine's answer sets it (the second, minute or hour nearest what `speed` implies) and says so",
+    )
 
     def sentence(self) -> str:
-        text = (
-            f"Each stop's service must start within its time window; travel at speed {_num(self.speed)}, "
-            f"leaving at {_num(self.start_time)}"
-        )
+        if self.time_unit_s is not None:
+            pace = f"travel times are the road engine's, in units of {_num(self.time_unit_s)} s"
+        else:
+            pace = f"travel at speed {_num(self.speed)}"
+        text = f"Each stop's service must start within its time window; {pace}, leaving at {_num(self.start_time)}"
         if self.end_by is not None:
             text += f", back at the depot by {_num(self.end_by)}"
         return text + "."
+
+    def travel(self, distance: np.ndarray, seconds: np.ndarray | None) -> np.ndarray:
+        """The travel times of legs (`distance` and `seconds`: the same legs' distances and road seconds, any
+        shape): the road engine's seconds in this rule's unit when it counts by them, else distance / speed.
+        The verifier and every engine take travel times from here, so what is searched is what is judged."""
+        if self.time_unit_s is None:
+            by_distance: np.ndarray = np.asarray(distance, dtype=float) / self.speed
+            return by_distance
+        if seconds is None:
+            raise ValueError("time_windows.time_unit_s: travel counts the road engine's seconds, and there are none")
+        by_road: np.ndarray = np.asarray(seconds, dtype=float) / self.time_unit_s
+        return by_road
 
     def schedule(self, view: SolutionView, number: int) -> list[tuple[str, float, float]]:
         """(label, arrival, service start) for each stop and the end depot of route `number`."""
@@ -134,8 +155,12 @@ class TimeWindows(_Kind):
         clock = self.start_time
         out: list[tuple[str, float, float]] = []
         labels = route.stops + ([route.end] if route.end is not None else [])
-        for leg, label in zip(route.legs, labels, strict=True):
-            arrival = clock + float(leg) / self.speed
+        nodes = route.nodes
+        seconds = None
+        if self.time_unit_s is not None and view.durations is not None:
+            seconds = view.durations[nodes[:-1], nodes[1:]] if len(nodes) > 1 else np.zeros(0)
+        for leg, label in zip(self.travel(route.legs, seconds), labels, strict=True):
+            arrival = clock + float(leg)
             idx = view.index_of[label]
             window = view.windows[idx]
             begin = max(arrival, window[0]) if window is not None else arrival

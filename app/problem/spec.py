@@ -13,7 +13,7 @@ from typing import Annotated, ClassVar, Self
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from app.problem.constraints import Constraint, PickupDelivery
+from app.problem.constraints import Constraint, PickupDelivery, TimeWindows
 from app.problem.magnitudes import MAX_COORDINATE, MAX_COUNT, MAX_MAGNITUDE, Amount, Clock
 from app.problem.vehicles import Skill, Vehicle, Window, check_window
 
@@ -280,6 +280,7 @@ class ProblemSpec(BaseModel):
                 if end is not None and end not in seen:
                     raise ValueError(f"routes: route {index + 1} {which} {end!r} is not a location")
         self._check_metric()
+        self._check_road_clocks()
         depots = set(self.depot_labels())
         for constraint in self.constraints:
             for label in constraint.labels():
@@ -385,6 +386,23 @@ class ProblemSpec(BaseModel):
         if missing:
             shown = ", ".join(repr(m) for m in missing[:5])
             raise ValueError(f"locations: metric {self.metric.value!r} needs {what} for {shown}")
+
+    def _check_road_clocks(self) -> None:
+        """Time windows that count the road engine's seconds need metric 'road', and its seconds once its
+        kilometres are in."""
+        for k, c in enumerate(self.constraints):
+            if not isinstance(c, TimeWindows) or c.time_unit_s is None:
+                continue
+            if self.metric is not Metric.road:
+                raise ValueError(
+                    f"constraints[{k}].time_unit_s: travel by the road engine's seconds needs metric 'road', "
+                    f"not {self.metric.value!r} (its travel is distance / speed)"
+                )
+            if self.matrix is not None and self.durations is None:
+                raise ValueError(
+                    f"constraints[{k}].time_unit_s: the road engine's seconds (durations) are missing beside its "
+                    "kilometres (matrix)"
+                )
 
     def _check_road(self, n: int) -> None:
         """The road engine's numbers, once app/roads has put them in: n x n, finite, within the bounds."""

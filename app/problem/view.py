@@ -68,6 +68,7 @@ class SolutionView:
     position: dict[str, tuple[int, int]] = field(default_factory=dict)  # label -> (route number, index)
     fleet: FleetData | None = None  # fleet problems: the vehicles' numbers
     timelines: list[Timeline] = field(default_factory=list)  # fleet problems: one per route, in route order
+    durations: np.ndarray | None = None  # the spec's travel seconds (metric 'road'), as time windows may read them
 
     def visited(self, label: str) -> bool:
         return label in self.position

@@ -1,12 +1,16 @@
 """A spec's `"metric": "road"` made into numbers before anything is solved: the configured engine's road km
 into `matrix` and its seconds into `durations`, so the verifier and every solver read them as they read an
-explicit matrix, and the stored run keeps the numbers its answer rests on. An engine that cannot answer
-gives great-circle km instead (seconds at a stated speed), said in the notes; a place off the roads is
-named in an error, never planned with a made-up distance."""
+explicit matrix, and the stored run keeps the numbers its answer rests on. Time windows travel by those
+seconds too: each rule's `time_unit_s` (seconds in a unit of its clock) is written into the spec, as given
+or read off its speed, and said in the notes. An engine that cannot answer gives great-circle km instead
+(times at a stated speed), said in the notes; a place off the roads is named in an error, never planned
+with a made-up distance."""
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -14,7 +18,9 @@ from app.config import Settings, get_settings
 from app.problem.constraints import TimeWindows
 from app.problem.metrics import distance_matrix
 from app.problem.spec import Metric, ProblemSpec
-from app.roads.engine import DEFAULT_COSTING, OffRoad, RoadEngine, RoadsUnavailable
+from app.roads.engine import DEFAULT_COSTING, OffRoad, RoadEngine, RoadMatrix, RoadsUnavailable
+
+CLOCK_UNITS = {1.0: "second", 60.0: "minute", 3600.0: "hour"}  # what a rule's clock may count, in seconds
 
 
 class RoadsError(ValueError):
@@ -63,33 +69,82 @@ def resolve_roads(
             f"road inside the area of the road engine ({engine.name if engine else 'none'}), or plan with "
             "great-circle distances (metric 'haversine_km')."
         ) from exc
-    resolved = ProblemSpec.model_validate(
-        {**spec.model_dump(mode="json"), "matrix": table.km.tolist(), "durations": table.seconds.tolist()}
-    )
+    data = {**spec.model_dump(mode="json"), "matrix": table.km.tolist(), "durations": table.seconds.tolist()}
     notes = [
         f"Distances are road kilometres and travel times road seconds from {engine.name}, along its fastest "
         f"route by car ('{DEFAULT_COSTING}')."
     ]
-    if spec.routes.vehicles is None and any(isinstance(c, TimeWindows) for c in spec.constraints):
-        notes.append(
-            "The time windows count travel as road kilometres at their constraint's speed; the road seconds "
-            "are kept in the problem's durations (fleet problems, with routes.vehicles, travel by them)."
+    for k, tw in enumerate(spec.constraints):
+        if isinstance(tw, TimeWindows):
+            unit, said = clock_unit(tw, table)
+            data["constraints"][k]["time_unit_s"] = unit
+            notes.append(said)
+    return ProblemSpec.model_validate(data), notes
+
+
+def mean_road_kmh(table: RoadMatrix) -> float | None:
+    """The engine's mean speed over every pair of different points (total km over total hours)."""
+    off = ~np.eye(len(table.km), dtype=bool)
+    seconds = float(table.seconds[off].sum())
+    return float(table.km[off].sum()) / seconds * 3600.0 if seconds > 0 else None
+
+
+def clock_unit(tw: TimeWindows, table: RoadMatrix) -> tuple[float, str]:
+    """Seconds in one unit of a time-window rule's clock, and the note saying so: its own `time_unit_s`, else
+    the second, minute or hour at which its speed (distance per unit) comes nearest the engine's mean road
+    speed (a minute when the engine gives no mean: the chat's clock)."""
+    travel = "The time windows count travel by the road engine's seconds"
+    if tw.time_unit_s is not None:
+        return tw.time_unit_s, f"{travel}, {tw.time_unit_s:g} to a unit of their clock (time_unit_s)."
+    road = mean_road_kmh(table)
+    if road is None:
+        unit = 60.0
+        why = "the engine gave no mean speed to read the rule's speed against"
+    else:
+        unit = min(CLOCK_UNITS, key=lambda u: abs(math.log(tw.speed * 3600.0 / u / road)))
+        why = (
+            f"its speed of {tw.speed:g} a unit is {tw.speed * 3600.0 / unit:.3g} km/h in {CLOCK_UNITS[unit]}s, "
+            f"the nearest to the engine's mean of {road:.3g} km/h"
         )
-    return resolved, notes
+    return unit, (
+        f"{travel}, in {CLOCK_UNITS[unit]}s ({why}); its speed is not used. Give time_unit_s (seconds in a unit "
+        "of the clock) to say otherwise."
+    )
 
 
 def _fallback(spec: ProblemSpec, settings: Settings, why: str) -> tuple[ProblemSpec, list[str]]:
-    """Great-circle km in place of road km, and for fleet problems seconds at the stated speed."""
+    """Great-circle km in place of road km; for fleet problems seconds at the stated speed, and time windows
+    timed at their own speed (or, when they count road seconds in a given unit, at the stated speed)."""
     kmh = settings.roads_fallback_kmh
     data = {**spec.model_dump(mode="json"), "metric": Metric.haversine_km.value, "matrix": None, "durations": None}
-    great_circle = ProblemSpec.model_validate(data)
     timed = ""
+    clocks = _fallback_clocks(spec, data, kmh)
+    great_circle = ProblemSpec.model_validate(data)
     if spec.routes.vehicles is not None:
         seconds = np.round(distance_matrix(great_circle) / kmh * 3600.0, 3)
         great_circle = ProblemSpec.model_validate({**data, "durations": seconds.tolist()})
         timed = f", and travel times are those distances driven at {kmh:g} km/h"
     note = (
         f"Road distances were asked for, but {why}. Distances are great-circle kilometres instead "
-        f"(metric haversine_km){timed}: shorter than by road."
+        f"(metric haversine_km){timed}: shorter than by road.{clocks}"
     )
     return great_circle, [note]
+
+
+def _fallback_clocks(spec: ProblemSpec, data: dict[str, Any], kmh: float) -> str:
+    """Time windows without road seconds: each rule's travel is great-circle km at its own speed, or at `kmh`
+    in its unit when it gave time_unit_s and no speed of its own; what was done, in words (or nothing)."""
+    said = []
+    for k, tw in enumerate(spec.constraints):
+        if not isinstance(tw, TimeWindows):
+            continue
+        rule = data["constraints"][k]
+        rule["time_unit_s"] = None
+        if tw.time_unit_s is not None and "speed" not in tw.model_fields_set:
+            rule["speed"] = kmh * tw.time_unit_s / 3600.0
+            said.append(f"at {kmh:g} km/h ({rule['speed']:g} km a unit of {tw.time_unit_s:g} s)")
+        else:
+            said.append(f"at their speed of {tw.speed:g} a unit")
+    if not said:
+        return ""
+    return f" The time windows count travel as those kilometres {', '.join(dict.fromkeys(said))}."

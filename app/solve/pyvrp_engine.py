@@ -2,9 +2,10 @@
 
 Covered: total distance (plus the prizes of skipped optional stops); capacity, max stops per route (a second
 load dimension, one unit per stop), max route length (VehicleType.max_distance), time windows (durations =
-distance / speed), one stop per group (mutually exclusive ClientGroups); one depot or a depot per route, open
-ends (a dummy end depot every stop reaches at distance 0); a free route count, or a fixed one when empty routes
-are allowed (or there is one route, which a required stop keeps non-empty). Everything else is declined:
+the verifier's travel times: distance / speed, or the road engine's seconds), one stop per group (mutually
+exclusive ClientGroups); one depot or a depot per route, open ends (a dummy end depot every stop reaches at
+distance 0); a free route count, or a fixed one when empty routes are allowed (or there is one route, which a
+required stop keeps non-empty). Everything else is declined:
 PyVRP cannot force routes to be non-empty, order stops across routes, pin a stop to a route or pick exactly k.
 
 PyVRP works on integers, so distances, times and loads share one scale: the smallest power of ten that makes
@@ -37,7 +38,7 @@ from app.problem.constraints import Capacity, MaxRouteLength, MaxStopsPerRoute, 
 from app.problem.magnitudes import MAX_COUNT
 from app.problem.spec import Objective
 from app.solve.types import FLEET_REASON, Budget, Candidate, Proposal, Traits, spaced
-from app.verify import Compiled
+from app.verify import Compiled, travel_times
 from app.verify.rules import Rules, fleet_of, rules_of
 
 MAX_LOCATIONS = 3000  # two int64 matrices of 3000^2 are 144 MB; larger pure tours go to the TSP engine
@@ -115,7 +116,7 @@ def _time_data(problem: Compiled, tw: TimeWindows) -> tuple[np.ndarray, list[tup
     """Travel times, windows and end_by relative to the common start time, in the spec's units."""
     wins = [(w[0] - tw.start_time, w[1] - tw.start_time) if w is not None else None for w in problem.windows]
     end_f = tw.end_by - tw.start_time if tw.end_by is not None else None
-    return problem.matrix / tw.speed, wins, end_f
+    return travel_times(problem, tw), wins, end_f
 
 
 def time_values(problem: Compiled, tw: TimeWindows) -> list[np.ndarray]:

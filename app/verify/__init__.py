@@ -6,7 +6,16 @@ answer can escape before anyone searches (app/verify/prover.py), for the interpr
 """
 
 from app.verify.prover import find_conflict, infeasibility_reasons
-from app.verify.verifier import Compiled, Indexed, Verdict, compile_spec, index_spec, objective_value, verify
+from app.verify.verifier import (
+    Compiled,
+    Indexed,
+    Verdict,
+    compile_spec,
+    index_spec,
+    objective_value,
+    travel_times,
+    verify,
+)
 
 __all__ = [
     "Compiled",
@@ -17,5 +26,6 @@ __all__ = [
     "index_spec",
     "infeasibility_reasons",
     "objective_value",
+    "travel_times",
     "verify",
 ]

@@ -23,21 +23,24 @@ from app.problem.constraints import _num
 from app.problem.spec import ProblemSpec
 from app.problem.view import Violation
 from app.verify.rules import Fleet, Rules, exceeds, fleet_of, rules_of
-from app.verify.verifier import Compiled, Indexed, compile_spec, index_spec, verify
+from app.verify.verifier import Compiled, Indexed, compile_spec, index_spec, travel_times, verify
+
+# distances no route can beat, and per time-window rule (times, divisor): its travel times are times / divisor
+Reach = tuple[np.ndarray | None, list[tuple[np.ndarray, float] | None]]
 
 
 def infeasibility_reasons(problem: Compiled) -> list[str]:
     """Sentences naming the constraints that cannot all hold; empty when none is provably broken."""
-    return _reasons(problem, lambda: shortest_paths(problem))
+    return _reasons(problem, lambda: reaches(problem))
 
 
 def find_conflict(spec: ProblemSpec) -> str | None:
     """The same sentences for a spec nobody has compiled yet, as one text; None when none is provably
     broken."""
-    return " ".join(_reasons(index_spec(spec), lambda: shortest_paths(compile_spec(spec)))) or None
+    return " ".join(_reasons(index_spec(spec), lambda: reaches(compile_spec(spec)))) or None
 
 
-def _reasons(problem: Indexed, distances: Callable[[], np.ndarray | None]) -> list[str]:
+def _reasons(problem: Indexed, distances: Callable[[], Reach]) -> list[str]:
     rules = rules_of(problem)
     fleet = fleet_of(problem)
     reasons: list[str] = []
@@ -55,18 +58,35 @@ def _reasons(problem: Indexed, distances: Callable[[], np.ndarray | None]) -> li
     return reasons
 
 
-def shortest_paths(problem: Compiled, most: int = 400) -> np.ndarray | None:
-    """Distances no route can beat: the matrix itself for geometric metrics; for an explicit matrix,
-    which may break the triangle inequality, its shortest paths (None when too big to compute)."""
+def shortest_paths(problem: Compiled, most: int = 400, given: np.ndarray | None = None) -> np.ndarray | None:
+    """Distances no route can beat (or times, for `given` travel times): the matrix itself for geometric
+    metrics; for an explicit matrix, which may break the triangle inequality, its shortest paths (None when
+    too big to compute)."""
+    matrix = problem.matrix if given is None else given
     if problem.spec.metric.geometric:
-        return problem.matrix
-    n = problem.matrix.shape[0]
+        return matrix
+    n = matrix.shape[0]
     if n > most:
         return None
-    d = problem.matrix.copy()
+    d = matrix.copy()
     for k in range(n):
         np.minimum(d, d[:, k : k + 1] + d[k : k + 1, :], out=d)
     return d
+
+
+def reaches(problem: Compiled) -> Reach:
+    """Distances no route can beat, and for each time-window rule the travel times none can: the rule's
+    distance / speed, or its road seconds' own shortest paths (the engine's times need not obey the triangle
+    inequality either)."""
+    reach = shortest_paths(problem)
+    clocks: list[tuple[np.ndarray, float] | None] = []
+    for tw in rules_of(problem).windows:
+        if tw.time_unit_s is None:  # divided leg by leg: no second n x n matrix for a rule of distance / speed
+            clocks.append((reach, tw.speed) if reach is not None else None)
+        else:
+            times = shortest_paths(problem, given=travel_times(problem, tw))
+            clocks.append((times, 1.0) if times is not None else None)
+    return reach, clocks
 
 
 def _allowed_routes(rules: Rules, fleet: Fleet, stop: str) -> list[int]:
@@ -76,7 +96,7 @@ def _allowed_routes(rules: Rules, fleet: Fleet, stop: str) -> list[int]:
     return list(range(len(fleet.starts)))
 
 
-def _misfit(problem: Indexed, rules: Rules, fleet: Fleet, stop: str, reach: np.ndarray | None) -> str | None:
+def _misfit(problem: Indexed, rules: Rules, fleet: Fleet, stop: str, reach: Reach | None) -> str | None:
     """Why a stop fits no route on its own, or None when some route could take it alone."""
     if stop in rules.pin_conflicts:
         shown = " and on route ".join(str(r) for r in rules.pin_conflicts[stop])
@@ -102,14 +122,15 @@ def _misfit(problem: Indexed, rules: Rules, fleet: Fleet, stop: str, reach: np.n
     return None
 
 
-def _route_misfit(problem: Indexed, rules: Rules, fleet: Fleet, stop: str, r: int, m: np.ndarray) -> str | None:
-    """Why a stop cannot be on route slot r, even alone (`m`: distances no route can beat)."""
+def _route_misfit(problem: Indexed, rules: Rules, fleet: Fleet, stop: str, r: int, reach: Reach) -> str | None:
+    """Why a stop cannot be on route slot r, even alone (`reach`: distances and times no route can beat)."""
+    m, clocks = reach
     i = problem.index_of[stop]
     start, end = fleet.start(r), fleet.end(r)
     s = problem.index_of[start]
     e = problem.index_of[end] if end is not None else None
     which = f"route {r + 1}" if not fleet.shared_ends else "a route"
-    if rules.max_length is not None:
+    if rules.max_length is not None and m is not None:
         trip = float(m[s, i]) + (float(m[i, e]) if e is not None else 0.0)
         if exceeds(trip, rules.max_length):
             way = f"from {start} to {stop}" + (f" and on to {end}" if e is not None else "")
@@ -118,8 +139,11 @@ def _route_misfit(problem: Indexed, rules: Rules, fleet: Fleet, stop: str, r: in
                 f"limit of {_num(rules.max_length)}."
             )
     window = problem.windows[i]
-    for tw in rules.windows:
-        arrival = tw.start_time + float(m[s, i]) / tw.speed
+    for tw, clock in zip(rules.windows, clocks, strict=True):
+        if clock is None:
+            continue
+        t, divisor = clock
+        arrival = tw.start_time + float(t[s, i]) / divisor
         if window is not None and exceeds(arrival, window[1]):
             if window[1] < tw.start_time:
                 return (
@@ -132,7 +156,7 @@ def _route_misfit(problem: Indexed, rules: Rules, fleet: Fleet, stop: str, r: in
             )
         if tw.end_by is not None and e is not None:
             begin = max(arrival, window[0]) if window is not None else arrival
-            back = begin + float(problem.service_time[i]) + float(m[i, e]) / tw.speed
+            back = begin + float(problem.service_time[i]) + float(t[i, e]) / divisor
             if exceeds(back, tw.end_by):
                 return (
                     f"{stop} cannot be served and {which} back at {end} by {_num(tw.end_by)}: even alone it "

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from app.problem.constraints import OnePerGroup, VisitExactly
+from app.problem.constraints import OnePerGroup, TimeWindows, VisitExactly
 from app.problem.fleet_rules import FleetRule, fleet_rules
 from app.problem.metrics import distance_matrix, is_symmetric
 from app.problem.spec import Objective, ProblemSpec
@@ -72,6 +72,13 @@ class Compiled(Indexed):
     symmetric: bool = True  # d(a, b) == d(b, a) for every pair: always so for coordinates
     fleet: FleetData | None = None  # fleet problems (routes.vehicles): the vehicles' numbers
     fleet_rules: tuple[FleetRule, ...] = ()  # the rules the vehicles' and stops' data imply
+    durations: np.ndarray | None = None  # the spec's travel times (metric 'road': the engine's seconds)
+
+
+def travel_times(problem: Compiled, tw: TimeWindows) -> np.ndarray:
+    """Every pair's travel time under one time-window rule, as the verifier times it: every engine that
+    models the rule asks here."""
+    return tw.travel(problem.matrix, problem.durations)
 
 
 def index_spec(spec: ProblemSpec) -> Indexed:
@@ -102,6 +109,10 @@ def compile_spec(spec: ProblemSpec, matrix: np.ndarray | None = None) -> Compile
     indexed = index_spec(spec)
     given = matrix is not None
     matrix = distance_matrix(spec) if matrix is None else matrix
+    fleet = fleet_data(spec, matrix)
+    durations = None
+    if spec.durations is not None:
+        durations = fleet.durations if fleet is not None else np.asarray(spec.durations, dtype=float)
     return Compiled(
         spec=spec,
         index_of=indexed.index_of,
@@ -113,8 +124,9 @@ def compile_spec(spec: ProblemSpec, matrix: np.ndarray | None = None) -> Compile
         windows=indexed.windows,
         matrix=matrix,
         symmetric=is_symmetric(matrix) if given or spec.metric.tabled else True,
-        fleet=fleet_data(spec, matrix),
+        fleet=fleet,
         fleet_rules=tuple(fleet_rules(spec)),
+        durations=durations,
     )
 
 
@@ -137,6 +149,7 @@ def verify(spec: ProblemSpec | Compiled, routes: Sequence[Sequence[str]]) -> Ver
         position=position,
         fleet=problem.fleet,
         timelines=timelines,
+        durations=problem.durations,
     )
     for constraint in problem.spec.constraints:
         violations += constraint.check(view)

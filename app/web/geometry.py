@@ -86,6 +86,15 @@ def leg_length(spec: ProblemSpec, index: dict[str, int], a: str, b: str) -> floa
     return raw
 
 
+def leg_time(spec: ProblemSpec, windows: TimeWindows, index: dict[str, int], a: str, b: str) -> float:
+    """The travel time from a to b as the verifier times it under `windows` (the road engine's seconds in
+    its unit, or distance / speed)."""
+    seconds = None
+    if windows.time_unit_s is not None and spec.durations is not None:
+        seconds = np.array(spec.durations[index[a]][index[b]])
+    return float(windows.travel(np.array(leg_length(spec, index, a, b)), seconds))
+
+
 def _haversine(p: Location, q: Location) -> float:
     lat1, lon1, lat2, lon2 = map(math.radians, (p.lat or 0.0, p.lon or 0.0, q.lat or 0.0, q.lon or 0.0))
     a = math.sin((lat2 - lat1) / 2) ** 2 + math.cos(lat1) * math.cos(lat2) * math.sin((lon2 - lon1) / 2) ** 2
@@ -110,7 +119,7 @@ def route_points(spec: ProblemSpec, routes: list[list[str]]) -> list[list[StopPo
             leg = leg_length(spec, index, known[order - 1], label) if order > 0 else None
             arrival = None
             if windows is not None and clock is not None:
-                arrival = clock + (leg or 0.0) / windows.speed
+                arrival = clock + (leg_time(spec, windows, index, known[order - 1], label) if order > 0 else 0.0)
                 begin = max(arrival, loc.window[0]) if loc.window is not None else arrival
                 clock = begin + loc.service_time
             if load is not None and label not in depots:

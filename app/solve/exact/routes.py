@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from app.problem.constraints import EPS, TimeWindows
-from app.verify import Compiled
+from app.verify import Compiled, travel_times
 from app.verify.rules import Rules
 
 INF = np.inf
@@ -149,11 +149,17 @@ def essential_clocks(windows: Sequence[TimeWindows]) -> list[TimeWindows]:
 
     Rule B implies rule A when B leaves no earlier and drives no faster (so B's clock is never behind A's
     at any stop, waiting included) and B's return deadline is no later: every schedule B accepts, A accepts.
+    Rules that time travel differently (distance / speed, road seconds) are not compared.
     """
+
+    def slower(b: TimeWindows, a: TimeWindows) -> bool:
+        if a.time_unit_s is None and b.time_unit_s is None:
+            return b.speed <= a.speed
+        return a.time_unit_s is not None and b.time_unit_s is not None and b.time_unit_s <= a.time_unit_s
 
     def implies(b: TimeWindows, a: TimeWindows) -> bool:
         deadline = a.end_by is None or (b.end_by is not None and b.end_by <= a.end_by)
-        return b.speed <= a.speed and b.start_time >= a.start_time and deadline
+        return slower(b, a) and b.start_time >= a.start_time and deadline
 
     kept: list[TimeWindows] = []
     for i, a in enumerate(windows):
@@ -179,6 +185,7 @@ class _LabelSpec:
     length_limit: float | None  # tracked as its own dimension (bottleneck objective)
     cost_limit: float | None  # the cost is the length and must stay within it
     clocks: tuple[TimeWindows, ...]
+    times: tuple[np.ndarray, ...] = ()  # per clock, every pair's travel time as the verifier times it
 
     @property
     def dims(self) -> int:
@@ -210,11 +217,13 @@ def label_table(
     at most as large in every dimension: a later clock never helps (waiting is free and windows only close)
     and a longer length never helps, so a dominated label has no completion its dominator lacks. None when
     stopped or when the fronts outgrow the storage cap (then nothing is proven)."""
+    clocks = tuple(essential_clocks(rules.windows))
     spec = _LabelSpec(
         bottleneck=bottleneck,
         length_limit=rules.max_length if bottleneck else None,
         cost_limit=None if bottleneck else rules.max_length,
-        clocks=tuple(essential_clocks(rules.windows)),
+        clocks=clocks,
+        times=tuple(travel_times(st.problem, tw) for tw in clocks),
     )
     prob = st.problem
     m = prob.matrix
@@ -228,13 +237,15 @@ def label_table(
     dstops = m[np.ix_(st.loc, st.loc)]
     js = np.arange(n)
     origin = np.broadcast_to(_origin(spec), (n, spec.dims))
-    vals, ok = _extend(spec, origin, m[start, st.loc], np.zeros(n), early, late)
+    tstops = [t[np.ix_(st.loc, st.loc)] for t in spec.times]
+    first = [t[start, st.loc] for t in spec.times]
+    vals, ok = _extend(spec, origin, m[start, st.loc], first, np.zeros(n), early, late)
     layers = [_Labels(mask=(1 << js)[ok], last=js[ok], vals=vals[ok], parent=np.full(int(ok.sum()), -1))]
     stored = len(layers[0].mask) * (spec.dims + 3)
     for _ in range(2, n + 1):
         if stop_flag() or len(layers[-1].mask) * n * (spec.dims + 4) > CANDIDATE_FLOATS:
             return None
-        layer = _grow(spec, layers[-1], st, dstops, service, early, late)
+        layer = _grow(spec, layers[-1], st, dstops, tstops, service, early, late)
         stored += len(layer.mask) * (spec.dims + 3)
         if stored > LABEL_FLOATS:
             return None
@@ -247,6 +258,7 @@ def _grow(
     layer: _Labels,
     st: Stops,
     dstops: np.ndarray,
+    tstops: list[np.ndarray],
     service: np.ndarray,
     early: np.ndarray,
     late: np.ndarray,
@@ -260,7 +272,8 @@ def _grow(
     free = ((mask >> js) & 1 == 0) & ((mask & st.succ[js]) == 0)
     src, js, mask = src[free], js[free], mask[free]
     i = layer.last[src]
-    vals, ok = _extend(spec, layer.vals[src], dstops[i, js], service[i], early[js], late[js])
+    times = [t[i, js] for t in tstops]
+    vals, ok = _extend(spec, layer.vals[src], dstops[i, js], times, service[i], early[js], late[js])
     src, js, mask, vals = src[ok], js[ok], mask[ok] | (1 << js[ok]), vals[ok]
     keep = _pareto(mask * n + js, vals)
     return _Labels(mask=mask[keep], last=js[keep], vals=vals[keep], parent=src[keep])
@@ -276,12 +289,14 @@ def _extend(
     spec: _LabelSpec,
     labels: np.ndarray,
     legs: np.ndarray,
+    times: list[np.ndarray],
     service: np.ndarray,
     early: np.ndarray,
     late: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Labels (N, D) moved along legs (N,) to their next stops, and which of them stay feasible.
-    `service` is the service time where each label is (0 at the depot); early/late the next stop's window."""
+    `times` are the legs' travel times per clock; `service` is the service time where each label is (0 at
+    the depot); early/late the next stop's window."""
     out = np.empty(labels.shape)
     cost = labels[:, 0]
     out[:, 0] = np.maximum(cost, legs) if spec.bottleneck else cost + legs
@@ -293,8 +308,8 @@ def _extend(
         d += 1
     if spec.cost_limit is not None:
         ok &= out[:, 0] <= _tolerant(spec.cost_limit)
-    for tw in spec.clocks:
-        out[:, d] = np.maximum(labels[:, d] + service + legs / tw.speed, early)
+    for travel in times:
+        out[:, d] = np.maximum(labels[:, d] + service + travel, early)
         ok &= out[:, d] <= late
         d += 1
     return out, ok
@@ -404,9 +419,9 @@ def _close(
         d += 1
     if spec.cost_limit is not None:
         ok &= final <= _tolerant(spec.cost_limit)
-    for tw in spec.clocks:
+    for tw, times in zip(spec.clocks, spec.times, strict=True):
         if end is not None and tw.end_by is not None:
-            ok &= vals[:, d] + service[last] + back / tw.speed <= _tolerant(tw.end_by)
+            ok &= vals[:, d] + service[last] + times[st.loc, end][last] <= _tolerant(tw.end_by)
         d += 1
     mask, last, final, index = mask[ok], last[ok], final[ok], index[ok]
     order = np.lexsort((final, mask))

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from app.problem.spec import Objective
-from app.verify import Compiled
+from app.verify import Compiled, travel_times
 from app.verify.rules import empty_lengths, fleet_of, rules_of
 
 BIG = 1e12  # an unbounded time window edge, finite so differences stay well defined
@@ -126,9 +126,19 @@ class SearchModel:
         if tw is None:
             self.T = self.D
             self.node_seg: list[tuple[float, float, float, float]] = []
+            self.speed = 1.0
             return
         m = self.m
-        self.T = rows(self.dist / tw.speed)
+        n = problem.matrix.shape[0]
+        aug = np.zeros((n + 1, n + 1))
+        aug[:n, :n] = travel_times(problem, tw)  # as the verifier times it: distance / speed, or road seconds
+        index = np.array([o if o >= 0 else n for o in orig], dtype=np.int64)
+        times = aug[np.ix_(index, index)]
+        del aug  # n x n: not kept beside the times
+        self.T = rows(times)
+        # distance per unit of time, to weigh lateness against length: the rule's speed, or the road's mean
+        spent = float(times.sum())
+        self.speed = tw.speed if tw.time_unit_s is None or spent <= 0 else float(self.dist.sum()) / spent
         segs = []
         end_by = tw.end_by if tw.end_by is not None else BIG
         starts = set(self.start_nodes)
@@ -185,7 +195,7 @@ class SearchModel:
         s = self.scale
         demands = [self.demand[i] for i in range(self.m) if self.demand[i] > 0]
         unit_demand = float(np.mean(demands)) if demands else 1.0
-        speed = self.rules.tw.speed if self.rules.tw is not None else 1.0
+        speed = self.speed
         return Weights(
             capacity=4.0 * s / unit_demand,
             length=4.0,

@@ -173,7 +173,7 @@ class Engine:
         v = self.sol.violations()
         demands = [d for d in md.demand[: md.m] if d > 0]
         unit = sum(demands) / len(demands) if demands else 1.0
-        speed = md.rules.tw.speed if md.rules.tw is not None else 1.0
+        speed = md.speed
         missing = sum(1 for x in md.required if self.sol.route_of[x] < 0)
         return (
             v["capacity"] / unit
