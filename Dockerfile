@@ -2,7 +2,7 @@
 FROM python:3.12-slim
 WORKDIR /app
 ENV PYTHONDONTWRITEBYTECODE=1 PYTHONUNBUFFERED=1
-# gcc builds the TSP engine's C inner loop (setup.py; without it the engine falls back to pure Python);
+# gcc builds the C inner loops of the TSP engine and the fleet search (setup.py; without it, pure Python);
 # npm installs the offline world map (the same package and version as the Makefile's `vendor` target).
 RUN apt-get update && apt-get install -y --no-install-recommends nodejs npm gcc libc6-dev \
     && rm -rf /var/lib/apt/lists/* \

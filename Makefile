@@ -12,7 +12,7 @@ HELSINKI := vendor/osm/Helsinki.osm.pbf
 
 .PHONY: install install-test vendor browser run test lint bench eval screenshots
 
-$(VENV)/.installed: pyproject.toml setup.py app/solve/_tourc.c
+$(VENV)/.installed: pyproject.toml setup.py app/solve/_tourc.c app/solve/_fleetc.c
 	@test -n "$(PYTHON)" || { echo "no Python 3.12 found (python3.12, pyenv's 3.12); install one or pass PYTHON=" >&2; exit 1; }
 	@# a venv of another Python (3.11 before the switch) is made again, not patched over
 	$(VENV)/bin/python -c 'import sys; assert sys.version_info[:2] == (3, 12)' 2>/dev/null || $(PYTHON) -m venv --clear $(VENV)

@@ -13,12 +13,15 @@ deliveries aboard at its start, limits and skills; the portfolio still judges ev
 
 from __future__ import annotations
 
+import importlib
 import math
 import random
 import time
 from collections.abc import Callable, Iterator, Sequence
 from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, field
+from types import ModuleType
+from typing import Any
 
 import numpy as np
 
@@ -26,6 +29,12 @@ from app.problem.timeline import BreakData, FleetData, place_breaks
 from app.problem.vehicles import Vehicle
 from app.solve.types import YIELD_GAP_S
 from app.verify import Compiled
+
+native: ModuleType | None
+try:
+    native = importlib.import_module("app.solve._fleetc")
+except ImportError:  # built optionally (setup.py); the Python search below is the fallback
+    native = None
 
 INF = math.inf
 TEMPERATURE = 1.0  # simulated annealing's start, as a share of the cost per task; it falls to 0 at the deadline
@@ -654,7 +663,11 @@ def improving(
     problem: Compiled, deadline: float, seed: int = 0, should_stop: Callable[[], bool] = lambda: False
 ) -> Iterator[list[list[str]]]:
     """Better and better routes until `deadline` (time.monotonic()): the construction's, then ruin and recreate's
-    improvements at most one per YIELD_GAP_S (each is verified and stored), and the best at the end."""
+    improvements at most one per YIELD_GAP_S (each is verified and stored), and the best at the end. With the
+    compiled search built, that one (`improving_native`)."""
+    if native is not None:
+        yield from improving_native(problem, deadline, seed, should_stop)
+        return
     inst = instance(problem)
     rng = random.Random(seed)
     vehicles = len(inst.fleet.vehicles)
@@ -699,3 +712,238 @@ def improving(
                     yield best.labels(inst)
     if best.rank(inst) != shown:
         yield best.labels(inst)
+
+
+# ---------------------------------------------------------------- the compiled search (app/solve/_fleetc.c)
+
+NEIGHBOURS = 100  # each task's nearest tasks the ruin walks (and the first ten the moves between routes try)
+SLICE_S = 0.1  # one call of the compiled loop: progress, cancellation and yields come between calls
+# The annealing's temperature, as a share of the construction's cost per task: from START to END, falling
+# geometrically over the time.
+TEMPERATURE_START = 2.0
+TEMPERATURE_END = 0.02
+
+I32 = np.int32
+F64 = np.float64
+
+
+def native_arrays(inst: Instance) -> tuple[Any, ...]:
+    """The instance as the flat arrays the compiled search reads (their order: _fleetc.c, py_new)."""
+    fleet, n = inst.fleet, inst.n
+    size = n + 1
+    vehicles = len(fleet.vehicles)
+    dims = inst.dims
+    travel_kinds: dict[int, int] = {}
+    cost_kinds: dict[int, int] = {}
+    travel_rows: list[np.ndarray] = []
+    cost_rows: list[np.ndarray] = []
+    tkind: list[int] = []
+    ckind: list[int] = []
+    for v in range(vehicles):
+        for matrix, kinds, rows, out in (
+            (inst.travel[v], travel_kinds, travel_rows, tkind),
+            (inst.cost[v], cost_kinds, cost_rows, ckind),
+        ):
+            if id(matrix) not in kinds:
+                kinds[id(matrix)] = len(rows)
+                rows.append(np.asarray(matrix, dtype=F64))
+            out.append(kinds[id(matrix)])
+    brk_first: list[int] = []
+    brk_count: list[int] = []
+    brk_wfirst: list[int] = []
+    brk_wcount: list[int] = []
+    brk_dur: list[float] = []
+    brk_wa: list[float] = []
+    brk_wb: list[float] = []
+    for v in range(vehicles):
+        brk_first.append(len(brk_dur))
+        brk_count.append(len(inst.breaks[v]))
+        for windows, duration in inst.breaks[v]:
+            brk_dur.append(duration)
+            brk_wfirst.append(len(brk_wa))
+            brk_wcount.append(len(windows))
+            brk_wa += [a for a, _ in windows]
+            brk_wb += [b for _, b in windows]
+    win_first: list[int] = []
+    win_count: list[int] = []
+    win_a: list[float] = []
+    win_b: list[float] = []
+    for x in range(size):
+        windows = inst.windows[x]
+        win_first.append(len(win_a))
+        win_count.append(len(windows))
+        win_a += [a for a, _ in windows]
+        win_b += [b for _, b in windows]
+    change = np.zeros((size, dims))
+    init = np.zeros((size, dims))
+    kind = np.zeros(size, dtype=I32)
+    partner = np.full(size, -1, dtype=I32)
+    task_of = np.full(size, -1, dtype=I32)
+    tasks = len(inst.tasks)
+    tnode = np.full((tasks, 2), -1, dtype=I32)
+    allowed = np.zeros((tasks, vehicles), dtype=np.uint8)
+    starts = sorted(set(inst.starts))
+    far = np.zeros(tasks)
+    demand = np.zeros(tasks)
+    for t, task in enumerate(inst.tasks):
+        allowed[t, list(task.vehicles)] = 1
+        far[t] = max(inst.distance[s][task.nodes[0]] for s in starts)
+        demand[t] = sum(task.delivery) + sum(task.pickup)
+        if len(task.nodes) == 1:
+            (j,) = task.nodes
+            kind[j] = 1
+            init[j] = task.delivery
+            change[j] = np.asarray(task.pickup) - np.asarray(task.delivery)
+            tnode[t, 0] = j
+        else:
+            p, d = task.nodes
+            kind[p], kind[d] = 2, 3
+            partner[p], partner[d] = d, p
+            change[p], change[d] = task.pickup, -np.asarray(task.pickup)
+            tnode[t] = (p, d)
+        for x in task.nodes:
+            task_of[x] = t
+    k = min(NEIGHBOURS, max(0, tasks - 1))
+    near = np.full((tasks, k), -1, dtype=I32)
+    for t in range(tasks):
+        row = inst.near[t][:k]
+        near[t, : len(row)] = row
+    cap = np.array([c if c is not None else (INF,) * dims for c in inst.capacity], dtype=F64).reshape(vehicles, dims)
+
+    def f(values: Any) -> bytes:
+        return np.ascontiguousarray(values, dtype=F64).tobytes()
+
+    def i(values: Any) -> bytes:
+        return np.ascontiguousarray(values, dtype=I32).tobytes()
+
+    return (
+        n,
+        vehicles,
+        dims,
+        tasks,
+        k,
+        len(travel_rows),
+        len(cost_rows),
+        f(np.stack(travel_rows)),
+        f(np.stack(cost_rows)),
+        f(inst.distance),
+        i(tkind),
+        i(ckind),
+        i(inst.starts),
+        i(inst.ends),
+        i([min(m, 1 << 30) for m in inst.max_tasks]),
+        i(inst.kind),
+        f([s[0] for s in inst.shift]),
+        f([s[1] for s in inst.shift]),
+        f(cap),
+        f(inst.max_travel),
+        f(inst.max_distance),
+        f(inst.fixed),
+        i(brk_first),
+        i(brk_count),
+        f(brk_dur),
+        i(brk_wfirst),
+        i(brk_wcount),
+        f(brk_wa),
+        f(brk_wb),
+        f(inst.service),
+        i(win_first),
+        i(win_count),
+        f(win_a),
+        f(win_b),
+        f(change),
+        f(init),
+        i(kind),
+        i(partner),
+        i(task_of),
+        i(tnode),
+        f([task.priority for task in inst.tasks]),
+        f(far),
+        f(demand),
+        allowed.tobytes(),
+        i(near),
+    )
+
+
+class NativeSearch:
+    """The compiled search's state over one problem: routes in and out as node indices per vehicle."""
+
+    def __init__(self, inst: Instance, seed: int = 0) -> None:
+        assert native is not None
+        self.inst = inst
+        self.state = native.new(native_arrays(inst), seed & 0xFFFFFFFFFFFFFFFF)
+
+    def construct(self) -> None:
+        assert native is not None
+        native.construct(self.state)
+
+    def load(self, routes: Sequence[Sequence[int]]) -> bool:
+        """Make `routes` (node indices, one list per vehicle, fewer lists: the rest empty) the current
+        solution; False when one breaks a rule."""
+        assert native is not None
+        vehicles = len(self.inst.fleet.vehicles)
+        rows = [list(r) for r in routes] + [[] for _ in range(vehicles - len(routes))]
+        lens = np.array([len(r) for r in rows], dtype=I32)
+        stops = np.array([x for r in rows for x in r], dtype=I32)
+        return bool(native.load(self.state, lens.tobytes(), stops.tobytes()))
+
+    def routes(self, best: bool = True) -> list[list[int]]:
+        assert native is not None
+        lens_b, stops_b = native.routes(self.state, best)
+        lens = np.frombuffer(lens_b, dtype=I32)
+        stops = np.frombuffer(stops_b, dtype=I32)
+        out, at = [], 0
+        for count in lens:
+            out.append([int(x) for x in stops[at : at + count]])
+            at += int(count)
+        return out
+
+    def rank(self, best: bool = True) -> tuple[float, float, float]:
+        assert native is not None
+        found: tuple[float, float, float] = native.rank(self.state, best)
+        return found
+
+    def run(self, seconds: float, t0: float, t1: float) -> tuple[bool, int]:
+        assert native is not None
+        improved, iterations = native.run(self.state, seconds, t0, t1)
+        return bool(improved), int(iterations)
+
+    def descend(self, moves: int) -> float:
+        """The local search alone with the moves of `moves` (the MOVE_* bits) to a local optimum: the cost
+        it saved."""
+        assert native is not None
+        return float(native.descend(self.state, moves))
+
+    def labels(self, best: bool = True) -> list[list[str]]:
+        out = [[self.inst.fleet.labels[x] for x in r] for r in self.routes(best)]
+        while out and not out[-1]:
+            out.pop()
+        return out
+
+
+def improving_native(
+    problem: Compiled, deadline: float, seed: int = 0, should_stop: Callable[[], bool] = lambda: False
+) -> Iterator[list[list[str]]]:
+    """`improving` with the compiled search: its construction, then annealing over ruin and recreate in
+    slices of SLICE_S until `deadline`, an improvement yielded at most once per YIELD_GAP_S."""
+    inst = instance(problem)
+    search = NativeSearch(inst, seed)
+    search.construct()
+    yield search.labels()
+    shown, last = search.rank(), time.monotonic()
+    begun = time.monotonic()
+    span = max(1e-3, deadline - begun)
+    served = max(1, sum(len(r) for r in search.routes()))
+    per_task = max(1e-9, search.rank()[2] / served)
+    t_start, t_end = TEMPERATURE_START * per_task, TEMPERATURE_END * per_task
+    while (now := time.monotonic()) < deadline and not should_stop():
+        seconds = min(SLICE_S, deadline - now)
+        a, b = (now - begun) / span, (now + seconds - begun) / span
+        ratio = t_end / t_start
+        search.run(seconds, t_start * ratio**a, t_start * ratio**b)
+        rank = search.rank()
+        if rank != shown and time.monotonic() - last >= YIELD_GAP_S:
+            shown, last = rank, time.monotonic()
+            yield search.labels()
+    if search.rank() != shown:
+        yield search.labels()
