@@ -7,13 +7,19 @@ distances are the `distances` matrix (the durations where none is given, with no
 Costs follow VROOM: `per_hour` (default 3600) per hour of travel and `per_km` per km, so with the defaults
 the cost is the travel time in seconds; a `costs` matrix replaces both.
 
+Without matrices, places given as coordinates (`location`, a vehicle's `start` and `end`: [lon, lat]) are
+measured by the road engine, as VROOM asks OSRM or Valhalla: the spec is metric 'road', its distances road
+km (VROOM's metres are km x 1000 here: `max_distance` in, distances out) and its durations road seconds,
+filled in by app/roads/resolve.py before the run solves.
+
 Breaks become the vehicle's breaks (a break's `max_load` is refused). What this module does not model yet is
-refused with the field named (`VroomInputError`): setup
-times, per-type durations, several profiles, a vehicle without a start, coordinates without matrices.
+refused with the field named (`VroomInputError`): setup times, per-type durations, several profiles, a
+vehicle without a start.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
@@ -131,7 +137,7 @@ class Task:
 
     type: TaskType
     id: int
-    location_index: int
+    location_index: int | None  # None when places are coordinates (no matrices)
     description: str | None
     location: list[float] | None
     priority: int
@@ -146,9 +152,37 @@ class VroomProblem:
     spec: ProblemSpec
     tasks: dict[str, Task]  # stop label -> task
     vehicles: list[Vehicle]  # route i is vehicles[i]
-    depot_index: dict[str, int]  # depot label -> location_index
+    depot_index: dict[str, int]  # depot label -> location_index (over matrices)
     has_distances: bool
     dims: int
+    depot_location: dict[str, list[float]] | None = None  # depot label -> [lon, lat] (places as coordinates)
+    metres: float = 1.0  # VROOM's metres in one unit of the spec's distance (1000: road km)
+    fields: dict[str, str] | None = None  # location label -> the input's field that placed it
+
+    @property
+    def by_road(self) -> bool:
+        """Places are coordinates, measured by the road engine (metric 'road')."""
+        return self.depot_location is not None
+
+
+def _by_road(data: VroomInput) -> bool:
+    """No matrices, and places given as coordinates: the road engine measures them."""
+    if data.matrices is not None or data.matrix is not None:
+        return False
+    steps: list[Step] = [*data.jobs, *(s for shipment in data.shipments for s in (shipment.pickup, shipment.delivery))]
+    return any(s.location is not None for s in steps) or any(v.start or v.end for v in data.vehicles)
+
+
+def coordinates(value: list[float] | None, field: str) -> tuple[float, float]:
+    """A place as VROOM writes it, [lon, lat], checked: (lat, lon)."""
+    if value is None:
+        raise VroomInputError(field, "needed: with no matrices, every place is [lon, lat] for the road engine")
+    if len(value) != 2 or not all(math.isfinite(v) for v in value):
+        raise VroomInputError(field, "must be [lon, lat]: two finite numbers")
+    lon, lat = value
+    if not (-180 <= lon <= 180 and -90 <= lat <= 90):
+        raise VroomInputError(field, f"[{lon:g}, {lat:g}] is no [lon, lat]: longitude within ±180, latitude ±90")
+    return lat, lon
 
 
 def _matrices(data: VroomInput) -> tuple[Matrix, Matrix | None, Matrix | None]:
@@ -166,7 +200,9 @@ def _matrices(data: VroomInput) -> tuple[Matrix, Matrix | None, Matrix | None]:
     elif data.matrix is not None:
         found, where = (data.matrix, None, None), "matrix"
     else:
-        raise VroomInputError("matrices", "custom matrices are needed: this server calls no routing engine")
+        raise VroomInputError(
+            "matrices", "custom matrices are needed, or every place as [lon, lat] coordinates for the road engine"
+        )
     size = len(found[0])
     for name, m in zip(("durations", "distances", "costs"), found, strict=True):
         if m is None:
@@ -202,22 +238,70 @@ def _amount(value: list[int] | None, dims: int, field: str) -> list[int]:
     return list(value)
 
 
+class _Places:
+    """Where the spec's locations are: matrix rows (`location_index`), or coordinates for the road engine."""
+
+    def __init__(self, data: VroomInput) -> None:
+        self.by_road = _by_road(data)
+        self.size = 0
+        if self.by_road:
+            profiles = sorted({v.profile for v in data.vehicles})
+            if len(profiles) > 1:
+                raise VroomInputError("vehicles[].profile", f"one profile at a time for now; got {', '.join(profiles)}")
+            self.durations: Matrix | None = None
+            self.distances: Matrix | None = None
+            self.costs: Matrix | None = None
+        else:
+            self.durations, self.distances, self.costs = _matrices(data)
+            self.size = len(self.durations)
+        self.rows: list[int] = []  # matrix row per location, in location order
+        self.locations: list[dict[str, Any]] = []
+        self.depot_index: dict[str, int] = {}
+        self.depot_location: dict[str, list[float]] = {}
+        self.fields: dict[str, str] = {}
+
+    def depot(self, index: int | None, location: list[float] | None, field: str) -> str:
+        """The depot label of a vehicle's start or end (`field`: vehicles[i].start or .end; its matrix
+        index is field + "_index")."""
+        if self.by_road:
+            lat, lon = coordinates(location, field)
+            key = [lon, lat]
+            label = next((d for d, at in self.depot_location.items() if at == key), f"depot {len(self.depot_location)}")
+            if label not in self.depot_location:
+                self.depot_location[label] = key
+                self.locations.append({"label": label, "lat": lat, "lon": lon})
+                self.fields[label] = field
+            return label
+        row = _index(index, self.size, f"{field}_index")
+        label = f"depot {row}"
+        if label not in self.depot_index:
+            self.depot_index[label] = row
+            self.rows.append(row)
+            self.locations.append({"label": label})
+        return label
+
+    def stop(self, label: str, step: Step, field: str, fields: dict[str, Any]) -> None:
+        """A task's location: its matrix row, or its coordinates."""
+        place: dict[str, Any] = {}
+        if self.by_road:
+            lat, lon = coordinates(step.location, f"{field}.location")
+            place = {"lat": lat, "lon": lon}
+            self.fields[label] = f"{field}.location"
+        else:
+            self.rows.append(_index(step.location_index, self.size, f"{field}.location_index"))
+        self.locations.append({"label": label, **place, **fields})
+
+    def row(self) -> int | None:
+        """The matrix row of the location added last (None for coordinates)."""
+        return None if self.by_road else self.rows[-1]
+
+
 def read_vroom(data: VroomInput) -> VroomProblem:
     """The fleet ProblemSpec of a VROOM input; VroomInputError names the field of what it cannot take."""
-    durations, distances, costs = _matrices(data)
-    size = len(durations)
+    places = _Places(data)
+    distances, costs = places.distances, places.costs
+    by_road = places.by_road
     dims = len(data.vehicles[0].capacity or [])
-    rows: list[int] = []
-    locations: list[dict[str, Any]] = []
-    depot_index: dict[str, int] = {}
-
-    def depot(index: int) -> str:
-        label = f"depot {index}"
-        if label not in depot_index:
-            depot_index[label] = index
-            rows.append(index)
-            locations.append({"label": label})
-        return label
 
     vehicles: list[dict[str, Any]] = []
     seen_vehicles: set[int] = set()
@@ -226,7 +310,9 @@ def read_vroom(data: VroomInput) -> VroomProblem:
         if v.id in seen_vehicles:
             raise VroomInputError(f"{field}.id", f"vehicle id {v.id} appears twice")
         seen_vehicles.add(v.id)
-        if v.start_index is None:
+        if by_road and v.start is None:
+            raise VroomInputError(f"{field}.start", "a vehicle needs a start [lon, lat] (open starts are not modelled)")
+        if not by_road and v.start_index is None:
             what = "start_index" if v.start is None else "start"
             raise VroomInputError(f"{field}.{what}", "a vehicle needs a start_index (open starts are not modelled)")
         breaks = []
@@ -249,27 +335,29 @@ def read_vroom(data: VroomInput) -> VroomProblem:
             raise VroomInputError(f"{field}.costs.per_task_hour", "a cost per task hour is not modelled yet")
         if costs is not None and v.costs.per_hour != 3600:
             raise VroomInputError(f"{field}.costs.per_hour", "a custom costs matrix excludes per_hour")
-        if distances is None and (v.costs.per_km or v.max_distance is not None):
+        if not by_road and distances is None and (v.costs.per_km or v.max_distance is not None):
             what = "costs.per_km" if v.costs.per_km else "max_distance"
             raise VroomInputError(f"{field}.{what}", "needs a distances matrix")
         if dims and v.capacity is None:
             raise VroomInputError(f"{field}.capacity", f"needed, with {dims} components like the first vehicle's")
         capacity = _amount(v.capacity, dims, f"{field}.capacity") if dims else None
+        has_end = (v.end if by_road else v.end_index) is not None
+        metres = 1000.0 if by_road else 1.0  # VROOM's metres in a unit of the spec's distance: road km
         entry: dict[str, Any] = {
             "name": v.description or f"vehicle {v.id}",
-            "start": depot(_index(v.start_index, size, f"{field}.start_index")),
-            "end": depot(_index(v.end_index, size, f"{field}.end_index")) if v.end_index is not None else None,
+            "start": places.depot(v.start_index, v.start, f"{field}.start"),
+            "end": places.depot(v.end_index, v.end, f"{field}.end") if has_end else None,
             "capacity": capacity,
             "shift": list(v.time_window) if v.time_window is not None else None,
             "skills": [str(s) for s in v.skills] if v.skills else None,
             "breaks": breaks or None,
             "max_tasks": v.max_tasks,
             "max_travel_time": v.max_travel_time,
-            "max_distance": v.max_distance,
+            "max_distance": v.max_distance / metres if v.max_distance is not None else None,
             "speed_factor": v.speed_factor,
             "fixed_cost": v.costs.fixed,
             "cost_per_time": v.costs.per_hour / 3600 if costs is None else 0.0,
-            "cost_per_distance": v.costs.per_km / 1000 if costs is None else 0.0,
+            "cost_per_distance": v.costs.per_km * metres / 1000 if costs is None else 0.0,
         }
         if v.time_window is not None and v.time_window[0] > v.time_window[1]:
             raise VroomInputError(f"{field}.time_window", "must be [start, end] with start <= end")
@@ -280,19 +368,15 @@ def read_vroom(data: VroomInput) -> VroomProblem:
 
     def stop(label: str, step: Step, field: str, fields: dict[str, Any]) -> None:
         _refuse_unmodelled(step, field)
-        index = _index(step.location_index, size, f"{field}.location_index")
         windows = step.time_windows
         for k, (a, b) in enumerate(windows or []):
             if a > b:
                 raise VroomInputError(f"{field}.time_windows[{k}]", "must be [start, end] with start <= end")
-        rows.append(index)
-        locations.append(
-            {
-                "label": label,
-                "service_time": step.service,
-                "windows": [list(w) for w in windows] if windows else None,
-                **fields,
-            }
+        places.stop(
+            label,
+            step,
+            field,
+            {"service_time": step.service, "windows": [list(w) for w in windows] if windows else None, **fields},
         )
 
     seen_jobs: set[int] = set()
@@ -316,7 +400,7 @@ def read_vroom(data: VroomInput) -> VroomProblem:
                 "priority": job.priority or None,
             },
         )
-        tasks[label] = Task("job", job.id, rows[-1], job.description, job.location, job.priority, delivery, pickup)
+        tasks[label] = Task("job", job.id, places.row(), job.description, job.location, job.priority, delivery, pickup)
     seen: dict[str, set[int]] = {"pickup": set(), "delivery": set()}
     for i, shipment in enumerate(data.shipments):
         field = f"shipments[{i}]"
@@ -333,7 +417,7 @@ def read_vroom(data: VroomInput) -> VroomProblem:
             none = [0] * dims
             delivered, picked = (none, amount) if kind == "pickup" else (amount, none)
             tasks[label] = Task(
-                kind, step.id, rows[-1], step.description, step.location, shipment.priority, delivered, picked
+                kind, step.id, places.row(), step.description, step.location, shipment.priority, delivered, picked
             )
             labels.append(label)
         constraints.append(
@@ -342,17 +426,24 @@ def read_vroom(data: VroomInput) -> VroomProblem:
     if not tasks:
         raise VroomInputError("jobs", "no job and no shipment to plan")
 
+    rows = places.rows
+
     def expand(matrix: Matrix) -> list[list[float]]:
         return [[float(matrix[a][b]) for b in rows] for a in rows]
 
+    numbers: dict[str, Any] = {"metric": "road"}  # the road engine's km and seconds, filled in before solving
+    if places.durations is not None:
+        numbers = {
+            "metric": "matrix",
+            "matrix": expand(distances if distances is not None else places.durations),
+            "durations": expand(places.durations),
+            "costs": expand(costs) if costs is not None else None,
+        }
     spec = ProblemSpec.model_validate(
         {
             "name": "VROOM input",
-            "locations": locations,
-            "metric": "matrix",
-            "matrix": expand(distances if distances is not None else durations),
-            "durations": expand(durations),
-            "costs": expand(costs) if costs is not None else None,
+            "locations": places.locations,
+            **numbers,
             "routes": {"vehicles": vehicles},
             "constraints": constraints,
         }
@@ -361,7 +452,10 @@ def read_vroom(data: VroomInput) -> VroomProblem:
         spec=spec,
         tasks=tasks,
         vehicles=list(data.vehicles),
-        depot_index=depot_index,
-        has_distances=distances is not None,
+        depot_index=places.depot_index,
+        has_distances=distances is not None or by_road,
         dims=dims,
+        depot_location=places.depot_location if by_road else None,
+        metres=1000.0 if by_road else 1.0,
+        fields=places.fields if by_road else None,
     )

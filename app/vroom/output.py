@@ -10,7 +10,9 @@ at its delivery; every task on no route is in `unassigned` (a shipment as a `pic
 entry) with our `reason`; a route's cost is its vehicle's fixed cost plus round(travel seconds x per_hour /
 3600 + metres x per_km / 1000), or the sum of the `costs` matrix over its legs. Times come from the
 verifier's timeline (app/problem/timeline.py), the start moved as late as it can go without any service
-moving out of its window or the route ending later, as VROOM reports it.
+moving out of its window or the route ending later, as VROOM reports it. Over coordinates (no matrices)
+steps name their `location` instead of a `location_index`, and distances are the road engine's metres; the
+spec must then be the run's resolved one (its road km and seconds in).
 """
 
 from __future__ import annotations
@@ -39,7 +41,7 @@ def route_cost(problem: VroomProblem, fleet: FleetData, v: int, timeline: Timeli
         legs = sum(float(fleet.costs[a, b]) for a, b in zip(nodes, nodes[1:], strict=False))
         return vehicle.costs.fixed + _int(legs)
     travel = timeline.travel * vehicle.costs.per_hour / 3600
-    distance = timeline.distance * vehicle.costs.per_km / 1000 if problem.has_distances else 0.0
+    distance = timeline.distance * problem.metres * vehicle.costs.per_km / 1000 if problem.has_distances else 0.0
     return vehicle.costs.fixed + _int(travel + distance)
 
 
@@ -48,10 +50,13 @@ def _step(problem: VroomProblem, step: Step, kind: str, task: Task | None) -> di
     if task is not None:
         if task.location is not None:
             out["location"] = task.location
-        out["location_index"] = task.location_index
+        if task.location_index is not None:
+            out["location_index"] = task.location_index
         out["id"] = task.id
         if task.description is not None:
             out["description"] = task.description
+    elif problem.depot_location is not None:
+        out["location"] = problem.depot_location[step.label]
     else:
         out["location_index"] = problem.depot_index[step.label]
     out.update(
@@ -68,7 +73,7 @@ def _step(problem: VroomProblem, step: Step, kind: str, task: Task | None) -> di
     out["arrival"] = _int(step.arrival)
     out["duration"] = _int(step.travel)
     if problem.has_distances:
-        out["distance"] = _int(step.distance)
+        out["distance"] = _int(step.distance * problem.metres)
     out["violations"] = []
     return out
 
@@ -87,7 +92,7 @@ def _break_step(problem: VroomProblem, pause: BreakStep, vroom_id: int) -> dict[
     out["arrival"] = _int(pause.arrival)
     out["duration"] = _int(pause.travel)
     if problem.has_distances:
-        out["distance"] = _int(pause.distance)
+        out["distance"] = _int(pause.distance * problem.metres)
     out["violations"] = []
     return out
 
@@ -121,7 +126,7 @@ def _route(problem: VroomProblem, fleet: FleetData, v: int, stops: Sequence[str]
         }
     )
     if problem.has_distances:
-        route["distance"] = _int(timeline.distance)
+        route["distance"] = _int(timeline.distance * problem.metres)
     if vehicle.description is not None:
         route["description"] = vehicle.description
     route["steps"] = steps
@@ -135,7 +140,8 @@ def _unassigned(task: Task, reason: str | None) -> dict[str, Any]:
         out["description"] = task.description
     if task.location is not None:
         out["location"] = task.location
-    out["location_index"] = task.location_index
+    if task.location_index is not None:
+        out["location_index"] = task.location_index
     if reason is not None:
         out["reason"] = reason
     return out
