@@ -101,8 +101,9 @@ static inline double break_begin(const Prob *P, int k, double clock) {
 /* ------------------------------------------------------------------ routes */
 
 typedef struct {
-    int v, len, cap;
+    int v, len, cap, nb;
     int *s;
+    double *fw;   /* [(cap + 2) * (nb + 1)] the breaks' done times at position k per breaks taken (exact) */
     double *dep;  /* [cap + 1] no-break departure from path position k (0: the start) */
     double *lat;  /* [cap + 2] latest arrival at position k (1..len + 1) keeping the rest on time, no breaks */
     double *load; /* [(cap + 1) * D] after position k */
@@ -150,6 +151,8 @@ static int grow(Route *R, int need, int D) {
     R->fmax = p;
     if (!(p = realloc(R->bmax, sizeof(double) * dd))) return 0;
     R->bmax = p;
+    if (!(p = realloc(R->fw, sizeof(double) * (size_t)(cap + 2) * (size_t)(R->nb + 1)))) return 0;
+    R->fw = p;
     R->cap = cap;
     return 1;
 }
@@ -158,6 +161,46 @@ static inline int path_at(const Prob *P, const Route *R, int k) {
     if (k == 0) return P->start[R->v];
     if (k == R->len + 1) return P->end[R->v];
     return R->s[k - 1];
+}
+
+#define MAX_BREAKS 32
+
+/* One leg of the breaks' dynamic programme (app/problem/timeline.py, place_breaks): from the done times
+ * `in` at node `from` (one per number of breaks taken), drive to `to` taking more breaks on the way (each
+ * as early as its windows allow: the vehicle drives until it begins, or arrives first and waits), and serve
+ * `to` when `serve`; the done times into `out`. Returns 0 when none is finite. */
+static int dp_leg(const Prob *P, int v, const double *in, double *out, int from, int to, int serve) {
+    const int nb = P->brk_count[v], first = P->brk_first[v];
+    const double leg = TM(P, v)[(size_t)from * P->N + to];
+    int any = 0;
+    for (int b = 0; b <= nb; b++) out[b] = INF;
+    for (int b = 0; b <= nb; b++) {
+        double clock = in[b];
+        if (clock == INF) continue;
+        double left = leg;
+        for (int j = 0; b + j <= nb; j++) {
+            if (j > 0) {
+                int k = first + b + j - 1;
+                double begin = break_begin(P, k, clock);
+                if (begin == INF) break;
+                double driven = begin - clock;
+                if (driven > left) driven = left;
+                left -= driven;
+                clock = begin + P->brk_dur[k];
+            }
+            double done = clock + left;
+            if (serve) {
+                double begin = begin_at(P, to, done);
+                if (begin == INF) continue;
+                done = begin + P->service[to];
+            }
+            if (done < out[b + j]) {
+                out[b + j] = done;
+                any = 1;
+            }
+        }
+    }
+    return any;
 }
 
 /* The whole truth for vehicle v driving seq[0..len): 1 when every rule holds; its cost (fixed included). */
@@ -221,44 +264,12 @@ static int feasible_seq(State *S, int v, const int *seq, int len, double *cost_o
         }
         if (late(clock + T[(size_t)prev * N + endn], s1)) return 0;
     } else {
-        double times[34], next[34];
-        int first = P->brk_first[v];
+        double times[MAX_BREAKS + 1], next[MAX_BREAKS + 1];
         for (int b = 0; b <= nb; b++) times[b] = INF;
         times[0] = P->shift0[v];
         for (int i = 0; i <= len; i++) {
             int x = i < len ? seq[i] : endn;
-            double leg = T[(size_t)prev * N + x];
-            for (int b = 0; b <= nb; b++) next[b] = INF;
-            int any = 0;
-            for (int b = 0; b <= nb; b++) {
-                double clock = times[b];
-                if (clock == INF) continue;
-                double left = leg;
-                for (int j = 0; b + j <= nb; j++) {
-                    if (j > 0) {
-                        int k = first + b + j - 1;
-                        double begin = break_begin(P, k, clock);
-                        if (begin == INF) break;
-                        double driven = begin - clock;
-                        if (driven > left) driven = left;
-                        left -= driven;
-                        clock = begin + P->brk_dur[k];
-                    }
-                    double arrival = clock + left, done;
-                    if (i < len) {
-                        double begin = begin_at(P, x, arrival);
-                        if (begin == INF) continue;
-                        done = begin + P->service[x];
-                    } else {
-                        done = arrival;
-                    }
-                    if (done < next[b + j]) {
-                        next[b + j] = done;
-                        any = 1;
-                    }
-                }
-            }
-            if (!any) return 0;
+            if (!dp_leg(P, v, times, next, prev, x, i < len)) return 0;
             memcpy(times, next, sizeof(double) * (size_t)(nb + 1));
             prev = x;
         }
@@ -314,6 +325,12 @@ static void refresh(const Prob *P, Route *R) {
         }
         R->lat[k] = best;
     }
+    const int W = R->nb + 1;
+    double *fw = R->fw;
+    for (int b = 0; b < W; b++) fw[b] = INF;
+    fw[0] = P->shift0[v];
+    for (int k = 1; k <= len + 1; k++)
+        dp_leg(P, v, fw + (size_t)(k - 1) * W, fw + (size_t)k * W, path_at(P, R, k - 1), path_at(P, R, k), k <= len);
     if (!D) return;
     double *L = R->load;
     for (int d = 0; d < D; d++) L[d] = 0.0;
@@ -378,6 +395,44 @@ static int with_inserted(State *S, const Route *R, int p, int d, int k, int m) {
     return n;
 }
 
+/* Whether route R still keeps time (windows, breaks, shift) with p after path position k and, when d >= 0,
+ * d after position m >= k: the breaks' programme from the stored states at k, stopping as soon as the new
+ * done times are nowhere later than the route's own (the rest of the route held from those). Loads, limits
+ * and skills are checked before; R must be a route that holds. */
+static int time_ok(const Prob *P, const Route *R, int p, int k, int d, int m) {
+    const int v = R->v, W = R->nb + 1, len = R->len;
+    double a[MAX_BREAKS + 1], b[MAX_BREAKS + 1];
+    memcpy(a, R->fw + (size_t)k * W, sizeof(double) * (size_t)W);
+    int cur = path_at(P, R, k);
+    if (!dp_leg(P, v, a, b, cur, p, 1)) return 0;
+    cur = p;
+    int pos = k + 1;
+    if (d >= 0) {
+        for (; pos <= m; pos++) {
+            int x = R->s[pos - 1];
+            if (!dp_leg(P, v, b, a, cur, x, 1)) return 0;
+            memcpy(b, a, sizeof(double) * (size_t)W);
+            cur = x;
+        }
+        if (!dp_leg(P, v, b, a, cur, d, 1)) return 0;
+        memcpy(b, a, sizeof(double) * (size_t)W);
+        cur = d;
+    }
+    for (; pos <= len + 1; pos++) {
+        int x = path_at(P, R, pos);
+        if (!dp_leg(P, v, b, a, cur, x, pos <= len)) return 0;
+        if (len) {
+            const double *old = R->fw + (size_t)pos * W;
+            int later = 0;
+            for (int q = 0; q < W && !later; q++) later = a[q] > old[q];
+            if (!later) return 1;
+        }
+        memcpy(b, a, sizeof(double) * (size_t)W);
+        cur = x;
+    }
+    return !late(b[W - 1], P->shift1[v]);
+}
+
 static inline int fits(const double *cap, const double *a, const double *extra, int D) {
     for (int d = 0; d < D; d++)
         if (late(a[d] + extra[d], cap[d])) return 0;
@@ -419,8 +474,7 @@ static void best_insertion(State *S, int r, int t, Ins *best, double blink) {
                 if (!fits(cap, R->load + (size_t)k * D, pick, D)) continue;
                 if (changes && k < len && !fits(cap, R->bmax + (size_t)(k + 1) * D, pick, D)) continue;
             }
-            int n = with_inserted(S, R, p, -1, k, -1);
-            if (!feasible_seq(S, v, S->seq, n, NULL)) continue;
+            if (!time_ok(P, R, p, k, -1, -1)) continue;
             best->delta = delta;
             best->r = r;
             best->k = k;
@@ -448,8 +502,7 @@ static void best_insertion(State *S, int r, int t, Ins *best, double blink) {
                 DI[(size_t)a * N + p] + DI[(size_t)p * N + d] + DI[(size_t)d * N + b] - DI[(size_t)a * N + b];
             if (begin_d != INF && !late(begin_d + P->service[d] + T[(size_t)d * N + b], R->lat[k + 1]) &&
                 !late(R->travel + extra_t, P->max_travel[v]) && !late(R->dist + extra_d, P->max_dist[v])) {
-                int n = with_inserted(S, R, p, d, k, k);
-                if (feasible_seq(S, v, S->seq, n, NULL)) {
+                if (time_ok(P, R, p, k, d, k)) {
                     best->delta = delta;
                     best->r = r;
                     best->k = k;
@@ -481,8 +534,7 @@ static void best_insertion(State *S, int r, int t, Ins *best, double blink) {
             if (late(R->dist + dpd + DI[(size_t)node * N + d] + DI[(size_t)d * N + nx] - DI[(size_t)node * N + nx],
                      P->max_dist[v]))
                 continue;
-            int n = with_inserted(S, R, p, d, k, m);
-            if (!feasible_seq(S, v, S->seq, n, NULL)) continue;
+            if (!time_ok(P, R, p, k, d, m)) continue;
             best->delta = dl;
             best->r = r;
             best->k = k;
@@ -1164,6 +1216,14 @@ static int step(State *S, double temperature) {
     int *pool = S->pool;
     refill(S, gen, pool, &count);
     recreate(S, pool, count, pick_order(S), 0.01);
+    /* a route that lost stops may break a rule where the matrices break the triangle inequality */
+    for (int i = 0; i < S->undo_count; i++) {
+        Route *R = &S->r[S->undo_route[i]];
+        if (R->len && !feasible_seq(S, R->v, R->s, R->len, NULL)) {
+            undo_change(S);
+            return 0;
+        }
+    }
     double cost = total_cost(S);
     int cmp = compare(S->out_prio, S->out_count, cost, p0, c0, k0);
     int accept;
@@ -1221,6 +1281,7 @@ static void free_state(PyObject *capsule) {
             free(S->r[r].load);
             free(S->r[r].fmax);
             free(S->r[r].bmax);
+            free(S->r[r].fw);
         }
         free(S->r);
     }
@@ -1387,6 +1448,7 @@ static PyObject *py_new(PyObject *self, PyObject *args) {
     }
     for (int v = 0; v < P->V; v++) {
         S->r[v].v = v;
+        S->r[v].nb = P->brk_count[v];
         if (!grow(&S->r[v], 8, P->D)) {
             Py_DECREF(capsule);
             return PyErr_NoMemory();
