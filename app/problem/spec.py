@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import math
 from enum import StrEnum
-from typing import Annotated, ClassVar, Self
+from typing import Annotated, Any, ClassVar, Self
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_validator
 
 from app.problem.constraints import Constraint, PickupDelivery, TimeWindows
 from app.problem.magnitudes import MAX_COORDINATE, MAX_COUNT, MAX_MAGNITUDE, Amount, Clock
@@ -58,6 +58,28 @@ class Metric(StrEnum):
     def integral(self) -> bool:
         """Every leg a whole number by construction."""
         return self is Metric.euc_2d or self.tsplib_type is not None
+
+
+class Profile(StrEnum):
+    """How the road engine travels between the places of a metric 'road' spec (VROOM's vehicle `profile`)."""
+
+    car = "car"  # Valhalla's 'auto', OSRM's 'driving': the fastest route by car
+    bicycle = "bicycle"  # Valhalla's 'bicycle', OSRM's 'cycling'
+    foot = "foot"  # Valhalla's 'pedestrian', OSRM's 'walking'
+
+
+PROFILE_NAMES = {  # the names VROOM, OSRM and Valhalla give the same profile
+    **dict.fromkeys(("car", "auto", "driving"), Profile.car),
+    **dict.fromkeys(("bicycle", "bike", "cycling"), Profile.bicycle),
+    **dict.fromkeys(("foot", "pedestrian", "walking", "walk"), Profile.foot),
+}
+
+
+def profile_named(value: Any) -> Any:
+    """A profile by any of its names ('bike', 'pedestrian', 'Car'); anything else is left to be refused."""
+    if isinstance(value, str):
+        return PROFILE_NAMES.get(value.strip().lower(), value)
+    return value
 
 
 class Objective(StrEnum):
@@ -262,6 +284,11 @@ class ProblemSpec(BaseModel):
         default=None,
         description="fleet problems: the cost of each leg, replacing the vehicles' time and distance costs",
     )
+    profile: Annotated[Profile | None, BeforeValidator(profile_named)] = Field(
+        default=None,
+        description="metric 'road': how the road engine travels: car (the default; also 'auto', 'driving'), "
+        "bicycle ('bike', 'cycling') or foot ('pedestrian', 'walking')",
+    )
     routes: RoutesSpec
     constraints: list[Constraint] = Field(default_factory=list)
     objective: Objective = Objective.total_distance
@@ -388,8 +415,13 @@ class ProblemSpec(BaseModel):
             raise ValueError(f"locations: metric {self.metric.value!r} needs {what} for {shown}")
 
     def _check_road_clocks(self) -> None:
-        """Time windows that count the road engine's seconds need metric 'road', and its seconds once its
-        kilometres are in."""
+        """A profile, and time windows that count the road engine's seconds, need metric 'road' (and its
+        seconds once its kilometres are in)."""
+        if self.profile is not None and self.metric is not Metric.road:
+            raise ValueError(
+                f"profile: {self.profile.value!r} says how the road engine travels, which needs metric 'road', "
+                f"not {self.metric.value!r}"
+            )
         for k, c in enumerate(self.constraints):
             if not isinstance(c, TimeWindows) or c.time_unit_s is None:
                 continue

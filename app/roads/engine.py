@@ -9,9 +9,18 @@ from typing import Protocol
 
 import numpy as np
 
+from app.problem.spec import Profile
+
 Point = tuple[float, float]  # (lat, lon)
 
 DEFAULT_COSTING = "auto"  # car: the fastest route by car, as Valhalla's and OSRM's defaults are
+COSTINGS = {Profile.car: "auto", Profile.bicycle: "bicycle", Profile.foot: "pedestrian"}  # Valhalla's names
+TRAVEL = {Profile.car: "by car", Profile.bicycle: "by bicycle", Profile.foot: "on foot"}  # said in the notes
+
+
+def costing_of(profile: Profile | None) -> str:
+    """Valhalla's costing for a spec's profile (car when it names none); a server's client maps it on."""
+    return COSTINGS[profile or Profile.car]
 
 
 class RoadsUnavailable(Exception):

@@ -7,7 +7,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from app.problem.spec import ProblemSpec
-from app.roads.engine import DEFAULT_COSTING, Point, RoadEngine, RoadsUnavailable
+from app.roads.engine import DEFAULT_COSTING, Point, RoadEngine, RoadsUnavailable, costing_of
 
 MAX_LOCATIONS = 20  # Valhalla's default service limit on locations per car route
 
@@ -69,7 +69,8 @@ def road_lines(spec: ProblemSpec, routes: Sequence[Sequence[str]]) -> tuple[list
         if engine is None:
             return [None] * len(routes), ["The routes are drawn straight: no road engine is configured to draw them."]
         where = {loc.label: (float(loc.lat or 0.0), float(loc.lon or 0.0)) for loc in spec.locations}
-        lines = [road_line(engine, [where[s] for s in stops]) if len(stops) > 1 else None for stops in routes]
+        costing = costing_of(spec.profile)  # drawn as the distances were measured: by car, bicycle or on foot
+        lines = [road_line(engine, [where[s] for s in stops], costing) if len(stops) > 1 else None for stops in routes]
     except RoadsUnavailable as exc:
         return [None] * len(routes), [f"The routes are drawn straight: the road engine gave no shapes ({exc})."]
     return lines, []

@@ -17,10 +17,11 @@ import numpy as np
 from app.config import Settings, get_settings
 from app.problem.constraints import TimeWindows
 from app.problem.metrics import distance_matrix
-from app.problem.spec import Metric, ProblemSpec
-from app.roads.engine import DEFAULT_COSTING, OffRoad, RoadEngine, RoadMatrix, RoadsUnavailable
+from app.problem.spec import Metric, ProblemSpec, Profile
+from app.roads.engine import TRAVEL, OffRoad, RoadEngine, RoadMatrix, RoadsUnavailable, costing_of
 
 CLOCK_UNITS = {1.0: "second", 60.0: "minute", 3600.0: "hour"}  # what a rule's clock may count, in seconds
+FALLBACK_KMH = {Profile.bicycle: 15.0, Profile.foot: 5.0}  # a car's is ROUTEWRIGHT_ROADS_FALLBACK_KMH
 
 
 class RoadsError(ValueError):
@@ -56,7 +57,7 @@ def resolve_roads(
         if engine is None:
             unset = "no road engine is configured (ROUTEWRIGHT_ROADS_TILES or ROUTEWRIGHT_ROADS_URL)"
             return _fallback(spec, settings, unset)
-        table = engine.matrix(points, DEFAULT_COSTING)
+        table = engine.matrix(points, costing_of(spec.profile))
     except RoadsUnavailable as exc:
         name = getattr(engine, "name", None) if engine is not None else None
         return _fallback(spec, settings, f"the road engine{f' {name}' if name else ''} did not answer: {exc}")
@@ -70,9 +71,10 @@ def resolve_roads(
             "great-circle distances (metric 'haversine_km')."
         ) from exc
     data = {**spec.model_dump(mode="json"), "matrix": table.km.tolist(), "durations": table.seconds.tolist()}
+    profile = spec.profile or Profile.car
     notes = [
         f"Distances are road kilometres and travel times road seconds from {engine.name}, along its fastest "
-        f"route by car ('{DEFAULT_COSTING}')."
+        f"route {TRAVEL[profile]} ('{costing_of(profile)}')."
     ]
     for k, tw in enumerate(spec.constraints):
         if isinstance(tw, TimeWindows):
@@ -115,15 +117,17 @@ def clock_unit(tw: TimeWindows, table: RoadMatrix) -> tuple[float, str]:
 def _fallback(spec: ProblemSpec, settings: Settings, why: str) -> tuple[ProblemSpec, list[str]]:
     """Great-circle km in place of road km; for fleet problems seconds at the stated speed, and time windows
     timed at their own speed (or, when they count road seconds in a given unit, at the stated speed)."""
-    kmh = settings.roads_fallback_kmh
+    profile = spec.profile or Profile.car
+    kmh = FALLBACK_KMH.get(profile, settings.roads_fallback_kmh)
     data = {**spec.model_dump(mode="json"), "metric": Metric.haversine_km.value, "matrix": None, "durations": None}
+    data["profile"] = None  # a profile is how the road engine travels; great circles have none
     timed = ""
     clocks = _fallback_clocks(spec, data, kmh)
     great_circle = ProblemSpec.model_validate(data)
     if spec.routes.vehicles is not None:
         seconds = np.round(distance_matrix(great_circle) / kmh * 3600.0, 3)
         great_circle = ProblemSpec.model_validate({**data, "durations": seconds.tolist()})
-        timed = f", and travel times are those distances driven at {kmh:g} km/h"
+        timed = f", and travel times are those distances {TRAVEL[profile]} at {kmh:g} km/h"
     note = (
         f"Road distances were asked for, but {why}. Distances are great-circle kilometres instead "
         f"(metric haversine_km){timed}: shorter than by road.{clocks}"

@@ -8,7 +8,8 @@ Costs follow VROOM: `per_hour` (default 3600) per hour of travel and `per_km` pe
 the cost is the travel time in seconds; a `costs` matrix replaces both.
 
 Without matrices, places given as coordinates (`location`, a vehicle's `start` and `end`: [lon, lat]) are
-measured by the road engine, as VROOM asks OSRM or Valhalla: the spec is metric 'road', its distances road
+measured by the road engine, as VROOM asks OSRM or Valhalla, travelling by the vehicles' `profile` (car,
+bike or foot, by any of VROOM's, OSRM's or Valhalla's names): the spec is metric 'road', its distances road
 km (VROOM's metres are km x 1000 here: `max_distance` in, distances out) and its durations road seconds,
 filled in by app/roads/resolve.py before the run solves.
 
@@ -26,7 +27,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from app.problem.magnitudes import MAX_MAGNITUDE
-from app.problem.spec import ProblemSpec
+from app.problem.spec import PROFILE_NAMES, ProblemSpec, Profile
 
 Uint = Annotated[int, Field(ge=0, le=int(MAX_MAGNITUDE))]
 Id = Annotated[int, Field(ge=0, le=2**64 - 1)]
@@ -248,12 +249,19 @@ class _Places:
             profiles = sorted({v.profile for v in data.vehicles})
             if len(profiles) > 1:
                 raise VroomInputError("vehicles[].profile", f"one profile at a time for now; got {', '.join(profiles)}")
+            self.profile: Profile | None = PROFILE_NAMES.get(profiles[0].strip().lower())
+            if self.profile is None:
+                names = ", ".join(sorted(PROFILE_NAMES))
+                raise VroomInputError(
+                    "vehicles[0].profile", f"{profiles[0]!r} is no profile the road engine travels by ({names})"
+                )
             self.durations: Matrix | None = None
             self.distances: Matrix | None = None
             self.costs: Matrix | None = None
         else:
             self.durations, self.distances, self.costs = _matrices(data)
             self.size = len(self.durations)
+            self.profile = None  # the matrices are the profile's own
         self.rows: list[int] = []  # matrix row per location, in location order
         self.locations: list[dict[str, Any]] = []
         self.depot_index: dict[str, int] = {}
@@ -431,7 +439,8 @@ def read_vroom(data: VroomInput) -> VroomProblem:
     def expand(matrix: Matrix) -> list[list[float]]:
         return [[float(matrix[a][b]) for b in rows] for a in rows]
 
-    numbers: dict[str, Any] = {"metric": "road"}  # the road engine's km and seconds, filled in before solving
+    # the road engine's km and seconds by the vehicles' profile, filled in before solving
+    numbers: dict[str, Any] = {"metric": "road", "profile": places.profile}
     if places.durations is not None:
         numbers = {
             "metric": "matrix",
