@@ -320,6 +320,13 @@ _DEFINED_PAIR = re.compile(
     r"(?<![\w.])(?P<a>[A-Za-z]\w{0,9})\s*/\s*(?P<b>[A-Za-z]\w{0,9})\s+(?:are|=|is|mean|means|stand\s+for)\s+"
     r"(?:the\s+)?(?:grid\s+|map\s+)?(?P<wa>[A-Za-z]+)\s*/\s*(?P<wb>[A-Za-z]+)"
 )
+_COMPASS_HEADER = {
+    axis: re.compile(
+        rf"(?:^|[|,;\t{{])\s*[\"']?{axis}[\"']?\s*(?:\((?:km|m|mi|miles|metres|meters)\)\s*)?(?:[|,;\t]|[\"']?\s*:(?!\w))",
+        re.IGNORECASE | re.MULTILINE,
+    )
+    for axis in "en"
+}  # a header cell or a JSON/YAML key that is the single letter E or N
 IGNORED = "ignored"  # a column the text says to ignore: "the hours column is just for us, ignore it"
 _IGNORED_COLUMN = re.compile(
     r"\b(?:ignore|disregard|skip)\s+(?:the\s+)?[\"'`*]?(?P<a>[\w ]{1,25}?)[\"'`*]?\s+column\b|"
@@ -340,6 +347,9 @@ def defined_roles(text: str) -> dict[str, str]:
             role = next((r for r in _DEFINABLE if word.lower() in ROLE_WORDS[r]), None)
             if role is not None:
                 found.setdefault(head.lower(), role)
+    if all(_COMPASS_HEADER[axis].search(text) for axis in "en"):
+        found.setdefault("e", "x")  # headers or keys "E (km)" and "N (km)", {"e": 31, "n": 12}: east, north
+        found.setdefault("n", "y")
     for match in _IGNORED_COLUMN.finditer(text):
         header = (match.group("a") or match.group("b")).strip().lower()
         found[re.sub(r"^(?:the|this|that)\s+", "", header)] = IGNORED
@@ -361,8 +371,11 @@ def defined_roles(text: str) -> dict[str, str]:
 def column_role(header: str, defined: dict[str, str] | None = None) -> str | None:
     """'Pallets' -> 'demand', 'Service (min)' -> 'service', 'Y' -> 'y'; None for an unknown header. A header
     the text defines ('e = x') means what it says."""
-    if defined and (meant := defined.get(header.strip().strip("*_`\"'").lower())) is not None:
-        return None if meant == IGNORED else meant
+    if defined:
+        key = header.strip().strip("*_`\"'").lower()
+        for name in (key, re.sub(r"\s*[(\[][^)\]]*[)\]]\s*$", "", key)):  # "E (km)" as defined "E"
+            if (meant := defined.get(name)) is not None:
+                return None if meant == IGNORED else meant
     low = re.sub(r"\s+", " ", header.strip().strip("*_`").lower())
     bare = re.sub(r"\s*[(\[].*?[)\]]\s*", " ", low).strip().replace("-", " ")
     for text in (low, bare, bare.replace("_", " ")):

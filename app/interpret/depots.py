@@ -16,11 +16,12 @@ from app.interpret.mentions import Mention, find_mentions
 from app.interpret.places import Place, PlaceBook
 
 _THE = (
-    r"\s*(?:the\s+|my\s+|our\s+|hotel\s+|depot\s+)?(?:[a-z][\w'’]*(?:\s+[a-z][\w'’]*)?\s*\(\s*(?:the\s+|i\.?e\.?\s+|"
+    r"\s*(?:the\s+|my\s+|our\s+|hotel\s+|depot\s+)?(?:(?-i:[A-Z])[\w'’-]*\s+)?(?:[a-z][\w'’]*(?:\s+[a-z][\w'’]*)?\s*\(\s*(?:the\s+|i\.?e\.?\s+|"
     r"aka\s+)?)?$"
-)  # "start at my halls (Fenwick Hall)": the name in brackets after a description is the place
+)  # "start at my halls (Fenwick Hall)": the name in brackets after a description is the place; "from the
+# Pathology Lab" names the place Lab
 _START_AND_END = re.compile(
-    r"(?:\b(?:start|begin)\w*\s*(?:and|/|&)\s*(?:end|finish|return|come\s+back)\w*|\bround\s*trip\s+from|"
+    r"(?:\b(?:start|begin)\w*\s*(?:and|/|&|\+|n|'n')\s*(?:end|finish|return|come\s+back)\w*|\bround\s*trip\s+from|"
     r"\b(?:a\s+)?loop\s+from|\bfrom\s+and\s+back\s+to)(?:\s+|\s*(?=[:=]))(?:at|in|from|to|is|are|=|:)?" + _THE,
     re.IGNORECASE,
 )
@@ -36,6 +37,7 @@ _START = re.compile(
     r"\bfrom|\bout\s+of|\b(?:based|stationed|parked|located|living|live|lives|staying|sleeping|stay|sleep|reside|"
     r"residing)\s+(?:at|in|out\s+of)|\bhome\s+is\s+(?:at|in)|"
     r"\b(?:home\s+base|depot|base|hq|starting\s+point|start\s+point|origin|start|launch\s+(?:pad|site|point)|"
+    r"(?:start(?:ing)?|depot|home|base|origin)\s+(?:city|town|village|location|place|site|depot|base|address)|"
     r"take-?off\s+(?:point|site)|landing\s+pad)\s*(?:is|=|:)\s*(?:at|in)?|"
     r"\b(?:my|our)\s+(?:base|depot|start)\s+(?:is\s+)?(?:at|in)?)" + _THE,
     re.IGNORECASE,
@@ -227,7 +229,12 @@ def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts
         clause = text[start : inside[0].start]
         if re.search(r"\b(?:visit|see|must|before|after|include|cover)\b", clause, re.IGNORECASE):
             continue
-        if not (_BASE_CUE.search(clause) or re.fullmatch(r"\s*(?:\([^)]*\))?\s*[^\w\s]?\s*(?:the\s+)?", clause, re.I)):
+        if not (
+            _BASE_CUE.search(clause)
+            or re.fullmatch(
+                r"\s*(?:\([^)]*\))?\s*[^\w\s]?\s*(?:again\s+|also\s+|back\s+to\s+)?(?:the\s+)?", clause, re.I
+            )
+        ):
             continue  # "Church is day 1 only and Forge ...", "Van 2 has the tail-lift: Builders Yard ...": no base
         if _PUT_ON.match(text, inside[0].end):
             continue  # "Builders Yard has to go on van 2": a stop put on the route, not its base
@@ -241,7 +248,8 @@ def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts
             finish = finish or bool(departs and (_ON_TO.fullmatch(between) or _SLEEP_AT.search(between)))
             if finish and later.place.label != base:
                 end = later.place.label
-        overnight = bool(_NIGHT_OF.match(clause))  # "Saturday night we move to X": X is the next day's base
+        # "Saturday night we move to X": X is the next day's base; "Friday night I'm at X" is Friday's
+        overnight = bool(_NIGHT_OF.match(clause) and _MOVES.search(clause))
         for n in numbers:
             day = (n + 1 if noun in zero_based else n) + (1 if overnight else 0)
             corrects = _CORRECTION.search(text, max(0, ref_start - 40), stop)
@@ -266,6 +274,11 @@ _SLEEP_AT = re.compile(
     r"(?:the\s+)?$",
     re.IGNORECASE,
 )  # "Day 1: I leave the Hostal Luna and I sleep in Hostal Sol": the day ends where we sleep
+_MOVES = re.compile(
+    r"\b(?:mov(?:e|es|ed|ing)|switch\w*|chang\w*|transfer\w*|relocat\w*|check\w*\s+in|go(?:es|ing)?\s+(?:on\s+)?to|"
+    r"head\w*\s+to|travel\w*\s+to|drive\w*\s+to|ride\w*\s+to)\b",
+    re.IGNORECASE,
+)
 _NIGHT_OF = re.compile(r"^\s*(?:'s\s+)?(?:night|evening)\b", re.IGNORECASE)
 _BASE_CUE = re.compile(
     r"\b(?:based|base|from|out\s+of|start\w*|leav\w*|depart\w*|stay\w*|sleep\w*|hotel|at|in|begin\w*|camp\w*|"
@@ -307,7 +320,10 @@ _NOT_A_START_NAME = {
 
 def _cue_without_mention(text: str, book: PlaceBook, facts: Facts) -> None:
     """'start at the station' when two places are stations; 'start from Denver' when Denver is unknown."""
-    cue = r"\b(?:start|begin|leave|depart)\w*\s+(?:(?:from|at|in)\s+(?:the\s+)?|(?:the|my|our)\s+)"
+    cue = (
+        r"\b(?:start|begin|leave|depart)\w*\s+(?:(?:from|at|in)\s+(?:the\s+)?|(?:the|my|our)\s+)|"
+        r"\b(?:stay|staying|sleep|sleeping|based|lodging)\s+(?:at|in)\s+(?:the\s+|my\s+|our\s+)?"
+    )  # "we stay at the hut" with no hut listed: ask where it is, never take another place for it
     for match in re.finditer(cue, text, re.IGNORECASE):  # "start at school", "I leave the kitchen at t=0"
         name = _CUE_NAME.match(text[match.end() :])
         if name is None:

@@ -86,9 +86,12 @@ _EMPTY_OK = re.compile(
     r"cheaper|quicker)\s+to\s+do\s+(?:everything|the\s+lot|it\s+all|them\s+all|all\s+of\s+(?:it|them))\s+"
     r"(?:in|on)\s+(?:1\b|one\b|a\s+single\b|day\s*\d)|"
     r"\bunused\s+\w+\s+(?:is|are)\s+(?:fine|ok|allowed)|\b(?:leave|keep)\s+\w+\s+(?:unused|idle|empty)\b|"
-    r"\ban?\s+empty\s+(?:day|route)\s+is\s+allowed",
+    r"\ban?\s+empty\s+(?:day|route)\s+is\s+allowed|"
+    r"\b(?:stay|staying|remain|rest|resting)\s+(?:at\s+)?(?:home|in)\s+(?:on|for)\s+(?:a|one|1|some|any|either|"
+    r"(?:one|1|a)\s+or\s+(?:two|2))\s+(?:\w+\s+)?(?:of\s+(?:those|these|the|them)\s+)?(?:days?|them)\b|"
+    r"\b(?:skip|take)\s+(?:a|one|1)\s+(?:day|route)\s+(?:off\s+)?(?:if|is|would\s+be|that'?s)\b",
     re.IGNORECASE,
-)
+)  # "if it works out better to stay at home on one or two of those days that is quite all right"
 _EMPTY_NOT_OK = re.compile(
     r"\bat\s+least\s+(?:1|one)\s+(?:stop|city|place|customer|visit|call|site|village|town|sight|job|"
     r"delivery|location|node)|\b(?:no|none\s+of\s+the)\s+(?:day|route|van|truck|vehicle|robot)s?\s+(?:may|can|should|"
@@ -146,6 +149,10 @@ def read_fleet(prose: Prose) -> Facts:
                 r"\b(?:those|these|the\s+(?:other|last|first|remaining|next|following)|both\s+of\s+the)\s*$", before
             ):
                 continue  # "Friday and Saturday ... so those two days": some of the routes, not their count
+            if re.match(
+                r"\s*(?:or|to|-)\s*\d+\s+of\s+(?:those|these|them)\b|\s+of\s+(?:those|these)\b", text[match.end("n") :]
+            ):
+                continue  # "one or two of those days": some of the days already counted
             if _UNAVAILABLE.match(text, match.end()):
                 continue  # "3 drivers on holiday": a count of what is not there
             if _NO_SPLIT.search(sentence_around(text, match.start(), match.end())):

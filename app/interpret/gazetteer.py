@@ -13,6 +13,8 @@ import unicodedata
 from dataclasses import dataclass
 from functools import lru_cache
 
+from app.interpret.regions import REGION_ANCHORS
+
 EARTH_RADIUS_KM = 6371.0
 
 
@@ -44,6 +46,7 @@ class Index:
     country_names: dict[str, str]  # ISO code -> name
     states: dict[str, str]  # folded US state name or code -> code
     state_names: dict[str, str]  # code -> name
+    regions: dict[str, tuple[tuple[str, str], ...]]  # folded province/region name -> (country, admin1) pairs
 
 
 _PUNCT = re.compile(r"[.'’`]")
@@ -117,6 +120,13 @@ def index() -> Index:
     def by_pop(cities: list[City]) -> tuple[City, ...]:
         return tuple(sorted(cities, key=lambda c: -c.population))
 
+    regions: dict[str, list[tuple[str, str]]] = {}
+    for country, named in REGION_ANCHORS.items():
+        for names, anchor in named.items():
+            found = by_pop([c for c in primary.get(fold(anchor), []) if c.country == country])
+            for name in names if found else ():
+                regions.setdefault(fold(name), []).append((country, found[0].admin1))
+
     return Index(
         primary={k: by_pop(v) for k, v in primary.items()},
         alternate={k: by_pop(v) for k, v in alternate.items()},
@@ -124,6 +134,7 @@ def index() -> Index:
         country_names=country_names,
         states=states,
         state_names=state_names,
+        regions={k: tuple(v) for k, v in regions.items()},
     )
 
 
@@ -145,10 +156,24 @@ def candidates(name: str) -> list[tuple[City, bool]]:
 
 
 def is_region(name: str) -> bool:
-    """True for a country or US state name, which qualifies places rather than being one to visit."""
+    """True for a country, US state or province name, which qualifies places rather than being one to visit
+    (a province's abbreviation only in capitals: "Kingston, ON", never the word "on")."""
     folded = fold(name)
     idx = index()
+    if folded in idx.regions:
+        return len(folded) > 3 or name.strip().isupper()
     return folded in idx.countries or folded in idx.states
+
+
+def is_province(name: str) -> bool:
+    """A region below a country outside the US ("Ontario", "Tuscany"): some are towns' names too."""
+    folded = fold(name)
+    return folded in index().regions and folded not in index().countries and folded not in index().states
+
+
+def holds(region: str, name: str) -> bool:
+    """True when a town called `name` lies in `region` (a country, US state or province)."""
+    return bool(_qualified(candidates(name), region, strict=True))
 
 
 @dataclass
@@ -160,19 +185,23 @@ class Resolution:
     ambiguous: dict[str, list[City]]
 
 
-def _qualified(cands: list[tuple[City, bool]], qualifier: str | None) -> list[tuple[City, bool]]:
+def _qualified(cands: list[tuple[City, bool]], qualifier: str | None, strict: bool = False) -> list[tuple[City, bool]]:
+    """The candidates in the qualifier's region; all of them when none is (unless `strict`)."""
     if not qualifier:
         return cands
     idx = index()
     folded = fold(qualifier)
     country = idx.countries.get(folded)
     state = idx.states.get(folded)
+    regions = idx.regions.get(folded, ())
     kept = [
         (c, p)
         for c, p in cands
-        if (country and c.country == country) or (state and c.country == "US" and c.admin1 == state)
+        if (country and c.country == country)
+        or (state and c.country == "US" and c.admin1 == state)
+        or (c.country, c.admin1) in regions
     ]
-    return kept or cands
+    return kept if kept or strict else cands
 
 
 def resolve(names: list[tuple[str, str | None]]) -> Resolution:

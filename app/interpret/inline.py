@@ -156,7 +156,7 @@ _NOT_A_NAME_BEFORE_DATE = re.compile(
 
 MINUS_WORD = re.compile(r"\b(?:minus|negative)\s+(?=\d)", re.IGNORECASE)
 _CONNECTOR = re.compile(
-    r"(?:[:=@—–>-]|\b(?:at|is|sits|located|coordinates|coords|position|pos|grid(?:\s+ref\w*)?|ref)|"
+    r"(?:[:=@—–>-]|\b(?:at|is|sits|located|coordinates|coords|position|pos|location|loc|gps|xy|grid(?:\s+ref\w*)?|ref)|"
     r"\(\s*(?:that'?s|that\s+is|i\.?e\.?|which\s+is|it'?s))$",
     re.IGNORECASE,
 )  # "the depot on Canal St (that's 10/10 on our grid)": the bracket says where the place before it is

@@ -71,6 +71,11 @@ ATTRIBUTE_PIECE = re.compile(
 )  # a piece of a row that says what the place needs, not its name
 
 
+_POSITION_AFTER_COMMA = re.compile(
+    r"[,;]\s*(?:Position|Location|Point|Place|Grid(?:\s+ref\w*)?|Coords?|Coordinates|Pos|Loc|GPS|XY)\s*[:=]?\s*$"
+)  # a capitalised word that only introduces the pair, after the name and its amount
+
+
 def _trailing_symbols(text: str) -> str:
     """Arrows, maths and other symbols, dashes and opening brackets at the end go: 'York →', 'Bath ('."""
     while text and (unicodedata.category(text[-1]) in ("Sm", "So", "Pd", "Ps") or text[-1].isspace()):
@@ -95,6 +100,11 @@ def _strip_qualifiers(text: str) -> str:
 
 # "city 3", "node 7": a graph's numbered vertices, named by their number (groups and rules cite "3")
 _INDEX_NOUN = re.compile(r"cit(?:y|ies)|nodes?|vert(?:ex|ices)|points?|locations?", re.IGNORECASE)
+
+
+_PERSON_FROM = re.compile(
+    r"(?:[A-Z][a-z'’-]+\s+){1,2}(?:from|at|of|in)\s+(?:the|my|our|his|her|their)\s+[a-z][\w'’-]*(?:\s+[a-z][\w'’-]*){0,2}"
+)
 
 
 def _names_with(introducer: re.Match[str], text: str) -> bool:
@@ -125,8 +135,22 @@ def _inner_of(text: str, match: re.Match[str]) -> bool:
     return bool(before and after and before[-1][:1].isupper() and after[0][:1].isupper())
 
 
+_NOTE_AT_END = re.compile(
+    r"\(\s*(?:the\s+|aka\s+|a\s+)?(?P<note>[a-z][a-z'’&-]*(?:\s+[a-z][a-z'’&-]*)?)\s*\)\s*(?:[:=@,–—-]\s*)?$"
+)  # "Lower Hill (hut): 9, 9": a word or two in brackets after the name is what prose may call it
+
+
 def label_before(segment: str, at_line_start: bool) -> str | None:
-    """The label that `segment` (the text before a coordinate) ends with, or None for an unnamed place."""
+    """The label that `segment` (the text before a coordinate) ends with, or None for an unnamed place; a
+    short note in brackets stays on it ('Lower Hill (hut)') for the location reader to make an alias."""
+    label = _label_before(segment, at_line_start)
+    note = _NOTE_AT_END.search(segment)
+    if label is None or note is None or "(" in label or not segment[: note.start()].rstrip().endswith(label):
+        return label
+    return f"{label} ({note.group('note')})"
+
+
+def _label_before(segment: str, at_line_start: bool) -> str | None:
     quoted = list(_QUOTED_NAME.finditer(segment))
     if quoted:
         return clean(quoted[-1].group(1))
@@ -134,6 +158,7 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
     if called:
         return clean(called[-1].group(1))
     segment = _strip_qualifiers(segment)
+    segment = _POSITION_AFTER_COMMA.sub(" ", segment)  # "- Restaurant Krone: 180 kg, Position 4/7"
     if (needs := _NEEDS_INSIDE.search(segment)) and clean(segment[: needs.start()]):
         segment = segment[: needs.start()] + " "  # "- Village Ada needs 3500 litres, at": the name ends at "needs"
     unclosed = re.match(r"(?P<name>.*\S)\s*\((?P<inside>[^()]*)$", segment)
@@ -204,6 +229,8 @@ def label_before(segment: str, at_line_start: bool) -> str | None:
         and len(text.split()) <= 4
         and not any(m.group(0).lower() != "and" and not _names_with(m, text[m.start() :]) for m in introducers)
     )
+    if not whole and at_line_start and _PERSON_FROM.fullmatch(text) and not _VERBISH.search(text.split()[0]):
+        whole = True  # "Bill from the bowls club — 24, 9": a row names a person by where they are from
     if not whole:
         # the last introducer with a name after it: in "visit West End", End (a route's end) ends the name
         named = [m for m in introducers if clean(text[m.end() :])]

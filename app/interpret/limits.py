@@ -12,6 +12,8 @@ import re
 
 from app.interpret.clauses import rule_sentences, sentence_around
 from app.interpret.facts import Facts, Prose
+from app.interpret.labels import LOAD_UNIT
+from app.interpret.places import PlaceBook
 from app.interpret.scale import to_units
 from app.interpret.units import DISTANCE_UNIT, duration_minutes, km_factor
 from app.interpret.units import DURATION as DURATION_WORDS
@@ -26,7 +28,7 @@ SUBJECT = (
 )  # "no day's hike may be longer than 40 km": the possessive names what is limited
 _LENGTH = [
     re.compile(
-        rf"\b(?:no|not\s+a)\s+(?:single\s+|1\s+)?{SUBJECT}\s+(?:may|can|should|must|is\s+allowed\s+to|"
+        rf"\b(?:no|not\s+a)\s+(?:single\s+|1\s+)?(?:(?!more\b|longer\b)[a-z]+\s+)?{SUBJECT}\s+(?:may|can|should|must|is\s+allowed\s+to|"
         rf"allowed\s+to|is\s+to|will)?\s*(?:be\s+|go\s+|run\s+|exceed\s+)?(?:longer|more|further|farther|"
         rf"over)\s*(?:than)?\s*{N}{U}",
         re.IGNORECASE,
@@ -165,7 +167,8 @@ _REMOVE_LIMIT = re.compile(
 )
 _CAPACITY = [
     re.compile(
-        rf"\b(?:capacit(?:y|ies)|payload)\s*(?:(?:of|per|for)\s+(?:(?:each|every|a|the|one)\s+)?[A-Za-z]+\s*)?(?:is|are|=|:|of|equals|at)?\s*"
+        rf"\b(?:capacit(?:y|ies)|payload)(?:[ _]+(?:in[ _]+)?{LOAD_UNIT}(?=\s*[:=]))?\s*"
+        rf"(?:(?:of|per|for)\s+(?:(?:each|every|a|the|one)\s+)?[A-Za-z]+\s*)?(?:is|are|=|:|of|equals|at)?\s*"
         rf"(?:only\s+|up\s+to\s+|of\s+)?{N}",
         re.IGNORECASE,
     ),
@@ -186,6 +189,11 @@ _CAPACITY = [
     re.compile(  # "2 vans tomorrow, 20 boxes max in each": an amount with its bound after it, each vehicle's
         rf"{N}\s*(?:units?|pallets?|boxes|parcels?|packages?|items?|crates?|cases?|bags?|kg|tons?)\s+(?:max(?:imum)?|at\s+most|"
         rf"tops)\s+(?:in|per|for|on)\s+(?:each|every|a|one)\b",
+        re.IGNORECASE,
+    ),
+    re.compile(  # "two lorries, max 8 pallets on each": the bound first, then the amount each vehicle takes
+        rf"\b(?:max(?:imum)?\.?|at\s+most|up\s+to|no\s+more\s+than|not\s+more\s+than)\s+{N}\s*{LOAD_UNIT}\s+"
+        rf"(?:on|in|per|for|into)\s+(?:each|every|one|any)\b(?!\s+(?:stop|customer|client|shop|site|drop))",
         re.IGNORECASE,
     ),
     re.compile(  # "the minibus has 8 seats", "a van with room for 6 places": seats are what a vehicle holds
@@ -229,6 +237,23 @@ _CARRIER = re.compile(
 )
 _STOP_NEEDS = re.compile(r"\b(?:needs?|wants?|orders?|ordered|gets?|receives?|requires?|demand)\b", re.IGNORECASE)
 _CAPACITY_CONTEXT = re.compile(r"\b(?:minutes?|hours?|km|miles?|long|distance|drive|per\s+hour|speed)\b", re.IGNORECASE)
+
+
+_SUBJECT_BEFORE = re.compile(
+    r"(?:^|[.!?;:\n(]\s*|\b(?:and|so|but)\s+)(?:the|our|my|each|every|this|that)\s+(?P<noun>[a-z][a-z-]{2,})\s+"
+    r"(?:only\s+|can\s+|could\s+)?$",
+    re.IGNORECASE,
+)
+
+
+def _carried_by_a_thing(before: str, book: PlaceBook) -> bool:
+    """'The bowser holds 1,000 litres': a thing named by the sentence's subject carries the amount, when the
+    subject is no place ("the bakery takes 5 crates" is what a stop receives)."""
+    match = _SUBJECT_BEFORE.search(before[-60:])
+    if match is None:
+        return False
+    noun = match.group("noun").lower()
+    return not any(noun in name.lower().split() for name, _ in book.names())
 
 
 _ROUTE_NOUN = re.compile(rf"\b{SUBJECT}\b", re.IGNORECASE)
@@ -330,7 +355,8 @@ def read_limits(prose: Prose) -> Facts:
                 continue
             sentence = sentence_around(text, match.start(), match.end())
             if pattern not in _SAYS_ITS_VEHICLE and not _CARRIER.search(sentence):
-                continue  # "holds 12" about something that is no vehicle
+                if not _carried_by_a_thing(text[: match.start()], prose.book):
+                    continue  # "holds 12" about something that is no vehicle
             if "each" in match.group(0).lower() and _STOP_NEEDS.search(sentence):
                 continue  # "the two shops need 5 boxes each": what stops need, not what a vehicle takes
             found.append(float(match.group("n")))

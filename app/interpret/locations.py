@@ -113,6 +113,43 @@ def _alias_numbers(out: LocationReading) -> None:
                 out.book.alias(place, f"{noun} {place.label}")
 
 
+_BRACKET_NOTE = re.compile(
+    r"^(?P<name>\S.*?\S)\s*\(\s*(?:the\s+|aka\s+|a\s+)?(?P<note>[a-z][a-z'’&-]*(?:\s+[a-z][a-z'’&-]*)?)\s*\)$"
+)
+
+
+def _split_bracket_notes(out: LocationReading) -> None:
+    """'Rifugio Alpe (hut)' is Rifugio Alpe, also called the hut: prose says "based at Rifugio Alpe (the
+    hut)" or "back at the hut". Kept whole when two places share the name before the brackets
+    ('Store (north)', 'Store (south)')."""
+    places = list(out.book)
+    matches = {id(p): _BRACKET_NOTE.match(p.label) for p in places}
+    names = [m.group("name").lower() for m in matches.values() if m]
+    taken = {p.label.lower() for p in places if not matches[id(p)]}
+    if not any(matches.values()):
+        return
+    fresh = PlaceBook()
+    fresh.set_aside, fresh.clashes = out.book.set_aside, out.book.clashes
+    for place in places:
+        match = matches[id(place)]
+        if match and names.count(match.group("name").lower()) == 1 and match.group("name").lower() not in taken:
+            old = place.label
+            place.label = match.group("name")
+            place.aliases |= {old, match.group("note"), f"the {match.group('note')}"}
+        fresh.add(place)
+    out.book = fresh
+
+
+_DWELLINGS = {"house", "flat", "apartment", "cottage", "bungalow", "place", "home", "digs", "farmhouse"}
+
+
+def _alias_home(out: LocationReading) -> None:
+    """'our house is at 20, 20' and 'we always sleep at home': one place, when it is the only dwelling."""
+    dwellings = [p for p in out.book if re.sub(r"^(?:my|our|the)\s+", "", p.label.lower()) in _DWELLINGS]
+    if len(dwellings) == 1 and out.book.find("home") in (None, dwellings[0]):
+        out.book.alias(dwellings[0], "home")
+
+
 def _merge_same_place(out: LocationReading) -> None:
     """'Depot W (0,0)' in prose and 'W' in the table at (0,0) are one place, W, the depot."""
     by_point: dict[tuple[object, ...], list[Place]] = {}
@@ -280,6 +317,8 @@ def read_locations(text: str) -> LocationReading:
     _origin_place(body, out)
     _relabel_indexed(text, out)
     _alias_numbers(out)
+    _split_bracket_notes(out)
+    _alias_home(out)
     _merge_same_place(out)
     out.groups = read_groups(body)
     located = [p for p in out.book if p.located]

@@ -102,12 +102,21 @@ def find_mentions(text: str, book: PlaceBook) -> list[Mention]:
         name = text[start:end]
         if name in _ARTICLE_LIKE and _reads_as_word(text, start, end):
             continue
+        if name.lower() in _COMPOUND_HEADS and _COMPOUND_TAIL.match(text, end):
+            continue  # "Thursday home visits", "office hours": the word describes a noun, it is no place
         found_place = places.get(key(name))
         if found_place is None:
             continue
         covered[start:end] = b"\x01" * (end - start)
         found.append(Mention(found_place, start, end))
     return sorted(found, key=lambda m: m.start)
+
+
+_COMPOUND_HEADS = {"home", "house", "office", "school", "base", "work", "shop", "hospital", "clinic", "depot"}
+_COMPOUND_TAIL = re.compile(
+    r"\s+(?:visits?|deliver(?:y|ies)|care|address(?:es)?|hours|run|rate|phone|number|made|improvement|health|"
+    r"help|calls?|appointments?|opening|closing|staff|manager|supplies|fees?)\b"
+)
 
 
 def _reads_as_word(text: str, start: int, end: int) -> bool:

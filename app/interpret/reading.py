@@ -49,6 +49,10 @@ _THOUSANDS = re.compile(
 )  # "a payload of 1,000 kg", "carries 10 000 litres": one number
 
 
+_SNAKE_KEY = re.compile(r"(?m)^(?P<lead>[ \t]*(?:-[ \t]+)?)[\"']?(?P<key>[A-Za-z]+(?:_[A-Za-z]+)+)[\"']?(?=[ \t]*[:=])")
+# "home_base: Toronto", "max_km_per_day = 80": a key's words, read as the words they are
+
+
 def prepare(text: str, book: PlaceBook | None = None) -> str:
     """The text the constraint readers see: translated common words, digits for number words, no examples."""
     keep = {name for name, _ in book.names()} if book is not None else set()
@@ -62,6 +66,7 @@ def prepare(text: str, book: PlaceBook | None = None) -> str:
                 protected[token] = name
     text = _THEN_FOR_THAN.sub(r"\1 than", weekdays_as_days(digitize(text)))
     text = _THOUSANDS.sub(lambda m: re.sub(r"[,\s]", "", m.group(0)), text)
+    text = _SNAKE_KEY.sub(lambda m: m.group("lead") + m.group("key").replace("_", " "), text)
     for token, name in protected.items():
         text = text.replace(token, name)
     return text

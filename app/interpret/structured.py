@@ -357,6 +357,9 @@ class _Walker:
             return
         _, label, name_key = options[0]
         place = Place(label=label, role="depot" if depot else None)
+        for _, key_name in keys:  # {"base": {"name": "Depot North", ..}}: "back to base" names Depot North
+            if depot and key_name != label and key_name.strip().lower() in DEPOT_ROLE_WORDS:
+                place.aliases.add(key_name)
         if latlon:
             place.lat, place.lon = a, b
         else:

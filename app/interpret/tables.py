@@ -66,7 +66,7 @@ def _header_roles(cells: list[str], defined: dict[str, str] | None = None) -> li
     if any(_is_number(c) for c in cells):
         return None
     roles = [column_role(c, defined) for c in cells]
-    letters = [c.strip().strip("*_`").lower() for c in cells]
+    letters = [re.sub(r"\s*\((?:km|m|mi|miles)\)$", "", c.strip().strip("*_`").lower()) for c in cells]
     if not {"x", "y"} & set(roles) and "e" in letters and "n" in letters:  # "| # | Spot | E | N |": east, north
         roles = ["x" if c == "e" else "y" if c == "n" else r for c, r in zip(letters, roles, strict=True)]
     found = set(roles)

@@ -19,7 +19,9 @@ _RANGE = re.compile(
 _DAY_OFF = re.compile(
     r"^\.?\s*(?:is|are|will\s+be)\s+(?:a\s+)?(?:bank\s+|public\s+)?(?:holiday|off|closed|free)\b", re.IGNORECASE
 )  # "(Mon is a bank holiday)": a day with no route
-_OPENS_WITH_DAY = re.compile(r"^\W*(?:(?:and|then|on|every|each|for|day\s*\d*\s*[:=-]?)\s+)*$", re.IGNORECASE)
+_OPENS_WITH_DAY = re.compile(
+    r"^\W*(?:(?:\d{1,2}|[a-z])[.):]\s*)?(?:(?:and|then|on|every|each|for|day\s*\d*\s*[:=-]?)\s+)*$", re.IGNORECASE
+)
 _SCHEDULE_SPLIT = re.compile(r"(?<=[.!?])\s+|\n+")
 
 
