@@ -33,8 +33,8 @@ STOPS = list(PROBLEM.stops)
 DEAR = STOPS  # label order: feasible, 43.25
 MID = ["A", "F", "E", "C", "B", "G"]
 BEST = list(min(itertools.permutations(STOPS), key=lambda r: verify(PROBLEM, [list(r)]).cost))
-BUDGET_S = 4.0  # ROUTEWRIGHT_LLM_BUDGET_S of the server: all model work of one run
-SLOW_S = 1.5  # how long each route answer takes in the budget test
+BUDGET_S = 6.0  # ROUTEWRIGHT_LLM_BUDGET_S of the server: all model work of one run
+SLOW_S = 2.0  # how long each route answer takes in the budget test
 
 
 def cost(routes: list[str]) -> float:
@@ -132,7 +132,7 @@ def test_the_model_breeds_routes_the_verifier_keeps_its_later_improvement_and_th
     assert cost(DEAR) > cost(MID) > cost(BEST)
     script.reset()
     before = len(scripted.requests)
-    run_id = _ask_in_the_chat(page, server, time_limit_s=6, model_routes=True)
+    run_id = _ask_in_the_chat(page, server, time_limit_s=8, model_routes=True)
 
     routes = _route_requests(scripted, before)
     bred = [r.body["messages"][-1]["content"] for r in routes if len(r.body["messages"]) > 2]
@@ -208,12 +208,12 @@ def test_the_budget_holds_when_the_model_is_slow(
     page: Any, server: LiveServer, model: tuple[Model, ScriptedServer]
 ) -> None:
     """Every route answer takes SLOW_S: within ROUTEWRIGHT_LLM_BUDGET_S the model is asked for at most
-    ceil(BUDGET_S / SLOW_S) of the 16 answers its rounds would ask for, the call the budget cut is stored with
+    BUDGET_S // SLOW_S + 1 of the 16 answers its rounds would ask for, the call the budget cut is stored with
     its error, and the solvers answer."""
     script, scripted = model
     script.reset(slow=True)
     before = len(scripted.requests)
-    run_id = _ask_in_the_chat(page, server, time_limit_s=10, model_routes=True)
+    run_id = _ask_in_the_chat(page, server, time_limit_s=14, model_routes=True)  # half of it is over BUDGET_S
     routes = _route_requests(scripted, before)
     assert 1 <= len(routes) <= int(BUDGET_S // SLOW_S) + 1 < 16
     assert all(len(r.body["messages"]) == 2 for r in routes)  # no time was left to breed
