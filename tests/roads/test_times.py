@@ -20,7 +20,9 @@ from app.roads.resolve import resolve_roads
 from app.solve.registry import entry
 from app.solve.types import Budget, SolveCallbacks
 from app.verify import Compiled, compile_spec, find_conflict, travel_times, verify
+from tests.api.conftest import serving
 from tests.roads.conftest import HELSINKI, road_spec
+from tests.roads.test_live import _solve
 
 DEPOT = "Railway station"
 ORDER = [label for label in HELSINKI if label != DEPOT]  # the order the tight windows below are cut around
@@ -261,3 +263,29 @@ def test_road_seconds_need_a_road_spec_and_its_seconds() -> None:
                 "constraints": [{"kind": "time_windows", "time_unit_s": 0}],
             }
         )
+
+
+def test_windows_by_road_through_a_real_valhalla_service(
+    tmp_path: Path, valhalla_service: str, helsinki_tiles: Path
+) -> None:
+    """The same tight windows posted to `python -m app serve` asking a real valhalla_service on loopback: the
+    stored problem has the service's seconds and the unit, and the answer meets the windows by them."""
+    spec = tight(resolved(helsinki_tiles, {"speed": 0.2}))
+    data = spec.model_dump(mode="json")
+    data.update(matrix=None, durations=None)
+    data["constraints"][0].pop("time_unit_s")
+    with serving(tmp_path / "rw.db", env={"ROUTEWRIGHT_ROADS_URL": valhalla_service}) as server:
+        document = _solve(server.url, data)
+    assert document["status"] == "succeeded", document.get("error")
+    problem = ProblemSpec.model_validate(document["problem"])
+    assert problem.constraints[0].time_unit_s == 60.0  # type: ignore[union-attr]
+    assert np.allclose(np.array(problem.durations), np.array(spec.durations))  # the service's seconds: the tiles'
+    best = document["best"]
+    assert isinstance(best, dict)
+    stops = best["routes"][0]["stops"][1:-1]
+    for label, begin in zip(stops, schedule(problem, stops, 60.0), strict=False):
+        window = problem.location(label).window
+        assert window is not None and window[0] - 1e-6 <= begin <= window[1] + 1e-6
+    notes = document["notes"]
+    assert isinstance(notes, list)
+    assert any(f"Valhalla at {valhalla_service}" in n for n in notes) and any("in minutes" in n for n in notes)
