@@ -20,11 +20,16 @@
  *                                        False when a route breaks a rule (the state keeps its current)
  * routes(state, best) -> (lens, stops) the current or the best routes, as bytes of int32
  * rank(state, best) -> (priority out, stops out, cost)
- * run(state, seconds, t0, t1) -> (improved, iterations)
+ * run(state, seconds, t0, t1[, steps]) -> (improved, iterations)
  *                                        simulated annealing over ruin and recreate (strings of nearby
  *                                        stops removed from several routes, put back cheapest first with
  *                                        blinks), temperature t0 falling geometrically to t1; a new best is
- *                                        polished by the local search. The GIL is released while it runs.
+ *                                        polished by the local search (steps > 0: that many steps, the
+ *                                        temperature falling by steps, so a seed repeats exactly). The GIL
+ *                                        is released while it runs.
+ * configure(state, avg_removed, max_string, blink, polish)
+ *                                        SISR's average stops removed (10) and longest string (10), the
+ *                                        blink rate (0.01), the moves polishing each new best (all)
  * descend(state, moves) -> improvement  the local search alone on the current solution, with the moves
  *                                        of the bit mask `moves` (MOVE_* below), to a local optimum
  */
@@ -124,12 +129,17 @@ typedef struct {
     uint64_t rng;
     /* scratch */
     int *seq, *seq2, *stamp, gen, seqcap;
+    double *suff;
     int *pool, *removed_mark, *route_mark, route_gen, *kind_mark, kind_gen;
     unsigned char *servable; /* per task: some vehicle has its skills */
     double *key;
     int *saved_route_of, *undo_route, *undo_off, *undo_len, undo_count, *undo_stops, *undo_mark, undo_gen;
     double saved_prio, saved_count;
     long iterations;
+    /* settings (`configure`): SISR's average stops removed and longest string, the blink rate, the moves
+     * that polish each new best */
+    double avg_removed, max_string, blink;
+    int polish;
 } State;
 
 static int grow(Route *R, int need, int D) {
@@ -483,10 +493,21 @@ static void best_insertion(State *S, int r, int t, Ins *best, double blink) {
         return;
     }
     const double *amount = P->change + (size_t)p * D;
+    /* the delivery's own price after each position, and the least of them from each position on: a bound
+     * that skips most pickup places of a long route at once */
+    double *suff = S->suff;
+    suff[len + 1] = INF;
+    for (int m = len; m >= 0; m--) {
+        int a = path_at(P, R, m), b = path_at(P, R, m + 1);
+        double c = C[(size_t)a * N + d] + C[(size_t)d * N + b] - C[(size_t)a * N + b];
+        suff[m] = c < suff[m + 1] ? c : suff[m + 1];
+    }
     for (int k = 0; k <= len; k++) {
         int a = path_at(P, R, k), b = path_at(P, R, k + 1);
         double dp = C[(size_t)a * N + p] + C[(size_t)p * N + b] - C[(size_t)a * N + b] + fixed;
-        if (best->r >= 0 && dp >= best->delta) continue;
+        double adjacent =
+            C[(size_t)a * N + p] + C[(size_t)p * N + d] + C[(size_t)d * N + b] - C[(size_t)a * N + b] + fixed;
+        if (best->r >= 0 && adjacent >= best->delta && dp + suff[k + 1] >= best->delta) continue;
         double begin_p = begin_at(P, p, R->dep[k] + T[(size_t)a * N + p]);
         if (begin_p == INF) continue;
         double dep_p = begin_p + P->service[p];
@@ -494,7 +515,7 @@ static void best_insertion(State *S, int r, int t, Ins *best, double blink) {
         double tp = T[(size_t)a * N + p] + T[(size_t)p * N + b] - T[(size_t)a * N + b];
         double dpd = DI[(size_t)a * N + p] + DI[(size_t)p * N + b] - DI[(size_t)a * N + b];
         /* the delivery right after the pickup */
-        double delta = C[(size_t)a * N + p] + C[(size_t)p * N + d] + C[(size_t)d * N + b] - C[(size_t)a * N + b] + fixed;
+        double delta = adjacent;
         if ((best->r < 0 || delta < best->delta) && !(blink > 0.0 && unif(S) < blink)) {
             double begin_d = begin_at(P, d, dep_p + T[(size_t)p * N + d]);
             double extra_t = T[(size_t)a * N + p] + T[(size_t)p * N + d] + T[(size_t)d * N + b] - T[(size_t)a * N + b];
@@ -514,6 +535,7 @@ static void best_insertion(State *S, int r, int t, Ins *best, double blink) {
         double clock = dep_p;
         int prev = p;
         for (int m = k + 1; m <= len; m++) {
+            if (best->r >= 0 && dp + suff[m] >= best->delta) break;
             int node = R->s[m - 1];
             double arrival = clock + T[(size_t)prev * N + node];
             if (late(arrival, R->lat[m])) break;
@@ -689,8 +711,6 @@ static void recreate(State *S, int *pool, int count, int how, double blink) {
 
 /* ------------------------------------------------------------------ ruin */
 
-#define AVG_REMOVED 10.0
-#define MAX_STRING 10.0
 
 static int position_of(const Route *R, int node) {
     for (int i = 0; i < R->len; i++)
@@ -722,8 +742,8 @@ static int ruin(State *S, int gen) {
                 break;
             }
     double avg = (double)served / used;
-    double ls_max = avg < MAX_STRING ? avg : MAX_STRING;
-    double ks_max = 4.0 * AVG_REMOVED / (1.0 + ls_max) - 1.0;
+    double ls_max = avg < S->max_string ? avg : S->max_string;
+    double ks_max = 4.0 * S->avg_removed / (1.0 + ls_max) - 1.0;
     int ks = (int)floor(unif(S) * ks_max) + 1;
     int removed = 0;
     S->route_gen++;
@@ -1215,7 +1235,7 @@ static int step(State *S, double temperature) {
     int count = ruin(S, gen);
     int *pool = S->pool;
     refill(S, gen, pool, &count);
-    recreate(S, pool, count, pick_order(S), 0.01);
+    recreate(S, pool, count, pick_order(S), S->blink);
     /* a route that lost stops may break a rule where the matrices break the triangle inequality */
     for (int i = 0; i < S->undo_count; i++) {
         Route *R = &S->r[S->undo_route[i]];
@@ -1239,19 +1259,23 @@ static int step(State *S, double temperature) {
     return 1;
 }
 
-static void run_loop(State *S, double seconds, double t0, double t1, int *improved) {
+/* Anneal for `seconds`, or for `steps` steps when steps > 0 (then the temperature falls by steps taken,
+ * so a run repeats exactly for a seed). */
+static void run_loop(State *S, double seconds, long steps, double t0, double t1, int *improved) {
     double begin = now_s(), end = begin + seconds;
     double ratio = t1 > 0 && t0 > 0 ? t1 / t0 : 1.0;
     *improved = 0;
-    for (;;) {
+    for (long done = 0;; done++) {
         double now = now_s();
-        if (now >= end) break;
-        double frac = (now - begin) / seconds;
+        if (steps > 0 ? done >= steps : now >= end) break;
+        double frac = steps > 0 ? (double)done / (double)steps : (now - begin) / seconds;
         double temperature = t0 > 0 ? t0 * pow(ratio, frac) : 0.0;
         if (!step(S, temperature)) continue;
         if (compare(S->out_prio, S->out_count, S->cost, S->best_prio, S->best_count, S->best_cost) < 0) {
-            begin_change(S);
-            descend(S, MOVE_ALL, end);
+            if (S->polish) {
+                begin_change(S);
+                descend(S, S->polish, steps > 0 ? 0.0 : end);
+            }
             save_best(S);
             *improved = 1;
         }
@@ -1271,7 +1295,7 @@ static void free_state(PyObject *capsule) {
                     P->task_of, P->tnode, P->prio, P->far, P->demand, P->allowed, P->near, S->route_of,
                     S->best_len, S->best_stops, S->seq, S->seq2, S->stamp, S->pool, S->removed_mark,
                     S->route_mark, S->kind_mark, S->key, S->saved_route_of, S->undo_route, S->undo_off,
-                    S->undo_len, S->undo_stops, S->undo_mark, S->servable};
+                    S->undo_len, S->undo_stops, S->undo_mark, S->servable, S->suff};
     for (size_t i = 0; i < sizeof(ptrs) / sizeof(ptrs[0]); i++) free(ptrs[i]);
     if (S->r) {
         for (int r = 0; r < S->V; r++) {
@@ -1418,6 +1442,10 @@ static PyObject *py_new(PyObject *self, PyObject *args) {
             return NULL;
         }
     }
+    S->avg_removed = 10.0;
+    S->max_string = 10.0;
+    S->blink = 0.01;
+    S->polish = MOVE_ALL;
     S->rng = seed * 0x9E3779B97F4A7C15ULL + 0x2545F4914F6CDD1DULL;
     if (!S->rng) S->rng = 88172645463325252ULL;
     size_t cap = (size_t)N + 8;
@@ -1440,9 +1468,10 @@ static PyObject *py_new(PyObject *self, PyObject *args) {
     S->undo_stops = malloc(sizeof(int) * cap);
     S->undo_mark = calloc((size_t)V + 1, sizeof(int));
     S->servable = calloc((size_t)T + 1, 1);
+    S->suff = malloc(sizeof(double) * (cap + 2));
     if (!S->r || !S->route_of || !S->best_stops || !S->seq || !S->seq2 || !S->stamp || !S->pool ||
         !S->removed_mark || !S->route_mark || !S->kind_mark || !S->key || !S->saved_route_of || !S->undo_route ||
-        !S->undo_off || !S->undo_len || !S->undo_stops || !S->undo_mark || !S->best_len || !S->servable) {
+        !S->undo_off || !S->undo_len || !S->undo_stops || !S->undo_mark || !S->best_len || !S->servable || !S->suff) {
         Py_DECREF(capsule);
         return PyErr_NoMemory();
     }
@@ -1596,16 +1625,35 @@ static PyObject *py_rank(PyObject *self, PyObject *args) {
 static PyObject *py_run(PyObject *self, PyObject *args) {
     PyObject *c;
     double seconds, t0, t1;
-    if (!PyArg_ParseTuple(args, "Oddd", &c, &seconds, &t0, &t1)) return NULL;
+    long steps = 0;
+    if (!PyArg_ParseTuple(args, "Oddd|l", &c, &seconds, &t0, &t1, &steps)) return NULL;
     State *S = state_of(c);
     if (!S) return NULL;
     int improved = 0;
     long before = S->iterations;
-    if (seconds > 0) {
-        Py_BEGIN_ALLOW_THREADS run_loop(S, seconds, t0, t1, &improved);
+    if (seconds > 0 || steps > 0) {
+        Py_BEGIN_ALLOW_THREADS run_loop(S, seconds, steps, t0, t1, &improved);
         Py_END_ALLOW_THREADS
     }
     return Py_BuildValue("Nl", PyBool_FromLong(improved), S->iterations - before);
+}
+
+static PyObject *py_configure(PyObject *self, PyObject *args) {
+    PyObject *c;
+    State *S;
+    double avg_removed, max_string, blink;
+    int polish;
+    if (!PyArg_ParseTuple(args, "Odddi", &c, &avg_removed, &max_string, &blink, &polish)) return NULL;
+    if (!(S = state_of(c))) return NULL;
+    if (avg_removed < 1 || max_string < 1 || blink < 0 || blink >= 1 || polish < 0 || polish > MOVE_ALL) {
+        PyErr_SetString(PyExc_ValueError, "avg_removed, max_string >= 1; 0 <= blink < 1; polish a mask of moves");
+        return NULL;
+    }
+    S->avg_removed = avg_removed;
+    S->max_string = max_string;
+    S->blink = blink;
+    S->polish = polish;
+    Py_RETURN_NONE;
 }
 
 static PyObject *py_descend(PyObject *self, PyObject *args) {
@@ -1627,7 +1675,8 @@ static PyMethodDef methods[] = {
     {"load", py_load, METH_VARARGS, "Make given routes the current solution (False: a route breaks a rule)."},
     {"routes", py_routes, METH_VARARGS, "The current or best routes as (lengths, stops) bytes of int32."},
     {"rank", py_rank, METH_VARARGS, "The current or best (priority out, stops out, cost)."},
-    {"run", py_run, METH_VARARGS, "Anneal over ruin and recreate for some seconds."},
+    {"run", py_run, METH_VARARGS, "Anneal over ruin and recreate for some seconds (or steps)."},
+    {"configure", py_configure, METH_VARARGS, "Set the ruin's sizes, the blink rate and the polishing moves."},
     {"descend", py_descend, METH_VARARGS, "Local search with the given moves to a local optimum."},
     {NULL, NULL, 0, NULL},
 };
