@@ -11,6 +11,10 @@ Only bounds that are cheap and provably valid for the spec at hand, else None:
 - Capacity (the radial bound): a route is at least as long as the round trip to its farthest stop, which is
   at least the demand-weighted mean round trip over its stops, so the total is at least
   sum_i q_i (d(D, i) + d(i, D)) / Q, with shortest-path distances so no triangle inequality is assumed.
+- Capacity and time windows (the route bound, app/solve/bound_columns.py): column generation over routes, priced
+  as q-routes or ng-routes, with rounded capacity cuts on closed routes. The tree and radial bounds fall 20% and
+  56% short on X-n101-k25 and R101, whose routes are four to eight stops long; this one comes within 1%. It runs
+  first, where it applies (route_bound_applies), and the tree bound gets what time it leaves unless it finished.
 
 Asymmetric matrices are bounded through min(d(a, b), d(b, a)), which no route beats. The bounds stop being
 valid where stops may be skipped (prizes, exactly k, one per group), with several depots or routes that
@@ -21,16 +25,23 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
 from app.problem.spec import Metric, Objective
-from app.verify import Compiled
+from app.solve.bound_columns import ColumnBound, Windows, route_bound
+from app.verify import Compiled, travel_times
 from app.verify.rules import fleet_of, rules_of
 
 MAX_NODES = 1500  # the tree bounds copy the matrix a few times (18 MB each here) and take O(n^2) a step
 INF = np.inf
+# The route bound where it converges within a second or so (measured, docs/benchmarks.md): up to 150 stops, and
+# without windows up to 8 stops a route at the fewest routes (X-n157-k13's 12 stops a route took 7 s: q-routes
+# cycle on long routes and the master degenerates; X-n200-k36's table of 402 loads, 9 s)
+ROUTE_BOUND_MAX_STOPS = 150
+ROUTE_BOUND_MAX_PER_ROUTE = 8.0
+ROUTE_BOUND_PART = 0.8  # of lower_bound's time for the route bound; the tree bound has the rest unless it finished
 
 
 def applies(problem: Compiled) -> bool:
@@ -38,10 +49,17 @@ def applies(problem: Compiled) -> bool:
     return _shape(problem) is not None
 
 
-def lower_bound(problem: Compiled, time_limit_s: float) -> float | None:
+def lower_bound(
+    problem: Compiled,
+    time_limit_s: float,
+    routes: Sequence[Sequence[str]] = (),
+    should_stop: Callable[[], bool] = lambda: False,
+) -> float | None:
     """A valid lower bound on the optimal cost, or None where none is cheap and provably valid.
 
-    `time_limit_s` caps the subgradient loop; given the time to converge, the result is the same every call."""
+    `time_limit_s` caps the route bound's column generation and the subgradient loop; `routes` (an answer's,
+    stop labels) start the route bound's master; `should_stop` ends the route bound early. Given the time to
+    converge, the result is the same every call."""
     deadline = time.monotonic() + max(0.0, time_limit_s)
     shape = _shape(problem)
     if shape is None:
@@ -55,8 +73,15 @@ def lower_bound(problem: Compiled, time_limit_s: float) -> float | None:
         return None  # no number of routes can serve the stops: nothing to bound
     lo, hi = counts
     found: list[float] = []
+    tree_deadline = deadline
+    if route_bound_applies(problem):
+        columns = route_lower_bound(problem, ROUTE_BOUND_PART * max(0.0, time_limit_s), routes, should_stop)
+        if columns is not None and math.isfinite(columns.bound):
+            found.append(columns.bound)
+            if columns.finished:  # the trees are weaker here: one relaxation, not the rest of the time
+                tree_deadline = time.monotonic()
     if len(nodes) <= MAX_NODES:
-        found.append(_tree_bound(problem.matrix[np.ix_(nodes, nodes)], closed, lo, hi, deadline))
+        found.append(_tree_bound(problem.matrix[np.ix_(nodes, nodes)], closed, lo, hi, tree_deadline))
     capacity = rules_of(problem).capacity
     if capacity is not None:  # every location is the depot or a stop: shortest paths over the whole matrix
         demand = problem.demand.copy()
@@ -68,6 +93,59 @@ def lower_bound(problem: Compiled, time_limit_s: float) -> float | None:
     if _integral(problem):  # integer legs: so is every answer's cost
         best = math.ceil(best - 1e-7 * max(1.0, abs(best)))  # the margin covers float rounding in the sums
     return float(best)
+
+
+def route_bound_applies(problem: Compiled) -> bool:
+    """Whether lower_bound runs the route bound (cheap: nothing is priced): a spec the bounds cover, with time
+    windows or a capacity, within ROUTE_BOUND_MAX_STOPS stops, and without windows within
+    ROUTE_BOUND_MAX_PER_ROUTE stops a route at the fewest routes."""
+    if _shape(problem) is None:
+        return False
+    n = len(problem.stops)
+    counts = route_counts(problem)
+    if n < 2 or n > ROUTE_BOUND_MAX_STOPS or counts is None:
+        return False
+    rules = rules_of(problem)
+    if rules.tw is not None:
+        return True
+    return rules.capacity is not None and n / counts[0] <= ROUTE_BOUND_MAX_PER_ROUTE
+
+
+def route_lower_bound(
+    problem: Compiled,
+    time_limit_s: float,
+    routes: Sequence[Sequence[str]] = (),
+    should_stop: Callable[[], bool] = lambda: False,
+) -> ColumnBound | None:
+    """The route bound alone (app/solve/bound_columns.py) and how it got there, None where the bounds' shape or
+    the pricing does not apply (it does not check route_bound_applies' size limits). It models the spec's
+    capacity and first time-window rule (a relaxation where there are several: every answer keeps the first);
+    windows live on the stops (the verifier reads none at the depot), and the clock starts at the depot with no
+    service there. `routes` (stop labels) start the master."""
+    deadline = time.monotonic() + max(0.0, time_limit_s)
+    shape, counts = _shape(problem), route_counts(problem)
+    if shape is None or counts is None or not problem.stops:
+        return None
+    depot, closed = shape
+    lo, hi = counts
+    nodes = np.array([problem.index_of[depot], *(problem.index_of[s] for s in problem.stops)], dtype=np.int64)
+    rules = rules_of(problem)
+    windows = None
+    tw = rules.tw
+    if tw is not None:
+        spans = [problem.windows[int(v)] for v in nodes]
+        ready = np.array([w[0] if w is not None else -INF for w in spans])
+        due = np.array([w[1] if w is not None else INF for w in spans])
+        ready[0], due[0] = -INF, INF
+        service = problem.service_time[nodes].astype(float)
+        service[0] = 0.0
+        travel = travel_times(problem, tw)[np.ix_(nodes, nodes)]
+        windows = Windows(ready=ready, due=due, service=service, travel=travel, start=tw.start_time, end_by=tw.end_by)
+    position = {label: k for k, label in enumerate([depot, *problem.stops])}
+    start = [[position[s] for s in r] for r in routes if r and all(position.get(s, 0) > 0 for s in r)]
+    cost = problem.matrix[np.ix_(nodes, nodes)]
+    demand = problem.demand[nodes]
+    return route_bound(cost, closed, demand, rules.capacity, windows, lo, hi, deadline, start, should_stop)
 
 
 def _tree_bound(directed: np.ndarray, closed: bool, lo: int, hi: int, deadline: float) -> float:
