@@ -903,9 +903,11 @@ class NativeSearch:
         found: tuple[float, float, float] = native.rank(self.state, best)
         return found
 
-    def run(self, seconds: float, t0: float, t1: float) -> tuple[bool, int]:
+    def run(self, seconds: float, t0: float, t1: float, steps: int = 0) -> tuple[bool, int]:
+        """Anneal for `seconds` from temperature t0 down to t1 (or for `steps` steps: a seed repeats exactly);
+        (whether the best improved, steps made)."""
         assert native is not None
-        improved, iterations = native.run(self.state, seconds, t0, t1)
+        improved, iterations = native.run(self.state, seconds, t0, t1, steps)
         return bool(improved), int(iterations)
 
     def descend(self, moves: int) -> float:
