@@ -43,6 +43,22 @@ def configured_engine(settings: Settings) -> RoadEngine | None:
     return None
 
 
+def inside_tiles(points: list[tuple[float, float]], settings: Settings | None = None) -> bool:
+    """Every (lat, lon) point lies inside the area of the configured tiles (the box around their extract's
+    streets): where the chat plans real places by road unless told otherwise. False with no tiles, tiles
+    without their streets file, or only a routing server configured (its area is not known here)."""
+    settings = settings or get_settings()
+    if not settings.roads_tiles or not points:
+        return False
+    from app.roads.streets import area_of
+
+    box = area_of(Path(settings.roads_tiles).expanduser())
+    if box is None:
+        return False
+    lon_min, lat_min, lon_max, lat_max = box
+    return all(lat_min <= lat <= lat_max and lon_min <= lon <= lon_max for lat, lon in points)
+
+
 def resolve_roads(
     spec: ProblemSpec, settings: Settings | None = None, engine: RoadEngine | None = None
 ) -> tuple[ProblemSpec, list[str]]:

@@ -5,6 +5,7 @@ for the box around a run's routes."""
 from __future__ import annotations
 
 import json
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -30,6 +31,27 @@ def build_streets(extract: Path, tiles: Path) -> int:
     Reader().apply_file(str(extract), locations=True)
     (tiles / STREETS_NAME).write_text(json.dumps({"ways": ways}, separators=(",", ":")), encoding="utf-8")
     return len(ways)
+
+
+Box = tuple[float, float, float, float]  # lon_min, lat_min, lon_max, lat_max
+
+
+def area_of(tiles: Path) -> Box | None:
+    """The box (lon_min, lat_min, lon_max, lat_max) around every street of the extract the tiles were built
+    from, read once per version of the file; None when the tiles have no streets file (built elsewhere)."""
+    path = tiles / STREETS_NAME
+    if not path.is_file():
+        return None
+    return _box(str(path.resolve()), path.stat().st_mtime_ns)
+
+
+@lru_cache(maxsize=4)
+def _box(path: str, version: int) -> Box | None:
+    points = [point for way in json.loads(Path(path).read_text(encoding="utf-8"))["ways"] for point in way]
+    if not points:
+        return None
+    lons, lats = [p[0] for p in points], [p[1] for p in points]
+    return min(lons), min(lats), max(lons), max(lats)
 
 
 def streets_in(tiles: Path, box: tuple[float, float, float, float]) -> list[list[list[float]]]:
