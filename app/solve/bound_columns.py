@@ -41,8 +41,8 @@ COLUMNS_PER_ROUND = 150  # most new routes added per pricing round
 MAX_Q = 2000  # q-route loads above this are scaled down (which only relaxes the capacity)
 NG_SIZE = 8  # the memory of an ng-route: each stop's nearest
 MAX_LABELS = 400_000  # a pricing round that makes more labels gives up (no bound from it)
-EXACT_EVERY_S = 0.25  # an exact pricing round (a bound) at least this often
-HEURISTIC_ARCS = 8  # arcs into (q-routes) or out of (labels) each stop that the heuristic pricing keeps
+FINAL_EXACT = 0.3  # an exact round (a bound) once what is left is this part of the time spent so far
+HEURISTIC_ARCS = 6  # arcs into (q-routes) or out of (labels) each stop that the heuristic pricing keeps
 TIME_EPS = 1e-6  # looser than the verifier's 1e-9: no route it accepts is lost to rounding
 
 
@@ -189,7 +189,7 @@ class _Master:
         no bound came for a while; add cuts once the exact pricing finds no route."""
         self._add_columns([list(r) for r in start if r] + [[i] for i in range(1, self.n + 1)])
         result = self.result
-        began = last_exact = time.monotonic()
+        began = time.monotonic()
         exact = False
         while time.monotonic() < self.deadline and not self.should_stop():
             if not self._solve():
@@ -198,7 +198,9 @@ class _Master:
             arc = self._arc_costs(y)
             prize = np.r_[0.0, pi]
             while True:
-                exact = exact or time.monotonic() - last_exact > EXACT_EVERY_S
+                # an exact round where the heuristic runs dry, and one before the time runs out (the duals of
+                # the first rounds give no bound worth the time, so none is forced sooner)
+                exact = exact or self.deadline - time.monotonic() < FINAL_EXACT * (time.monotonic() - began)
                 priced = self.pricer.price(arc, prize, self.deadline, exact, sigma - TOL)
                 result.rounds += 1
                 fresh = [r for rc, r in priced.routes if rc - sigma < -TOL and tuple(r) not in self.keys]
@@ -207,7 +209,6 @@ class _Master:
                     continue
                 break
             if exact:
-                last_exact = time.monotonic()
                 if priced.least is None:
                     break  # out of time inside the pricing
                 result.exact_rounds += 1

@@ -19,7 +19,7 @@ from app.solve.milp_tsp import components
 
 TOL = 1e-6  # a cut counts as violated by more than this
 MAX_CUTS_PER_ROUND = 150
-MAX_GROWTH = 40  # stops a greedy set grows to at most: capacity cuts that pay span a few routes
+MAX_GROWTH = 25  # stops a greedy set grows to at most: capacity cuts that pay span a few routes
 LOAD_EPS = 1e-9  # the verifier's tolerance on a load (app/problem/constraints.py EPS)
 
 Consider = Callable[[np.ndarray, float, float], None]  # a set found on the way: (mask, x(delta(S)), q(S))

@@ -26,7 +26,7 @@ import subprocess
 import sys
 import threading
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import IO
 
 from app.config import get_settings
@@ -239,10 +239,21 @@ class Twin:
             process.wait(2.0)
 
 
-def with_twin(name: str, own: Iterator[Proposal], spec: ProblemSpec, budget: Budget, seed: int) -> Iterator[Proposal]:
-    """The parent's proposals with the twin's interleaved (each time the parent yields, and at the end)."""
+def with_twin(
+    name: str,
+    own: Iterator[Proposal],
+    spec: ProblemSpec,
+    budget: Budget,
+    seed: int,
+    first: Callable[[], None] | None = None,
+) -> Iterator[Proposal]:
+    """The parent's proposals with the twin's interleaved (each time the parent yields, and at the end).
+    `first` runs in the parent once the twin has started, before the parent's own search (the portfolio's
+    lower bound: the twin searches on the other core meanwhile)."""
     twin = Twin(name, seed + 7919, spec, budget)
     try:
+        if first is not None:
+            first()
         for proposal in own:
             yield proposal
             yield from twin.take()

@@ -12,6 +12,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 from typing import Any
 
 from app.problem.constraints import OnePerGroup, VisitExactly, _num
@@ -87,6 +88,9 @@ class SolveResult:
 
 
 BOUND_SHARE, BOUND_MAX_S = 0.05, 0.5  # of the limit, for a lower bound where nothing else proves or bounds
+# for the route bound (bounds.route_bound_applies), from limits where its share reaches ROUTE_BOUND_MIN_S: it
+# needs 0.3-1.2 s on the 100-stop benchmarks (docs/benchmarks.md) and passes on what it leaves
+ROUTE_BOUND_SHARE, ROUTE_BOUND_MAX_S, ROUTE_BOUND_MIN_S = 0.3, 2.0, 0.75
 
 
 def default_generators(problem: Compiled, seed: int = 0, twinned: bool = False) -> list[Generator]:
@@ -157,6 +161,7 @@ class _Run:
         self.best_feasible: Candidate | None = None
         self.incumbents: list[Candidate] = []
         self.last_progress = 0.0
+        self.found_bound: float | None = None
 
     def elapsed(self) -> float:
         return time.monotonic() - self.started
@@ -169,17 +174,22 @@ class _Run:
             self._progress(final=True)
             return result
         reserve = self._bound_reserve(generators)
+        bounded = reserve <= 0.0  # the bound runs first, before the first search that runs (beside its twin)
         for number, gen in enumerate(generators):
             if self.should_stop():
                 result.cancelled = True
                 break
-            remaining = self.limit - reserve - self.elapsed()
-            if remaining <= 0:
-                break
             if not gen.supports(self.problem):
                 continue
-            last = number == len(generators) - 1
             traits = traits_of(gen)
+            twinned = traits.twin and self.twins
+            if not bounded and not twinned:
+                self._bound(reserve)
+                bounded = True
+            remaining = self.limit - self.elapsed()
+            if remaining <= 0:
+                break
+            last = number == len(generators) - 1
             # time an early generator leaves unused passes on
             share = 1.0 if last else traits.share
             before_proof = traits.share_before_proof
@@ -191,8 +201,11 @@ class _Run:
                 budget = Budget(time_limit_s=remaining * share, should_stop=self.should_stop)
             done = False
             proposals = gen.generate(self.problem, budget, list(self.incumbents))
-            if traits.twin and self.twins:
-                proposals = parallel.with_twin(gen.name, proposals, self.problem.spec, budget, self.seed)
+            if twinned:
+                first = None
+                if not bounded:  # the twin searches on the other core while this process bounds
+                    first, bounded = partial(self._bound, reserve), True
+                proposals = parallel.with_twin(gen.name, proposals, self.problem.spec, budget, self.seed, first)
             for proposal in proposals:
                 done = self._take(proposal)
                 if self.should_stop():
@@ -207,8 +220,7 @@ class _Run:
                 break
         if not result.cancelled and self.should_stop():
             result.cancelled = True
-        if reserve > 0 and not result.optimal and not result.cancelled and self.best_feasible is not None:
-            self._bound()
+        self._state_bound()
         self._progress(final=True)
         return result
 
@@ -221,19 +233,30 @@ class _Run:
         )
 
     def _bound_reserve(self, generators: list[Generator]) -> float:
-        """Time kept back for a lower bound (app/solve/bounds.py) where no generator that applies brings a proof
-        or a bound of its own (`brings_bound`: the DP proves small problems; the MILP bounds plain tours up to
-        registry.MILP_MAX_STOPS; the TSP engine's C loop bounds every plain tour)."""
+        """Time for a lower bound (app/solve/bounds.py) where no generator that applies brings a proof or a bound
+        of its own (`brings_bound`: the DP proves small problems; the MILP bounds plain tours up to
+        registry.MILP_MAX_STOPS; the TSP engine's C loop bounds every plain tour). The bound runs before the
+        search, so what it leaves of this goes to the search; where a twin searches, it runs beside the twin."""
         if any(traits_of(g).brings_bound and g.supports(self.problem) for g in generators):
             return 0.0
-        return min(BOUND_SHARE * self.limit, BOUND_MAX_S) if bounds.applies(self.problem) else 0.0
+        if not bounds.applies(self.problem):
+            return 0.0
+        if ROUTE_BOUND_SHARE * self.limit >= ROUTE_BOUND_MIN_S and bounds.route_bound_applies(self.problem):
+            return min(ROUTE_BOUND_SHARE * self.limit, ROUTE_BOUND_MAX_S)
+        return min(BOUND_SHARE * self.limit, BOUND_MAX_S)
 
-    def _bound(self) -> None:
-        assert self.best_feasible is not None
-        found = bounds.lower_bound(self.problem, max(0.0, self.limit - self.elapsed()))
-        if found is not None:
-            bound = min(found, self.best_feasible.verdict.cost)
-            self.result.lower_bound = max(self.result.lower_bound or -math.inf, bound)
+    def _bound(self, seconds: float) -> None:
+        """Compute the lower bound within `seconds` (an answer found so far starts the route bound's master)."""
+        routes = self.best_feasible.routes if self.best_feasible is not None else []
+        seconds = min(seconds, max(0.0, self.limit - self.elapsed()))
+        self.found_bound = bounds.lower_bound(self.problem, seconds, routes, self.should_stop)
+
+    def _state_bound(self) -> None:
+        """The bound beside the best answer, never above its cost, unless the answer is proven optimal."""
+        if self.found_bound is None or self.result.optimal or self.best_feasible is None or self.result.cancelled:
+            return
+        bound = min(self.found_bound, self.best_feasible.verdict.cost)
+        self.result.lower_bound = max(self.result.lower_bound or -math.inf, bound)
 
     def _take(self, proposal: Proposal) -> bool:
         """Verify one proposal, tell the observers; True when a verified proof ends the solve."""

@@ -105,6 +105,26 @@ def test_with_twin_yields_the_parents_then_the_twins() -> None:
     assert len(merged) > 1 and all(p.generator == "tsp" for p in merged)
 
 
+def test_first_runs_in_the_parent_while_the_twin_searches() -> None:
+    """`first` (the portfolio's lower bound) runs before the parent's own search, with the twin already under
+    way: it takes 1.1 s of a 1.5 s budget, and a twin started only after it would have less than MIN_SECONDS
+    left and send nothing."""
+    spec = tour_spec(200)
+    calls: list[str] = []
+
+    def own() -> Iterator[Proposal]:
+        calls.append("own")
+        yield Proposal(routes=[[f"S{i}" for i in range(200)]], generator="tsp", iteration=0)
+
+    merged = list(
+        parallel.with_twin(
+            "tsp", own(), spec, Budget(time_limit_s=1.5), seed=0, first=lambda: (calls.append("first"), time.sleep(1.1))
+        )
+    )
+    assert calls == ["first", "own"]
+    assert len(merged) > 1 and all(verify(compile_spec(spec), p.routes).feasible for p in merged)
+
+
 def test_the_portfolio_takes_the_twins_answers() -> None:
     spec = cvrp_spec(50)
     seen: list[str] = []

@@ -242,3 +242,43 @@ def test_pyvrp_keeps_the_time_once_feasible_and_hands_it_on_otherwise(feasible_f
         assert share is not None
         assert share - 0.05 <= engine.ran_s <= share + 0.05
         assert follower.budget_s is not None and follower.budget_s >= 0.05
+
+
+class Recorder:
+    """A generator under PyVRP's name and declarations (no twin here) that proposes one feasible answer, every
+    stop on its own route, and notes the budget it was given."""
+
+    name = "pyvrp"
+    traits = PyVRPGenerator.traits
+
+    def __init__(self) -> None:
+        self.budget_s: float | None = None
+        self.started_s: float | None = None
+
+    def supports(self, problem: Compiled) -> bool:
+        return True
+
+    def generate(self, problem: Compiled, budget: Budget, incumbents: Sequence[Candidate]) -> Iterator[Proposal]:
+        self.budget_s = budget.time_limit_s
+        yield Proposal(routes=[[s] for s in problem.stops], generator=self.name)
+
+
+def test_the_bound_runs_first_and_hands_what_it_leaves_to_the_search() -> None:
+    """A 30-stop capacity problem: the route bound's share of 3 s is 0.9 s; it converges in a fraction of that,
+    so the search that follows gets more than the limit less the share, and the answer states the bound."""
+    from app.solve import bounds
+    from app.solve.portfolio import ROUTE_BOUND_MAX_S, ROUTE_BOUND_SHARE
+
+    problem = compile_spec(
+        scatter(30, 11, demand=9, routes={"start": "D", "count": None},
+                constraints=[{"kind": "capacity", "capacity": 30}])
+    )  # fmt: skip
+    assert bounds.route_bound_applies(problem)
+    engine = Recorder()
+    result = solve(problem, 3.0, SolveCallbacks(), lambda: False, generators=[engine])
+    reserve = min(ROUTE_BOUND_SHARE * 3.0, ROUTE_BOUND_MAX_S)
+    assert engine.budget_s is not None and engine.budget_s > 3.0 - reserve + 0.1
+    assert result.best is not None and result.lower_bound is not None
+    converged = bounds.route_lower_bound(problem, 30.0)
+    assert converged is not None and converged.finished
+    assert converged.bound - 1e-6 <= result.lower_bound <= result.best.verdict.cost  # the route bound, converged
