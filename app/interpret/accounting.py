@@ -41,6 +41,11 @@ _KEYED_COUNT = re.compile(
     r"(?P<n>\d+(?:\.\d+)?)(?![\w.:,/-]|\.\d)",
     re.IGNORECASE | re.MULTILINE,
 )  # "trucks available: 3", "max flights: 4": a count said as a key and its value; not "Mrs van der Berg: 55"
+_CORRECTED_TO = re.compile(
+    r"\b(?:make\s+(?:that|it)(?:\s+to)?|sorry,?\s+(?:it'?s\s+|i\s+meant?\s+)?|i\s+meant?|correction:?)\s*"
+    r"(?P<n>\d+(?:\.\d+)?)\b(?![:h.,]\d|\s*(?:am|pm|" + "|".join(_KINDS.values()) + r")\b)",
+    re.IGNORECASE,
+)  # a bare number a sentence corrects to; with a unit after it, _QUANTITY sees it already
 _NOT_THERE = re.compile(
     r"^\s*(?:\w+\s+){0,2}(?:are\s+|is\s+|will\s+be\s+)?(?:on\s+holiday|on\s+vacation|on\s+leave|off\s+sick|away|"
     r"unavailable|not\s+available|sick|in\s+(?:the\s+)?(?:shop|garage|repair))\b",
@@ -112,6 +117,9 @@ _NOT_A_POSITION = re.compile(
 )  # "Group 1: [2, 3]" lists members, "window [10, 30]" is a time
 
 
+_SHARE_AFTER = re.compile(r"\s*(?:%|split|chance|mix|odds|ratio|share|rule)\b", re.IGNORECASE)
+
+
 def _strong_pairs(line: str) -> Iterator[tuple[str, float, float]]:
     """Coordinate pairs no one writes for anything else: in brackets, "x=.. y=..", "lat .. lon ..", a grid
     reference, or two decimals side by side ("9.0, 9.5"); not "488 20" (a phone number) nor "3, 4 boxes"."""
@@ -122,7 +130,11 @@ def _strong_pairs(line: str) -> Iterator[tuple[str, float, float]]:
         kind, first, second, _ = coordinate_pair(match)
         bare = match.group("b1") is not None  # "9.0, 9.5"; a semicolon pair ("1,5 ; 2") is kind "bare" too
         decimals = kind == "bare" and bare and "." in match.group("b1") and "." in match.group("b2")
-        if kind in ("paren", "xy", "latlon", "compass") or decimals:
+        undated = kind == "slash" and not (min(first, second) <= 12 and max(first, second) <= 31)
+        undated = undated and not _SHARE_AFTER.match(line, match.end())  # "50/38" is no date; "a 50/50 split"
+        undated = undated and not re.search(r"\d{4}", match.group(0))  # "ref 2024/117": a year and a number
+        undated = undated and not _NAMING.search(line[max(0, match.start() - 12) : match.start()])
+        if kind in ("paren", "xy", "latlon", "compass") or decimals or undated:
             yield match.group(0), first, second
 
 
@@ -151,6 +163,7 @@ def unexplained_quantities(
         used[kind] |= values
     timed = speed_said or any(c.kind == "time_windows" for c in spec.constraints)
     found: list[tuple[str, str]] = []
+    coordinates = {abs(v) for loc in spec.locations for v in (loc.x, loc.y, loc.lat, loc.lon) if v is not None}
     scale = unit_km(without_examples(text)) if spec.metric == Metric.euclidean else None
     if scale is not None:  # "no round over 3 km" on a grid of 100 m squares is a limit of 30 units
         used["length"] |= {u * scale for u in used["length"]}
@@ -169,6 +182,10 @@ def unexplained_quantities(
             if value in (0.0, 1.0) or _used(value, used[kind]):
                 continue  # "1 van", "at least 1 stop" restate what every plan is
             found.append((match.group(0), " ".join(line.split())))
+        for match in _CORRECTED_TO.finditer(line):  # "3 jugs, sorry, make that 7": the 7 is the amount
+            value = float(match.group("n"))
+            if not _used(value, used["any"] | used["count"] | coordinates):
+                found.append((match.group(0), " ".join(line.split())))
         for match in _KEYED_COUNT.finditer(line):
             value = float(match.group("n"))
             if value not in (0.0, 1.0) and not _used(value, used["count"]):

@@ -16,7 +16,7 @@ from app.interpret.mentions import Mention, find_mentions
 from app.interpret.places import Place, PlaceBook
 
 _THE = (
-    r"\s*(?:the\s+|my\s+|our\s+|hotel\s+|depot\s+)?(?:(?-i:[A-Z])[\w'’-]*\s+)?(?:[a-z][\w'’]*(?:\s+[a-z][\w'’]*)?\s*\(\s*(?:the\s+|i\.?e\.?\s+|"
+    r"\s*(?:the\s+|my\s+|our\s+|its\s+|his\s+|her\s+|their\s+|your\s+|hotel\s+|depot\s+)?(?:(?-i:[A-Z])[\w'’-]*\s+)?(?:[a-z][\w'’]*(?:\s+[a-z][\w'’]*)?\s*\(\s*(?:the\s+|i\.?e\.?\s+|"
     r"aka\s+)?)?$"
 )  # "start at my halls (Fenwick Hall)": the name in brackets after a description is the place; "from the
 # Pathology Lab" names the place Lab

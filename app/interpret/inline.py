@@ -156,7 +156,7 @@ _NOT_A_NAME_BEFORE_DATE = re.compile(
 
 MINUS_WORD = re.compile(r"\b(?:minus|negative)\s+(?=\d)", re.IGNORECASE)
 _CONNECTOR = re.compile(
-    r"(?:[:=@—–>-]|\b(?:at|is|sits|located|coordinates|coords|position|pos|location|loc|gps|xy|grid(?:\s+ref\w*)?|ref)|"
+    r"(?:[:=@—–>-]|\b(?:at|is|sits|located|coordinates?|coords|position|pos|location|loc|gps|xy|grid(?:\s+ref\w*)?|ref)|"
     r"\(\s*(?:that'?s|that\s+is|i\.?e\.?|which\s+is|it'?s))$",
     re.IGNORECASE,
 )  # "the depot on Canal St (that's 10/10 on our grid)": the bracket says where the place before it is
@@ -183,6 +183,8 @@ def _bare_allowed(segment: str, at_start: bool, kind: str = "bare") -> bool:
     named = _NAMED_COMMA.search(tail)
     if kind == "slash" and named and not _NOT_A_NAME_BEFORE_DATE.fullmatch(named.group(1)):
         return True
+    if re.fullmatch(r"\s*(?:[,;|&]\s*(?:and\s+)?|and\s+)[A-Z][\w'’.&-]*(?:\s+[A-Za-z0-9&][\w'’.&-]*){0,3}\s*", segment):
+        return True  # "Premier Inn 20/30, Kings Arms 50/38": the next place of a list, after the last pair
     local = re.split(r"[;:\n]", segment)[-1]
     return (
         (at_start or local != segment)
@@ -205,9 +207,14 @@ def _demand(text: str) -> re.Match[str] | None:
     """The first demand after a place, not counting a vehicle's capacity written in the same sentence
     ("the depot is at (0, 0) and each van carries at most 10 crates" gives the depot no demand)."""
     for match in _DEMAND.finditer(text):
+        if _EACH_AFTER.match(text, match.end()):
+            continue  # "Two vans from Yard (0,0), 20 jugs each": what each van takes
         if not _CAPACITY_BEFORE.search(text[max(0, match.start() - 40) : match.start()]):
             return match
     return None
+
+
+_EACH_AFTER = re.compile(r"\s+(?:each|apiece|per\s+(?:van|vehicle|truck|lorry|car|trip|run|load|bike|driver))\b", re.I)
 
 
 _LOAD_UNIT = re.compile(
@@ -241,11 +248,12 @@ def attributes(
         elif role == "service":
             place.service = value
     if place.demand is None and (m := _demand(text)):
-        place.demand = float(m.group("v") or m.group("w"))
+        place.demand = _corrected(text, m.end(), float(m.group("v") or m.group("w")))
     if place.demand is None and units:
         counted = re.match(rf"\s*[,;:–—\[(-]?\s*(?P<w>{V})\s*(?P<unit>[A-Za-z]+)\b", text)  # right after the pair
-        if counted and counted.group("unit").lower() in units:
-            place.demand = float(counted.group("w"))
+        each = counted is not None and _EACH_AFTER.match(text, counted.end())
+        if counted and counted.group("unit").lower() in units and not each:  # "20 jugs each": what a van takes
+            place.demand = _corrected(text, counted.end(), float(counted.group("w")))
     if place.service is None and (m := _SERVICE.search(text)):
         place.service = duration_minutes(m.group("v") or m.group("w"))
     if place.window is None:
@@ -267,6 +275,21 @@ def attributes(
         place.prize = parse_number(m.group("v"))
     if place.day is None and (m := _DAY.search(text)):
         place.day = int(m.group("d"))  # "Kessler Bau (10, 20) — day 1": the stop is fixed to that day
+
+
+_CORRECTION = re.compile(
+    rf"\s*[,;:(–—-]?\s*(?:sorry|oops|no|correction|actually|wait|i\s+mean|i\s+meant|err?m?)\b[,:!]?\s*"
+    rf"(?:(?:make|change)\s+(?:that|it)(?:\s+to)?|it'?s|it\s+is|that'?s|should\s+be|i\s+meant?|read|not\s+\d+\s*,?\s*but)?"
+    rf"\s*(?P<n>{V})\b",
+    re.IGNORECASE,
+)  # "- 3 jugs, sorry, make that 7, the caretaker just texted"
+
+
+def _corrected(text: str, end: int, value: float) -> float:
+    """An amount the row corrects right after saying it: the corrected one."""
+    correction = _CORRECTION.match(text, end)
+    corrected = parse_number(correction.group("n")) if correction else None
+    return value if corrected is None else corrected
 
 
 def _listed_names(gap: str) -> list[str]:

@@ -58,7 +58,9 @@ MAX_WORDS = 6
 # the words a place's amount is counted in, and the verbs a row says what it needs with (shared with inline.py)
 LOAD_UNIT = (
     r"(?:units?|pallets?|boxes|parcels?|packages?|items?|kg|crates?|cases?|bags?|tons?|pcs|tonnes?|litres?|liters?|"
-    r"gallons?|passengers?|pupils?|child(?:ren)?|kids?|people|persons?|riders?|guests?)"
+    r"gallons?|passengers?|pupils?|child(?:ren)?|kids?|people|persons?|riders?|guests?|baskets?|trays?|bins?|"
+    r"bottles?|kegs?|barrels?|sacks?|rolls?|bundles?|cartons?|totes?|cages?|drums?|jugs?|cans|tins?|loaves|"
+    r"jars?|buckets?|pieces?|units?)"
 )
 NEEDS_WORD = r"(?:needs?|wants?|requires?|orders?|ordered|demand|qty|quantity)"
 ATTRIBUTE_WORD = rf"(?:{NEEDS_WORD}|takes?|service)"
@@ -71,6 +73,11 @@ ATTRIBUTE_PIECE = re.compile(
 )  # a piece of a row that says what the place needs, not its name
 
 
+_WHICH_IS_AT = re.compile(
+    r"(?<=\w),\s*(?:which|that|who)\s+(?:is|stands|lies|sits|are|can\s+be\s+found)\s+(?:located\s+)?"
+    r"(?:at|on|in|by)\s+(?:the\s+)?(?:origin|centre|center|middle|point|spot|corner|position|coordinates?)?\s*$",
+    re.IGNORECASE,
+)
 _POSITION_AFTER_COMMA = re.compile(
     r"[,;]\s*(?:Position|Location|Point|Place|Grid(?:\s+ref\w*)?|Coords?|Coordinates|Pos|Loc|GPS|XY)\s*[:=]?\s*$"
 )  # a capitalised word that only introduces the pair, after the name and its amount
@@ -89,7 +96,7 @@ def clean(text: str) -> str:
     text = text.strip().strip("\"“”'‘’").strip()
     text = _trailing_symbols(text)
     text = re.sub(r"[\s,;:.=@\-–—>]+$", "", text)
-    text = re.sub(r"^[\s,;:=@\-–—]+", "", text)
+    text = re.sub(r"^[\s,;:=@\-–—&+]+", "", text)
     return " ".join(text.split())
 
 
@@ -159,6 +166,7 @@ def _label_before(segment: str, at_line_start: bool) -> str | None:
         return clean(called[-1].group(1))
     segment = _strip_qualifiers(segment)
     segment = _POSITION_AFTER_COMMA.sub(" ", segment)  # "- Restaurant Krone: 180 kg, Position 4/7"
+    segment = _WHICH_IS_AT.sub(" ", segment)  # "its Hive, which stands at the origin (0, 0)": the Hive
     if (needs := _NEEDS_INSIDE.search(segment)) and clean(segment[: needs.start()]):
         segment = segment[: needs.start()] + " "  # "- Village Ada needs 3500 litres, at": the name ends at "needs"
     unclosed = re.match(r"(?P<name>.*\S)\s*\((?P<inside>[^()]*)$", segment)
@@ -181,7 +189,11 @@ def _label_before(segment: str, at_line_start: bool) -> str | None:
         segment = unclosed.group("name") + " "  # "Unit 7 (our warehouse, x=30 y=70)": the name is before the bracket
     segment = _IS_CONTRACTED.sub(r"\g<noun>", segment)
     pieces = [p for p in _SENTENCE.split(segment) if p and p.strip()]
-    while len(pieces) > 1 and (not clean(_TRAILING.sub("", pieces[-1])) or ATTRIBUTE_PIECE.match(pieces[-1])):
+    while len(pieces) > 1 and (
+        not clean(_TRAILING.sub("", pieces[-1]))
+        or ATTRIBUTE_PIECE.match(pieces[-1])
+        or AMOUNT_PIECE.fullmatch(_TRAILING.sub("", pieces[-1]))  # "Hotel Aurora - 15 basket, coordinate 99, 15"
+    ):
         pieces = pieces[:-1]  # "1. Mr. Nowak - point (10;12)", "Village Ada - needs 3500 L - at 6,8": no name
     numbered = bool(pieces) and re.fullmatch(r"\s*\d{1,3}\s*", pieces[0]) is not None  # "1. Kowalski" split at "1."
     if numbered:
@@ -264,7 +276,7 @@ def _label_before(segment: str, at_line_start: bool) -> str | None:
     text = re.sub(  # "... and West End", "and finally Birch"
         r"^(?:(?:and|or|then|also|plus|finally|lastly|next|after\s+that)\s+)+(?=\w)", "", text, flags=re.IGNORECASE
     )
-    text = clean(re.sub(r"^(?:the|an?|my|our|your|their)\s+(?=\w)", "", text, flags=re.IGNORECASE))
+    text = clean(re.sub(r"^(?:the|an?|my|our|your|their|its|his|her)\s+(?=\w)", "", text, flags=re.IGNORECASE))
     text = clean(_EVERY_DAY.sub("", text))  # "same Depot each day": the Depot
     if not text or len(text.split()) > MAX_WORDS or not re.search(r"[\w]", text):
         return None

@@ -207,8 +207,7 @@ _CAPACITY = [
         re.IGNORECASE,
     ),
     re.compile(  # "Two tankers tomorrow, 10,000 L each": an amount each vehicle of the sentence takes
-        rf"(?<![\w.]){N}[ \t]*(?:units?|pallets?|boxes|parcels?|packages?|items?|crates?|cases?|bags?|kg|tons?|tonnes?|"
-        rf"litres?|liters?|l|gallons?|cages|trays|bins)[ \t]+(?:each|apiece|per[ \t]+(?:truck|van|vehicle|tanker|"
+        rf"(?<![\w.]){N}[ \t]*(?:{LOAD_UNIT}|l)[ \t]+(?:each|apiece|per[ \t]+(?:truck|van|vehicle|tanker|"
         rf"lorry|car|bike|trailer|bus|minibus|trip|run|load))\b",
         re.IGNORECASE,
     ),

@@ -16,7 +16,7 @@ _LEG = re.compile(
 _ROUTE = re.compile(
     r"\bbalanc\w*|\bmakespan\b|\bmin[- ]?max\b|\bminimax\b|\b(?:longest|longer|maximum|max|largest|biggest|"
     r"worst|busiest|heaviest)\s+"
-    r"(?:of\s+the\s+\d+\s+)?(?:single\s+)?(?:[a-zA-Z]+\s+)?(?:day|route|tour|trip|loop|shift|van\s+route|vehicle\s+route|"
+    r"(?:of\s+(?:the\s+|our\s+|my\s+|their\s+|your\s+|all\s+(?:the\s+)?)?(?:\d+\s+|both\s+)?)?(?:single\s+)?(?:[a-zA-Z]+\s+)?(?:day|route|tour|trip|loop|shift|van\s+route|vehicle\s+route|"
     r"robot|vehicle|driver|technician|salesman|round|run|journey|circuit|itinerary|hike|walk|drive|ride|van|truck|"
     r"car|courier|inspector|worker|nurse|engineer|agent|team|crew|one)s?\b"
     r"(?!\s+(?:may|can|must|should)\s+be\s+(?:at\s+most|no))"

@@ -1,4 +1,5 @@
 """Pickups and deliveries: "pick up parcel 1 at P1 and deliver it to D1", "collect at A, drop it off at B",
+"pick up the samples at A and drop them at B",
 "carry a parcel from P2 to D2". Goods must be picked up before they can be delivered, so each such pair is
 a precedence rule (pickup before delivery) even when no sentence says "before".
 """
@@ -15,8 +16,10 @@ _PICKUP = re.compile(
     re.IGNORECASE,
 )
 _DELIVERY = re.compile(
-    r"\b(?:deliver(?:s|ing|ed)?|drop(?:s|ping|ped)?\s+(?:(?:it|them|\w+)\s+)?off|bring(?:s|ing)?|"
-    r"tak(?:e|es|ing)|carr(?:y|ies|ying)|unload(?:s|ing)?)\b[^.;!?\n]{0,40}\b(?:to|at)\s+(?:the\s+)?$",
+    r"\b(?:deliver(?:s|ing|ed)?|drop(?:s|ping|ped)?(?:\s+(?:it|them|\w+))?(?:\s+off)?|bring(?:s|ing)?|"
+    r"tak(?:e|es|ing)|carr(?:y|ies|ying)|unload(?:s|ing)?|hand(?:s|ing)?(?:\s+(?:it|them))?(?:\s+(?:in|over))?|"
+    r"giv(?:e|es|ing)|leav(?:e|es|ing)\s+(?:it|them)|return(?:s|ing)?\s+(?:it|them))\b[^.;!?\n]{0,40}\b(?:to|at)\s+"
+    r"(?:the\s+)?$",
     re.IGNORECASE,
 )
 _GOODS_FROM = re.compile(

@@ -18,7 +18,7 @@ from app.interpret.translate import to_english
 from app.interpret.weekdays import weekdays_as_days
 
 _REMOVE = re.compile(
-    r"\b(?:drop(?!\s+(?:\w+\s+){0,2}?(?:off\s+)?(?:at|to|in|by)\b)|remove|skip|delete|exclude|forget(?:\s+about)?|leave\s+out|"
+    r"\b(?:drop(?!\s+(?:\w+\s+){0,4}?(?:off\s+)?(?:at|to|in|by|with)\b)|remove|skip|delete|exclude|forget(?:\s+about)?|leave\s+out|"
     r"cancel|take\s+out|no\s+longer\s+(?:visit|"
     r"need\s+to\s+visit|go\s+to)|don'?t\s+(?:visit|go\s+to|need\s+to\s+visit)|without|except(?:\s+for)?|excluding|"
     r"apart\s+from|but\s+not|other\s+than|no\s+need\s+to\s+(?:visit|go\s+to|see|stop\s+at))[^\S\n]+(?P<names>[^.;\n]+)",
@@ -49,6 +49,28 @@ _THOUSANDS = re.compile(
 )  # "a payload of 1,000 kg", "carries 10 000 litres": one number
 
 
+_QUOTED_KEY = re.compile(r"[\"'](?P<key>[A-Za-z][A-Za-z_ ]{0,40})[\"']\s*:\s*(?:[\"'](?P<value>[^\"'\n]{0,200})[\"'])?")
+_FLAT_OBJECT = re.compile(r"\{[^{}]{0,400}\}")
+_DAY_KEY = re.compile(
+    r"(?:(?<=[{,])|^)(?P<lead>\s*)(?P<noun>day|route|vehicle|van|truck|driver|trip)\s*:\s*(?P<n>\d+)\b",
+    re.IGNORECASE | re.MULTILINE,
+)  # {day: 1, ...}: the record of day 1; not "pallets per truck: 14"
+
+
+def _json_as_words(text: str) -> str:
+    """'{"day": 1, "sleep_and_start": "Milan"}' reads as '{day 1, sleep and start: Milan}': a paste's keys
+    and values are the words the rules are said in."""
+    if '":' not in text and "':" not in text:
+        return text
+    text = _FLAT_OBJECT.sub(lambda m: " ".join(m.group(0).split()), text)  # one record, one line
+
+    def words(match: re.Match[str]) -> str:
+        value = match.group("value")
+        return match.group("key").replace("_", " ") + ": " + (value if value is not None else "")
+
+    return _DAY_KEY.sub(lambda m: f"{m.group('lead')}{m.group('noun')} {m.group('n')}", _QUOTED_KEY.sub(words, text))
+
+
 _SNAKE_KEY = re.compile(r"(?m)^(?P<lead>[ \t]*(?:-[ \t]+)?)[\"']?(?P<key>[A-Za-z]+(?:_[A-Za-z]+)+)[\"']?(?=[ \t]*[:=])")
 # "home_base: Toronto", "max_km_per_day = 80": a key's words, read as the words they are
 
@@ -66,7 +88,7 @@ def prepare(text: str, book: PlaceBook | None = None) -> str:
                 protected[token] = name
     text = _THEN_FOR_THAN.sub(r"\1 than", weekdays_as_days(digitize(text)))
     text = _THOUSANDS.sub(lambda m: re.sub(r"[,\s]", "", m.group(0)), text)
-    text = _SNAKE_KEY.sub(lambda m: m.group("lead") + m.group("key").replace("_", " "), text)
+    text = _SNAKE_KEY.sub(lambda m: m.group("lead") + m.group("key").replace("_", " "), _json_as_words(text))
     for token, name in protected.items():
         text = text.replace(token, name)
     return text
@@ -108,16 +130,28 @@ _CANCELLED = re.compile(
 def read_removals(text: str, book: PlaceBook) -> list[str]:
     """Labels a follow-up drops: 'drop F', 'remove B and C', 'skip the Bakery', 'X cancelled'."""
     found: list[str] = []
-    for match in _CANCELLED.finditer(prepare(text, book)):
+    prepared = prepare(text, book)
+    for match in _CANCELLED.finditer(prepared):
         names = match.group("names") or match.group("obj")
+        if match.group("obj") and re.fullmatch(r"(?:it|them|that(?:\s+one)?|this(?:\s+one)?)", names.strip(), re.I):
+            # "the post office is closed both days so take it off the list": the place the sentence named last
+            sentence = re.split(r"[.;!?\n]", prepared[: match.start()])[-1]
+            before = find_mentions(sentence, book)
+            found += [before[-1].place.label] if before else []
+            continue
         found += [m.place.label for m in find_mentions(names, book)]
     for match in _REMOVE.finditer(prepare(text, book)):
         names = _ADDING.split(match.group("names"))[0]  # "drop the Zoo, and add the Castle at 38,12": only the Zoo
         if _NOT_A_LIST.search(names):
             continue
         for mention in find_mentions(names, book):
+            if _DEFINED_HERE.match(names, mention.end):
+                continue  # "- drop the post at the Admin Annex (9, 5)": the line that says where it is
             found.append(mention.place.label)
     return list(dict.fromkeys(found))
+
+
+_DEFINED_HERE = re.compile(r"\s*(?:[:=@]\s*|at\s+)?[(\[]?\s*-?\d+(?:[.,]\d+)?\s*[,;/ ]\s*-?\d")
 
 
 def read_only(text: str, book: PlaceBook) -> list[str]:

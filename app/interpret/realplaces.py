@@ -28,7 +28,7 @@ COMMON = set(
     actually instead lets what how why can could use keep change move swap put include allow set allowed give
     show find tell help need want""".split()
 )
-_TOKEN = re.compile(r"[A-ZÀ-Þ][\w'’.-]*|[a-zß-ÿ][\w'’.-]*|\S")
+_TOKEN = re.compile(r"[^\W\d_][\w'’.-]*|\S")  # any script's letters: 'Łódź' is a word, not three symbols
 _CONNECTORS = {
     "de",
     "la",

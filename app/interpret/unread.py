@@ -11,7 +11,9 @@ limit is still reported when the sentence read without it says the same.
 
 from __future__ import annotations
 
+import functools
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 from app.interpret.defaults import without_restatements
@@ -86,12 +88,20 @@ def _local_book(sentence: str, book: PlaceBook) -> PlaceBook:
     return PlaceBook([p for p in book if any(name.casefold() in low for name in (p.label, *p.aliases))])
 
 
+_GOING_BACK = re.compile(
+    r"\b(?:before|then)\s+(?:(?:flying|going|heading|coming|getting|driving|walking|cycling|riding|sailing)\s+"
+    r"(?:back|home)|returning)\b",
+    re.IGNORECASE,
+)
+
+
 def _cue(prose: str, book: PlaceBook) -> str | None:
     """'limit', 'order' or 'forbid' when the clause reads like a constraint of that kind, else None."""
     mentions = find_mentions(prose, book)
     masked = prose
     for m in reversed(mentions):
         masked = masked[: m.start] + _PLACE + masked[m.end :]
+    masked = _GOING_BACK.sub(" ", masked)  # "visit each flower once before flying home to the Hive": no order
     if _LIMIT.search(masked):
         return "limit"
     if _ORDER.search(masked) and mentions:
@@ -117,7 +127,11 @@ _NOTHING: tuple[tuple[object, ...], ...] = ((), (), ())
 
 def _clauses(sentence: str) -> list[tuple[int, int]]:
     """Spans of the sentence's clauses; a clause of one or two words ("A" in "A and B can't ...") joins the next."""
-    separators = list(_CLAUSE.finditer(sentence))
+    depth, inside = 0, bytearray(len(sentence) + 1)
+    for i, ch in enumerate(sentence):  # "(0, 0)": a comma inside brackets separates no clauses
+        depth = max(0, depth + (ch in "([") - (ch in ")]"))
+        inside[i] = depth > 0
+    separators = [m for m in _CLAUSE.finditer(sentence) if not inside[m.start()]]
     starts = [0, *(m.end() for m in separators)]
     ends = [*(m.start() for m in separators), len(sentence)]
     spans: list[tuple[int, int]] = []
@@ -129,7 +143,24 @@ def _clauses(sentence: str) -> list[tuple[int, int]]:
     return spans
 
 
-def _unread_clause(sentence: str, book: PlaceBook, latlon: bool) -> tuple[str, str] | None:
+Orders = Callable[[], list[tuple[str, str, bool]]]
+
+
+def _restates_an_order(clause: str, book: PlaceBook, orders: Orders) -> bool:
+    """'X before Y — an earlier day, or the same day but X first', 'collect the prescription at Boots and
+    take it to Mrs Kaur ... the prescription before Mrs Kaur': the clause names only places of an order the
+    request already states, the first of them as first."""
+    named = {m.place.label for m in find_mentions(clause, book)}
+    pairs = orders() if named else []
+    if not named or not pairs:
+        return False
+    firsts = {before for before, _, _ in pairs}
+    in_pairs = {label for before, after, _ in pairs for label in (before, after)}
+    said_first = re.search(r"first", clause, re.IGNORECASE) is not None
+    return named <= in_pairs and (not said_first or named <= firsts)
+
+
+def _unread_clause(sentence: str, book: PlaceBook, latlon: bool, orders: Orders) -> tuple[str, str] | None:
     """(clause, cue) for the first clause with a constraint cue from which nothing is read: alone it states
     nothing, and the sentence read without it gives the same facts ("make it 3 days and keep each day to 10 km
     or less")."""
@@ -144,6 +175,8 @@ def _unread_clause(sentence: str, book: PlaceBook, latlon: bool) -> tuple[str, s
         if rest is not None and _cue(prepare(rest, book), book) is None:
             continue  # "each day at least one visit": what every plan guarantees, said again
         if _reading(clause, cue, book, latlon) != _NOTHING:
+            continue
+        if cue == "order" and _restates_an_order(clause, book, orders):
             continue
         others = sentence[:start] + " " + sentence[end:]
         if _reading(sentence, cue, book, latlon) == _reading(others, cue, book, latlon):
@@ -184,13 +217,18 @@ def unread_sentences(text: str, book: PlaceBook, latlon: bool) -> list[Unread]:
     said = _sentences(text)
     as_days = _sentences(weekdays_as_days(text))  # "C is Wednesday only" read alone keeps the plan's day 3
     readable = as_days if len(as_days) == len(said) else said
+
+    @functools.cache
+    def orders() -> list[tuple[str, str, bool]]:  # the whole request's orders, read once when a clause asks
+        return read_facts(text, _blank_book(book), latlon).precedence
+
     for sentence, reading in zip(said, readable, strict=True):
         if len(sentence) > MAX_SENTENCE or not _ANY_CUE.search(sentence):
             continue
         checks += 1
         if checks > MAX_CHECKS:
             break
-        found = _unread_clause(reading, _local_book(reading, book), latlon)
+        found = _unread_clause(reading, _local_book(reading, book), latlon, orders)
         if found is None:
             continue
         clause, cue = found
