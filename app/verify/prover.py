@@ -20,7 +20,7 @@ from collections.abc import Callable
 import numpy as np
 
 from app.problem.constraints import _num
-from app.problem.spec import ProblemSpec
+from app.problem.spec import Metric, ProblemSpec
 from app.problem.view import Violation
 from app.verify.rules import Fleet, Rules, exceeds, fleet_of, rules_of
 from app.verify.verifier import Compiled, Indexed, compile_spec, index_spec, travel_times, verify
@@ -36,11 +36,13 @@ def infeasibility_reasons(problem: Compiled) -> list[str]:
 
 def find_conflict(spec: ProblemSpec) -> str | None:
     """The same sentences for a spec nobody has compiled yet, as one text; None when none is provably
-    broken."""
-    return " ".join(_reasons(index_spec(spec), lambda: reaches(compile_spec(spec)))) or None
+    broken. A road spec whose engine has not answered yet has no distances: only the rules that need none
+    are checked here (the portfolio checks the rest once the road numbers are in)."""
+    unresolved = spec.metric is Metric.road and spec.matrix is None
+    return " ".join(_reasons(index_spec(spec), lambda: None if unresolved else reaches(compile_spec(spec)))) or None
 
 
-def _reasons(problem: Indexed, distances: Callable[[], Reach]) -> list[str]:
+def _reasons(problem: Indexed, distances: Callable[[], Reach | None]) -> list[str]:
     rules = rules_of(problem)
     fleet = fleet_of(problem)
     reasons: list[str] = []

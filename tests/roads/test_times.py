@@ -289,3 +289,15 @@ def test_windows_by_road_through_a_real_valhalla_service(
     notes = document["notes"]
     assert isinstance(notes, list)
     assert any(f"Valhalla at {valhalla_service}" in n for n in notes) and any("in minutes" in n for n in notes)
+
+
+def test_a_road_spec_not_yet_resolved_is_checked_without_distances() -> None:
+    """The interpreter asks the prover before the run asks the engine: rules that need no distances are
+    still checked, the rest wait for the road numbers (no error for the numbers not being there yet)."""
+    windows = [{"kind": "time_windows", "speed": 0.5, "end_by": 30}, {"kind": "max_route_length", "limit": 2}]
+    spec = ProblemSpec.model_validate(road_spec(HELSINKI, constraints=windows))
+    assert find_conflict(spec) is None
+    data = road_spec(HELSINKI, constraints=[*windows, {"kind": "capacity", "capacity": 2}])
+    data["locations"][1]["demand"] = 5  # type: ignore[index]
+    conflict = find_conflict(ProblemSpec.model_validate(data))
+    assert conflict is not None and "Kaivokatu needs 5, more than the capacity of 2" in conflict
