@@ -43,6 +43,7 @@ NG_SIZE = 8  # the memory of an ng-route: each stop's nearest
 MAX_LABELS = 400_000  # a pricing round that makes more labels gives up (no bound from it)
 FINAL_EXACT = 0.3  # an exact round (a bound) once what is left is this part of the time spent so far
 HEURISTIC_ARCS = 6  # arcs into (q-routes) or out of (labels) each stop that the heuristic pricing keeps
+MAX_BIG = 1e6  # the artificial columns' cost rises to at most this many times the first
 TIME_EPS = 1e-6  # looser than the verifier's 1e-9: no route it accepts is lost to rounding
 
 
@@ -162,6 +163,9 @@ class _Master:
     rhs: list[float] = field(init=False, default_factory=list)
     cut_keys: set[bytes] = field(init=False, default_factory=set)
     result: ColumnBound = field(init=False, default_factory=ColumnBound)
+    artificials: int = field(init=False)  # the first columns, one a stop
+    big: float = field(init=False)  # their cost now
+    first_big: float = field(init=False)
 
     def __post_init__(self) -> None:
         n = len(self.cost) - 1
@@ -171,14 +175,17 @@ class _Master:
         lower = np.r_[np.ones(n), float(self.lo)]
         upper = np.r_[np.ones(n), float(self.hi)]
         h.addRows(n + 1, lower, upper, 0, np.zeros(0, np.int32), np.zeros(0, np.int32), np.zeros(0))
-        # artificial columns keep the master feasible from the start; they leave as routes come in
-        big = float(np.max(self.cost[0, 1:] + self.cost[1:, 0])) + 1.0
+        # artificial columns keep the master feasible from the start; they leave as routes come in. Their cost
+        # caps the stops' duals, so one still in use once pricing finds nothing is made ten times dearer
+        # (_raise_artificials); starting at the dearest round trip keeps the first duals near their scale
+        self.big = float(np.max(self.cost[0, 1:] + (self.cost[1:, 0] if self.closed else 0.0))) + 1.0
         h.addCols(
-            n, np.full(n, big), np.zeros(n), np.full(n, np.inf),
+            n, np.full(n, self.big), np.zeros(n), np.full(n, np.inf),
             n, np.arange(n, dtype=np.int32), np.arange(n, dtype=np.int32), np.ones(n),
         )  # fmt: skip
         self.h = h
         self.artificials = n
+        self.first_big = self.big
 
     @property
     def n(self) -> int:
@@ -219,11 +226,25 @@ class _Master:
             exact = False
             if fresh and self._add_columns(fresh):
                 continue
+            if self._raise_artificials():
+                continue
             if not self.with_cuts or not self._add_cuts():
                 result.finished = True
                 break
         result.columns, result.cuts = len(self.columns), len(self.cuts)
         return result
+
+    def _raise_artificials(self) -> bool:
+        """Whether an artificial column is still in the master's answer, its cost then made ten times higher
+        (up to MAX_BIG times the first): the duals it capped may rise, and the master is not done. Past that,
+        a stop no route can serve (the answer is infeasible: any bound holds) keeps it."""
+        value = np.asarray(self.h.getSolution().col_value, dtype=float)[: self.artificials]
+        if not np.any(value > 1e-9) or self.big * 10.0 > MAX_BIG * self.first_big:
+            return False
+        self.big *= 10.0
+        n = self.artificials
+        self.h.changeColsCost(n, np.arange(n, dtype=np.int32), np.full(n, self.big))
+        return True
 
     def _route_cost(self, stops: list[int]) -> float:
         nodes = [0, *stops, 0] if self.closed else [0, *stops]
@@ -443,21 +464,42 @@ class _Labels:
     demand: np.ndarray
     capacity: float | None
     windows: Windows
-    succ: list[list[int]] = field(init=False)
-    ng: list[int] = field(init=False)
+    succ: list[list[int]] = field(init=False)  # the stops each node may go on to, latest-first (see latest)
+    latest: list[list[float]] = field(init=False)  # the latest service start at the node for each of succ
+    ng: list[int] = field(init=False)  # each node's ng-neighbourhood, a bit set
+    bit: list[int] = field(init=False)
+    ready: list[float] = field(init=False)
+    due: list[float] = field(init=False)  # with the looser tolerance
+    service: list[float] = field(init=False)
+    back: list[float] = field(init=False)  # service there and the quickest way back: no route returns sooner
+    end_by: float = field(init=False)  # inf for open routes or no end time
+    travel_rows: list[list[float]] = field(init=False)
 
     def __post_init__(self) -> None:
         m = len(self.cost)
         w = self.windows
         travel = w.travel
         due = w.due + TIME_EPS * np.maximum(1.0, np.abs(w.due))
+        end_by = math.inf
+        if self.closed and w.end_by is not None:
+            end_by = w.end_by + TIME_EPS * max(1.0, abs(w.end_by))
+        back = w.service + _shortest_to(travel, 0) if math.isfinite(end_by) else np.zeros(m)
         earliest = np.maximum(w.ready, w.start)  # no service begins before its window opens or the routes leave
-        self.succ = []
+        # the latest arrival each stop allows: its window's end, and the end time less the quickest way back
+        arrive_by = np.minimum(due, end_by - back)
+        self.succ, self.latest = [], []
         for i in range(m):
-            reach = np.maximum(earliest[i] + w.service[i] + travel[i], w.ready) <= due
+            begin = np.maximum(earliest[i] + w.service[i] + travel[i], w.ready)
+            reach = (begin <= due) & (begin + back <= end_by)
             reach[0] = False
             reach[i] = False
-            self.succ.append(np.nonzero(reach)[0].tolist())
+            nexts = np.nonzero(reach)[0]
+            latest = arrive_by[nexts] - w.service[i] - travel[i, nexts]  # the latest service start at i for each
+            order = np.argsort(-latest, kind="stable")
+            self.succ.append(nexts[order].tolist())
+            # a little later than computed: the loop stops at the first one it cannot reach in time, and the
+            # rounding of this difference must not stop it before one the exact check would take
+            self.latest.append((latest[order] + TIME_EPS * np.maximum(1.0, np.abs(latest[order]))).tolist())
         near = np.argsort(self.cost + self.cost.T, axis=1)
         self.ng = []
         for j in range(m):
@@ -466,6 +508,10 @@ class _Labels:
             for v in members:
                 bits |= 1 << v
             self.ng.append(bits)
+        self.bit = [1 << j for j in range(m)]
+        self.ready, self.due, self.service = w.ready.tolist(), due.tolist(), w.service.tolist()
+        self.back, self.end_by = back.tolist(), end_by
+        self.travel_rows = travel.tolist()
 
     def price(
         self, arc: np.ndarray, prize: np.ndarray, deadline: float, exact: bool = True, below: float = -TOL
@@ -474,18 +520,17 @@ class _Labels:
         `exact=False` extends each label along the few cheapest arcs out of its stop only (no least then)."""
         m = len(arc)
         w = self.windows
-        succ = self.succ if exact else self._cheapest(arc - prize[None, :])
-        ready, due_raw, service = w.ready.tolist(), w.due.tolist(), w.service.tolist()
-        due = [d + TIME_EPS * max(1.0, abs(d)) for d in due_raw]
+        reduced = arc - prize[None, :]
+        succ, latest = (self.succ, self.latest) if exact else self._cheapest(reduced)
+        ready, due, service, back = self.ready, self.due, self.service, self.back
         demand = self.demand.tolist()
         limit = math.inf if self.capacity is None else self.capacity + 1e-9 * max(1.0, self.capacity)
         limit += 1e-9 * max(1.0, limit)
-        travel_rows = w.travel.tolist()
-        arc_rows = arc.tolist()
-        prize_l = prize.tolist()
-        ng = self.ng
-        # a label: (cost, time, load, memory, node, parent index); kept per node for dominance
-        labels: list[tuple[float, float, float, int, int, int]] = [(0.0, w.start, 0.0, 0, 0, -1)]
+        travel_rows = self.travel_rows
+        red_rows = reduced.tolist()
+        ng, bit = self.ng, self.bit
+        # labels as parallel lists (cost, time, load, memory, node, parent); per node the indices, for dominance
+        costs, times, loads, memories, nodes, parents = [0.0], [w.start], [0.0], [0], [0], [-1]
         alive: list[bool] = [True]
         at: list[list[int]] = [[] for _ in range(m)]
         heap: list[tuple[float, int]] = [(w.start, 0)]
@@ -494,88 +539,90 @@ class _Labels:
             _, index = heapq.heappop(heap)
             if not alive[index]:
                 continue
-            c, t, load, memory, i, _parent = labels[index]
+            c, t, load, memory, i = costs[index], times[index], loads[index], memories[index], nodes[index]
             leave = t + service[i]
-            row_travel, row_arc = travel_rows[i], arc_rows[i]
-            for j in succ[i]:
+            row_travel, row_red, row_latest = travel_rows[i], red_rows[i], latest[i]
+            for position, j in enumerate(succ[i]):
+                if t > row_latest[position]:
+                    break  # this stop and every one after it is out of reach from here
                 if memory >> j & 1:
                     continue
                 new_load = load + demand[j]
                 if new_load > limit:
                     continue
-                arrival = leave + row_travel[j]
-                begin = arrival if arrival > ready[j] else ready[j]
-                if begin > due[j]:
+                begin = leave + row_travel[j]
+                if begin < ready[j]:
+                    begin = ready[j]
+                if begin > due[j] or begin + back[j] > self.end_by:
                     continue
-                new_cost = c + row_arc[j] - prize_l[j]
-                new_memory = (memory & ng[j]) | (1 << j)
-                if self._dominated(labels, alive, at[j], new_cost, begin, new_load, new_memory):
+                new_cost = c + row_red[j]
+                new_memory = (memory & ng[j]) | bit[j]
+                here = at[j]
+                beaten = False
+                for k in here:  # dominance at j: no worse in cost, time, load and memory
+                    if not alive[k]:
+                        continue
+                    ck, tk, lk, mk = costs[k], times[k], loads[k], memories[k]
+                    if ck <= new_cost and tk <= begin and lk <= new_load and mk & ~new_memory == 0:
+                        beaten = True
+                        break
+                    if new_cost <= ck and begin <= tk and new_load <= lk and new_memory & ~mk == 0:
+                        alive[k] = False
+                if beaten:
                     continue
-                labels.append((new_cost, begin, new_load, new_memory, j, index))
+                label = len(costs)
+                costs.append(new_cost)
+                times.append(begin)
+                loads.append(new_load)
+                memories.append(new_memory)
+                nodes.append(j)
+                parents.append(index)
                 alive.append(True)
-                at[j].append(len(labels) - 1)
-                heapq.heappush(heap, (begin, len(labels) - 1))
+                here.append(label)
+                heapq.heappush(heap, (begin, label))
                 made += 1
             if made > MAX_LABELS or time.monotonic() >= deadline:
                 return Priced(None, [])
-        found = self._close(labels, alive, at, arc_rows, travel_rows, below)
+        found = self._close(costs, times, nodes, parents, alive, at, arc.tolist(), below)
         return found if exact else Priced(None, found.routes)
 
-    def _cheapest(self, reduced: np.ndarray) -> list[list[int]]:
-        """The HEURISTIC_ARCS successors of each node by reduced arc cost, among the reachable ones."""
-        out = []
-        for i, nexts in enumerate(self.succ):
+    def _cheapest(self, reduced: np.ndarray) -> tuple[list[list[int]], list[list[float]]]:
+        """The HEURISTIC_ARCS successors of each node by reduced arc cost among the reachable ones, in their
+        latest-first order."""
+        succ, latest = [], []
+        for nexts, last, row in zip(self.succ, self.latest, reduced, strict=True):
             if len(nexts) <= HEURISTIC_ARCS:
-                out.append(nexts)
+                succ.append(nexts)
+                latest.append(last)
                 continue
-            values = reduced[i, nexts]
-            keep = np.argpartition(values, HEURISTIC_ARCS - 1)[:HEURISTIC_ARCS]
-            out.append([nexts[k] for k in keep.tolist()])
-        return out
-
-    @staticmethod
-    def _dominated(
-        labels: list[tuple[float, float, float, int, int, int]],
-        alive: list[bool],
-        here: list[int],
-        c: float,
-        t: float,
-        load: float,
-        memory: int,
-    ) -> bool:
-        """Whether a label at this stop is no worse in every resource; drop those the new one beats."""
-        for k in here:
-            if not alive[k]:
-                continue
-            c2, t2, l2, mem2 = labels[k][:4]
-            if c2 <= c and t2 <= t and l2 <= load and mem2 & ~memory == 0:
-                return True
-            if c <= c2 and t <= t2 and load <= l2 and memory & ~mem2 == 0:
-                alive[k] = False
-        return False
+            keep = np.sort(np.argpartition(row[nexts], HEURISTIC_ARCS - 1)[:HEURISTIC_ARCS]).tolist()
+            succ.append([nexts[k] for k in keep])
+            latest.append([last[k] for k in keep])
+        return succ, latest
 
     def _close(
         self,
-        labels: list[tuple[float, float, float, int, int, int]],
+        costs: list[float],
+        times: list[float],
+        nodes: list[int],
+        parents: list[int],
         alive: list[bool],
         at: list[list[int]],
         arc_rows: list[list[float]],
-        travel_rows: list[list[float]],
         below: float,
     ) -> Priced:
         """Each label's route back to the depot (within the end time): the least reduced cost and the best
         routes."""
-        w = self.windows
-        end_by = math.inf if w.end_by is None else w.end_by + TIME_EPS * max(1.0, abs(w.end_by))
         least = math.inf
         ends: list[tuple[float, int]] = []
         for j in range(1, len(at)):
+            home = self.travel_rows[j][0] + self.service[j]
             for k in at[j]:
                 if not alive[k]:
                     continue  # a dominated label's routes are no better than its dominator's
-                c, t = labels[k][0], labels[k][1]
+                c = costs[k]
                 if self.closed:
-                    if t + w.service[j] + travel_rows[j][0] > end_by:
+                    if times[k] + home > self.end_by:
                         continue
                     c += arc_rows[j][0]
                 least = min(least, c)
@@ -587,8 +634,8 @@ class _Labels:
         for c, k in ends:
             stops = []
             while k > 0:
-                stops.append(labels[k][4])
-                k = labels[k][5]
+                stops.append(nodes[k])
+                k = parents[k]
             key = tuple(stops[::-1])
             if key not in seen:
                 seen.add(key)
@@ -596,3 +643,20 @@ class _Labels:
             if len(routes) >= COLUMNS_PER_ROUND:
                 break
         return Priced(least if math.isfinite(least) else 0.0, routes)
+
+
+def _shortest_to(travel: np.ndarray, target: int) -> np.ndarray:
+    """The quickest travel from every node to `target` (Dijkstra on a dense matrix, one vectorised step a
+    node): no triangle inequality is assumed, so a detour through other stops counts."""
+    m = len(travel)
+    dist = np.full(m, np.inf)
+    dist[target] = 0.0
+    done = np.zeros(m, dtype=bool)
+    for _ in range(m):
+        open_dist = np.where(done, np.inf, dist)
+        u = int(np.argmin(open_dist))
+        if not np.isfinite(open_dist[u]):
+            break
+        done[u] = True
+        np.minimum(dist, travel[:, u] + dist[u], out=dist)
+    return dist

@@ -41,7 +41,7 @@ INF = np.inf
 # cycle on long routes and the master degenerates; X-n200-k36's table of 402 loads, 9 s)
 ROUTE_BOUND_MAX_STOPS = 150
 ROUTE_BOUND_MAX_PER_ROUTE = 8.0
-ROUTE_BOUND_PART = 0.9  # of lower_bound's time for the route bound; the tree bound has the rest unless it finished
+ROUTE_BOUND_PART = 0.95  # of lower_bound's time for the route bound; the tree bound has the rest unless it finished
 
 
 def applies(problem: Compiled) -> bool:

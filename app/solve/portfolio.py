@@ -90,7 +90,7 @@ class SolveResult:
 BOUND_SHARE, BOUND_MAX_S = 0.05, 0.5  # of the limit, for a lower bound where nothing else proves or bounds
 # for the route bound (bounds.route_bound_applies), from limits where its share reaches ROUTE_BOUND_MIN_S: it
 # needs 0.3-1.2 s on the 100-stop benchmarks (docs/benchmarks.md) and passes on what it leaves
-ROUTE_BOUND_SHARE, ROUTE_BOUND_MAX_S, ROUTE_BOUND_MIN_S = 0.3, 2.0, 0.75
+ROUTE_BOUND_SHARE, ROUTE_BOUND_MAX_S, ROUTE_BOUND_MIN_S = 0.4, 2.5, 0.75
 
 
 def default_generators(problem: Compiled, seed: int = 0, twinned: bool = False) -> list[Generator]:
