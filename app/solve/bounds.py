@@ -54,12 +54,14 @@ def lower_bound(
     time_limit_s: float,
     routes: Sequence[Sequence[str]] = (),
     should_stop: Callable[[], bool] = lambda: False,
+    route_s: float | None = None,
 ) -> float | None:
     """A valid lower bound on the optimal cost, or None where none is cheap and provably valid.
 
-    `time_limit_s` caps the route bound's column generation and the subgradient loop; `routes` (an answer's,
-    stop labels) start the route bound's master; `should_stop` ends the route bound early. Given the time to
-    converge, the result is the same every call."""
+    `time_limit_s` caps the route bound's column generation and the subgradient loop, `route_s` of it (by
+    default ROUTE_BOUND_PART) for the route bound where it applies; `routes` (an answer's, stop labels) start
+    the route bound's master; `should_stop` ends the route bound early. Given the time to converge, the result
+    is the same every call."""
     deadline = time.monotonic() + max(0.0, time_limit_s)
     shape = _shape(problem)
     if shape is None:
@@ -74,8 +76,9 @@ def lower_bound(
     lo, hi = counts
     found: list[float] = []
     tree_deadline = deadline
-    if route_bound_applies(problem):
-        columns = route_lower_bound(problem, ROUTE_BOUND_PART * max(0.0, time_limit_s), routes, should_stop)
+    if route_bound_applies(problem) and (route_s is None or route_s > 0.0):
+        seconds = ROUTE_BOUND_PART * max(0.0, time_limit_s) if route_s is None else min(route_s, time_limit_s)
+        columns = route_lower_bound(problem, seconds, routes, should_stop)
         if columns is not None and math.isfinite(columns.bound):
             found.append(columns.bound)
             if columns.finished:  # the trees are weaker here: one relaxation, not the rest of the time

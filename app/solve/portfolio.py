@@ -88,8 +88,9 @@ class SolveResult:
 
 
 BOUND_SHARE, BOUND_MAX_S = 0.05, 0.5  # of the limit, for a lower bound where nothing else proves or bounds
-# for the route bound (bounds.route_bound_applies), from limits where its share reaches ROUTE_BOUND_MIN_S: it
-# needs 0.3-1.2 s on the 100-stop benchmarks (docs/benchmarks.md) and passes on what it leaves
+# and besides, for the route bound (bounds.route_bound_applies), from limits where its share reaches
+# ROUTE_BOUND_MIN_S: it needs 0.3-1.7 CPU-s on the 100-stop benchmarks (docs/benchmarks.md), a quarter of a core
+# or less under load, and passes on what it leaves
 ROUTE_BOUND_SHARE, ROUTE_BOUND_MAX_S, ROUTE_BOUND_MIN_S = 0.4, 2.5, 0.75
 
 
@@ -241,15 +242,20 @@ class _Run:
             return 0.0
         if not bounds.applies(self.problem):
             return 0.0
+        return self._route_share() + min(BOUND_SHARE * self.limit, BOUND_MAX_S)
+
+    def _route_share(self) -> float:
+        """The route bound's part of the reserve; the tree bounds keep their own beside it, so where the route
+        bound does not converge in time the bound stated is no weaker than theirs alone."""
         if ROUTE_BOUND_SHARE * self.limit >= ROUTE_BOUND_MIN_S and bounds.route_bound_applies(self.problem):
             return min(ROUTE_BOUND_SHARE * self.limit, ROUTE_BOUND_MAX_S)
-        return min(BOUND_SHARE * self.limit, BOUND_MAX_S)
+        return 0.0
 
     def _bound(self, seconds: float) -> None:
         """Compute the lower bound within `seconds` (an answer found so far starts the route bound's master)."""
         routes = self.best_feasible.routes if self.best_feasible is not None else []
         seconds = min(seconds, max(0.0, self.limit - self.elapsed()))
-        self.found_bound = bounds.lower_bound(self.problem, seconds, routes, self.should_stop)
+        self.found_bound = bounds.lower_bound(self.problem, seconds, routes, self.should_stop, self._route_share())
 
     def _state_bound(self) -> None:
         """The bound beside the best answer, never above its cost, unless the answer is proven optimal."""

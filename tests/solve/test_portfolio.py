@@ -264,10 +264,11 @@ class Recorder:
 
 
 def test_the_bound_runs_first_and_hands_what_it_leaves_to_the_search() -> None:
-    """A 30-stop capacity problem: the route bound's share of 3 s is 0.9 s; it converges in a fraction of that,
-    so the search that follows gets more than the limit less the share, and the answer states the bound."""
+    """A 30-stop capacity problem: the bound's share of 3 s is 1.35 s (the route bound's 1.2 s and the trees'
+    0.15 s); the route bound converges in a fraction of that and the trees then take one relaxation, so the
+    search that follows gets more than the limit less the share, and the answer states the bound."""
     from app.solve import bounds
-    from app.solve.portfolio import ROUTE_BOUND_MAX_S, ROUTE_BOUND_SHARE
+    from app.solve.portfolio import BOUND_MAX_S, BOUND_SHARE, ROUTE_BOUND_MAX_S, ROUTE_BOUND_SHARE
 
     problem = compile_spec(
         scatter(30, 11, demand=9, routes={"start": "D", "count": None},
@@ -276,7 +277,7 @@ def test_the_bound_runs_first_and_hands_what_it_leaves_to_the_search() -> None:
     assert bounds.route_bound_applies(problem)
     engine = Recorder()
     result = solve(problem, 3.0, SolveCallbacks(), lambda: False, generators=[engine])
-    reserve = min(ROUTE_BOUND_SHARE * 3.0, ROUTE_BOUND_MAX_S)
+    reserve = min(ROUTE_BOUND_SHARE * 3.0, ROUTE_BOUND_MAX_S) + min(BOUND_SHARE * 3.0, BOUND_MAX_S)
     assert engine.budget_s is not None and engine.budget_s > 3.0 - reserve + 0.1
     assert result.best is not None and result.lower_bound is not None
     converged = bounds.route_lower_bound(problem, 30.0)
