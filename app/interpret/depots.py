@@ -43,7 +43,8 @@ _START = re.compile(
     re.IGNORECASE,
 )
 _FINISH = re.compile(
-    r"(?:\b(?:end(?:s|ing)?|finish(?:es|ing)?|terminat\w+|wrap(?:s|ping)?\s+up|stop(?:s|ping)?)\s+"
+    r"(?:\b(?:will|is\s+going\s+to|'ll)\s+(?:then\s+)?(?:stay|remain|be\s+parked|park)\s+(?:in|at)|"
+    r"\b(?:end(?:s|ing)?|finish(?:es|ing)?|terminat\w+|wrap(?:s|ping)?\s+up|stop(?:s|ping)?)\s+"
     r"(?:(?:the|my|our|their|his|her|today'?s|each|every)\s+(?:day|round|route|tour|trip|shift|walk|run|loop)\s+)?"
     r"(?:at|in|up\s+(?:at|in))|\b(?:picks?|picking|collects?|collecting)\s+(?:us|me|them|him|her|everyone|the\s+group)"
     r"(?:\s+up)?\s+(?:at|from|in))" + _THE,
@@ -77,7 +78,8 @@ _STARTS_THERE = re.compile(
 OPEN = re.compile(
     r"\bno\s+need\s+to\s+(?:come\s+back|return|go\s+back|get\s+back|finish\s+(?:at|in)|end\s+(?:at|in)|be\s+back)|"
     r"\b(?:don'?t|do\s+not|does\s+not|doesn'?t|won'?t|will\s+not|never|not|needn'?t)\s+(?:need\s+to\s+|have\s+to\s+)?"
-    r"(?:return|come\s+back|go\s+back|get\s+back|head\s+back)|\bone[- ]way\b|\bopen[- ](?:path|route|tour|ended|end)|"
+    r"(?:return|come\s+back|go\s+back|get\s+back|head\s+back)|\b(?:is|are|am)\s+not\s+(?:coming|going|getting|"
+    r"heading)\s+back\b|\bone[- ]way\b|\bopen[- ](?:path|route|tour|ended|end)|"
     r"\b(?:end|finish|stop|park)(?:s|es)?\s+(?:up\s+)?(?:anywhere|wherever|at\s+any)|"
     r"\b(?:don'?t|do\s+not|does\s+not|doesn'?t|needn'?t|no\s+need\s+to)\s+(?:need\s+to\s+|have\s+to\s+)?"
     r"(?:bring|take|drive|ride|walk)\s+(?:\w+\s+){0,3}back\b|\bany\s+(?:city|stop|place|location|node)\s+as\s+"
@@ -261,6 +263,11 @@ def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts
         facts.per_route = found
 
 
+_STRONG_START = re.compile(
+    r"\b(?:start(?:s|ing)?|begin(?:s|ning)?|depart(?:s|ing)?|leav(?:e|es|ing)|based|stay(?:s|ing)?|sleep(?:s|ing)?|"
+    r"lodg\w*)\s+(?:(?:will\s+be\s+)?(?:at|in|from|out\s+of)\s+)?(?:the\s+|my\s+|our\s+)?$",
+    re.IGNORECASE,
+)  # a start said outright; "carry a parcel from A" is a pickup's place, not where the day starts
 _PUT_ON = re.compile(
     r"\s*(?:has\s+to|must|should|needs?\s+to|is\s+to|will|can\s+only)\s+(?:go|be|ride|travel)\s+(?:on|in|with)\s+",
     re.IGNORECASE,
@@ -321,7 +328,7 @@ _NOT_A_START_NAME = {
 def _cue_without_mention(text: str, book: PlaceBook, facts: Facts) -> None:
     """'start at the station' when two places are stations; 'start from Denver' when Denver is unknown."""
     cue = (
-        r"\b(?:start|begin|leave|depart)\w*\s+(?:(?:from|at|in)\s+(?:the\s+)?|(?:the|my|our)\s+)|"
+        r"\b(?:start|begin|leave|depart)\w*\s+(?:(?:from|at|in)\s+(?:the\s+)?|(?:the|my|our)\s+|(?=(?-i:[A-Z])))|"
         r"\b(?:stay|staying|sleep|sleeping|based|lodging)\s+(?:at|in)\s+(?:the\s+|my\s+|our\s+)?"
     )  # "we stay at the hut" with no hut listed: ask where it is, never take another place for it
     for match in re.finditer(cue, text, re.IGNORECASE):  # "start at school", "I leave the kitchen at t=0"
@@ -388,6 +395,10 @@ def read_depots(prose: Prose) -> Facts:
         facts.end = different[-1]
         facts.open_end = None
     _per_route(text, book, mentions, facts, {m.start for m in path_ends})
+    strong = [m.place.label for m in mentions if _STRONG_START.search(_clause_before(text, m, 40))]
+    distinct = [label for label in dict.fromkeys(starts) if label in strong]
+    if len(distinct) > 1 and facts.per_route is None and facts.ambiguous_depot is None and not _CORRECTION.search(text):
+        facts.ambiguous_depot = distinct  # "staying at X ... staying at Y" with no day for each: ask, never pick
     if facts.start is None and facts.per_route is None:
         _cue_without_mention(text, book, facts)
     roles = [p for p in book if p.role == "depot"]

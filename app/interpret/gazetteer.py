@@ -165,12 +165,6 @@ def is_region(name: str) -> bool:
     return folded in idx.countries or folded in idx.states
 
 
-def is_province(name: str) -> bool:
-    """A region below a country outside the US ("Ontario", "Tuscany"): some are towns' names too."""
-    folded = fold(name)
-    return folded in index().regions and folded not in index().countries and folded not in index().states
-
-
 def holds(region: str, name: str) -> bool:
     """True when a town called `name` lies in `region` (a country, US state or province)."""
     return bool(_qualified(candidates(name), region, strict=True))

@@ -398,6 +398,14 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
                     out.places[-1].window = (first, second)
                 previous_end = m.end()
                 continue
+            if (
+                out.places
+                and found_here
+                and re.fullmatch(r"\s*[,;]?\s*(?:i\.?e\.?|that\s+is|aka|=|so)\s*[,:]?\s*", segment, re.IGNORECASE)
+                and (out.places[-1].x, out.places[-1].y) == (first, second)
+            ):
+                previous_end = m.end()  # "two east two north i.e. (2,2)": the same place said again
+                continue
             numbered = _NUMBERED.match(segment) if at_start else None
             label = None if numbered else label_before(segment, at_start)
             said_before = ""  # "Village Ada - needs 3500 L - at 6,8": what the row says before its pair

@@ -52,8 +52,8 @@ _VERBISH = re.compile(
 _SENTENCE = re.compile(
     r"(?<!\bSt)(?<!\bMt)(?<!\bFt)(?<!\bDr)(?<!\bNo)(?<!\bMr)(?<!\bMrs)(?<!\bMs)(?<!\bMx)(?<!\bProf)(?<!\bJr)"
     r"(?<!\bSr)(?<!\bSra)(?<!\bSrta)(?<!\bMme)(?<!\bMlle)(?<!\bHr)(?<!\bFr)(?<!\bRev)(?<!\bCapt)(?<!\bCol)"
-    r"(?<!\bGen)(?<!\bSgt)(?<!\bLt)(?<!\bDott)(?<!\bIng)(?<!\bSt)(?<!\b[A-Z])[.!?]\s+|[;\n]|\s[-–—]\s"
-)  # titles with a full stop ("Ms. Lee") do not end a sentence
+    r"(?<!\bGen)(?<!\bSgt)(?<!\bLt)(?<!\bDott)(?<!\bIng)(?<!\bSt)(?<!\b[A-Z])(?<!\b\w\.\w)(?<!\bLtd)(?<!\bInc)(?<!\bCo)(?<!\bBros)(?<!\bCorp)[.!?]\s+(?![a-z])|[;\n]|\s[-–—]\s"
+)  # titles with a full stop ("Ms. Lee") do not end a sentence, nor a stop before a small letter ("sp. z o.o.")
 MAX_WORDS = 6
 # the words a place's amount is counted in, and the verbs a row says what it needs with (shared with inline.py)
 LOAD_UNIT = (
@@ -90,12 +90,16 @@ def _trailing_symbols(text: str) -> str:
     return text
 
 
+_ABBREVIATED_END = re.compile(r"(?:\b\w\.\w{1,3}|\b(?:Inc|Ltd|Co|Bros|Corp|Jr|Sr))\.$")
+
+
 def clean(text: str) -> str:
     """Markup, quotes and stray punctuation removed; inner spaces collapsed."""
     text = re.sub(r"[*_`|]{1,3}", "", text)
     text = text.strip().strip("\"“”'‘’").strip()
     text = _trailing_symbols(text)
-    text = re.sub(r"[\s,;:.=@\-–—>]+$", "", text)
+    kept = _ABBREVIATED_END.search(text)  # "Kowalski Junior sp. z o.o.", "Acme Ltd.": the stop is the name's
+    text = re.sub(r"[\s,;:.=@\-–—>]+$", "", text) + ("." if kept else "")
     text = re.sub(r"^[\s,;:=@\-–—&+]+", "", text)
     return " ".join(text.split())
 
@@ -143,7 +147,7 @@ def _inner_of(text: str, match: re.Match[str]) -> bool:
 
 
 _NOTE_AT_END = re.compile(
-    r"\(\s*(?:the\s+|aka\s+|a\s+)?(?P<note>[a-z][a-z'’&-]*(?:\s+[a-z][a-z'’&-]*)?)\s*\)\s*(?:[:=@,–—-]\s*)?$"
+    r"\(\s*(?:the\s+|aka\s+|a\s+)?(?P<note>[a-zß-ÿąćęłńóśźżčďěňřšťůž][\wß-ÿąćęłńóśźżčďěňřšťůž'’&-]*(?:\s+[a-z][a-z'’&-]*)?)\s*\)\s*(?:[:=@,–—-]\s*)?$"
 )  # "Lower Hill (hut): 9, 9": a word or two in brackets after the name is what prose may call it
 
 
@@ -247,6 +251,12 @@ def _label_before(segment: str, at_line_start: bool) -> str | None:
         # the last introducer with a name after it: in "visit West End", End (a route's end) ends the name
         named = [m for m in introducers if clean(text[m.end() :])]
         last = named[-1] if named else (introducers[-1] if introducers else None)
+        if (
+            last is not None
+            and at_line_start
+            and re.fullmatch(rf"[A-Z][a-z'’-]+\s+{re.escape(last.group(0))}\s+\d+[a-z]?", text)
+        ):
+            last = None  # "Bus stop 22", "Car park 3": the word before the numbered noun is the name's
         if last is not None and _adjective_of_name(text[: last.start()], last):
             last = None  # "Old Town Hall", "Great Barn Site": capitalised words before a noun name one place
         if (

@@ -15,6 +15,7 @@ from app.interpret.columns import LOADS_MENTIONED, fill_cell
 from app.interpret.gazetteer import City, candidates, is_near, resolve
 from app.interpret.inline import read_inline
 from app.interpret.lists import read_groups, read_value_lists
+from app.interpret.numbers import words_value
 from app.interpret.places import Place, PlaceBook
 from app.interpret.realplaces import find_places, unknown_names, without_sign_off
 from app.interpret.structured import read_structured
@@ -114,7 +115,8 @@ def _alias_numbers(out: LocationReading) -> None:
 
 
 _BRACKET_NOTE = re.compile(
-    r"^(?P<name>\S.*?\S)\s*\(\s*(?:the\s+|aka\s+|a\s+)?(?P<note>[a-z][a-z'’&-]*(?:\s+[a-z][a-z'’&-]*)?)\s*\)$"
+    r"^(?P<name>\S.*?\S)\s*\(\s*(?:the\s+|aka\s+|a\s+)?"
+    r"(?P<note>[a-zß-ÿąćęłńóśźżčďěňřšťůž][\wß-ÿąćęłńóśźżčďěňřšťůž'’&-]*(?:\s+[a-z][a-z'’&-]*)?)\s*\)$"
 )
 
 
@@ -287,12 +289,41 @@ def _origin_place(body: str, out: LocationReading) -> None:
                 return
 
 
+_NUMBER_WORD = (
+    r"(?:zero|one|two|three|four|five|six|seven|eight|nine|ten|eleven|twelve|thirteen|fourteen|fifteen|sixteen|"
+    r"seventeen|eighteen|nineteen|twenty|thirty|forty|fifty|sixty|seventy|eighty|ninety|hundred)"
+)
+_WORDS = rf"(?:minus\s+|negative\s+)?{_NUMBER_WORD}(?:[- ](?:and[- ])?{_NUMBER_WORD})*"
+_AXIS_WORDS = re.compile(
+    rf"\b(?P<axis>[xy])\s*(?:[=:]\s*|\s)(?P<w>{_WORDS})(?![\w-])|"
+    rf"\b(?P<w2>{_WORDS})(?P<dir>\s+(?:east|west|north|south|across|up|along)\b)",
+    re.IGNORECASE | re.MULTILINE,
+)
+
+
+def _coordinate_words(text: str) -> str:
+    """'x five y five', 'two east two north': number words where a coordinate is, as digits; every other
+    word (and so every label) stays as written."""
+
+    def digits(match: re.Match[str]) -> str:
+        words = match.group("w") or match.group("w2")
+        sign = "-" if re.match(r"(?:minus|negative)\s", words, re.IGNORECASE) else ""
+        value = words_value(re.sub(r"^(?:minus|negative)\s+", "", words, flags=re.IGNORECASE).lower())
+        if value is None:
+            return match.group(0)
+        if match.group("axis"):
+            return f"{match.group('axis')}={sign}{value}"
+        return f"{sign}{value}{match.group('dir')}"
+
+    return _AXIS_WORDS.sub(digits, text)
+
+
 def read_locations(text: str) -> LocationReading:
     """Every place in the message, with the coordinate kind and what could not be located."""
     out = LocationReading()
     if _read_instance(text, out):
         return out
-    body = without_examples(text)
+    body = _coordinate_words(without_examples(text))
     structured = read_structured(body)
     if structured is not None:
         for place in structured.places:
@@ -326,7 +357,7 @@ def read_locations(text: str) -> LocationReading:
         # real place names only when no place was given on a plane: "Start from the Home at (26, 24)" with
         # an unread list made "Come" (Benin) a stop beside Home
         _gazetteer(body, out)
-    named = [*inline.unlocated, *unplaced_in_list(body.splitlines(), inline.record_lines, out.book)]
+    named = [*tables.unlocated, *inline.unlocated, *unplaced_in_list(body.splitlines(), inline.record_lines, out.book)]
     if out.coordinates == "xy":
         named += unplaced_in_prose(body, out.book)
     if out.coordinates == "latlon":

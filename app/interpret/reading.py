@@ -50,6 +50,9 @@ _THOUSANDS = re.compile(
 
 
 _QUOTED_KEY = re.compile(r"[\"'](?P<key>[A-Za-z][A-Za-z_ ]{0,40})[\"']\s*:\s*(?:[\"'](?P<value>[^\"'\n]{0,200})[\"'])?")
+_HYPHENED_NUMBER = re.compile(
+    r"\b(?P<noun>day|route|van|vehicle|truck|trip|tour|driver|robot|technician)-(?P<n>\d{1,3})\b(?!-)", re.IGNORECASE
+)
 _FLAT_OBJECT = re.compile(r"\{[^{}]{0,400}\}")
 _DAY_KEY = re.compile(
     r"(?:(?<=[{,])|^)(?P<lead>\s*)(?P<noun>day|route|vehicle|van|truck|driver|trip)\s*:\s*(?P<n>\d+)\b",
@@ -88,6 +91,7 @@ def prepare(text: str, book: PlaceBook | None = None) -> str:
                 protected[token] = name
     text = _THEN_FOR_THAN.sub(r"\1 than", weekdays_as_days(digitize(text)))
     text = _THOUSANDS.sub(lambda m: re.sub(r"[,\s]", "", m.group(0)), text)
+    text = _HYPHENED_NUMBER.sub(r"\g<noun> \g<n>", text)  # "on Day-1 he stays at X": day 1
     text = _SNAKE_KEY.sub(lambda m: m.group("lead") + m.group("key").replace("_", " "), _json_as_words(text))
     for token, name in protected.items():
         text = text.replace(token, name)

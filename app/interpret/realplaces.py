@@ -10,7 +10,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from app.interpret.gazetteer import candidates, fold, holds, index, is_province, is_region
+from app.interpret.gazetteer import candidates, fold, holds, index, is_region
 
 COMMON = set(
     """a about above after again all also am an and any are as at back base be before best between both but by
@@ -67,7 +67,8 @@ class Mention:
 
 def _qualifier_after(text: str, end: int, name: str) -> tuple[str | None, int]:
     """'(Ohio)' or ', France' right after a name, when it names a country or state (or says 'the city'). After a
-    comma the region must hold a town of that name: in "Sydney, Victoria, Melbourne" Victoria is a stop."""
+    comma the region must hold a town of that name: in "Sydney, Victoria, Melbourne" Victoria is a stop, and in
+    "Akure, Benin City" Benin City is a town, not the country."""
     paren = re.match(r"\s*\(([^()]{1,40})\)", text[end:])
     if paren:
         inner = paren.group(1).strip()
@@ -78,7 +79,12 @@ def _qualifier_after(text: str, end: int, name: str) -> tuple[str | None, int]:
     if comma:
         region = comma.group(1).rstrip(".")  # "Portland, Oregon." ends a sentence; the full stop is not the state's
         two_words = region if is_region(region) else region.split()[0] if " " in region else None
-        if two_words and is_region(two_words) and (not is_province(two_words) or holds(two_words, name)):
+        if (
+            two_words
+            and is_region(two_words)
+            and holds(two_words, name)
+            and not (two_words != region and candidates(region))
+        ):
             return two_words, end + comma.start(1) + len(two_words)
     return None, end
 

@@ -74,11 +74,25 @@ def _candidates(text: str) -> list[tuple[str, int, int]]:
     return [*found, *_yaml_blocks(text)]
 
 
+_PAIR_IN_COMMENT = re.compile(
+    r"^(?P<lead>[ \t]*(?:-[ \t]+)?)(?P<key>[\w\"' -]+):[ \t]+(?P<name>[^#\n\[\]{}]*[^\s#\[\]{}])[ \t]+#[ \t]*"
+    r"(?:at|@|=|located\s+at|coords?:?|position:?)?[ \t]*[\[(][ \t]*(?P<a>-?\d+(?:\.\d+)?)[ \t]*,[ \t]*"
+    r"(?P<b>-?\d+(?:\.\d+)?)[ \t]*[\])][ \t]*$",
+    re.MULTILINE,
+)  # "base: Depot Hill   # at [40, 40]": the comment says where the place is
+
+
 def _load(body: str) -> Any:
     try:
         return json.loads(body)
     except ValueError:
         pass
+    body = _PAIR_IN_COMMENT.sub(
+        lambda m: (
+            f'{m.group("lead")}{m.group("key")}: {{name: "{m.group("name")}", at: [{m.group("a")}, {m.group("b")}]}}'
+        ),
+        body,
+    )
     if not re.search(r"^\s*[\w\"' -]+:\s*(?:\S|$)", body, re.MULTILINE) and not body.lstrip().startswith("- "):
         return None
     try:
@@ -138,9 +152,19 @@ def _pair(value: Any, defined: dict[str, str] | None = None) -> tuple[float, flo
     return None
 
 
-def _pair_key(key: str) -> bool:
-    """'pos', 'at', 'xy', 'coords', 'base_xy', 'home location': a key whose value is where a place is."""
+_UNIT_TOKENS = {"km", "m", "mi", "miles", "metres", "meters", "deg", "units"}
+
+
+def _core_tokens(key: str) -> list[str]:
+    """A key's words without a unit at its end: 'base_xy_km' -> ['base', 'xy']."""
     tokens = _tokens(key)
+    return tokens[:-1] if len(tokens) > 1 and tokens[-1] in _UNIT_TOKENS else tokens
+
+
+def _pair_key(key: str) -> bool:
+    """'pos', 'at', 'xy', 'coords', 'base_xy', 'home location', 'base_xy_km': a key whose value is where a place
+    is."""
+    tokens = _core_tokens(key)
     return bool(tokens) and (key.strip().lower() in _PAIR_WORDS or tokens[-1] in _PAIR_WORDS)
 
 
@@ -311,7 +335,7 @@ class _Walker:
                 in_depot = depot or _depot_key(key) or name.strip().lower() in DEPOT_ROLE_WORDS
             else:
                 in_depot = depot or _depot_key(name) or (beside and k in singles)
-            tokens = _tokens(name)
+            tokens = _core_tokens(name)
             prefix = " ".join(tokens[:-1]) if len(tokens) > 1 and _pair_key(name) else None
             if prefix is not None and (_pair(v, self.defined) is not None or _is_record(v, self.defined)):
                 # "base_xy: [40, 40]" or "base_position: {x: 50, y: 50}" beside "base: Launch Pad"

@@ -33,6 +33,7 @@ class TableReading:
     unread: list[str] = field(
         default_factory=list
     )  # "Fenwick Rd slot_a: 08:00": a cell its column's role could not read
+    unlocated: list[str] = field(default_factory=list)  # a named row whose position is "tbc", "?" or blank
 
 
 def hint_roles(text: str) -> list[str] | None:
@@ -259,6 +260,7 @@ def rows_to_places(
     start_number: int = 1,
     unread: list[str] | None = None,
     header: list[str] | None = None,
+    unlocated: list[str] | None = None,
 ) -> list[Place]:
     """One Place per row; a row without a label column is named by its position ('1', '2', ...). A cell its
     column's role cannot read ("08:00" under a "window" column) goes to `unread`, to be asked about."""
@@ -277,6 +279,8 @@ def rows_to_places(
                     unread.append(f"{label} {column}: {cell.strip()}")
         if place.located:
             places.append(place)
+        elif unlocated is not None and label_cells and clean(label_cells[0]):
+            unlocated.append(label)  # "Elm Farm (new this term) | tbc | tbc": a stop whose place is not known yet
     return places
 
 
@@ -309,9 +313,12 @@ def read_markdown(lines: list[str], out: TableReading, defined: dict[str, str] |
             width = len(roles)
             data = [r + [""] * (width - len(r)) for r in data]
             skipped: list[str] = []
-            places = rows_to_places(data, roles, unread=skipped, header=rows[0] if len(data) < len(rows) else None)
+            missing: list[str] = []
+            header_row = rows[0] if len(data) < len(rows) else None
+            places = rows_to_places(data, roles, unread=skipped, header=header_row, unlocated=missing)
             if places:
                 out.unread += skipped  # only from a block taken as a table
+                out.unlocated += missing
                 out.places += places
                 out.prose += _notes(rows[0], roles, data, places) if header is not None else []
                 out.prose += pickup_sentences(rows[0], roles, data) if header is not None and PAIRS_HANDED_ON else []
@@ -350,6 +357,18 @@ def _delimiter(line: str) -> str | None:
 
 
 _PLACING = ("label", "x", "y", "lat", "lon", "coords", "latlon")
+
+
+_PLACEHOLDER = re.compile(r"(?i:tbc|tba|tbd|\?+|unknown|n/?a|-|–|—|pending|later|)")
+
+
+def _placeholder_row(cells: list[str], roles: list[str | None] | None) -> bool:
+    """A named row under a header whose position is not known yet: "Elm Farm (new this term) | tbc | tbc"."""
+    if roles is None or "label" not in roles:
+        return False
+    placing = [c for c, r in zip(cells, roles, strict=False) if r in ("x", "y", "lat", "lon", "coords", "latlon")]
+    named = [c for c, r in zip(cells, roles, strict=False) if r == "label" and c.strip()]
+    return bool(placing) and bool(named) and all(_PLACEHOLDER.fullmatch(c.strip()) for c in placing)
 
 
 def _clean_row(cells: list[str], roles: list[str | None] | None = None) -> bool:
@@ -414,15 +433,19 @@ def read_delimited(lines: list[str], out: TableReading, defined: dict[str, str] 
         if roles is None and len(rows) >= 3 and (second := _header_roles(rows[1], defined)) is not None:
             rows, roles = [rows[1], rows[0], *rows[2:]], second  # "depot,20,20,,," above "job,x_km,y_km,...": a row
             data = rows[1:]  # written before the header it belongs to
-        if data and all(_clean_row(r, roles) for r in data) and (len(data) >= 2 or roles is not None):
+        rows_ok = all(_clean_row(r, roles) or _placeholder_row(r, roles) for r in data)
+        if data and rows_ok and any(_clean_row(r, roles) for r in data) and (len(data) >= 2 or roles is not None):
             if roles is None:
                 roles = _positional_roles(data, hint_roles(_around(lines, i, j)))
             else:
                 roles = _one_label(rows[0], roles, data)
             skipped: list[str] = []
-            places = rows_to_places(data, roles, unread=skipped, header=rows[0] if len(data) < len(rows) else None)
+            missing: list[str] = []
+            header_row = rows[0] if len(data) < len(rows) else None
+            places = rows_to_places(data, roles, unread=skipped, header=header_row, unlocated=missing)
             if places:
                 out.unread += skipped  # only from a block taken as a table
+                out.unlocated += missing
                 out.places += places
                 out.prose += _notes(rows[0], roles, data, places) if len(data) < len(rows) else []
                 handed = len(data) < len(rows) and PAIRS_HANDED_ON
