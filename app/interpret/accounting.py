@@ -27,7 +27,7 @@ _KINDS = {
     "any": r"units?",  # a length, a load or a speed: whatever the text counts in units
     "count": r"vans?|vehicles?|trucks?|lorr(?:y|ies)|cars?|drivers?|technicians?|techs?|couriers?|robots?|drones?|"
     r"bikes?|crews?|teams?|days?|routes?|trips?|tours?|loops?|rounds?|runs?|shifts?|stops?|visits?|flights?|sorties|"
-    r"tankers?|minibus(?:es)?|coaches|ambulances?|taxis?|volunteers?|guards?",
+    r"tankers?|minibus(?:es)?|coaches|ambulances?|taxis?|volunteers?|guards?|patrols?|sweeps?",
     "load": r"boxes|crates|pallets?|parcels?|kg|tons?|tonnes?|bags?|items?|cases?|seats?|litres?|liters?|gallons?",
     # not "2 people", "3 kids": in prose those are mostly the party travelling, not a load nobody read
 }
@@ -52,6 +52,7 @@ _NOT_THERE = re.compile(
     re.IGNORECASE,
 )
 _NAMING = re.compile(r"(?:#|\bno\.?|\bnr\.?|\border|\bticket|\bref|\bbatch|\binvoice|\bunit|\bflat|\broom)\s*$", re.I)
+_IN_CLOCK = re.compile(r"(?:\bin|\busing|\bon\s+a|[(,])\s*$", re.IGNORECASE)
 _NOTATION = re.compile(r"^\s*(?:clock|format|notation|time\s+format)\b", re.IGNORECASE)  # "a 24h clock"
 _SENTENCE = re.compile(r"(?:[^.!?\n]|(?<=\d)\.(?=\d))*(?:[.!?]+|\n|$)")  # "4.5 km" is one number, not two sentences
 _FACTORS = (1.0, 60.0, 1 / 60.0, 1.609344, 1 / 1.609344, 1000.0, 0.001)
@@ -176,6 +177,8 @@ def unexplained_quantities(
             after = line[match.end() :]
             if _NAMING.search(line[: match.start()]) or _NOT_THERE.match(after) or _NOTATION.match(after):
                 continue
+            if value in (12.0, 24.0) and kind == "time" and _IN_CLOCK.search(line[: match.start()]):
+                continue  # "window in 24h", "(12 h clock)": how times are written, not a time of the plan
             at = sentence.start() + match.start()
             if kind == "length" and any(a <= at < b for a, b in scale_spans):
                 continue  # "1 unit = 100 m": the scale, read and applied to every length said in km or miles

@@ -389,7 +389,7 @@ def column_role(header: str, defined: dict[str, str] | None = None) -> str | Non
         axis = parts[1] if parts[0] in _POSITION_WORDS else parts[0]
         if axis in _AXES:
             return column_role(axis)  # "Pos X", "grid_y", "x position", "coord lat"
-    for role in ("service", "demand", "prize", "window", "earliest", "latest"):
+    for role in ("window", "service", "demand", "prize", "earliest", "latest"):  # "pickup window" is a window
         if any(len(w) > 3 and w in bare for w in ROLE_WORDS[role]):
             return role
     if re.search(r"\blat", bare):
@@ -397,6 +397,9 @@ def column_role(header: str, defined: dict[str, str] | None = None) -> str | Non
     if re.search(r"\blo?ng", bare):
         return "lon"
     return None
+
+
+_HHMM = re.compile(r"(?:[01]\d|2[0-3])[0-5]\d")  # four digits of a 24-hour clock: two 0700-0800 are a window
 
 
 def parse_window(text: str) -> tuple[float, float] | None:
@@ -418,6 +421,8 @@ def parse_window(text: str) -> tuple[float, float] | None:
     if re.fullmatch(r"\d{1,2}", first) and re.fullmatch(r"\d{1,2}", second) and re.match(r"\s*[ap]\.?m", tail, re.I):
         meridian = re.match(r"\s*([ap])", tail, re.I).group(1)  # type: ignore[union-attr]
         first, second = f"{first} {meridian}m", f"{second} {meridian}m"
+    if _HHMM.fullmatch(first) and _HHMM.fullmatch(second):
+        first, second = f"{first[:2]}:{first[2:]}", f"{second[:2]}:{second[2:]}"  # "0700-0800": 24-hour clock
     clock_first, clock_second = bool(CLOCK_RE.fullmatch(first)), bool(CLOCK_RE.fullmatch(second))
     if clock_first != clock_second:  # "between 10:30 and 12", "9 to 11:30": the bare side is an hour too
         if not clock_first and re.fullmatch(r"\d{1,2}", first) and int(first) <= 24:
@@ -436,6 +441,8 @@ def fill_cell(place: Place, role: str, cell: str) -> None:
     if not text or text in ("-", "–", "—", "n/a", "na", "none", "null"):
         return
     if role in ("x", "y", "lat", "lon", "demand", "prize"):
+        if role in ("demand", "prize") and re.search(r"\d[:h.]\d\d\s*[-–—]|\d\s*[ap]\.?m\b", text, re.IGNORECASE):
+            return  # "07:40-08:00" under an amount's column is a time: left for the unread-cell question
         value = parse_number(text)
         if value is not None:
             setattr(place, role, value)

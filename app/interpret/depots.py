@@ -62,7 +62,7 @@ _NEGATION = re.compile(
     re.IGNORECASE,
 )
 _AFTER_DEPOT = re.compile(
-    r"^\s*(?:\)|\([^)]*\))?\s*(?:is|will\s+be|=|:|,)?\s*(?:the|my|our)\s+(?:depot|start(?:ing)?\s+point|base|"
+    r"^\s*(?:\)|\([^)]*\))?\s*(?:is|will\s+be|be|=|:|,)?\s*(?:the|my|our)\s+(?:depot|start(?:ing)?\s+point|base|"
     r"home\s+base|home|hq|origin|warehouse|hub|start)\b",
     re.IGNORECASE,
 )

@@ -20,7 +20,7 @@ NOUN = (
     r"shifts?|agents?|teams?|crews?|nurses?|workers?|buses|bus|boats?|ships?|planes?|tours?|circuits?|"
     r"employees?|inspectors?|runs?|días?|dias?|jours?|tage?n?|giorni|giorno|vehículos?|véhicules?|fahrzeuge?|"
     r"camiones|camions?|lkws?|robots?|flights?|sorties|minibus(?:es)?|tankers?|coaches|minivans?|ambulances?|"
-    r"taxis?|scooters?|motorbikes?|cyclists?|volunteers?|guards?|pilots?|paramedics?)"
+    r"taxis?|scooters?|motorbikes?|cyclists?|volunteers?|guards?|pilots?|paramedics?|patrols?|sweeps?|outings?|excursions?)"
 )
 _NOT_ADJECTIVE = (
     r"of|for|in|on|at|per|to|from|and|or|with|a|an|the|each|every|more|than|km|kms|miles?|units?|stops?|"

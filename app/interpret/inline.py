@@ -33,7 +33,7 @@ _LATLON = (
     rf"\b(?:lon|lng|long|longitude)\s*[=:]?\s*(?P<l2>{V})"
 )
 _BARE = (
-    rf"(?<![\w.:/+-])(?!0\d)(?P<b1>{V})\s*(?:,\s*|\s+;\s+|\s+)(?!0\d)(?P<b2>{V})(?P<bmore>(?:\s*,\s*{V})*)"
+    rf"(?<![\w.:/+-])(?!0\d)(?P<b1>{V})\s*(?:,\s*|\s+;\s+|\s+)(?!0\d)(?P<b2>{V})(?P<bmore>(?:\s*,\s*{V}(?![\d.]|\s*[-–—]\s*\d))*)"
     rf"(?!\.\d|[\w/]|:\d|\s*(?:am|pm|%|€|\$|£|kg|km|tons?|tonnes?|units|pallets|boxes|crates|parcels|items|cages|"
     rf"bags|pcs|pieces)\b)"
 )
@@ -259,7 +259,11 @@ def attributes(
     if place.window is None:
         for m in _WINDOW.finditer(text):
             window = parse_window(m.group("v"))
-            clockish = re.search(r"\d[:h.]\d\d|\d{1,2}h\b|[ap]\.?m\b|noon", m.group("v"), re.IGNORECASE)
+            clockish = re.search(
+                r"\d[:h.]\d\d|\d{1,2}h\b|[ap]\.?m\b|noon|\b(?:[01]\d|2[0-3])[0-5]\d\s*[-–—]\s*(?:[01]\d|2[0-3])[0-5]\d\b",
+                m.group("v"),
+                re.IGNORECASE,
+            )
             declared = windows_declared and _DECLARED_RANGE.fullmatch(m.group("v"))
             if window is not None and (clockish or declared or _WINDOW_WORD.search(text[: m.start()])):
                 place.window = window

@@ -171,6 +171,8 @@ def _label_before(segment: str, at_line_start: bool) -> str | None:
     segment = _strip_qualifiers(segment)
     segment = _POSITION_AFTER_COMMA.sub(" ", segment)  # "- Restaurant Krone: 180 kg, Position 4/7"
     segment = _WHICH_IS_AT.sub(" ", segment)  # "its Hive, which stands at the origin (0, 0)": the Hive
+    segment = re.sub(r"\s+(?:itself|themselves|herself|himself)\b", " ", segment)  # "The pad itself is (0, 0)"
+    segment = re.sub(r"^\s*let\s+(?=\w{1,3}\s*(?:=|:=|\bbe\b|$))", "", segment, flags=re.IGNORECASE)  # "Let d = (0, 0)"
     if (needs := _NEEDS_INSIDE.search(segment)) and clean(segment[: needs.start()]):
         segment = segment[: needs.start()] + " "  # "- Village Ada needs 3500 litres, at": the name ends at "needs"
     unclosed = re.match(r"(?P<name>.*\S)\s*\((?P<inside>[^()]*)$", segment)
@@ -333,8 +335,10 @@ def _adjective_of_name(prefix: str, introducer: re.Match[str]) -> bool:
 
 _CODED = re.compile(
     r"^(?P<noun>[a-z]{3,}(?:\s+[a-z]{3,})?)\s+(?P<code>[A-Z][A-Z0-9]{0,3})$|"
-    r"^(?P<graph>[Vv]ert(?:ex|ices)|[Nn]odes?|[Pp]oints?)\s+(?P<short>[a-z]_?\d{1,3})$"
-)  # "warehouse W", and "vertex v_0" / "Vertices v1" (the text's own short names for a graph's points)
+    r"^(?P<graph>[Vv]ert(?:ex|ices)|[Nn]odes?|[Pp]oints?)\s+(?P<short>[a-z]_?\d{1,3})$|"
+    r"^(?P<role>depot|base|warehouse|hub|yard|hq)\s+(?P<name>[A-Z][\w'’-]+(?:\s+[A-Z][\w'’-]+){0,2})$"
+)  # "warehouse W", "vertex v_0" / "Vertices v1" (the text's own short names for a graph's points), and
+# "depot Northfield": the role, then the name the text uses
 
 
 def coded(label: str) -> tuple[str, str | None]:
@@ -343,6 +347,8 @@ def coded(label: str) -> tuple[str, str | None]:
     match = _CODED.match(label)
     if match is not None and match.group("short"):
         return match.group("short").replace("_", ""), label
+    if match is not None and match.group("name"):
+        return match.group("name"), label
     if match is None or match.group("noun").split()[0] in _NOT_NOUNS:
         return label, None
     return match.group("code"), label

@@ -59,7 +59,22 @@ _LENGTH = [
         rf"(?:per\s+\w+\s*)?(?:of|is|=|:)?\s*{N}{U}",
         re.IGNORECASE,
     ),
-    re.compile(rf"\b(?:range|battery(?:\s+range)?|autonomy)\s+(?:of|is|=|:)?\s*(?:only\s+)?{N}{U}", re.IGNORECASE),
+    re.compile(
+        rf"\b(?:range|battery(?:\s+range)?|autonomy)(?:[ _]+limit)?\s*(?:of|is|=|:)?\s*(?:only\s+)?{N}{U}",
+        re.IGNORECASE,
+    ),
+    re.compile(  # "the Euclidean length of each tour, including the legs ..., is at most L = 50"
+        rf"\b(?:length|distance)\s+of\s+(?:each|every|any|a)\s+(?:single\s+)?{SUBJECT}\b[^.;]{{0,80}}?"
+        rf"(?:at\s+most|no\s+more\s+than|not\s+more\s+than|<=|≤|below|under|may\s+not\s+exceed|must\s+not\s+exceed)\s*"
+        rf"(?:[A-Za-z]\w{{0,2}}\s*=\s*)?{N}{U}",
+        re.IGNORECASE,
+    ),
+    re.compile(  # "a patrol can't be longer than 100 km", "no single day may exceed 650 km": any noun, with a unit
+        rf"\b(?:a|an|the|each|every|any|no)\s+(?:single\s+)?[a-z]+\s+(?:can'?t|cannot|may\s+not|must\s+not|mustn'?t|"
+        rf"should\s+not|shouldn'?t|may|can|must|should|is\s+allowed\s+to)?\s*(?:be\s+)?(?:longer|more|further|exceed)\s*"
+        rf"(?:than\s*)?{N}\s*(?P<unit>{DISTANCE_UNIT})\b",
+        re.IGNORECASE,
+    ),
     re.compile(
         rf"\b(?:allow(?:ing)?|permit(?:ting)?|raise\s+(?:the\s+limit\s+)?to|increase\s+(?:it\s+|the\s+limit\s+)?"
         rf"to|make\s+it|limit\s+(?:is\s+)?(?:now\s+)?)\s*(?:up\s+to\s+)?{N}{U}\s*(?:per|a|each|every|/)\s*"

@@ -26,8 +26,9 @@ _DEPART = re.compile(
 )
 _DEPART_KEYED = re.compile(rf"\b(?:departure|start)\s*(?:time)?\s*(?:is|=|:)\s*(?P<t>{CLOCK})", re.IGNORECASE)
 _BACK_BY = re.compile(
-    rf"\b(?:back|return(?:s|ed|ing)?|home|finish(?:ed)?|done|close[sd]?|closing|shift\s+ends?|end|locks?\s+up)\b"
-    rf"[^.\n;]{{0,40}}?\b(?:by|before|until|no\s+later\s+than|at|latest)\s+"
+    rf"\b(?:back|return(?:s|ed|ing)?|(?<!leave\s)(?<!leaves\s)(?<!leaving\s)(?<!left\s)(?<!from\s)home|"
+    rf"finish(?:ed)?|done|close[sd]?|closing|shift\s+ends?|end|locks?\s+up)\b"
+    rf"[^.\n;]{{0,40}}?\b(?:by|before|until|no\s+later\s+than|at|latest)(?:\s*[:=])?\s+"
     rf"(?P<t>{CLOCK}|{MARK}|\d+\s*(?:min(?:utes)?\b|(?!\s*[A-Za-z])))(?![\d:])(?!\s*[,/]\s*\d)",
     # not a pair ("End lies at 37, 38"), nor a count: "each job is done once, by one van"
     re.IGNORECASE,
@@ -38,7 +39,7 @@ _DEADLINE_KEYED = re.compile(
     rf"(?P<t>{CLOCK})",
     re.IGNORECASE,
 )
-_SPEED_UNIT = r"(?:distance\s+)?units?|km|kilomet(?:er|re)s?|miles?|mi|m|metres?|meters?"
+_SPEED_UNIT = r"(?:distance\s+|grid\s+|map\s+)?units?|km|kilomet(?:er|re)s?|miles?|mi|m|metres?|meters?"
 _SPEED = re.compile(
     rf"(?:(?:\bspeed\s*(?:of|is|=|:)?\s*|\b(?:drives?|driving|travels?|travell?ing|moves?|goes|rides?|walks?|flies|"
     rf"average|averages|at)\s+(?:at\s+)?(?:a\s+(?:constant\s+)?(?:speed\s+of\s+)?)?){N}\s*(?P<unit>{_SPEED_UNIT})?|"
@@ -71,6 +72,11 @@ _SERVICE = [
         re.IGNORECASE,
     ),
     re.compile(rf"\b(?:spend|spends|stay|stays|wait)\s+(?P<d>{DURATION})\s+(?:at|in)\s+(?:each|every)", re.IGNORECASE),
+    re.compile(  # "At each hotel the pickup takes 5 minutes": what happens at every stop, said after it
+        rf"\bat\s+(?:each|every)\s+[a-z]+\s*,?\s+(?:the\s+|a\s+|our\s+)?(?:[a-z]+\s+)?(?:takes?|lasts?|needs?)\s+"
+        rf"(?:about\s+|around\s+)?(?P<d>{DURATION})",
+        re.IGNORECASE,
+    ),
     re.compile(  # "every intervention take 30 minute", "each inspection lasts 20 min": any visit noun but a route's
         rf"\b(?:every|each|all|per)\s+(?!(?:day|route|trip|tour|van|vehicle|truck|shift|drive|leg|loop|journey|"
         rf"night|week)s?\b)(?:[a-z]+\s+){{1,2}}?(?:takes?|needs?|lasts?|requires?)\s+(?:(?:him|her|them|us|me|you)\s+)?"
