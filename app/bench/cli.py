@@ -1,5 +1,6 @@
 """`python -m app bench solvers ...`: Routewright and the peers side by side, written to docs/benchmarks.md
-(`bench fleet`: against VROOM on generated fleet inputs, app/bench/fleet.py).
+(`bench fleet`: against VROOM on generated fleet inputs, app/bench/fleet.py; `bench bounds`: the lower bounds
+answers state, app/bench/bounds.py).
 
 Runs go instance by instance, and within an instance limit by limit, seed by seed, system by system,
 so a change in the machine's load hits every system alike. The report is rewritten after each instance,
@@ -16,6 +17,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from app.bench.bounds import read_section as read_bounds_section
+from app.bench.bounds import write_section as write_bounds_section
 from app.bench.catalog import NAMED_SETS, CatalogError, Instance, default_data_dir, discover, select
 from app.bench.convention import Prepared, prepare
 from app.bench.environment import capture
@@ -61,6 +64,10 @@ def main(argv: list[str], loader: Loader = load_spec) -> int:
         from app.bench.fleet import main as fleet_main
 
         return fleet_main(list(argv[1:]))
+    if list(argv[:1]) == ["bounds"]:
+        from app.bench.bounds import main as bounds_main
+
+        return bounds_main(list(argv[1:]))
     if list(argv[:1]) == ["exact"]:
         from app.bench.exact import main as exact_main
 
@@ -114,6 +121,7 @@ def run_benchmark(options: Options, instances: Sequence[Instance], argv: list[st
     jobs = planned_jobs(instances, options)
     load_section = read_section(options.out)  # written by `bench load`; this report keeps it
     fleet_section = read_fleet_section(options.out)  # and `bench fleet`'s
+    bounds_section = read_bounds_section(options.out)  # and `bench bounds`'
 
     def write(complete: bool) -> None:
         text = render(
@@ -125,6 +133,8 @@ def run_benchmark(options: Options, instances: Sequence[Instance], argv: list[st
             write_section(options.out, load_section)
         if fleet_section is not None:
             write_fleet_section(options.out, fleet_section)
+        if bounds_section is not None:
+            write_bounds_section(options.out, bounds_section)
 
     with tempfile.TemporaryDirectory(prefix="rw-bench-specs-") as tmp:
         for inst in instances:

@@ -92,10 +92,14 @@ def lower_bound(
         found.append(radial_bound(problem.matrix, demand, capacity, closed, depot=int(nodes[0])))
     if not found:
         return None
-    best = max(found)
-    if _integral(problem):  # integer legs: so is every answer's cost
-        best = math.ceil(best - 1e-7 * max(1.0, abs(best)))  # the margin covers float rounding in the sums
-    return float(best)
+    return rounded_up(problem, max(found))
+
+
+def rounded_up(problem: Compiled, bound: float) -> float:
+    """A bound on integer legs rounded up to a whole number, as every answer's cost is one."""
+    if _integral(problem):
+        return float(math.ceil(bound - 1e-7 * max(1.0, abs(bound))))  # the margin covers float rounding in sums
+    return float(bound)
 
 
 def route_bound_applies(problem: Compiled) -> bool:

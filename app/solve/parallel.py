@@ -20,6 +20,7 @@ import contextlib
 import importlib
 import json
 import logging
+import math
 import os
 import queue
 import subprocess
@@ -39,6 +40,7 @@ log = logging.getLogger("app.solve")
 ENV = "ROUTEWRIGHT_SOLVER_PROCESSES"  # Settings.solver_processes; a child is told through its environment
 MIN_SECONDS = 0.5  # below this a child's start-up eats what it could search
 WAIT_PAST_LIMIT_S = 0.15  # for the child's last answer, which it sends as its budget ends
+COLD_START_S = 1.5  # a fresh child's start-up and imports on the 2-core machine, with room for load
 
 
 def processes() -> int:
@@ -59,8 +61,11 @@ def _engine(name: str, seed: int) -> Generator:
 def child_main(stdin: IO[str], stdout: IO[str], engines: Sequence[str] = ()) -> None:
     """The child: import the `engines` (by name; the parent names those that take twins), say {"ready":
     true}, read one request line (engine, seed, spec, deadline; time.monotonic() is one clock for every
-    process on the machine), run the engine until the deadline, write each proposal as a JSON line, then
-    {"done": true}. A closed stdin (the parent is gone before asking) ends it quietly."""
+    process on the machine; optionally bound_s), run the engine until the deadline, write each proposal as a
+    JSON line, then {"done": true}. With bound_s it first runs the route bound (app/solve/bounds.py) for at
+    most that long and writes {"lower_bound": value}, so the bound's time comes out of the twin's search, not
+    the parent's. A closed stdin (the parent is gone before asking) ends it quietly."""
+    from app.solve import bounds
     from app.verify import compile_spec
 
     for name in engines:  # imported ahead: a warm child starts at once
@@ -77,6 +82,12 @@ def child_main(stdin: IO[str], stdout: IO[str], engines: Sequence[str] = ()) -> 
         request = json.loads(line)
         budget = Budget(time_limit_s=float(request["deadline"]) - time.monotonic())
         problem = compile_spec(ProblemSpec.model_validate(request["spec"]))
+        bound_s = float(request.get("bound_s") or 0.0)
+        if bound_s > 0.0:
+            found_bound = bounds.route_lower_bound(problem, min(bound_s, budget.remaining()))
+            if found_bound is not None and math.isfinite(found_bound.bound):
+                stdout.write(json.dumps({"lower_bound": found_bound.bound}) + "\n")
+                stdout.flush()
         for proposal in _engine(request["engine"], int(request["seed"])).generate(problem, budget, []):
             stdout.write(json.dumps({"routes": proposal.routes, "iteration": proposal.iteration}) + "\n")
             stdout.flush()
@@ -120,6 +131,11 @@ class _Standby:
                     assert self._process.stdout is not None
                     self._process.stdout.readline()  # {"ready": true}, or "" if it died (take() sees that)
 
+    def ready(self) -> bool:
+        """Whether an idle child is alive (its imports done, or under way)."""
+        with self._lock:
+            return self._process is not None and self._process.poll() is None
+
     def take(self) -> subprocess.Popen[str] | None:
         """The idle child, if one is alive, for one twin; None means start a fresh one."""
         with self._lock:
@@ -161,13 +177,29 @@ def keep_warm(wait: bool = False) -> None:
         _standby.warm(wait)
 
 
+def warm_child() -> bool:
+    """Whether the next twin will start from a warm child rather than a fresh process, which spends about a
+    second (COLD_START_S, more under load) importing before it can do anything."""
+    return _standby.ready()
+
+
 class Twin:
     """A child search running beside the parent's; `take()` returns what it has sent so far."""
 
-    def __init__(self, name: str, seed: int, spec: ProblemSpec, budget: Budget):
+    def __init__(
+        self,
+        name: str,
+        seed: int,
+        spec: ProblemSpec,
+        budget: Budget,
+        bound_s: float = 0.0,
+        on_bound: Callable[[float], None] | None = None,
+    ):
         self.name = name
         self.seed = seed
         self.budget = budget
+        self.bound_s = bound_s  # the child bounds first, for at most this long (child_main)
+        self.on_bound = on_bound  # hears its bound, from the reader thread
         self.found: queue.Queue[Proposal] = queue.Queue()
         self.finished = threading.Event()
         self._lock = threading.Lock()
@@ -186,11 +218,13 @@ class Twin:
                 "seed": self.seed,
                 "spec": spec.model_dump(mode="json"),
                 "deadline": time.monotonic() + seconds,
+                "bound_s": self.bound_s,
             }
             with self._lock:
                 if self._stopped:
                     return
-                self._process = _standby.take() or _spawn((self.name,))
+                # a fresh child that bounds first imports its engine after the bound, not before
+                self._process = _standby.take() or _spawn(() if self.bound_s > 0 else (self.name,))
             process = self._process
             assert process.stdin is not None and process.stdout is not None
             process.stdin.write(json.dumps(request) + "\n")
@@ -202,6 +236,9 @@ class Twin:
                 if "routes" in message:
                     routes = [[str(s) for s in r] for r in message["routes"]]
                     self.found.put(Proposal(routes=routes, generator=self.name, iteration=int(message["iteration"])))
+                elif "lower_bound" in message:
+                    if self.on_bound is not None:
+                        self.on_bound(float(message["lower_bound"]))
                 elif "error" in message:
                     log.warning("the %s twin (seed %d): %s", self.name, self.seed, message["error"])
                 elif message.get("done"):
@@ -246,11 +283,13 @@ def with_twin(
     budget: Budget,
     seed: int,
     first: Callable[[], None] | None = None,
+    bound_s: float = 0.0,
+    on_bound: Callable[[float], None] | None = None,
 ) -> Iterator[Proposal]:
     """The parent's proposals with the twin's interleaved (each time the parent yields, and at the end).
     `first` runs in the parent once the twin has started, before the parent's own search (the portfolio's
-    lower bound: the twin searches on the other core meanwhile)."""
-    twin = Twin(name, seed + 7919, spec, budget)
+    tree bounds); with `bound_s` the twin runs the route bound before its search and `on_bound` hears it."""
+    twin = Twin(name, seed + 7919, spec, budget, bound_s, on_bound)
     try:
         if first is not None:
             first()

@@ -92,6 +92,8 @@ BOUND_SHARE, BOUND_MAX_S = 0.05, 0.5  # of the limit, for a lower bound where no
 # ROUTE_BOUND_MIN_S: it needs 0.3-1.7 CPU-s on the 100-stop benchmarks (docs/benchmarks.md), a quarter of a core
 # or less under load, and passes on what it leaves
 ROUTE_BOUND_SHARE, ROUTE_BOUND_MAX_S, ROUTE_BOUND_MIN_S = 0.4, 2.5, 0.75
+# in a twin's child the route bound's time comes out of the second search only, so it may take more
+TWIN_ROUTE_BOUND_SHARE, TWIN_ROUTE_BOUND_MAX_S = 0.6, 4.0
 
 
 def default_generators(problem: Compiled, seed: int = 0, twinned: bool = False) -> list[Generator]:
@@ -162,7 +164,8 @@ class _Run:
         self.best_feasible: Candidate | None = None
         self.incumbents: list[Candidate] = []
         self.last_progress = 0.0
-        self.found_bound: float | None = None
+        self.found_bound: float | None = None  # computed here
+        self.twin_bound: float | None = None  # the route bound, from the twin's child
 
     def elapsed(self) -> float:
         return time.monotonic() - self.started
@@ -175,6 +178,7 @@ class _Run:
             self._progress(final=True)
             return result
         reserve = self._bound_reserve(generators)
+        route_s = self._route_share() if reserve > 0.0 else 0.0
         bounded = reserve <= 0.0  # the bound runs first, before the first search that runs (beside its twin)
         for number, gen in enumerate(generators):
             if self.should_stop():
@@ -185,7 +189,7 @@ class _Run:
             traits = traits_of(gen)
             twinned = traits.twin and self.twins
             if not bounded and not twinned:
-                self._bound(reserve)
+                self._bound(reserve, route_s)
                 bounded = True
             remaining = self.limit - self.elapsed()
             if remaining <= 0:
@@ -203,10 +207,16 @@ class _Run:
             done = False
             proposals = gen.generate(self.problem, budget, list(self.incumbents))
             if twinned:
-                first = None
-                if not bounded:  # the twin searches on the other core while this process bounds
-                    first, bounded = partial(self._bound, reserve), True
-                proposals = parallel.with_twin(gen.name, proposals, self.problem.spec, budget, self.seed, first)
+                first, twin_bound_s = None, 0.0
+                if not bounded and route_s > 0.0 and self._twin_bounds(budget, route_s):
+                    # the trees here once the twin has started; the route bound in the twin, before its search
+                    twin_bound_s = min(TWIN_ROUTE_BOUND_SHARE * self.limit, TWIN_ROUTE_BOUND_MAX_S)
+                    first, bounded = partial(self._bound, reserve - route_s, 0.0), True
+                elif not bounded:  # the whole bound here, the twin searching meanwhile
+                    first, bounded = partial(self._bound, reserve, route_s), True
+                proposals = parallel.with_twin(
+                    gen.name, proposals, self.problem.spec, budget, self.seed, first, twin_bound_s, self._twin_bound
+                )
             for proposal in proposals:
                 done = self._take(proposal)
                 if self.should_stop():
@@ -237,7 +247,9 @@ class _Run:
         """Time for a lower bound (app/solve/bounds.py) where no generator that applies brings a proof or a bound
         of its own (`brings_bound`: the DP proves small problems; the MILP bounds plain tours up to
         registry.MILP_MAX_STOPS; the TSP engine's C loop bounds every plain tour). The bound runs before the
-        search, so what it leaves of this goes to the search; where a twin searches, it runs beside the twin."""
+        search, so what it leaves of this goes to the search. Where a twin searches, this process runs only the
+        tree bounds, once the twin has started, and the twin's child the route bound before its own search:
+        the route bound's time comes out of the second search, not the first."""
         if any(traits_of(g).brings_bound and g.supports(self.problem) for g in generators):
             return 0.0
         if not bounds.applies(self.problem):
@@ -251,17 +263,29 @@ class _Run:
             return min(ROUTE_BOUND_SHARE * self.limit, ROUTE_BOUND_MAX_S)
         return 0.0
 
-    def _bound(self, seconds: float) -> None:
-        """Compute the lower bound within `seconds` (an answer found so far starts the route bound's master)."""
+    @staticmethod
+    def _twin_bounds(budget: Budget, route_s: float) -> bool:
+        """Whether the twin's child runs the route bound: a warm one starts at once; a fresh one spends its first
+        COLD_START_S importing, and then still needs at least the share this process would give the bound."""
+        return parallel.warm_child() or budget.remaining() >= parallel.COLD_START_S + route_s + parallel.MIN_SECONDS
+
+    def _bound(self, seconds: float, route_s: float) -> None:
+        """Compute the lower bound within `seconds`, `route_s` of them for the route bound (an answer found so
+        far starts its master)."""
         routes = self.best_feasible.routes if self.best_feasible is not None else []
         seconds = min(seconds, max(0.0, self.limit - self.elapsed()))
-        self.found_bound = bounds.lower_bound(self.problem, seconds, routes, self.should_stop, self._route_share())
+        self.found_bound = bounds.lower_bound(self.problem, seconds, routes, self.should_stop, route_s)
+
+    def _twin_bound(self, value: float) -> None:
+        """The route bound the twin's child computed before its search (called from the twin's reader)."""
+        self.twin_bound = bounds.rounded_up(self.problem, value)
 
     def _state_bound(self) -> None:
         """The bound beside the best answer, never above its cost, unless the answer is proven optimal."""
-        if self.found_bound is None or self.result.optimal or self.best_feasible is None or self.result.cancelled:
+        found = [b for b in (self.found_bound, self.twin_bound) if b is not None]
+        if not found or self.result.optimal or self.best_feasible is None or self.result.cancelled:
             return
-        bound = min(self.found_bound, self.best_feasible.verdict.cost)
+        bound = min(max(found), self.best_feasible.verdict.cost)
         self.result.lower_bound = max(self.result.lower_bound or -math.inf, bound)
 
     def _take(self, proposal: Proposal) -> bool:

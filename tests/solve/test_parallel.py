@@ -14,7 +14,7 @@ import pytest
 
 from app.config import get_settings
 from app.problem.spec import ProblemSpec
-from app.solve import parallel
+from app.solve import bounds, parallel
 from app.solve.portfolio import solve
 from app.solve.types import Budget, Proposal, SolveCallbacks
 from app.verify import compile_spec, verify
@@ -125,6 +125,20 @@ def test_first_runs_in_the_parent_while_the_twin_searches() -> None:
     assert len(merged) > 1 and all(verify(compile_spec(spec), p.routes).feasible for p in merged)
 
 
+def test_a_twin_asked_for_the_route_bound_sends_it_then_searches() -> None:
+    """With bound_s the child runs the route bound first and sends it (on_bound hears it from the reader
+    thread); a 30-stop CVRP converges well within the second it gets, and the twin still searches after."""
+    spec = cvrp_spec(30)
+    heard: list[float] = []
+    twin = parallel.Twin("pyvrp", 1, spec, Budget(time_limit_s=3.0), bound_s=1.0, on_bound=heard.append)
+    found = drain(twin, 6.0)
+    problem = compile_spec(spec)
+    converged = bounds.route_lower_bound(problem, 30.0)
+    assert converged is not None and converged.finished
+    assert heard == [pytest.approx(converged.bound, rel=1e-6)]
+    assert found and all(heard[0] <= verify(problem, p.routes).cost for p in found)
+
+
 def test_the_portfolio_takes_the_twins_answers() -> None:
     spec = cvrp_spec(50)
     seen: list[str] = []
@@ -206,3 +220,28 @@ def test_the_setting_is_read_by_settings(monkeypatch: pytest.MonkeyPatch, raw: s
     monkeypatch.setenv(parallel.ENV, raw)
     assert Settings().solver_processes == expected
     assert Settings(solver_processes=0).solver_processes == 1
+
+
+def test_the_portfolio_states_the_route_bound_its_twin_computed(monkeypatch: pytest.MonkeyPatch) -> None:
+    """At 5 s a twin's child has the time for the route bound (even a fresh one, after its imports): this
+    process runs only the trees, and the bound stated is the twin's, the converged route bound's value."""
+    spec = cvrp_spec(30)
+    problem = compile_spec(spec)
+    here: list[float] = []
+    real = bounds.route_lower_bound
+
+    def counted(*args: Any, **kwargs: Any) -> Any:
+        here.append(time.monotonic())
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(bounds, "route_lower_bound", counted)
+    result = solve(problem, 5.0, SolveCallbacks(), lambda: False, twins=True)
+    monkeypatch.undo()
+    converged = bounds.route_lower_bound(problem, 30.0)
+    trees = bounds.lower_bound(problem, 0.25, route_s=0.0)
+    assert here == []  # not in this process
+    assert result.best is not None and result.lower_bound is not None and trees is not None
+    assert converged is not None and converged.finished
+    assert trees < converged.bound - 1.0
+    stated = min(bounds.rounded_up(problem, converged.bound), result.best.verdict.cost)  # integer legs: whole
+    assert result.lower_bound == pytest.approx(stated, rel=1e-9)
