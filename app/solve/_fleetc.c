@@ -14,8 +14,9 @@
  * passes here passes there; the portfolio still verifies every answer.
  *
  * new(arrays, seed) -> state (a capsule; `arrays` is the tuple fleet_search.native_arrays builds)
- * construct(state)                      every servable task inserted, highest priority first (regret-free
- *                                        cheapest insertion in random, far-first and demand-first orders)
+ * construct(state)                      every servable task inserted cheapest first in SISR's four orders
+ *                                        (random, largest demand, farthest, closest), with and without the
+ *                                        higher priorities first: the best of the eight
  * load(state, lens, stops) -> bool     current := those routes (int32 lengths per vehicle, stops flat);
  *                                        False when a route breaks a rule (the state keeps its current)
  * routes(state, best) -> (lens, stops) the current or the best routes, as bytes of int32
@@ -27,9 +28,12 @@
  *                                        polished by the local search (steps > 0: that many steps, the
  *                                        temperature falling by steps, so a seed repeats exactly). The GIL
  *                                        is released while it runs.
- * configure(state, avg_removed, max_string, blink, polish)
+ * configure(state, avg_removed, max_string, blink, polish[, route_ruin, by_priority])
  *                                        SISR's average stops removed (10) and longest string (10), the
- *                                        blink rate (0.01), the moves polishing each new best (all)
+ *                                        blink rate (0.01), the moves polishing each new best (all), the
+ *                                        chance a ruin empties a whole route instead (0), the chance a
+ *                                        recreate puts higher priorities first while a task some vehicle
+ *                                        could serve is out (0.5)
  * descend(state, moves) -> improvement  the local search alone on the current solution, with the moves
  *                                        of the bit mask `moves` (MOVE_* below), to a local optimum
  */
@@ -138,8 +142,10 @@ typedef struct {
     long iterations;
     /* settings (`configure`): SISR's average stops removed and longest string, the blink rate, the moves
      * that polish each new best */
-    double avg_removed, max_string, blink;
+    double avg_removed, max_string, blink, route_ruin;
     int polish;
+    double by_priority; /* the chance a recreate puts higher priorities first while servable tasks are out */
+    double unservable;  /* stops of the tasks no vehicle may serve (always out) */
 } State;
 
 static int grow(Route *R, int need, int D) {
@@ -673,8 +679,10 @@ static int by_item(const void *a, const void *b) {
 }
 
 /* Insert the tasks of pool[0..count) one by one where each costs least (blinking past places at `blink`);
- * how: 0 random, 1 largest demand first, 2 farthest first, 3 closest first. */
-static void recreate(State *S, int *pool, int count, int how, double blink) {
+ * how: 0 random, 1 largest demand first, 2 farthest first, 3 closest first; `by_priority`: higher
+ * priorities first, in that order within each (which only matters where not every task fits, and biases
+ * the search for cost elsewhere: on 50 generated tasks always putting them first ended 0.3-1 % higher). */
+static void recreate(State *S, int *pool, int count, int how, double blink, int by_priority) {
     const Prob *P = &S->P;
     Item *items = (Item *)S->key; /* room for T items (allocated as 2 T doubles + T ints) */
     for (int i = 0; i < count; i++) {
@@ -686,7 +694,7 @@ static void recreate(State *S, int *pool, int count, int how, double blink) {
         case 3: key = P->far[t]; break;
         default: key = unif(S);
         }
-        items[i].prio = P->prio[t];
+        items[i].prio = by_priority ? P->prio[t] : 0.0;
         items[i].key = key;
         items[i].t = t;
     }
@@ -748,6 +756,19 @@ static int ruin(State *S, int gen) {
     int removed = 0;
     S->route_gen++;
     int strings = 0;
+    if (used > 1 && unif(S) < S->route_ruin) { /* a whole route: its vehicle may stay home */
+        int r = S->route_of[seed_task];
+        S->route_mark[r] = S->route_gen;
+        Route *R = &S->r[r];
+        for (int i = 0; i < R->len; i++) {
+            int t = P->task_of[R->s[i]];
+            if (S->removed_mark[t] != gen) {
+                S->removed_mark[t] = gen;
+                S->pool[removed++] = t;
+            }
+        }
+        strings = ks;
+    }
     for (int q = -1; q < P->K && strings < ks; q++) {
         int c = q < 0 ? seed_task : P->near[(size_t)seed_task * P->K + q];
         if (c < 0) break;
@@ -1180,7 +1201,7 @@ static void construct(State *S) {
     int best_set = 0;
     double bp = 0, bc = 0, bk = 0;
     int *keep_len = malloc(sizeof(int) * (size_t)S->V), *keep = malloc(sizeof(int) * (size_t)(S->P.N + 1));
-    for (int how = 0; how < 4; how++) {
+    for (int how = 0; how < 8; how++) {
         for (int r = 0; r < S->V; r++) {
             S->r[r].len = 0;
             refresh(&S->P, &S->r[r]);
@@ -1194,7 +1215,7 @@ static void construct(State *S) {
         }
         memcpy(S->pool, pool, sizeof(int) * (size_t)count);
         begin_change(S);
-        recreate(S, S->pool, count, how, 0.0);
+        recreate(S, S->pool, count, how & 3, 0.0, how >= 4);
         double cost = total_cost(S);
         if (!best_set || compare(S->out_prio, S->out_count, cost, bp, bc, bk) < 0) {
             best_set = 1;
@@ -1235,7 +1256,8 @@ static int step(State *S, double temperature) {
     int count = ruin(S, gen);
     int *pool = S->pool;
     refill(S, gen, pool, &count);
-    recreate(S, pool, count, pick_order(S), S->blink);
+    int first = S->out_count > S->unservable && unif(S) < S->by_priority;
+    recreate(S, pool, count, pick_order(S), S->blink, first);
     /* a route that lost stops may break a rule where the matrices break the triangle inequality */
     for (int i = 0; i < S->undo_count; i++) {
         Route *R = &S->r[S->undo_route[i]];
@@ -1446,6 +1468,7 @@ static PyObject *py_new(PyObject *self, PyObject *args) {
     S->max_string = 10.0;
     S->blink = 0.01;
     S->polish = MOVE_ALL;
+    S->by_priority = 0.5;
     S->rng = seed * 0x9E3779B97F4A7C15ULL + 0x2545F4914F6CDD1DULL;
     if (!S->rng) S->rng = 88172645463325252ULL;
     size_t cap = (size_t)N + 8;
@@ -1484,8 +1507,10 @@ static PyObject *py_new(PyObject *self, PyObject *args) {
         }
         refresh(P, &S->r[v]);
     }
-    for (int q = 0; q < P->T; q++)
+    for (int q = 0; q < P->T; q++) {
         for (int v = 0; v < P->V && !S->servable[q]; v++) S->servable[q] = P->allowed[(size_t)q * P->V + v];
+        if (!S->servable[q]) S->unservable += task_size(P, q);
+    }
     S->out_prio = S->out_count = 0;
     for (int q = 0; q < P->T; q++) {
         S->route_of[q] = -1;
@@ -1641,18 +1666,24 @@ static PyObject *py_run(PyObject *self, PyObject *args) {
 static PyObject *py_configure(PyObject *self, PyObject *args) {
     PyObject *c;
     State *S;
-    double avg_removed, max_string, blink;
+    double avg_removed, max_string, blink, route_ruin = 0.0;
     int polish;
-    if (!PyArg_ParseTuple(args, "Odddi", &c, &avg_removed, &max_string, &blink, &polish)) return NULL;
+    double by_priority = 0.5;
+    if (!PyArg_ParseTuple(args, "Odddi|dd", &c, &avg_removed, &max_string, &blink, &polish, &route_ruin, &by_priority))
+        return NULL;
     if (!(S = state_of(c))) return NULL;
-    if (avg_removed < 1 || max_string < 1 || blink < 0 || blink >= 1 || polish < 0 || polish > MOVE_ALL) {
-        PyErr_SetString(PyExc_ValueError, "avg_removed, max_string >= 1; 0 <= blink < 1; polish a mask of moves");
+    if (avg_removed < 1 || max_string < 1 || blink < 0 || blink >= 1 || polish < 0 || polish > MOVE_ALL ||
+        route_ruin < 0 || route_ruin > 1 || by_priority < 0 || by_priority > 1) {
+        PyErr_SetString(PyExc_ValueError,
+                        "avg_removed, max_string >= 1; 0 <= blink < 1; polish a mask of moves; route_ruin, by_priority in [0, 1]");
         return NULL;
     }
     S->avg_removed = avg_removed;
     S->max_string = max_string;
     S->blink = blink;
     S->polish = polish;
+    S->route_ruin = route_ruin;
+    S->by_priority = by_priority;
     Py_RETURN_NONE;
 }
 

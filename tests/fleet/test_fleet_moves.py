@@ -278,6 +278,24 @@ def test_annealing_reaches_what_trying_every_answer_finds() -> None:
     assert mine.feasible and mine.rank == pytest.approx(verdict.rank), (search.labels(), routes)
 
 
+def test_annealing_serves_the_priority_when_not_every_stop_fits() -> None:
+    """One van carries two of the four parcels: the far one has priority 50, so it is served, with the
+    nearest other, though two near ones would cost less."""
+    points = {"D": (0.0, 0.0), "A": (0.0, 1.0), "B": (0.0, 2.0), "C": (0.0, 3.0), "F": (40.0, 0.0)}
+    problem = spec(
+        points,
+        [van("D", capacity=[2])],
+        at={x: {"delivery": [1], **({"priority": 50} if x == "F" else {})} for x in "ABCF"},
+    )
+    compiled = compile_spec(problem)
+    for seed in range(4):
+        search = fleet_search.NativeSearch(fleet_search.instance(compiled), seed=seed)
+        search.construct()
+        search.run(0.0, 5.0, 0.05, 300)
+        routes = search.labels()
+        assert verify(compiled, routes).feasible and sorted(routes[0]) == ["A", "F"], routes
+
+
 def test_load_refuses_routes_that_break_a_rule() -> None:
     compiled = compile_spec(mixed())
     search = fleet_search.NativeSearch(fleet_search.instance(compiled))
