@@ -102,25 +102,29 @@ def render(
         "",
         "Every answer states a lower bound on the optimum beside its cost (app/solve/bounds.py): its worst gap. "
         "Before the route bound (app/solve/bound_columns.py) it was the trees' and the radial bound's alone, "
-        "run last in 5% of the limit; now the route bound runs first where it applies, beside the twin search, "
-        "in up to 40% of the limit, and hands what it leaves to the search. Medians over the runs; the gap is "
-        "(cost − bound) / cost of each run's own answer.",
+        "run last in 5% of the limit (the 'old' columns, computed here the same way). Now, where a twin search "
+        "runs, its child runs the route bound before its own search (up to 60% of the limit, stopping once "
+        "converged) while this process runs the trees; without a twin, or where a fresh child would start too "
+        "late, the route bound runs here first, in up to 40%, and hands what it leaves to the search. Medians "
+        "over the runs; a gap is (cost − bound) / cost of the run's own answer.",
         "",
-        f"| instance | BKS | answer (median) | stated bound (median) | worst gap (median) | runs' gaps | "
-        f"trees alone in {TREE_SHARE:.0%} | route bound converged | its CPU s |",
-        "|---|---:|---:|---:|---:|---|---:|---:|---:|",
+        f"| instance | BKS | answer (median) | stated bound (median) | worst gap (median) | runs' gaps % | "
+        f"old: trees alone in {TREE_SHARE:.0%} | old worst gap | route bound converged | its CPU s |",
+        "|---|---:|---:|---:|---:|---|---:|---:|---:|---:|",
     ]
     for inst, solved, alone in rows:
         costs = [s.cost for s in solved]
         found = [s.bound for s in solved if s.bound is not None]
         gaps = [s.gap for s in solved if s.gap is not None]
         converged = _num(alone.converged) + ("" if alone.finished or alone.converged is None else " (not finished)")
+        answer = statistics.median(costs)
+        old_gap = None if alone.trees is None else 100.0 * (answer - alone.trees) / answer
         lines.append(
-            f"| {inst.name} | {inst.bks:,.1f} | {_num(statistics.median(costs))} | "
+            f"| {inst.name} | {inst.bks:,.1f} | {_num(answer)} | "
             f"{_num(statistics.median(found) if found else None)} | "
             f"{_num(statistics.median(gaps) if gaps else None, 2)} % | "
-            f"{', '.join(f'{g:.2f}' for g in gaps) or '-'} | {_num(alone.trees)} | {converged} | "
-            f"{_num(alone.cpu_s, 2)} |"
+            f"{', '.join(f'{g:.2f}' for g in gaps) or '-'} | {_num(alone.trees)} | {_num(old_gap, 2)} % | "
+            f"{converged} | {_num(alone.cpu_s, 2)} |"
         )
     return "\n".join(lines) + "\n"
 

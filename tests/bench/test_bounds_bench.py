@@ -21,7 +21,7 @@ def test_one_run_states_a_bound_below_its_answer(data_dir: Path, capsys: pytest.
     assert section.startswith(bench_bounds.SECTION)
     row = next(line for line in section.splitlines() if line.startswith("| A-n32-k5 "))
     cells = [c.strip() for c in row.strip("|").split("|")]
-    cost, bound, trees, converged = (float(cells[i].replace(",", "")) for i in (2, 3, 6, 7))
+    cost, bound, trees, converged = (float(cells[i].replace(",", "")) for i in (2, 3, 6, 8))
     assert cost >= 784 and 0.98 * 784 <= bound <= cost
     assert trees < bound and converged <= 784
 
