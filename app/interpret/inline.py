@@ -100,6 +100,8 @@ _RENAME = re.compile(
 _LISTED_NAME = re.compile(r"^(?:[A-Z][\w'’.-]*(?:\s+[A-Z0-9][\w'’.-]*){0,2}|[A-Za-z]\d{0,3})$")
 _NOT_PLACES = re.compile(
     r"^(?:group|cluster|set|tour|route|robot|vehicle|truck|van|day|path|trip|output|example|answer|result|"
+    r"solution|window|demand|capacity|total|cost|mob|mobile|tel|phone|cell|fax|whatsapp|ph|call)\b\.?$|"
+    r"^(?:group|cluster|set|tour|route|robot|vehicle|truck|van|day|path|trip|output|example|answer|result|"
     r"solution|window|demand|capacity|total|cost)\b",
     re.IGNORECASE,
 )

@@ -132,15 +132,25 @@ _SIGN_OFF = re.compile(
     r"(?:^|[\n.!?]\s*|,\s*)(?:cheers|thanks(?:\s+a\s+lot)?|thank\s+you(?:\s+(?:so|very)\s+much)?|many\s+thanks|"
     r"(?:kind\s+|best\s+|warm\s+)?regards|best(?:\s+wishes)?|viele\s+grü(?:ß|ss)e|liebe\s+grü(?:ß|ss)e|grü(?:ß|ss)e|"
     r"saludos|merci(?:\s+beaucoup)?|cordialement|ta|love|bye|tschüss|ciao|obrigad[oa]|gracias|greetings|gru(?:ß|ss)|"
-    r"warmly|warm\s+wishes|all\s+the\s+best|sincerely|yours(?:\s+truly)?|pozdrawiam|dziękuję|arigato|dhanyavaad|danke)\b"
+    r"warmly|warm\s+wishes|all\s+the\s+best|sincerely|yours(?:\s+truly|\s+faithfully)?|pozdrawiam|dziękuję|arigato|"
+    r"dhanyavaad|danke|thanking\s+you|with\s+regards|regds|thanks\s+(?:&|and)\s+regards)\b"
     r"[\s,!.:)]*"
     r"[^\n]{0,60}(?:\n[^\n]{0,60}){0,2}\s*$",
     re.IGNORECASE,
 )  # "Cheers, Gareth", "Viele Grüße\nSabine Krüger, Marketing": who wrote it, not where to go
 
 
+_GREETING = re.compile(
+    r"^\s*(?:respected|dear|hello|hi|hey|good\s+(?:morning|afternoon|evening))\s+(?:sir|madam|sir\s*/\s*madam|"
+    r"madam\s*/\s*sir|team|all|colleagues?|friends?)\b[^\n]{0,20}\n",
+    re.IGNORECASE,
+)  # "Respected Sir/Madam,": a salutation, not a place called Respected Sir
+
+
 def without_sign_off(text: str) -> str:
-    """The message without its closing greeting and signature (at most three short lines at its end)."""
+    """The message without its salutation and its closing greeting and signature (at most three short lines
+    at its end)."""
+    text = _GREETING.sub("\n", text, count=1)
     match = _SIGN_OFF.search(text, max(0, len(text) - 200))
     return text[: match.start()] if match else text
 

@@ -377,7 +377,10 @@ def _clean_row(cells: list[str], roles: list[str | None] | None = None) -> bool:
     pairs = [c for c, r in zip(cells, roles or [], strict=False) if r == "coords" and _PAIR_CELL.fullmatch(c)]
     numbers = sum(1 for c in cells if _is_number(c)) + 2 * len(pairs)  # "(2.0, 3.0)" under "position": both
     judged = cells if roles is None else [c for c, r in zip(cells, roles, strict=False) if r is not None]
-    bad = any(re.search(r"[:=()\[\]]", c) and not TIMEISH.match(c) and c not in pairs for c in judged)
+    named = [] if roles is None else [c for c, r in zip(cells, roles, strict=False) if r == "label"]
+    bad = any(  # under a header a name may hold brackets: "Kaur Family (no. 2)"
+        re.search(r"[:=()\[\]]", c) and not TIMEISH.match(c) and c not in pairs and c not in named for c in judged
+    )
     return numbers >= 2 and not bad and all(len(c) <= 60 for c in judged)
 
 

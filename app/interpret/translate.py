@@ -106,10 +106,15 @@ def to_english(text: str, keep: set[str] | None = None) -> str:
     if not _FOREIGN_HINT.search(text):
         return text
     kept = {k.casefold() for k in keep or set()}
+    names = [k for k in sorted(keep or set(), key=len, reverse=True) if " " in k.strip()]
+    inside: set[int] = set()  # "Almacén Central": a word of a place's name stays as the name has it
+    for name in names:
+        for hit in re.finditer(rf"(?<!\w){re.escape(name)}(?!\w)", text, re.IGNORECASE):
+            inside.update(range(hit.start(), hit.end()))
 
     def swap(match: re.Match[str]) -> str:
         word = match.group(0)
-        if word.casefold() in kept:
+        if word.casefold() in kept or match.start() in inside:
             return word
         if word[:1].isupper() and len(word) > 1 and word.lower() not in ("y", "et", "und"):
             # a capitalised word may be a place ("Vor", "Ab"), but sentence-initial words are common too

@@ -157,3 +157,29 @@ def test_a_position_in_a_yaml_comment(comment: str) -> None:
     spec = _spec(text)
     hill = next(loc for loc in spec.locations if loc.label == "Depot Hill")
     assert (hill.x, hill.y) == (40, 40) and spec.routes.start == "Depot Hill"
+
+
+def test_a_csv_name_with_brackets_keeps_its_table() -> None:
+    rows = "\n".join(f"{n},{x},{y}" for n, x, y in POINTS)
+    text = (
+        f"Two drivers from St Aidan's Hall and back, keep the longer route short.\n\nname,x,y\nSt Aidan's Hall,10,10\n"
+    )
+    spec = _spec(text + f"Kaur Family (no. 2),6,21\n{rows}")
+    assert spec.routes.start == "St Aidan's Hall" and "Kaur Family (no. 2)" in _labels(spec)
+
+
+@pytest.mark.parametrize("name", ["Almacén Central", "Depósito Norte"])
+def test_a_place_name_in_another_language_stays_whole(name: str) -> None:
+    rows = "\n".join(f"| {n} | {x} | {y} |" for n, x, y in POINTS)
+    text = f"Hola. 2 vans, all start at the {name} and return to the {name}.\n\n| Punto | X | Y |\n|---|---|---|\n"
+    assert _spec(text + f"| {name} | 40 | 40 |\n{rows}").routes.start == name
+
+
+def test_a_salutation_a_sign_off_and_a_phone_number_are_no_places() -> None:
+    text = (
+        "Respected Sir/Madam,\n\nI am based in Pune (Maharashtra). I have to cover Mumbai, Nashik, Kolhapur and "
+        "Satara, each one time, in 2 tours from Pune and back, least total km.\n\nThanking you,\nRahul Deshmukh\n"
+        "Mob: 98220 55501"
+    )
+    spec = _spec(text)
+    assert _labels(spec) == {"Pune", "Mumbai", "Nashik", "Kolhapur", "Satara"}
