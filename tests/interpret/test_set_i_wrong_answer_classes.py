@@ -162,7 +162,7 @@ def test_a_position_in_a_yaml_comment(comment: str) -> None:
 def test_a_csv_name_with_brackets_keeps_its_table() -> None:
     rows = "\n".join(f"{n},{x},{y}" for n, x, y in POINTS)
     text = (
-        f"Two drivers from St Aidan's Hall and back, keep the longer route short.\n\nname,x,y\nSt Aidan's Hall,10,10\n"
+        "Two drivers from St Aidan's Hall and back, keep the longer route short.\n\nname,x,y\nSt Aidan's Hall,10,10\n"
     )
     spec = _spec(text + f"Kaur Family (no. 2),6,21\n{rows}")
     assert spec.routes.start == "St Aidan's Hall" and "Kaur Family (no. 2)" in _labels(spec)
