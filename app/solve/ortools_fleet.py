@@ -511,14 +511,19 @@ def best_of(incumbents: Sequence[Candidate]) -> Candidate | None:
     return best
 
 
-# The only engine for fleet problems, so it is the last generator and takes the whole limit. (A twin on the
-# other core would give the better of two seeds; tests/solve/test_registry.py names the twins, so it waits.)
-TRAITS = Traits(share=1.0)
+# The only engine for fleet problems, so it is the last generator and takes the whole limit; a twin on the
+# other core (another seed of the annealing) gives the better of two searches.
+TRAITS = Traits(share=1.0, twin=True)
 SEARCH_SHARE = 0.85  # of the limit for our own search (app/solve/fleet_search.py); OR-Tools polishes after
+# The compiled search (app/solve/_fleetc.c) takes it all: from its answers OR-Tools' guided local search
+# improved nothing on 8 generated VROOM inputs of 20-200 tasks, and building its model takes time.
+NATIVE_SEARCH_SHARE = 1.0
 
 
 class ORToolsFleetGenerator:
-    """Our insertion and ruin-and-recreate search, then OR-Tools' guided local search from its best."""
+    """Our insertion and ruin-and-recreate search (app/solve/fleet_search.py), then OR-Tools' guided local search
+    from its best (the compiled search takes the whole limit: the polish is for the Python search and for what
+    neither search models)."""
 
     name = "ortools_fleet"
     traits = TRAITS
@@ -534,7 +539,8 @@ class ORToolsFleetGenerator:
             yield Proposal(routes=[], generator=self.name)  # nothing served: feasible, the floor to beat
         found: list[list[list[str]]] = []
         if fleet_search.searchable(problem):
-            deadline = time.monotonic() + budget.remaining() * SEARCH_SHARE
+            share = SEARCH_SHARE if fleet_search.native is None else NATIVE_SEARCH_SHARE
+            deadline = time.monotonic() + budget.remaining() * share
             for routes in fleet_search.improving(problem, deadline, self.seed, budget.should_stop):
                 found.append(routes)
                 yield Proposal(routes=routes, generator=self.name, iteration=len(found))

@@ -17,7 +17,7 @@ def test_each_entry_builds_the_generator_it_names() -> None:
 
 
 def test_twins_are_declared_not_named() -> None:
-    assert set(registry.twin_names()) == {"pyvrp", "tsp"}
+    assert set(registry.twin_names()) == {"pyvrp", "tsp", "ortools_fleet"}
 
 
 def test_a_generator_that_declares_nothing_gets_the_defaults() -> None:
