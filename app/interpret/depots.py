@@ -44,9 +44,11 @@ _START = re.compile(
 )
 _FINISH = re.compile(
     r"(?:\b(?:will|is\s+going\s+to|'ll)\s+(?:then\s+)?(?:stay|remain|be\s+parked|park)\s+(?:in|at)|"
-    r"\b(?:end(?:s|ing)?|finish(?:es|ing)?|terminat\w+|wrap(?:s|ping)?\s+up|stop(?:s|ping)?)\s+"
+    r"\b(?:end(?:s|ing)?|finish(?:es|ing)?|terminat\w+|wrap(?:s|ping)?\s+up|(?<!to\s)(?<!also\s)(?<!and\s)"
+    r"(?<!then\s)stop(?:s|ping)?)\s+"
     r"(?:(?:the|my|our|their|his|her|today'?s|each|every)\s+(?:day|round|route|tour|trip|shift|walk|run|loop)\s+)?"
-    r"(?:at|in|up\s+(?:at|in))|\b(?:picks?|picking|collects?|collecting)\s+(?:us|me|them|him|her|everyone|the\s+group)"
+    r"(?:at|in|up\s+(?:at|in))|\bfinish(?:es|ing)?\s+(?=(?-i:[A-Z]))|"
+    r"\b(?:picks?|picking|collects?|collecting)\s+(?:us|me|them|him|her|everyone|the\s+group)"
     r"(?:\s+up)?\s+(?:at|from|in))" + _THE,
     re.IGNORECASE,
 )
@@ -236,6 +238,10 @@ def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts
             or re.fullmatch(
                 r"\s*(?:\([^)]*\))?\s*[^\w\s]?\s*(?:again\s+|also\s+|back\s+to\s+)?(?:the\s+)?", clause, re.I
             )
+            or (
+                re.fullmatch(r"\s*is\s+(?:the\s+)?", clause, re.I)
+                and _CORRECTION.search(text, max(0, ref_start - 60), stop)
+            )
         ):
             continue  # "Church is day 1 only and Forge ...", "Van 2 has the tail-lift: Builders Yard ...": no base
         if _PUT_ON.match(text, inside[0].end):
@@ -273,7 +279,8 @@ _PUT_ON = re.compile(
     re.IGNORECASE,
 )
 _CORRECTION = re.compile(
-    r"\b(?:correction|sorry|actually|instead|not\s+(?:the|at)\b|rather\s+than|change\s+of\s+plans?|i\s+mean)\b",
+    r"\b(?:correction|sorry|actually|instead|not\s+(?:the|at)\b|rather\s+than|change\s+of\s+plans?|i\s+mean|"
+    r"(?:the\s+)?other\s+way\s+(?:a)?round|wait,?\s+no|no,?\s+wait)\b",
     re.IGNORECASE,
 )  # "oh sorry correction - Wednesday I'm at The Grand as well, not the Plaza": the later base replaces the first
 _SLEEP_AT = re.compile(

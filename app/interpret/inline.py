@@ -44,8 +44,8 @@ _AND = (  # "coordinates 23 and 35", "position: 4 and 9": a pair joined by a wor
     rf"(?P<a2>{V})(?![\w.:]|\.\d)"
 )
 _COMPASS = (  # "40 east 22 north", "50 east, 50 north", "(E 30, N 20)": a grid reference, east first
-    rf"(?P<c1>{V})\s*(?P<cw>east|e|across|along|right|west|left)\b\s*[,;/]?\s*(?:and\s+)?(?P<c2>{V})\s*"
-    rf"(?P<cs>north|n|up|south|down)\b"
+    rf"(?P<c1>{V})\s*(?P<cw>east|e|across|along|right|west|w|left)\b\s*[,;/]?\s*(?:and\s+)?(?P<c2>{V})\s*"
+    rf"(?P<cs>north|n|up|south|s|down)\b"
     rf"|\bE\s*(?P<d1>{V})\s*[,;/]?\s*N\s*(?P<d2>{V})\b"
 )
 _SEMICOLON = (  # "Boulangerie : 1,5 ; 2": a semicolon between the numbers makes their commas decimal
@@ -140,8 +140,8 @@ def coordinate_pair(match: re.Match[str]) -> tuple[str, float, float, list[float
         ("bare", "b1", "b2", "bmore"),
     ):
         if match.group(a) is not None and more == "compass":  # "300 west, 250 south": negative east and north
-            west = match.group("cw").lower() in ("west", "left")
-            south = match.group("cs").lower() in ("south", "down")
+            west = match.group("cw").lower() in ("west", "w", "left")
+            south = match.group("cs").lower() in ("south", "s", "down")
             return kind, float(match.group(a)) * (-1 if west else 1), float(match.group(b)) * (-1 if south else 1), []
         if match.group(a) is not None:
             extra = [float(v) for v in re.findall(V, match.group(more) or "")] if more else []

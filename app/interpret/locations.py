@@ -152,6 +152,22 @@ def _alias_home(out: LocationReading) -> None:
         out.book.alias(dwellings[0], "home")
 
 
+_GENERIC_TAIL = {"campsite", "camp", "site", "hotel", "inn", "hostel", "shop", "store", "office", "depot", "yard"}
+
+
+def _alias_without_generic_tail(out: LocationReading) -> None:
+    """'Meadow View campsite' is also 'Meadow View', 'Station Rd shop' also 'Station Rd': prose drops the
+    generic noun once the place is known. Only when the shorter name is no other place's."""
+    shorter: dict[str, list[Place]] = {}
+    for place in out.book:
+        words = place.label.split()
+        if len(words) >= 3 and words[-1].lower() in _GENERIC_TAIL and words[-2][:1].isupper():
+            shorter.setdefault(" ".join(words[:-1]).lower(), []).append(place)
+    for name, places in shorter.items():
+        if len(places) == 1 and out.book.find(name) is None:
+            out.book.alias(places[0], " ".join(places[0].label.split()[:-1]))
+
+
 def _merge_same_place(out: LocationReading) -> None:
     """'Depot W (0,0)' in prose and 'W' in the table at (0,0) are one place, W, the depot."""
     by_point: dict[tuple[object, ...], list[Place]] = {}
@@ -350,6 +366,7 @@ def read_locations(text: str) -> LocationReading:
     _alias_numbers(out)
     _split_bracket_notes(out)
     _alias_home(out)
+    _alias_without_generic_tail(out)
     _merge_same_place(out)
     out.groups = read_groups(body)
     located = [p for p in out.book if p.located]

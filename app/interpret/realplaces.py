@@ -182,6 +182,7 @@ def find_places(text: str, unknown: list[str] | None = None) -> list[Mention]:
         if i >= run_end:
             run_start, run_end = i, _run_end(tokens, i)
         best = None
+        region_end = 0
         for length in range(min(5, len(tokens) - i), 0, -1):
             span = tokens[i : i + length]
             if not span[-1][0][0].isupper() or any(
@@ -201,11 +202,18 @@ def find_places(text: str, unknown: list[str] | None = None) -> list[Mention]:
             if length == 1 and _sentence_start(text, start) and not _FOLLOWS_IN_A_LIST.match(text, span[-1][2]):
                 if not any(fold(c.name) == fold(name) and c.population >= 100_000 for c, _ in candidates(name)):
                     continue  # "Pub quiz argument, ...": a sentence's first word, not a small town's name
-            if is_region(name) and not any(p for _, p in candidates(name)):
+            big_city = any(c.population >= 1_000_000 for c, _ in candidates(name))  # "New York": the city
+            if is_region(name) and not any(p for _, p in candidates(name)) and not big_city:
+                if length >= 2:
+                    region_end = i + length  # "not the one in South Africa": the country, and no town "Africa"
+                    break
                 continue
             if candidates(name):
                 best = (name, span[-1][2] - (len(text[span[0][1] : span[-1][2]]) - len(name)))
                 break
+        if region_end:
+            i = region_end
+            continue
         if best is not None:
             outside = [w for w, b, e in tokens[run_start:run_end] if e <= start or b >= best[1]]
             if any(_names_something(w) for w in outside):

@@ -52,10 +52,12 @@ def _known(book: PlaceBook, name: str) -> bool:
 
 def unplaced_in_list(lines: list[str], record_lines: list[int], book: PlaceBook) -> list[str]:
     """Names on lines inside a block of place lines (between its first and last record) without a position."""
-    if len(record_lines) < 2:
+    if not record_lines:
         return []
     found: list[str] = []
     first, last = min(record_lines), max(record_lines)
+    if len(record_lines) == 1:  # one row read: the lines right after it are rows too
+        last = min(len(lines), first + 30)
     records = set(record_lines)
     for number in range(first + 1, last):
         line = lines[number]
@@ -66,10 +68,18 @@ def unplaced_in_list(lines: list[str], record_lines: list[int], book: PlaceBook)
         rest = line[head.end() :].strip(" :;,.-–—") if head else ""
         if not rest or line.rstrip().endswith(":"):
             continue  # "Stops:", "Places (x, y):": a heading over the rows, not a row
-        if not name or _REMARK.match(name) or not _NAME.match(name) or _known(book, name):
+        unsure = _UNSURE.search(rest) is not None and name[:1].isupper() and len(name.split()) <= 5
+        if not name or _REMARK.match(name) or not (_NAME.match(name) or unsure) or _known(book, name):
             continue
         found.append(name)
     return found
+
+
+_UNSURE = re.compile(
+    r"\b(?:not\s+sure|unsure|unknown|don'?t\s+know|no\s+idea|tb[cad]|not\s+known|to\s+be\s+confirmed|"
+    r"will\s+(?:find\s+out|check|confirm)|i'?ll\s+(?:ring|call|check|confirm|find\s+out)|somewhere)\b",
+    re.IGNORECASE,
+)  # "Wetherby's new place - not sure exactly, he's moved": a stop without a position yet
 
 
 def unplaced_in_prose(text: str, book: PlaceBook) -> list[str]:
