@@ -660,13 +660,18 @@ def searchable(problem: Compiled) -> bool:
 
 
 def improving(
-    problem: Compiled, deadline: float, seed: int = 0, should_stop: Callable[[], bool] = lambda: False
+    problem: Compiled,
+    deadline: float,
+    seed: int = 0,
+    should_stop: Callable[[], bool] = lambda: False,
+    start: Sequence[Sequence[str]] | None = None,
 ) -> Iterator[list[list[str]]]:
     """Better and better routes until `deadline` (time.monotonic()): the construction's, then ruin and recreate's
     improvements at most one per YIELD_GAP_S (each is verified and stored), and the best at the end. With the
-    compiled search built, that one (`improving_native`)."""
+    compiled search built, that one (`improving_native`, which also starts from `start`, an earlier answer,
+    where that is better than its own construction)."""
     if native is not None:
-        yield from improving_native(problem, deadline, seed, should_stop)
+        yield from improving_native(problem, deadline, seed, should_stop, start)
         return
     inst = instance(problem)
     rng = random.Random(seed)
@@ -924,13 +929,23 @@ class NativeSearch:
 
 
 def improving_native(
-    problem: Compiled, deadline: float, seed: int = 0, should_stop: Callable[[], bool] = lambda: False
+    problem: Compiled,
+    deadline: float,
+    seed: int = 0,
+    should_stop: Callable[[], bool] = lambda: False,
+    start: Sequence[Sequence[str]] | None = None,
 ) -> Iterator[list[list[str]]]:
-    """`improving` with the compiled search: its construction, then annealing over ruin and recreate in
-    slices of SLICE_S until `deadline`, an improvement yielded at most once per YIELD_GAP_S."""
+    """`improving` with the compiled search: its construction (or `start`, routes per vehicle by label, where
+    those hold and rank better), then annealing over ruin and recreate in slices of SLICE_S until `deadline`,
+    an improvement yielded at most once per YIELD_GAP_S."""
     inst = instance(problem)
     search = NativeSearch(inst, seed)
     search.construct()
+    if start is not None and all(s in problem.index_of for r in start for s in r):
+        built, rank = search.routes(best=False), search.rank(best=False)
+        given = [[problem.index_of[s] for s in r] for r in start]
+        if search.load(given) and search.rank(best=False) >= rank:
+            search.load(built)  # the construction is at least as good: the annealing goes on from it
     yield search.labels()
     shown, last = search.rank(), time.monotonic()
     begun = time.monotonic()

@@ -541,7 +541,9 @@ class ORToolsFleetGenerator:
         if fleet_search.searchable(problem):
             share = SEARCH_SHARE if fleet_search.native is None else NATIVE_SEARCH_SHARE
             deadline = time.monotonic() + budget.remaining() * share
-            for routes in fleet_search.improving(problem, deadline, self.seed, budget.should_stop):
+            start = best_of(incumbents)  # an earlier engine's answer seeds the search where it is better
+            seeded = start.routes if start is not None else None
+            for routes in fleet_search.improving(problem, deadline, self.seed, budget.should_stop, seeded):
                 found.append(routes)
                 yield Proposal(routes=routes, generator=self.name, iteration=len(found))
         yield from self._polish(problem, budget, [*incumbents], found[-1] if found else None, len(found))

@@ -11,9 +11,11 @@ from typing import Any
 
 import pytest
 
+from app.bench.fleet import generated
 from app.problem.spec import ProblemSpec
 from app.solve import fleet_search
 from app.verify import compile_spec, verify
+from app.vroom.input import VroomInput, read_vroom
 from tests.fleet.brute import best_by_brute_force
 
 native = fleet_search.native
@@ -294,6 +296,23 @@ def test_annealing_serves_the_priority_when_not_every_stop_fits() -> None:
         search.run(0.0, 5.0, 0.05, 300)
         routes = search.labels()
         assert verify(compiled, routes).feasible and sorted(routes[0]) == ["A", "F"], routes
+
+
+def test_an_earlier_answer_seeds_the_search_where_it_is_better() -> None:
+    """Given no time, the search answers with the better of its construction and the answer it was handed:
+    an annealed answer on 30 generated VROOM tasks (better than any construction), or nothing served
+    (worse)."""
+    compiled = compile_spec(read_vroom(VroomInput.model_validate(generated(1, 30))).spec)
+    search = fleet_search.NativeSearch(fleet_search.instance(compiled), seed=2)
+    search.construct()
+    built = verify(compiled, search.labels()).rank
+    search.run(0.0, 5.0, 0.05, 3000)
+    annealed = search.labels()
+    assert verify(compiled, annealed).rank < built
+    seeded = list(fleet_search.improving(compiled, time.monotonic(), start=annealed))
+    assert verify(compiled, seeded[-1]).rank == verify(compiled, annealed).rank
+    plain = list(fleet_search.improving(compiled, time.monotonic(), start=[]))
+    assert verify(compiled, plain[-1]).rank == built
 
 
 def test_load_refuses_routes_that_break_a_rule() -> None:
