@@ -870,16 +870,21 @@ static void set_route(State *S, int r, const int *seq, int len) {
 
 static inline int gains(double now, double then) { return now < then - GAIN * (fabs(then) > 1 ? fabs(then) : 1); }
 
-/* Both new routes laid out; taken when both hold. */
+/* Both new routes laid out; taken when both hold and their exact cost is lower (the O(1) prices that
+ * chose them are only a filter: a slip in one can never make the search take a change for the worse, or
+ * cycle). */
 static int take_pair(State *S, int r1, const int *a, int la, int r2, const int *b, int lb) {
-    if (!feasible_seq(S, S->r[r1].v, a, la, NULL) || !feasible_seq(S, S->r[r2].v, b, lb, NULL)) return 0;
+    double ca, cb;
+    if (!feasible_seq(S, S->r[r1].v, a, la, &ca) || !feasible_seq(S, S->r[r2].v, b, lb, &cb)) return 0;
+    if (!gains(ca + cb, S->r[r1].cost + S->r[r2].cost)) return 0;
     set_route(S, r1, a, la);
     set_route(S, r2, b, lb);
     return 1;
 }
 
 static int take_one(State *S, int r, const int *a, int la) {
-    if (!feasible_seq(S, S->r[r].v, a, la, NULL)) return 0;
+    double c;
+    if (!feasible_seq(S, S->r[r].v, a, la, &c) || !gains(c, S->r[r].cost)) return 0;
     set_route(S, r, a, la);
     return 1;
 }
@@ -1056,9 +1061,7 @@ static int move_swap_star(State *S, int r1, int r2) {
                 if (c != j) rest[n++] = B->s[c];
             double cb = best_place(S, B->v, rest, n, base_b, u, S->seq2);
             if (cb == INF || !gains(ca + cb, old)) continue;
-            set_route(S, r1, S->seq, A->len);
-            set_route(S, r2, S->seq2, B->len);
-            return 1;
+            if (take_pair(S, r1, S->seq, A->len, r2, S->seq2, B->len)) return 1;
         }
     }
     return 0;

@@ -9,6 +9,13 @@ route on time, the highest load before and after every step), then improved by r
 a cluster or a string of nearby tasks, insert them back, keep the result when VROOM's order allows). The
 routes' rules are the verifier's (app/problem/timeline.py): the same windows, shifts, loads with a route's
 deliveries aboard at its start, limits and skills; the portfolio still judges every answer.
+
+That search, in Python, made about 130 ruin-and-recreate steps in 2 s on 200 tasks with breaks (its
+construction took the first 2.8 s of 5). Where the compiled loop is built (app/solve/_fleetc.c, by setup.py),
+`improving` runs it instead (`improving_native`, `NativeSearch`): the same rules, tens of thousands of steps
+a second, SISR's ruin (strings of nearby stops from several routes) and recreate under simulated annealing,
+each new best polished by VROOM's moves (relocating chains, swap, 2-opt*, cross-exchange, SWAP*, Or-opt,
+2-opt). The Python search stays as the fallback without a C compiler.
 """
 
 from __future__ import annotations
