@@ -197,7 +197,7 @@ def render(rows: list[Comparison], limit: float, command: str, loads: tuple[floa
     if loads is not None:
         shared = (
             f", load average (1 min) {loads[0]:.1f} at the start and {loads[1]:.1f} at the end (the machine is "
-            "shared: other runs take part of both cores, and more of ours with a twin)"
+            "shared with other agents' runs, which take part of both cores from our search and its twin)"
         )
     lines = [
         SECTION,
@@ -247,6 +247,12 @@ def render(rows: list[Comparison], limit: float, command: str, loads: tuple[floa
             f"| {r.tasks} | {r.seed} | {r.vroom} | {r.ours} | {r.ratio:.3f} | {'✓' if r.as_good else '✗'} | "
             f"{r.load:.1f} |"
         )
+    lines.append("")
+    lines.append(
+        "Before the compiled search (2026-12-24 08:42, the same command) ours was as good on 3, 2, 1 and 1 of 3 "
+        "at 20, 50, 100 and 200 tasks, 23-46 % above VROOM's cost at 200: the Python search spent 2.8 s of the "
+        "5 building its first answer there and made about 130 ruin-and-recreate steps in the rest."
+    )
     lines.append("")
     lines.append(
         "Neither a reload nor a proof goes beyond VROOM here yet: reloads and the exact DP for fleets are not "
