@@ -17,6 +17,7 @@ from collections.abc import Iterator
 
 from app.interpret.inline import COORD, MINUS_WORD, coordinate_pair
 from app.interpret.locations import without_examples
+from app.interpret.relative import OFFSET, relative_places
 from app.interpret.scale import SCALES, unit_km
 from app.interpret.units import clock_minutes
 from app.problem.spec import Metric, ProblemSpec
@@ -153,6 +154,22 @@ def unplaced_pairs(text: str, spec: ProblemSpec, set_aside: list[tuple[float, fl
     return found
 
 
+def _placed_offsets(text: str, spec: ProblemSpec) -> list[tuple[int, int]]:
+    """Spans of "400m due east"-style offsets, when the places they describe are where the spec has them."""
+    placed, rows, _, _ = relative_places(without_examples(text))
+    if len(placed) < 2:
+        return []
+    at = {loc.label.casefold(): (loc.x, loc.y) for loc in spec.locations}
+    if not all(at.get(label.casefold()) == point for label, point in placed.items() if label.casefold() in at):
+        return []
+    spans: list[tuple[int, int]] = []
+    for row in rows.values():  # only the rows of places the spec holds: an offset on another line is unread
+        start = text.find(row.line)
+        if start >= 0:
+            spans += [(start + m.start(), start + m.end()) for m in OFFSET.finditer(row.line)]
+    return spans
+
+
 def unexplained_quantities(
     text: str, spec: ProblemSpec, speed_said: bool = False, also_used: dict[str, set[float]] | None = None
 ) -> list[tuple[str, str]]:
@@ -169,6 +186,7 @@ def unexplained_quantities(
     if scale is not None:  # "no round over 3 km" on a grid of 100 m squares is a limit of 30 units
         used["length"] |= {u * scale for u in used["length"]}
     scale_spans = [m.span() for p in SCALES for m in p.finditer(text)] if scale is not None else []
+    offset_spans = _placed_offsets(text, spec)
     for sentence in _SENTENCE.finditer(text):
         line = sentence.group(0)
         for match in _QUANTITY.finditer(line):
@@ -184,6 +202,8 @@ def unexplained_quantities(
                 continue  # "1 unit = 100 m": the scale, read and applied to every length said in km or miles
             if value in (0.0, 1.0) or _used(value, used[kind]):
                 continue  # "1 van", "at least 1 stop" restate what every plan is
+            if any(a <= at < b for a, b in offset_spans):
+                continue  # "400m due east of my flat": where a place is, and the place is there
             found.append((match.group(0), " ".join(line.split())))
         for match in _CORRECTED_TO.finditer(line):  # "3 jugs, sorry, make that 7": the 7 is the amount
             value = float(match.group("n"))

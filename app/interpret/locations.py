@@ -13,13 +13,15 @@ from typing import Literal
 
 from app.interpret.columns import LOADS_MENTIONED, fill_cell
 from app.interpret.gazetteer import City, candidates, is_near, resolve
-from app.interpret.inline import read_inline
+from app.interpret.inline import attributes, load_units, read_inline
 from app.interpret.lists import read_groups, read_value_lists
 from app.interpret.numbers import words_value
 from app.interpret.places import Place, PlaceBook
 from app.interpret.realplaces import find_places, unknown_names, without_sign_off
+from app.interpret.relative import OFFSET, relative_places
 from app.interpret.structured import read_structured
 from app.interpret.tables import hint_roles, read_tables
+from app.interpret.units import duration_minutes
 from app.interpret.unplaced import unplaced_in_list, unplaced_in_prose
 from app.problem.spec import ProblemSpec
 
@@ -166,6 +168,36 @@ def _alias_without_generic_tail(out: LocationReading) -> None:
     for name, places in shorter.items():
         if len(places) == 1 and out.book.find(name) is None:
             out.book.alias(places[0], " ".join(places[0].label.split()[:-1]))
+
+
+def _relative(body: str, out: LocationReading) -> list[str]:
+    """Places said by where they are from another ('Luna lives 300 m north of Biscuit'), when no list gave
+    positions; what else each row says (a window, a service time, an amount) is read from its row. Returns
+    the names that could not be placed."""
+    if sum(1 for p in out.book if p.located) >= 2:
+        return []
+    placed, rows, unplaced, unit = relative_places(body)
+    if len(placed) < 2:
+        return unplaced
+    units = frozenset(load_units(body))
+    for label, (x, y) in placed.items():
+        known = out.book.find(label)
+        if known is not None and known.located:
+            continue
+        place = Place(label=label, x=x, y=y)
+        row = rows.get(label)
+        if row is not None:  # "Mrs Okoro: cut & blow dry, 45 min, start between 9:30 and 10:15. She's 6 km east"
+            rest = OFFSET.sub(" ", row.line.split(row.name, 1)[-1])
+            attributes(place, rest, [], None, units=units)
+            said = re.search(r"(?<![\d:.])(\d+)\s*(?:min(?:ute)?s?|hrs?|hours?)\b", rest, re.IGNORECASE)
+            if place.service is None and said is not None:  # "Mrs Okoro: cut & blow dry, 45 min, start ..."
+                place.service = duration_minutes(said.group(0))
+        out.book.add(place)
+    out.coordinates = out.coordinates or "xy"
+    name = {"m": "metres", "km": "km", "mi": "miles"}[unit]
+    origin = next(label for label, point in placed.items() if point == (0.0, 0.0))
+    out.notes.append(f"I placed {origin} at (0, 0) and every other place by its distances from it, in {name}.")
+    return unplaced
 
 
 def _merge_same_place(out: LocationReading) -> None:
@@ -361,6 +393,7 @@ def read_locations(text: str) -> LocationReading:
         out.coordinates = "latlon"
     out.coordinates = out.coordinates or ("xy" if len(out.book) else None)
     _apply_lists(body, out)
+    relative_unplaced = _relative(body, out)
     _origin_place(body, out)
     _relabel_indexed(text, out)
     _alias_numbers(out)
@@ -374,7 +407,12 @@ def read_locations(text: str) -> LocationReading:
         # real place names only when no place was given on a plane: "Start from the Home at (26, 24)" with
         # an unread list made "Come" (Benin) a stop beside Home
         _gazetteer(body, out)
-    named = [*tables.unlocated, *inline.unlocated, *unplaced_in_list(body.splitlines(), inline.record_lines, out.book)]
+    named = [
+        *relative_unplaced,
+        *tables.unlocated,
+        *inline.unlocated,
+        *unplaced_in_list(body.splitlines(), inline.record_lines, out.book),
+    ]
     if out.coordinates == "xy":
         named += unplaced_in_prose(body, out.book)
     if out.coordinates == "latlon":
