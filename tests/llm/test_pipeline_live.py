@@ -99,7 +99,8 @@ def test_a_slow_or_dripping_model_cannot_hold_a_run_past_its_budget(tmp_path: Pa
     """With ROUTEWRIGHT_LLM_BUDGET_S=3, a run whose model is slow or drips its answer still ends within the
     budget plus the solve time (and some slack) of its POST, through the real API, the built-in interpreter
     answering; the route generator asked for gets no time beyond the same budget."""
-    budget_s, time_limit_s, slack_s = 3.0, 2.0, 5.0
+    # slack for a loaded machine (runs took 10.1-11.7 s there); still far below the 20 s the slow model waits
+    budget_s, time_limit_s, slack_s = 3.0, 2.0, 9.0
     with ScriptedServer(_slow_or_dripping) as model:
         server = _server(tmp_path, model.url, budget_s=budget_s)
         try:
