@@ -21,7 +21,7 @@ from app.problem.constraints import (
     TimeWindows,
     VisitExactly,
 )
-from app.problem.spec import Location, Metric, Objective, ProblemSpec, RouteEnds, RoutesSpec
+from app.problem.spec import Location, Metric, Objective, ProblemSpec, Profile, RouteEnds, RoutesSpec
 
 FAR_FUTURE = 100_000.0  # minutes; stands in for "no closing time" in a window written as "after 14:00"
 
@@ -196,11 +196,32 @@ def assemble(book: PlaceBook, facts: Facts, latlon: bool, groups: list[list[str]
     if facts.one_per_group and groups:
         constraints.append(OnePerGroup(groups=groups))
     objective = Objective(facts.objective) if facts.objective else Objective.total_distance
+    road = latlon and (facts.by_road is True or (facts.by_road is None and _inside_road_tiles(kept)))
+    if facts.by_road and not latlon:
+        out.notes.append(
+            "Road distances need real places (latitude and longitude); on your grid I used straight lines."
+        )
+    if road:  # the windows' clock is minutes: the road engine's seconds over 60
+        constraints = [
+            c.model_copy(update={"time_unit_s": 60.0}) if isinstance(c, TimeWindows) else c for c in constraints
+        ]
     out.spec = ProblemSpec(
         locations=[_location(p, latlon) for p in kept],
-        metric=Metric.haversine_km if latlon else Metric.euclidean,
+        metric=Metric.road if road else Metric.haversine_km if latlon else Metric.euclidean,
+        profile=Profile(facts.profile) if road and facts.profile else None,
         routes=routes,
         constraints=constraints,
         objective=objective,
     )
     return out
+
+
+def _inside_road_tiles(places: list[Place]) -> bool:
+    """Real places inside the configured road tiles' area travel by road unless the text says otherwise."""
+    from app.config import get_settings
+
+    if not get_settings().roads_tiles:
+        return False
+    from app.roads.resolve import inside_tiles
+
+    return inside_tiles([(p.lat, p.lon) for p in places if p.lat is not None and p.lon is not None])

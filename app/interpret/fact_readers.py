@@ -20,6 +20,7 @@ from app.interpret.ordering import read_ordering
 from app.interpret.prose_values import read_prose_values
 from app.interpret.stopcaps import read_stop_caps
 from app.interpret.timing import read_timing
+from app.interpret.travel import read_travel
 
 Merge = Callable[[Facts, Facts, Facts], None]  # (old, new, merged): writes only the reader's own fields
 
@@ -164,4 +165,5 @@ READERS: tuple[FactReader, ...] = (
     ),
     FactReader("place values", frozenset({"place_values"}), read_prose_values, _keep_old),
     FactReader("objective", frozenset({"objective"}), _objective),
+    FactReader("travel", frozenset({"by_road", "profile"}), read_travel),
 )

@@ -47,6 +47,8 @@ class Facts:
     ambiguous_depot: list[str] | None = None  # "the station" matches two places
     unknown_depot: str | None = None  # a start named but not located
     place_values: dict[str, PlaceValues] = field(default_factory=dict)  # label -> what prose says of it
+    by_road: bool | None = None  # "by road": the road engine's distances; False: "as the crow flies"
+    profile: str | None = None  # "car", "bicycle" or "foot", with by_road
 
     def assign(self, label: str, route: int) -> None:
         """Fix a stop to a route (1-based); a second, different route for it is a conflict to ask about."""

@@ -75,11 +75,13 @@ def facts_from_spec(spec: ProblemSpec) -> tuple[Facts, list[list[str]]]:
             facts.one_per_group = True
             groups = [list(g) for g in c.groups]
     facts.objective = spec.objective.value
+    if spec.metric is Metric.road:  # a follow-up of a plan by road stays on the roads, with its profile
+        facts.by_road, facts.profile = True, spec.profile.value if spec.profile is not None else None
     return facts, groups
 
 
 def is_latlon(spec: ProblemSpec) -> bool:
-    return spec.metric is Metric.haversine_km
+    return spec.metric in (Metric.haversine_km, Metric.road)
 
 
 def _routes_words(spec: ProblemSpec) -> str:
