@@ -3,7 +3,7 @@
 
 Each region is named with one of its cities (its anchor); the region's geonames admin1 code is the
 anchor's, so no code is written here by hand and a data change shows up as an anchor that no longer
-resolves (tests/interpret/test_regions.py).
+resolves (tests/interpret/test_set_h_asked_classes.py).
 """
 
 from __future__ import annotations

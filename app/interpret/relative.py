@@ -48,8 +48,9 @@ _PRONOUN = {"me", "us", "here", "home", "mine"}
 _TO_M = {"km": 1000.0, "m": 1.0, "mi": 1609.344}
 _DECLARED = re.compile(r"\b(km|kilomet(?:er|re)s|miles|metres|meters)\b", re.IGNORECASE)
 _SPLIT = re.compile(
-    r"(?<=[.!?])\s+|\n|;|,\s+(?:and\s+|oh\s+and\s+)?(?=(?:the\s+|my\s+)?[A-Za-z][\w'’]*(?:\s+[A-Z][\w'’]*)?\s+"
-    r"(?:is|are|lives|sits|lies)\b)"
+    r"(?<=[.!?])\s+|\n|;|(?:,\s+(?:and\s+|oh\s+and\s+|then\s+)?|\s+(?:and|then)\s+)(?=(?:the\s+|my\s+|our\s+)?"
+    r"[A-Za-z][\w'’&]*(?:\s+[A-Za-z][\w'’&]*)?\s+(?:is|are|lives|sits|lies)\s+(?:about\s+|roughly\s+|exactly\s+|"
+    r"another\s+)?\d)"
 )  # sentences, and clauses with a subject of their own: "Bramble lives at the church, the church is 700m north"
 _AT = re.compile(
     r"\b(?:lives|is|are|sits|stays)\s+(?:at|in)\s+(?P<ref>(?:the\s+|my\s+)?[\w'’&-]+(?:\s+[\w'’&-]+)?)\s*(?:[,.;]|$)",
@@ -88,6 +89,7 @@ def _key(name: str) -> str:
     return re.sub(r"^(?:the|my|our|his|her)\s+", "", name, flags=re.IGNORECASE).casefold()
 
 
+_UNREAD = "\x00unread"  # a statement measured from two places at once: never placed, always asked about
 _PRONOUN_SUBJECT = re.compile(r"^(?:she|he|they|it|this\s+one|that\s+one)$", re.IGNORECASE)
 
 
@@ -135,6 +137,9 @@ def _statements(text: str) -> tuple[list[_Statement], str | None, dict[str, Row]
                 continue
             moves = [(float(m.group("n")), _unit(m.group("unit")), m.group("dir").lower()[0]) for m in offsets]
             refs = [m for m in _FROM.finditer(piece, offsets[0].start()) if m.start() >= offsets[0].end()]
+            if len({_key(r.group("ref")) for r in refs}) > 1:
+                found.append(_Statement(name, [], _UNREAD))  # two places measured from: left to the question
+                continue
             ref = _key(refs[0].group("ref")) if refs else None
             if ref is None and re.search(r"\b(?:another|further)\b", piece, re.IGNORECASE) and found:
                 ref = _key(found[-1].name)  # "Pepper is another 600m further north": from the last one placed
@@ -167,7 +172,7 @@ def relative_places(text: str) -> tuple[dict[str, tuple[float, float]], dict[str
         if statement.ref is not None and statement.ref not in named:
             ends = [k for k in named if k.endswith(" " + statement.ref)]
             statement.ref = ends[0] if len(ends) == 1 else statement.ref
-    roots = {s.ref for s in statements if s.ref is not None and s.ref not in named and s.ref not in _PRONOUN}
+    roots = {s.ref for s in statements if s.ref not in (None, _UNREAD) and s.ref not in named and s.ref not in _PRONOUN}
     if legend_origin is not None and legend_origin not in named:
         roots = {legend_origin}
     if not roots and any(s.ref in _PRONOUN for s in statements) and re.search(r"\bhome\b", text, re.IGNORECASE):

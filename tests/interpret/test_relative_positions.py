@@ -105,3 +105,20 @@ def test_an_unread_offset_row_beside_read_ones_is_asked_about() -> None:
     )
     result = interpret([text])
     assert result.spec is None or "Weir" in {loc.label for loc in result.spec.locations}
+
+
+@pytest.mark.parametrize("joint", [", ", ", and ", " and ", "; "])
+def test_several_statements_in_one_sentence(joint: str) -> None:
+    text = (
+        f"Loop from the depot. The bakery is 400 m east of the depot{joint}the school is 300 m north of the bakery"
+        f"{joint}the post office is 1 km west of the depot. Shortest."
+    )
+    at = _at(_spec(text))
+    assert at["bakery"] == (400, 0) and at["school"] == (400, 300) and at["post office"] == (-1000, 0)
+
+
+def test_a_place_measured_from_two_places_is_asked_about() -> None:
+    placed, _, unplaced, _ = relative_places(
+        "The mill is 3 km north of the farm and 2 km east of the church. The barn is 1 km south of the farm."
+    )
+    assert "mill" not in placed and "mill" in unplaced and placed["barn"] == (0, -1)
