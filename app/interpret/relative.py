@@ -168,10 +168,13 @@ def relative_places(text: str) -> tuple[dict[str, tuple[float, float]], dict[str
     if len(statements) < 2:
         return {}, {}, [], ""
     named = {_key(s.name): s for s in statements}
-    for statement in statements:  # "300m north of the market": the one place whose name ends so
-        if statement.ref is not None and statement.ref not in named:
-            ends = [k for k in named if k.endswith(" " + statement.ref)]
-            statement.ref = ends[0] if len(ends) == 1 else statement.ref
+    loose = {s.ref for s in statements if s.ref not in (None, _UNREAD) and s.ref not in named and s.ref not in _PRONOUN}
+    mine = any(s.ref in _PRONOUN for s in statements)  # "of me": the writer's own place is an origin too
+    if len(loose) + mine > 1:  # "300m north of the market" beside "of Yellow Door": the street food market
+        for statement in statements:
+            ends = [k for k in named if statement.ref and k.endswith(" " + statement.ref)]
+            if statement.ref in loose and len(ends) == 1:
+                statement.ref = ends[0]
     roots = {s.ref for s in statements if s.ref not in (None, _UNREAD) and s.ref not in named and s.ref not in _PRONOUN}
     if legend_origin is not None and legend_origin not in named:
         roots = {legend_origin}

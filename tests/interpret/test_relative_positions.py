@@ -122,3 +122,11 @@ def test_a_place_measured_from_two_places_is_asked_about() -> None:
         "The mill is 3 km north of the farm and 2 km east of the church. The barn is 1 km south of the farm."
     )
     assert "mill" not in placed and "mill" in unplaced and placed["barn"] == (0, -1)
+
+
+def test_an_origin_is_not_taken_for_a_place_whose_name_ends_like_it() -> None:
+    placed, _, unplaced, _ = relative_places(
+        "- the mill is 3 km north of the office\n- church: 3 km west of the office\n"
+        "- post office: exactly halfway between the office and the mill"
+    )
+    assert placed["office"] == (0, 0) and placed["post office"] == (0, 1.5) and not unplaced
