@@ -286,7 +286,7 @@ _CORRECTION = re.compile(
 )  # "oh sorry correction - Wednesday I'm at The Grand as well, not the Plaza": the later base replaces the first
 _SLEEP_AT = re.compile(
     r"\b(?:sleep|stay|overnight|spend\s+the\s+night|check(?:ing)?\s+in|end\s+(?:the\s+day\s+)?)\w*\s+(?:in|at)\s+"
-    r"(?:the\s+)?$",
+    r"(?:the\s+)?(?:[\w&'’]+\s+(?:in|at)\s+(?:the\s+)?)?$",
     re.IGNORECASE,
 )  # "Day 1: I leave the Hostal Luna and I sleep in Hostal Sol": the day ends where we sleep
 _MOVES = re.compile(

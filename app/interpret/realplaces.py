@@ -228,7 +228,12 @@ def find_places(text: str, unknown: list[str] | None = None) -> list[Mention]:
                 listed = re.search(r"(?:,|\band|\bor|:)\s*$", text[: tokens[run_start][1]]) or re.match(
                     r"\s*(?:,|\band\b|\bor\b)", text[tokens[run_end - 1][2] :]
                 )
-                if listed and all(_names_something(w) or w.lower() in _CONNECTORS for w in words) and found:
+                if (
+                    listed
+                    and all(_names_something(w) or w.lower() in _CONNECTORS for w in words)
+                    and found
+                    and not is_region(run)
+                ):
                     unknown.append(run)  # "Stuttgart, Nuremberg, Hintertupfingen, Leipzig": a listed town nobody knows
             i += 1
             continue

@@ -87,3 +87,23 @@ def test_a_row_whose_place_is_not_known_yet(unsure: str) -> None:
     )
     result = interpret([text])
     assert result.spec is None and result.question is not None and "Wetherby's new place" in result.question
+
+
+@pytest.mark.parametrize("country", ["Scotland", "Wales", "Portugal"])
+def test_a_country_a_tour_is_of_is_no_unknown_town(country: str) -> None:
+    text = (
+        f"Minibus tour of {country}, 2 days from Edinburgh and back: Stirling, Perth, Dundee, Aberdeen. Great circle."
+    )
+    result = interpret([text])
+    assert result.question is None or country not in result.question
+
+
+@pytest.mark.parametrize("night", ["spend the night at the hostel in", "sleep at the B&B in", "stay overnight in"])
+def test_a_day_that_ends_where_the_night_is_spent(night: str) -> None:
+    text = (
+        f"Day 1: set off from Edinburgh, drive round some of the towns, and {night} Inverness.\n"
+        "Day 2: leave Inverness, do the rest of the towns, and finish back in Edinburgh.\n"
+        "Towns (each once): Stirling, Perth, Dundee, Aberdeen, Elgin and Glasgow. Great-circle km."
+    )
+    each = _spec(text).routes.each or []
+    assert [(r.start, r.end) for r in each] == [("Edinburgh", "Inverness"), ("Inverness", "Edinburgh")]
