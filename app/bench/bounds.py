@@ -14,7 +14,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import re
 import statistics
 import subprocess
 import sys
@@ -24,6 +23,7 @@ from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 
+from app.bench import sections
 from app.bench.catalog import Instance, default_data_dir, discover, select
 
 SECTION = "## Lower bounds"
@@ -130,24 +130,13 @@ def render(
 
 
 def read_section(path: Path) -> str | None:
-    """This section of `path`, if it has one (`bench solvers` rewrites the file and keeps it)."""
-    if not path.exists():
-        return None
-    found = _PATTERN.search(path.read_text(encoding="utf-8"))
-    return found.group(0).rstrip("\n") if found else None
+    """This command's section of `path` (`bench solvers` rewrites the file and keeps it)."""
+    return sections.read_section(path, SECTION)
 
 
 def write_section(path: Path, section: str) -> None:
-    """Replace this section of `path` (up to the next '## ' heading), or append it; the rest stays as is."""
-    text = path.read_text(encoding="utf-8") if path.exists() else "# Benchmarks\n"
-    if _PATTERN.search(text):
-        text = _PATTERN.sub(lambda _: section.rstrip("\n") + "\n\n", text, count=1)
-    else:
-        text = text.rstrip("\n") + "\n\n" + section
-    path.write_text(text.rstrip("\n") + "\n", encoding="utf-8")
-
-
-_PATTERN = re.compile(rf"^{re.escape(SECTION)}\n.*?(?=^## |\Z)", re.MULTILINE | re.DOTALL)
+    """Replace this command's section of `path`, or append it."""
+    sections.write_section(path, SECTION, section)
 
 
 def _load() -> str:

@@ -12,7 +12,6 @@ import argparse
 import math
 import platform
 import random
-import re
 import sys
 import threading
 import time
@@ -23,6 +22,8 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 import httpx
+
+from app.bench import sections
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 SECTION = "## Load"
@@ -153,23 +154,13 @@ def render(results: Results, notes: str = "") -> str:
 
 
 def read_section(path: Path) -> str | None:
-    """The 'Load' section of `path`, if it has one (`bench solvers` rewrites the file and keeps it)."""
-    if not path.exists():
-        return None
-    pattern = re.compile(rf"^{re.escape(SECTION)}\n.*?(?=^## |\Z)", re.MULTILINE | re.DOTALL)
-    found = pattern.search(path.read_text(encoding="utf-8"))
-    return found.group(0).rstrip("\n") if found else None
+    """This command's section of `path` (`bench solvers` rewrites the file and keeps it)."""
+    return sections.read_section(path, SECTION)
 
 
 def write_section(path: Path, section: str) -> None:
-    """Replace the 'Load' section of `path` (up to the next '## ' heading), or append it."""
-    text = path.read_text(encoding="utf-8") if path.exists() else "# Benchmarks\n"
-    pattern = re.compile(rf"^{re.escape(SECTION)}\n.*?(?=^## |\Z)", re.MULTILINE | re.DOTALL)
-    if pattern.search(text):
-        text = pattern.sub(lambda _: section + "\n", text, count=1)
-    else:
-        text = text.rstrip("\n") + "\n\n" + section
-    path.write_text(text.rstrip("\n") + "\n", encoding="utf-8")
+    """Replace this command's section of `path`, or append it."""
+    sections.write_section(path, SECTION, section)
 
 
 def main(argv: Sequence[str]) -> int:
