@@ -15,14 +15,9 @@ from app.interpret.types import Interpretation
 from app.interpret.unread import NOT_READ
 from app.problem.constraints import MaxStopsPerRoute
 from app.problem.spec import ProblemSpec, RouteEnds
+from tests.interpret.reading import spec_of as _spec
 
 PLACES = "\nHotel (0, 0)\nAirport (10, 10)\nA (1, 2)\nB (3, 4)\nC (5, 5)"
-
-
-def _spec(text: str) -> ProblemSpec:
-    result = interpret([text])
-    assert result.spec is not None, result.question
-    return result.spec
 
 
 def _ends(spec: ProblemSpec) -> list[RouteEnds]:

@@ -6,14 +6,9 @@ import pytest
 
 from app.interpret.builtin import interpret
 from app.problem.spec import Metric, Objective, ProblemSpec
+from tests.interpret.reading import spec_of as _spec
 
 STOPS = "Visit A (3, 4), B (6, 0), C (-2, 5) and E (-4, -1)."
-
-
-def _spec(text: str) -> ProblemSpec:
-    result = interpret([text])
-    assert result.spec is not None, result.question or result.error
-    return result.spec
 
 
 def _kinds(spec: ProblemSpec) -> dict[str, object]:

@@ -11,12 +11,7 @@ import pytest
 from app.interpret.builtin import interpret
 from app.interpret.relative import relative_places
 from app.problem.spec import ProblemSpec
-
-
-def _spec(text: str) -> ProblemSpec:
-    result = interpret([text])
-    assert result.spec is not None, result.question or result.error
-    return result.spec
+from tests.interpret.reading import spec_of as _spec
 
 
 def _at(spec: ProblemSpec) -> dict[str, tuple[float | None, float | None]]:

@@ -15,19 +15,10 @@ from app.interpret.builtin import interpret
 from app.interpret.gazetteer import candidates, fold, index
 from app.interpret.realplaces import find_places
 from app.interpret.regions import REGION_ANCHORS
-from app.problem.spec import ProblemSpec
+from tests.interpret.reading import labels_of as _labels
+from tests.interpret.reading import spec_of as _spec
 
 POINTS = [("Alder", 4, 9), ("Birch Row", 12, 3), ("Cobble Yard", 7, 14), ("Dunmore", 15, 11)]
-
-
-def _spec(text: str) -> ProblemSpec:
-    result = interpret([text])
-    assert result.spec is not None, result.question or result.error
-    return result.spec
-
-
-def _labels(spec: ProblemSpec) -> set[str]:
-    return {loc.label for loc in spec.locations}
 
 
 @pytest.mark.parametrize("joint", ["start + finish at", "start+end at", "start & finish at", "start n end at"])

@@ -9,17 +9,11 @@ from __future__ import annotations
 
 import pytest
 
-from app.interpret.builtin import interpret
 from app.interpret.columns import column_role, parse_window
 from app.problem.spec import ProblemSpec
+from tests.interpret.reading import spec_of as _spec
 
 POINTS = [("Alder", 4, 9), ("Birch Row", 12, 3), ("Cobble Lane", 7, 14), ("Dunmore", 15, 11)]
-
-
-def _spec(text: str) -> ProblemSpec:
-    result = interpret([text])
-    assert result.spec is not None, result.question or result.error
-    return result.spec
 
 
 def _rows() -> str:

@@ -15,18 +15,10 @@ import pytest
 from app.interpret.accounting import unplaced_pairs
 from app.interpret.builtin import interpret
 from app.problem.spec import ProblemSpec
+from tests.interpret.reading import labels_of as _labels
+from tests.interpret.reading import spec_of as _spec
 
 POINTS = [("Alder", 4, 9), ("Birch Row", 12, 3), ("Cobble Yard", 7, 14), ("Dunmore", 15, 11)]
-
-
-def _spec(turns: list[str]) -> ProblemSpec:
-    result = interpret(turns)
-    assert result.spec is not None, result.question or result.error
-    return result.spec
-
-
-def _labels(spec: ProblemSpec) -> set[str]:
-    return {loc.label for loc in spec.locations}
 
 
 def _orders(spec: ProblemSpec) -> set[tuple[str, str]]:

@@ -10,15 +10,9 @@ import pytest
 
 from app.interpret.builtin import interpret
 from app.interpret.realplaces import find_places
-from app.problem.spec import ProblemSpec
+from tests.interpret.reading import spec_of as _spec
 
 POINTS = [("Abbey ruins", 8, 47), ("Hartley Gardens", 25, 31), ("Pottery", 33, 30), ("Lighthouse", 41, 26)]
-
-
-def _spec(text: str) -> ProblemSpec:
-    result = interpret([text])
-    assert result.spec is not None, result.question or result.error
-    return result.spec
 
 
 def _rows() -> str:

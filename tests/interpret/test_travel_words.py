@@ -7,15 +7,10 @@ from __future__ import annotations
 import pytest
 
 from app.interpret.builtin import interpret
-from app.problem.spec import Metric, ProblemSpec, Profile
+from app.problem.spec import Metric, Profile
+from tests.interpret.reading import spec_of as _spec
 
 TOWNS = "Round trip from Helsinki visiting Espoo, Vantaa and Porvoo"
-
-
-def _spec(turns: list[str]) -> ProblemSpec:
-    result = interpret(turns)
-    assert result.spec is not None, result.question or result.error
-    return result.spec
 
 
 @pytest.mark.parametrize("said", ["by road", "driving distance please", "real road distances", "on the roads"])
