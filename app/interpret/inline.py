@@ -220,10 +220,20 @@ _EACH_AFTER = re.compile(r"\s+(?:each|apiece|per\s+(?:van|vehicle|truck|lorry|ca
 
 
 _LOAD_UNIT = re.compile(
-    rf"\b(?:capacit\w*|carr(?:y|ies)|holds?|loads?|takes?|exceed\w*|up\s+to|at\s+most|maximum|max)\b[^.\n;]{{0,30}}?"
+    rf"\b(?:capacit\w*|carr(?:y|ies)|holds?|fits?|loads?|takes?|exceed\w*|up\s+to|at\s+most|maximum|max)\b[^.\n;]{{0,30}}?"
     rf"{V}\s*(?P<unit>[a-z]{{3,}})\b",
     re.IGNORECASE,
 )
+
+
+def _amount_in(said: str, units: frozenset[str]) -> re.Match[str] | None:
+    """'3 bouquets' opening what a row says between its name and its pair, counted in a unit the text loads
+    vehicles in ('each boot fits 10 bouquets')."""
+    counted = re.match(rf"\s*(?:\([^()]*\)\s*)?[:,–—-]?\s*(?P<w>{V})\s*(?P<unit>[A-Za-z]+)\b\s*[,;:–—-]?\s*$", said)
+    if counted is None:
+        return None
+    unit = counted.group("unit").lower()
+    return counted if unit in units or unit + "s" in units or unit + "es" in units else None  # "1 bouquet"
 
 
 def load_units(text: str) -> set[str]:
@@ -419,6 +429,12 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
                 label, said_before = label[: said.start()].strip(" -–—,;:"), label[said.start() :]
             elif label is not None and (at := segment.rfind(label)) >= 0 and _ATTRIBUTE_START.search(segment, at):
                 said_before = segment[at + len(label) :]
+            elif (
+                label is not None
+                and (at := segment.rfind(label)) >= 0
+                and _amount_in(segment[at + len(label) :], units)
+            ):
+                said_before = segment[at + len(label) :]  # "Aunty Grace: 3 bouquets, 2.0 east": in the text's unit
             if label is None:
                 if numbered is None and not (at_start and _BULLET_ONLY.match(segment or "-")):
                     if kind in ("bare", "slash"):
@@ -458,6 +474,8 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
                 rest_of_line = _SENTENCE_CUT.split(rest_of_line, maxsplit=1)[0]  # its sentence only
             tail = note + " " + rest_of_line + (" " + said_before if said_before else "")
             attributes(place, tail, extra, roles, windows_declared, units)
+            if place.demand is None and said_before and (amount := _amount_in(said_before, units)):
+                place.demand = float(amount.group("w"))
             row = opens_line and not found_here
             if row:
                 out.record_lines.append(number)

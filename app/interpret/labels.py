@@ -66,8 +66,8 @@ NEEDS_WORD = r"(?:needs?|wants?|requires?|orders?|ordered|demand|qty|quantity)"
 ATTRIBUTE_WORD = rf"(?:{NEEDS_WORD}|takes?|service)"
 _NEEDS_INSIDE = re.compile(rf"\s{NEEDS_WORD}\b\s*[:=]?\s*\d", re.IGNORECASE)
 AMOUNT_PIECE = re.compile(
-    rf"\s*\d+(?:[.,]\d+)?\s*{LOAD_UNIT}\s*[,;]?\s*", re.IGNORECASE
-)  # what a place needs, said where its name could be
+    rf"\s*\d+(?:[.,]\d+)?\s*(?:{LOAD_UNIT}|(?-i:[a-z]{{3,}}))\s*[,;]?\s*", re.IGNORECASE
+)  # what a place needs, said where its name could be: "6 kids", "3 bouquets" (a number and a lowercase noun)
 ATTRIBUTE_PIECE = re.compile(
     rf"\s*{ATTRIBUTE_WORD}\b\s*[:=]?\s*\d", re.IGNORECASE
 )  # a piece of a row that says what the place needs, not its name

@@ -13,7 +13,7 @@ from typing import Literal
 
 from app.interpret.columns import LOADS_MENTIONED, fill_cell
 from app.interpret.gazetteer import City, candidates, is_near, resolve
-from app.interpret.inline import attributes, load_units, read_inline
+from app.interpret.inline import V, attributes, load_units, read_inline
 from app.interpret.lists import read_groups, read_value_lists
 from app.interpret.numbers import words_value
 from app.interpret.places import Place, PlaceBook
@@ -51,6 +51,7 @@ class LocationReading:
     instance: ProblemSpec | None = None
     instance_error: str | None = None
     unread_rows: list[str] = field(default_factory=list)  # place rows with a time said in words no reader took
+    address_question: str | None = None  # a street address the road map lacks or has twice (street_addresses.py)
 
 
 def without_examples(text: str) -> str:
@@ -296,9 +297,10 @@ def _gazetteer(text: str, out: LocationReading, names: list[str] | None = None) 
 
 _ORIGIN = re.compile(
     r"(?:\b(?:relative\s+to|(?:east|north|west|south)\s+of|measured\s+from|counted\s+from)|\((?=[^()]*\b(?:km|kms|m|metres|meters|miles|mi|units|squares)\b[^()]*\))[^()]*?\bfrom|"
-    r"\b(?:coordinates|positions|coords)\b[^.\n()]{0,25}?\b(?:km|kms|metres|meters|miles|units)\s+from)"
+    r"\b(?:coordinates|positions|coords|offsets)\b[^.\n()]{0,25}?\b(?:(?:km|kms|metres|meters|miles|units)\s+)?from)"
     r"\s+(?:the\s+|my\s+|our\s+)?"
-    r"(?P<name>[a-z][a-z-]{1,20}(?:\s+[a-z][a-z-]{1,20})?)\b\s*(?=[(,:;.)\n]|$)",
+    r"(?P<name>[a-z][a-z-]{1,20}(?:\s+(?!in\b)[a-z][a-z-]{1,20})?)\b\s*"
+    r"(?=[(,:;.)\n]|$|\s+(?:in|using)\s+(?:km|kms|kilomet\w+|metres|meters|miles|units)\b)",
     re.IGNORECASE,
 )
 _NOT_AN_ORIGIN = re.compile(
@@ -323,7 +325,7 @@ def _origin_place(body: str, out: LocationReading) -> None:
         for match in _ORIGIN.finditer(line):
             name = match.group("name").strip()
             if out.book.find(name) is None and not _NOT_AN_ORIGIN.search(name):
-                elsewhere = body.replace(line, " ")
+                elsewhere = body.replace(match.group(0), " ")  # the legend's own words are no visit
                 if not re.search(rf"{re.escape(name)}\b", elsewhere, re.I):
                     return  # "km north of the airport", never to be visited: only the frame of the positions
                 based = re.search(
@@ -366,12 +368,41 @@ def _coordinate_words(text: str) -> str:
     return _AXIS_WORDS.sub(digits, text)
 
 
+_ARROW_WORD = {"→": "east", "←": "west", "↑": "north", "↓": "south"}
+_ARROW_PAIR = re.compile(rf"(?P<a>{V})\s*(?P<h>[→←])\s*[,;/]?\s*(?P<b>{V})\s*(?P<v>[↑↓])")
+
+
+def _arrow_pairs(body: str) -> str:
+    """'2.0→ 1.5↑', '3.5→ -0.5↑': a pair marked with arrows after its numbers is a grid reference, east then
+    north ('40 east 22 north'). Only the pair of marks: an arrow alone is an order ('Depot → A → B')."""
+    return _ARROW_PAIR.sub(
+        lambda m: f"{m.group('a')} {_ARROW_WORD[m.group('h')]} {m.group('b')} {_ARROW_WORD[m.group('v')]}", body
+    )
+
+
+def _street_addresses(body: str, out: LocationReading) -> str:
+    """With road tiles configured, their area's street addresses and named places (street_addresses.py);
+    the text without them, so that neither the gazetteer nor the unknown-name reader reads them again."""
+    from app.interpret.street_addresses import read_street_addresses
+
+    found = read_street_addresses(body)
+    if found is None:
+        return body
+    for place in found.places:
+        out.book.add(place)
+    out.notes += found.notes
+    out.address_question = found.question
+    if found.places or found.question:
+        out.coordinates = "latlon"
+    return found.rest
+
+
 def read_locations(text: str) -> LocationReading:
     """Every place in the message, with the coordinate kind and what could not be located."""
     out = LocationReading()
     if _read_instance(text, out):
         return out
-    body = _coordinate_words(without_examples(text))
+    body = _arrow_pairs(_coordinate_words(without_examples(text)))
     structured = read_structured(body)
     if structured is not None:
         for place in structured.places:
@@ -406,6 +437,7 @@ def read_locations(text: str) -> LocationReading:
     if len(located) < 2 and not any(p.x is not None for p in located):
         # real place names only when no place was given on a plane: "Start from the Home at (26, 24)" with
         # an unread list made "Come" (Benin) a stop beside Home
+        body = _street_addresses(body, out)
         _gazetteer(body, out)
     named = [
         *relative_unplaced,

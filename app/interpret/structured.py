@@ -31,10 +31,10 @@ class StructuredReading:
 _COORD_KEY_LINE = re.compile(
     r"(?:^|[{,])[ \t]*(?:-[ \t]+)?[\"']?(?:x|y|lat|lon|lng|latitude|longitude|east|north|easting|northing)[\"']?"
     r"[ \t]*:|"
-    r"(?:^|[{,])[ \t]*(?:-[ \t]+)?[\"']?(?:\w+[_ ])?(?:pos|position|at|xy|coords?|coordinates|location|point)[\"']?"
-    r"[ \t]*:[ \t]*\[[ \t]*[-+]?\d",
+    r"(?:^|[{,])[ \t]*(?:-[ \t]+)?[\"']?(?:\w+[_ ])?(?:pos|position|at|xy|coords?|coordinates|location|point|grid|gps)"
+    r"[\"']?[ \t]*:[ \t]*(?:\[[ \t]*[-+]?\d|\(?[ \t]*[-+]?\d+(?:\.\d+)?[ \t]*[,;/][ \t]*[-+]?\d)",
     re.M | re.I,
-)  # "x: 3" on its line or inside a flow map "{name: A, x: 3, y: 4}", or "pos: [50, 50]"
+)  # "x: 3" on its line or inside a flow map "{name: A, x: 3, y: 4}", "pos: [50, 50]" or "grid: 14/3"
 _YAML_LINE = re.compile(r"[ \t]*(?:-[ \t]+\S.*|[\w\"' -]+:(?:[ \t]+\S.*)?|[ \t]+\S.*)")
 
 
@@ -135,13 +135,17 @@ def _is_number(value: Any) -> bool:
     return isinstance(value, _NUMBER) and not isinstance(value, bool)
 
 
-def _pair(value: Any, defined: dict[str, str] | None = None) -> tuple[float, float, bool] | None:
+def _pair(value: Any, defined: dict[str, str] | None = None, key: Any = None) -> tuple[float, float, bool] | None:
     """(a, b, is_latlon) when the value is one coordinate pair: [50, 50], "50, 50", {"x": 28, "y": 54} or
-    {"lat": .., "lon": ..}."""
+    {"lat": .., "lon": ..}; "14/3" only under a key that says it is a position ("grid: 14/3"), since a slash
+    elsewhere is as likely a date."""
     if isinstance(value, list | tuple) and len(value) == 2 and all(_is_number(v) for v in value):
         return float(value[0]), float(value[1]), False
     if isinstance(value, str):
-        match = re.fullmatch(r"\s*[(\[]?\s*([-+]?\d+(?:\.\d+)?)\s*[,;]\s*([-+]?\d+(?:\.\d+)?)\s*[)\]]?\s*", value)
+        separators = "[,;/]" if key is not None and _pair_key(str(key)) else "[,;]"
+        match = re.fullmatch(
+            rf"\s*[(\[]?\s*([-+]?\d+(?:\.\d+)?)\s*{separators}\s*([-+]?\d+(?:\.\d+)?)\s*[)\]]?\s*", value
+        )
         return (float(match.group(1)), float(match.group(2)), False) if match else None
     if isinstance(value, dict) and len(value) == 2 and all(_is_number(v) for v in value.values()):
         roles = {column_role(str(k), defined): v for k, v in value.items()}
@@ -190,7 +194,7 @@ def _position(
         b = [k for k, r in roles.items() if r == second and _is_number(data[k])]
         if len(a) == 1 and len(b) == 1:
             return float(data[a[0]]), float(data[b[0]]), first == "lat", {a[0], b[0]}
-    pairs = [(k, p) for k, v in data.items() if (p := _pair(v, defined)) is not None]
+    pairs = [(k, p) for k, v in data.items() if (p := _pair(v, defined, k)) is not None]
     if len(pairs) != 1:
         return None
     key, (a_, b_, latlon) = pairs[0]

@@ -45,7 +45,9 @@ _LIMIT = re.compile(
 )  # a limit word next to a number: "never more than 3 stops", "250 km is the most I can drive"
 _ORDER = re.compile(  # a weekday too: read alone, "X is Wednesday only" keeps its weekday
     r"\b(?:before|after|first|last|prior\s+to|ahead\s+of|earlier\s+than|later\s+than|followed\s+by|precede\w*|"
-    r"same\s+(?:day|route|van|vehicle|trip)|together|separate\w*|day\s*#?\s*\d+|"
+    r"same\s+(?:day|route|van|vehicle|trip)|together|"
+    r"separate\w*(?!\s+(?:address|addresses|house|home|building|entrance|door|flat|apartment|stop|drop|place|location|"
+    r"site|postcode|order|invoice|bill|account|note)\b)|day\s*#?\s*\d+|"
     r"(?<!\bfor\s)(?<!\bthis\s)(?<!\bnext\s)(?:mon|tues|wednes|thurs|fri|satur|sun)day)\b",
     re.IGNORECASE,
 )  # a rule only when it names a place: "after completing their deliveries" describes, "B first" rules
