@@ -183,6 +183,13 @@ def warm_child() -> bool:
     return _standby.ready()
 
 
+def starts_in_time(seconds: float) -> bool:
+    """Whether a twin for a search of `seconds` would search at all: a warm child starts at once, a fresh one
+    spends its first COLD_START_S importing, meanwhile taking CPU from the parent (at 1 s on X-n1001-k43 the
+    parent's first answer came at 0.97 s with a fresh child starting beside it, at 0.39 s alone)."""
+    return warm_child() or seconds >= COLD_START_S
+
+
 class Twin:
     """A child search running beside the parent's; `take()` returns what it has sent so far."""
 

@@ -180,6 +180,7 @@ class _Run:
         reserve = self._bound_reserve(generators)
         route_s = self._route_share() if reserve > 0.0 else 0.0
         bounded = reserve <= 0.0  # the bound runs first, before the first search that runs (beside its twin)
+        warm_after = False
         for number, gen in enumerate(generators):
             if self.should_stop():
                 result.cancelled = True
@@ -188,6 +189,8 @@ class _Run:
                 continue
             traits = traits_of(gen)
             twinned = traits.twin and self.twins
+            if twinned and not parallel.starts_in_time(self.limit - self.elapsed()):
+                twinned, warm_after = False, True  # a fresh child would only import; one is started after
             if not bounded and not twinned:
                 self._bound(reserve, route_s)
                 bounded = True
@@ -233,6 +236,8 @@ class _Run:
             result.cancelled = True
         self._state_bound()
         self._progress(final=True)
+        if warm_after:
+            parallel.keep_warm()  # the next solve of this process then twins at once
         return result
 
     def _until_feasible(self, seconds: float, share: float) -> Budget:

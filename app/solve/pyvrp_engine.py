@@ -447,10 +447,9 @@ def _vehicle_types(
 SPARE_FLEET_S_PER_STOP = 0.004
 
 
-def packing_fleet(data: pyvrp.ProblemData) -> int | None:
-    """Vehicles a load-bound search needs: one more than the load lower bound (each dimension's total over its
-    capacity), or first-fit decreasing's count if that is more, so a packing of the loads always fits; None
-    unless the model is one vehicle type of free count whose only limits are loads."""
+def load_bound(data: pyvrp.ProblemData) -> tuple[np.ndarray, list[int]] | None:
+    """(demand per client and dimension, capacities) when the model is one vehicle type from one depot whose
+    only limits are loads, every client required and each fitting a vehicle; else None."""
     if data.num_vehicle_types != 1 or data.num_depots != 1 or data.num_groups:
         return None
     vt = data.vehicle_type(0)
@@ -463,6 +462,17 @@ def packing_fleet(data: pyvrp.ProblemData) -> int | None:
     demand = np.array([list(c.delivery) for c in clients], dtype=np.int64).reshape(len(clients), len(caps))
     if min(caps) <= 0 or (demand > np.array(caps)).any():
         return None
+    return demand, caps
+
+
+def packing_fleet(data: pyvrp.ProblemData) -> int | None:
+    """Vehicles a load-bound search needs: one more than the load lower bound (each dimension's total over its
+    capacity), or first-fit decreasing's count if that is more, so a packing of the loads always fits; None
+    unless the model is one vehicle type of free count whose only limits are loads (load_bound)."""
+    found = load_bound(data)
+    if found is None:
+        return None
+    demand, caps = found
     bound = max(math.ceil(int(demand[:, d].sum()) / caps[d]) for d in range(len(caps)))
     return max(bound + 1, first_fit_decreasing(demand, caps))
 
@@ -497,6 +507,88 @@ def with_spare_one(model: PyVRPModel) -> bool:
     return True
 
 
+# --- the start -----------------------------------------------------------------------------------------
+
+
+# PyVRP starts from a random solution put through its local search. At 1,000 stops that one descent takes
+# 0.15-0.3 s of a 1 s limit and ends 12-13 % above the best known (X-n1001-k43), and from there its iterations
+# are slow (55-85 in 0.75 s). Clarke and Wright's savings over each stop's nearest SAVINGS_NEIGHBOURS take
+# 20 ms and end 6.6 % above it; from them the same search made 460-480 iterations in 0.75 s and ended at
+# 4.9-5.5 % (seeds 1, 2) against 8.3-8.4 % from the random start. So load-bound models start from the savings.
+SAVINGS_NEIGHBOURS = 40
+
+
+def savings_routes(
+    dist: np.ndarray, depot: int, where: np.ndarray, demand: np.ndarray, caps: Sequence[int], neighbours: int
+) -> list[list[int]]:
+    """Clarke and Wright's parallel savings: clients (`where`: each one's location in `dist`) merged end to end
+    by the largest saving d(0, a) + d(b, 0) - d(a, b) among each client's `neighbours` nearest, while the loads
+    fit; routes of client indices. On an asymmetric matrix a route is never reversed."""
+    n = len(where)
+    if n == 0:
+        return []
+    sub = dist[np.ix_(where, where)].astype(float)
+    np.fill_diagonal(sub, np.inf)
+    k = min(neighbours, n - 1)
+    if k <= 0:
+        return [[0]]
+    near = np.argpartition(sub, k - 1, axis=1)[:, :k]
+    a = np.repeat(np.arange(n), k)
+    b = near.ravel()
+    symmetric = bool(np.array_equal(sub, sub.T))
+    if symmetric:
+        keep = a < b
+        a, b = a[keep], b[keep]
+    to_depot, from_depot = dist[where, depot].astype(float), dist[depot, where].astype(float)
+    saving = from_depot[a] + to_depot[b] - sub[a, b]
+    order = np.argsort(-saving, kind="stable")
+    order = order[saving[order] > 0]
+    route_of = list(range(n))
+    routes: dict[int, list[int]] = {i: [i] for i in range(n)}
+    load = {i: demand[i].copy() for i in range(n)}
+    cap = np.asarray(caps, dtype=np.int64)
+    for x, y in zip(a[order].tolist(), b[order].tolist(), strict=True):
+        rx, ry = route_of[x], route_of[y]
+        if rx == ry or (load[rx] + load[ry] > cap).any():
+            continue
+        first, second = routes[rx], routes[ry]
+        if first[-1] == x and second[0] == y:
+            merged = first + second
+        elif symmetric and first[0] == x and second[-1] == y:
+            merged = second + first
+        elif symmetric and first[-1] == x and second[-1] == y:
+            merged = first + second[::-1]
+        elif symmetric and first[0] == x and second[0] == y:
+            merged = first[::-1] + second
+        else:
+            continue
+        routes[rx] = merged
+        load[rx] = load[rx] + load.pop(ry)
+        del routes[ry]
+        for z in second:
+            route_of[z] = rx
+    return list(routes.values())
+
+
+def savings_start(data: pyvrp.ProblemData) -> Solution | None:
+    """The savings routes as a PyVRP solution, for a load-bound model (load_bound) whose fleet holds them."""
+    found = load_bound(data)
+    if found is None:
+        return None
+    demand, caps = found
+    vt = data.vehicle_type(0)
+    clients = data.clients()
+    where = np.array([c.location for c in clients], dtype=np.int64)
+    dist = np.asarray(data.distance_matrix(vt.profile))
+    routes = savings_routes(dist, int(data.depots()[vt.start_depot].location), where, demand, caps, SAVINGS_NEIGHBOURS)
+    if not routes or len(routes) > vt.num_available:
+        return None
+    try:
+        return Solution(data, [pyvrp.Route(data, r, 0) for r in routes])
+    except (ValueError, IndexError, RuntimeError):
+        return None
+
+
 # --- the search ----------------------------------------------------------------------------------------
 
 
@@ -528,6 +620,8 @@ def iterated_local_search(
             ls.add_operator(op(data))
     pm = PenaltyManager(params.penalty.midpoint_penalties(data), params.penalty)
     ils = params.ils
+    if initial is None:
+        initial = savings_start(data)
     init = initial if initial is not None else ls(Solution.make_random(data, rng), pm.max_cost_evaluator(), True)
     best = curr = init
     if best.is_feasible():

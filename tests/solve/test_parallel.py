@@ -245,3 +245,23 @@ def test_the_portfolio_states_the_route_bound_its_twin_computed(monkeypatch: pyt
     assert trees < converged.bound - 1.0
     stated = min(bounds.rounded_up(problem, converged.bound), result.best.verdict.cost)  # integer legs: whole
     assert result.lower_bound == pytest.approx(stated, rel=1e-9)
+
+
+def test_a_short_solve_starts_no_fresh_twin_but_warms_one_for_the_next(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Below COLD_START_S a fresh child would only import beside the parent's search: the portfolio searches
+    alone, then starts a child for the next solve; with that child warm, the next short solve twins."""
+    monkeypatch.setenv(parallel.ENV, "2")
+    standby = parallel._Standby()
+    monkeypatch.setattr(parallel, "_standby", standby)
+    assert not parallel.starts_in_time(1.0) and parallel.starts_in_time(parallel.COLD_START_S)
+    twins: list[parallel.Twin] = []
+    real_twin = parallel.Twin
+    monkeypatch.setattr(parallel, "Twin", lambda *a: twins.append(real_twin(*a)) or twins[-1])
+    problem = compile_spec(cvrp_spec(30))
+    result = solve(problem, 1.0, SolveCallbacks(), lambda: False, twins=True)
+    assert result.best is not None and result.best.verdict.feasible
+    assert twins == [] and standby.ready()
+    assert parallel.starts_in_time(1.0)
+    solve(problem, 1.0, SolveCallbacks(), lambda: False, twins=True)
+    assert len(twins) == 1
+    standby.close()

@@ -20,6 +20,8 @@ from app.solve.pyvrp_engine import (
     history_length,
     packing_fleet,
     power_scale,
+    savings_routes,
+    savings_start,
     spare_fleet_pays,
     why_not,
     with_spare_one,
@@ -299,3 +301,43 @@ def test_the_spare_fleet_waits_for_budgets_long_enough_to_repair_loads() -> None
     """Measured: at 1 s it paid on 100-200 stops and lost from 300; at 5 s it paid up to 1,000."""
     assert spare_fleet_pays(1.0, 200) and spare_fleet_pays(5.0, 1000)
     assert not spare_fleet_pays(1.0, 300) and not spare_fleet_pays(1.0, 1000)
+
+
+def test_savings_routes_serve_each_client_once_within_every_load() -> None:
+    """Clarke and Wright's merges never overload a route in any dimension, and every client is on one route."""
+    rng = np.random.default_rng(5)
+    where = np.arange(1, 61)
+    xy = rng.integers(0, 1000, size=(61, 2))
+    dist = np.rint(np.hypot(*(xy[:, None, :] - xy[None, :, :]).transpose(2, 0, 1))).astype(np.int64)
+    demand = np.stack([rng.integers(1, 9, size=60), np.ones(60, dtype=np.int64)], axis=1)
+    routes = savings_routes(dist, 0, where, demand, [20, 6], 10)
+    assert sorted(c for r in routes for c in r) == list(range(60))
+    assert all((demand[r].sum(axis=0) <= [20, 6]).all() for r in routes)
+    assert len(routes) < 60  # it merged
+
+
+def test_savings_never_reverse_a_route_on_a_one_way_matrix() -> None:
+    """Three clients on a one-way ring (0 -> 1 -> 2 -> 3 -> 0 cheap, the other way dear): the savings route
+    goes the cheap way round, which a reversal would spoil."""
+    cheap, dear = 1, 100
+    dist = np.full((4, 4), dear, dtype=np.int64)
+    np.fill_diagonal(dist, 0)
+    for a in range(4):
+        dist[a, (a + 1) % 4] = cheap
+    routes = savings_routes(dist, 0, np.array([1, 2, 3]), np.ones((3, 1), dtype=np.int64), [10], 2)
+    assert routes == [[0, 1, 2]]
+
+
+def test_a_load_bound_model_starts_from_a_feasible_savings_solution() -> None:
+    demands = [float(1 + (i * 7) % 9) for i in range(40)]
+    spec = load_spec(demands, capacity=25, max_count=20)
+    model = build_model(compile_spec(spec))
+    start = savings_start(model.data)
+    assert start is not None and start.is_feasible()
+    routes = model.routes(start)
+    assert verify(compile_spec(spec), routes).feasible
+
+
+def test_savings_start_only_where_loads_are_the_only_limit() -> None:
+    spec = load_spec([2.0] * 10, capacity=10, max_count=8, constraints=[{"kind": "max_route_length", "limit": 400.0}])
+    assert savings_start(build_model(compile_spec(spec)).data) is None
