@@ -1,4 +1,5 @@
-"""The data behind a run's two figures and its answer card, as one JSON view the page's scripts draw.
+"""The data behind a run's figures and its answer card, as one JSON view the page's scripts draw (a fleet
+run's vehicle timelines too: app/web/timelines.py).
 
 The server computes it (legs, arrivals and loads need the spec's metric and constraints); the browser only
 lays it out with Plotly, so the figures and the downloads cannot disagree.
@@ -15,6 +16,7 @@ from app.result import BestAnswer
 from app.store.repository import CandidatePoint, CandidateRecord, RunRecord
 from app.web.geometry import coords_of, parse_spec, position, route_points
 from app.web.summary import summarise
+from app.web.timelines import fleet_layer, names_of
 
 LARGE = 1_000  # from this many points on, the figures switch to WebGL and drop per-stop text
 
@@ -36,9 +38,11 @@ def routes_layer(spec: ProblemSpec, best: BestAnswer | None) -> list[dict[str, A
         return []
     stops = [route.stops for route in best.routes]
     geo = coords_of(spec) == "geo"
+    names = names_of(spec)  # a fleet's routes are its vehicles, named as the request names them
     return [
         {
             "number": n,
+            "vehicle": names[n - 1] if n <= len(names) else None,
             "cost": route.cost,
             "points": [p.as_dict() for p in points],
             "road": route.road if geo else None,  # metric 'road': [lon, lat] along the roads, drawn as the route
@@ -169,6 +173,7 @@ def run_view(
         "history": history_layer(run, candidates),
     }
     view["before_after"] = before_after_layer(spec, run, first, view["routes"]) if spec is not None else None
+    view["fleet"] = fleet_layer(spec, run.best) if spec is not None else None
     view["large"] = len(view["locations"]) >= LARGE
     view["streets"] = _streets(view["routes"])
     return view

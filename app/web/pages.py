@@ -33,6 +33,7 @@ from app.web.geometry import parse_spec
 from app.web.history import HistoryQuery, HistoryRow, history_page
 from app.web.rendering import render
 from app.web.summary import instance_title, location_rows, summarise
+from app.web.timelines import fleet_layer, names_of
 
 router = APIRouter(include_in_schema=False)
 CANDIDATES_PER_PAGE = 100
@@ -82,6 +83,8 @@ class RunPage:
     can_rerun: bool
     terminal: bool
     generators: list[str]  # the model's generators the run was asked for ("let the model propose routes too")
+    fleet: dict[str, Any] | None = None  # a fleet run: each vehicle's day and the stops left out (timelines.py)
+    vehicle_names: list[str] | None = None  # a fleet run: route i's vehicle, as the request names it
 
 
 def _examples() -> list[Example]:
@@ -155,6 +158,8 @@ def run_detail(request: Request, run_id: str, candidates: str | None = None) -> 
         can_rerun=spec is not None,
         terminal=run.terminal,
         generators=asked_generators(run.input),
+        fleet=fleet_layer(spec, run.best) if spec is not None else None,
+        vehicle_names=names_of(spec) if spec is not None and spec.routes.vehicles is not None else None,
     )
     return render(request, "run.html", page, title=title or f"Run {run.id[:8]}")
 

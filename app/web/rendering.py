@@ -35,6 +35,14 @@ def number(value: Any, digits: int = 6) -> str:
     return f"{float(value):.{digits}g}"
 
 
+def clock(value: Any) -> str:
+    """A time on a request's clock as the timeline's hover writes it: whole past 1,000 (VROOM's seconds),
+    else 4 significant figures."""
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "—"
+    return str(int(round(float(value)))) if abs(float(value)) >= 1000 else number(value, 4)
+
+
 def when(value: Any) -> str:
     """An ISO time or datetime as 'YYYY-MM-DD HH:MM UTC'."""
     if value is None:
@@ -44,7 +52,7 @@ def when(value: Any) -> str:
 
 
 templates.env.globals.update(static_url=static_url, topojson_url=assets.TOPOJSON_URL)
-templates.env.filters.update(number=number, when=when)
+templates.env.filters.update(number=number, when=when, clock=clock)
 
 
 def render(request: Request, name: str, page: Any, title: str, status_code: int = 200) -> Response:

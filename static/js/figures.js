@@ -1,4 +1,4 @@
-/* The two figures, drawn with Plotly from a run's view (GET /runs/{id}/view.json).
+/* The figures (routes, cost history, a fleet's timelines), drawn with Plotly from a run's view (GET /runs/{id}/view.json).
    Labels reach Plotly escaped: Plotly reads a few HTML-like tags in text, so "<" is sent as "&lt;". */
 "use strict";
 window.RW = window.RW || {};
@@ -71,7 +71,7 @@ window.RW = window.RW || {};
         }));
       }
       traces.push(trace(view, pts.map(function (p) { return p.px; }), pts.map(function (p) { return p.py; }), {
-        name: "Route " + route.number + " · " + RW.num(route.cost),
+        name: "Route " + route.number + (route.vehicle ? " · " + esc(route.vehicle) : "") + " · " + RW.num(route.cost),
         showlegend: !road,
         mode: road ? (view.large ? "markers" : "markers+text") :
               view.large ? (view.locations.length > HUGE ? "lines" : "lines+markers") : "lines+markers+text",
@@ -176,6 +176,86 @@ window.RW = window.RW || {};
       layout.yaxis = {zeroline: false, scaleanchor: "x", scaleratio: 1, range: [low - 1.6 * pad, high + pad]};
     }
     return Plotly.react(node, traces, layout, Object.assign(config(), {displayModeBar: false}));
+  };
+
+  var KINDS = {travel: {name: "Travel", color: "#4c78a8"}, waiting: {name: "Waiting", color: "#f2b701"},
+               service: {name: "Service", color: "#2ca02c"}, "break": {name: "Break", color: "#9467bd"}};
+
+  /** A time on the request's clock: whole numbers past 1,000 (VROOM's seconds), else 4 figures. */
+  function clock(t) {
+    return Math.abs(t) >= 1000 ? String(Math.round(t)) : RW.num(t, 4);
+  }
+
+  function loadText(load, dims) {
+    if (!load || !dims) return null;
+    return load.length === 1 ? RW.num(load[0]) : "[" + load.map(function (x) { return RW.num(x); }).join(", ") + "]";
+  }
+
+  /** What a stop's or a break's hover says: arrival, wait, service, the load after it. */
+  function visitLines(step, dims) {
+    var lines = ["arrives " + clock(step.arrival) + (step.waiting > 0 ? ", waits " + clock(step.waiting) : "")];
+    lines.push((step.service > 0 ? "service " + clock(step.service) + " from " : "begins at ") + clock(step.begin));
+    if (step.window) lines.push("window " + clock(step.window[0]) + "–" + clock(step.window[1]) +
+                                (step.missed ? " (missed)" : ""));
+    var load = loadText(step.load, dims);
+    if (load !== null) lines.push("load after " + load);
+    return lines;
+  }
+
+  function segmentHover(vehicle, s, dims) {
+    var head = esc(vehicle.name) + " · ";
+    var span = clock(s.start) + " → " + clock(s.end) + " (" + clock(s.end - s.start) + ")";
+    if (s.kind === "travel") return head + "travel " + esc(s.place) + " → " + esc(s.to) + "<br>" + span;
+    var steps = s.kind === "break" ? vehicle.pauses : vehicle.stops;
+    var step = steps.filter(function (p) { return p.label === s.place; })[0];
+    var what = s.kind === "waiting" ? "waiting for " : s.kind === "break" ? "break: " : "service at ";
+    var lines = [head + what + esc(s.place), span];
+    if (step && s.kind !== "waiting") lines = lines.concat(visitLines(step, dims));
+    return lines.join("<br>");
+  }
+
+  /** A fleet run's day per vehicle (view.fleet, cut by the server from the verifier's timelines): one row per
+      vehicle named as the request names it, travel, waiting, service and breaks as bars along the clock,
+      a tick at every arrival. */
+  RW.drawTimeline = function (node, view) {
+    var fleet = view.fleet;
+    if (!window.Plotly || !fleet || !fleet.vehicles.length) { node.hidden = true; return null; }
+    node.hidden = false;
+    var rows = fleet.vehicles.map(function (v) { return esc(v.name); });
+    var traces = fleet.kinds.map(function (kind) {
+      var x = [], base = [], y = [], text = [];
+      fleet.vehicles.forEach(function (v, i) {
+        v.segments.forEach(function (s) {
+          if (s.kind !== kind) return;
+          x.push(s.end - s.start); base.push(s.start); y.push(rows[i]); text.push(segmentHover(v, s, fleet.dims));
+        });
+      });
+      return {type: "bar", orientation: "h", name: KINDS[kind].name, x: x, base: base, y: y, width: 0.6,
+              hovertext: text, hoverinfo: "text", marker: {color: KINDS[kind].color, line: {width: 0}},
+              meta: {kind: kind}};
+    });
+    var tx = [], ty = [], tt = [];  // the start of each row (also of an unused vehicle's) and every arrival
+    fleet.vehicles.forEach(function (v, i) {
+      tx.push(v.start); ty.push(rows[i]);
+      tt.push(esc(v.name) + (v.used ? " leaves " + esc(v.depot) + " at " + clock(v.start) +
+              "<br>done at " + clock(v.finish) + " (" + clock(v.duration) + ")" : ": not used"));
+      v.stops.forEach(function (s) {
+        tx.push(s.arrival); ty.push(rows[i]);
+        tt.push([esc(v.name) + " · " + esc(s.label)].concat(visitLines(s, fleet.dims)).join("<br>"));
+      });
+    });
+    traces.push({type: "scatter", mode: "markers", name: "Arrivals", x: tx, y: ty, hovertext: tt, hoverinfo: "text",
+                 marker: {symbol: "line-ns-open", size: 16, color: "#111", line: {width: 1.5}},
+                 meta: {arrivals: true}});
+    var layout = baseLayout(90 + 46 * rows.length);
+    layout.barmode = "overlay";
+    layout.hovermode = "closest";
+    layout.margin = {l: 12, r: 16, t: 8, b: 40};
+    layout.legend = {orientation: "h", y: -0.25 - 1.2 / (rows.length + 2)};
+    layout.xaxis = {title: {text: "time", standoff: 4}, zeroline: false};
+    layout.yaxis = {type: "category", categoryorder: "array", categoryarray: rows, autorange: "reversed",
+                    automargin: true};
+    return Plotly.react(node, traces, layout, config());
   };
 
   /** Best feasible cost over time, each generator's own best in its colour, every candidate coloured by

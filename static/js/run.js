@@ -1,4 +1,4 @@
-/* The run page: draws both figures from the run's view and, while the run is live, follows it. */
+/* The run page: draws its figures from the run's view and, while the run is live, follows it. */
 "use strict";
 
 (function (RW) {
@@ -8,12 +8,14 @@
     var id = page.dataset.runId;
     var routes = document.getElementById("routes-figure");
     var history = document.getElementById("history-figure");
+    var timeline = document.getElementById("timeline-figure");  // fleet runs only
     var bar = document.getElementById("run-progress-bar");
     var text = document.getElementById("run-progress-text");
     function draw() {
       return RW.json("/runs/" + encodeURIComponent(id) + "/view.json").then(function (view) {
         RW.drawRoutes(routes, view);
         RW.drawHistory(history, view);
+        if (timeline) RW.drawTimeline(timeline, view);
         drawBeforeAfter(view);
         return view;
       });
