@@ -1,0 +1,221 @@
+"""Street addresses and named places inside the road tiles' area ("Mannerheimintie 5", "the central railway
+station", "Kluuvi shopping centre"), read only when road tiles are configured and resolved offline from the
+index built with them (app.roads.addresses). Each place taken is said with the point it was taken as; an
+address the index does not have, or has at two different points, is asked about, never guessed. Town names
+stay the gazetteer's: a span that is a town is left to it.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from app.interpret.gazetteer import candidates
+from app.interpret.places import Place
+from app.interpret.realplaces import COMMON
+from app.roads.addresses import GENERIC, Point, index_of, look_up, normalise
+
+NOTE = "road map index"  # Place.note of a place taken from the index (the gazetteer's say "geonameid ...")
+_LETTER = r"[A-ZÄÖÅÉÜ]"
+_WORD = r"[\wäöåéü'’-]"
+_NUMBER = r"\d{1,4}(?:\s?[A-Za-z](?![\w]))?(?:\s?[-–]\s?\d{1,4}[A-Za-z]?)?"
+_ADDRESS = re.compile(
+    rf"(?<![\w-])(?P<street>{_LETTER}{_WORD}*(?:\s+{_LETTER}{_WORD}*)?)\s+(?P<number>{_NUMBER})(?![\w.:,]\d)"
+)
+# how a street's name ends in Finnish, Swedish and English: "Nowherekatu 7" is an address, "Day 2" is not
+_STREET_END = re.compile(
+    r"(?:katu|tie|kuja|tori|polku|ranta|puistikko|esplanadi|bulevardi|väylä|rinne|gatan|vägen|gränd|torget|"
+    r"esplanaden|street|road|avenue|lane|square)$",
+    re.IGNORECASE,
+)
+_GENERIC_NOUN = re.compile(
+    r"\b(?:" + "|".join(sorted((re.escape(n) for n in GENERIC), key=len, reverse=True)) + r")\b", re.IGNORECASE
+)
+_CAPITALISED_BEFORE = re.compile(rf"(?:{_LETTER}{_WORD}+\s+){{1,3}}$")
+_TOKEN = re.compile(r"[^\W_][\w'’-]*")
+_VAGUE = {"city", "centre", "center", "town", "downtown", "station", "square", "park", "market", "stop", "street"}
+_LANDMARK_SHOPS = {"shop=mall", "shop=department_store"}
+_MAX_WORDS = 6
+
+
+@dataclass
+class AddressReading:
+    """The places taken from the index, what was taken for each, the question to ask instead of guessing,
+    and the text with every address (and the town they are in) blanked out for the readers after."""
+
+    places: list[Place] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+    question: str | None = None
+    rest: str = ""
+
+
+@dataclass
+class _Mention:
+    start: int
+    end: int
+    written: str
+    points: list[Point]
+
+
+def _tiles() -> Path | None:
+    from app.config import get_settings
+
+    tiles = get_settings().roads_tiles
+    return Path(tiles).expanduser() if tiles else None
+
+
+def _is_town(name: str) -> bool:
+    """A span the gazetteer knows as a town ("Helsinki", "Espoo"): the gazetteer's, not the index's."""
+    return bool(candidates(name))
+
+
+def _free(taken: list[_Mention], start: int, end: int) -> bool:
+    return all(end <= m.start or start >= m.end for m in taken)
+
+
+def _addresses(text: str, streets: frozenset[str], tiles: Path, out: list[_Mention]) -> None:
+    """'Mannerheimintie 5', 'Eteläinen Rautatiekatu 8': a known street (or a name ending like a street's)
+    and a house number."""
+    for match in _ADDRESS.finditer(text):
+        street, number = match.group("street"), match.group("number")
+        words = street.split()
+        if len(words) == 2 and normalise(street) not in streets:  # "Visit Mannerheimintie 5"
+            words = words[1:]
+        name = " ".join(words)
+        start = match.start("street") + len(street) - len(name)
+        if normalise(name) not in streets and not _STREET_END.search(name):
+            continue
+        written = f"{name} {number}"
+        if _free(out, start, match.end()):
+            out.append(_Mention(start, match.end(), written, look_up(written, tiles)))
+
+
+def _generic(text: str, tiles: Path, out: list[_Mention]) -> None:
+    """'Kluuvi shopping centre', 'Kamppi shopping centre': a name and the kind of place it is, in English."""
+    for noun in _GENERIC_NOUN.finditer(text):
+        before = _CAPITALISED_BEFORE.search(text, 0, noun.start())
+        if before is None:
+            continue
+        words = list(re.finditer(r"\S+", before.group(0)))
+        while words and words[0].group(0).lower() in COMMON:
+            words = words[1:]  # "Visit Kluuvi shopping centre"
+        name = " ".join(w.group(0) for w in words)
+        if not name or _is_town(name):
+            continue  # "Tampere cathedral": the town is the gazetteer's
+        start = before.start() + words[0].start()
+        written = text[start : noun.end()]
+        if _free(out, start, noun.end()):
+            out.append(_Mention(start, noun.end(), written, look_up(written, tiles)))
+
+
+def _acceptable(words: list[str], after_the: bool, points: list[Point]) -> bool:
+    """A span of the text that is a name in the index and reads as one: capitalised (or after 'the' and of
+    two words or more), not only ordinary words, not a town, and one word only for a landmark."""
+    if not (words[0][0].isupper() or (after_the and len(words) >= 2)):
+        return False
+    if all(w.lower() in COMMON or w.lower() in _VAGUE for w in words):
+        return False  # "the city center", "Day"
+    if _is_town(" ".join(words)):
+        return False
+    if len(words) == 1:  # "Ateneum", "Kiasma", "Stockmann"; not a shop or a person's name ("Olivia", "Happy")
+        best = points[0]
+        kind = best.kind
+        landmark = kind.split("=")[0] in {"railway", "public_transport", "place", "tourism", "historic"}
+        return len(words[0]) >= 4 and (landmark or kind in _LANDMARK_SHOPS)
+    return True
+
+
+def _names(text: str, keys: dict[str, list[Point]], tiles: Path, out: list[_Mention]) -> None:
+    """Names in the index, longest first: 'the central railway station', 'Helsinki railway station',
+    'Ateneum'."""
+    tokens = list(_TOKEN.finditer(text))
+    i = 0
+    while i < len(tokens):
+        for length in range(min(_MAX_WORDS, len(tokens) - i), 0, -1):
+            start, end = tokens[i].start(), tokens[i + length - 1].end()
+            span = text[start:end]
+            if re.search(r"[,;:()\n]|\.\s", span) or not _free(out, start, end):
+                continue
+            key = normalise(span)
+            if key not in keys:
+                continue
+            after_the = i > 0 and tokens[i - 1].group(0).lower() == "the"
+            words = [t.group(0) for t in tokens[i : i + length]]
+            if _acceptable(words, after_the, keys[key]):
+                out.append(_Mention(start, end, span, look_up(span, tiles)))
+                i += length - 1
+                break
+        i += 1
+
+
+def _described(point: Point) -> str:
+    return f"{point.describe()} ({point.lat:.4f}, {point.lon:.4f})"
+
+
+def _quoted(names: list[str]) -> str:
+    quoted = [f'"{n}"' for n in names]
+    return quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + " and " + quoted[-1]
+
+
+def _question(unknown: list[str], ambiguous: list[_Mention]) -> str | None:
+    if ambiguous:
+        first = ambiguous[0]
+        options = " or ".join(_described(p) for p in first.points[:3])
+        return (
+            f'"{first.written}" is at {len(first.points)} different places on the road map: {options}. Which one '
+            "do you mean? Give its latitude and longitude, or a street address that names only one of them."
+        )
+    if unknown:
+        one = len(unknown) == 1
+        return (
+            f"I could not find {_quoted(unknown)} on the road map of the configured area. Which street address "
+            f"or named place {'is it' if one else 'are they'}? Or give "
+            f"{'its latitude and longitude' if one else 'the latitude and longitude of each'}."
+        )
+    return None
+
+
+def read_street_addresses(text: str) -> AddressReading | None:
+    """The addresses and named places of the tiles' area in `text`, or None when no road tiles (or no index
+    beside them) are configured: then nothing is read here and the other readers see the text unchanged."""
+    tiles = _tiles()
+    if tiles is None:
+        return None
+    index = index_of(tiles)
+    if index is None:
+        return None
+    keys, streets, towns = index
+    mentions: list[_Mention] = []
+    _addresses(text, streets, tiles, mentions)
+    _generic(text, tiles, mentions)
+    _names(text, keys, tiles, mentions)
+    out = AddressReading(rest=text)
+    if not mentions:
+        return out
+    mentions.sort(key=lambda m: m.start)
+    unknown = list(dict.fromkeys(m.written for m in mentions if not m.points))
+    ambiguous = [m for m in mentions if len(m.points) > 1]
+    out.question = _question(unknown, ambiguous)
+    seen: dict[str, Place] = {}
+    for mention in mentions:
+        if len(mention.points) != 1:
+            continue
+        label = re.sub(r"^the\s+", "", mention.written, flags=re.IGNORECASE)
+        label = label[0].upper() + label[1:]
+        point = mention.points[0]
+        place = seen.get(label.casefold())
+        if place is None:
+            place = Place(label=label, lat=point.lat, lon=point.lon, note=NOTE)
+            place.aliases |= {mention.written, f"the {label}"}
+            seen[label.casefold()] = place
+            out.places.append(place)
+            out.notes.append(f"{label} taken as {_described(point)}.")
+    rest = list(text)
+    for mention in mentions:
+        rest[mention.start : mention.end] = " " * (mention.end - mention.start)
+    blanked = "".join(rest)
+    for town in sorted(towns, key=len, reverse=True):  # "Mannerheimintie 5, 00100 Helsinki": where, not a stop
+        blanked = re.sub(rf"(?:\b\d{{5}}\s+)?\b{re.escape(town)}\b", lambda m: " " * len(m.group(0)), blanked)
+    out.rest = blanked
+    return out
