@@ -27,7 +27,7 @@ from app.pipeline import RunOptions, RunRequest
 from app.problem.spec import ProblemSpec
 from app.result import RunStatus
 from app.store import repository as repo
-from app.web import assets, auth, data, downloads
+from app.web import assets, auth, data, downloads, timelines
 from app.web.figures import may_have_improved, run_view
 from app.web.geometry import parse_spec
 from app.web.history import HistoryQuery, HistoryRow, history_page
@@ -214,4 +214,5 @@ def install_web(app: FastAPI) -> None:
     app.include_router(assets.router)
     app.include_router(downloads.router, dependencies=signed_in)
     app.include_router(router, dependencies=signed_in)
+    app.include_router(timelines.router)  # under /api/: app.api.guards.ApiKey asks for the key
     app.mount("/static", StaticFiles(directory=assets.STATIC_DIR), name="static")

@@ -13,10 +13,17 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 from typing import Any, Literal
 
+from fastapi import APIRouter, Request
+from pydantic import BaseModel, Field
+
+from app.api.deps import sessions_of
+from app.api.errors import ApiProblem
 from app.problem.spec import Metric, ProblemSpec
 from app.problem.timeline import BreakStep, FleetData, Step, Timeline, latest_delay
 from app.result import BestAnswer
+from app.store import repository as repo
 from app.verify import compile_spec
+from app.web.geometry import parse_spec
 
 Kind = Literal["travel", "waiting", "service", "break"]
 KINDS: tuple[Kind, ...] = ("travel", "waiting", "service", "break")
@@ -168,3 +175,86 @@ def fleet_layer(spec: ProblemSpec, best: BestAnswer | None) -> dict[str, Any] | 
         "kinds": list(KINDS),
         "answered": best is not None,
     }
+
+
+class SegmentOut(BaseModel):
+    kind: Kind = Field(description="travel, waiting, service or break")
+    start: float = Field(description="on the request's clock")
+    end: float
+    place: str = Field(description="the stop or break served or waited for; for travel, where the drive starts")
+    to: str | None = Field(default=None, description="travel: where the drive goes (the next stop or end)")
+    load: list[float] | None = Field(default=None, description="on board after the service, or during the break")
+
+
+class VisitOut(BaseModel):
+    label: str
+    arrival: float
+    begin: float = Field(description="service (or the break) begins: arrival plus waiting")
+    waiting: float
+    service: float
+    load: list[float] = Field(description="on board after the visit, per capacity dimension")
+    window: list[float] | None = Field(default=None, description="the window it began in")
+    missed: bool = Field(default=False, description="no window was still open at arrival")
+
+
+class VehicleDayOut(BaseModel):
+    vehicle: int = Field(description="1-based: route i of the answer is vehicle i")
+    name: str = Field(description="as the request names it: its name, else 'vehicle N'")
+    used: bool
+    start: float = Field(description="departure: its shift's start (else 0) plus `delay`")
+    delay: float = Field(description="how much later than the verifier's timing it leaves, nobody waiting longer")
+    finish: float = Field(description="back at its end, or its last service (or break) over on an open route")
+    duration: float = Field(description="finish - start: the sum of the segments' lengths")
+    travel: float
+    waiting: float = Field(description="at stops and before breaks")
+    service: float
+    breaks: float = Field(description="time on breaks")
+    distance: float
+    cost: float
+    breaks_missed: bool = Field(description="its breaks fit nowhere on this route (then none is drawn)")
+    depot: str
+    end: str | None
+    segments: list[SegmentOut] = Field(description="contiguous, in time order, from start to finish")
+    stops: list[VisitOut]
+    pauses: list[VisitOut] = Field(description="the breaks as taken")
+
+
+class UnassignedOut(BaseModel):
+    stop: str
+    reason: str = Field(description="why, in words naming the cause (a skill, a window, a capacity, ...)")
+
+
+class FleetDays(BaseModel):
+    vehicles: list[VehicleDayOut]
+    unassigned: list[UnassignedOut]
+    dims: int = Field(description="capacity dimensions (the length of every load)")
+    kinds: list[Kind]
+    answered: bool = Field(description="false while the run has no answer yet: every vehicle is then unused")
+
+
+class RunTimelines(BaseModel):
+    """A run's vehicle timelines, as its page draws them."""
+
+    run: str
+    status: str
+    fleet: FleetDays | None = Field(description="null unless the run is a fleet problem (routes.vehicles)")
+
+
+router = APIRouter(prefix="/api/v1", tags=["runs"])
+
+
+@router.get(
+    "/runs/{run_id}/timelines",
+    response_model=RunTimelines,
+    summary="A fleet run's day per vehicle: travel, waiting, service and breaks along the clock",
+)
+def run_timelines(run_id: str, request: Request) -> RunTimelines:
+    """What the run page's timeline draws, for a client to draw it too: each vehicle's segments (from the
+    verifier's timelines), its visits and totals, and the stops left out with their reasons. The API key
+    guards it like every /api/ path."""
+    run = repo.get_run(sessions_of(request), run_id)
+    if run is None:
+        raise ApiProblem(404, "Not found", f"no run {run_id!r}", field="id")
+    spec = parse_spec(run.problem)
+    layer = fleet_layer(spec, run.best) if spec is not None else None
+    return RunTimelines(run=run.id, status=run.status.value, fleet=FleetDays.model_validate(layer) if layer else None)

@@ -106,6 +106,8 @@ def test_a_fleet_run_shows_each_vehicles_day_and_the_stops_left_out(page: Any, s
 
     view = _view(server, run_id)
     fleet = view["fleet"]
+    with httpx.Client(base_url=server.url, timeout=30) as client:
+        assert client.get(f"/api/v1/runs/{run_id}/timelines").json()["fleet"] == fleet  # a client's copy
     drawn = {kind: len(_bars(figure, kind)) for kind in KINDS}
     assert drawn == {kind: sum(s["kind"] == kind for d in fleet["vehicles"] for s in d["segments"]) for kind in KINDS}
     for day in fleet["vehicles"]:
