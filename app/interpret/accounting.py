@@ -77,6 +77,7 @@ def _used_values(spec: ProblemSpec) -> dict[str, set[float]]:
     counts = {float(len(spec.stop_labels())), float(len(spec.locations)), float(len(spec.depot_labels()))}
     counts.update(float(v) for v in (spec.routes.count, spec.routes.max_count) if v is not None)
     numbers: set[float] = set()
+    _fleet_values(spec, times, loads, counts, numbers)
     starts = {0.0}  # times counted from the start: "9:00" is a window's 60 when the day starts at 8:00
     for constraint in spec.constraints:
         start = constraint.model_dump().get("start_time")
@@ -96,6 +97,27 @@ def _used_values(spec: ProblemSpec) -> dict[str, set[float]]:
         "load": loads | numbers,
         "clock": {t + start for t in times | numbers for start in starts},
     }
+
+
+def _fleet_values(
+    spec: ProblemSpec, times: set[float], loads: set[float], counts: set[float], numbers: set[float]
+) -> None:
+    """What a fleet spec holds beyond the locations' own values: each stop's windows and amounts, each
+    vehicle's capacity, shift, breaks (their length, and their windows' ends with the break's length added:
+    "between 12 and 14" for 30 minutes starts by 13:30), limits and speed; any count up to the fleet's size."""
+    vehicles = spec.routes.vehicles or []
+    for loc in spec.locations:
+        times.update(float(v) for w in loc.windows or [] for v in w)
+        loads.update(float(v) for v in [*(loc.delivery or []), *(loc.pickup or [])])
+    for v in vehicles:
+        loads.update(float(c) for c in v.capacity or [])
+        times.update(float(t) for t in v.shift or ())
+        for b in v.breaks or []:
+            times.add(float(b.duration))
+            times.update(float(t) for w in b.windows or [] for t in (w[0], w[1], w[1] + b.duration))
+        numbers.update(float(x) for x in (v.max_tasks, v.max_distance, v.max_travel_time) if x is not None)
+        numbers.add(float(v.speed_factor))
+    counts.update(float(n) for n in range(1, len(vehicles) + 1))
 
 
 def _used(value: float, used: set[float]) -> bool:
@@ -179,7 +201,7 @@ def unexplained_quantities(
     used = _used_values(spec)
     for kind, values in (also_used or {}).items():  # "at most 30 minutes of walking at 5 km/h": a length limit
         used[kind] |= values
-    timed = speed_said or any(c.kind == "time_windows" for c in spec.constraints)
+    timed = speed_said or any(c.kind == "time_windows" for c in spec.constraints) or spec.routes.vehicles is not None
     found: list[tuple[str, str]] = []
     coordinates = {abs(v) for loc in spec.locations for v in (loc.x, loc.y, loc.lat, loc.lon) if v is not None}
     scale = unit_km(without_examples(text)) if spec.metric == Metric.euclidean else None

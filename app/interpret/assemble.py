@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 from app.interpret.facts import Facts
+from app.interpret.fleet_spec import fleet_problem, fleet_wanted
 from app.interpret.places import Place, PlaceBook
 from app.problem.constraints import (
     Assignment,
@@ -167,6 +168,8 @@ def assemble(book: PlaceBook, facts: Facts, latlon: bool, groups: list[list[str]
         for place in book:
             if place.service is None:
                 place.service = facts.service
+    if fleet_wanted(facts) and depot is not None and not facts.per_route:
+        return _fleet(book, facts, latlon, out)
     routes = _routes(facts, depot, len(book))
     if isinstance(routes, str):
         out.missing = routes
@@ -213,6 +216,22 @@ def assemble(book: PlaceBook, facts: Facts, latlon: bool, groups: list[list[str]
         constraints=constraints,
         objective=objective,
     )
+    return out
+
+
+def _fleet(book: PlaceBook, facts: Facts, latlon: bool, out: Assembly) -> Assembly:
+    """Vehicles of their own (app/interpret/fleet_spec.py): the places the vehicles' depots keep, and the rest."""
+    assert facts.start is not None
+    depots = {facts.start, facts.end}
+    kept = [p for p in book if p.role != "depot" or p.label in depots]
+    for place in book:
+        if place not in kept:
+            out.notes.append(f"{place.label} is listed as a depot but no route uses it, so it is left out.")
+            book.set_aside += [
+                (a, b) for a, b in ((place.x, place.y), (place.lat, place.lon)) if a is not None and b is not None
+            ]
+    reading = fleet_problem(kept, (facts.start, facts.end), facts, latlon)
+    out.spec, out.missing, out.notes = reading.spec, reading.missing, [*out.notes, *reading.notes]
     return out
 
 

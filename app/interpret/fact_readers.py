@@ -14,10 +14,15 @@ from dataclasses import dataclass
 from app.interpret.depots import read_depots
 from app.interpret.facts import Facts, Prose
 from app.interpret.fleet import read_fleet
+from app.interpret.fleet_vehicles import read_reloads, read_vehicles
 from app.interpret.limits import read_limits
 from app.interpret.objective import read_objective
 from app.interpret.ordering import read_ordering
 from app.interpret.prose_values import read_prose_values
+from app.interpret.shifts import read_shifts
+from app.interpret.shipments import read_shipments
+from app.interpret.skills import read_skills
+from app.interpret.stop_windows import read_stop_windows
 from app.interpret.stopcaps import read_stop_caps
 from app.interpret.timing import read_timing
 from app.interpret.travel import read_travel
@@ -119,6 +124,40 @@ def _merge_ordering(old: Facts, new: Facts, merged: Facts) -> None:
     replace_stated(frozenset({"visit_exactly", "assignment_conflict"}))(old, new, merged)
 
 
+def _merge_vehicles(old: Facts, new: Facts, merged: Facts) -> None:
+    """A follow-up that lists vehicles replaces the fleet; one that names a vehicle already listed ("Van B
+    carries 25 now") replaces only that vehicle."""
+    if not new.vehicles:
+        return
+    known = {v.name.casefold(): i for i, v in enumerate(old.vehicles)}
+    if old.vehicles and all(v.name.casefold() in known for v in new.vehicles):
+        merged.vehicles = list(old.vehicles)
+        for v in new.vehicles:
+            merged.vehicles[known[v.name.casefold()]] = v
+    else:
+        merged.vehicles = list(new.vehicles)
+
+
+def _merge_by_key(*names: str) -> Merge:
+    """Shifts, breaks, a stop's windows: what the follow-up says of someone (or some stop) replaces what was
+    said of them; the rest stays."""
+
+    def merge(old: Facts, new: Facts, merged: Facts) -> None:
+        for name in names:
+            setattr(merged, name, {**getattr(old, name), **getattr(new, name)})
+
+    return merge
+
+
+def _merge_added(name: str) -> Merge:
+    """Skill rules and shipments add up, as order rules do."""
+
+    def merge(old: Facts, new: Facts, merged: Facts) -> None:
+        setattr(merged, name, list(dict.fromkeys([*getattr(old, name), *getattr(new, name)])))
+
+    return merge
+
+
 def _keep_old(old: Facts, new: Facts, merged: Facts) -> None:
     """What prose says of places is written into the follow-up's places by read_facts, not merged as facts."""
 
@@ -127,6 +166,12 @@ def merge(old: Facts, new: Facts) -> Facts:
     """Old facts with every fact the new message states put in their place, each reader merging its own."""
     merged = Facts(**vars(old))
     merged.precedence, merged.assignments = list(old.precedence), dict(old.assignments)
+    merged.vehicles, merged.skill_rules, merged.shipments = (
+        list(old.vehicles),
+        list(old.skill_rules),
+        list(old.shipments),
+    )
+    merged.shifts, merged.breaks, merged.stop_windows = dict(old.shifts), dict(old.breaks), dict(old.stop_windows)
     for reader in READERS:
         reader.merge_into(old, new, merged)
     return merged
@@ -166,4 +211,11 @@ READERS: tuple[FactReader, ...] = (
     FactReader("place values", frozenset({"place_values"}), read_prose_values, _keep_old),
     FactReader("objective", frozenset({"objective"}), _objective),
     FactReader("travel", frozenset({"by_road", "profile"}), read_travel),
+    # the fleet facts (app/interpret/fleet_spec.py makes them routes.vehicles):
+    FactReader("vehicles", frozenset({"vehicles"}), read_vehicles, _merge_vehicles),
+    FactReader("shifts and breaks", frozenset({"shifts", "breaks"}), read_shifts, _merge_by_key("shifts", "breaks")),
+    FactReader("stop windows", frozenset({"stop_windows"}), read_stop_windows, _merge_by_key("stop_windows")),
+    FactReader("skills", frozenset({"skill_rules"}), read_skills, _merge_added("skill_rules")),
+    FactReader("shipments", frozenset({"shipments"}), read_shipments, _merge_added("shipments")),
+    FactReader("reloads", frozenset({"reloads"}), read_reloads),
 )

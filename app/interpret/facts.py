@@ -49,6 +49,14 @@ class Facts:
     place_values: dict[str, PlaceValues] = field(default_factory=dict)  # label -> what prose says of it
     by_road: bool | None = None  # "by road": the road engine's distances; False: "as the crow flies"
     profile: str | None = None  # "car", "bicycle" or "foot", with by_road
+    # fleet facts (app/interpret/fleet_spec.py builds routes.vehicles from them):
+    vehicles: list[VehicleWords] = field(default_factory=list)  # "two vans that carry 10 and one truck for 30"
+    shifts: dict[str, tuple[float, float]] = field(default_factory=dict)  # who -> minutes; EVERY: every vehicle
+    breaks: dict[str, list[BreakWords]] = field(default_factory=dict)  # who -> breaks; EVERY: every vehicle
+    stop_windows: dict[str, list[tuple[float, float]]] = field(default_factory=dict)  # "open 9-12 and 14-17"
+    skill_rules: list[SkillWords] = field(default_factory=list)  # "only the refrigerated van can take the fish"
+    shipments: list[tuple[str, str]] = field(default_factory=list)  # (pickup, delivery) of one load
+    reloads: str | None = None  # the sentence saying a vehicle goes back to reload
 
     def assign(self, label: str, route: int) -> None:
         """Fix a stop to a route (1-based); a second, different route for it is a conflict to ask about."""
@@ -61,6 +69,37 @@ class Facts:
         """Names of the fields this message states (for follow-ups: what it changes)."""
         empty = Facts()
         return [f.name for f in fields(self) if getattr(self, f.name) != getattr(empty, f.name)]
+
+
+EVERY = "*"  # the key of a shift or break said of every vehicle ("all drivers work 8-16")
+
+
+@dataclass(frozen=True)
+class VehicleWords:
+    """One vehicle as the request names or counts it: "Van A (cap 12)", one of "two vans that carry 10"."""
+
+    name: str  # how the answer names it: "Van A", "van 2", "truck", "Sam"
+    capacity: float | None = None
+    traits: tuple[str, ...] = ()  # the words describing it: ("refrigerated",)
+    named: bool = False  # the request gives it a name of its own, not only a count
+
+
+@dataclass(frozen=True)
+class BreakWords:
+    """A break: minutes long, and the window (minutes) it must fit in; None: any time of the shift."""
+
+    duration: float
+    within: tuple[float, float] | None = None
+    name: str = "break"
+
+
+@dataclass(frozen=True)
+class SkillWords:
+    """Only the vehicle `vehicle` (words naming it) may serve what `target` names (a place, or goods at one)."""
+
+    vehicle: str
+    target: str
+    sentence: str
 
 
 @dataclass(frozen=True)

@@ -12,6 +12,7 @@ import string
 
 from app.interpret.clauses import sentence_around
 from app.interpret.facts import Facts
+from app.interpret.fleet_spec import fleet_wanted
 from app.interpret.gazetteer import City, index
 from app.interpret.locations import without_examples
 from app.interpret.numbers import digitize
@@ -139,10 +140,11 @@ def ask(
             f"{'it' if len(gaps) == 1 else 'they'}? Give x, y (or latitude, longitude) for each, e.g. "
             f"'{gaps[0]} (3, 4)'."
         )
-    if facts.count_conflict:
+    fleet = fleet_wanted(facts)  # the vehicles' own counts and capacities explain the numbers said
+    if facts.count_conflict and not fleet:
         a, b = facts.count_conflict
         return f"You mention both {a} and {b} routes/days. How many should there be?"
-    if facts.free_count and facts.count is not None and facts.count > 1:
+    if facts.free_count and facts.count is not None and facts.count > 1 and not fleet:
         return (
             f"You say to use as many routes as needed, but also mention {facts.count}. Should there be exactly "
             f"{facts.count}, or as many as needed?"
@@ -150,24 +152,27 @@ def ask(
     if facts.assignment_conflict:
         stop, first, second = facts.assignment_conflict
         return f"You put {stop} on day {first} and also on day {second}. Which day is right?"
-    if facts.capacity_conflict:
+    if facts.capacity_conflict and not fleet:
         low, high = facts.capacity_conflict
         return f"The capacity is given as both {low:g} and {high:g}. Which is right?"
     stops = [p for p in book if p.label not in {facts.start, facts.end} and p.role != "depot"]
-    if facts.capacity is not None and stops and not any(p.demand for p in stops):
+    capacity = facts.capacity
+    if fleet and capacity is None:
+        capacity = next((v.capacity for v in facts.vehicles if v.capacity is not None), None)
+    if capacity is not None and stops and not any(p.demand for p in stops):
         return (
-            f"Each vehicle carries {facts.capacity:g}, but I did not find how much any stop needs. How much is "
-            f"each stop's demand? For example '{stops[0].label} needs 3'."
+            f"{'A vehicle' if fleet else 'Each vehicle'} carries {capacity:g}, but I did not find how much any stop "
+            f"needs. How much is each stop's demand? For example '{stops[0].label} needs 3'."
         )  # a capacity without demands constrains nothing: planning it would ignore what the user said
     without = [p.label for p in stops if not p.demand]
-    if facts.capacity is not None and without and len(without) < len(stops):
+    if capacity is not None and without and len(without) < len(stops):
         return (
             f"I read how much some stops need, but not {_join(without[:6])}"
             f"{' and others' if len(without) > 6 else ''}. "
             f"How much does each of them need (for example '{without[0]} needs 3'), or nothing?"
         )  # planning the rest as needing nothing would overload the vans the user described
     loads_said = _LOAD_CUE.search(text) and not _NO_LOAD_LIMIT.search(text)
-    if facts.capacity is None and any(p.demand for p in stops) and loads_said:
+    if capacity is None and any(p.demand for p in stops) and loads_said:
         return (
             "I read how much each stop needs, but not how much a vehicle carries. What is a vehicle's capacity "
             "(for example 'each van carries 20'), or is there no limit?"
