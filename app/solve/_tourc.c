@@ -778,11 +778,13 @@ static PyObject *alpha_nearest(PyObject *self, PyObject *args) {
             }
             double cost0 = row[nodes[0]] + pi[i] + pi[0];
             keep_smallest(best, &count, k, (i == a || i == b) ? 0.0 : cost0 - cb, cost0, 0);
-            for (int t = 0; t < m; t++) {
-                if (t == ti) continue;
-                double cost = row[node_r[t]] + pi[i] + pi_r[t];
-                double alpha = cost - beta[t];
-                keep_smallest(best, &count, k, alpha > 0 ? alpha : 0.0, cost, order[t]);
+            /* by position, not by rank: the row is read in the nodes' order (sorted, a sequential read of
+             * the matrix; by rank every read was a cache miss: 1.9 s against 0.4 s at 5,000 nodes) */
+            for (int v = 1; v < n; v++) {
+                if (v == i) continue;
+                double cost = row[nodes[v]] + pi[i] + pi[v];
+                double alpha = cost - beta[rank[v]];
+                keep_smallest(best, &count, k, alpha > 0 ? alpha : 0.0, cost, v);
             }
         }
         int *dst = out + (Py_ssize_t)nodes[i] * k;

@@ -171,3 +171,23 @@ def test_bad_penalty_buffers_are_refused() -> None:
         native.alpha_nearest(model.matrix, model.size, nodes, np.zeros(len(nodes)), 6, out)
     with pytest.raises(ValueError, match="out of range"):
         native.alpha_nearest(model.matrix, model.size, bad, np.zeros(len(nodes)), 5, out)
+
+
+@pytest.mark.parametrize("fixed_s_per_pair", [0.0, 1.0])
+def test_the_candidates_are_skipped_where_their_sweep_would_not_fit(
+    monkeypatch: pytest.MonkeyPatch, fixed_s_per_pair: float
+) -> None:
+    """Where the unclocked O(n^2) part of the candidates does not fit in their share of what is left, the search
+    keeps its nearest neighbours (and states no bound); where it fits, the Held-Karp bound comes with a tour."""
+    from app.solve.types import Budget
+
+    monkeypatch.setattr(tour_native, "FIXED_S_PER_PAIR", fixed_s_per_pair)
+    model = model_of(60, {"count": 1, "start": "D"})
+    tour = greedy_tour(model)
+    found = list(tour_native.search(model.matrix, tour, model.neigh, Budget(time_limit_s=0.6), 1))
+    assert found and all(sorted(t) == sorted(model.nodes) for _, t, _, _ in found)
+    bounds = [b for _, _, _, b in found if b is not None]
+    if fixed_s_per_pair:
+        assert bounds == []
+    else:
+        assert bounds and max(bounds) <= min(length for _, _, length, _ in found) + 1e-6

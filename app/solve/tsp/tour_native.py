@@ -43,6 +43,11 @@ KICK_SEGMENT = 300
 PENALTY_SHARE = 0.3  # at most this part of the budget for the ascent, after the first tour is out
 PENALTY_MAX_S = 2.0  # and at most this long: the ascent is one call, a cancellation waits for it
 PENALTY_MIN_NODES = 12
+# What the candidates cost beyond the ascent's own clock, per pair of nodes: the finiteness check, the first
+# step and the alpha sweep are O(n^2) and unclocked (measured under a load of 15 on the 2-core machine: 0.72 s
+# at 5,000 nodes, 2.9e-8 s a pair). Where that does not fit in the ascent's share of what is left, the search
+# keeps the nearest neighbours: at 10,000 nodes and a 2 s limit the sweep alone ran 7 s past the limit.
+FIXED_S_PER_PAIR = 3e-8
 NO_BOUND = -1e299  # the C ascent's starting bound (-1e300) when not one 1-tree was finite
 
 
@@ -69,7 +74,10 @@ def candidates(
     if len(tour) < max(PENALTY_MIN_NODES, k + 2) or seconds <= 0:
         return None
     size = matrix.shape[0]
-    nodes = np.ascontiguousarray(tour, dtype=np.int32)
+    # in location order, so that the ascent's and the sweep's rows are read sequentially: in tour order every
+    # read missed the cache (an ascent step at 5,000 nodes: 0.8 s against 0.14 s under the same load); any
+    # node may be the 1-tree's special one, so the bound holds either way
+    nodes = np.ascontiguousarray(np.sort(tour), dtype=np.int32)
     pi = np.zeros(len(nodes))
     bound, _ = native.penalties(matrix, size, nodes, pi, upper, seconds)
     out = np.full((size, k), -1, dtype=np.int32)
@@ -126,10 +134,12 @@ def search(
             told = bound
             yield kicks, best_tour, best, bound
         if first:  # the first tour is out: now the candidates that make the kicks pay
-            seconds = min(PENALTY_SHARE * budget.remaining(), PENALTY_MAX_S)
-            better = candidates(flat, current, best, seconds, k)
-            if better is not None:
-                neighbours, bound = better
+            share = PENALTY_SHARE * budget.remaining()
+            fixed = FIXED_S_PER_PAIR * len(tour) ** 2
+            if fixed < share:
+                better = candidates(flat, current, best, min(share, PENALTY_MAX_S) - fixed, k)
+                if better is not None:
+                    neighbours, bound = better
         first = False
     if bound is not None and bound != told:
         yield kicks, best_tour, best, bound
