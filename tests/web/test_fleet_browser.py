@@ -15,7 +15,7 @@ import pytest
 
 from tests.api.conftest import LiveServer, serving, wait_for
 from tests.web.browser import missing
-from tests.web.fixtures import two_routes
+from tests.web.fixtures import XSS, two_routes
 from tests.web.fleet_problem import UNSERVABLE, VANS, two_vans_with_lunch, vroom_day
 
 pytestmark = pytest.mark.skipif(missing() is not None, reason=missing() or "")
@@ -163,3 +163,19 @@ def test_a_run_without_vehicles_keeps_its_page(page: Any, server: LiveServer) ->
     page.locator("#routes-figure svg.main-svg").first.wait_for()
     assert page.locator("#timeline-figure").count() == 0 and page.locator("#vehicle-days").count() == 0
     assert _view(server, run_id)["fleet"] is None
+
+
+def test_markup_in_a_vehicle_name_and_a_stop_label_is_text(page: Any, server: LiveServer) -> None:
+    """A vehicle named, and a stop labelled, with markup: the row, the table, the hover text and the reason
+    show it as text, and nothing of it runs."""
+    problem = two_vans_with_lunch()
+    problem["routes"]["vehicles"][0]["name"] = XSS
+    run_id = _run(server, problem)
+    page.goto(f"{server.url}/runs/{run_id}")
+    figure = _timeline(page)
+    assert _rows(figure) == [XSS, VANS[1]]
+    assert page.locator("#vehicle-days tbody th").first.text_content() == XSS
+    assert _hover(page, figure, "travel").startswith(XSS)  # the first van's first drive
+    page.wait_for_timeout(300)
+    assert page.evaluate("window.__xss") is None
+    assert page.locator("img[src='x']").count() == 0
