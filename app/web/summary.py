@@ -7,8 +7,11 @@ from typing import Any
 import numpy as np
 
 from app.problem.constraints import Capacity, TimeWindows
+from app.problem.fleet_rules import fleet_rules
 from app.problem.spec import Metric, Objective, ProblemSpec
+from app.problem.vehicles import Vehicle
 from app.web.geometry import coords_of
+from app.web.timelines import names_of
 
 METRICS = {
     Metric.euclidean: "straight-line (euclidean) distance",
@@ -29,11 +32,49 @@ OBJECTIVES = {
     Objective.longest_leg: "the longest single leg as short as possible",
 }
 LOCATION_ROWS = 500  # the readable table stops here; the JSON has every location
+VEHICLE_LINES = 30  # a fleet's vehicles in words up to here; the JSON has them all
+FLEET_GOAL = (
+    "as much priority served as possible, then as many stops, then the least cost "
+    "(each used vehicle's fixed cost and its time and distance costs)"
+)
+
+
+def _span(window: tuple[float, float] | list[float]) -> str:
+    return f"{window[0]:g}-{window[1]:g}"
+
+
+def vehicle_in_words(name: str, vehicle: Vehicle) -> str:
+    """One vehicle as a sentence: its name, its ends, what it carries, when it works, its breaks and skills."""
+    if vehicle.end is None:
+        where = f"from {vehicle.start}, ending at its last stop"
+    elif vehicle.end == vehicle.start:
+        where = f"from {vehicle.start} back to {vehicle.end}"
+    else:
+        where = f"from {vehicle.start} to {vehicle.end}"
+    bits = [f"{name}: {where}"]
+    if vehicle.capacity is not None:
+        bits.append("carries " + ", ".join(f"{c:g}" for c in vehicle.capacity))
+    if vehicle.shift is not None:
+        bits.append("works " + _span(vehicle.shift))
+    for i, pause in enumerate(vehicle.breaks or []):
+        windows = " or ".join(_span(w) for w in pause.all_windows())
+        bits.append(f"{pause.label(i)} {pause.duration:g}" + (f" starting {windows}" if windows else ""))
+    if vehicle.skills:
+        bits.append("skills " + ", ".join(vehicle.skills))
+    return "; ".join(bits) + "."
 
 
 def routes_in_words(spec: ProblemSpec) -> list[str]:
-    """How many routes and where each begins and ends, one sentence each."""
+    """How many routes and where each begins and ends, one sentence each; a fleet's, vehicle by vehicle."""
     routes = spec.routes
+    if routes.vehicles is not None:
+        count = len(routes.vehicles)
+        lines = [f"{count} vehicle" + ("s" if count != 1 else "") + ", each used or not as the answer needs."]
+        named = zip(names_of(spec), routes.vehicles, strict=True)
+        lines += [vehicle_in_words(name, v) for name, v in list(named)[:VEHICLE_LINES]]
+        if count > VEHICLE_LINES:
+            lines.append(f"... and {count - VEHICLE_LINES} more vehicles (see the JSON).")
+        return lines
     if routes.each is not None:
         return [
             f"Route {n}: from {e.start} " + (f"to {e.end}." if e.end is not None else "ending at its last stop.")
@@ -57,8 +98,11 @@ def summarise(spec: ProblemSpec) -> dict[str, Any]:
     depots = spec.depot_labels()
     optional = [loc.label for loc in spec.locations if loc.prize is not None]
     rules = ["Every stop is visited exactly once." if not optional else "Every required stop is visited once."]
+    if spec.routes.unassigned_allowed:
+        rules = ["Every stop is visited at most once; a stop the vehicles cannot serve is left out, with its reason."]
     if optional:
         rules.append(f"{len(optional)} optional stops may be left out, each at its prize.")
+    fleet = [{"kind": r.kind, "sentence": r.sentence()} for r in fleet_rules(spec)]
     return {
         "name": spec.name,
         "locations": len(spec.locations),
@@ -66,10 +110,10 @@ def summarise(spec: ProblemSpec) -> dict[str, Any]:
         "depots": depots,
         "coords": coords_of(spec),
         "metric": METRICS[spec.metric],
-        "objective": OBJECTIVES[spec.objective],
+        "objective": FLEET_GOAL if spec.routes.vehicles is not None else OBJECTIVES[spec.objective],
         "routes": routes_in_words(spec),
         "rules": rules,
-        "constraints": [{"kind": c.kind, "sentence": c.sentence()} for c in spec.constraints],
+        "constraints": [{"kind": c.kind, "sentence": c.sentence()} for c in spec.constraints] + fleet,
     }
 
 
@@ -105,12 +149,24 @@ def location_rows(spec: ProblemSpec, limit: int = LOCATION_ROWS) -> list[dict[st
                 "role": "depot" if loc.label in depots else ("optional" if loc.prize is not None else "stop"),
                 "where": _where(loc.x, loc.y, loc.lat, loc.lon),
                 "demand": loc.demand or None,
+                "amounts": _amounts(loc.delivery, loc.pickup),  # a fleet stop's, per dimension
                 "service_time": loc.service_time or None,
                 "window": loc.window,
+                "windows": loc.all_windows(),
                 "prize": loc.prize,
             }
         )
     return rows
+
+
+def _amounts(delivery: list[float] | None, pickup: list[float] | None) -> str | None:
+    """'delivers 2, 1; picks up 1' for a fleet stop with amounts; None without."""
+    bits = []
+    if delivery and any(delivery):
+        bits.append("delivers " + ", ".join(f"{a:g}" for a in delivery))
+    if pickup and any(pickup):
+        bits.append("picks up " + ", ".join(f"{a:g}" for a in pickup))
+    return "; ".join(bits) or None
 
 
 def _where(x: float | None, y: float | None, lat: float | None, lon: float | None) -> str:

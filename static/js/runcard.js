@@ -69,8 +69,10 @@ window.RW = window.RW || {};
     if (run.error) parts.push(el("p", {class: "error", role: "alert", text: run.error}));
     if (best) {
       parts.push(el("ul", {class: "route-list"}, best.routes.map(function (r, i) {
-        return el("li", {}, [el("strong", {text: "Route " + (i + 1)}), " (" + RW.num(r.cost) + "): " +
-                             r.stops.join(" → ")]);
+        var vehicle = view.routes[i] && view.routes[i].vehicle;  // a fleet's route is its vehicle's, by name
+        return el("li", {}, [el("strong", {text: "Route " + (i + 1)}),
+                             vehicle ? " · " : null, vehicle ? el("span", {class: "vehicle-name", text: vehicle}) : null,
+                             " (" + RW.num(r.cost) + "): " + r.stops.join(" → ")]);
       })));
       parts.push(el("p", {class: "total"}, [
         "Total ", el("strong", {text: RW.num(best.total_cost)}), " · ",
@@ -127,9 +129,14 @@ window.RW = window.RW || {};
     this.historyBox = el("details", {class: "history", hidden: true}, [el("summary", {text: "Cost over the search"}),
                                                                      this.historyNode]);
     this.historyBox.addEventListener("toggle", function () { if (self.view) RW.drawHistory(self.historyNode, self.view); });
+    this.daysNode = el("div", {class: "figure timeline-figure", role: "img",
+                               "aria-label": "Each vehicle's day: travel, waiting, service and breaks"});
+    this.daysBox = el("details", {class: "history days", hidden: true, open: true},
+                      [el("summary", {text: "Each vehicle's day"}), this.daysNode]);
+    this.daysBox.addEventListener("toggle", function () { if (self.view) RW.drawTimeline(self.daysNode, self.view); });
     this.link = el("a", {href: "/runs/" + encodeURIComponent(runId), class: "details-link",
                          text: "Details, every candidate and downloads"});
-    [this.readNode, this.live, this.routesNode, this.answerNode, this.historyBox, this.link]
+    [this.readNode, this.live, this.routesNode, this.answerNode, this.daysBox, this.historyBox, this.link]
       .forEach(function (n) { self.node.appendChild(n); });
     this.refresh = RW.throttle(function () { self.load(); }, 1200);
     this.onDone = onDone || function () {};
@@ -155,6 +162,8 @@ window.RW = window.RW || {};
     RW.clear(this.answerNode);
     var words = answer(view);
     if (words) this.answerNode.appendChild(words);
+    this.daysBox.hidden = !(view.fleet && view.fleet.answered);  // a fleet run, once it has an answer
+    if (!this.daysBox.hidden && this.daysBox.open) RW.drawTimeline(this.daysNode, view);
     this.historyBox.hidden = !(view.history.candidates.length || view.history.best.length);
     if (this.historyBox.open) RW.drawHistory(this.historyNode, view);
     return drawn || Promise.resolve();

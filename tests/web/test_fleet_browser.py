@@ -179,3 +179,21 @@ def test_markup_in_a_vehicle_name_and_a_stop_label_is_text(page: Any, server: Li
     page.wait_for_timeout(300)
     assert page.evaluate("window.__xss") is None
     assert page.locator("img[src='x']").count() == 0
+
+
+def test_the_chat_card_of_a_fleet_run_names_its_vehicles_and_draws_their_day(page: Any, server: LiveServer) -> None:
+    """The chat's run card (static/js/runcard.js) for a fleet run: each route with its vehicle's name, and
+    the day per vehicle under the answer, one row each."""
+    run_id = _run(server, two_vans_with_lunch())
+    page.goto(server.url + "/")
+    page.evaluate(
+        "id => { var card = new RW.RunCard(id); document.getElementById('messages').appendChild(card.node);"
+        " return card.load().then(function () { return null; }); }",
+        run_id,
+    )
+    card = page.locator(f".run-card[data-run-id='{run_id}']")
+    assert card.locator(".route-list .vehicle-name").all_text_contents() == list(VANS)
+    figure = card.locator(".timeline-figure")
+    figure.locator(".barlayer .point").first.wait_for()
+    assert _rows(figure) == list(VANS)
+    assert sorted(b["row"] for b in _bars(figure, "break")) == sorted(VANS)
