@@ -68,12 +68,12 @@ def routes_in_words(spec: ProblemSpec) -> list[str]:
     """How many routes and where each begins and ends, one sentence each; a fleet's, vehicle by vehicle."""
     routes = spec.routes
     if routes.vehicles is not None:
-        count = len(routes.vehicles)
-        lines = [f"{count} vehicle" + ("s" if count != 1 else "") + ", each used or not as the answer needs."]
+        fleet = len(routes.vehicles)
+        lines = [f"{fleet} vehicle" + ("s" if fleet != 1 else "") + ", each used or not as the answer needs."]
         named = zip(names_of(spec), routes.vehicles, strict=True)
         lines += [vehicle_in_words(name, v) for name, v in list(named)[:VEHICLE_LINES]]
-        if count > VEHICLE_LINES:
-            lines.append(f"... and {count - VEHICLE_LINES} more vehicles (see the JSON).")
+        if fleet > VEHICLE_LINES:
+            lines.append(f"... and {fleet - VEHICLE_LINES} more vehicles (see the JSON).")
         return lines
     if routes.each is not None:
         return [
