@@ -2,13 +2,14 @@
 
 Downloads and the routes figure both read this, so the CSV says exactly what the figure shows. Leg lengths
 follow the spec's metric (as the verifier measures them); arrival times exist only when the spec has time
-windows, loads only when some location has a demand.
+windows, loads only when some location has a demand. A fleet run's arrivals and loads (one capacity
+dimension) are its vehicles' timelines' (app/web/timelines.py), as the run page draws them.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from typing import Any, Literal
 
 import numpy as np
@@ -128,4 +129,10 @@ def route_points(spec: ProblemSpec, routes: list[list[str]]) -> list[list[StopPo
             is_depot = label in depots and (order == 0 or order == len(known) - 1)
             points.append(StopPoint(number, order, label, is_depot, px, py, leg, arrival, load))
         laid_out.append(points)
+    if spec.routes.vehicles is not None:
+        from app.web.timelines import fleet_times  # it reads this module's parse_spec
+
+        for points, times in zip(laid_out, fleet_times(spec, routes), strict=False):
+            for k, (arrival, load) in enumerate(times):
+                points[k] = replace(points[k], arrival=arrival, load=load)
     return laid_out

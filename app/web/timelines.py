@@ -149,6 +149,28 @@ def answer_stops(depots: frozenset[str], known: dict[str, int], best: BestAnswer
     return [[s for s in route.stops if s in known and s not in depots] for route in best.routes]
 
 
+def fleet_times(spec: ProblemSpec, routes: list[list[str]]) -> list[list[tuple[float | None, float | None]]]:
+    """For the map, the CSV and the GeoJSON of a fleet run: each visit's (arrival, load after it) along
+    `routes` (labels from start depot to end depot, as the answer lists them), by the timelines the page
+    draws; the load only with one capacity dimension. Empty for a run that is no fleet problem or whose
+    distances are not known yet."""
+    if spec.routes.vehicles is None or (spec.metric is Metric.road and spec.matrix is None):
+        return []
+    compiled = compile_spec(spec)
+    fleet = compiled.fleet
+    assert fleet is not None
+    out: list[list[tuple[float | None, float | None]]] = []
+    for v, labels in enumerate(routes[: len(spec.routes.vehicles)]):
+        stops = [s for s in labels if s in compiled.index_of and s not in compiled.depots]
+        timeline, _ = day_of(fleet, v, stops)
+        times: list[tuple[float | None, float | None]] = [
+            (s.arrival, s.load[0] if fleet.dims == 1 else None) for s in timeline.steps
+        ]
+        known = [s for s in labels if s in compiled.index_of]
+        out.append(times if len(times) == len(known) else times[:1] + [(None, None)] * (len(known) - 1))
+    return out
+
+
 def fleet_layer(spec: ProblemSpec, best: BestAnswer | None) -> dict[str, Any] | None:
     """A fleet run's timelines (one row per vehicle, in the request's order) and the stops left out with
     their reasons; None for a run that is no fleet problem, or whose distances are not known yet (a run by

@@ -21,6 +21,7 @@ from app.result import BestAnswer, RouteResult, UnassignedStop
 from app.verify import compile_spec, verify
 from app.vroom.input import VroomInput, read_vroom
 from app.vroom.output import vroom_solution
+from app.web.geometry import route_points
 from app.web.timelines import fleet_layer
 from tests.web.fleet_problem import UNSERVABLE, VANS, two_vans_with_lunch
 
@@ -192,3 +193,19 @@ def test_a_problem_without_vehicles_has_no_timeline() -> None:
         }
     )
     assert fleet_layer(spec, None) is None
+
+
+def test_the_map_and_the_downloads_read_the_same_arrivals_and_loads() -> None:
+    """route_points (the map's hover, the CSV, the GeoJSON) of a fleet run: every visit's arrival and load
+    is the timeline's, the start carrying the route's deliveries; an unused vehicle's end has none."""
+    spec = ProblemSpec.model_validate(two_vans_with_lunch())
+    layer = fleet_layer(spec, _best(spec, ROUTES))
+    assert layer is not None
+    full = [["Depot", *r, "Depot"] for r in ROUTES]
+    for points, day in zip(route_points(spec, full), layer["vehicles"], strict=True):
+        assert [p.arrival for p in points[1:-1]] == [s["arrival"] for s in day["stops"]]
+        assert [p.load for p in points[1:-1]] == [s["load"][0] for s in day["stops"]]
+        assert points[0].arrival == day["start"] and points[0].load == len(day["stops"])  # one crate each
+        assert points[-1].arrival == pytest.approx(day["finish"])
+    unused = route_points(spec, [full[0], ["Depot", "Depot"]])[1]
+    assert [p.arrival for p in unused] == [8.0, None]
