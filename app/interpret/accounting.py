@@ -17,7 +17,7 @@ from collections.abc import Iterator
 
 from app.interpret.inline import COORD, MINUS_WORD, coordinate_pair
 from app.interpret.locations import without_examples
-from app.interpret.relative import OFFSET, relative_places
+from app.interpret.relative import OFFSET, relative_places, rows_placed_as_said
 from app.interpret.scale import SCALES, unit_km
 from app.interpret.units import clock_minutes
 from app.problem.spec import Metric, ProblemSpec
@@ -179,8 +179,15 @@ def unplaced_pairs(text: str, spec: ProblemSpec, set_aside: list[tuple[float, fl
 def _placed_offsets(text: str, spec: ProblemSpec) -> list[tuple[int, int]]:
     """Spans of "400m due east"-style offsets, when the places they describe are where the spec has them."""
     placed, rows, _, _ = relative_places(without_examples(text))
-    if len(placed) < 2:
-        return []
+    if len(placed) < 2:  # a follow-up's "add the Co-op, 2 km north of the bakery", placed in the problem's unit
+        points = {loc.label: (loc.x, loc.y) for loc in spec.locations if loc.x is not None and loc.y is not None}
+        said = rows_placed_as_said(without_examples(text), points)
+        return [
+            (start + m.start(), start + m.end())
+            for row in said
+            if (start := text.find(row.line)) >= 0
+            for m in OFFSET.finditer(row.line)
+        ]
     at = {loc.label.casefold(): (loc.x, loc.y) for loc in spec.locations}
     if not all(at.get(label.casefold()) == point for label, point in placed.items() if label.casefold() in at):
         return []

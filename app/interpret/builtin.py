@@ -24,20 +24,21 @@ def interpret(
     is cross-checked against that spec, as the model may read what the built-in readers cannot)."""
     turns = [m if isinstance(m, str) else "" for m in messages] or [""]
     if previous is not None:
-        asked = follow_up(previous, turns[-2], settled, expect_change=False) if len(turns) >= 2 else None
+        earlier = "\n\n".join(turns[:-2])
+        asked = follow_up(previous, turns[-2], settled, False, earlier) if len(turns) >= 2 else None
         if asked is not None and asked.question is not None:
             # the last message answers what the one before asked: read them together
-            return follow_up(previous, turns[-2] + "\n" + turns[-1], settled | frozenset(asked.unread))
-        return follow_up(previous, turns[-1], settled)
+            return follow_up(previous, turns[-2] + "\n" + turns[-1], settled | frozenset(asked.unread), history=earlier)
+        return follow_up(previous, turns[-1], settled, history="\n\n".join(turns[:-1]))
     state: ProblemSpec | None = None
     pending: list[str] = []
     answered: set[str] = set(settled)  # unread sentences a question already quoted: the next turn answered
     result = Interpretation(question=EMPTY_QUESTION)
-    for turn in turns:
+    for index, turn in enumerate(turns):
         if state is not None:
             if result.question is not None and pending:  # this turn answers what the follow-up before asked
                 turn = pending[-1] + "\n" + turn
-            result = follow_up(state, turn, frozenset(answered))
+            result = follow_up(state, turn, frozenset(answered), history="\n\n".join(turns[:index]))
             pending = [turn] if result.question is not None else []
         else:
             pending.append(turn)

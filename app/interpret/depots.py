@@ -356,6 +356,33 @@ def _cue_without_mention(text: str, book: PlaceBook, facts: Facts) -> None:
             facts.unknown_depot = word  # "we both start at school" with no school listed: ask where, never guess
 
 
+_BASE_PHRASE = re.compile(
+    r"\b(?:(?:always\s+)?(?:from|out\s+of)\s+(?=(?:the|my|our)\s+\w+\s+(?:and|&)\s+back\b)|back\s+(?:to|at|in)\s+|"
+    r"return\w*\s+to\s+|(?:start|begin|finish|end)\w*\s+(?:and\s+(?:end|finish)\w*\s+)?(?:at|in|from)\s+)"
+    r"(?:the|my|our)\s+(?P<word>[a-z][\w'-]{2,})\b",
+    re.IGNORECASE,
+)
+_NOT_A_BASE = {"start", "same", "beginning", "end", "first", "last", "one", "place", "spot", "point", "route", "day"}
+_NOT_A_BASE |= {"road", "car", "van", "truck", "morning", "evening", "afternoon"}
+
+
+def unlisted_base(text: str, book: PlaceBook) -> str | None:
+    """The base a request's routes go from and back to ("always from the bakery and back to the bakery",
+    "back to the yard") when no listed place is, or is named with, that word: then the depot is to be asked
+    about, not taken from a place whose name happens to say 'shop'."""
+    for match in _BASE_PHRASE.finditer(text):
+        word = match.group("word")
+        if word.lower() in _NOT_A_BASE or book.find(word) is not None:
+            continue
+        if re.match(r"\s+(?:[A-Z]|\d)", text[match.end() : match.end() + 3]):
+            continue  # "from the depot Hotel", "back to the yard 2": the word says what a named place is
+        pattern = re.compile(rf"\b{re.escape(word)}\b", re.IGNORECASE)
+        if any(pattern.search(name) for p in book for name in (p.label, *p.aliases)):
+            continue
+        return word
+    return None
+
+
 def depot_fallback(book: PlaceBook) -> Place | None:
     """The one place with a depot role or a depot-like name ('Depot', 'Home', 'HQ'), if exactly one."""
     roles = [p for p in book if p.role == "depot"]

@@ -11,11 +11,12 @@ from app.interpret.conclude import safe_conclude
 from app.interpret.fact_readers import merge
 from app.interpret.fresh import read_message, resolve_groups
 from app.interpret.gazetteer import resolve
-from app.interpret.locations import read_locations
+from app.interpret.locations import KnownFrame, read_locations
 from app.interpret.places import Place
 from app.interpret.questions import clash_question
 from app.interpret.reading import read_facts, read_removals
 from app.interpret.refusals import EMPTY_QUESTION, INJECTION_NOTE, is_empty, strip_injection
+from app.interpret.relative import frame_metres
 from app.interpret.specfacts import NOTHING_CHANGED, book_from_spec, describe_changes, facts_from_spec, is_latlon
 from app.interpret.types import Interpretation
 from app.problem.spec import ProblemSpec
@@ -29,15 +30,21 @@ def _is_new_problem(previous: ProblemSpec, located: list[Place]) -> bool:
 
 
 def follow_up(
-    previous: ProblemSpec, text: str, settled: frozenset[str] = frozenset(), expect_change: bool = True
+    previous: ProblemSpec,
+    text: str,
+    settled: frozenset[str] = frozenset(),
+    expect_change: bool = True,
+    history: str = "",
 ) -> Interpretation:
     """The previous problem with the message's changes applied; `settled` as for read_message. With
-    `expect_change`, a message that changes nothing (and is no 'same again') is asked about."""
+    `expect_change`, a message that changes nothing (and is no 'same again') is asked about. `history`: the
+    earlier messages, whose stated unit lets "2 km north of the bakery" place a new stop."""
     if is_empty(text):
         return Interpretation(question=EMPTY_QUESTION)
     text, injected = strip_injection(text)
     notes = [INJECTION_NOTE] if injected else []
-    reading = read_locations(text)
+    points = {loc.label: (loc.x, loc.y) for loc in previous.locations if loc.x is not None and loc.y is not None}
+    reading = read_locations(text, KnownFrame(points, frame_metres(history)) if not is_latlon(previous) else None)
     if (clash := clash_question(reading.book)) is not None:
         return Interpretation(question=clash, notes=notes)
     located = [p for p in reading.book if p.located]

@@ -7,11 +7,11 @@ from __future__ import annotations
 import re
 
 from app.interpret.conclude import safe_conclude
-from app.interpret.depots import DEPOT_WORDS, depot_fallback
+from app.interpret.depots import DEPOT_WORDS, depot_fallback, unlisted_base
 from app.interpret.facts import Facts
 from app.interpret.locations import LocationReading, read_locations
 from app.interpret.matching import pathway
-from app.interpret.places import PlaceBook
+from app.interpret.places import Place, PlaceBook
 from app.interpret.questions import apply_corrections, clash_question
 from app.interpret.reading import read_facts, read_only, read_removals
 from app.interpret.refusals import (
@@ -100,6 +100,16 @@ def _spec_from_instance(reading: LocationReading) -> Interpretation:
     )
 
 
+def _centred_on_origin(book: PlaceBook) -> bool:
+    """Positions on a plane on both sides of zero on both axes, none at (0, 0) itself: offsets from a place
+    the list leaves out (the base the text names), not a map's own grid."""
+    points = [(p.x, p.y) for p in book if p.x is not None and p.y is not None]
+    if len(points) < 3 or any(x == 0 and y == 0 for x, y in points):
+        return False
+    xs, ys = [x for x, _ in points], [y for _, y in points]
+    return min(xs) < 0 < max(xs) and min(ys) < 0 < max(ys)
+
+
 def read_message(text: str, settled: frozenset[str] = frozenset()) -> Interpretation:
     """One self-contained request; `settled`: unread sentences already asked about (conclude.py)."""
     if is_empty(text):
@@ -152,7 +162,17 @@ def read_message(text: str, settled: frozenset[str] = frozenset()) -> Interpreta
     _apply_renames(reading.book, facts)
     _apply_day_column(reading.book, facts)
     _windows_in_hours(reading.book, facts, notes)
-    if facts.start is None and facts.per_route is None:
+    unlisted = unlisted_base(prose, reading.book) if facts.start is None and facts.per_route is None else None
+    if unlisted is not None and facts.unknown_depot is None and _centred_on_origin(reading.book):
+        reading.book.add(Place(label=unlisted, x=0.0, y=0.0, role="depot"))  # "* Café Rosa 3,5 * Mrs Grey -2,-6"
+        facts.start = unlisted
+        notes.append(
+            f"{unlisted} is not in the list and the positions lie all around (0, 0), so I took them as measured "
+            f"from {unlisted} and put {unlisted} at (0, 0). If it is elsewhere, give its position."
+        )
+    elif unlisted is not None and facts.unknown_depot is None:
+        facts.unknown_depot = unlisted  # "from the bakery and back" with no bakery listed: never the corner shop
+    elif facts.start is None and facts.per_route is None:
         fallback = depot_fallback(reading.book)
         if fallback is not None and fallback.label != facts.end:  # "finish at Hotel Belvedere" is no start
             facts.start = fallback.label

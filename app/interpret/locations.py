@@ -18,7 +18,7 @@ from app.interpret.lists import read_groups, read_value_lists
 from app.interpret.numbers import words_value
 from app.interpret.places import Place, PlaceBook
 from app.interpret.realplaces import find_places, unknown_names, without_sign_off
-from app.interpret.relative import OFFSET, relative_places
+from app.interpret.relative import OFFSET, Row, placed_from_known, relative_places
 from app.interpret.structured import read_structured
 from app.interpret.tables import hint_roles, read_tables
 from app.interpret.units import duration_minutes
@@ -171,15 +171,43 @@ def _alias_without_generic_tail(out: LocationReading) -> None:
             out.book.alias(places[0], " ".join(places[0].label.split()[:-1]))
 
 
-def _relative(body: str, out: LocationReading) -> list[str]:
+@dataclass(frozen=True)
+class KnownFrame:
+    """What a follow-up's places can be measured from: the problem's places on the plane and its metres per
+    coordinate unit (None when the earlier messages never said)."""
+
+    points: dict[str, tuple[float, float]]
+    metres: float | None
+
+
+def _relative(body: str, out: LocationReading, frame: KnownFrame | None = None) -> list[str]:
     """Places said by where they are from another ('Luna lives 300 m north of Biscuit'), when no list gave
-    positions; what else each row says (a window, a service time, an amount) is read from its row. Returns
-    the names that could not be placed."""
+    positions, or (in a follow-up) from a place the problem has; what else each row says (a window, a
+    service time, an amount) is read from its row. Returns the names that could not be placed."""
+    if frame is not None and frame.points:
+        placed, rows, unplaced = placed_from_known(body, frame.points, frame.metres)
+        _add_relative(body, out, placed, rows)
+        if placed:
+            out.notes.append(
+                "I placed " + ", ".join(placed) + " by the distances given from places the plan already has."
+            )
+        return unplaced
     if sum(1 for p in out.book if p.located) >= 2:
         return []
     placed, rows, unplaced, unit = relative_places(body)
     if len(placed) < 2:
         return unplaced
+    _add_relative(body, out, placed, rows)
+    out.coordinates = out.coordinates or "xy"
+    name = {"m": "metres", "km": "km", "mi": "miles"}[unit]
+    origin = next(label for label, point in placed.items() if point == (0.0, 0.0))
+    out.notes.append(f"I placed {origin} at (0, 0) and every other place by its distances from it, in {name}.")
+    return unplaced
+
+
+def _add_relative(
+    body: str, out: LocationReading, placed: dict[str, tuple[float, float]], rows: dict[str, Row]
+) -> None:
     units = frozenset(load_units(body))
     for label, (x, y) in placed.items():
         known = out.book.find(label)
@@ -194,11 +222,6 @@ def _relative(body: str, out: LocationReading) -> list[str]:
             if place.service is None and said is not None:  # "Mrs Okoro: cut & blow dry, 45 min, start ..."
                 place.service = duration_minutes(said.group(0))
         out.book.add(place)
-    out.coordinates = out.coordinates or "xy"
-    name = {"m": "metres", "km": "km", "mi": "miles"}[unit]
-    origin = next(label for label, point in placed.items() if point == (0.0, 0.0))
-    out.notes.append(f"I placed {origin} at (0, 0) and every other place by its distances from it, in {name}.")
-    return unplaced
 
 
 def _merge_same_place(out: LocationReading) -> None:
@@ -397,8 +420,9 @@ def _street_addresses(body: str, out: LocationReading) -> str:
     return found.rest
 
 
-def read_locations(text: str) -> LocationReading:
-    """Every place in the message, with the coordinate kind and what could not be located."""
+def read_locations(text: str, frame: KnownFrame | None = None) -> LocationReading:
+    """Every place in the message, with the coordinate kind and what could not be located; `frame`: in a
+    follow-up, the places already known, which new places may be measured from."""
     out = LocationReading()
     if _read_instance(text, out):
         return out
@@ -424,7 +448,7 @@ def read_locations(text: str) -> LocationReading:
         out.coordinates = "latlon"
     out.coordinates = out.coordinates or ("xy" if len(out.book) else None)
     _apply_lists(body, out)
-    relative_unplaced = _relative(body, out)
+    relative_unplaced = _relative(body, out, frame)
     _origin_place(body, out)
     _relabel_indexed(text, out)
     _alias_numbers(out)

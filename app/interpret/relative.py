@@ -16,6 +16,7 @@ from collections import Counter
 from dataclasses import dataclass
 
 from app.interpret.labels import clean
+from app.interpret.scale import unit_km
 
 _UNIT = r"(?:km|kms|kilomet(?:er|re)s?|k|m|metres?|meters?|mi|miles?)"
 _DIR = r"(?:north|south|east|west|n|s|e|w)"
@@ -118,11 +119,19 @@ def _statements(text: str) -> tuple[list[_Statement], str | None, dict[str, Row]
             subject = _SUBJECT.match(piece)
             if subject is None:
                 continue
-            name = re.sub(r"^(?:oh\s+and|and|then|also)\s+", "", subject.group("name"), flags=re.IGNORECASE)
+            name = re.sub(  # "oh and also add the Co-op, 2 km north of the bakery": the Co-op
+                r"^(?:(?:oh|and|then|also|plus|please|pls|(?:can\s+you\s+|could\s+you\s+)?(?:add|include)|"
+                r"(?:there'?s\s+)?(?:a\s+)?new\s+(?:stop|drop|one|place))\b[,:]?\s+)+",
+                "",
+                subject.group("name"),
+                flags=re.IGNORECASE,
+            )
             name = re.split(r"\.*\s*\b(?:i\s+mean|sorry|i\s+meant)\b[,:]?\s*", name, flags=re.IGNORECASE)[
                 -1
             ]  # "Brick Lane.. I mean Brick Row"
             name = clean(re.sub(r"\s*\([^)]*(?:\)|$)", "", name))  # "Max & Ruby (same house, 2 dogs) are ..."
+            name = re.sub(r"\s*,\s*(?:he|she|they|it|who|which)\b.*$", "", name, flags=re.IGNORECASE)  # "Rex, he's"
+            name = re.sub(r"\s+(?:too|as\s+well|also)$", "", name, flags=re.IGNORECASE)  # "add Rex too, he's 200 m"
             name = re.sub(r"^the\s+(?=\S)", "", name, flags=re.IGNORECASE)  # "The well is 200 m east": the well
             if _PRONOUN_SUBJECT.match(name) and line_subject is not None:
                 name = clean(line_subject.group("name"))  # "Mrs Okoro: 45 min ... She's 6 km east of me"
@@ -159,6 +168,72 @@ def _reached(named: dict[str, _Statement], root: str) -> set[str]:
                 reached.add(key)
                 grew = True
     return reached - {root}
+
+
+def frame_metres(history: str) -> float | None:
+    """Metres per coordinate unit of a problem read from `history` (the earlier messages): the unit its
+    relative statements were placed in, or the scale it states ("positions in km"); None when unsaid."""
+    _, _, _, unit = relative_places(history)
+    if unit:
+        return _TO_M[unit]
+    per_km = unit_km(history)
+    return per_km * 1000.0 if per_km is not None else None
+
+
+def placed_from_known(
+    text: str, known: dict[str, tuple[float, float]], metres: float | None
+) -> tuple[dict[str, tuple[float, float]], dict[str, Row], list[str]]:
+    """A follow-up's new places said by where they are from places the problem already has ("add the Co-op,
+    2 km north of the bakery"): ({label: (x, y)} in the problem's units, their rows, names left unplaced). An
+    offset with a unit is placed only when the problem's unit is known (`metres` per unit); one without a
+    unit is in the problem's units."""
+    statements, _, rows = _statements(text)
+    anchors = {_key(label): point for label, point in known.items()}
+    placed: dict[str, tuple[float, float]] = {}
+    unplaced: list[str] = []
+    for statement in statements:
+        key = _key(statement.name)
+        if key in anchors:
+            continue  # a sentence about a place the problem has: a move, for the correction readers
+        if statement.halfway:
+            a, b = statement.halfway
+            if a in anchors and b in anchors:
+                placed[statement.name] = ((anchors[a][0] + anchors[b][0]) / 2, (anchors[a][1] + anchors[b][1]) / 2)
+            else:
+                unplaced.append(statement.name)
+            continue
+        said = {u for _, u, _ in statement.moves if u}
+        if statement.ref not in anchors or not statement.moves or (said and metres is None):
+            unplaced.append(statement.name)
+            continue
+        east = north = 0.0
+        for distance, unit, direction in statement.moves:
+            value = distance * _TO_M[unit] / metres if unit and metres else distance
+            east += value if direction == "e" else -value if direction == "w" else 0.0
+            north += value if direction == "n" else -value if direction == "s" else 0.0
+        x, y = anchors[statement.ref]
+        placed[statement.name] = (round(x + east, 6), round(y + north, 6))
+    return placed, {n: rows[_key(n)] for n in placed if _key(n) in rows}, unplaced
+
+
+def rows_placed_as_said(text: str, points: dict[str, tuple[float, float]]) -> list[Row]:
+    """The rows of statements measured from another place ("the Co-op, 2 km north of the bakery") whose two
+    places sit in `points` as the statement says, up to one scale (the problem's unit): their offsets were
+    read, whatever unit the coordinates are in."""
+    at = {_key(label): point for label, point in points.items()}
+    statements, _, rows = _statements(text)
+    found: list[Row] = []
+    for statement in statements:
+        key, ref = _key(statement.name), statement.ref
+        if key not in at or ref not in at or not statement.moves or key not in rows:
+            continue
+        east, north = statement.offset("m")
+        dx, dy = at[key][0] - at[ref][0], at[key][1] - at[ref][1]
+        scales = [d / o for d, o in ((dx, east), (dy, north)) if abs(o) > 1e-9]
+        flat = all(abs(d) < 1e-6 for d, o in ((dx, east), (dy, north)) if abs(o) <= 1e-9)
+        if flat and scales and min(scales) > 0 and max(scales) - min(scales) <= 1e-6 * max(scales):
+            found.append(rows[key])
+    return found
 
 
 def relative_places(text: str) -> tuple[dict[str, tuple[float, float]], dict[str, Row], list[str], str]:
