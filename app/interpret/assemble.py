@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 from app.interpret.facts import Facts
-from app.interpret.fleet_spec import fleet_problem, fleet_wanted
+from app.interpret.fleet_spec import fleet_problem, fleet_wanted, untimed_shift
 from app.interpret.places import Place, PlaceBook
 from app.problem.constraints import (
     Assignment,
@@ -170,6 +170,7 @@ def assemble(book: PlaceBook, facts: Facts, latlon: bool, groups: list[list[str]
                 place.service = facts.service
     if fleet_wanted(facts) and depot is not None and not facts.per_route:
         return _fleet(book, facts, latlon, out)
+    out.notes += [note] if (note := untimed_shift(facts)) else []
     routes = _routes(facts, depot, len(book))
     if isinstance(routes, str):
         out.missing = routes

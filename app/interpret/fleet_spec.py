@@ -48,7 +48,24 @@ def fleet_wanted(facts: Facts) -> bool:
         or len(vehicles) > 1
         and (facts.count is not None and facts.count != len(vehicles))
     )
-    return bool(unlike or facts.shifts or facts.breaks or facts.stop_windows or facts.skill_rules)
+    return bool(unlike or timed(facts) or facts.stop_windows or facts.skill_rules)
+
+
+def timed(facts: Facts) -> bool:
+    """A shift or break to keep. One shift for everyone with no speed and no break is the routes' time span,
+    with nothing in the plan to time: it bounds no route (untimed_shift says so)."""
+    return bool(facts.breaks or set(facts.shifts) - {EVERY} or (facts.shifts and facts.speed is not None))
+
+
+def untimed_shift(facts: Facts) -> str | None:
+    """The note for a shift said of everyone that bounds no route, as no travel speed is given."""
+    shift = facts.shifts.get(EVERY)
+    if shift is None or timed(facts):
+        return None
+    return (
+        f"The shift {_clock(shift[0])}-{_clock(shift[1])} bounds no route: no travel speed is given, so the plan "
+        "has no times to keep."
+    )
 
 
 def _words(text: str) -> set[str]:
@@ -83,6 +100,8 @@ def _fleet_of(facts: Facts, stops: int) -> list[VehicleWords] | str:
     said_of = [k for k in (*facts.shifts, *facts.breaks) if k != EVERY]
     said_of += [r.vehicle for r in facts.skill_rules]
     unknown = [k for k in dict.fromkeys(said_of) if not find_vehicle(k, listed)]
+    quoted = {r.vehicle: r.sentence for r in facts.skill_rules}
+    unknown = [f'"{k}" (in "{quoted[k]}")' if k in quoted else k for k in unknown]
     people = [k for k in unknown if re.fullmatch(r"[A-Z][a-z]+", k)]
     if listed:
         if unknown:

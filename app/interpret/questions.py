@@ -155,7 +155,8 @@ def ask(
     if facts.capacity_conflict and not fleet:
         low, high = facts.capacity_conflict
         return f"The capacity is given as both {low:g} and {high:g}. Which is right?"
-    stops = [p for p in book if p.label not in {facts.start, facts.end} and p.role != "depot"]
+    shipped = {label for pair in facts.shipments for label in pair} if fleet_wanted(facts) else set()
+    stops = [p for p in book if p.label not in {facts.start, facts.end, *shipped} and p.role != "depot"]
     capacity = facts.capacity
     if fleet and capacity is None:
         capacity = next((v.capacity for v in facts.vehicles if v.capacity is not None), None)

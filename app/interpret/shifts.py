@@ -28,7 +28,7 @@ _WHO = (
     rf"\d{{1,3}}\b))?)"
 )
 _SHIFT = re.compile(
-    rf"(?<![\w-]){_WHO}(?:['’]s?\s+(?:shift|hours|working\s+hours|day)\s+(?:is|are|runs?)|\s+(?:(?i:works?|is\s+working|"
+    rf"(?<![\w-]){_WHO}(?:\s*\([^)]*\))?(?:['’]s?\s+(?:shift|hours|working\s+hours|day)\s+(?:is|are|runs?)|\s+(?:(?i:works?|is\s+working|"
     rf"are\s+working|(?:is|are)\s+on\s+duty|(?:is|are)\s+available|(?:is|are)\s+on\s+shift|drives?|(?:has|have|on)\s+"
     rf"(?:a|the)\s+shift(?:\s+of)?|shifts?\s+(?:is|are|runs?))))\s*(?:(?i:from|between)\s+)?{_SPAN}",
 )  # "Sam works 8:00-16:00", "the drivers work from 7 to 15", "Van B's shift is 9-17"
@@ -84,6 +84,8 @@ def _span(match: re.Match[str]) -> tuple[float, float] | None:
         return None
     if b < a and b + 720 > a and b < 720:  # "1 to 5" after "9": the afternoon
         b += 720
+    elif b < a and a >= 720:  # "22:00-06:00": over midnight
+        b += 24 * 60
     return (a, b) if a < b else None
 
 

@@ -34,7 +34,7 @@ _RULES = (
     ),
     re.compile(
         rf"(?P<target2>(?i:the\s+)?[\w' -]{{1,40}}?)\s+(?i:needs|requires|must\s+go\s+(?:on|in|with|by)|"
-        rf"has\s+to\s+go\s+(?:on|in|with|by)|can\s+only\s+go\s+(?:on|in|with|by)|(?:is|are)\s+(?:only\s+)?for)\s+(?i:the\s+|our\s+)"
+        rf"has\s+to\s+go\s+(?:on|in|with|by)|can\s+only\s+go\s+(?:on|in|with|by)|(?:is|are)\s+(?:only\s+)?for)\s+(?i:the\s+|our\s+)?"
         rf"{_VEH}(?=\s*(?:[.;,\n]|$|\s+(?i:and|but|because|since|as|so)\s))"
     ),
 )
@@ -51,6 +51,8 @@ def read_skills(prose: Prose) -> Facts:
             vehicle = re.sub(r"^(?:the|our)\s+", "", " ".join(match.group("veh").split()), flags=re.IGNORECASE)
             if not target or _NOT_GOODS.match(target):
                 continue
+            if re.fullmatch(rf"{VEHICLE}\s+\d+", vehicle, re.IGNORECASE):
+                continue  # "Builders Yard has to go on van 2": route 2, the ordering reader's assignment
             start = max(text.rfind(c, 0, match.start()) for c in ".;\n") + 1
             end = min([i for i in (text.find(c, match.end()) for c in ".;\n") if i >= 0] or [len(text)])
             rule = SkillWords(vehicle=vehicle, target=target, sentence=" ".join(text[start:end].split()))

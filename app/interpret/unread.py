@@ -27,7 +27,9 @@ MAX_NOTES = 3
 MAX_CHECKS = 20  # sentences re-read per message, so a long message costs a bounded amount of work
 MAX_SENTENCE = 300  # longer "sentences" are lists or pasted data, which the location readers own
 _ANY_CUE = re.compile(
-    r"\b(?:than|least|most|up\s+to|max\w*|min\w*|limit\w*|capped|exceed\w*|above|over|under|below|beyond|within|"
+    r"\b(?:breaks?|pause|shifts?|works?|duty|lunch|refrigerated|fridge|chilled|frozen|certified|licensed|qualified|"
+    r"equipped|only|re-?load\w*|re-?fill\w*|"
+    r"than|least|most|up\s+to|max\w*|min\w*|limit\w*|capped|exceed\w*|above|over|under|below|beyond|within|"
     r"tops?|or\s+(?:less|fewer)|before|after|first|last|prior|ahead|earlier|later|followed|preced\w*|same|together|"
     r"separate\w*|avoid\w*|off|allowed|forbidden|prohibited|must|mustn'?t|may|never|can'?t|cannot|can\s+not|"
     r"capacit\w*|day|(?:mon|tues|wednes|thurs|fri|satur|sun)day)\b",
@@ -56,6 +58,17 @@ _FORBID = re.compile(
     r"can(?:no|')t|can\s+not)\b",
     re.IGNORECASE,
 )
+_FLEET = re.compile(
+    r"\b(?:(?:lunch|coffee|tea|rest|meal)\s+(?:breaks?|pause)|breaks?|pause|shifts?(?=[^.;\n]{0,25}\d)|"
+    r"works?\s+(?:from\s+)?\d|"
+    r"on\s+duty|(?:only|needs?|requires?|must|can'?t|cannot)\b[^.;\n]{0,40}\b(?:refrigerated|fridge|chilled|certified|"
+    r"licensed|qualified|equipped)|re-?load\w*|re-?fill\w*|"
+    r"only\s+(?:the\s+|our\s+)?(?:\w+\s+){0,2}(?:vans?|trucks?|lorry|cars?|bikes?|drivers?|vehicles?)\b)\b",
+    re.IGNORECASE,
+)  # a fact of the fleet (app/interpret/fleet_spec.py): "takes a break", "only the cold van can do B"
+_NO_FLEET = re.compile(
+    r"\b(?:no|without|never|not|skip\w*)\s+(?:\w+\s+){0,2}(?:breaks?|pause|shifts?|re-?load\w*)\b", re.IGNORECASE
+)  # "no lunch break", "without reloading": nothing to plan
 _PAIR = re.compile(r"[(\[]\s*[-+]?\d+(?:\.\d+)?\s*[,;]\s*[-+]?\d")  # a place's coordinates: a list, not a rule
 _PLACE = "\x00"
 _CLAUSE = re.compile(r",\s+|;\s*|:\s+|\s+(?:and|but|while|whereas)\s+", re.IGNORECASE)
@@ -69,6 +82,8 @@ _REPHRASE = {
     "limit": f"{_ASK} 'no day longer than 250 km' or 'each van carries at most 10'.",
     "order": f"{_ASK} 'visit B before C' or 'B must be on day 2'.",
     "forbid": f"{_ASK} 'do not visit B'.",
+    "fleet": f"{_ASK} 'Van A carries 12 and works 8:00-16:00', 'a 30-minute lunch between 12 and 14' or 'only Van B "
+    "can serve the Dairy'.",
 }
 
 
@@ -98,7 +113,7 @@ _GOING_BACK = re.compile(
 
 
 def _cue(prose: str, book: PlaceBook) -> str | None:
-    """'limit', 'order' or 'forbid' when the clause reads like a constraint of that kind, else None."""
+    """'limit', 'order', 'forbid' or 'fleet' when the clause reads like a constraint of that kind, else None."""
     mentions = find_mentions(prose, book)
     masked = prose
     for m in reversed(mentions):
@@ -110,6 +125,8 @@ def _cue(prose: str, book: PlaceBook) -> str | None:
         return "order"
     if _FORBID.search(masked):
         return "forbid"
+    if _FLEET.search(_NO_FLEET.sub(" ", masked)):
+        return "fleet"
     return None
 
 
