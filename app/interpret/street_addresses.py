@@ -56,6 +56,7 @@ class _Mention:
     end: int
     written: str
     points: list[Point]
+    known_street: bool = False  # "Mannerheimintie 999": a street of the map, so a place of its area
 
 
 def _tiles() -> Path | None:
@@ -88,7 +89,8 @@ def _addresses(text: str, streets: frozenset[str], tiles: Path, out: list[_Menti
             continue
         written = f"{name} {number}"
         if _free(out, start, match.end()):
-            out.append(_Mention(start, match.end(), written, look_up(written, tiles)))
+            known = normalise(name) in streets
+            out.append(_Mention(start, match.end(), written, look_up(written, tiles), known_street=known))
 
 
 def _generic(text: str, tiles: Path, out: list[_Mention]) -> None:
@@ -193,6 +195,8 @@ def read_street_addresses(text: str) -> AddressReading | None:
     out = AddressReading(rest=text)
     if not mentions:
         return out
+    if not any(m.points or m.known_street for m in mentions):
+        return out  # "Greenway School", "Grand Palm Hotel" and nothing of the map: a request about elsewhere
     mentions.sort(key=lambda m: m.start)
     unknown = list(dict.fromkeys(m.written for m in mentions if not m.points))
     ambiguous = [m for m in mentions if len(m.points) > 1]

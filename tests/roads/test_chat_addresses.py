@@ -31,7 +31,7 @@ def tiles_configured(monkeypatch: pytest.MonkeyPatch, helsinki_tiles: Path) -> I
     monkeypatch.setenv("ROUTEWRIGHT_ROADS_TILES", str(helsinki_tiles))
     get_settings.cache_clear()
     yield helsinki_tiles
-    monkeypatch.delenv("ROUTEWRIGHT_ROADS_TILES")
+    monkeypatch.delenv("ROUTEWRIGHT_ROADS_TILES", raising=False)
     get_settings.cache_clear()
 
 
@@ -76,6 +76,17 @@ def test_an_address_the_map_does_not_have_is_asked_about_quoting_it(tiles_config
         assert result.spec is None and result.question is not None
         assert quoted in result.question and "could not find" in result.question
         assert "Mannerheimintie 5 taken as" in " ".join(result.notes)  # what was found is still said
+
+
+def test_a_request_about_elsewhere_is_read_as_without_tiles(
+    tiles_configured: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    said = "From the yard (0, 0)... no: visit Greenway School, the Green Man pub and Grand Palm Hotel tomorrow."
+    with_tiles = interpret([said])
+    assert with_tiles.question is not None and "road map" not in with_tiles.question  # nothing of the map in it
+    monkeypatch.delenv("ROUTEWRIGHT_ROADS_TILES")
+    get_settings.cache_clear()
+    assert interpret([said]) == with_tiles
 
 
 def test_an_address_at_two_places_is_asked_about_with_both(tiles_configured: Path) -> None:
