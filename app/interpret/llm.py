@@ -178,7 +178,7 @@ def validation_text(exc: ValidationError) -> str:
 
 def disagreements(model: ProblemSpec, builtin: ProblemSpec | None) -> list[str]:
     """Notes on the facts where the model's spec and the built-in reading differ: the places and their
-    coordinates, the route count, the depots, the kinds of constraint and the objective."""
+    coordinates, the route count, the depots, the kinds of constraint, the objective and the vehicles."""
     if builtin is None:
         return []
     notes = []
@@ -198,6 +198,7 @@ def disagreements(model: ProblemSpec, builtin: ProblemSpec | None) -> list[str]:
     differ("the depots", ", ".join(model.depot_labels()), ", ".join(builtin.depot_labels()))
     differ("the kinds of constraint", _kinds(model), _kinds(builtin))
     differ("the objective", model.objective.value, builtin.objective.value)
+    differ("the vehicles", _vehicles(model), _vehicles(builtin))
     theirs = {loc.label.casefold(): loc for loc in builtin.locations}
     for loc in model.locations:
         other = theirs.get(loc.label.casefold())
@@ -219,6 +220,20 @@ def _only_in(model: ProblemSpec, builtin: ProblemSpec) -> str:
 
 def _kinds(spec: ProblemSpec) -> str:
     return ", ".join(sorted({c.kind for c in spec.constraints})) or "none"
+
+
+def _vehicles(spec: ProblemSpec) -> str:
+    """Each vehicle by its name with its capacity and shift, in words; "none" for routes of a count."""
+    vehicles = spec.routes.vehicles
+    if vehicles is None:
+        return "none"
+    shown = []
+    for i, v in enumerate(vehicles):
+        said = [f"capacity {', '.join(f'{c:g}' for c in v.capacity)}" if v.capacity else "no capacity"]
+        said += [f"shift {v.shift[0]:g}-{v.shift[1]:g}"] if v.shift is not None else []
+        said += [f"{len(v.breaks)} break(s)"] if v.breaks else []
+        shown.append(f"{v.label(i)} ({', '.join(said)})")
+    return "; ".join(shown)
 
 
 def _route_count(spec: ProblemSpec) -> str:

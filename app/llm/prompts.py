@@ -97,11 +97,24 @@ def _example(template: Template) -> str:
     return f"Example request:\n{template.example_request}\nIts ProblemSpec:\n{_json(spec)}"
 
 
+FLEET_RULES = (
+    "Vehicles of their own: when the request names its vehicles or drivers, gives them different capacities, or "
+    "states a shift, a break, a stop open in several windows, a skill (only one vehicle may serve a stop) or goods "
+    "picked up at one place and delivered at another, write routes.vehicles instead of a count: one entry per "
+    "vehicle, named as the request names it ('Van A', 'van 1', 'Sam'), with its start and end depot, its "
+    "capacity as a list (one number per dimension), its shift [start, end] and its breaks ({name, duration, "
+    "windows: the times it may start in}), all times in minutes since midnight and travel minutes being distance "
+    "divided by speed_factor (the speed in distance units per minute); a stop gets windows (several [start, end]), "
+    "delivery (a list, as the capacity) and skills (a skill only its vehicle lists); a pickup and its delivery are "
+    "one pickup_delivery constraint. With routes.vehicles give no other constraint kind and no demand, prize or "
+    "count. A vehicle that goes back to its depot to reload cannot be stated yet: list it in "
+    f'"{UNVERIFIED}".'
+)
 _RULES = (
     "Write the ProblemSpec of the request in the conversation as one JSON object. Every place the user names is "
     "a location with a unique label and the coordinates given; depots are the labels routes start and end at; "
     "constraints name stops, never depots. If the request states a requirement that no field or constraint kind "
-    f'can express, do not drop it: list it in words in "{UNVERIFIED}".\n\nJSON schema of the answer:\n'
+    f'can express, do not drop it: list it in words in "{UNVERIFIED}".\n\n{FLEET_RULES}\n\nJSON schema of the answer:\n'
 )
 
 
