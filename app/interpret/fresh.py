@@ -126,8 +126,11 @@ def read_message(text: str, settled: frozenset[str] = frozenset()) -> Interpreta
         return Interpretation(question=clash, notes=notes)
     if reading.instance is not None:
         return _spec_from_instance(reading)
-    if reading.address_question is not None:  # an address the road map lacks or has twice: asked, not guessed
-        return Interpretation(question=reading.address_question, notes=[*notes, *reading.notes])
+    if reading.addresses is not None:  # an address the road map lacks or has twice: asked, not guessed
+        asked, names, left_out = reading.addresses.ask(settled)
+        if asked is not None:
+            return Interpretation(question=asked, unread=names, notes=[*notes, *reading.notes])
+        notes += left_out
     rows = [row for row in reading.unread_rows if row not in settled]
     if rows:
         quoted = " and ".join(f'"{row}"' for row in rows[:3])

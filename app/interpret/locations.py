@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 from app.interpret.columns import LOADS_MENTIONED, fill_cell
 from app.interpret.gazetteer import City, candidates, is_near, resolve
@@ -24,6 +24,9 @@ from app.interpret.tables import hint_roles, read_tables
 from app.interpret.units import duration_minutes
 from app.interpret.unplaced import unplaced_in_list, unplaced_in_prose
 from app.problem.spec import ProblemSpec
+
+if TYPE_CHECKING:
+    from app.interpret.street_addresses import AddressReading
 
 _INSTANCE = re.compile(
     r"NODE_COORD_SECTION|EDGE_WEIGHT_SECTION|^\s*CUST(?:OMER)?\s+NO\.|^\s*VEHICLE\s*$", re.MULTILINE | re.IGNORECASE
@@ -51,7 +54,7 @@ class LocationReading:
     instance: ProblemSpec | None = None
     instance_error: str | None = None
     unread_rows: list[str] = field(default_factory=list)  # place rows with a time said in words no reader took
-    address_question: str | None = None  # a street address the road map lacks or has twice (street_addresses.py)
+    addresses: AddressReading | None = None  # with road tiles: their area's addresses (street_addresses.py)
 
 
 def without_examples(text: str) -> str:
@@ -408,14 +411,14 @@ def _street_addresses(body: str, out: LocationReading) -> str:
     the text without them, so that neither the gazetteer nor the unknown-name reader reads them again."""
     from app.interpret.street_addresses import read_street_addresses
 
-    found = read_street_addresses(body)
+    found = read_street_addresses(body, lambda name: (p := out.book.find(name)) is not None and p.located)
     if found is None:
         return body
     for place in found.places:
         out.book.add(place)
     out.notes += found.notes
-    out.address_question = found.question
-    if found.places or found.question:
+    out.addresses = found
+    if found.places or found.unknown or found.ambiguous:
         out.coordinates = "latlon"
     return found.rest
 

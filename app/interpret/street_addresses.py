@@ -8,6 +8,7 @@ stay the gazetteer's: a span that is a town is left to it.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -41,13 +42,45 @@ _MAX_WORDS = 6
 
 @dataclass
 class AddressReading:
-    """The places taken from the index, what was taken for each, the question to ask instead of guessing,
-    and the text with every address (and the town they are in) blanked out for the readers after."""
+    """The places taken from the index, what was taken for each, the names it lacks or has twice (asked
+    about, never guessed), and the text with every address (and the town they are in) blanked out for the
+    readers after."""
 
     places: list[Place] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
-    question: str | None = None
+    unknown: list[str] = field(default_factory=list)
+    ambiguous: list[tuple[str, list[Point]]] = field(default_factory=list)
     rest: str = ""
+
+    def ask(self, settled: frozenset[str] = frozenset()) -> tuple[str | None, list[str], list[str]]:
+        """(the question, the names it quotes, the notes for names already asked about). A name in
+        `settled` was asked about in the turn before: the reply ('skip it', another place) plans without
+        it, and the notes say so."""
+        unknown = [n for n in self.unknown if n not in settled]
+        ambiguous = [(n, points) for n, points in self.ambiguous if n not in settled]
+        left = [n for n in self.unknown if n in settled] + [n for n, _ in self.ambiguous if n in settled]
+        notes = [f'I left out "{name}", as the road map does not say which place it is.' for name in left]
+        if ambiguous:
+            name, points = ambiguous[0]
+            options = " or ".join(_described(p) for p in points[:3])
+            return (
+                f'"{name}" is at {len(points)} different places on the road map: {options}. Which one do you '
+                "mean? Give a street address or place that names only one of them, or reply 'skip it' to plan "
+                "without it.",
+                [name],
+                notes,
+            )
+        if unknown:
+            one = len(unknown) == 1
+            return (
+                f"I could not find {_quoted(unknown)} on the road map of the configured area. Which street "
+                f"address or named place {'is it' if one else 'are they'}? You can also give "
+                f"{'its' if one else 'each one’s'} latitude and longitude ('{unknown[0]}: lat ..., lon ...'), or "
+                f"reply 'skip it' to plan without {'it' if one else 'them'}.",
+                unknown,
+                notes,
+            )
+        return None, [], notes
 
 
 @dataclass
@@ -160,27 +193,11 @@ def _quoted(names: list[str]) -> str:
     return quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + " and " + quoted[-1]
 
 
-def _question(unknown: list[str], ambiguous: list[_Mention]) -> str | None:
-    if ambiguous:
-        first = ambiguous[0]
-        options = " or ".join(_described(p) for p in first.points[:3])
-        return (
-            f'"{first.written}" is at {len(first.points)} different places on the road map: {options}. Which one '
-            "do you mean? Give its latitude and longitude, or a street address that names only one of them."
-        )
-    if unknown:
-        one = len(unknown) == 1
-        return (
-            f"I could not find {_quoted(unknown)} on the road map of the configured area. Which street address "
-            f"or named place {'is it' if one else 'are they'}? Or give "
-            f"{'its latitude and longitude' if one else 'the latitude and longitude of each'}."
-        )
-    return None
-
-
-def read_street_addresses(text: str) -> AddressReading | None:
+def read_street_addresses(text: str, placed: Callable[[str], bool] | None = None) -> AddressReading | None:
     """The addresses and named places of the tiles' area in `text`, or None when no road tiles (or no index
-    beside them) are configured: then nothing is read here and the other readers see the text unchanged."""
+    beside them) are configured: then nothing is read here and the other readers see the text unchanged.
+    A name `placed` says another reader has already put somewhere ("Kamppi shopping centre: lat 60.1688,
+    lon 24.9320") is theirs."""
     tiles = _tiles()
     if tiles is None:
         return None
@@ -192,15 +209,16 @@ def read_street_addresses(text: str) -> AddressReading | None:
     _addresses(text, streets, tiles, mentions)
     _generic(text, tiles, mentions)
     _names(text, keys, tiles, mentions)
+    if placed is not None:
+        mentions = [m for m in mentions if not placed(m.written)]
     out = AddressReading(rest=text)
     if not mentions:
         return out
     if not any(m.points or m.known_street for m in mentions):
         return out  # "Greenway School", "Grand Palm Hotel" and nothing of the map: a request about elsewhere
     mentions.sort(key=lambda m: m.start)
-    unknown = list(dict.fromkeys(m.written for m in mentions if not m.points))
-    ambiguous = [m for m in mentions if len(m.points) > 1]
-    out.question = _question(unknown, ambiguous)
+    out.unknown = list(dict.fromkeys(m.written for m in mentions if not m.points))
+    out.ambiguous = list({m.written: m.points for m in mentions if len(m.points) > 1}.items())
     seen: dict[str, Place] = {}
     for mention in mentions:
         if len(mention.points) != 1:

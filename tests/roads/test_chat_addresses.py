@@ -89,6 +89,27 @@ def test_a_request_about_elsewhere_is_read_as_without_tiles(
     assert interpret([said]) == with_tiles
 
 
+@pytest.mark.parametrize(
+    ("reply", "kept"),
+    [
+        ("skip it", []),
+        ("Kamppi shopping centre: lat 60.1688, lon 24.9320", ["Kamppi shopping centre"]),
+        ("sorry, I meant Kluuvi shopping centre", ["Kluuvi shopping centre"]),
+    ],
+)
+def test_the_reply_to_the_question_is_read(tiles_configured: Path, reply: str, kept: list[str]) -> None:
+    asked = "Start at Mannerheimintie 5, then Kamppi shopping centre, Kaivokatu 1 and Ateneum."
+    result = interpret([asked, reply])
+    assert result.question is None and result.spec is not None, result.question
+    labels = [loc.label for loc in result.spec.locations]
+    assert sorted(labels) == sorted(["Mannerheimintie 5", "Kaivokatu 1", "Ateneum", *kept])
+    left_out = 'I left out "Kamppi shopping centre", as the road map does not say which place it is.'
+    assert (left_out in result.notes) == ("Kamppi shopping centre" not in kept)
+    if kept == ["Kamppi shopping centre"]:  # where the user put it, not a point of the map
+        (kamppi,) = [loc for loc in result.spec.locations if loc.label == "Kamppi shopping centre"]
+        assert (kamppi.lat, kamppi.lon) == (60.1688, 24.9320)
+
+
 def test_an_address_at_two_places_is_asked_about_with_both(tiles_configured: Path) -> None:
     points = look_up("Keskuskatu 5", tiles_configured)
     assert len(points) == 2  # two buildings 180 m apart carry that number on the map
@@ -97,6 +118,14 @@ def test_an_address_at_two_places_is_asked_about_with_both(tiles_configured: Pat
     assert '"Keskuskatu 5" is at 2 different places' in result.question
     for point in points:
         assert f"({point.lat:.4f}, {point.lon:.4f})" in result.question
+    (seven,) = look_up("Keskuskatu 7", tiles_configured)
+    answered = interpret(["Start at Mannerheimintie 5 and visit Keskuskatu 5 and Ateneum.", "I meant Keskuskatu 7"])
+    assert answered.spec is not None, answered.question
+    where = {loc.label: (loc.lat, loc.lon) for loc in answered.spec.locations}
+    assert set(where) == {"Mannerheimintie 5", "Ateneum", "Keskuskatu 7"} and where["Keskuskatu 7"] == (
+        seven.lat,
+        seven.lon,
+    )
 
 
 def test_town_names_still_go_through_the_gazetteer(tiles_configured: Path) -> None:
