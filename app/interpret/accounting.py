@@ -19,7 +19,7 @@ from app.interpret.inline import COORD, MINUS_WORD, coordinate_pair
 from app.interpret.locations import without_examples
 from app.interpret.relative import OFFSET, relative_places, rows_placed_as_said
 from app.interpret.scale import SCALES, unit_km
-from app.interpret.units import clock_minutes
+from app.interpret.units import clock_minutes, decimal_commas
 from app.problem.spec import Metric, ProblemSpec
 
 _KINDS = {
@@ -205,6 +205,7 @@ def unexplained_quantities(
     """(quantity, its sentence) for each quantity of routing the spec does not hold. Clock times count when
     the plan can keep times (it has time windows, or the text says how fast the vehicles go): without a speed
     "I have clinic there from 2pm" cannot change a route."""
+    text = decimal_commas(text)  # "max. 3,8 km": one quantity, as the readers read it
     used = _used_values(spec)
     for kind, values in (also_used or {}).items():  # "at most 30 minutes of walking at 5 km/h": a length limit
         used[kind] |= values

@@ -254,7 +254,8 @@ def _per_route(text: str, book: PlaceBook, mentions: list[Mention], facts: Facts
             finish = later.start in path_ends or _role_of(text, later) in ("end", "finish")
             between = text[inside[0].end : later.start]
             # "ride from home to the Red Lion Inn, sleep there": a day from one base to another
-            finish = finish or bool(departs and (_ON_TO.fullmatch(between) or _SLEEP_AT.search(between)))
+            arrives = _ON_TO.fullmatch(between) or _ARRIVES.fullmatch(between) or _SLEEP_AT.search(between)
+            finish = finish or bool(departs and arrives)
             if finish and later.place.label != base:
                 end = later.place.label
         # "Saturday night we move to X": X is the next day's base; "Friday night I'm at X" is Friday's
@@ -307,6 +308,11 @@ _ON_TO = re.compile(
     r"(?:on\s+|over\s+|across\s+)?(?:to|towards|into|until|till)\s+(?:the\s+)?",
     re.IGNORECASE,
 )  # "from home to the Red Lion Inn", "check out of Hotel Astoria in the morning and drive to Villa Rosa"
+_ARRIVES = re.compile(
+    r"[^.;:!?]{0,50}?\b(?:reach(?:es|ing)?|arriv(?:e|es|ing)\s+(?:at|in)|gets?\s+to|make\s+it\s+to|"
+    r"ends?\s+up\s+(?:at|in))\s+(?:the\s+)?",
+    re.IGNORECASE,
+)  # "start from Guest House K and in the evening he has to reach Guest House W": the day ends at W
 _STAY_BEFORE = re.compile(
     r"\b(?:(?:stay\w*|sleep\w*|based|lodg\w*|overnight|be)\s+(?:in|at)|hotel|nights?\s+(?:at|in)|at|in)\s+(?:the\s+)?$",
     re.IGNORECASE,

@@ -21,8 +21,10 @@ from app.interpret.units import CLOCK, DURATION, clock_minutes, duration_minutes
 
 V = r"[-+]?\d+(?:\.\d+)?"
 DECIMAL_COMMA = r"[-+]?\d+,\d+"
+INTEGER = r"[-+]?\d+(?![\d,.])"
 _PAREN = (
-    rf"\(\s*(?P<e1>{DECIMAL_COMMA})\s*[;|]\s*(?P<e2>{DECIMAL_COMMA})\s*\)|"  # "(5,0; 6,5)": decimal commas
+    # "(2,5 ; 1,5)", "(-4 ; -0,5)": decimal commas
+    rf"\(\s*(?P<e1>{DECIMAL_COMMA}|{INTEGER})\s*[;|]\s*(?P<e2>{DECIMAL_COMMA}|{INTEGER})\s*\)|"
     rf"\(\s*(?P<p1>{V})\s*(?:[,;]|/(?!\d{{4}}))\s*(?P<p2>{V})(?P<pmore>(?:\s*[,;]\s*{V})*)(?P<pnote>\s*[;,]\s*[A-Za-z0-9][^()\n]*)?\s*\)"
     rf"|\[\s*(?P<q1>{V})\s*[,;]\s*(?P<q2>{V})\s*\]"
     rf"|\(\s*(?P<r1>{V})(?:\s*\|\s*|\s+)(?P<r2>{V})\s*\)"
@@ -320,7 +322,8 @@ def _listed_names(gap: str) -> list[str]:
 
 
 _ATTRIBUTE_START = re.compile(
-    rf"\s*(?:[-–—,;:]\s*)?\b{ATTRIBUTE_WORD}\b\s*[:=]?\s*\d|[:,–—-]\s*\d+(?:[.,]\d+)?\s*{LOAD_UNIT}\b",
+    rf"\s*(?:[-–—,;:]\s*)?\b{ATTRIBUTE_WORD}\b\s*[:=]?\s*\d|[:,–—-]\s*\d+(?:[.,]\d+)?\s*{LOAD_UNIT}\b|"
+    rf"\s\d+(?:[.,]\d+)?\s*{LOAD_UNIT}\s*$",
     re.IGNORECASE,
 )  # "shop3 needs 2 boxes": the name ends where what it needs begins
 _OWNED_ROW = re.compile(

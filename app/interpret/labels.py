@@ -68,6 +68,7 @@ _NEEDS_INSIDE = re.compile(rf"\s{NEEDS_WORD}\b\s*[:=]?\s*\d", re.IGNORECASE)
 AMOUNT_PIECE = re.compile(
     rf"\s*\d+(?:[.,]\d+)?\s*(?:{LOAD_UNIT}|(?-i:[a-z]{{3,}}))\s*[,;]?\s*", re.IGNORECASE
 )  # what a place needs, said where its name could be: "6 kids", "3 bouquets" (a number and a lowercase noun)
+_AMOUNT_AT_END = re.compile(rf"(?P<name>.*\S)\s+\d+(?:[.,]\d+)?\s*{LOAD_UNIT}\s*[,;:]?\s*$", re.IGNORECASE)
 ATTRIBUTE_PIECE = re.compile(
     rf"\s*{ATTRIBUTE_WORD}\b\s*[:=]?\s*\d", re.IGNORECASE
 )  # a piece of a row that says what the place needs, not its name
@@ -169,6 +170,8 @@ def _label_before(segment: str, at_line_start: bool) -> str | None:
     if called:
         return clean(called[-1].group(1))
     segment = _strip_qualifiers(segment)
+    if (amount := _AMOUNT_AT_END.match(segment)) and re.search(r"[A-Za-z]", amount.group("name")):
+        segment = amount.group("name") + " "  # "Kiosk am See   2 kegs  (-3|-4)": a column of amounts, then the pair
     segment = _POSITION_AFTER_COMMA.sub(" ", segment)  # "- Restaurant Krone: 180 kg, Position 4/7"
     segment = _WHICH_IS_AT.sub(" ", segment)  # "its Hive, which stands at the origin (0, 0)": the Hive
     segment = re.sub(r"\s+(?:itself|themselves|herself|himself)\b", " ", segment)  # "The pad itself is (0, 0)"

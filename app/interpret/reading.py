@@ -15,6 +15,7 @@ from app.interpret.numbers import digitize
 from app.interpret.places import PlaceBook
 from app.interpret.scale import unit_km
 from app.interpret.translate import to_english
+from app.interpret.units import decimal_commas
 from app.interpret.weekdays import weekdays_as_days
 
 _REMOVE = re.compile(
@@ -78,6 +79,9 @@ _SNAKE_KEY = re.compile(r"(?m)^(?P<lead>[ \t]*(?:-[ \t]+)?)[\"']?(?P<key>[A-Za-z
 # "home_base: Toronto", "max_km_per_day = 80": a key's words, read as the words they are
 
 
+_ABBREVIATED = re.compile(r"\b(max|min|approx|appr|ca|abt|est)\.\s*(?=\d)", re.IGNORECASE)
+
+
 def prepare(text: str, book: PlaceBook | None = None) -> str:
     """The text the constraint readers see: translated common words, digits for number words, no examples."""
     keep = {name for name, _ in book.names()} if book is not None else set()
@@ -90,6 +94,9 @@ def prepare(text: str, book: PlaceBook | None = None) -> str:
             if count:
                 protected[token] = name
     text = _THEN_FOR_THAN.sub(r"\1 than", weekdays_as_days(digitize(text)))
+    text = _ABBREVIATED.sub(
+        r"\1 ", decimal_commas(text)
+    )  # "takes max. 12 kegs": the point ends a word, not the sentence
     text = _THOUSANDS.sub(lambda m: re.sub(r"[,\s]", "", m.group(0)), text)
     text = _HYPHENED_NUMBER.sub(r"\g<noun> \g<n>", text)  # "on Day-1 he stays at X": day 1
     text = _SNAKE_KEY.sub(lambda m: m.group("lead") + m.group("key").replace("_", " "), _json_as_words(text))

@@ -32,6 +32,9 @@ WORDS: dict[str, str] = {
     "almacén": "warehouse",
     "ciudades": "cities",
     "cada": "each",
+    "como máximo": "at most",
+    "como mínimo": "at least",
+    "máximo": "at most",
     # French
     "jours": "days",
     "jour": "day",
@@ -51,6 +54,9 @@ WORDS: dict[str, str] = {
     "villes": "cities",
     "chaque": "each",
     "et": "and",
+    "au maximum": "at most",
+    "au plus": "at most",
+    "au moins": "at least",
     # German
     "tage": "days",
     "tagen": "days",
@@ -70,6 +76,8 @@ WORDS: dict[str, str] = {
     "städte": "cities",
     "jeden": "each",
     "und": "and",
+    "höchstens": "at most",
+    "mindestens": "at least",
     # Italian
     "giorni": "days",
     "giorno": "day",
@@ -84,6 +92,8 @@ WORDS: dict[str, str] = {
     "più breve": "shortest",
     "magazzino": "warehouse",
     "città": "cities",
+    "al massimo": "at most",
+    "almeno": "at least",
     # Portuguese
     "veículos": "vehicles",
     "veículo": "vehicle",
@@ -93,6 +103,8 @@ WORDS: dict[str, str] = {
     "mais curto": "shortest",
     "armazém": "warehouse",
     "cidades": "cities",
+    "no máximo": "at most",
+    "pelo menos": "at least",
 }
 _PATTERN = re.compile(r"\b(" + "|".join(sorted(map(re.escape, WORDS), key=len, reverse=True)) + r")\b", re.IGNORECASE)
 _FOREIGN_HINT = re.compile(

@@ -40,6 +40,19 @@ KM_PER = {
 DISTANCE_UNIT = r"(?:km|kilomet(?:er|re)s?|kms|met(?:er|re)s?|m\b|miles?|mi\b|nm\b|nautical\s+miles?)"
 
 
+_DECIMAL_COMMA = re.compile(
+    r"(?<![\d,.])(?P<i>\d+),(?P<f>\d{1,2})(?=\s*(?:km|kms|kilomet\w*|m|metres?|meters?|mi|miles?|h|hrs?|hours?|"
+    r"mins?|minutes?|kg|t|tons?|tonnes?|l|litres?|liters?|€|eur|euros?|units?)\b)",
+    re.IGNORECASE,
+)
+
+
+def decimal_commas(text: str) -> str:
+    """'max. 3,8 km', '1,5 h': a comma before one or two digits and a unit is a decimal point (a thousands
+    separator has three digits after it). Same length, so spans found in the result fit the text."""
+    return _DECIMAL_COMMA.sub(lambda m: f"{m.group('i')}.{m.group('f')}", text)
+
+
 def clock_minutes(text: str) -> float | None:
     """'9:30' -> 570, '2 pm' -> 840, '14h30' -> 870, 'noon' -> 720; None when it is not a clock time."""
     low = text.strip().lower()
