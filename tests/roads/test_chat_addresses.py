@@ -179,3 +179,18 @@ def test_a_chat_of_helsinki_addresses_through_the_server(tmp_path: Path, helsink
 
 def test_a_place_taken_from_the_index_is_marked_so() -> None:
     assert NOTE and not NOTE.startswith("geonameid")  # fresh.py tells gazetteer-only requests by that prefix
+
+
+def test_a_follow_up_adds_a_place_of_the_map(tiles_configured: Path) -> None:
+    first = "Start at Mannerheimintie 5, then Kaivokatu 1 and Ateneum."
+    planned = interpret([first])
+    assert planned.spec is not None
+    added = interpret([first, "also visit Stockmann"], previous=planned.spec)
+    assert added.spec is not None, added.question
+    (point,) = look_up("Stockmann", tiles_configured)
+    where = {loc.label: (loc.lat, loc.lon) for loc in added.spec.locations}
+    assert where == {
+        **{loc.label: (loc.lat, loc.lon) for loc in planned.spec.locations},
+        "Stockmann": (point.lat, point.lon),
+    }
+    assert any(n.startswith("Stockmann taken as Stockmann (department store)") for n in added.notes)
