@@ -15,6 +15,7 @@ from collections import Counter
 
 from app.interpret.clauses import sentence_around
 from app.interpret.facts import Facts, Prose, VehicleWords
+from app.interpret.fleet_table import fleet_rows
 
 VEHICLE = (
     r"(?:vans?|trucks?|lorr(?:y|ies)|cars?|vehicles?|cargo[ -]bikes?|bikes?|motorbikes?|scooters?|minibus(?:es)?|"
@@ -86,6 +87,12 @@ def read_vehicles(prose: Prose) -> Facts:
             numbered[(noun, traits)] += 1
             name = base if per_noun[(noun, traits)] == 1 else f"{base} {numbered[(noun, traits)]}"
             found.append((at, VehicleWords(name=name, capacity=cap, traits=traits)))
+    for row in fleet_rows(text):  # a fleet table: one vehicle a row
+        amount = re.match(r"\s*(\d+(?:\.\d+)?)", row.cells.get("capacity", ""))
+        at = text.find(row.name)
+        named = bool(re.search(r"[A-Z0-9]", row.name)) and not re.fullmatch(VEHICLE, row.name, re.IGNORECASE)
+        capacity = float(amount.group(1)) if amount else None
+        found.append((at, VehicleWords(name=row.name, capacity=capacity, named=named)))
     found.sort(key=lambda pair: pair[0])
     names = Counter(v.name.casefold() for _, v in found)
     vehicles = [v for _, v in found]

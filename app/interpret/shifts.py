@@ -12,6 +12,7 @@ from __future__ import annotations
 import re
 
 from app.interpret.facts import EVERY, BreakWords, Facts, Prose
+from app.interpret.fleet_table import fleet_rows
 from app.interpret.fleet_vehicles import VEHICLE
 from app.interpret.units import CLOCK, clock_minutes
 
@@ -57,7 +58,7 @@ _BREAK = re.compile(
 )  # "a 30-minute lunch", "half an hour for lunch", "a lunch break of 45 minutes"
 _WITHIN = re.compile(
     rf"\s*(?:break\s+)?,?\s*(?:(?:sometime|some\s+time|taken|to\s+be\s+taken|that\s+must\s+be\s+taken|which\s+must\s+"
-    rf"start|starting)\s+)?(?:(?P<between>between|from)\s+{_SPAN}|(?P<at>at)\s+(?P<t>{TIME})|(?P<before>before|by)\s+"
+    rf"start|starting)\s+)?(?:(?:(?P<between>between|from)\s+)?{_SPAN}|(?P<at>at)\s+(?P<t>{TIME})|(?P<before>before|by)\s+"
     rf"(?P<u>{TIME})|(?P<after>after)\s+(?P<v>{TIME}))",
     re.IGNORECASE,
 )
@@ -128,6 +129,19 @@ def read_shifts(prose: Prose) -> Facts:
         span = _span(match)
         if span is not None:
             facts.shifts.setdefault(EVERY, span)
+    for row in fleet_rows(text):  # a fleet table's row, read as the words "NAME works SHIFT with a BREAK"
+        span_cell = row.cells.get("shift") or (
+            f"{row.cells['start']}-{row.cells['end']}" if "start" in row.cells and "end" in row.cells else ""
+        )
+        cell = row.cells.get("break", "")
+        if not re.search(_BREAK_WORD, cell, re.IGNORECASE):  # "30 min 12-14": a 30 min break 12-14
+            cell = re.sub(rf"^\s*({_DURATION.replace('?P<d>', '').replace('?P<u>', '')})", r"\1 break", cell)
+        words = Prose(f"{row.name} works {span_cell}. {row.name} takes a {cell}.", prose.book, False)
+        part = read_shifts(words) if span_cell or "break" in row.cells else Facts()
+        for key, span in part.shifts.items():
+            facts.shifts.setdefault(key, span)
+        for key, breaks in part.breaks.items():
+            facts.breaks.setdefault(key, []).extend(breaks)
     for match in _BREAK.finditer(text):
         before = text[max(0, match.start() - 40) : match.start()]
         if _NEGATED.search(before):
@@ -136,7 +150,7 @@ def read_shifts(prose: Prose) -> Facts:
         within = None
         after = _WITHIN.match(text, match.end())
         if after is not None:
-            if after.group("between"):
+            if after.group("a"):
                 within = _span(after)
             elif after.group("at") and (t := minutes(after.group("t"))) is not None:
                 within = (t, t + duration)

@@ -244,6 +244,8 @@ def unread_sentences(text: str, book: PlaceBook, latlon: bool) -> list[Unread]:
     for sentence, reading in zip(said, readable, strict=True):
         if len(sentence) > MAX_SENTENCE or not _ANY_CUE.search(sentence):
             continue
+        if sentence.count("|") >= 2 or sentence.count("\t") >= 2:
+            continue  # a table's header or row: data the table readers read (app/interpret/fleet_table.py)
         checks += 1
         if checks > MAX_CHECKS:
             break

@@ -289,3 +289,28 @@ def test_a_follow_up_replaces_only_the_vehicle_it_names() -> None:
     assert merged.shifts == {"Van A": (420.0, 900.0)}
     listed = merge(old, Facts(vehicles=[VehicleWords("truck", 30)]))
     assert [v.name for v in listed.vehicles] == ["truck"]
+
+
+# --- a fleet table --------------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "table",
+    [
+        "Vehicle | Capacity | Shift | Break\nVan A | 12 | 8:00-16:00 | 30 min between 12 and 14\n"
+        "Van B | 20 | 9:00-17:00 |",
+        "| Vehicle | Capacity | Shift | Lunch |\n|---|---|---|---|\n| Van A | 12 | 8:00-16:00 | 30 min 12-14 |\n"
+        "| Van B | 20 | 9:00-17:00 | |",
+        # written after the reader, not tuned on:
+        "Driver\tCapacity\tShift\tBreak\nVan A\t12\t08:00-16:00\t30 minutes 12:00-14:00\nVan B\t20\t09:00-17:00\t",
+    ],
+)
+def test_a_fleet_table_is_one_vehicle_a_row(table: str) -> None:
+    spec = spec_of(f"{TIMED} A needs 4, B needs 8, C needs 9.\n\n{table}")
+    vehicles = spec.routes.vehicles or []
+    assert [(v.name, v.capacity, v.shift) for v in vehicles] == [
+        ("Van A", [12], (480, 960)),
+        ("Van B", [20], (540, 1020)),
+    ]
+    assert [(b.duration, b.windows) for b in vehicles[0].breaks or []] == [(30, [(720, 810)])]
+    assert vehicles[1].breaks is None
