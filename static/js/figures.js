@@ -250,8 +250,9 @@ window.RW = window.RW || {};
     var layout = baseLayout(90 + 46 * rows.length);
     layout.barmode = "overlay";
     layout.hovermode = "closest";
-    layout.margin = {l: 12, r: 16, t: 8, b: 40};
-    layout.legend = {orientation: "h", y: -0.25 - 1.2 / (rows.length + 2)};
+    layout.hoverlabel = {align: "left"};
+    layout.margin = {l: 12, r: 16, t: 36, b: 40};
+    layout.legend = {orientation: "h", x: 0, y: 1, yanchor: "bottom"};  // above: the same place for any fleet
     layout.xaxis = {title: {text: "time", standoff: 4}, zeroline: false};
     layout.yaxis = {type: "category", categoryorder: "array", categoryarray: rows, autorange: "reversed",
                     automargin: true};
