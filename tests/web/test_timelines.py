@@ -209,3 +209,32 @@ def test_the_map_and_the_downloads_read_the_same_arrivals_and_loads() -> None:
         assert points[-1].arrival == pytest.approx(day["finish"])
     unused = route_points(spec, [full[0], ["Depot", "Depot"]])[1]
     assert [p.arrival for p in unused] == [8.0, None]
+
+
+def test_a_break_that_fits_nowhere_is_flagged_not_drawn() -> None:
+    """A lunch window that closed before the shift began: the verifier finds no placement; the day is drawn
+    without it, flagged, and still adds up."""
+    spec = ProblemSpec.model_validate(
+        {
+            "locations": [{"label": "D", "x": 0, "y": 0}, {"label": "A", "x": 3, "y": 4}],
+            "routes": {
+                "vehicles": [
+                    {
+                        "name": "late van",
+                        "start": "D",
+                        "end": "D",
+                        "shift": [5, 20],
+                        "breaks": [{"name": "lunch", "duration": 1, "windows": [[0, 1]]}],
+                    }
+                ]
+            },
+        }
+    )
+    verdict = verify(spec, [["A"]])
+    assert "breaks" in {v.kind for v in verdict.violations}
+    layer = fleet_layer(spec, _best(spec, [["A"]]))
+    assert layer is not None
+    (day,) = layer["vehicles"]
+    assert day["breaks_missed"] is True and day["pauses"] == [] and day["breaks"] == 0
+    assert "break" not in {s["kind"] for s in day["segments"]}
+    assert _lengths(day) == pytest.approx(10.0) == pytest.approx(day["finish"] - day["start"])
