@@ -118,6 +118,8 @@ def _fleet_values(
         numbers.update(float(x) for x in (v.max_tasks, v.max_distance, v.max_travel_time) if x is not None)
         numbers.add(float(v.speed_factor))
     counts.update(float(n) for n in range(1, len(vehicles) + 1))
+    for c in spec.constraints if vehicles else []:
+        loads.update(float(a) for a in getattr(c, "amount", None) or [])  # a shipment's load
 
 
 def _used(value: float, used: set[float]) -> bool:

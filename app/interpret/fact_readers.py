@@ -158,6 +158,12 @@ def _merge_added(name: str) -> Merge:
     return merge
 
 
+def _merge_shipments(old: Facts, new: Facts, merged: Facts) -> None:
+    """Shipments add up; a shipment said again with another amount takes the new one."""
+    _merge_added("shipments")(old, new, merged)
+    merged.shipment_amounts = {**old.shipment_amounts, **new.shipment_amounts}
+
+
 def _keep_old(old: Facts, new: Facts, merged: Facts) -> None:
     """What prose says of places is written into the follow-up's places by read_facts, not merged as facts."""
 
@@ -216,6 +222,6 @@ READERS: tuple[FactReader, ...] = (
     FactReader("shifts and breaks", frozenset({"shifts", "breaks"}), read_shifts, _merge_by_key("shifts", "breaks")),
     FactReader("stop windows", frozenset({"stop_windows"}), read_stop_windows, _merge_by_key("stop_windows")),
     FactReader("skills", frozenset({"skill_rules"}), read_skills, _merge_added("skill_rules")),
-    FactReader("shipments", frozenset({"shipments"}), read_shipments, _merge_added("shipments")),
+    FactReader("shipments", frozenset({"shipments", "shipment_amounts"}), read_shipments, _merge_shipments),
     FactReader("reloads", frozenset({"reloads"}), read_reloads),
 )

@@ -56,6 +56,7 @@ class Facts:
     stop_windows: dict[str, list[tuple[float, float]]] = field(default_factory=dict)  # "open 9-12 and 14-17"
     skill_rules: list[SkillWords] = field(default_factory=list)  # "only the refrigerated van can take the fish"
     shipments: list[tuple[str, str]] = field(default_factory=list)  # (pickup, delivery) of one load
+    shipment_amounts: dict[tuple[str, str], float] = field(default_factory=dict)  # "pick up 3 boxes at A ..."
     reloads: str | None = None  # the sentence saying a vehicle goes back to reload
 
     def assign(self, label: str, route: int) -> None:

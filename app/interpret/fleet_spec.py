@@ -233,7 +233,12 @@ def fleet_problem(places: list[Place], depots: tuple[str, str | None], facts: Fa
             )
         )
     locations = [_location(p, latlon, facts, skills, dims, {start, end}) for p in places]
-    constraints = [PickupDelivery(pickup=a, delivery=b) for a, b in facts.shipments]
+    constraints = [
+        PickupDelivery(
+            pickup=a, delivery=b, amount=[amount] if dims and (amount := facts.shipment_amounts.get((a, b))) else None
+        )
+        for a, b in facts.shipments
+    ]
     out.spec = ProblemSpec(
         locations=locations,
         metric=Metric.haversine_km if latlon else Metric.euclidean,
@@ -309,5 +314,6 @@ def in_words(spec: ProblemSpec) -> str:
         text += f" {label} is open {shown}."
     shipments = [c for c in spec.constraints if isinstance(c, PickupDelivery)]
     for c in shipments:
-        text += f" What is picked up at {c.pickup} is delivered to {c.delivery} by the same vehicle."
+        what = f"The {c.amount[0]:g} picked up" if c.amount else "What is picked up"
+        text += f" {what} at {c.pickup} is delivered to {c.delivery} by the same vehicle."
     return text + " A stop no vehicle can serve is left out, with the reason."

@@ -9,15 +9,32 @@ also keeps both ends on one vehicle and carries the load in between.
 
 from __future__ import annotations
 
+import re
+
 from app.interpret.facts import Facts, Prose
 from app.interpret.mentions import find_mentions
 from app.interpret.ordering import _pairs
 from app.interpret.pickups import pickup_pairs
 
+_AMOUNT = re.compile(
+    r"\b(?P<n>\d+(?:\.\d+)?)\s*(?:boxes|crates?|pallets?|parcels?|packages?|items?|bags?|cases?|kg|tons?|tonnes?|"
+    r"litres?|liters?|units?|cylinders?|sacks?)\b[^.;!?\n\d]{0,40}$",
+    re.IGNORECASE,
+)  # "pick up 3 boxes at A": how much the shipment carries, said before its pickup
+
 
 def read_shipments(prose: Prose) -> Facts:
-    """(pickup, delivery) for each load the prose says is moved from one place to another."""
-    text = prose.text
+    """(pickup, delivery) for each load the prose says is moved from one place to another, and its amount
+    when a number of boxes, crates ... is said between the sentence's start and the pickup."""
+    text, facts = prose.text, Facts()
     pairs = _pairs(text, find_mentions(text, prose.book))
-    found = [(a.place.label, b.place.label) for a, b in pickup_pairs(text, pairs)]
-    return Facts(shipments=list(dict.fromkeys(found)))
+    for a, b in pickup_pairs(text, pairs):
+        pair = (a.place.label, b.place.label)
+        if pair in facts.shipments:
+            continue
+        facts.shipments.append(pair)
+        start = max(text.rfind(c, 0, a.start) for c in ".;!?\n") + 1
+        amount = _AMOUNT.search(text, start, a.start)
+        if amount is not None:
+            facts.shipment_amounts[pair] = float(amount.group("n"))
+    return facts

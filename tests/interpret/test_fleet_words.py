@@ -224,6 +224,17 @@ def test_a_shipment_is_a_pickup_and_delivery_in_a_fleet(text: str) -> None:
     assert verify(spec, [["Post office", "Mrs Lee", "Baker"], []]).feasible
 
 
+def test_a_shipment_s_amount_rides_between_its_ends() -> None:
+    """15 boxes do not fit Van A (12): the verifier reports its route, and Van B (20) carries them."""
+    spec = spec_of(
+        f"{POST} Van A (cap 12), Van B (cap 20). Pick up 15 boxes at the post office and deliver them to Mrs Lee."
+    )
+    (shipment,) = [c for c in spec.constraints if isinstance(c, PickupDelivery)]
+    assert shipment.amount == [15]
+    assert not verify(spec, [["Post office", "Mrs Lee"], ["Baker"]]).feasible
+    assert verify(spec, [["Baker"], ["Post office", "Mrs Lee"]]).feasible
+
+
 @pytest.mark.parametrize(
     "text",
     [  # written after the reader, not tuned on; neither is read yet, and neither is planned as something else
