@@ -317,3 +317,61 @@ def in_words(spec: ProblemSpec) -> str:
         what = f"The {c.amount[0]:g} picked up" if c.amount else "What is picked up"
         text += f" {what} at {c.pickup} is delivered to {c.delivery} by the same vehicle."
     return text + " A stop no vehicle can serve is left out, with the reason."
+
+
+def fleet_facts_from_spec(spec: ProblemSpec, facts: Facts) -> None:
+    """A solved fleet spec read back into `facts` (and what fleet_problem needs to build it again), so a
+    follow-up can change one vehicle and keep the rest: the depot, each vehicle by name with its capacity,
+    shift and breaks, the stops' windows and skills, the shipments, the speed and the vehicles' limits.
+    (app/interpret/specfacts.py reads the other specs back; it calls this for routes.vehicles.)"""
+    vehicles = spec.routes.vehicles or []
+    if not vehicles:
+        return
+    first = vehicles[0]
+    facts.start, facts.end = first.start, first.end if first.end not in (None, first.start) else None
+    facts.open_end = True if first.end is None else None
+    facts.count = facts.max_count = facts.free_count = None
+    facts.vehicles = [
+        VehicleWords(name=v.label(i), capacity=v.capacity[0] if v.capacity else None, named=True)
+        for i, v in enumerate(vehicles)
+    ]
+    facts.shifts = {v.label(i): (float(v.shift[0]), float(v.shift[1])) for i, v in enumerate(vehicles) if v.shift}
+    facts.breaks = {
+        v.label(i): [
+            BreakWords(
+                duration=float(b.duration),
+                within=(b.windows[0][0], b.windows[0][1] + b.duration if b.windows[0][1] < FAR else FAR)
+                if b.windows
+                else None,
+                name=b.name or "break",
+            )
+            for b in v.breaks
+        ]
+        for i, v in enumerate(vehicles)
+        if v.breaks
+    }
+    facts.stop_windows = {
+        loc.label: [(float(a), float(b)) for a, b in loc.windows] for loc in spec.locations if loc.windows
+    }
+    facts.skill_rules = [
+        SkillWords(vehicle=v.label(i), target=loc.label, sentence=f"only {v.label(i)} serves {loc.label}")
+        for loc in spec.locations
+        if loc.skills
+        for i, v in enumerate(vehicles)
+        if set(loc.skills) <= set(v.skills or [])
+    ]
+    shipments = [c for c in spec.constraints if isinstance(c, PickupDelivery)]
+    facts.shipments = [(c.pickup, c.delivery) for c in shipments]
+    facts.precedence = [(c.pickup, c.delivery, True) for c in shipments]
+    facts.shipment_amounts = {(c.pickup, c.delivery): c.amount[0] for c in shipments if c.amount}
+    facts.speed = first.speed_factor if all(v.speed_factor == first.speed_factor for v in vehicles) else None
+    facts.max_length = first.max_distance
+    facts.max_stops = first.max_tasks
+
+
+def fleet_places(spec: ProblemSpec, places: list[Place]) -> None:
+    """The stops' amounts as the demands fleet_problem makes deliveries of again."""
+    for place in places:
+        loc = next((loc for loc in spec.locations if loc.label == place.label), None)
+        if loc is not None and loc.delivery:
+            place.demand = loc.delivery[0]

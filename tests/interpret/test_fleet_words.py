@@ -325,3 +325,31 @@ def test_a_fleet_table_is_one_vehicle_a_row(table: str) -> None:
     ]
     assert [(b.duration, b.windows) for b in vehicles[0].breaks or []] == [(30, [(720, 810)])]
     assert vehicles[1].breaks is None
+
+
+def test_a_fleet_spec_reads_back_into_facts_that_build_it_again() -> None:
+    """fleet_facts_from_spec: what a follow-up needs of the previous fleet problem, so a change to one
+    vehicle ("Van B carries 25 now", merged by fact_readers.merge) keeps every other fact."""
+    from app.interpret.fact_readers import merge
+    from app.interpret.facts import Facts
+    from app.interpret.fleet_spec import fleet_facts_from_spec, fleet_places, fleet_problem
+    from app.interpret.reading import read_facts
+    from app.interpret.specfacts import book_from_spec
+
+    spec = spec_of(
+        f"{SHOP} Van A (cap 8) works 8:00-16:00 with a 30-minute lunch between 12 and 14, Van B (cap 10) works "
+        "9-17. Only Van B can serve the Dairy. The Bakery is open 9-12 and 14-17. Speed 1 unit per minute."
+    )
+    old = Facts()
+    fleet_facts_from_spec(spec, old)
+    places = list(book_from_spec(spec))
+    fleet_places(spec, places)
+    again = fleet_problem(places, ("Depot", None), old, latlon=False).spec
+    assert again == spec
+    book = book_from_spec(spec)
+    changed = merge(old, read_facts("Van B carries 25 now.", book, False))
+    rebuilt = fleet_problem(places, ("Depot", None), changed, latlon=False).spec
+    assert rebuilt is not None and rebuilt.routes.vehicles is not None
+    assert [(v.name, v.capacity) for v in rebuilt.routes.vehicles] == [("Van A", [8]), ("Van B", [25])]
+    assert rebuilt.routes.vehicles[0].breaks == spec.routes.vehicles[0].breaks  # type: ignore[index]
+    assert rebuilt.location("Bakery").windows == [(540, 720), (840, 1020)]
