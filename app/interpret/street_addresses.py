@@ -193,6 +193,50 @@ def _quoted(names: list[str]) -> str:
     return quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + " and " + quoted[-1]
 
 
+_BASES = (
+    "depot|shop|office|warehouse|home|base|yard|hq|store|bakery|hotel|hub|kitchen|studio|garage|workshop|"
+    "flat|apartment|house|school|restaurant|cafe|café"
+)
+_BASE_BEFORE = re.compile(
+    rf"\b(?:the|our|my)\s+(?P<noun>(?:\w+\s+)?(?:{_BASES}))\s*(?:,|\(|:|\bat\b|\bon\b|\bin\b|\bis\s+at\b)\s*$",
+    re.IGNORECASE,
+)
+_ROW_NOISE = re.compile(r"^[\s|*•·>-]*(?:\d{1,3}[.)]\s+)?|[\s|*•·:;,()–-]+$")
+_ROW_LINK = re.compile(r"[\s|:;,()–-]+(?:(?:is|lives|works|at|on)\s+)*$", re.IGNORECASE)
+
+
+def _row_name(
+    text: str, mention: _Mention, mentions: list[_Mention], towns: frozenset[str]
+) -> tuple[str, tuple[int, int]] | None:
+    """The name a row gives its address ("- Anna: Kaivokatu 1", "| depot | Mannerheimintie 5 |", "Cafe Sofia,
+    Pohjoisesplanadi 33", "Ben (Aleksanterinkatu 52)"), with where it is: the row's only address, written
+    before it, of at most four words that are capitalised or a base ('depot'), and nothing else on the row
+    but a postcode and town."""
+    line_start = text.rfind("\n", 0, mention.start) + 1
+    line_end = text.find("\n", mention.end)
+    line_end = len(text) if line_end < 0 else line_end
+    if sum(1 for m in mentions if line_start <= m.start < line_end) != 1:
+        return None
+    after = text[mention.end : line_end]
+    for town in towns:
+        after = re.sub(rf"(?:\b\d{{5}}\s+)?\b{re.escape(town)}\b", " ", after)
+    if re.search(r"\w", after):
+        return None  # "Anna: Kaivokatu 1, at 9:00": more than a name and its address
+    before = _ROW_LINK.sub("", text[line_start : mention.start])
+    lead = _ROW_NOISE.match(before)
+    start = line_start + (lead.end() if lead else 0)
+    name = text[start : line_start + len(before)].strip()
+    words = name.split()
+    if not 1 <= len(words) <= 4 or re.search(r"[^\w\s&'’.-]", name):
+        return None
+    bases = re.compile(rf"^(?:{_BASES})$", re.IGNORECASE)
+    if not all(w[0].isupper() or bases.match(w) for w in words) or all(
+        w.lower() in COMMON and not bases.match(w) for w in words
+    ):
+        return None  # "Start at": words of a sentence, no name
+    return name, (start, start + len(name))
+
+
 def read_street_addresses(text: str, placed: Callable[[str], bool] | None = None) -> AddressReading | None:
     """The addresses and named places of the tiles' area in `text`, or None when no road tiles (or no index
     beside them) are configured: then nothing is read here and the other readers see the text unchanged.
@@ -220,22 +264,32 @@ def read_street_addresses(text: str, placed: Callable[[str], bool] | None = None
     out.unknown = list(dict.fromkeys(m.written for m in mentions if not m.points))
     out.ambiguous = list({m.written: m.points for m in mentions if len(m.points) > 1}.items())
     seen: dict[str, Place] = {}
+    spans = [(m.start, m.end) for m in mentions]
     for mention in mentions:
         if len(mention.points) != 1:
             continue
-        label = re.sub(r"^the\s+", "", mention.written, flags=re.IGNORECASE)
-        label = label[0].upper() + label[1:]
+        written = re.sub(r"^the\s+", "", mention.written, flags=re.IGNORECASE)
+        written = written[0].upper() + written[1:]
+        named = _row_name(text, mention, mentions, towns)
+        label = named[0] if named else written
         point = mention.points[0]
         place = seen.get(label.casefold())
         if place is None:
             place = Place(label=label, lat=point.lat, lon=point.lon, note=NOTE)
-            place.aliases |= {mention.written, f"the {label}"}
+            place.aliases |= {mention.written, written, f"the {written}"} - {label}
             seen[label.casefold()] = place
             out.places.append(place)
-            out.notes.append(f"{label} taken as {_described(point)}.")
+            said = f"{label}: {written}" if named else label
+            out.notes.append(f"{said} taken as {_described(point)}.")
+        if named:
+            spans.append(named[1])
+        base = _BASE_BEFORE.search(text, 0, mention.start)
+        if base is not None and not named:  # "from our shop at Mannerheimintie 5": the shop is there
+            noun = base.group("noun")
+            place.aliases |= {noun, f"the {noun}", f"our {noun}", f"my {noun}"}
     rest = list(text)
-    for mention in mentions:
-        rest[mention.start : mention.end] = " " * (mention.end - mention.start)
+    for start, end in spans:
+        rest[start:end] = " " * (end - start)
     blanked = "".join(rest)
     for town in sorted(towns, key=len, reverse=True):  # "Mannerheimintie 5, 00100 Helsinki": where, not a stop
         blanked = re.sub(rf"(?:\b\d{{5}}\s+)?\b{re.escape(town)}\b", lambda m: " " * len(m.group(0)), blanked)

@@ -194,3 +194,31 @@ def test_a_follow_up_adds_a_place_of_the_map(tiles_configured: Path) -> None:
         "Stockmann": (point.lat, point.lon),
     }
     assert any(n.startswith("Stockmann taken as Stockmann (department store)") for n in added.notes)
+
+
+@pytest.mark.parametrize(
+    "request_text",
+    [
+        "| customer | address |\n|---|---|\n| depot | Mannerheimintie 5 |\n| Anna | Kaivokatu 1 |\n"
+        "| Ben | Bulevardi 2 |",
+        "Start at the depot.\n- depot: Mannerheimintie 5\n- Anna: Kaivokatu 1\n- Ben (Bulevardi 2, 00120 Helsinki)",
+    ],
+    ids=["table", "list"],
+)
+def test_a_row_names_its_address(tiles_configured: Path, request_text: str) -> None:
+    result = interpret([request_text])
+    assert result.spec is not None, result.question
+    where = {loc.label: (loc.lat, loc.lon) for loc in result.spec.locations}
+    assert set(where) == {"depot", "Anna", "Ben"} and result.spec.routes.start == "depot"
+    for label, written in (("depot", "Mannerheimintie 5"), ("Anna", "Kaivokatu 1"), ("Ben", "Bulevardi 2")):
+        (point,) = look_up(written, tiles_configured)
+        assert where[label] == (point.lat, point.lon)  # Anna is a customer here, not the town in Ukraine
+        assert f"{label}: {written} taken as {point.describe()}" in " ".join(result.notes)
+
+
+def test_a_base_named_before_its_address_is_that_address(tiles_configured: Path) -> None:
+    said = "Deliveries from our shop at Mannerheimintie 5:\n- Kaivokatu 1\n- Bulevardi 2\nBack to the shop at the end."
+    result = interpret([said])
+    assert result.spec is not None, result.question
+    assert result.spec.routes.start == "Mannerheimintie 5"
+    assert sorted(loc.label for loc in result.spec.locations) == ["Bulevardi 2", "Kaivokatu 1", "Mannerheimintie 5"]
