@@ -212,7 +212,7 @@ def test_a_row_names_its_address(tiles_configured: Path, request_text: str) -> N
     assert set(where) == {"depot", "Anna", "Ben"} and result.spec.routes.start == "depot"
     for label, written in (("depot", "Mannerheimintie 5"), ("Anna", "Kaivokatu 1"), ("Ben", "Bulevardi 2")):
         (point,) = look_up(written, tiles_configured)
-        assert where[label] == (point.lat, point.lon)  # Anna is a customer here, not the town in Ukraine
+        assert where[label] == (point.lat, point.lon)  # Anna is a customer here, not the town in Russia
         assert f"{label}: {written} taken as {point.describe()}" in " ".join(result.notes)
 
 
