@@ -171,6 +171,11 @@ def assemble(book: PlaceBook, facts: Facts, latlon: bool, groups: list[list[str]
     if fleet_wanted(facts) and depot is not None and not facts.per_route:
         return _fleet(book, facts, latlon, out)
     out.notes += [note] if (note := untimed_shift(facts)) else []
+    if facts.reloads:  # no solver keeps a reload within one vehicle's day yet: each trip is its own route
+        out.notes.append(
+            f"I planned going back to {depot} to reload as separate trips, one route each, from {depot} and back; "
+            "nothing ties the trips to one vehicle's day."
+        )
     routes = _routes(facts, depot, len(book))
     if isinstance(routes, str):
         out.missing = routes

@@ -262,8 +262,10 @@ def test_reloads_in_a_fleet_are_asked_about_quoting_the_sentence() -> None:
 
 def test_reloads_without_a_fleet_are_trips_said_plainly() -> None:
     """One van and no shift: going back to reload is as many trips as needed, each trip a route."""
-    spec = spec_of(f"{PLACES} The van carries 15 and can go back to the depot to reload.")
+    text = f"{PLACES} The van carries 15 and can go back to the depot to reload."
+    spec = spec_of(text)
     assert spec.routes.vehicles is None and spec.routes.count is None
+    assert any("separate trips" in n for n in interpret([text]).notes)
 
 
 @pytest.mark.parametrize(
