@@ -20,6 +20,7 @@ from typing import Any, Protocol, TypeVar
 from pydantic import ValidationError
 
 from app.interpret.matching import pathway
+from app.interpret.street_addresses import pin_to_index
 from app.interpret.types import Interpretation
 from app.library.loader import Template, get_template, load_templates
 from app.library.match import closest_template
@@ -100,6 +101,8 @@ def _interpret(messages: list[str], previous: ProblemSpec | None, client: Chat, 
     if choice is not None and template_id != choice.id:
         notes.append(f"The model took this for the template {choice.id!r}, but its formulation is not exactly that.")
     notes += [f"Not verified mathematically (the model was asked to respect it): {text}" for text in unverified]
+    spec, pinned = pin_to_index(spec, builtin)  # street addresses at the road map's points, not the model's guess
+    notes += pinned
     notes += disagreements(spec, builtin.spec) if builtin.spec is not None else [UNCHECKED_READING]
     reading = Interpretation(spec=spec, template=template_id, pathway=way, notes=notes, interpreter="llm")
     return LlmReading(reading, unverified)

@@ -15,6 +15,8 @@ from pathlib import Path
 from app.interpret.gazetteer import candidates
 from app.interpret.places import Place
 from app.interpret.realplaces import COMMON
+from app.interpret.types import Interpretation
+from app.problem.spec import Location, ProblemSpec
 from app.roads.addresses import GENERIC, Point, index_of, look_up, normalise
 
 NOTE = "road map index"  # Place.note of a place taken from the index (the gazetteer's say "geonameid ...")
@@ -295,3 +297,32 @@ def read_street_addresses(text: str, placed: Callable[[str], bool] | None = None
         blanked = re.sub(rf"(?:\b\d{{5}}\s+)?\b{re.escape(town)}\b", lambda m: " " * len(m.group(0)), blanked)
     out.rest = blanked
     return out
+
+
+_TAKEN = re.compile(r"^(?P<label>.+?)(?:: .+?)? taken as .+ \((?P<lat>-?\d+\.\d{4}), (?P<lon>-?\d+\.\d{4})\)\.$")
+
+
+def pin_to_index(model: ProblemSpec, builtin: Interpretation) -> tuple[ProblemSpec, list[str]]:
+    """The model's reading with its places that the built-in reading took from the road map's index put at
+    the index's points (a model guesses where "Mannerheimintie 5" is; the index knows), and the built-in's
+    words for each; places the model gave on a plane, or that the index did not give, are left as they are."""
+    if builtin.spec is None:
+        return model, []
+    theirs = {loc.label.casefold(): loc for loc in builtin.spec.locations}
+    taken: dict[str, tuple[Location, str]] = {}
+    for note in builtin.notes:
+        match = _TAKEN.match(note)
+        known = theirs.get(match.group("label").casefold()) if match else None
+        if match and known is not None and known.lat is not None and known.lon is not None:
+            if (f"{known.lat:.4f}", f"{known.lon:.4f}") == (match.group("lat"), match.group("lon")):
+                taken[known.label.casefold()] = (known, note)
+    locations, notes = [], []
+    for loc in model.locations:
+        hit = taken.get(loc.label.casefold())
+        if hit is not None and loc.lat is not None and loc.lon is not None:
+            loc = loc.model_copy(update={"lat": hit[0].lat, "lon": hit[0].lon})
+            notes.append(hit[1])
+        locations.append(loc)
+    if not notes:
+        return model, []
+    return model.model_copy(update={"locations": locations}), notes

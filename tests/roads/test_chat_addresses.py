@@ -222,3 +222,38 @@ def test_a_base_named_before_its_address_is_that_address(tiles_configured: Path)
     assert result.spec is not None, result.question
     assert result.spec.routes.start == "Mannerheimintie 5"
     assert sorted(loc.label for loc in result.spec.locations) == ["Bulevardi 2", "Kaivokatu 1", "Mannerheimintie 5"]
+
+
+def test_a_models_reading_gets_the_index_points(tiles_configured: Path) -> None:
+    """The model guesses where the addresses are (a few hundred metres off); its places that the built-in
+    reading took from the index are put at the index's points, and the answer says what was taken."""
+    import json
+    from typing import Any
+
+    from app.interpret.llm import interpret_with_llm
+    from app.llm.client import ChatClient
+    from tests.llm.scripted import Reply, ScriptedServer, purpose_of
+
+    request = ["Start at Mannerheimintie 5, then Kaivokatu 1 and Ateneum, and back."]
+    builtin = interpret(request)
+    assert builtin.spec is not None
+    guessed = [
+        {"label": loc.label, "lat": round(loc.lat + 0.003, 4), "lon": round(loc.lon - 0.004, 4)}  # type: ignore[operator]
+        for loc in builtin.spec.locations
+    ]
+    spec = {"metric": "haversine_km", "locations": guessed, "routes": {"count": 1, "start": "Mannerheimintie 5"}}
+
+    def script(body: dict[str, Any], number: int) -> Reply:
+        if purpose_of(body) == "match":
+            return Reply(json.dumps({"template": "none", "reason": "scripted"}))
+        return Reply(json.dumps(spec))
+
+    with ScriptedServer(script) as server, ChatClient(server.url, "scripted", timeout_s=5.0, max_retries=0) as chat:
+        reading = interpret_with_llm(request, None, chat, builtin)
+    assert reading.interpreter == "llm" and reading.spec is not None, reading.notes
+    where = {loc.label: (loc.lat, loc.lon) for loc in reading.spec.locations}
+    assert where == {loc.label: (loc.lat, loc.lon) for loc in builtin.spec.locations}
+    for note in builtin.notes:
+        if " taken as " in note:
+            assert note in reading.notes
+    assert not any("disagree on where" in n for n in reading.notes)
