@@ -7,9 +7,10 @@ from __future__ import annotations
 
 import re
 
+from app.interpret.amount_units import mixed_units_question
 from app.interpret.conclude import safe_conclude
 from app.interpret.fact_readers import merge
-from app.interpret.fresh import read_message, resolve_groups
+from app.interpret.fresh import carries_loads, read_message, resolve_groups
 from app.interpret.gazetteer import resolve
 from app.interpret.locations import KnownFrame, read_locations
 from app.interpret.places import Place
@@ -80,6 +81,9 @@ def follow_up(
     result = safe_conclude(
         book, facts, latlon, groups, text, [*unlocated, *unplaced], reading.ambiguous, [*notes, *reading.notes], settled
     )
+    if result.spec is not None and carries_loads(result.spec):
+        if (mixed := mixed_units_question(history + "\n" + text)) is not None:
+            return Interpretation(question=mixed, notes=notes)  # "0.5 t more for B" beside "van carries 800 kg"
     if result.spec is not None:
         changes = describe_changes(previous, result.spec)
         unchanged = changes == [NOTHING_CHANGED] and expect_change and text.strip() not in settled

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import re
 
+from app.interpret.amount_units import mixed_units_question
 from app.interpret.conclude import safe_conclude
 from app.interpret.depots import DEPOT_WORDS, depot_fallback, unlisted_base
 from app.interpret.facts import Facts
@@ -26,6 +27,7 @@ from app.interpret.refusals import (
 from app.interpret.tables import without_tables
 from app.interpret.types import Interpretation
 from app.interpret.units import CLOCK_RE
+from app.problem.spec import ProblemSpec
 
 NAME = "builtin"
 
@@ -197,4 +199,11 @@ def read_message(text: str, settled: frozenset[str] = frozenset()) -> Interpreta
         [*notes, *reading.notes],
         settled,
     )
+    if result.spec is not None and carries_loads(result.spec) and (mixed := mixed_units_question(text)) is not None:
+        return Interpretation(question=mixed, notes=result.notes)  # 1.2 m³ beside litres would load as 1.2
     return result.model_copy(update={"interpreter": NAME})
+
+
+def carries_loads(spec: ProblemSpec) -> bool:
+    """The plan loads vehicles: a capacity, or an amount at some stop."""
+    return any(c.kind == "capacity" for c in spec.constraints) or any(loc.demand for loc in spec.locations)

@@ -35,7 +35,7 @@ _LATLON = (
     rf"\b(?:lon|lng|long|longitude)\s*[=:]?\s*(?P<l2>{V})"
 )
 _BARE = (
-    rf"(?<![\w.:/+-])(?!0\d)(?P<b1>{V})\s*(?:,\s*|\s+;\s+|\s+)(?!0\d)(?P<b2>{V})(?P<bmore>(?:\s*,\s*{V}(?![\d.]|\s*[-–—]\s*\d))*)"
+    rf"(?<![\w.:/+-])(?!0\d)(?P<b1>{V})\s*(?:,\s*|\s+;\s+|\s+(?!{V}\s*,\s*[-+]?\d))(?!0\d)(?P<b2>{V})(?P<bmore>(?:\s*,\s*{V}(?![\d.]|\s*[-–—]\s*\d))*)"
     rf"(?!\.\d|[\w/]|:\d|\s*(?:am|pm|%|€|\$|£|kg|km|tons?|tonnes?|units|pallets|boxes|crates|parcels|items|cages|"
     rf"bags|pcs|pieces)\b)"
 )

@@ -68,6 +68,11 @@ _NEEDS_INSIDE = re.compile(rf"\s{NEEDS_WORD}\b\s*[:=]?\s*\d", re.IGNORECASE)
 AMOUNT_PIECE = re.compile(
     rf"\s*\d+(?:[.,]\d+)?\s*(?:{LOAD_UNIT}|(?-i:[a-z]{{3,}}))\s*[,;]?\s*", re.IGNORECASE
 )  # what a place needs, said where its name could be: "6 kids", "3 bouquets" (a number and a lowercase noun)
+_UNIT_NUMBER = re.compile(
+    r"\s*(?:unit|flat|apt|apartment|suite|bay|gate|block|building|bldg|plot|shop|room|floor|no\.?|number|dock|hangar|"
+    r"stand|stall|pitch|berth|lot|house)\s*\d+[a-z]?\s*",
+    re.IGNORECASE,
+)  # "Unit 3" before a comma and a site: an address's unit, part of the name
 _AMOUNT_AT_END = re.compile(rf"(?P<name>.*\S)\s+\d+(?:[.,]\d+)?\s*{LOAD_UNIT}\s*[,;:]?\s*$", re.IGNORECASE)
 ATTRIBUTE_PIECE = re.compile(
     rf"\s*{ATTRIBUTE_WORD}\b\s*[:=]?\s*\d", re.IGNORECASE
@@ -223,6 +228,8 @@ def _label_before(segment: str, at_line_start: bool) -> str | None:
         head, tail = segment.rsplit(",", 1)
         if _WHERE_IT_IS.match(tail) and clean(head):  # "Lighthouse Café, next to the ferry pier: 18 across"
             tail = ""
+        elif _UNIT_NUMBER.fullmatch(_BULLET.sub("", head)) and clean(tail) and at_line_start:
+            head, tail = "", f"{clean(_BULLET.sub('', head))}, {clean(tail)}"  # "Unit 3, Mill Yard: 17, -2": one name
         if clean(tail) or not clean(head):
             segment = tail
             at_line_start = False

@@ -126,11 +126,27 @@ _BRACKET_NOTE = re.compile(
 )
 
 
+_ROLE_WORD = (
+    r"(?:start(?:ing)?|end(?:ing)?|finish|return|depot|home\s+base|base|hq|home|origin|start\s+point|end\s+point)"
+)
+_ROLE_NOTE = re.compile(
+    rf"^(?P<name>\S.*?\S)\s*\(\s*(?:the\s+|our\s+|my\s+)?{_ROLE_WORD}(?:\s*(?:/|&|\+|,|and|or)\s*{_ROLE_WORD})*"
+    r"(?:\s+(?:point|here|of\s+(?:every|each)\s+(?:day|route|trip)))?\s*\)$",
+    re.IGNORECASE,
+)
+
+
 def _split_bracket_notes(out: LocationReading) -> None:
     """'Rifugio Alpe (hut)' is Rifugio Alpe, also called the hut: prose says "based at Rifugio Alpe (the
     hut)" or "back at the hut". Kept whole when two places share the name before the brackets
     ('Store (north)', 'Store (south)')."""
     places = list(out.book)
+    for place in places:  # "Office (start/end)", "Yard (depot)": the bracket says what the place is for
+        role = _ROLE_NOTE.match(place.label)
+        if role and out.book.find(role.group("name")) in (None, place):
+            place.aliases.add(place.label)
+            place.label = role.group("name")
+            place.role = place.role or "depot"
     matches = {id(p): _BRACKET_NOTE.match(p.label) for p in places}
     names = [m.group("name").lower() for m in matches.values() if m]
     taken = {p.label.lower() for p in places if not matches[id(p)]}
@@ -398,6 +414,26 @@ _ARROW_WORD = {"→": "east", "←": "west", "↑": "north", "↓": "south"}
 _ARROW_PAIR = re.compile(rf"(?P<a>{V})\s*(?P<h>[→←])\s*[,;/]?\s*(?P<b>{V})\s*(?P<v>[↑↓])")
 
 
+_LEADER = re.compile(
+    r"(?m)^(?P<name>[ \t]*(?:[-*•][ \t]+)?\S[^\n]*?\S)(?:[ \t]+\.{2,}|\.{3,}|[ \t]*…+|[ \t]\.(?=[ \t]))[ \t]*"
+    r"(?=[-+(\[]?\d[^\n]*$)"
+)  # dots after a space, or three or more: "t=2..6" is a range, not a leader
+
+
+def _dot_leaders(body: str) -> str:
+    """'Abbey Farm Shop ........ 5, 6', 'Bell & Candle Antiques . 14, 8': a row of a dotted list, the dots
+    leading from the name to its numbers, read as 'Abbey Farm Shop: 5, 6' when the name is a name, not a
+    description. Same length, line for line."""
+
+    def colon(match: re.Match[str]) -> str:
+        name = match.group("name")
+        if re.search(r"\s[-–—]\s|[()]", name) or name.count(",") > 1 or len(name.split()) > 6:
+            return match.group(0)  # "Job 1  Mrs Okafor, 22 Linden Close - leaking cistern ....": left to ask
+        return name + ":" + " " * (len(match.group(0)) - len(name) - 1)
+
+    return _LEADER.sub(colon, body)
+
+
 def _arrow_pairs(body: str) -> str:
     """'2.0→ 1.5↑', '3.5→ -0.5↑': a pair marked with arrows after its numbers is a grid reference, east then
     north ('40 east 22 north'). Only the pair of marks: an arrow alone is an order ('Depot → A → B')."""
@@ -429,7 +465,7 @@ def read_locations(text: str, frame: KnownFrame | None = None) -> LocationReadin
     out = LocationReading()
     if _read_instance(text, out):
         return out
-    body = _arrow_pairs(_coordinate_words(without_examples(text)))
+    body = _dot_leaders(_arrow_pairs(_coordinate_words(without_examples(text))))
     structured = read_structured(body)
     if structured is not None:
         for place in structured.places:

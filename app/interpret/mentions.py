@@ -80,6 +80,14 @@ class _Node:
         return r"\s+" if self.token == _SPACE else re.escape(self.token)
 
 
+_TITLE = re.compile(r"^(?P<t>Mr|Mrs|Ms|Dr|St|Mt|Prof|Fr|Sr|Jr)(?P<p>\.?)(?=\s)")
+
+
+def _toggle_point(match: re.Match[str]) -> str:
+    """'Mr.' -> 'Mr', 'Dr' -> 'Dr.': a title is written with and without its point."""
+    return match.group("t") + ("" if match.group("p") else ".")
+
+
 def find_mentions(text: str, book: PlaceBook) -> list[Mention]:
     """Every mention of a known place, in text order."""
     places: dict[str, Place] = {}
@@ -88,8 +96,9 @@ def find_mentions(text: str, book: PlaceBook) -> list[Mention]:
     for name, place in book.names():
         if name.isdigit() or not name.strip():  # '2' in '2 vans' is a number; numbered places are 'city 2'
             continue
-        places.setdefault(key(name), place)
-        (short if len(name) <= 2 else long).append(name)
+        for variant in dict.fromkeys((name, _TITLE.sub(_toggle_point, name))):  # "Mr. Rao" is also "Mr Rao"
+            places.setdefault(key(variant), place)
+            (short if len(variant) <= 2 else long).append(variant)
     candidates: list[tuple[int, int]] = []
     for pattern in (_alternation(long, re.IGNORECASE), _alternation(short, 0)):
         if pattern is not None:

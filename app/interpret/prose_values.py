@@ -50,7 +50,8 @@ _NOT_BEFORE = re.compile(
     re.IGNORECASE,
 )
 _ANY_WINDOW = re.compile(
-    rf"^\s*(?:\([^)]*\)\s*)?{_ROW_NOTE}(?:[:=\-–]\s*|(?:'s)?\s*(?:time\s+)?window\s*(?:is|:|=)?\s*|is\s+(?:only\s+)?open\s+|"
+    rf"^\s*(?:\([^)]*\)\s*)?{_ROW_NOTE}(?:[:=\-–]\s*|(?:['’]s)?\s*(?:(?:time|visit|delivery|new)\s+)?(?:window|slot)\s*"
+    rf"(?:is|:|=|has\s+(?:changed|moved)\s+to)?\s*(?:now\s+|changed\s+to\s+|moved\s+to\s+)?|is\s+(?:only\s+)?open\s+|"
     rf"open\s+|available\s+)?(?P<w>(?:from\s+|between\s+|after\s+)?(?:{CLOCK}|\d{{1,2}})\s*(?:-|–|—|to|until|and|"
     rf",?\s*(?:but\s+)?(?:till|until|before))\s*"
     rf"(?:{CLOCK}|\d{{1,2}}(?:\s*[ap]\.?m\.?)?))",

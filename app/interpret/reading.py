@@ -129,8 +129,10 @@ def read_facts(text: str, book: PlaceBook, metric_km: bool, changes_places: bool
     return facts
 
 
+_TITLE_POINT = "|".join(rf"(?<=\b{t})\." for t in ("St", "Dr", "Mr", "Mrs", "Ms", "Mt", "No", "Jr", "Sr"))
+# the point of "St. Mary's", "Dr. O'Neill": inside a name, not the end of a sentence
 _CANCELLED = re.compile(
-    r"(?P<names>[^.;!?\n]{1,80}?)\s+(?:has\s+|have\s+|just\s+|has\s+just\s+|(?:is|are|was|were|has\s+been|have\s+been)"
+    rf"(?P<names>(?:[^.;!?\n]|{_TITLE_POINT}){{1,80}}?)\s+(?:has\s+|have\s+|just\s+|has\s+just\s+|(?:is|are|was|were|has\s+been|have\s+been)"
     r"\s+)?(?:cancell?ed|dropped\s+out|pulled\s+out|called\s+off|postponed|put\s+off|rescheduled)\b|"
     r"\b(?:take|cross|strike|knock|scratch|leave)\s+(?P<obj>[^.;!?\n]{1,60}?)\s+(?:off|out)\b(?:\s+(?:the\s+|my\s+|our\s+)?"
     r"(?:plan|list|route|schedule|round|run)\b)?",

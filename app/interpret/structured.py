@@ -117,6 +117,10 @@ _UNIT_WORDS = {"units", "unit", "km", "kms", "kilometres", "kilometers", "miles"
 _UNIT_WORDS |= {"minutes", "mins", "min", "hours", "hrs", "h", "kmh", "kph", "mph", "kg", "seconds", "secs", "s"}
 
 
+_LEG_FROM = {"from", "start", "starts", "start at", "depart", "departure", "origin", "leave", "leave from", "begin"}
+_LEG_TO = {"to", "end", "ends", "end at", "finish", "arrive", "arrival", "destination", "dest", "sleep", "overnight"}
+
+
 def prose_line(key: str, value: Any) -> str:
     """The sentence a "key: value" field says: "speed_units_per_hour: 50" -> "speed: 50 units per hour" (a unit
     in the key belongs after the number), "max_shift_distance: 70" -> "max shift distance: 70"."""
@@ -319,10 +323,27 @@ class _Walker:
                 head = f"day {int(value)}"
             else:
                 head = f"day {number} ({value})" if value is not None else f"day {number}"
+            leg = self.leg(item)
+            if leg is not None:  # {"day": "Thu", "from": "Home", "to": "Hotel"}: one sentence, as a day is said
+                self.out.prose.append(f"{head}: from {leg[0]} to {leg[1]}")
             for k, v in item.items():
-                if k != day_key and v is not None and not isinstance(v, dict | list):
+                if (
+                    k != day_key
+                    and v is not None
+                    and not isinstance(v, dict | list)
+                    and (leg is None or k not in leg[2])
+                ):
                     self.out.prose.append(f"{head}: {prose_line(str(k), v)}")
         return True
+
+    @staticmethod
+    def leg(item: dict[Any, Any]) -> tuple[str, str, set[Any]] | None:
+        """(from, to, their keys) of a day that names where it starts and where it ends in two fields."""
+        starts = [k for k, v in item.items() if isinstance(v, str) and str(k).strip().lower() in _LEG_FROM]
+        ends = [k for k, v in item.items() if isinstance(v, str) and str(k).strip().lower() in _LEG_TO]
+        if len(starts) != 1 or len(ends) != 1:
+            return None
+        return item[starts[0]], item[ends[0]], {starts[0], ends[0]}
 
     def mapping(self, data: dict[Any, Any], key: str | None, depot: bool) -> None:
         members = _holds_places(data, self.defined)  # a mapping of name -> record or name -> pair

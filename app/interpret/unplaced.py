@@ -18,7 +18,10 @@ from app.interpret.realplaces import COMMON
 _NAME = re.compile(
     r"(?:[A-Z][\w'’.&-]*|Mrs?\.?|Ms\.?|Dr\.?)(?:\s+(?:[A-Z0-9][\w'’.&-]*|of|on|upon|de|la|le|van|der))*$"
 )
-_HEAD = re.compile(r"^\s*(?:[-*•]\s*|\d{1,3}[.)]\s*)?(?P<head>[^:=(\[\d–—|;]{2,60}?)\s*(?:[:=(\[–—|;]|\s-\s|$)")
+_HEAD = re.compile(
+    r"^\s*(?:[-*•]\s*|\d{1,3}[.)]\s*)?(?P<head>[^:=(\[\d–—|;]{2,60}?)\s*(?:[:=(\[–—|;]|\s-\s|$|"
+    r"(?=[^\w\n]*[-+]?\d+(?:[.,]\d+)?\s*[,;/ ]\s*[-+]?\d))"
+)  # a row's name: before its separator, or before a pair after marks no reader knows ("Bell Antiques ~ 14, 8")
 _REMARK = re.compile(
     r"^(?:note|notes|ps|p\.s|thanks?|thank\s+you|cheers|regards|kind\s+regards|best|hi|hello|dear|sorry|"
     r"please|total|sum|all|each|every|the\s+\w+\s+is|we|i|our|my|it|this|that|there|here|places|stops|customers|"
@@ -64,7 +67,7 @@ def unplaced_in_list(lines: list[str], record_lines: list[int], book: PlaceBook)
         if number in records or not line.strip():
             continue
         head = _HEAD.match(line)
-        name = clean(head.group("head")) if head else ""
+        name = clean(re.sub(r"[^\w'’.)]+$", "", head.group("head"))) if head else ""  # "Bell Antiques ~ 14, 8"
         rest = line[head.end() :].strip(" :;,.-–—") if head else ""
         if not rest or line.rstrip().endswith(":"):
             continue  # "Stops:", "Places (x, y):": a heading over the rows, not a row
