@@ -171,6 +171,12 @@ def assemble(book: PlaceBook, facts: Facts, latlon: bool, groups: list[list[str]
     if fleet_wanted(facts) and depot is not None and not facts.per_route:
         return _fleet(book, facts, latlon, out)
     out.notes += [note] if (note := untimed_shift(facts)) else []
+    if facts.reloads and facts.count is not None and facts.capacity is not None:
+        out.missing = (
+            f'how to plan the reloads ("{facts.reloads}"): I cannot yet plan {facts.count} route(s) that each go '
+            "back to reload; say 'as many trips as needed' to plan every trip as its own route"
+        )
+        return out
     if facts.reloads:  # no solver keeps a reload within one vehicle's day yet: each trip is its own route
         out.notes.append(
             f"I planned going back to {depot} to reload as separate trips, one route each, from {depot} and back; "

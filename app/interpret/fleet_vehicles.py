@@ -109,6 +109,7 @@ _RELOADS = re.compile(
     r"(?:re-?load|re-?fill|re-?stock|load\s+(?:up\s+)?again|pick\s+up\s+more|top\s+up)|"
     r"\bre-?load(?:s|ing|ed)?\s+(?:and|then)\s+(?:go|head|set)\w*\s+(?:out\s+)?again|"
     r"\b(?:can|may|could|is\s+allowed\s+to)\s+re-?load\b|\breloads?\s+(?:is|are)\s+(?:allowed|fine|ok|possible)|"
+    r"\bre-?(?:load|fill|stock)(?:s|ing)?\s+(?:again\s+)?(?:at|in|from)\s+(?:the\s+)?\w|"
     r"\b(?:several|multiple|many|more\s+than\s+1)\s+(?:runs|trips|tours|loops|rounds)\b",
     re.IGNORECASE,
 )

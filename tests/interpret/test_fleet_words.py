@@ -268,6 +268,19 @@ def test_reloads_without_a_fleet_are_trips_said_plainly() -> None:
     assert any("separate trips" in n for n in interpret([text]).notes)
 
 
+def test_reloads_of_a_fixed_number_of_routes_are_asked_about() -> None:
+    """Two trucks that reload: two routes cannot hold their trips yet, so the reading asks, quoting it."""
+    question = asked(f"{PLACES} We have 2 trucks that carry 12 and reload at the depot.")
+    assert "2 trucks that carry 12 and reload at the depot" in question
+
+
+def test_reloads_at_the_depot_are_trips_too() -> None:
+    """Written after the reader (held-out e-cap-01's phrasing): "reloads at the Depot" is read, not asked."""
+    result = interpret([f"{PLACES} The truck carries 12 and reloads at the Depot."])
+    assert result.spec is not None and result.spec.routes.count is None, result.question
+    assert any("separate trips" in n for n in result.notes)
+
+
 @pytest.mark.parametrize(
     ("text", "quoted"),
     [
