@@ -352,6 +352,9 @@ def _cue_without_mention(text: str, book: PlaceBook, facts: Facts) -> None:
         word = name.group(1).strip().rstrip(".,")
         if book.find(word) is not None:
             continue
+        following = " ".join(re.findall(r"[\w'’-]+", text[match.end() : match.end() + 60])[:3])
+        if any(m.start > 0 for m in find_mentions(following, book)):
+            continue  # "start from the company office": the office, named two words on
         pattern = re.compile(rf"\b{re.escape(word)}\b", re.IGNORECASE)
         hits = [p.label for p in book if pattern.search(p.label)]
         if len(hits) >= 2:
@@ -385,6 +388,9 @@ def unlisted_base(text: str, book: PlaceBook) -> str | None:
         pattern = re.compile(rf"\b{re.escape(word)}\b", re.IGNORECASE)
         if any(pattern.search(name) for p in book for name in (p.label, *p.aliases)):
             continue
+        following = " ".join(re.findall(r"[\w'’-]+", text[match.start("word") : match.start("word") + 60])[:3])
+        if any(m.start > 0 for m in find_mentions(following, book)):
+            continue  # "start from the company office": the office, named a word on
         return word
     return None
 

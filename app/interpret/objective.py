@@ -18,7 +18,7 @@ _ROUTE = re.compile(
     r"worst|busiest|heaviest)\s+"
     r"(?:of\s+(?:the\s+|our\s+|my\s+|their\s+|your\s+|all\s+(?:the\s+)?)?(?:\d+\s+|both\s+)?)?(?:single\s+)?(?:[a-zA-Z]+\s+)?(?:day|route|tour|trip|loop|shift|van\s+route|vehicle\s+route|"
     r"robot|vehicle|driver|technician|salesman|round|run|journey|circuit|itinerary|hike|walk|drive|ride|van|truck|"
-    r"car|courier|inspector|worker|nurse|engineer|agent|team|crew|one)s?\b"
+    r"car|courier|inspector|worker|nurse|engineer|agent|team|crew|one|1(?!\d))s?\b"  # "the longer one" is digits by now
     r"(?!\s+(?:may|can|must|should)\s+be\s+(?:at\s+most|no))"
     r"(?!\s*(?:length|distance|duration)?\s*(?:is|of|=|:)?\s*\d)|"  # "Max route length: 120" is a limit
     r"\bmaximum\s+(?:distance|travel\s+cost|length|cost|time)\s+(?:(?:traveled|travelled|driven|covered|walked|"
