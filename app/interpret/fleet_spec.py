@@ -16,10 +16,11 @@ from __future__ import annotations
 
 import re
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TypeVar
 
 from app.interpret.facts import EVERY, BreakWords, Facts, SkillWords, VehicleWords
+from app.interpret.fleet_vehicles import VEHICLE
 from app.interpret.places import Place
 from app.problem.constraints import PickupDelivery
 from app.problem.spec import Location, Metric, ProblemSpec, RoutesSpec
@@ -54,12 +55,13 @@ def fleet_wanted(facts: Facts) -> bool:
 def timed(facts: Facts) -> bool:
     """A shift or break to keep. One shift for everyone with no speed and no break is the routes' time span,
     with nothing in the plan to time: it bounds no route (untimed_shift says so)."""
-    return bool(facts.breaks or set(facts.shifts) - {EVERY} or (facts.shifts and facts.speed is not None))
+    named = {k for k in facts.shifts if k != EVERY and not re.fullmatch(_ONE_NOUN, k, re.IGNORECASE)}
+    return bool(facts.breaks or named or (facts.shifts and facts.speed is not None))
 
 
 def untimed_shift(facts: Facts) -> str | None:
     """The note for a shift said of everyone that bounds no route, as no travel speed is given."""
-    shift = facts.shifts.get(EVERY)
+    shift = next(iter(facts.shifts.values()), None)
     if shift is None or timed(facts):
         return None
     return (
@@ -121,6 +123,26 @@ def _fleet_of(facts: Facts, stops: int) -> list[VehicleWords] | str:
         return f"which vehicle {unknown[0]} is: the request lists no vehicles by name"
     n = facts.count or facts.max_count or (min(stops, MAX_FREE) if facts.free_count else 1)
     return [VehicleWords(name=f"vehicle {i}") for i in range(1, max(1, n) + 1)]
+
+
+_ONE_NOUN = rf"(?:{VEHICLE}|drivers?|couriers?|riders?|technicians?|techs?)"  # "the van", "the driver"
+
+
+def _one_vehicle_said(facts: Facts) -> Facts:
+    """ "The van works 8-16" with no vehicle listed is the one vehicle of the plan: its shift is every
+    vehicle's when the count is one or not said (a listed van, or several, keep the words to be found)."""
+    if facts.vehicles or (facts.count or 1) > 1:
+        return facts
+    bare = {k for k in (*facts.shifts, *facts.breaks) if re.fullmatch(_ONE_NOUN, k, re.IGNORECASE)}
+    if not bare:
+        return facts
+    shifts = {EVERY if k in bare else k: v for k, v in facts.shifts.items()}
+    breaks: dict[str, list[BreakWords]] = {}
+    for k, v in facts.breaks.items():
+        breaks.setdefault(EVERY if k in bare else k, []).extend(v)
+    named = [k.lower() for k in bare if re.fullmatch(VEHICLE, k, re.IGNORECASE)]  # "the van": named "van"
+    vehicles = [VehicleWords(name=named[0])] if len(set(named)) == 1 and facts.count in (None, 1) else []
+    return replace(facts, shifts=shifts, breaks=breaks, vehicles=vehicles)
 
 
 def _breaks(said: list[BreakWords]) -> list[Break] | str:
@@ -191,6 +213,7 @@ def fleet_problem(places: list[Place], depots: tuple[str, str | None], facts: Fa
         out.missing = missing
         return out
     stops = [p for p in places if p.label not in {start, end}]
+    facts = _one_vehicle_said(facts)
     fleet = _fleet_of(facts, len(stops))
     if isinstance(fleet, str):
         out.missing = fleet

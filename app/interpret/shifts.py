@@ -20,9 +20,11 @@ TIME = rf"(?:{CLOCK}|(?:[01]?\d|2[0-4])(?![\d:]|[.,]\d|\s*(?:km|miles?|units?|mi
 _SPAN = rf"(?P<a>{TIME})\s*(?:-|–|—|to|until|till|and)\s*(?P<b>{TIME})"
 _PEOPLE = r"(?:drivers?|couriers?|technicians?|techs?|nurses?|staff|crews?|riders?|everyone|everybody|we|they)"
 _ALL = re.compile(
-    rf"^(?:(?:the|all|every|each|all\s+the|all\s+our|our)\s+)*(?:{_PEOPLE}|{VEHICLE}|vehicles)$|^(?:we|they|everyone)$",
+    rf"^(?:(?:all|every|each|all\s+the|all\s+our)\s+)(?:the\s+|our\s+)?(?:{_PEOPLE}|{VEHICLE}|vehicles)$|"
+    rf"^(?:the\s+|our\s+)?(?:drivers|couriers|technicians|techs|nurses|staff|crews|riders|vans|trucks|lorries|cars|"
+    rf"vehicles|bikes|buses)$|^(?:we|they|everyone|everybody)$",
     re.IGNORECASE,
-)
+)  # "all drivers", "the vans", "we": every vehicle; "the van" is one (app/interpret/fleet_spec.py finds it)
 _WHO = (
     rf"(?<![\w-])(?P<who>(?:(?i:the|each|every|all|our|all\s+the|all\s+our)\s+)*(?:[a-z][a-z-]*\s+)??(?i:{_PEOPLE}|"
     rf"{VEHICLE}|vehicles)\b(?:\s+(?:[A-Z]\b|\d{{1,3}}\b))?|[A-Z][a-z]+\b(?:\s+(?i:{VEHICLE})\b)?(?:\s+(?:[A-Z]\b|"

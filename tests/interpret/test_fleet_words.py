@@ -117,6 +117,14 @@ def test_breaks_are_the_vehicle_s_breaks(text: str, duration: float, windows: li
     assert [(b.duration, b.windows) for b in vehicle.breaks or []] == [(duration, windows)]
 
 
+def test_the_one_van_s_shift_and_the_driver_s_break_are_its_own() -> None:
+    """Written after the reader: "the van" and "the driver" of a plan with one vehicle are that vehicle."""
+    spec = spec_of(f"{TIMED} The van works 8:00-16:00 and the driver takes a 20 minute break at 11:00.")
+    (vehicle,) = spec.routes.vehicles or []
+    assert (vehicle.name, vehicle.shift) == ("van", (480, 960))
+    assert [(b.duration, b.windows) for b in vehicle.breaks or []] == [(20, [(660, 660)])]
+
+
 def test_no_lunch_break_is_no_break() -> None:
     spec = spec_of(f"{TIMED} Sam works 8:00-16:00 with no lunch break.")
     (vehicle,) = spec.routes.vehicles or []
