@@ -17,7 +17,7 @@ from app.interpret.places import Place
 from app.interpret.realplaces import COMMON
 from app.interpret.types import Interpretation
 from app.problem.spec import Location, ProblemSpec
-from app.roads.addresses import GENERIC, Point, index_of, look_up, normalise
+from app.roads.addresses import GENERIC, AddressIndex, Point, index_of, normalise
 
 NOTE = "road map index"  # Place.note of a place taken from the index (the gazetteer's say "geonameid ...")
 _LETTER = r"[A-ZÄÖÅÉÜ]"
@@ -110,25 +110,25 @@ def _free(taken: list[_Mention], start: int, end: int) -> bool:
     return all(end <= m.start or start >= m.end for m in taken)
 
 
-def _addresses(text: str, streets: frozenset[str], tiles: Path, out: list[_Mention]) -> None:
+def _addresses(text: str, index: AddressIndex, out: list[_Mention]) -> None:
     """'Mannerheimintie 5', 'Eteläinen Rautatiekatu 8': a known street (or a name ending like a street's)
     and a house number."""
     for match in _ADDRESS.finditer(text):
         street, number = match.group("street"), match.group("number")
         words = street.split()
-        if len(words) == 2 and normalise(street) not in streets:  # "Visit Mannerheimintie 5"
+        if len(words) == 2 and not index.is_street(normalise(street)):  # "Visit Mannerheimintie 5"
             words = words[1:]
         name = " ".join(words)
         start = match.start("street") + len(street) - len(name)
-        if normalise(name) not in streets and not _STREET_END.search(name):
+        known = index.is_street(normalise(name))
+        if not known and not _STREET_END.search(name):
             continue
         written = f"{name} {number}"
         if _free(out, start, match.end()):
-            known = normalise(name) in streets
-            out.append(_Mention(start, match.end(), written, look_up(written, tiles), known_street=known))
+            out.append(_Mention(start, match.end(), written, index.look_up(written), known_street=known))
 
 
-def _generic(text: str, tiles: Path, out: list[_Mention]) -> None:
+def _generic(text: str, index: AddressIndex, out: list[_Mention]) -> None:
     """'Kluuvi shopping centre', 'Kamppi shopping centre': a name and the kind of place it is, in English."""
     for noun in _GENERIC_NOUN.finditer(text):
         before = _CAPITALISED_BEFORE.search(text, 0, noun.start())
@@ -143,7 +143,7 @@ def _generic(text: str, tiles: Path, out: list[_Mention]) -> None:
         start = before.start() + words[0].start()
         written = text[start : noun.end()]
         if _free(out, start, noun.end()):
-            out.append(_Mention(start, noun.end(), written, look_up(written, tiles)))
+            out.append(_Mention(start, noun.end(), written, index.look_up(written)))
 
 
 def _acceptable(words: list[str], after_the: bool, points: list[Point]) -> bool:
@@ -163,24 +163,38 @@ def _acceptable(words: list[str], after_the: bool, points: list[Point]) -> bool:
     return True
 
 
-def _names(text: str, keys: dict[str, list[Point]], tiles: Path, out: list[_Mention]) -> None:
+def _names(text: str, index: AddressIndex, out: list[_Mention]) -> None:
     """Names in the index, longest first: 'the central railway station', 'Helsinki railway station',
-    'Ateneum'."""
+    'Ateneum'. Every span of up to six words is asked of the index at once."""
     tokens = list(_TOKEN.finditer(text))
+
+    def span(i: int, length: int) -> tuple[int, int] | None:
+        start, end = tokens[i].start(), tokens[i + length - 1].end()
+        return None if re.search(r"[,;:()\n]|\.\s", text[start:end]) else (start, end)
+
+    spans = {
+        (i, n): where
+        for i in range(len(tokens))
+        for n in range(1, min(_MAX_WORDS, len(tokens) - i) + 1)
+        if tokens[i].group(0)[0].isupper() or (i > 0 and tokens[i - 1].group(0).lower() == "the")
+        if (where := span(i, n)) is not None
+    }
+    keys = index.named(normalise(text[a:b]) for a, b in spans.values())
     i = 0
     while i < len(tokens):
         for length in range(min(_MAX_WORDS, len(tokens) - i), 0, -1):
-            start, end = tokens[i].start(), tokens[i + length - 1].end()
-            span = text[start:end]
-            if re.search(r"[,;:()\n]|\.\s", span) or not _free(out, start, end):
+            where = spans.get((i, length))
+            if where is None or not _free(out, *where):
                 continue
-            key = normalise(span)
+            key = normalise(text[where[0] : where[1]])
             if key not in keys:
                 continue
             after_the = i > 0 and tokens[i - 1].group(0).lower() == "the"
             words = [t.group(0) for t in tokens[i : i + length]]
             if _acceptable(words, after_the, keys[key]):
-                out.append(_Mention(start, end, span, look_up(span, tiles)))
+                out.append(
+                    _Mention(where[0], where[1], text[where[0] : where[1]], index.look_up(text[where[0] : where[1]]))
+                )
                 i += length - 1
                 break
         i += 1
@@ -250,11 +264,11 @@ def read_street_addresses(text: str, placed: Callable[[str], bool] | None = None
     index = index_of(tiles)
     if index is None:
         return None
-    keys, streets, towns = index
+    towns = index.towns()
     mentions: list[_Mention] = []
-    _addresses(text, streets, tiles, mentions)
-    _generic(text, tiles, mentions)
-    _names(text, keys, tiles, mentions)
+    _addresses(text, index, mentions)
+    _generic(text, index, mentions)
+    _names(text, index, mentions)
     if placed is not None:
         mentions = [m for m in mentions if not placed(m.written)]
     out = AddressReading(rest=text)

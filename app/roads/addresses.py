@@ -11,6 +11,8 @@ import math
 import re
 import sqlite3
 import unicodedata
+from collections.abc import Iterable, Sequence
+from contextlib import closing
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -154,7 +156,9 @@ def build_index(extract: Path, tiles: Path) -> int:
             "postcode TEXT, city TEXT, address TEXT)"
         )
         db.execute("CREATE INDEX places_key ON places (key)")
+        db.execute("CREATE INDEX places_kind ON places (kind)")
         db.executemany("INSERT INTO places VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)", rows)
+        db.execute("CREATE TABLE towns AS SELECT DISTINCT city FROM places WHERE city IS NOT NULL")
     return len(rows)
 
 
@@ -215,68 +219,115 @@ def _distinct(points: list[Point]) -> list[Point]:
     return out
 
 
+class AddressIndex:
+    """The index beside the tiles, asked in SQL: a country's extract indexes millions of rows, so none is
+    read whole (only the towns, once)."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        with closing(self._connect()) as db:
+            have = {row[1] for row in db.execute("PRAGMA table_info(places)")}
+        self._columns = ", ".join(c if c in have else "NULL" for c in COLUMNS)  # an index built before postcodes
+        self._has_city = "city" in have
+        self._towns: frozenset[str] | None = None
+
+    def _connect(self) -> sqlite3.Connection:
+        return sqlite3.connect(f"file:{self.path}?mode=ro", uri=True, check_same_thread=False)
+
+    def _rows(self, where: str, params: Sequence[object]) -> list[tuple[str, int, Point]]:
+        with closing(self._connect()) as db:
+            rows = db.execute(f"SELECT {self._columns} FROM places WHERE {where}", params).fetchall()
+        return [
+            (key, rank, Point(text, kind, lat, lon, pc, city, addr))
+            for key, text, rank, kind, lat, lon, pc, city, addr in rows
+        ]
+
+    @staticmethod
+    def _best(rows: list[tuple[str, int, Point]]) -> dict[str, list[Point]]:
+        """Per key, the points of its best rank: the station, not the kiosk named after it."""
+        top: dict[str, int] = {}
+        for key, rank, _ in rows:
+            top[key] = min(rank, top.get(key, rank))
+        out: dict[str, list[Point]] = {}
+        for key, rank, point in rows:
+            if rank == top[key]:
+                out.setdefault(key, []).append(point)
+        return out
+
+    def named(self, keys: Iterable[str]) -> dict[str, list[Point]]:
+        """The keys the index holds, each with the points of its best rank."""
+        wanted = list(dict.fromkeys(keys))
+        out: dict[str, list[Point]] = {}
+        for i in range(0, len(wanted), 500):
+            chunk = wanted[i : i + 500]
+            out.update(self._best(self._rows(f"key IN ({', '.join('?' * len(chunk))})", chunk)))
+        return out
+
+    def is_street(self, key: str) -> bool:
+        """A street with house numbers on the map ('mannerheimintie')."""
+        with closing(self._connect()) as db:
+            row = db.execute(
+                "SELECT 1 FROM places WHERE rank = 0 AND key >= ? AND key < ? "
+                "AND substr(key, ?, 1) BETWEEN '0' AND '9' LIMIT 1",
+                (key + " ", key + "!", len(key) + 2),
+            ).fetchone()
+        return row is not None
+
+    def towns(self) -> frozenset[str]:
+        """The towns the map's addresses are in ('Helsinki', 'Helsingfors'): the build's list of them, or
+        (an index built before it) the addresses' own, read once."""
+        if self._towns is None:
+            with closing(self._connect()) as db:
+                tables = {row[0] for row in db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+                if "towns" in tables:
+                    rows = db.execute("SELECT city FROM towns").fetchall()
+                elif self._has_city:
+                    rows = db.execute("SELECT DISTINCT city FROM places").fetchall()
+                else:
+                    rows = []
+            self._towns = frozenset(r[0] for r in rows if r[0] and re.search(r"[^\W\d_]{3}", r[0]))  # not "7"
+        return self._towns
+
+    def look_up(self, text: str) -> list[Point]:
+        """Every distinct point `text` names in the tiles' area, best reading first: an exact address or name
+        ("Mannerheimintie 5", "the central railway station"), then the house numbers that begin with it
+        ("Bulevardi 2" -> "Bulevardi 2-4"), then a kind of place said in English beside its name ("Kluuvi
+        shopping centre"). Empty when nothing in the index fits; two or more when the text names two places."""
+        key = normalise(text)
+        if not key:
+            return []
+        exact = self.named([key])
+        if key in exact:
+            return _distinct(exact[key])
+        if re.search(r"\d$", key):
+            ranges = self._rows("rank = 0 AND key >= ? AND key < ?", (key + " ", key + "!"))
+            points = [p for k, _, p in sorted(ranges, key=lambda r: r[0]) if re.fullmatch(r"[\s\d]*", k[len(key) :])]
+            if points:
+                return _distinct(points)
+        for noun, kinds in sorted(GENERIC.items(), key=lambda item: -len(item[0])):
+            if key.endswith(" " + noun) or key.startswith(noun + " "):
+                words = (key[: -len(noun) - 1] if key.endswith(" " + noun) else key[len(noun) + 1 :]).split()
+                rows = self._rows(f"kind IN ({', '.join('?' * len(kinds))})", kinds)
+                fits = [p for k, _, p in rows if all(any(part.startswith(w) for part in k.split()) for w in words)]
+                return _distinct(fits)
+        return []
+
+
 @lru_cache(maxsize=8)
-def _read(path: str, stamp: float) -> tuple[dict[str, list[Point]], frozenset[str], frozenset[str]]:
-    """The whole index in memory (a few thousand rows): points by key, the streets that have house numbers,
-    the towns the addresses are in. `stamp` (the file's mtime) reads a rebuilt index afresh."""
-    by_key: dict[str, list[tuple[int, Point]]] = {}
-    streets: set[str] = set()
-    towns: set[str] = set()
-    with sqlite3.connect(f"file:{path}?mode=ro", uri=True) as db:
-        have = {row[1] for row in db.execute("PRAGMA table_info(places)")}
-        columns = ", ".join(c if c in have else "NULL" for c in COLUMNS)  # an index built before postcodes
-        for key, text, rank, kind, lat, lon, postcode, city, address in db.execute(f"SELECT {columns} FROM places"):
-            by_key.setdefault(key, []).append((rank, Point(text, kind, lat, lon, postcode, city, address)))
-            if rank == 0:
-                number = re.search(r"\s\d", key)
-                if number:
-                    streets.add(key[: number.start()])
-            if city:
-                towns.add(city)
-    best = {}
-    for key, ranked in by_key.items():
-        top = min(rank for rank, _ in ranked)
-        best[key] = [p for rank, p in ranked if rank == top]  # the station, not the kiosk named after it
-    return best, frozenset(streets), frozenset(towns)
+def _open(path: str, stamp: float) -> AddressIndex:
+    return AddressIndex(Path(path))
 
 
-def index_of(tiles: Path) -> tuple[dict[str, list[Point]], frozenset[str], frozenset[str]] | None:
-    """The tiles' index as (points by key, streets, towns), or None when the tiles have none."""
+def index_of(tiles: Path) -> AddressIndex | None:
+    """The tiles' address index, or None when the tiles have none (`stamp`, the file's mtime, opens a rebuilt
+    index afresh)."""
     path = tiles / INDEX_NAME
     if not path.is_file():
         return None
-    return _read(str(path), path.stat().st_mtime)
+    return _open(str(path), path.stat().st_mtime)
 
 
 def look_up(text: str, tiles: Path) -> list[Point]:
-    """Every distinct point `text` names in the tiles' area, best reading first: an exact address or name
-    ("Mannerheimintie 5", "the central railway station"), then the house numbers that begin with it
-    ("Bulevardi 2" -> "Bulevardi 2-4"), then a kind of place said in English beside its name ("Kluuvi
-    shopping centre"). Empty when nothing in the index fits; two or more when the text names two places."""
+    """AddressIndex.look_up on the tiles' index; empty when the tiles have none."""
     index = index_of(tiles)
-    key = normalise(text)
-    if index is None or not key:
-        return []
-    points, _, _ = index
-    if key in points:
-        return _distinct(points[key])
-    if re.search(r"\d$", key):
-        ranges = [k for k in points if k.startswith(key + " ") or k.startswith(key + "-")]
-        ranges = [k for k in ranges if points[k][0].kind == "address" and re.fullmatch(r"[\s\-–\d]*", k[len(key) :])]
-        if ranges:
-            return _distinct([p for k in sorted(ranges) for p in points[k]])
-    for noun, kinds in sorted(GENERIC.items(), key=lambda item: -len(item[0])):
-        if key.endswith(" " + noun) or key.startswith(noun + " "):
-            name = key[: -len(noun) - 1] if key.endswith(" " + noun) else key[len(noun) + 1 :]
-            words = name.split()
-            fits = [
-                p
-                for k, found in points.items()
-                if all(w in k.split() or any(part.startswith(w) for part in k.split()) for w in words)
-                for p in found
-                if p.kind in kinds
-            ]
-            if fits:
-                return _distinct(fits)
-            break
-    return []
+    return index.look_up(text) if index is not None else []
