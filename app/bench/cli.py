@@ -17,6 +17,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from app.bench.big_tour import read_section as read_tour_section
+from app.bench.big_tour import write_section as write_tour_section
 from app.bench.bounds import read_section as read_bounds_section
 from app.bench.bounds import write_section as write_bounds_section
 from app.bench.catalog import NAMED_SETS, CatalogError, Instance, default_data_dir, discover, select
@@ -45,6 +47,11 @@ class Options:
     data: Path
     slack: float
     plan: bool
+    random_tsp: int | None = None  # run only the random tour's row (app/bench/big_tour.py)
+    random_seed: int = 5000
+    random_limit: float = 10.0
+    lkh_limit: float = 60.0
+    lkh_seeds: list[int] | None = None
 
 
 def load_spec(instance: Instance) -> ProblemSpec:
@@ -76,6 +83,8 @@ def main(argv: list[str], loader: Loader = load_spec) -> int:
         logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="%(asctime)s %(message)s")
     try:
         options = _parse(argv)
+        if options.random_tsp is not None:
+            return _random_tour(options, list(argv))
         instances = select(discover(options.data), options.instances)
     except (CatalogError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
@@ -89,6 +98,31 @@ def main(argv: list[str], loader: Loader = load_spec) -> int:
         print(f"{len(jobs)} runs, about {estimate / 60:.1f} min", file=sys.stderr)
         return 0
     run_benchmark(options, instances, ["bench", *argv], loader)
+    return 0
+
+
+def _random_tour(options: Options, argv: list[str]) -> int:
+    """Only the random tour beside LKH: its own section, the rest of the report as it is."""
+    from app.bench.big_tour import TourOptions, run_tour
+
+    assert options.random_tsp is not None
+    tour = TourOptions(
+        stops=options.random_tsp,
+        seed=options.random_seed,
+        limit=options.random_limit,
+        lkh_limit=options.lkh_limit,
+        seeds=options.seeds,
+        lkh_seeds=options.lkh_seeds or [1],
+        out=options.out,
+        slack=options.slack,
+    )
+    runs = len(tour.seeds) * (tour.limit + 2 + 4 * tour.stops / 1000) + len(tour.lkh_seeds) * 2 * tour.lkh_limit
+    if options.plan:
+        print(f"{len(tour.lkh_seeds)} LKH runs and {len(tour.seeds)} Routewright runs, about {runs / 60:.1f} min")
+        return 0
+    log.info("random tour of %d stops, about %.0f min", tour.stops, runs / 60)
+    run_tour(tour, argv)
+    log.info("wrote %s", options.out)
     return 0
 
 
@@ -122,6 +156,7 @@ def run_benchmark(options: Options, instances: Sequence[Instance], argv: list[st
     load_section = read_section(options.out)  # written by `bench load`; this report keeps it
     fleet_section = read_fleet_section(options.out)  # and `bench fleet`'s
     bounds_section = read_bounds_section(options.out)  # and `bench bounds`'
+    tour_section = read_tour_section(options.out)  # and the random tour's
 
     def write(complete: bool) -> None:
         text = render(
@@ -135,6 +170,8 @@ def run_benchmark(options: Options, instances: Sequence[Instance], argv: list[st
             write_fleet_section(options.out, fleet_section)
         if bounds_section is not None:
             write_bounds_section(options.out, bounds_section)
+        if tour_section is not None:
+            write_tour_section(options.out, tour_section)
 
     with tempfile.TemporaryDirectory(prefix="rw-bench-specs-") as tmp:
         for inst in instances:
@@ -193,10 +230,22 @@ def _parse(argv: Sequence[str]) -> Options:
         "--seeds", default="3", help="N for seeds 1..N, or a comma-separated list (default 3: medians of three)"
     )
     solvers.add_argument("--out", type=Path, default=REPO_ROOT / "docs" / "benchmarks.md", help="the report")
-    solvers.add_argument("--systems", default=",".join(SYSTEMS), help=f"comma-separated, from {', '.join(SYSTEMS)}")
+    listed = [name for name, system in SYSTEMS.items() if system.listed]
+    solvers.add_argument("--systems", default=",".join(listed), help=f"comma-separated, from {', '.join(SYSTEMS)}")
     solvers.add_argument("--data", type=Path, default=default_data_dir(), help="the benchmarks directory")
     solvers.add_argument("--slack", type=float, default=30.0, help="seconds past the limit before a run is killed")
     solvers.add_argument("--plan", action="store_true", help="list the runs and the estimated time, run nothing")
+    solvers.add_argument(
+        "--random-tsp",
+        type=int,
+        default=None,
+        metavar="N",
+        help="run only a generated uniform random tour of N stops beside LKH, into its own section",
+    )
+    solvers.add_argument("--random-seed", type=int, default=5000, help="the random tour's instance seed")
+    solvers.add_argument("--random-limit", type=float, default=10.0, help="Routewright's limit on it (default 10)")
+    solvers.add_argument("--lkh-limit", type=float, default=60.0, help="LKH's TIME_LIMIT on it (default 60)")
+    solvers.add_argument("--lkh-seeds", default="1", help="LKH's seeds on it, as --seeds (default 1: one run)")
     args = parser.parse_args(list(argv))
     systems = [s.strip() for s in args.systems.split(",") if s.strip()]
     unknown = [s for s in systems if s not in SYSTEMS]
@@ -205,6 +254,10 @@ def _parse(argv: Sequence[str]) -> Options:
     limits = [float(x) for x in args.limits.split(",") if x.strip()]
     if not limits or any(x <= 0 for x in limits):
         raise ValueError("--limits must be positive seconds")
+    if args.random_tsp is not None and args.random_tsp < 3:
+        raise ValueError("--random-tsp must be at least 3 stops")
+    if args.random_limit <= 0 or args.lkh_limit <= 0:
+        raise ValueError("--random-limit and --lkh-limit must be positive seconds")
     return Options(
         limits=limits,
         instances=args.instances,
@@ -214,6 +267,11 @@ def _parse(argv: Sequence[str]) -> Options:
         data=args.data,
         slack=args.slack,
         plan=args.plan,
+        random_tsp=args.random_tsp,
+        random_seed=args.random_seed,
+        random_limit=args.random_limit,
+        lkh_limit=args.lkh_limit,
+        lkh_seeds=_seeds(args.lkh_seeds),
     )
 
 

@@ -42,6 +42,8 @@ class RunRecord:
     first_feasible_s: float | None = None
     wall_s: float | None = None  # the system's call, inside the worker
     process_s: float | None = None  # the whole subprocess
+    peak_mb: float | None = None  # the worker's peak resident memory plus its children's (app.bench.worker)
+    load: float | None = None  # the 1-minute load average just before the run
     message: str = ""
     notes: dict[str, Any] = field(default_factory=dict)
     routes: list[list[str]] = field(default_factory=list)  # as answered (not in the report; tests re-verify)
@@ -63,6 +65,7 @@ def run_system(prepared: Prepared, spec_path: Path, system: str, limit: float, s
         # the worker's import path, not a setting of ours: it must find this checkout's app/ first
         path = os.pathsep.join(filter(None, [str(REPO_ROOT), os.environ.get("PYTHONPATH")]))
         env = {**os.environ, "PYTHONPATH": path}
+        record.load = os.getloadavg()[0]
         started = time.perf_counter()
         with err_path.open("w") as err:
             proc = subprocess.Popen(
@@ -98,6 +101,7 @@ def _judge(prepared: Prepared, record: RunRecord, payload: dict[str, Any]) -> Ru
     record.cost = verdict.cost
     record.wall_s = payload["wall_s"]
     record.notes = payload.get("notes", {})
+    record.peak_mb = payload.get("peak_mb")
     if not any(payload["routes"]) and prepared.compiled.stops:
         record.status = "no answer"
         record.message = "no routes returned; " + ", ".join(f"{k}={v}" for k, v in record.notes.items())

@@ -10,6 +10,7 @@ benchmark. The answer goes to the OUT file as JSON (stdout is left to the solver
 from __future__ import annotations
 
 import json
+import resource
 import sys
 import time
 import traceback
@@ -42,9 +43,27 @@ def main(argv: list[str]) -> int:
             "first_feasible_s": answer.first_feasible_s,
             "wall_s": wall,
             "notes": answer.notes,
+            "peak_mb": peak_mb(),
         },
     )
     return 0
+
+
+def peak_mb() -> float:
+    """Peak resident memory of this process plus its child processes (Routewright's twin), in MB: each one's
+    own peak, summed, so an upper bound on what they held at once. Live children are read from /proc
+    (VmHWM), children already waited for from getrusage (the largest of them)."""
+    kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss + resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    for task in Path("/proc/self/task").glob("*/children"):
+        for pid in task.read_text().split():
+            try:
+                status = Path(f"/proc/{pid}/status").read_text()
+            except OSError:
+                continue  # it ended meanwhile (and was counted by getrusage if it was waited for)
+            for line in status.splitlines():
+                if line.startswith("VmHWM:"):
+                    kb += int(line.split()[1])
+    return round(kb / 1024, 1)
 
 
 def _write(path: str, payload: dict[str, object]) -> None:

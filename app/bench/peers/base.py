@@ -36,6 +36,7 @@ class System:
     module: str  # where the runner is: `package.module` (its `run`) or `package.module:function`
     families: frozenset[str]
     seeded: bool  # False: the answer does not depend on the seed, so it runs once per instance and limit
+    listed: bool = True  # False: run only where named (the random tour's timed LKH), not by default
 
     def runner(self) -> Runner:
         """The runner, imported in this process (the harness runs it in a worker process instead)."""
@@ -60,5 +61,6 @@ SYSTEMS: dict[str, System] = {
         System("ortools", "app.bench.peers.ortools_peer", ALL_FAMILIES, False),
         System("vroom", "app.bench.peers.vroom_peer", ALL_FAMILIES, False),
         System("lkh", "app.bench.peers.lkh_peer", frozenset({"tsp"}), False),
+        System("lkh-timed", "app.bench.peers.lkh_peer:run_timed", frozenset({"tsp"}), True, listed=False),
     )
 }
