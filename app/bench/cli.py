@@ -21,6 +21,7 @@ from app.bench.big_tour import read_section as read_tour_section
 from app.bench.big_tour import write_section as write_tour_section
 from app.bench.bounds import read_section as read_bounds_section
 from app.bench.bounds import write_section as write_bounds_section
+from app.bench.carried import read_runs
 from app.bench.catalog import NAMED_SETS, CatalogError, Instance, default_data_dir, discover, select
 from app.bench.convention import Prepared, prepare
 from app.bench.environment import capture
@@ -47,6 +48,7 @@ class Options:
     data: Path
     slack: float
     plan: bool
+    keep_others: bool = False  # keep the report's runs of what this command does not run (app/bench/carried.py)
     random_tsp: int | None = None  # run only the random tour's row (app/bench/big_tour.py)
     random_seed: int = 5000
     random_limit: float = 10.0
@@ -151,16 +153,23 @@ def run_benchmark(options: Options, instances: Sequence[Instance], argv: list[st
     env = capture(argv[1:] if argv[:1] == ["bench"] else argv, REPO_ROOT)
     records: list[RunRecord] = []
     notes: list[str] = []
+    shown_instances, shown_systems, shown_limits = list(instances), list(options.systems), list(options.limits)
     unseeded = [s for s in options.systems if not SYSTEMS[s].seeded and len(options.seeds) > 1]
     jobs = planned_jobs(instances, options)
     load_section = read_section(options.out)  # written by `bench load`; this report keeps it
     fleet_section = read_fleet_section(options.out)  # and `bench fleet`'s
     bounds_section = read_bounds_section(options.out)  # and `bench bounds`'
+    if options.keep_others:
+        planned = {(inst.name, limit, system) for inst, system, limit, _ in jobs}
+        records = [r for r in read_runs(options.out) if (r.instance, r.limit, r.system) not in planned]
+        shown_instances, shown_systems, shown_limits = _shown(options, instances, records)
+        log.info("kept %d runs from %s", len(records), options.out)
     tour_section = read_tour_section(options.out)  # and the random tour's
 
     def write(complete: bool) -> None:
+        ordered = _in_order(records, shown_instances, shown_systems)
         text = render(
-            env, instances, options.systems, options.limits, options.seeds, records, notes, unseeded, complete
+            env, shown_instances, shown_systems, shown_limits, options.seeds, ordered, notes, unseeded, complete
         )
         options.out.parent.mkdir(parents=True, exist_ok=True)
         options.out.write_text(text)
@@ -188,6 +197,27 @@ def run_benchmark(options: Options, instances: Sequence[Instance], argv: list[st
     write(complete=True)
     log.info("wrote %s", options.out)
     return records
+
+
+def _shown(
+    options: Options, instances: Sequence[Instance], carried: Sequence[RunRecord]
+) -> tuple[list[Instance], list[str], list[float]]:
+    """The report's rows, columns and limits when earlier runs are kept: what is run now and what was kept."""
+    names = {i.name for i in instances} | {r.instance for r in carried}
+    try:
+        shown = [i for i in discover(options.data) if i.name in names]
+    except CatalogError:
+        shown = list(instances)
+    systems = [s for s in SYSTEMS if s in options.systems or any(r.system == s for r in carried)]
+    limits = sorted(set(options.limits) | {r.limit for r in carried})
+    return shown, systems, limits
+
+
+def _in_order(records: Sequence[RunRecord], instances: Sequence[Instance], systems: Sequence[str]) -> list[RunRecord]:
+    """Runs by instance, limit, seed and system, as a whole run lists them, kept and new ones together."""
+    row = {inst.name: n for n, inst in enumerate(instances)}
+    column = {s: n for n, s in enumerate(systems)}
+    return sorted(records, key=lambda r: (row.get(r.instance, len(row)), r.limit, r.seed, column.get(r.system, 99)))
 
 
 def _prepare(inst: Instance, loader: Loader, notes: list[str]) -> Prepared | None:
@@ -236,6 +266,11 @@ def _parse(argv: Sequence[str]) -> Options:
     solvers.add_argument("--slack", type=float, default=30.0, help="seconds past the limit before a run is killed")
     solvers.add_argument("--plan", action="store_true", help="list the runs and the estimated time, run nothing")
     solvers.add_argument(
+        "--keep-others",
+        action="store_true",
+        help="keep the report's runs of the instances, limits and systems this command does not run",
+    )
+    solvers.add_argument(
         "--random-tsp",
         type=int,
         default=None,
@@ -267,6 +302,7 @@ def _parse(argv: Sequence[str]) -> Options:
         data=args.data,
         slack=args.slack,
         plan=args.plan,
+        keep_others=args.keep_others,
         random_tsp=args.random_tsp,
         random_seed=args.random_seed,
         random_limit=args.random_limit,

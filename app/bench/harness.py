@@ -44,6 +44,7 @@ class RunRecord:
     process_s: float | None = None  # the whole subprocess
     peak_mb: float | None = None  # the worker's peak resident memory plus its children's (app.bench.worker)
     load: float | None = None  # the 1-minute load average just before the run
+    measured: str = ""  # when, if not by the run writing the report (app.bench.carried)
     message: str = ""
     notes: dict[str, Any] = field(default_factory=dict)
     routes: list[list[str]] = field(default_factory=list)  # as answered (not in the report; tests re-verify)

@@ -65,6 +65,24 @@ class Cell:
         times = [r.wall_s for r in self.runs if r.wall_s is not None]
         return statistics.median(times) if times else None
 
+    @property
+    def bound_gaps(self) -> list[float]:
+        """(cost - lower bound) / cost in percent, for each feasible run whose answer stated a bound."""
+        out = []
+        for r in self.runs:
+            bound = r.notes.get("lower_bound")
+            if r.status == "feasible" and r.cost and bound is not None:
+                out.append(100.0 * (r.cost - float(bound)) / r.cost)
+        return out
+
+    def bound_text(self) -> str:
+        """The median bound gap: the most the answer can be above the optimum, by its own stated bound."""
+        gaps = self.bound_gaps
+        if not gaps:
+            return "—"
+        out = f"{statistics.median(gaps):.2f} %"
+        return out if len(gaps) == len(self.runs) else out + f" ({len(gaps)}/{len(self.runs)} stated)"
+
     def over_limit(self, limit: float) -> bool:
         """The system's own call took clearly longer than the limit (VROOM and LKH have no hard limit)."""
         wall = self.wall
@@ -155,6 +173,7 @@ def render(
         f"- Python {env.python} on {env.platform}",
         f"- Limits: {', '.join(f'{x:g} s' for x in limits)}; seeds {', '.join(map(str, seeds))}"
         + (f" ({', '.join(unseeded)} do not take a seed and run once per instance and limit)" if unseeded else ""),
+        *_carried_lines(records),
         "",
         "| package | version | licence (ours from pyproject.toml, the others' from their installed metadata) |",
         "|---|---|---|",
@@ -175,12 +194,13 @@ def render(
         "1.1 × the limit + 0.1 s (VROOM's timeout and LKH's runs are not hard limits); the best peer is the best "
         "answer that came within the limit, and a better late one is named beside it in brackets. Peers get the "
         "limit for their search, their model building is on top (solve s in the last table); Routewright's limit "
-        "covers everything.",
+        "covers everything. Bound gap: Routewright's median over the seeds of (cost − the lower bound its answer "
+        "states) / cost, the most its answer can be above the optimum by its own account (— where it stated none).",
         "",
     ]
     for limit in limits:
         lines += _limit_table(table, instances, systems, limit)
-    lines += _runs_table(records)
+    lines += _runs_table(records, f"{env.date} at {env.git.split()[0]}")
     if notes:
         lines += ["## Convention checks", "", *[f"- {n}" for n in notes], ""]
     return "\n".join(lines).rstrip() + "\n"
@@ -190,7 +210,7 @@ def _limit_table(
     table: dict[tuple[str, float, str], Cell], instances: Sequence[Instance], systems: Sequence[str], limit: float
 ) -> list[str]:
     peers = [s for s in systems if s != OURS and s not in OURS_TOO]
-    header = ["instance", "n", "BKS", *systems, "best peer", "RW gap / best peer's", "RW ≤ best?"]
+    header = ["instance", "n", "BKS", *systems, "bound gap", "best peer", "RW gap / best peer's", "RW ≤ best?"]
     lines = [f"## Gap to best-known at {limit:g} s", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     wins = total = 0
     for inst in instances:
@@ -205,12 +225,31 @@ def _limit_table(
         mark = {True: "✓", False: "✗", None: "—"}[ok]
         bks = f"{inst.bks:g}" + ("" if inst.optimal else " (BKS)")
         texts = [c.text(limit) if c is not None else "—" for c in row_cells.values()]
-        lines.append("| " + " | ".join([inst.name, str(inst.size), bks, *texts, best, ratio, mark]) + " |")
+        ours = row_cells.get(OURS)
+        bound = ours.bound_text() if ours is not None else "—"
+        lines.append("| " + " | ".join([inst.name, str(inst.size), bks, *texts, bound, best, ratio, mark]) + " |")
     lines += ["", f"Routewright is no worse than the best peer on {wins} of {total} instances at {limit:g} s.", ""]
     return lines
 
 
-def _runs_table(records: Sequence[RunRecord]) -> list[str]:
+def _carried_lines(records: Sequence[RunRecord]) -> list[str]:
+    """The Setup's line on runs kept from an earlier report (`--keep-others`): whose, and from when."""
+    carried = [r for r in records if r.measured]
+    if not carried:
+        return []
+    fresh = sorted({r.system for r in records if not r.measured})
+    by_when: dict[str, set[str]] = {}
+    for r in carried:
+        by_when.setdefault(r.measured, set()).add(r.system)
+    kept = "; ".join(f"{', '.join(sorted(names))} measured {when}" for when, names in sorted(by_when.items()))
+    return [
+        f"- Re-measured by this command: {', '.join(fresh) or 'nothing'}. Kept from the earlier report "
+        f"(`--keep-others`, the machine too busy for the whole table): {kept}. The measured column of the last "
+        "table says which run is from when; a comparison across the two dates is across two machine loads."
+    ]
+
+
+def _runs_table(records: Sequence[RunRecord], now: str) -> list[str]:
     header = [
         "instance",
         "limit s",
@@ -222,6 +261,7 @@ def _runs_table(records: Sequence[RunRecord]) -> list[str]:
         "first feasible s",
         "solve s",
         "process s",
+        "measured",
         "details",
     ]
     lines = ["## Every run", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
@@ -241,6 +281,7 @@ def _runs_table(records: Sequence[RunRecord]) -> list[str]:
                     _num(r.first_feasible_s, 3),
                     _num(r.wall_s, 2),
                     _num(r.process_s, 2),
+                    r.measured or now,
                     details.replace("|", "/").replace("\n", " ")[:300],
                 ]
             )

@@ -12,6 +12,7 @@ from app.bench.catalog import discover, select
 from app.bench.cli import load_spec
 from app.bench.convention import prepare
 from app.bench.harness import RunRecord, gap_percent
+from app.bench.report import Cell
 from app.verify import verify
 
 
@@ -104,16 +105,24 @@ def test_routewright_and_two_peers_on_eil51(data_dir: Path, tmp_path: Path) -> N
         assert r.cost == verify(compiled, r.routes).cost
         assert r.gap == pytest.approx(gap_percent(r.cost, eil51.bks)) and r.gap >= 0
     rows = _table(out.read_text(), "1")
-    assert rows[0] == ["instance", "n", "BKS", *systems, "best peer", "RW gap / best peer's", "RW ≤ best?"]
+    header = ["instance", "n", "BKS", *systems, "bound gap", "best peer", "RW gap / best peer's", "RW ≤ best?"]
+    assert rows[0] == header
     assert len(rows) == 2 and rows[1][0] == "eil51" and len(rows[1]) == len(rows[0])
-    assert rows[1][6].split()[0] in ("pyvrp", "ortools") and rows[1][8] in ("✓", "✗")
+    ours = [r for r in records if r.system == "routewright"]
+    assert ours[0].notes.get("lower_bound") is not None  # the TSP engine states a bound on eil51
+    assert rows[1][6] == Cell(ours).bound_text() and rows[1][6].endswith(" %")
+    assert rows[1][7].split()[0] in ("pyvrp", "ortools") and rows[1][9] in ("✓", "✗")
 
 
 def test_the_report_keeps_the_load_section(data_dir: Path, tmp_path: Path, fake_systems: list[str]) -> None:
     """`bench load` writes a 'Load' section into the same file; rewriting the solver tables keeps it."""
     out = tmp_path / "bench.md"
-    out.write_text("# Benchmarks\n\n## Gap to best-known at 9 s\n\nold\n\n## Load\n\n| p50 | 12 ms |\n")
+    out.write_text(
+        "# Benchmarks\n\n## Gap to best-known at 9 s\n\nold\n\n## Load\n\n| p50 | 12 ms |\n\n"
+        "## A random tour against LKH\n\n| lkh-timed | 60 |\n"
+    )
     _bench(data_dir, out, "eil51", ["liar"], slack=30)
     text = out.read_text()
     assert "## Gap to best-known at 0.5 s" in text and "old" not in text
     assert text.count("## Load") == 1 and "| p50 | 12 ms |" in text
+    assert text.count("## A random tour against LKH") == 1 and "| lkh-timed | 60 |" in text

@@ -53,3 +53,17 @@ def test_a_late_peer_is_named_but_does_not_set_the_bar() -> None:
 def test_over_the_limit_is_marked() -> None:
     slow = RunRecord(instance="x", system="lkh", limit=1.0, seed=1, status="feasible", gap=0.0, wall_s=2.0)
     assert Cell([slow]).text(1.0).endswith("†")
+
+
+def test_the_bound_gap_is_the_median_of_cost_minus_stated_bound_over_cost() -> None:
+    def bounded(cost: float, bound: float | None, seed: int, status: str = "feasible") -> RunRecord:
+        r = rec("routewright", 0.0, status, seed)
+        r.cost, r.notes = cost, {"lower_bound": bound}
+        return r
+
+    cell = Cell([bounded(100.0, 90.0, 1), bounded(100.0, 98.0, 2), bounded(200.0, 190.0, 3)])
+    assert cell.bound_gaps == [10.0, 2.0, 5.0]
+    assert cell.bound_text() == "5.00 %"
+    partial = Cell([bounded(100.0, 99.0, 1), bounded(100.0, None, 2), bounded(50.0, 10.0, 3, "infeasible")])
+    assert partial.bound_text() == "1.00 % (1/3 stated)"
+    assert Cell([bounded(100.0, None, 1)]).bound_text() == "—"
