@@ -62,6 +62,7 @@ def read_runs(path: Path) -> list[RunRecord]:
                 first_feasible_s=_float(cell.get("first feasible s")),
                 wall_s=_float(cell.get("solve s")),
                 process_s=_float(cell.get("process s")),
+                load=_float(cell.get("load before")),
                 message=details,  # shown as it was
                 notes=notes,
                 measured=cell.get("measured") or default_when,

@@ -195,7 +195,8 @@ def render(
         "answer that came within the limit, and a better late one is named beside it in brackets. Peers get the "
         "limit for their search, their model building is on top (solve s in the last table); Routewright's limit "
         "covers everything. Bound gap: Routewright's median over the seeds of (cost − the lower bound its answer "
-        "states) / cost, the most its answer can be above the optimum by its own account (— where it stated none).",
+        "states) / cost, the most its answer can be above the optimum by its own account (— where it stated none). "
+        "Load before (last table): the 1-minute load average when the run started; the machine is shared.",
         "",
     ]
     for limit in limits:
@@ -261,6 +262,7 @@ def _runs_table(records: Sequence[RunRecord], now: str) -> list[str]:
         "first feasible s",
         "solve s",
         "process s",
+        "load before",
         "measured",
         "details",
     ]
@@ -281,6 +283,7 @@ def _runs_table(records: Sequence[RunRecord], now: str) -> list[str]:
                     _num(r.first_feasible_s, 3),
                     _num(r.wall_s, 2),
                     _num(r.process_s, 2),
+                    _num(r.load, 2),
                     r.measured or now,
                     details.replace("|", "/").replace("\n", " ")[:300],
                 ]

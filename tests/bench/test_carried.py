@@ -16,6 +16,7 @@ from app.bench.report import cells, render
 def _records() -> list[RunRecord]:
     ours = RunRecord("eil51", "routewright", 1.0, 1, "feasible", cost=426.0, gap=0.0, first_feasible_s=0.003)
     ours.wall_s, ours.process_s, ours.notes = 0.36, 1.6, {"generator": "tsp", "lower_bound": 421.5}
+    ours.load = 3.25
     peer = RunRecord("eil51", "pyvrp", 1.0, 1, "feasible", cost=428.0, gap=0.4672, first_feasible_s=0.01)
     peer.wall_s, peer.process_s, peer.notes = 1.01, 1.5, {"iterations": 2500}
     late = RunRecord("eil51", "vroom", 1.0, 1, "timeout", message="no answer within 31 s (limit 1 + slack 30); killed")
@@ -33,6 +34,7 @@ def test_a_report_reads_back_into_its_runs(tmp_path: Path) -> None:
         (r.instance, r.system, r.limit, r.seed, r.status) for r in written
     ]
     assert [r.cost for r in back] == [426.0, 428.0, None]
+    assert [r.load for r in back] == [3.25, None, None]
     assert back[0].notes == {"lower_bound": 421.5} and back[1].notes == {}
     assert back[2].message.startswith("no answer within 31 s")
     assert all(r.measured == f"{env.date} at {env.git.split()[0]}" for r in back)
