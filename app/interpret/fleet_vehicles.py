@@ -23,7 +23,8 @@ VEHICLE = (
 )
 _STOP = r"(?:that|which|who|each|can|could|and|or|with|for|of|the|a|an|to|at|in|on|we|have|has|are|is|one)"
 _CARRIES = (
-    r"(?:(?:that|which|each)\s+)?(?:can\s+|could\s+|each\s+|will\s+)*(?:carr(?:y|ies)|holds?|takes?|fits?|loads?|"
+    r"(?:(?:that|which|each)\s+)?(?:can\s+|could\s+|each\s+|will\s+)*(?:carr(?:y|ies|ying)|hold(?:s|ing)?|"
+    r"tak(?:e|es|ing)|fits?|loads?|"
     r"has\s+(?:a\s+)?(?:capacity|room)\s+(?:of|for)|with\s+(?:a\s+)?(?:capacity|room|space)\s+(?:of|for)|"
     r"(?:has\s+|with\s+)?(?:a\s+)?capacity(?:\s+of)?|for|of)\s*[:=]?\s*(?:up\s+to\s+|at\s+most\s+|max(?:imum)?\s+)?"
 )
@@ -32,11 +33,23 @@ _GROUP = re.compile(
     rf"(?P<noun>{VEHICLE})\b\s*(?:\([^)]*\)\s*)?,?\s*{_CARRIES}(?P<cap>\d+(?:\.\d+)?)(?![\d:])",
     re.IGNORECASE,
 )  # "2 vans that carry 10 crates", "1 truck for 30", "a refrigerated van with a capacity of 8"
+LOAD = r"(?:crates?|boxes|box|pallets?|parcels?|packages?|seats?|tonnes?|tons?|kg|items?|cases?|bags?|cylinders?)"
+_SIZED = re.compile(
+    rf"(?<![\w.,:/-])(?P<n>\d+|an?)\s+(?P<cap>\d+(?:\.\d+)?)[\s-]*{LOAD}\s+"
+    rf"(?P<traits>(?:(?!{_STOP}\b|{VEHICLE}\b)[a-z][a-z-]*\s+){{0,2}}?)(?P<noun>{VEHICLE})\b",
+    re.IGNORECASE,
+)  # "1 20-crate truck", "2 6-pallet vans"
+_PERSON = re.compile(
+    rf"(?<![\w-])(?<![A-Z][a-z]\s)(?<![A-Z][a-z]{{2}}\s)(?<![A-Z][a-z]{{3}}\s)(?<![A-Z][a-z]{{4}}\s)(?P<name>[A-Z][a-z]+)"
+    rf"\s*\((?P<inside>[^()]*\b(?i:{VEHICLE})\b[^()]*\d[^()]*)\)"
+)  # "Tom (van, 10 crates, 7-15)": a driver and the vehicle they drive; not "Oak Avenue (bus shelter)"
+_INSIDE_CAP = re.compile(rf"(?<![\d:.-])(?P<cap>\d+(?:\.\d+)?)\s*{LOAD}\b", re.IGNORECASE)
 _NAMED = re.compile(
     rf"(?<![\w-])(?P<name>(?i:{VEHICLE})\s+(?:[A-Z]\b|\d{{1,3}}\b(?![.,:]\d)|[A-Z][a-z]+\b)|[A-Z][a-z]+(?:\s+[A-Z][a-z]+)?"
     rf"\s+(?i:{VEHICLE})\b)\s*(?:\(\s*(?i:cap(?:acity)?\.?|carries|max(?:imum)?|load)?\s*[:=]?\s*(?P<cap>\d+(?:\.\d+)?)"
-    rf"(?![\d:])[^)]*\)|[:,-]?\s*(?i:{_CARRIES}|cap\.?\s*[:=]?\s*)(?P<cap2>\d+(?:\.\d+)?)(?![\d:]))"
-)  # "Van A (cap 12)", "Truck 2 carries 20", "the Blue Van: capacity 14"
+    rf"(?![\d:])[^)]*\)|[:,-]?\s*(?i:{_CARRIES}|cap\.?\s*[:=]?\s*)(?P<cap2>\d+(?:\.\d+)?)(?![\d:])|"
+    rf"\s*[:–-]\s*(?P<cap3>\d+(?:\.\d+)?)\s*(?i:{LOAD})\b)"
+)  # "Van A (cap 12)", "Truck 2 carries 20", "the Blue Van: capacity 14", "Van 1 - 10 crates"
 _NOT_A_NAME = re.compile(r"^(?:The|A|An|Our|My|One|Each|Every|Both|All|Only|Two|Three|And|Plus|Then)\s", re.I)
 
 
@@ -63,15 +76,27 @@ def read_vehicles(prose: Prose) -> Facts:
             name = name.split(None, 1)[1]  # "The Blue Van" is the Blue Van; "Each van" names none
             if re.fullmatch(VEHICLE, name, re.IGNORECASE):
                 continue
-        cap = float(match.group("cap") or match.group("cap2"))
+        cap = float(match.group("cap") or match.group("cap2") or match.group("cap3"))
         words = name.split()
         traits = _traits(" ".join(words[:-1])) if re.fullmatch(VEHICLE, words[-1], re.I) else ()
         found.append((match.start(), VehicleWords(name=name, capacity=cap, traits=traits, named=True)))
         taken.append(match.span())
+    for match in _PERSON.finditer(text):
+        if any(a <= match.start() < b for a, b in taken):
+            continue
+        cap_said = _INSIDE_CAP.search(match.group("inside"))
+        capacity = float(cap_said.group("cap")) if cap_said else None
+        if capacity is None and not re.search(r"\d\s*(?:-|–|to)\s*\d", match.group("inside")):
+            continue  # "Dave (van 3, reg. KT19 XWB)": which van he drives, no capacity or shift of its own
+        if prose.book.find(match.group("name")) is not None:
+            continue  # a place's note in brackets
+        found.append((match.start(), VehicleWords(name=match.group("name"), capacity=capacity, named=True)))
+        taken.append(match.span())
     groups: list[tuple[int, str, int, tuple[str, ...], float]] = []
-    for match in _GROUP.finditer(text):
+    for match in [*_GROUP.finditer(text), *_SIZED.finditer(text)]:
         if any(a <= match.start("noun") < b for a, b in taken):
             continue
+        taken.append(match.span())
         n = 1 if match.group("n").lower() in ("a", "an") else int(match.group("n"))
         if not 1 <= n <= 50:
             continue

@@ -13,7 +13,7 @@ import re
 
 from app.interpret.facts import EVERY, BreakWords, Facts, Prose
 from app.interpret.fleet_table import fleet_rows
-from app.interpret.fleet_vehicles import VEHICLE
+from app.interpret.fleet_vehicles import _PERSON, VEHICLE
 from app.interpret.units import CLOCK, clock_minutes
 
 TIME = rf"(?:{CLOCK}|(?:[01]?\d|2[0-4])(?![\d:]|[.,]\d|\s*(?:km|miles?|units?|minutes?|mins?|hours?|h)\b))"
@@ -119,6 +119,11 @@ def read_shifts(prose: Prose) -> Facts:
             key = who_key(match.group("who"))
             facts.shifts.setdefault(key, span)
             owners.append((match.start(), key))
+    for match in _PERSON.finditer(text):  # "Tom (van, 10 crates, 7-15)": Tom works 7-15
+        span_said = re.search(_SPAN, match.group("inside"))
+        span = _span(span_said) if span_said else None
+        if span is not None:
+            facts.shifts.setdefault(match.group("name"), span)
     for match in _ELIDED.finditer(text):
         span = _span(match)
         sentence_start = max(text.rfind(c, 0, match.start()) for c in ".;\n") + 1

@@ -64,6 +64,24 @@ def test_vehicles_of_their_own_are_named_as_the_request_names_them(
     assert all(v.start == "Depot" and v.end == "Depot" for v in spec.routes.vehicles or [])
 
 
+@pytest.mark.parametrize(
+    ("text", "vehicles"),
+    [  # written after the readers; each failed first and the reader was widened for it
+        (
+            "We've got one 20-crate truck and two small vans taking 8 each.",
+            [("truck", 20), ("small van 1", 8), ("small van 2", 8)],
+        ),
+        ("Fleet: Van 1 - 10 crates, Van 2 - 15 crates.", [("Van 1", 10), ("Van 2", 15)]),
+        ("Drivers: Tom (van, 10 crates, 7-15) and Jo (truck, 25 crates, 9-17).", [("Tom", 10), ("Jo", 25)]),
+    ],
+)
+def test_more_ways_to_list_a_fleet(text: str, vehicles: list[tuple[str, float]]) -> None:
+    spec = spec_of(f"{PLACES} Speed 1 unit per minute. {text}")
+    assert fleet(spec) == vehicles
+    if "Tom" in text:
+        assert [v.shift for v in spec.routes.vehicles or []] == [(420, 900), (540, 1020)]
+
+
 def test_vans_all_alike_stay_a_count_and_a_capacity() -> None:
     """No fleet problem where one capacity and a count say it all (the CVRP the readers read before)."""
     spec = spec_of(f"{PLACES} We have 3 vans that each carry 15.")
