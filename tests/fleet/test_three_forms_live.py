@@ -108,6 +108,9 @@ def test_words_spec_and_vroom_format_give_the_same_cost(server: LiveServer) -> N
         vroom = client.post("/api/v1/vroom", params={"time_limit_s": 2}, json=_vroom())
         assert vroom.status_code == 200, vroom.text
         stored = client.get(vroom.headers["location"]).json()
+    restated = next(n for n in words["notes"] if n.startswith("I read 2 vehicles"))
+    assert "Van A (carries 12, works 8:00-16:00, a 30-minute lunch starting between 12:00 and 13:30" in restated
+    assert "Van B (carries 6, works 8:00-9:00)" in restated
     read = words["problem"]
     assert [v["name"] for v in read["routes"]["vehicles"]] == ["Van A", "Van B"]
     assert read["routes"]["vehicles"][0]["breaks"][0]["windows"] == [[720, 810]]
