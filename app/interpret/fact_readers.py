@@ -149,6 +149,12 @@ def _merge_by_key(*names: str) -> Merge:
     return merge
 
 
+def _merge_shifts(old: Facts, new: Facts, merged: Facts) -> None:
+    """What the follow-up says of someone's shift or breaks replaces what was said of them; its conflict stands."""
+    _merge_by_key("shifts", "breaks")(old, new, merged)
+    merged.shift_conflict = new.shift_conflict
+
+
 def _merge_added(name: str) -> Merge:
     """Skill rules and shipments add up, as order rules do."""
 
@@ -219,7 +225,7 @@ READERS: tuple[FactReader, ...] = (
     FactReader("travel", frozenset({"by_road", "profile"}), read_travel),
     # the fleet facts (app/interpret/fleet_spec.py makes them routes.vehicles):
     FactReader("vehicles", frozenset({"vehicles"}), read_vehicles, _merge_vehicles),
-    FactReader("shifts and breaks", frozenset({"shifts", "breaks"}), read_shifts, _merge_by_key("shifts", "breaks")),
+    FactReader("shifts and breaks", frozenset({"shifts", "breaks", "shift_conflict"}), read_shifts, _merge_shifts),
     FactReader("stop windows", frozenset({"stop_windows"}), read_stop_windows, _merge_by_key("stop_windows")),
     FactReader("skills", frozenset({"skill_rules"}), read_skills, _merge_added("skill_rules")),
     FactReader("shipments", frozenset({"shipments", "shipment_amounts"}), read_shipments, _merge_shipments),

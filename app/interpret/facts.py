@@ -53,6 +53,7 @@ class Facts:
     vehicles: list[VehicleWords] = field(default_factory=list)  # "two vans that carry 10 and one truck for 30"
     shifts: dict[str, tuple[float, float]] = field(default_factory=dict)  # who -> minutes; EVERY: every vehicle
     breaks: dict[str, list[BreakWords]] = field(default_factory=dict)  # who -> breaks; EVERY: every vehicle
+    shift_conflict: tuple[str, str] | None = None  # (who, the two shifts in words): said two ways
     stop_windows: dict[str, list[tuple[float, float]]] = field(default_factory=dict)  # "open 9-12 and 14-17"
     skill_rules: list[SkillWords] = field(default_factory=list)  # "only the refrigerated van can take the fish"
     shipments: list[tuple[str, str]] = field(default_factory=list)  # (pickup, delivery) of one load

@@ -152,6 +152,10 @@ def ask(
     if facts.assignment_conflict:
         stop, first, second = facts.assignment_conflict
         return f"You put {stop} on day {first} and also on day {second}. Which day is right?"
+    if facts.shift_conflict:
+        who, shifts = facts.shift_conflict
+        who = "every vehicle" if who == "*" else who
+        return f"The shift of {who} is given as both {shifts}. Which is right?"
     if facts.capacity_conflict and not fleet:
         low, high = facts.capacity_conflict
         return f"The capacity is given as both {low:g} and {high:g}. Which is right?"

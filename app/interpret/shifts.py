@@ -107,9 +107,28 @@ def _duration(match: re.Match[str]) -> float:
     return d * 60.0 if (match.group("u") or match.group("u2")).lower().startswith("h") else d
 
 
+_CORRECTION = re.compile(r"\b(?:sorry|correction|i\s+meant?|actually|make\s+that|rather|instead)\b", re.IGNORECASE)
+
+
+def _said(facts: Facts, text: str, key: str, span: tuple[float, float], at: int, where: dict[str, int]) -> None:
+    """A shift said of `key`; said again differently, the later one stands after a correction ("sorry,
+    Van A works 10-18"), else the two are a conflict to ask about."""
+    old = facts.shifts.get(key)
+    if old is not None and old != span:
+        if _CORRECTION.search(text, min(where[key], at), max(where[key], at)) and at > where[key]:
+            facts.shifts[key], where[key] = span, at
+        elif facts.shift_conflict is None:
+            shown = " and ".join(f"{a // 60:g}:{a % 60:02g}-{b // 60:g}:{b % 60:02g}" for a, b in (old, span))
+            facts.shift_conflict = (key, shown)
+        return
+    facts.shifts.setdefault(key, span)
+    where.setdefault(key, at)
+
+
 def read_shifts(prose: Prose) -> Facts:
     """Each shift by whom it is said of; each break by its driver (the one named before it in the sentence)."""
     text, facts = prose.text, Facts()
+    where: dict[str, int] = {}
     owners: list[tuple[int, str]] = []  # where a sentence names whose shift it is: a break after it is theirs
     for pattern in (_SHIFT, _START_END):
         for match in pattern.finditer(text):
@@ -117,7 +136,7 @@ def read_shifts(prose: Prose) -> Facts:
             if span is None:
                 continue
             key = who_key(match.group("who"))
-            facts.shifts.setdefault(key, span)
+            _said(facts, text, key, span, match.start(), where)
             owners.append((match.start(), key))
     for match in _PERSON.finditer(text):  # "Tom (van, 10 crates, 7-15)": Tom works 7-15
         span_said = re.search(_SPAN, match.group("inside"))
@@ -130,7 +149,7 @@ def read_shifts(prose: Prose) -> Facts:
         subjects = list(_SUBJECT.finditer(text, sentence_start, match.start()))
         if span is not None and subjects:
             key = who_key(subjects[-1].group("who"))
-            facts.shifts.setdefault(key, span)
+            _said(facts, text, key, span, match.start(), where)
             owners.append((match.start(), key))
     for match in _SHIFT_KEY.finditer(text):
         span = _span(match)

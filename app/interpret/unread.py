@@ -60,7 +60,7 @@ _FORBID = re.compile(
 )
 _FLEET = re.compile(
     r"\b(?:(?:lunch|coffee|tea|rest|meal)\s+(?:breaks?|pause)|breaks?|pause|shifts?(?=[^.;\n]{0,25}\d)|"
-    r"works?\s+(?:from\s+)?\d|"
+    r"works?\s+(?:from\s+)?\d|\bnot\s+(?:between|from|before|after|until)\s+\d+|"
     r"on\s+duty|(?:only|needs?|requires?|must|can'?t|cannot)\b[^.;\n]{0,40}\b(?:refrigerated|fridge|chilled|certified|"
     r"licensed|qualified|equipped)|re-?load\w*|re-?fill\w*|"
     r"only\s+(?:the\s+|our\s+)?(?:\w+\s+){0,2}(?:vans?|trucks?|lorry|cars?|bikes?|drivers?|vehicles?)\b)\b",

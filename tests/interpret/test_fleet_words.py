@@ -143,6 +143,18 @@ def test_the_one_van_s_shift_and_the_driver_s_break_are_its_own() -> None:
     assert [(b.duration, b.windows) for b in vehicle.breaks or []] == [(20, [(660, 660)])]
 
 
+def test_a_shift_said_twice_is_corrected_or_asked() -> None:
+    """Written after the reader (both first read the first shift and dropped the second, silently)."""
+    spec = spec_of(f"{TIMED} Sam works 8-16. Sorry, Sam works 10-18.")
+    assert [v.shift for v in spec.routes.vehicles or []] == [(600, 1080)]
+    assert "both 8:00-16:00 and 9:00-17:00" in asked(f"{TIMED} Sam works 8-16. Sam works 9-17.")
+
+
+def test_a_time_a_driver_is_not_there_is_asked_about() -> None:
+    """Written after the reader: "but not between 12 and 13" was dropped silently; now it is quoted."""
+    assert "Sam works 8-16 but not between 12 and 13" in asked(f"{TIMED} Sam works 8-16 but not between 12 and 13.")
+
+
 def test_no_lunch_break_is_no_break() -> None:
     spec = spec_of(f"{TIMED} Sam works 8:00-16:00 with no lunch break.")
     (vehicle,) = spec.routes.vehicles or []
