@@ -15,6 +15,7 @@ from __future__ import annotations
 import re
 from collections.abc import Iterator
 
+from app.interpret.fleet import SUPERSEDED_BEFORE
 from app.interpret.inline import COORD, MINUS_WORD, coordinate_pair
 from app.interpret.locations import without_examples
 from app.interpret.relative import OFFSET, relative_places, rows_placed_as_said
@@ -236,6 +237,8 @@ def unexplained_quantities(
                 continue  # "1 van", "at least 1 stop" restate what every plan is
             if any(a <= at < b for a, b in offset_spans):
                 continue  # "400m due east of my flat": where a place is, and the place is there
+            if kind == "count" and SUPERSEDED_BEFORE.search(line[max(0, match.start() - 40) : match.start()]):
+                continue  # "originally I said 4 days ... 3 days now": the count the text itself replaced
             found.append((match.group(0), " ".join(line.split())))
         for match in _CORRECTED_TO.finditer(line):  # "3 jugs, sorry, make that 7": the 7 is the amount
             value = float(match.group("n"))

@@ -124,11 +124,34 @@ _RELOADS = re.compile(
 )  # "it may have to come back to the farm to reload", "it can do several runs"
 
 
+SUPERSEDED_BEFORE = re.compile(
+    r"\b(?:originally|at\s+first|previously|initially|earlier|(?:i|we)\s+(?:had\s+)?(?:said|planned|booked)|"
+    r"instead\s+of|rather\s+than|not)\b[^.;!?\n]{0,20}$",
+    re.IGNORECASE,
+)
+_CORRECTED_AFTER = re.compile(r"^[^.;!?\n]{0,25}\b(?:now|instead)\b", re.IGNORECASE)
+
+
+def _without_superseded(text: str, fixed: list[int], said_at: list[tuple[int, int, int]]) -> list[int]:
+    """'originally I said 4 days, but Friday has been cancelled, so it's 3 days now': when the text marks
+    the earlier count as replaced, or the later as the new one, only the later count is meant."""
+    distinct = {value for value, _, _ in said_at}
+    if len(distinct) != 2:
+        return fixed
+    first, last = said_at[0], said_at[-1]
+    if first[0] == last[0]:
+        return fixed
+    replaced = SUPERSEDED_BEFORE.search(text[max(0, first[1] - 40) : first[1]])
+    renewed = _CORRECTED_AFTER.match(text[last[2] : last[2] + 30])
+    return [last[0]] if replaced or renewed else fixed
+
+
 def read_fleet(prose: Prose) -> Facts:
     """Count, max_count, free_count, empty_allowed and count_conflict; a count of named weekdays ("deliveries
     Monday and Tuesday") when no count is said."""
     text, facts = prose.text, Facts()
     fixed: list[int] = []
+    said_at: list[tuple[int, int, int]] = []  # (count, start, end): where each was said
     upper_spans: list[tuple[int, int]] = []
     for match in [*_UPPER.finditer(text), *_UPPER_AFTER.finditer(text), *_UPPER_KEYED.finditer(text)]:
         facts.max_count = int(match.group("n"))
@@ -167,12 +190,14 @@ def read_fleet(prose: Prose) -> Facts:
                 continue  # "one van take maximum 40 crates": what a van carries, not how many there are
             if 1 <= value <= 500:
                 fixed.append(value)
+                said_at.append((value, match.start(), match.end()))
     if not fixed and facts.max_count is None and not facts.free_count and _TWO_OF_US.search(text):
         fixed.append(2)
     if not fixed and facts.max_count is None and not facts.free_count:
         one = _ONE.search(text)
         if one:
             fixed.append(1)
+    fixed = _without_superseded(text, fixed, said_at)
     distinct = list(dict.fromkeys(fixed))
     if len(distinct) > 1 or facts.max_count is not None:
         distinct = [v for v in distinct if v != 1] if any(v > 1 for v in distinct) else distinct

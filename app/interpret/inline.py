@@ -350,6 +350,34 @@ def _outside_brackets(separator: re.Pattern[str], line: str) -> list[str]:
     return [*pieces, line[begin:]]
 
 
+def _address_pairs(line: str) -> set[tuple[int, int]]:
+    """Spans of bare pairs that are part of a name, not a position: "Flat 2, 14 Albion St - (2.0, 3.0)", where
+    words follow the numbers in the same clause and a pair in brackets (or keyed) comes after them; none
+    follows a connector ('at', '@', '=', ':'), which would make it the place's position."""
+    matches = list(COORD.finditer(line))
+    strong = [
+        m.start()
+        for m in matches
+        if coordinate_pair(m)[0] not in ("bare", "slash", "paren")
+        or (coordinate_pair(m)[0] == "paren" and m.group(0)[:1] == "(")
+    ]
+    spans: set[tuple[int, int]] = set()
+    for m in matches:
+        if coordinate_pair(m)[0] not in ("bare", "slash"):
+            continue
+        later = [s for s in strong if s >= m.end()]
+        if not later or re.search(r"(?:\bat|\bis|@|=|:|=>|->)\s*$", line[: m.start()], re.IGNORECASE):
+            continue
+        between = line[m.end() : later[0]]
+        if re.search(r"[A-Za-z]{2,}", between) and not re.search(r"[.;!?]\s", between):
+            spans.add(m.span())
+    return spans
+
+
+def _holds_pair(piece: str, addresses: set[str]) -> bool:
+    return any(m.group(0) not in addresses for m in COORD.finditer(piece))
+
+
 def _records(lines: list[str], skip_lines: set[int]) -> Iterator[tuple[int, str]]:
     """(line number, text) of each record: a line, or each piece of a line that pipes separate into places
     ("Site 1 (3, 9) | Site 2 (7, 1)"), so each piece's label is read as at the start of a line."""
@@ -357,10 +385,12 @@ def _records(lines: list[str], skip_lines: set[int]) -> Iterator[tuple[int, str]
         if number in skip_lines:
             continue
         pieces = [p for s in _outside_brackets(_SENTENCE_CUT, line) for p in _outside_brackets(_PIPE, s)]
-        if len(pieces) > 1 and sum(1 for piece in pieces if COORD.search(piece)) >= 2:
+        addresses = {line[a:b] for a, b in _address_pairs(line)}  # "Flat 2, 14 Albion St - (2.0, 3.0)": one record
+
+        if len(pieces) > 1 and sum(1 for piece in pieces if _holds_pair(piece, addresses)) >= 2:
             records: list[str] = []
             for piece in pieces:
-                if records and not COORD.search(piece):
+                if records and not _holds_pair(piece, addresses):
                     records[-1] += " " + piece  # "A (3, 4). Needs 2 boxes. B (5, 6)": the sentence is A's
                 else:
                     records.append(piece)
@@ -398,6 +428,9 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
             roles = ["x", "y", "demand"]
         previous_end = 0
         found_here: list[tuple[int, int]] = []
+        whole = lines[number]
+        at = whole.find(line)  # the record's place in its line, for the pairs that are part of a name
+        addresses = {(a - at, b - at) for a, b in _address_pairs(whole)} if matches and at >= 0 else set()
         for i, m in enumerate(matches):
             kind, first, second, extra = coordinate_pair(m)
             # what precedes the pair since the last place, at most LABEL_CONTEXT characters: skipped pairs do not
@@ -407,6 +440,8 @@ def read_inline(text: str, skip_lines: set[int], capacity_mentioned: bool = Fals
             windows_declared = windows_declared or bool(_WINDOWS_LEGEND.search(segment))
             if kind in ("bare", "slash") and not _bare_allowed(segment, at_start, kind):
                 continue
+            if kind in ("bare", "slash") and m.span() in addresses:
+                continue  # "Flat 2, 14 Albion St - (2.0, 3.0)": the bracketed pair is the position, 2, 14 the address
             if kind == "paren" and "/" in m.group(0) and _after_a_date_word(segment):
                 continue  # "Friday (14/3)" is a date; "Ferris Dental (10/10)" a place
             after_place = bool(out.places and found_here) and not segment.strip(" ,;") and first <= second

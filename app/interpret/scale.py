@@ -20,7 +20,8 @@ SCALES = [
     ),
     re.compile(rf"\b(?:squares|cells|units)\s+(?:are|of)\s+{_N}\s*{_UNIT}", re.IGNORECASE),
     re.compile(
-        rf"\b(?:coordinates|coords|positions?|grid|map|x\s*/\s*y|x\s*,\s*y|numbers|units)\b[^.\n\d]{{0,30}}?"
+        rf"\b(?:coordinates|coords|positions?|grid|map|x\s*/\s*y|x\s*,\s*y|numbers|units)\b"
+        rf"(?:(?!\b(?:limits?|speeds?|distances?|max\w*)\b)[^.\n\d]){{0,30}}?"  # "units: the limit is in miles"
         rf"\bin\s+(?:units\s+of\s+)?(?:{_N}\s*)?{_UNIT}",
         re.IGNORECASE,
     ),

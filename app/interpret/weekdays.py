@@ -64,7 +64,16 @@ def weekdays_as_days(text: str) -> str:
         return f"day {named.index(name) + 1}" if name in named else match.group(0)
 
     text = _NUMBERED_WEEKDAY.sub(lambda m: f"day {m.group('n')}", text)  # "Tuesday (day 1)" says its number
+    text = _DATED_WEEKDAY.sub(lambda m: m.group("w"), text)  # "Thursday 7th": the 7th is the date, not a count
     return _WEEKDAY.sub(day, text)
 
 
+_DATED_WEEKDAY = re.compile(
+    r"(?P<w>"
+    + _WEEKDAY.pattern
+    + r")\s+(?:the\s+)?(?:\d{1,2}(?:st|nd|rd|th)\b|\d{1,2}(?=\s*(?:[,/);.\n\-–—]|$|\s(?:then|and|to|"
+    r"until|or)\b|\s+(?:of\s+)?(?:jan|feb|mar|apr|may|jun|jul|aug|sep|oct|nov|dec))))(?:\s+(?:of\s+)?(?:jan|feb|mar|"
+    r"apr|may|jun|jul|aug|sep|oct|nov|dec)[a-z]*\.?)?",
+    re.IGNORECASE,
+)
 _NUMBERED_WEEKDAY = re.compile(_WEEKDAY.pattern + r"\s*[(\[]\s*day\s*#?\s*(?P<n>\d+)\s*[)\]]", re.IGNORECASE)
