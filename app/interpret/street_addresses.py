@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from app.interpret.gazetteer import candidates
+from app.interpret.inline import attributes, load_units
 from app.interpret.places import Place
 from app.interpret.realplaces import COMMON
 from app.interpret.types import Interpretation
@@ -221,24 +222,36 @@ _ROW_NOISE = re.compile(r"^[\s|*•·>-]*(?:\d{1,3}[.)]\s+)?|[\s|*•·:;,()–-
 _ROW_LINK = re.compile(r"[\s|:;,()–-]+(?:(?:is|lives|works|at|on)\s+)*$", re.IGNORECASE)
 
 
+def _line(text: str, mention: _Mention) -> tuple[int, int]:
+    start = text.rfind("\n", 0, mention.start) + 1
+    end = text.find("\n", mention.end)
+    return start, len(text) if end < 0 else end
+
+
 def _row_name(
     text: str, mention: _Mention, mentions: list[_Mention], towns: frozenset[str]
 ) -> tuple[str, tuple[int, int]] | None:
-    """The name a row gives its address ("- Anna: Kaivokatu 1", "| depot | Mannerheimintie 5 |", "Cafe Sofia,
-    Pohjoisesplanadi 33", "Ben (Aleksanterinkatu 52)"), with where it is: the row's only address, written
-    before it, of at most four words that are capitalised or a base ('depot'), and nothing else on the row
-    but a postcode and town."""
-    line_start = text.rfind("\n", 0, mention.start) + 1
-    line_end = text.find("\n", mention.end)
-    line_end = len(text) if line_end < 0 else line_end
+    """The name a row gives its address ("- Anna: Kaivokatu 1", "| depot | Mannerheimintie 5 | 0 |", "Cafe
+    Sofia, Pohjoisesplanadi 33", "Ben (Aleksanterinkatu 52)"), with where it is: the row's only address,
+    written after at most four words that are capitalised or a base ('depot'); after it, nothing but a
+    postcode and town, or (in a table) the row's other cells."""
+    line_start, line_end = _line(text, mention)
     if sum(1 for m in mentions if line_start <= m.start < line_end) != 1:
         return None
     after = text[mention.end : line_end]
     for town in towns:
         after = re.sub(rf"(?:\b\d{{5}}\s+)?\b{re.escape(town)}\b", " ", after)
-    if re.search(r"\w", after):
-        return None  # "Anna: Kaivokatu 1, at 9:00": more than a name and its address
-    before = _ROW_LINK.sub("", text[line_start : mention.start])
+    table = text[line_start:line_end].lstrip().startswith("|")
+    if re.search(r"\w", after) and not table and not re.match(r"\s*[,;:(–-]\s*[^,;]*\d", after):
+        return None  # "Anna: Kaivokatu 1 is where we park": more than a name, its address and their numbers
+    if table:  # the cell before the address's: "| Anna | Kaivokatu 1 | 4 |"
+        cell = text.rfind("|", line_start, mention.start)
+        previous = text.rfind("|", line_start, cell) if cell > line_start else -1
+        if previous < 0:
+            return None  # the address is the row's first cell: the table reader names the row
+        line_start, before = previous + 1, text[previous + 1 : cell]
+    else:
+        before = _ROW_LINK.sub("", text[line_start : mention.start])
     lead = _ROW_NOISE.match(before)
     start = line_start + (lead.end() if lead else 0)
     name = text[start : line_start + len(before)].strip()
@@ -251,6 +264,21 @@ def _row_name(
     ):
         return None  # "Start at": words of a sentence, no name
     return name, (start, start + len(name))
+
+
+def _row_rest(text: str, mention: _Mention, mentions: list[_Mention], named: bool) -> str | None:
+    """What a list row says after its address ("- Kaivokatu 1: 4 boxes, 10 min"), when the row is the
+    address's own: its only address, with only a bullet (or the row's name) before it. None in prose and
+    tables (the table reader reads its cells)."""
+    line_start, line_end = _line(text, mention)
+    row = text[line_start:line_end]
+    if row.lstrip().startswith("|") or sum(1 for m in mentions if line_start <= m.start < line_end) != 1:
+        return None
+    lead = _ROW_NOISE.match(text[line_start : mention.start])
+    if not named and (lead is None or lead.end() != mention.start - line_start):
+        return None
+    rest = text[mention.end : line_end]
+    return rest if re.search(r"\d", rest) else None
 
 
 def read_street_addresses(text: str, placed: Callable[[str], bool] | None = None) -> AddressReading | None:
@@ -299,6 +327,9 @@ def read_street_addresses(text: str, placed: Callable[[str], bool] | None = None
             out.notes.append(f"{said} taken as {_described(point)}.")
         if named:
             spans.append(named[1])
+        row_rest = _row_rest(text, mention, mentions, named is not None)
+        if row_rest is not None:  # "- Kaivokatu 1: 4 boxes": the row's amount, window and service time
+            attributes(place, row_rest, [], None, units=frozenset(load_units(text)))
         base = _BASE_BEFORE.search(text, 0, mention.start)
         if base is not None and not named:  # "from our shop at Mannerheimintie 5": the shop is there
             noun = base.group("noun")

@@ -257,3 +257,20 @@ def test_a_models_reading_gets_the_index_points(tiles_configured: Path) -> None:
         if " taken as " in note:
             assert note in reading.notes
     assert not any("disagree on where" in n for n in reading.notes)
+
+
+@pytest.mark.parametrize(
+    "request_text",
+    [
+        "The van carries 8 boxes and starts at Mannerheimintie 5.\n- Kaivokatu 1: 4 boxes\n- Bulevardi 2: 3 boxes",
+        "Start at the depot. The van carries 8 boxes.\n- depot: Mannerheimintie 5\n- Kaivokatu 1, 4 boxes\n"
+        "- Bulevardi 2 (3 boxes)",
+    ],
+    ids=["address-first", "with-a-depot-row"],
+)
+def test_a_list_rows_amount_is_its_addresss(tiles_configured: Path, request_text: str) -> None:
+    result = interpret([request_text])
+    assert result.spec is not None, result.question
+    demand = {loc.label: loc.demand for loc in result.spec.locations}
+    assert demand["Kaivokatu 1"] == 4 and demand["Bulevardi 2"] == 3
+    assert [c.kind for c in result.spec.constraints] == ["capacity"]
