@@ -118,7 +118,8 @@ def _random_tour(options: Options, argv: list[str]) -> int:
         out=options.out,
         slack=options.slack,
     )
-    runs = len(tour.seeds) * (tour.limit + 2 + 4 * tour.stops / 1000) + len(tour.lkh_seeds) * 2 * tour.lkh_limit
+    # LKH's TIME_LIMIT is CPU time after its ascent: TIME_LIMIT = 60 at 5,000 stops took 248 s wall at load 5
+    runs = len(tour.seeds) * (tour.limit + 2 + 1.2 * tour.stops / 1000) + len(tour.lkh_seeds) * 4 * tour.lkh_limit
     if options.plan:
         print(f"{len(tour.lkh_seeds)} LKH runs and {len(tour.seeds)} Routewright runs, about {runs / 60:.1f} min")
         return 0
