@@ -38,13 +38,18 @@ _RULES = (
         rf"{_VEH}(?=\s*(?:[.;,\n]|$|\s+(?i:and|but|because|since|as|so)\s))"
     ),
 )
+_BY = re.compile(
+    rf"(?P<target2>(?i:the\s+)?[\w' -]{{1,40}}?)\s+(?i:can|may|must|should|is\s+to|are\s+to)\s+(?i:only\s+)?be\s+"
+    rf"(?i:only\s+)?(?i:served|visited|done|delivered|reached|handled|taken|carried)\s+(?i:only\s+)?by\s+"
+    rf"(?i:the\s+|our\s+)?{_VEH}(?=\s*(?:[.;,\n]|$|\s+(?i:and|but|because|since|as|so)\s))"
+)  # "the Dairy can only be served by Van A"
 _NOT_GOODS = re.compile(r"^(?:it|they|this|that|everything|each|every|all|which|who)\b", re.IGNORECASE)
 
 
 def read_skills(prose: Prose) -> Facts:
     """Each rule saying that only one vehicle may serve a stop (or the goods of one)."""
     text, facts = prose.text, Facts()
-    for pattern in _RULES:
+    for pattern in (*_RULES, _BY):
         for match in pattern.finditer(text):
             target = match.groupdict().get("target") or match.group("target2")
             target = re.sub(r"^(?:the|a|an|our|my)\s+", "", " ".join(target.split()), flags=re.IGNORECASE)

@@ -63,7 +63,8 @@ _FLEET = re.compile(
     r"works?\s+(?:from\s+)?\d|\bnot\s+(?:between|from|before|after|until)\s+\d+|"
     r"on\s+duty|(?:only|needs?|requires?|must|can'?t|cannot)\b[^.;\n]{0,40}\b(?:refrigerated|fridge|chilled|certified|"
     r"licensed|qualified|equipped)|re-?load\w*|re-?fill\w*|"
-    r"only\s+(?:the\s+|our\s+)?(?:\w+\s+){0,2}(?:vans?|trucks?|lorry|cars?|bikes?|drivers?|vehicles?)\b)\b",
+    r"only\s+(?:the\s+|our\s+)?(?:\w+\s+){0,2}(?:vans?|trucks?|lorry|cars?|bikes?|drivers?|vehicles?)\b|"
+    r"only\s+(?:be\s+\w+\s+by|go\s+(?:with|on|in)|with)\s+(?:the\s+|our\s+)?\w+)\b",
     re.IGNORECASE,
 )  # a fact of the fleet (app/interpret/fleet_spec.py): "takes a break", "only the cold van can do B"
 _NO_FLEET = re.compile(

@@ -227,6 +227,16 @@ def test_only_one_vehicle_may_serve_a_stop(text: str, vehicle: str, stop: str) -
     assert set(spec.location(stop).skills or []) <= set(next(v for v in vehicles if v.name == vehicle).skills or [])
 
 
+def test_a_skill_said_in_the_passive_is_read_and_an_unknown_way_asked() -> None:
+    """Written after the reader: "can only be served by Van A" was dropped silently (now read); "only go
+    with Van B" is not read, and is asked about, quoted."""
+    spec = spec_of(f"{SHOP} Van A (cap 8), Van B (cap 10). The Dairy can only be served by Van A.")
+    assert [loc.label for loc in spec.locations if loc.skills] == ["Dairy"]
+    assert [v.name for v in spec.routes.vehicles or [] if v.skills] == ["Van A"]
+    question = asked(f"{SHOP} Van A (cap 8), Van B (cap 10). Deliveries to the Dairy only go with Van B.")
+    assert "Deliveries to the Dairy only go with Van B" in question
+
+
 def test_a_skill_of_a_vehicle_nobody_listed_is_asked_about() -> None:
     question = asked(f"{SHOP} We have 2 vans. Only the refrigerated van can take the fish.")
     assert "refrigerated van" in question and "Only the refrigerated van can take the fish" in question
