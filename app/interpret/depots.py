@@ -49,7 +49,11 @@ _FINISH = re.compile(
     r"(?:(?:the|my|our|their|his|her|today'?s|each|every)\s+(?:day|round|route|tour|trip|shift|walk|run|loop)\s+)?"
     r"(?:at|in|up\s+(?:at|in))|\bfinish(?:es|ing)?\s+(?=(?-i:[A-Z]))|"
     r"\b(?:picks?|picking|collects?|collecting)\s+(?:us|me|them|him|her|everyone|the\s+group)"
-    r"(?:\s+up)?\s+(?:at|from|in))" + _THE,
+    r"(?:\s+up)?\s+(?:at|from|in)|"
+    r"\b(?:drop(?:s|ping)?|leav(?:e|es|ing)|hand(?:s|ing)?)\s+(?:the\s+(?:van|car|truck|bike|rental|vehicle|keys|camper|"
+    r"motorhome)\s+(?:back\s+)?(?:off\s+)?(?:in|at))|"
+    r"\b(?:van|car|rental|camper|motorhome|vehicle|truck)\b[^.;!?\n]{0,40}?\bdrop(?:s|ping)?\s+it\s+off\s+(?:in|at))"
+    + _THE,  # "drop the rental off in Naples", "pick up the van in Milan, drop it off in Naples": it ends there
     re.IGNORECASE,
 )
 _END = re.compile(

@@ -414,6 +414,31 @@ _ARROW_WORD = {"→": "east", "←": "west", "↑": "north", "↓": "south"}
 _ARROW_PAIR = re.compile(rf"(?P<a>{V})\s*(?P<h>[→←])\s*[,;/]?\s*(?P<b>{V})\s*(?P<v>[↑↓])")
 
 
+_SIGN_OFF = re.compile(
+    r"^[ \t]*(?:thanks?(?:\s+(?:you|again|a\s+lot|in\s+advance))?|many\s+thanks|thx|ta|cheers|regards|kind\s+regards|"
+    r"best(?:\s+(?:regards|wishes))?|br|warm\s+regards|yours(?:\s+(?:sincerely|truly|faithfully))?|sincerely|"
+    r"grazie(?:\s+mille)?|merci(?:\s+beaucoup)?|danke(?:\s+schön)?|vielen\s+dank|mfg|mit\s+freundlichen\s+grüßen|"
+    r"(?:muchas\s+)?gracias|saludos|obrigad[oa]|cordialement|bien\s+à\s+vous|groetjes|pozdrawiam|--)[ \t]*[,.!]*[ \t]*$",
+    re.IGNORECASE | re.MULTILINE,
+)
+
+
+def without_signature(text: str) -> str:
+    """The message without its sign-off and the few lines of signature under it ("Grazie,\nGiulia Romano -
+    Fiera Logistica srl - Via Tortona 31, 20144 Milano"): a name, a company and an address there are no
+    places to visit. Line for line (blank lines stand in), and only when at most five lines follow, none
+    holding a pair in brackets."""
+    sign_offs = list(_SIGN_OFF.finditer(text))
+    if not sign_offs:
+        return text
+    last = sign_offs[-1]
+    after = text[last.end() :]
+    lines = [line for line in after.splitlines() if line.strip()]
+    if len(lines) > 5 or re.search(r"[(\[]\s*-?\d+(?:[.,]\d+)?\s*[,;]\s*-?\d", after):
+        return text
+    return text[: last.start()] + re.sub(r"[^\n]", "", text[last.start() :])
+
+
 _LEADER = re.compile(
     r"(?m)^(?P<name>[ \t]*(?:[-*•][ \t]+)?\S[^\n]*?\S)(?:[ \t]+\.{2,}|\.{3,}|[ \t]*…+|[ \t]\.(?=[ \t]))[ \t]*"
     r"(?=[-+(\[]?\d[^\n]*$)"
@@ -465,7 +490,7 @@ def read_locations(text: str, frame: KnownFrame | None = None) -> LocationReadin
     out = LocationReading()
     if _read_instance(text, out):
         return out
-    body = _dot_leaders(_arrow_pairs(_coordinate_words(without_examples(text))))
+    body = _dot_leaders(_arrow_pairs(_coordinate_words(without_signature(without_examples(text)))))
     structured = read_structured(body)
     if structured is not None:
         for place in structured.places:
