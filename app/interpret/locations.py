@@ -418,7 +418,8 @@ _SIGN_OFF = re.compile(
     r"^[ \t]*(?:thanks?(?:\s+(?:you|again|a\s+lot|in\s+advance))?|many\s+thanks|thx|ta|cheers|regards|kind\s+regards|"
     r"best(?:\s+(?:regards|wishes))?|br|warm\s+regards|yours(?:\s+(?:sincerely|truly|faithfully))?|sincerely|"
     r"grazie(?:\s+mille)?|merci(?:\s+beaucoup)?|danke(?:\s+schön)?|vielen\s+dank|mfg|mit\s+freundlichen\s+grüßen|"
-    r"(?:muchas\s+)?gracias|saludos|obrigad[oa]|cordialement|bien\s+à\s+vous|groetjes|pozdrawiam|--)[ \t]*[,.!]*[ \t]*$",
+    r"(?:muchas\s+)?gracias|saludos|obrigad[oa]|cordialement|bien\s+à\s+vous|groetjes|pozdrawiam|--)"
+    r"[ \t]*[,.!]*[ \t]*$",
     re.IGNORECASE | re.MULTILINE,
 )
 
