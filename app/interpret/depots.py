@@ -353,7 +353,7 @@ def _cue_without_mention(text: str, book: PlaceBook, facts: Facts) -> None:
         name = _CUE_NAME.match(text[match.end() :])
         if name is None:
             continue
-        word = name.group(1).strip().rstrip(".,")
+        word = re.split(r"\.\s", name.group(1))[0].strip().rstrip(".,")  # "the Service Centre. Each one drives"
         if book.find(word) is not None:
             continue
         following = " ".join(re.findall(r"[\w'’-]+", text[match.end() : match.end() + 60])[:3])

@@ -107,6 +107,8 @@ def clean(text: str) -> str:
     kept = _ABBREVIATED_END.search(text)  # "Kowalski Junior sp. z o.o.", "Acme Ltd.": the stop is the name's
     text = re.sub(r"[\s,;:.=@\-–—>]+$", "", text) + ("." if kept else "")
     text = re.sub(r"^[\s,;:=@\-–—&+]+", "", text)
+    if text.startswith(("(", "[")) and not re.search(r"[)\]]", text):
+        text = text[1:].lstrip()  # "(Service Centre = 0, 0)": the bracket opened before the name, not in it
     return " ".join(text.split())
 
 

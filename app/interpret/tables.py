@@ -10,6 +10,7 @@ from __future__ import annotations
 import csv
 import functools
 import re
+from collections import Counter
 from dataclasses import dataclass, field
 
 from app.interpret.columns import column_role, defined_roles, fill_cell, label_rank
@@ -512,6 +513,10 @@ _ALIGNED = re.compile(
 )
 
 
+_ID_HEADER = re.compile(r"(?:job|id|no\.?|nr|ref|code|#|stop|order|ticket|task)s?", re.IGNORECASE)
+_CODE_FIRST = re.compile(r"(?P<code>[A-Z]{0,3}[-#]?\d{1,6}[A-Za-z]?)\s+(?P<name>[A-Za-z].*)")
+
+
 def read_aligned(lines: list[str], out: TableReading, defined: dict[str, str] | None = None) -> None:
     """'Adams 12 68' rows: a name then numbers separated by spaces, two or more such rows in a block."""
     i = 0
@@ -531,11 +536,19 @@ def read_aligned(lines: list[str], out: TableReading, defined: dict[str, str] | 
                 hint = [r for r in header_roles if r is not None]
                 out.used_lines.add(i - 1)
             wanted = [r for r in (hint or ["x", "y", "demand", "service"]) if r != "label"]
+            counts = Counter(len(m.group("values").split()) for k in range(i, j) if (m := _ALIGNED.match(lines[k])))
+            usual = counts.most_common(1)[0][0]
             for k in range(i, j):
                 match = _ALIGNED.match(lines[k])
                 assert match is not None
-                place = Place(label=clean(match.group("label")))
-                for role, cell in zip(wanted, match.group("values").split(), strict=False):
+                label, values = match.group("label"), match.group("values").split()
+                if len(values) > usual and counts[usual] >= 2:  # "Holloway Rd 88   1200   5400" among x y rows
+                    label, values = f"{label} {' '.join(values[: len(values) - usual])}", values[len(values) - usual :]
+                place = Place(label=clean(label))
+                coded_row = _CODE_FIRST.match(place.label) if header[:1] and _ID_HEADER.fullmatch(header[0]) else None
+                if coded_row:  # "job  site ..." over "J-101  Holloway Rd 88 ...": the job is what they call it
+                    place = Place(label=coded_row.group("code"), aliases={coded_row.group("name"), place.label})
+                for role, cell in zip(wanted, values, strict=False):
                     fill_cell(place, role, cell)
                 if place.located and place.label:
                     out.places.append(place)
