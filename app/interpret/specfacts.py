@@ -5,6 +5,7 @@ and the difference between two specs told in words ("Routes: 1 -> 2", "Dropped F
 from __future__ import annotations
 
 from app.interpret.facts import Facts
+from app.interpret.fleet_spec import fleet_facts_from_spec, fleet_places
 from app.interpret.places import Place, PlaceBook
 from app.problem.constraints import (
     Assignment,
@@ -36,6 +37,8 @@ def book_from_spec(spec: ProblemSpec) -> PlaceBook:
                 prize=loc.prize,
             )
         )
+    if spec.routes.vehicles:
+        fleet_places(spec, list(book))  # a fleet's amounts ride in its deliveries
     return book
 
 
@@ -77,6 +80,7 @@ def facts_from_spec(spec: ProblemSpec) -> tuple[Facts, list[list[str]]]:
     facts.objective = spec.objective.value
     if spec.metric is Metric.road:  # a follow-up of a plan by road stays on the roads, with its profile
         facts.by_road, facts.profile = True, spec.profile.value if spec.profile is not None else None
+    fleet_facts_from_spec(spec, facts)  # each vehicle by name, so "Van B carries 25 now" changes only Van B
     return facts, groups
 
 

@@ -416,3 +416,16 @@ def test_a_fleet_spec_reads_back_into_facts_that_build_it_again() -> None:
     assert [(v.name, v.capacity) for v in rebuilt.routes.vehicles] == [("Van A", [8]), ("Van B", [25])]
     assert rebuilt.routes.vehicles[0].breaks == spec.routes.vehicles[0].breaks  # type: ignore[index]
     assert rebuilt.location("Bakery").windows == [(540, 720), (840, 1020)]
+
+
+def test_a_follow_up_on_a_fleet_problem_keeps_its_vehicles() -> None:
+    """specfacts reads routes.vehicles back: 'drop D' keeps each vehicle and its capacity, not 'where should
+    the routes start?'."""
+    first = (
+        "Two vans that carry 10 crates and one truck for 30, all from the Depot (0, 0) and back.\n"
+        "A (3, 4): 8 crates\nB (6, 1): 9 crates\nC (-2, 5): 12 crates\nD (-4, -3): 6 crates"
+    )
+    spec = spec_of([first, "drop D"])
+    assert spec.routes.vehicles is not None
+    assert [v.capacity for v in spec.routes.vehicles] == [[10.0], [10.0], [30.0]]
+    assert {loc.label for loc in spec.locations} == {"Depot", "A", "B", "C"}
