@@ -37,6 +37,8 @@ _STOP_COUNT = re.compile(
 
 _LOAD_CUE = re.compile(
     r"\b(?:payload|capacit\w*|carr(?:y|ies|ying)|holds?|load\w*|fits?|cargo|max(?:imum)?|limit\w*)\b[^.\n]{0,40}\d|"
+    r"\b(?:payload|capacit\w*|cargo)\b[^.]{0,60}?\d|"  # "vehicle,capacity\nVan A,12": a table's header
+    r"(?im:^[ \t]*(?:vehicles?|vans?|trucks?|lorr(?:y|ies)|fleet|drivers?)[ \t]*[,;\t|])|"  # a fleet table
     r"\d[^.\n]{0,25}\b(?:per|each|a|every)[ _](?:truck|van|vehicle|trip|run|tour|lorry|car|bike)s?\b|"
     r"\b\w+[ _]per[ _](?:truck|van|vehicle|trip|run|lorry|car)\b|"
     r"\d[\d,. \t]*[ \t]*[A-Za-z]{0,12}[ \t]+(?:each|apiece)\b|\bcan(?:'?t|not)\s+be\s+split\b|"
