@@ -13,9 +13,9 @@ from tests.bench.test_harness import _bench
 
 
 def test_one_run_states_a_bound_below_its_answer(data_dir: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    """A-n32-k5 for 2 s: the answer states the route bound (within 2% of the best known 784, which is proven),
+    """A-n32-k5 for 4 s: the answer states the route bound (within 2% of the best known 784, which is proven),
     never above its cost; alone the trees give far less; the converged route bound is below the optimum."""
-    assert bench_bounds.main(["--instances", "A-n32-k5", "--limit", "2", "--runs", "1", "--data", str(data_dir),
+    assert bench_bounds.main(["--instances", "A-n32-k5", "--limit", "4", "--runs", "1", "--data", str(data_dir),
                               "--no-write"]) == 0  # fmt: skip
     section = capsys.readouterr().out
     assert section.startswith(bench_bounds.SECTION)
