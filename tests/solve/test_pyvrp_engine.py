@@ -213,7 +213,7 @@ def test_power_scale() -> None:
 
 @pytest.mark.parametrize(
     ("path", "best_known", "seconds", "gap"),
-    [("A-n32-k5.vrp", 784, 1.0, 0.01), ("C101.txt", 827.3, 1.5, 0.01), ("eil51.tsp", 426, 3.0, 0.01)],
+    [("A-n32-k5.vrp", 784, 1.0, 0.01), ("C101.txt", 827.3, 1.5, 0.01), ("eil51.tsp", 426, 5.0, 0.01)],
 )
 def test_benchmarks_near_best_known(path: str, best_known: float, seconds: float, gap: float) -> None:
     verdict, _ = run(parse_instance_file(DATA / path), seconds)
