@@ -356,9 +356,8 @@ def _cue_without_mention(text: str, book: PlaceBook, facts: Facts) -> None:
         word = re.split(r"\.\s", name.group(1))[0].strip().rstrip(".,")  # "the Service Centre. Each one drives"
         if book.find(word) is not None:
             continue
-        following = " ".join(re.findall(r"[\w'’-]+", text[match.end() : match.end() + 60])[:3])
-        if any(m.start > 0 for m in find_mentions(following, book)):
-            continue  # "start from the company office": the office, named two words on
+        if _known_place_follows(text, match.end(), book):
+            continue
         pattern = re.compile(rf"\b{re.escape(word)}\b", re.IGNORECASE)
         hits = [p.label for p in book if pattern.search(p.label)]
         if len(hits) >= 2:
@@ -379,6 +378,13 @@ _NOT_A_BASE = {"start", "same", "beginning", "end", "first", "last", "one", "pla
 _NOT_A_BASE |= {"road", "car", "van", "truck", "morning", "evening", "afternoon"}
 
 
+def _known_place_follows(text: str, at: int, book: PlaceBook) -> bool:
+    """'start from the company office': a listed place (the office) among the next words after the one at
+    `at`, so that word only describes it."""
+    following = " ".join(re.findall(r"[\w'’-]+", text[at : at + 60])[:3])
+    return any(m.start > 0 for m in find_mentions(following, book))
+
+
 def unlisted_base(text: str, book: PlaceBook) -> str | None:
     """The base a request's routes go from and back to ("always from the bakery and back to the bakery",
     "back to the yard") when no listed place is, or is named with, that word: then the depot is to be asked
@@ -392,9 +398,8 @@ def unlisted_base(text: str, book: PlaceBook) -> str | None:
         pattern = re.compile(rf"\b{re.escape(word)}\b", re.IGNORECASE)
         if any(pattern.search(name) for p in book for name in (p.label, *p.aliases)):
             continue
-        following = " ".join(re.findall(r"[\w'’-]+", text[match.start("word") : match.start("word") + 60])[:3])
-        if any(m.start > 0 for m in find_mentions(following, book)):
-            continue  # "start from the company office": the office, named a word on
+        if _known_place_follows(text, match.start("word"), book):
+            continue
         return word
     return None
 
